@@ -135,6 +135,17 @@ std::optional<Pose2> SolveCaseII(const GoalObservation& goal, const FieldMap& ma
   return c.type_ii ? c.type_ii : c.type_i;
 }
 
+std::optional<Pose2> SolveCaseIIByEdgeRanges(const GoalObservation& goal, const FieldMap& map) {
+  if (!goal.range_cw || !goal.range_ccw) return SolveCaseII(goal, map);
+  const double difference = *goal.range_cw - *goal.range_ccw;
+  const double sigma = std::hypot(goal.range_cw_sigma, goal.range_ccw_sigma);
+  if (std::abs(difference) <= sigma) return SolveCaseII(goal, map);
+  const CaseIICandidates c = SolveCaseIICandidates(goal, map);
+  // Type I: the counter-clockwise (left) post is the nearer one.
+  if (difference > 0.0) return c.type_i ? c.type_i : c.type_ii;
+  return c.type_ii ? c.type_ii : c.type_i;
+}
+
 // --- Resection and Case III ----------------------------------------------------------------------
 // With the shared point S, the robot O and S lie on both inscribed-angle circles, so O is S
 // mirrored across the line through the two centres.

@@ -152,7 +152,9 @@ std::optional<CaseEstimate> FrameLocalizer::Solve(const Observations& observatio
     if (auto estimate = SolveCaseIIIBest(observations, *g)) return estimate;
   }
   for (const GoalObservation* g : goals) {
-    if (const auto pose = SolveCaseII(*g, map_)) {
+    // The paper picks the candidate by the blob's shape type; refined, by the edge ranges.
+    const auto pose = options_.refine ? SolveCaseIIByEdgeRanges(*g, map_) : SolveCaseII(*g, map_);
+    if (pose) {
       if (auto estimate = Finish(LocalizationCase::kII, *pose, observations)) return estimate;
     }
   }

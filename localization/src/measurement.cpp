@@ -117,15 +117,24 @@ std::vector<ScalarMeasurement> MeasurementsOf(
     if (!g.cw_edge_occluded) {
       bearing(goal->RightPost(), g.bearing_cw, options.edge_bearing_sigma, goal->name + ".right");
     }
-    if (options.use_goal_ranges && g.range_centre) {
+    auto into_goal = [&](double ray_bearing, double value, double sigma, std::string label) {
       ScalarMeasurement m;
       m.kind = ScalarMeasurement::Kind::kRangeIntoGoal;
       m.goal = goal;
-      m.ray_bearing = g.range_bearing;
-      m.value = *g.range_centre;
-      m.sigma = std::max(g.range_centre_sigma, options.min_range_sigma);
-      m.label = goal->name + ".range";
+      m.ray_bearing = ray_bearing;
+      m.value = value;
+      m.sigma = std::max(sigma, options.min_range_sigma);
+      m.label = std::move(label);
       out.push_back(m);
+    };
+    if (options.use_goal_ranges && g.range_centre) {
+      into_goal(g.range_bearing, *g.range_centre, g.range_centre_sigma, goal->name + ".range");
+    }
+    if (options.use_goal_edge_ranges && g.range_cw && !g.cw_edge_occluded) {
+      into_goal(g.range_cw_bearing, *g.range_cw, g.range_cw_sigma, goal->name + ".range_right");
+    }
+    if (options.use_goal_edge_ranges && g.range_ccw && !g.ccw_edge_occluded) {
+      into_goal(g.range_ccw_bearing, *g.range_ccw, g.range_ccw_sigma, goal->name + ".range_left");
     }
   }
   for (std::size_t i = 0; i < observations.posts.size() && i < post_identities.size(); ++i) {

@@ -316,6 +316,25 @@ localization::Observations Sun2004Perception::FromLabels(const cv::Mat& labels, 
     if (nearest >= 0) {
       o.range_min = FloorRange(nearest + 1.0 + options_.bottom_offset_rows, &o.range_min_sigma);
     }
+    // The floor contact next to each edge: the lowest of the edge's three columns.
+    auto edge_range = [&](int first, int step, double* sigma, double* bearing) -> std::optional<double> {
+      int lowest = -1, at = first;
+      for (int k = 0; k < 3; ++k) {
+        const int column = first + k * step;
+        if (column < goal.left || column >= goal.right) break;
+        const int row = FloorContactRow(labels, comp, goal, column);
+        if (row > lowest) {
+          lowest = row;
+          at = column;
+        }
+      }
+      if (lowest < 0) return std::nullopt;
+      *bearing = Bearing(at + 0.5);
+      return FloorRange(lowest + 1.0 + options_.bottom_offset_rows, sigma);
+    };
+    o.range_cw = edge_range(static_cast<int>(goal.left), 1, &o.range_cw_sigma, &o.range_cw_bearing);
+    o.range_ccw = edge_range(static_cast<int>(goal.right) - 1, -1, &o.range_ccw_sigma,
+                             &o.range_ccw_bearing);
     o.shape.area_px = goal.area;
     o.shape.k = goal.k();
     o.shape.e = EigenArea(goal, projection_);

@@ -59,6 +59,10 @@ CaseIICandidates SolveCaseIICandidates(const GoalObservation& goal, const FieldM
 // The candidate the blob's shape picks: Type I when the centroid leans counter-clockwise
 // (shape.centroid_lean > 0), as the nearer post looks taller. Falls back to the other one.
 std::optional<Pose2> SolveCaseII(const GoalObservation& goal, const FieldMap& map);
+// Beyond the paper: the candidate whose nearer post is the edge with the shorter floor-contact
+// range (range_cw, range_ccw), which the floor geometry gives directly; the shape type when an
+// edge range is missing or the two agree within their standard deviations.
+std::optional<Pose2> SolveCaseIIByEdgeRanges(const GoalObservation& goal, const FieldMap& map);
 
 // The pose from three known points seen at three bearings (rad, robot frame): the second
 // intersection of two inscribed-angle circles through a shared point, the best-conditioned

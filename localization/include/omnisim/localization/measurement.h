@@ -7,7 +7,9 @@
 //   - range to a corner post's surface: |post - robot| - radius;
 //   - range to a goal's interior along a bearing: the camera sees the goal's coloured back
 //     and side walls, not its mouth, so the range read at the blob's centroid is predicted by
-//     casting that bearing's ray into the goal's three walls (docs/sun2004_method.md).
+//     casting that bearing's ray into the goal's three walls (docs/sun2004_method.md); the
+//     ranges next to the blob's two edges likewise, each along its own column's bearing
+//     (MeasurementOptions::use_goal_edge_ranges).
 // Bearings are compared wrapped into (-pi, pi].
 #pragma once
 
@@ -50,6 +52,9 @@ struct MeasurementOptions {
   double post_bearing_sigma = 0.6 * M_PI / 180.0;  // rad: a corner post's centre
   double min_range_sigma = 0.02;                   // m: floor under every range sigma
   bool use_goal_ranges = true;
+  // The floor contacts next to a goal blob's edges: off, as they cost Case I more than they
+  // give Case II on the rendered grid (docs/results/sun2004.md).
+  bool use_goal_edge_ranges = false;
   bool use_post_ranges = true;
 };
 

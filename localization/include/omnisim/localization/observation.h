@@ -46,6 +46,12 @@ struct GoalObservation {
   double range_centre_sigma = 0.0;     // m
   std::optional<double> range_min;     // m: the blob's nearest floor contact
   double range_min_sigma = 0.0;        // m
+  // m: the floor contact next to the clockwise and the counter-clockwise edge (the lowest of
+  // the three columns inside each edge, seen at range_cw_bearing, range_ccw_bearing); the
+  // nearer post's is the shorter.
+  std::optional<double> range_cw, range_ccw;
+  double range_cw_sigma = 0.0, range_ccw_sigma = 0.0;      // m
+  double range_cw_bearing = 0.0, range_ccw_bearing = 0.0;  // rad
   BlobShape shape;
 
   double subtended() const;  // rad: bearing_ccw - bearing_cw, wrapped into [0, 2 pi)
