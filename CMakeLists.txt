@@ -33,6 +33,7 @@ add_subdirectory(localization)
 add_subdirectory(vision)
 add_subdirectory(render)
 add_subdirectory(runner)
+add_subdirectory(pipelines)
 add_subdirectory(cli)
 
 if(OMNISIM_BUILD_TESTS)

@@ -23,6 +23,8 @@ int RunCamera(const Args& args);
 int RunRender(const Args& args);
 int RunRun(const Args& args);   // run_command.cpp
 int RunList(const Args& args);
+int RunLearnColours(const Args& args);  // learn_command.cpp
+int RunSun2004View(const Args& args);   // sun2004_view_command.cpp
 
 // Thrown for a malformed command line; main prints it with the subcommand's usage, exit 2.
 struct UsageError {

@@ -7,6 +7,8 @@
 
 #include "cli.h"
 #include "omnisim/config/input_error.h"
+#include "omnisim/pipelines/pipelines.h"
+#include "omnisim/runner/registry.h"
 
 namespace {
 
@@ -71,12 +73,39 @@ const std::map<std::string, Command>& Commands() {
         "\n"
         "Runs a scenario (docs/scenarios.md): a file, or NAME for scenarios/NAME.yaml under the\n"
         "data root ($OMNISIM_DATA_DIR, else the source tree; `omnisim list` names them). Writes\n"
-        "DIR (default out/NAME) whole or not at all: truth.csv, estimates.csv, metrics.json,\n"
-        "trajectory.png and, when the scenario asks, frames/. DIR must be absent, empty or a\n"
-        "previous run's output. --seed and --duration override the scenario's. Prints a summary\n"
-        "table; shows a progress bar on stderr when it is a terminal and the run takes > 2 s.\n"
+        "DIR (default out/NAME) whole or not at all: truth.csv, estimates.csv, scored.csv,\n"
+        "metrics.json, trajectory.png and, when the scenario asks, frames/. DIR must be absent,\n"
+        "empty or a previous run's output. --seed and --duration override the scenario's.\n"
+        "Prints a summary table; shows a progress bar on stderr when it is a terminal and the\n"
+        "run takes > 2 s.\n"
         "Exit 0 when the run completes, 1 when an `expect:` threshold is missed, 2 for a bad\n"
         "scenario, camera file, world or argument (nothing is run or written).\n"}},
+      {"learn-colours",
+       {omnisim::cli::RunLearnColours, "learn colour classes from rendered frames and their ids",
+        "usage: omnisim learn-colours FRAMES_DIR [FRAMES_DIR...] --out COLOURS.yaml\n"
+        "                             [--camera ROBOT.CAMERA]\n"
+        "\n"
+        "Learns an HLS box per colour class (goal blue and yellow, ball, robot, carpet, field\n"
+        "line, team markers; docs/sun2004_method.md) from the frames a run wrote with\n"
+        "`frames: {every: N, ids: true}`: each NAME.png with its NAME_ids.png and the folder's\n"
+        "ids.json legend give the labelled pixels. --camera keeps only frames whose file names\n"
+        "start with ROBOT.CAMERA. Writes the thresholds file (whole or not at all) that\n"
+        "perception `sun2004` reads with `colours:`. Exit 2 for a missing or malformed frames\n"
+        "folder, 3 when no class gets a sample.\n"}},
+      {"sun2004-view",
+       {omnisim::cli::RunSun2004View, "draw what Sun et al.'s vision sees in omni frames",
+        "usage: omnisim sun2004-view FRAME.png [FRAME.png...] --camera CAMERA.yaml\n"
+        "                            --colours COLOURS.yaml --out DIR [--height M]\n"
+        "                            [--ball-radius M] [--scale S]\n"
+        "\n"
+        "Runs the Sun 2004 perception (docs/sun2004_method.md) on each frame (the camera's\n"
+        "image size; its mirror --height above the floor, default 0.60 m; the ball's radius,\n"
+        "default 0.11 m) and writes into DIR: NAME_omni.png, the frame with the detected goals,\n"
+        "corner-post bands, ball and robots outlined, NAME_panorama.png, the cylindrical\n"
+        "panorama with the blobs boxed (those mended across the seam marked), both scaled by S\n"
+        "(default 3); k.csv, the area ratio K of the goals and the ball per frame in the\n"
+        "panorama and in the original image, and with several frames k_plot.png. Prints K's\n"
+        "mean and spread. Exit 2 for a bad file or argument.\n"}},
       {"list",
        {omnisim::cli::RunList, "list the scenarios with their descriptions",
         "usage: omnisim list\n"
@@ -92,7 +121,7 @@ void PrintHelp(std::FILE* out) {
                "usage: omnisim COMMAND [ARGS...]    (omnisim COMMAND --help for details)\n\n"
                "commands:\n");
   for (const auto& [name, command] : Commands()) {
-    std::fprintf(out, "  %-10s %s\n", name.c_str(), command.summary);
+    std::fprintf(out, "  %-14s %s\n", name.c_str(), command.summary);
   }
   std::fprintf(out,
                "\nexit codes: 0 ok, 1 a scenario's expect: threshold missed, 2 bad input (the message\n"
@@ -112,6 +141,8 @@ int main(int argc, char** argv) {
     std::printf("omnisim 0.1.0\n");
     return omnisim::cli::kOk;
   }
+  // The seed papers' pipelines join the built-in stages that scenarios can name.
+  omnisim::pipelines::AddPipelines(&omnisim::runner::Registry::Default());
   const auto it = Commands().find(argv[1]);
   if (it == Commands().end()) {
     std::fprintf(stderr, "omnisim: unknown command '%s'\n\n", argv[1]);

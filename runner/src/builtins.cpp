@@ -204,7 +204,7 @@ sim::Twist2 ScriptedController::Command(const ControllerInput& input) {
 void AddBuiltins(Registry* registry) {
   registry->AddPerception(
       "none", {"no image processing (frames are still rendered, so their cost is real)",
-               [](config::MapReader&) -> Maker<Perception> {
+               [](config::MapReader&, const StageSetup&) -> Maker<Perception> {
                  return [](const RobotContext&) { return std::make_unique<NonePerception>(); };
                },
                {},
@@ -212,7 +212,7 @@ void AddBuiltins(Registry* registry) {
   registry->AddEstimator(
       "odometry",
       {"dead reckoning from the known start pose and the wheel encoders (no truth)",
-       [](config::MapReader&) -> Maker<Estimator> {
+       [](config::MapReader&, const StageSetup&) -> Maker<Estimator> {
          return [](const RobotContext& robot) {
            return std::make_unique<OdometryEstimator>(robot.known_world_T_robot_start);
          };
@@ -221,7 +221,7 @@ void AddBuiltins(Registry* registry) {
        false});
   registry->AddController(
       "waypoint", {"drives through waypoints on the estimated pose",
-                   [](config::MapReader& params) -> Maker<Controller> {
+                   [](config::MapReader& params, const StageSetup&) -> Maker<Controller> {
                      const WaypointConfig config = ReadWaypointConfig(params);
                      return [config](const RobotContext& robot) {
                        return std::make_unique<WaypointController>(config, robot);
@@ -231,7 +231,7 @@ void AddBuiltins(Registry* registry) {
                    true});
   registry->AddController(
       "scripted", {"time-stamped velocity commands, open loop (ignores the estimate)",
-                   [](config::MapReader& params) -> Maker<Controller> {
+                   [](config::MapReader& params, const StageSetup&) -> Maker<Controller> {
                      const std::vector<ScriptedCommand> script = ReadScript(params);
                      return [script](const RobotContext&) {
                        return std::make_unique<ScriptedController>(script);

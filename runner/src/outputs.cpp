@@ -37,7 +37,7 @@ void WriteFile(const fs::path& path, const std::string& text) {
 
 // The files a run writes; a folder holding only these is a previous run's output.
 const std::set<std::string>& RunFileNames() {
-  static const std::set<std::string> names = {"truth.csv", "estimates.csv", "metrics.json",
+  static const std::set<std::string> names = {"truth.csv", "estimates.csv", "scored.csv", "metrics.json",
                                               "trajectory.png", "frames"};
   return names;
 }
@@ -149,8 +149,28 @@ void OutputFolder::Commit() {
   committed_ = true;
 }
 
+std::string ScoredCsv(const Scenario& scenario, const RunResult& result) {
+  std::string out = std::string(kScoredHeader) + "\n";
+  out.reserve(result.scored.size() * 96);
+  for (const ScoredRow& r : result.scored) {
+    out += Num("%.9g", r.t);
+    out += ',';
+    out += scenario.robots[static_cast<std::size_t>(r.robot)].name;
+    out += ',';
+    out += r.name;
+    for (double v : {r.x, r.y, r.yaw, r.truth_x, r.truth_y, r.truth_yaw, r.position_error,
+                     r.heading_error}) {
+      out += ',';
+      out += Fixed(v);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
 void WriteRunFiles(const Scenario& scenario, const RunResult& result, const std::string& folder) {
   const fs::path dir(folder);
+  WriteFile(dir / "scored.csv", ScoredCsv(scenario, result));
   WriteFile(dir / "truth.csv", TruthCsv(result));
   WriteFile(dir / "estimates.csv", EstimatesCsv(scenario, result));
   WriteFile(dir / "metrics.json", MetricsJson(result));

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <deque>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <stdexcept>
 
@@ -46,12 +48,15 @@ class FrameSource {
   // Renders scene camera `camera` with the bodies at `poses`; fills `truth` when not null.
   virtual cv::Mat Render(std::size_t camera, const std::vector<Eigen::Isometry3d>& poses,
                          std::uint64_t frame, GroundTruthImages* truth) = 0;
+  // The id legend of the id images (render::IdLegend::ToJson); "" without a renderer.
+  virtual std::string LegendJson() const { return ""; }
 };
 
 class RendererFrameSource : public FrameSource {
  public:
   RendererFrameSource(const scene::Scene& scene, const render::RenderOptions& options)
       : renderer_(scene, options) {}
+  std::string LegendJson() const override { return renderer_.legend().ToJson(); }
   cv::Mat Render(std::size_t camera, const std::vector<Eigen::Isometry3d>& poses,
                  std::uint64_t frame, GroundTruthImages* truth) override {
     render::OutputSelection selection;
@@ -84,21 +89,24 @@ class BlankFrameSource : public FrameSource {
 
 class OccluderDriver {
  public:
-  OccluderDriver(const Occluder& o, std::uint64_t seed)
-      : motion_(o.motion), drive_(o.spec.drive), rng_(seed) {
+  // `followed`: the index of the robot a kFollow occluder follows.
+  OccluderDriver(const Occluder& o, std::uint64_t seed, std::size_t followed = 0)
+      : motion_(o.motion), drive_(o.spec.drive), rng_(seed), followed_(followed) {
     if (motion_.type == OccluderMotion::Type::kRandomWalk) target_ = RandomTarget();
   }
 
-  sim::Twist2 Command(const sim::Pose2& pose) {
+  sim::Twist2 Command(const sim::Pose2& pose, const sim::SimState& state) {
     if (motion_.type == OccluderMotion::Type::kStatic || stopped_) return {};
     sim::Vec2 goal;
     if (motion_.type == OccluderMotion::Type::kPath) {
       goal = motion_.waypoints[index_];
+    } else if (motion_.type == OccluderMotion::Type::kFollow) {
+      goal = state.robots[followed_].world_T_robot * motion_.offset;
     } else {
       goal = target_;
     }
     sim::Vec2 to_go = goal - pose.Translation();
-    if (to_go.norm() < kReached) {
+    if (motion_.type != OccluderMotion::Type::kFollow && to_go.norm() < kReached) {
       if (motion_.type == OccluderMotion::Type::kPath) {
         if (index_ + 1 < motion_.waypoints.size()) {
           ++index_;
@@ -143,6 +151,7 @@ class OccluderDriver {
   OccluderMotion motion_;
   sim::DriveKind drive_;
   sim::Rng rng_;
+  std::size_t followed_ = 0;
   std::size_t index_ = 0;
   sim::Vec2 target_ = sim::Vec2::Zero();
   bool stopped_ = false;
@@ -223,6 +232,15 @@ struct RobotRuntime {
   double final_position_error = 0.0, final_heading_error_deg = 0.0;
   double distance = 0.0;
   std::optional<double> done_time;
+  // The truth at every step so far (for scoring estimates at their stamps).
+  std::vector<sim::Pose2> history;
+  std::size_t next_placement = 1;  // placements[0] is the start pose
+};
+
+// The errors of an estimator's scored estimates (interfaces.h: ScoredEstimate) of one name.
+struct ScoredStats {
+  bool pose = false;  // pose entries (else ball entries)
+  Stats position_error, heading_error_deg;
 };
 
 Eigen::Isometry3d RenderPose(const sim::RobotState& r) {
@@ -342,7 +360,9 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
 
   std::vector<OccluderDriver> occluders;
   for (std::size_t i = 0; i < s.occluders.size(); ++i) {
-    occluders.emplace_back(s.occluders[i], sim::DeriveSeed(s.seed, (1u << 16) + i));
+    const std::string& followed = s.occluders[i].motion.follow;
+    occluders.emplace_back(s.occluders[i], sim::DeriveSeed(s.seed, (1u << 16) + i),
+                           followed.empty() ? 0 : simulation.FindRobot(followed).value());
   }
   const std::int64_t occluder_period = std::max<std::int64_t>(1, StepOf(0.01, dt));
 
@@ -359,8 +379,60 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
   std::vector<Eigen::Isometry3d> poses(scene.bodies.size(), Eigen::Isometry3d::Identity());
   const std::size_t n_bots = s.robots.size() + s.occluders.size();
   std::vector<sim::Vec2> before(robots.size());
+  std::vector<sim::Vec2> ball_history;
+  std::map<std::string, ScoredStats> scored;
+  const auto score = [&](const RobotRuntime& rt, const ScoredEstimate& e, std::int64_t now) {
+    if (e.world_T_robot.has_value() == e.world_p_ball.has_value()) {
+      throw std::logic_error("scored estimate '" + e.name + "' of robot '" + rt.robot->name +
+                             "' must hold either a pose or a ball position");
+    }
+    if (!(std::isfinite(e.stamp) && e.stamp <= static_cast<double>(now) * dt + 1e-9)) {
+      throw std::logic_error("scored estimate '" + e.name + "' of robot '" + rt.robot->name +
+                             "' has a stamp in the future");
+    }
+    const std::size_t k = static_cast<std::size_t>(std::max<std::int64_t>(0, StepOf(e.stamp, dt)));
+    auto [it, added] = scored.try_emplace(e.name);
+    ScoredStats& st = it->second;
+    if (added) st.pose = e.world_T_robot.has_value();
+    if (st.pose != e.world_T_robot.has_value()) {
+      throw std::logic_error("scored estimate '" + e.name + "' mixes poses and ball positions");
+    }
+    ScoredRow row;
+    row.t = e.stamp;
+    row.robot = static_cast<int>(&rt - robots.data());
+    row.name = e.name;
+    if (e.world_T_robot) {
+      const sim::Pose2& truth = rt.history[k];
+      row.x = e.world_T_robot->x;
+      row.y = e.world_T_robot->y;
+      row.yaw = e.world_T_robot->yaw;
+      row.truth_x = truth.x;
+      row.truth_y = truth.y;
+      row.truth_yaw = truth.yaw;
+      row.position_error = (e.world_T_robot->Translation() - truth.Translation()).norm();
+      row.heading_error = std::abs(sim::WrapAngle(e.world_T_robot->yaw - truth.yaw)) * kRadToDeg;
+      st.heading_error_deg.Add(row.heading_error);
+    } else if (s.ball.present) {
+      row.x = e.world_p_ball->x();
+      row.y = e.world_p_ball->y();
+      row.truth_x = ball_history[k].x();
+      row.truth_y = ball_history[k].y();
+      row.position_error = (*e.world_p_ball - ball_history[k]).norm();
+    } else {
+      return;
+    }
+    st.position_error.Add(row.position_error);
+    result.scored.push_back(std::move(row));
+  };
 
   for (std::int64_t n = 0;; ++n) {
+    for (RobotRuntime& rt : robots) {
+      const ScenarioRobot& r = *rt.robot;
+      if (rt.next_placement < r.placements.size() &&
+          StepOf(static_cast<double>(rt.next_placement) * r.placement_period, dt) <= n) {
+        simulation.PlaceRobot(rt.sim_index, r.placements[rt.next_placement++]);
+      }
+    }
     const sim::SimState& state = simulation.state();
     const double t = static_cast<double>(n) * dt;
 
@@ -376,6 +448,8 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
         result.truth.push_back(TruthRow{t, ball_entity, b.x(), b.y(), b.z(), 0.0, 0.0, 0.0});
       }
     }
+    for (RobotRuntime& rt : robots) rt.history.push_back(state.robots[rt.sim_index].world_T_robot);
+    ball_history.push_back(state.ball.world_p_ball.head<2>());
     if (n == steps) break;
 
     // 2. Camera frames.
@@ -445,6 +519,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
         rt.pending.pop_front();
       }
       const Estimate estimate = rt.estimator->Update(in);
+      for (const ScoredEstimate& e : estimate.scored) score(rt, e, n);
       const sim::Pose2& truth = rs.world_T_robot;
       if (estimate.valid) {
         const double age = t - estimate.stamp;
@@ -480,7 +555,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
     if (n % occluder_period == 0) {
       for (std::size_t i = 0; i < occluders.size(); ++i) {
         const std::size_t k = s.robots.size() + i;
-        simulation.SetCommand(k, occluders[i].Command(state.robots[k].world_T_robot));
+        simulation.SetCommand(k, occluders[i].Command(state.robots[k].world_T_robot, state));
       }
     }
 
@@ -509,6 +584,17 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
     if (options.progress && after.time >= next_progress) {
       options.progress(after.time, std::chrono::duration<double>(Clock::now() - wall_start).count());
       next_progress += 0.1;
+    }
+  }
+
+  if (write_frames && s.frames.ids && frames) {
+    const std::string legend = frames->LegendJson();
+    if (!legend.empty()) {
+      const std::string path = (fs::path(options.frames_folder) / "ids.json").string();
+      std::FILE* f = std::fopen(path.c_str(), "wb");
+      const bool ok = f != nullptr && std::fwrite(legend.data(), 1, legend.size(), f) == legend.size();
+      if (f != nullptr && std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
+      if (!ok) throw std::runtime_error("cannot write " + path);
     }
   }
 
@@ -587,6 +673,17 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
   robot_metrics("", all);
   if (robots.size() > 1) {
     for (const RobotRuntime& r : robots) robot_metrics("robot." + r.robot->name + ".", {&r});
+  }
+  for (const auto& [name, st] : scored) {
+    m[name + ".count"] = static_cast<double>(st.position_error.values.size());
+    if (st.position_error.values.empty()) continue;
+    m[name + ".position_error_m.mean"] = st.position_error.Mean();
+    m[name + ".position_error_m.p95"] = st.position_error.P95();
+    m[name + ".position_error_m.max"] = st.position_error.Max();
+    if (!st.pose) continue;
+    m[name + ".heading_error_deg.mean"] = st.heading_error_deg.Mean();
+    m[name + ".heading_error_deg.p95"] = st.heading_error_deg.P95();
+    m[name + ".heading_error_deg.max"] = st.heading_error_deg.Max();
   }
   for (const RobotRuntime& r : robots) {
     r.perception->AddMetrics(&m);

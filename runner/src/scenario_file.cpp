@@ -14,6 +14,7 @@
 #include "omnisim/scene/pose.h"
 #include "omnisim/scene/scene_file.h"
 #include "omnisim/scene/world_file.h"
+#include "omnisim/sim/random.h"
 
 namespace omnisim::runner {
 namespace {
@@ -154,8 +155,10 @@ CameraMount ReadCameraMount(MapReader& c, const fs::path& folder, double time_st
     throw c.Error("phase_s", "must lie in [0, 1 / rate_hz) = [0, " + Fmt(1.0 / mount.rate_hz) +
                                  "), but it is " + Fmt(mount.phase_s));
   }
+  config::CameraFile camera = config::ReadCameraFile(mount.file);
+  camera.sensor = scene::ReadSensorOverrides(c, camera.sensor);
   c.Finish();
-  mount.camera = std::make_shared<const config::CameraFile>(config::ReadCameraFile(mount.file));
+  mount.camera = std::make_shared<const config::CameraFile>(std::move(camera));
   return mount;
 }
 
@@ -165,8 +168,8 @@ template <typename T>
 StageChoice<T> ReadStage(MapReader& r, const std::string& key, const std::string& fallback,
                          const RegistryEntry<T>* (Registry::*find)(const std::string&) const,
                          std::vector<std::string> (Registry::*names)() const,
-                         const Registry& registry, std::vector<std::string>* metric_names,
-                         bool* has_course) {
+                         const Registry& registry, const Scenario& scenario,
+                         std::vector<std::string>* metric_names, bool* has_course) {
   std::optional<MapReader> section = r.OptionalMap(key);
   if (!section && fallback.empty()) throw r.Error(key, "missing required key");
   MapReader params = section ? *section : MapReader::FromString("{}", r.file());
@@ -179,14 +182,18 @@ StageChoice<T> ReadStage(MapReader& r, const std::string& key, const std::string
   }
   StageChoice<T> choice;
   choice.type = type;
-  choice.make = entry->factory(params);
+  StageSetup setup;
+  setup.scenario_file = r.file();
+  setup.world_file = scenario.world_file;
+  setup.ball_radius = scenario.ball.radius;
+  choice.make = entry->factory(params, setup);
   params.Finish();
   *metric_names = entry->metric_names;
   if (has_course) *has_course = entry->has_course;
   return choice;
 }
 
-OccluderMotion ReadMotion(MapReader& r) {
+OccluderMotion ReadMotion(MapReader& r, const std::set<std::string>& robots) {
   OccluderMotion m;
   std::optional<MapReader> section = r.OptionalMap("motion");
   if (!section) return m;
@@ -217,8 +224,19 @@ OccluderMotion ReadMotion(MapReader& r) {
     m.area_min = sim::Vec2(lo[0], lo[1]);
     m.area_max = sim::Vec2(hi[0], hi[1]);
     m.speed = Optional(s, "speed", m.speed, 0.0, 10.0, true);
+  } else if (type == "follow") {
+    m.type = OccluderMotion::Type::kFollow;
+    m.follow = s.String("robot");
+    if (!robots.count(m.follow)) {
+      throw s.Error("robot", "'" + m.follow + "' is not a robot or an earlier occluder (known: " +
+                                 Join(std::vector<std::string>(robots.begin(), robots.end())) + ")");
+    }
+    const std::vector<double> offset = s.NumberList("offset", 2);
+    m.offset = sim::Vec2(offset[0], offset[1]);
+    if (m.offset.norm() < 0.3) throw s.Error("offset", "must keep at least 0.3 m from the robot");
+    m.speed = Optional(s, "speed", m.speed, 0.0, 10.0, true);
   } else {
-    throw s.Error("type", "must be static, path or random_walk, but it is '" + type + "'");
+    throw s.Error("type", "must be static, path, random_walk or follow, but it is '" + type + "'");
   }
   s.Finish();
   return m;
@@ -354,12 +372,87 @@ void ReadRender(MapReader& root, Scenario* s) {
   r.Finish();
 }
 
+// `placements: {every_s: T, poses: [...] | grid: {...} | random: {...}}` (docs/scenarios.md).
+void ReadPlacements(MapReader& r, const Scenario& s, std::size_t robot_index, ScenarioRobot* robot) {
+  MapReader p = r.Map("placements");
+  robot->placement_period = Required(p, "every_s", 0.0, kMaxDuration, true);
+  if (robot->placement_period < s.time_step) {
+    throw p.Error("every_s", "must be at least the physics time step (" + Fmt(s.time_step) +
+                                 " s), but it is " + Fmt(robot->placement_period));
+  }
+  const int kinds = static_cast<int>(p.Has("poses")) + static_cast<int>(p.Has("grid")) +
+                    static_cast<int>(p.Has("random"));
+  if (kinds != 1) {
+    throw r.Error("placements", "give exactly one of 'poses', 'grid' and 'random'");
+  }
+  std::vector<sim::Pose2>& out = robot->placements;
+  if (p.Has("poses")) {
+    for (MapReader& q : p.MapList("poses")) {
+      const std::vector<double> xy = q.NumberList("position", 2);
+      const double yaw = q.OptionalNumber("yaw_deg").value_or(0.0);
+      q.Finish();
+      out.push_back(sim::Pose2{xy[0], xy[1], sim::WrapAngle(yaw * kDeg)});
+    }
+    if (out.empty()) throw p.Error("poses", "must list at least one pose");
+  } else if (p.Has("grid")) {
+    MapReader g = p.Map("grid");
+    const std::vector<double> lo = g.NumberList("min", 2), hi = g.NumberList("max", 2);
+    const double step = Required(g, "step", 0.0, 100.0, true);
+    const std::vector<double> yaws = g.Has("yaw_deg") ? g.NumberList("yaw_deg", 1, 360) : std::vector<double>{0.0};
+    g.Finish();
+    if (!(lo[0] <= hi[0] && lo[1] <= hi[1])) throw p.Error("grid", "min must not exceed max");
+    if (yaws.empty()) throw p.Error("grid", "yaw_deg must list at least one heading");
+    const int nx = static_cast<int>(std::floor((hi[0] - lo[0]) / step + 1e-9)) + 1;
+    const int ny = static_cast<int>(std::floor((hi[1] - lo[1]) / step + 1e-9)) + 1;
+    if (static_cast<double>(nx) * ny * static_cast<double>(yaws.size()) > 1e6) {
+      throw p.Error("grid", "more than 10^6 poses");
+    }
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        for (double yaw : yaws) {
+          out.push_back(sim::Pose2{lo[0] + i * step, lo[1] + j * step, sim::WrapAngle(yaw * kDeg)});
+        }
+      }
+    }
+  } else {
+    MapReader q = p.Map("random");
+    const int count = q.Integer("count");
+    const std::vector<double> lo = q.NumberList("min", 2), hi = q.NumberList("max", 2);
+    q.Finish();
+    if (count < 1 || count > 1000000) {
+      throw p.Error("random", "count must lie in [1, 1000000], but it is " + std::to_string(count));
+    }
+    if (!(lo[0] <= hi[0] && lo[1] <= hi[1])) throw p.Error("random", "min must not exceed max");
+    // Its own stream of the scenario seed: the same seed, the same poses.
+    sim::Rng rng(sim::DeriveSeed(s.seed, (1u << 24) + robot_index));
+    for (int k = 0; k < count; ++k) {
+      const double x = lo[0] + (hi[0] - lo[0]) * rng.Uniform01();
+      const double y = lo[1] + (hi[1] - lo[1]) * rng.Uniform01();
+      const double yaw = sim::WrapAngle(2.0 * kPi * rng.Uniform01() - kPi);
+      out.push_back(sim::Pose2{x, y, yaw});
+    }
+  }
+  p.Finish();
+  const double needed = static_cast<double>(out.size() - 1) * robot->placement_period;
+  if (needed >= s.duration) {
+    throw r.Error("placements", std::to_string(out.size()) + " poses every " +
+                                    Fmt(robot->placement_period) + " s need a duration above " +
+                                    Fmt(needed) + " s, but it is " + Fmt(s.duration));
+  }
+}
+
 ScenarioRobot ReadRobot(MapReader& r, const Scenario& s, const fs::path& folder,
-                        const Registry& registry) {
+                        const Registry& registry, std::size_t index) {
   ScenarioRobot robot;
   robot.name = ReadName(r);
   robot.body = scene::ReadRobotBodyParams(r, nullptr);
-  const sim::Pose2 start = ReadStart(r);
+  if (r.Has("placements")) {
+    if (r.Has("start")) {
+      throw r.Error("start", "a robot with placements starts at its first placement: drop 'start'");
+    }
+    ReadPlacements(r, s, index, &robot);
+  }
+  const sim::Pose2 start = robot.placements.empty() ? ReadStart(r) : robot.placements.front();
   robot.spec = RobotSpecOf(robot.name, robot.body, start, s.ball.radius);
   ReadOdometry(r, &robot.spec.odometry);
   ReadLimits(r, &robot.spec.limits);
@@ -380,26 +473,26 @@ ScenarioRobot ReadRobot(MapReader& r, const Scenario& s, const fs::path& folder,
     }
   }
   robot.perception = ReadStage<Perception>(r, "perception", "none", &Registry::FindPerception,
-                                           &Registry::PerceptionNames, registry,
+                                           &Registry::PerceptionNames, registry, s,
                                            &robot.perception_metrics, nullptr);
   robot.localization = ReadStage<Estimator>(r, "localization", "odometry", &Registry::FindEstimator,
-                                            &Registry::EstimatorNames, registry,
+                                            &Registry::EstimatorNames, registry, s,
                                             &robot.localization_metrics, nullptr);
   robot.controller = ReadStage<Controller>(r, "controller", "", &Registry::FindController,
-                                           &Registry::ControllerNames, registry,
+                                           &Registry::ControllerNames, registry, s,
                                            &robot.controller_metrics, &robot.controller_has_course);
   r.Finish();
   return robot;
 }
 
-Occluder ReadOccluder(MapReader& r, const Scenario& s) {
+Occluder ReadOccluder(MapReader& r, const Scenario& s, const std::set<std::string>& robots) {
   Occluder o;
   o.name = ReadName(r);
   o.body = scene::ReadRobotBodyParams(r, nullptr);
   const sim::Pose2 start = ReadStart(r);
   o.spec = RobotSpecOf(o.name, o.body, start, s.ball.radius);
   ReadLimits(r, &o.spec.limits);
-  o.motion = ReadMotion(r);
+  o.motion = ReadMotion(r, robots);
   r.Finish();
   return o;
 }
@@ -479,7 +572,7 @@ Scenario Load(MapReader& root, const Registry& registry) {
   std::vector<Placed> placed;
   if (root.Has("robots")) {
     for (MapReader& r : root.MapList("robots")) {
-      ScenarioRobot robot = ReadRobot(r, s, folder, registry);
+      ScenarioRobot robot = ReadRobot(r, s, folder, registry, s.robots.size());
       CheckRobotName(r, robot.name, names, objects);
       CheckNoOverlap(r, robot.name, robot.spec, &placed);
       names.insert(robot.name);
@@ -488,7 +581,7 @@ Scenario Load(MapReader& root, const Registry& registry) {
   }
   if (root.Has("occluders")) {
     for (MapReader& r : root.MapList("occluders")) {
-      Occluder o = ReadOccluder(r, s);
+      Occluder o = ReadOccluder(r, s, names);
       CheckRobotName(r, o.name, names, objects);
       CheckNoOverlap(r, o.name, o.spec, &placed);
       names.insert(o.name);

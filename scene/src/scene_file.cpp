@@ -81,32 +81,9 @@ SceneCamera ReadCamera(MapReader& c, const fs::path& folder, const std::vector<B
   pose.Finish();
   // `sensor:` overrides the camera file's sensor section key by key (the IR-filter variant of
   // a camera is the same file with `sensor: {ir_filter: true}`).
-  std::optional<MapReader> sensor_section = c.OptionalMap("sensor");
-  struct Overrides {
-    std::optional<double> noise_sigma, blur_sigma, exposure_ev, vignetting;
-    std::optional<bool> ir_filter;
-  } o;
-  if (sensor_section) {
-    o.noise_sigma = sensor_section->OptionalNumber("noise_sigma");
-    o.blur_sigma = sensor_section->OptionalNumber("blur_sigma");
-    o.exposure_ev = sensor_section->OptionalNumber("exposure_ev");
-    o.vignetting = sensor_section->OptionalNumber("vignetting");
-    o.ir_filter = sensor_section->OptionalBool("ir_filter");
-    sensor_section->Finish();
-  }
-  c.Finish();
   const config::CameraFile read = config::ReadCameraFile(file);
-  optics::SensorModel sensor = read.sensor;
-  sensor.noise_sigma = o.noise_sigma.value_or(sensor.noise_sigma);
-  sensor.blur_sigma = o.blur_sigma.value_or(sensor.blur_sigma);
-  sensor.exposure_ev = o.exposure_ev.value_or(sensor.exposure_ev);
-  sensor.vignetting = o.vignetting.value_or(sensor.vignetting);
-  sensor.ir_filter = o.ir_filter.value_or(sensor.ir_filter);
-  if (sensor_section) {
-    if (const std::optional<optics::ParamError> error = optics::SensorModel::Validate(sensor)) {
-      throw c.Error(error->key, error->rule);
-    }
-  }
+  const optics::SensorModel sensor = ReadSensorOverrides(c, read.sensor);
+  c.Finish();
   return SceneCamera{name, file, read.camera, sensor, parent, parent_T_sensor};
 }
 
@@ -148,8 +125,29 @@ RobotBodyParams ReadRobotBodyParams(config::MapReader& r,
   return body;
 }
 
+optics::SensorModel ReadSensorOverrides(config::MapReader& c, const optics::SensorModel& file_sensor) {
+  std::optional<MapReader> section = c.OptionalMap("sensor");
+  if (!section) return file_sensor;
+  optics::SensorModel sensor = file_sensor;
+  sensor.noise_sigma = section->OptionalNumber("noise_sigma").value_or(sensor.noise_sigma);
+  sensor.blur_sigma = section->OptionalNumber("blur_sigma").value_or(sensor.blur_sigma);
+  sensor.exposure_ev = section->OptionalNumber("exposure_ev").value_or(sensor.exposure_ev);
+  sensor.vignetting = section->OptionalNumber("vignetting").value_or(sensor.vignetting);
+  sensor.ir_filter = section->OptionalBool("ir_filter").value_or(sensor.ir_filter);
+  section->Finish();
+  if (const std::optional<optics::ParamError> error = optics::SensorModel::Validate(sensor)) {
+    throw c.Error(error->key, error->rule);
+  }
+  return sensor;
+}
+
 std::string ResolveCameraFile(config::MapReader& c, const std::string& file,
                               const std::string& folder) {
+  return ResolveDataFile(c, "file", file, folder, "camera file");
+}
+
+std::string ResolveDataFile(config::MapReader& c, const std::string& key, const std::string& file,
+                            const std::string& folder, const std::string& what) {
   const fs::path given(file);
   std::vector<fs::path> tried;
   if (given.is_absolute()) {
@@ -163,7 +161,7 @@ std::string ResolveCameraFile(config::MapReader& c, const std::string& file,
   }
   std::vector<std::string> looked;
   for (const fs::path& p : tried) looked.push_back(p.lexically_normal().string());
-  throw c.Error("file", "camera file '" + file + "' does not exist (looked for " + Join(looked) + ")");
+  throw c.Error(key, what + " '" + file + "' does not exist (looked for " + Join(looked) + ")");
 }
 
 Scene LoadSceneFile(const std::string& path) {

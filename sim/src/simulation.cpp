@@ -115,7 +115,8 @@ struct Simulation::Impl {
   void BuildBall();
   void BuildRobots();
   void PlaceBall(const Vec3& world_p, const Vec3& world_v, const Vec3& world_omega);
-  void ResetRobot(std::size_t i);
+  void ResetRobot(std::size_t i) { PlaceRobot(i, model.robots[i].initial_world_T_robot); }
+  void PlaceRobot(std::size_t i, const Pose2& pose);
   void ApplyKick(const Kick& kick);
   void ApplyWheels(std::size_t i, double dt, double g);
   void ApplyAirForces();
@@ -250,15 +251,22 @@ void Simulation::Impl::BuildRobots() {
   }
 }
 
-void Simulation::Impl::ResetRobot(std::size_t i) {
-  const RobotSpec& spec = model.robots[i];
+void Simulation::Impl::PlaceRobot(std::size_t i, const Pose2& pose) {
   RobotRuntime& r = robots[i];
-  const Pose2& pose = spec.initial_world_T_robot;
-  r.body->setWorldTransform(btTransform(btQuaternion(btVector3(0, 0, 1), pose.yaw),
-                                        btVector3(pose.x, pose.y, r.half_height)));
+  const btTransform t(btQuaternion(btVector3(0, 0, 1), pose.yaw),
+                      btVector3(pose.x, pose.y, r.half_height));
+  r.body->setWorldTransform(t);
+  r.body->setInterpolationWorldTransform(t);
   r.body->setLinearVelocity(btVector3(0, 0, 0));
   r.body->setAngularVelocity(btVector3(0, 0, 0));
+  r.body->setInterpolationLinearVelocity(btVector3(0, 0, 0));
+  r.body->setInterpolationAngularVelocity(btVector3(0, 0, 0));
   r.body->clearForces();
+  if (r.body->getBroadphaseHandle() != nullptr) {
+    world->getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(
+        r.body->getBroadphaseHandle(), dispatcher.get());
+    world->updateSingleAabb(r.body.get());
+  }
   RobotState& rs = state.robots[i];
   rs.world_T_robot = Pose2{pose.x, pose.y, WrapAngle(pose.yaw)};
   rs.world_v_robot = Twist2{};
@@ -505,6 +513,11 @@ bool Simulation::ScheduleKick(const Kick& kick, std::string* error) {
       [](double t, const Kick& k) { return t < k.time; });
   kicks.insert(position, kick);
   return true;
+}
+
+void Simulation::PlaceRobot(std::size_t robot, const Pose2& world_T_robot) {
+  if (robot >= impl_->robots.size()) throw std::out_of_range("PlaceRobot: no such robot");
+  impl_->PlaceRobot(robot, world_T_robot);
 }
 
 void Simulation::SetBallState(const BallState& ball) {

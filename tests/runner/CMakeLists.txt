@@ -8,4 +8,5 @@ omnisim_test(runner_test
     closed_loop_test.cpp
     determinism_test.cpp
     outputs_test.cpp
-  DEPS runner test_support opencv_imgcodecs)
+    placements_scored_test.cpp
+  DEPS runner pipelines test_support opencv_imgcodecs)

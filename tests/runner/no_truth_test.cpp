@@ -48,10 +48,12 @@ constexpr bool kSame = std::is_same_v<A, B>;
 }
 
 [[maybe_unused]] void PerceptionOutputIsDetections(const PerceptionOutput& p, const Detection& d) {
-  const auto& [stamp, camera, detections] = p;
+  // `observations` is whatever the perception made of the CameraFrame, which holds no truth.
+  const auto& [stamp, camera, detections, observations] = p;
   static_assert(kSame<std::decay_t<decltype(stamp)>, double>);
   static_assert(kSame<std::decay_t<decltype(camera)>, std::string>);
   static_assert(kSame<std::decay_t<decltype(detections)>, std::vector<Detection>>);
+  static_assert(kSame<std::decay_t<decltype(observations)>, std::any>);
   const auto& [label, pixel, sensor_direction, range, score] = d;
   static_assert(kSame<std::decay_t<decltype(label)>, std::string>);
   static_assert(kSame<std::decay_t<decltype(pixel)>, Eigen::Vector2d>);
@@ -110,10 +112,19 @@ TEST(NoTruth, StageHeadersDoNotIncludeTheSimulationState) {
   EXPECT_FALSE(seen.count("omnisim/sim/simulation.h"));
   const std::string header =
       testing::ReadFile(testing::SourceDir() + "/runner/include/omnisim/runner/interfaces.h");
-  const std::size_t field = header.find(" world_T_robot;");
-  EXPECT_NE(field, std::string::npos);
-  EXPECT_EQ(field, header.rfind(" world_T_robot;"))
-      << "the only world_T_robot a stage sees is the estimate's own (Estimate::world_T_robot)";
+  // The only world_T_robot fields are the estimator's own output: Estimate::world_T_robot and
+  // ScoredEstimate::world_T_robot (which the runner scores; no stage reads it).
+  int fields = 0;
+  for (std::size_t at = header.find(" world_T_robot;"); at != std::string::npos;
+       at = header.find(" world_T_robot;", at + 1)) {
+    ++fields;
+    const std::size_t owner = header.rfind("struct ", at);
+    ASSERT_NE(owner, std::string::npos);
+    const std::string name = header.substr(owner + 7, header.find(' ', owner + 7) - owner - 7);
+    EXPECT_TRUE(name == "Estimate" || name == "ScoredEstimate")
+        << "a world_T_robot in struct " << name << ": stages must not see the true pose";
+  }
+  EXPECT_EQ(fields, 2);
 }
 
 // Scripted drive straight ahead: in run A nothing is in the way, in run B an occluder blocks

@@ -11,8 +11,17 @@
 #include <gtest/gtest.h>
 
 #include "cli_runner.h"
+#include "omnisim/pipelines/pipelines.h"
 #include "omnisim/runner/builtins.h"
 #include "omnisim/sim/random.h"
+
+namespace {
+// The shipped scenarios name the seed papers' stages: register them as the program does.
+[[maybe_unused]] const bool kPipelinesRegistered = [] {
+  omnisim::pipelines::AddPipelines(&omnisim::runner::Registry::Default());
+  return true;
+}();
+}  // namespace
 
 namespace omnisim::runner::testing {
 namespace {
@@ -244,7 +253,7 @@ Registry RegistryWithTestEstimators(std::shared_ptr<TruthLog> log,
   registry.AddEstimator(
       "perfect",
       {"test only: the true pose (from the TruthLog)",
-       [log](config::MapReader& p) -> Maker<Estimator> {
+       [log](config::MapReader& p, const StageSetup&) -> Maker<Estimator> {
          const std::string mode = p.OptionalString("mode").value_or("live");
          if (mode != "live" && mode != "frames") throw p.Error("mode", "must be live or frames");
          const double noise = p.OptionalNumber("noise_m").value_or(0.0);
@@ -257,7 +266,7 @@ Registry RegistryWithTestEstimators(std::shared_ptr<TruthLog> log,
   if (recorded) {
     registry.AddEstimator("recording",
                           {"test only: odometry, recording its inputs",
-                           [recorded](config::MapReader&) -> Maker<Estimator> {
+                           [recorded](config::MapReader&, const StageSetup&) -> Maker<Estimator> {
                              return [recorded](const RobotContext& robot) {
                                return std::make_unique<RecordingEstimator>(recorded, robot);
                              };

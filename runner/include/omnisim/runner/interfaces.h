@@ -15,6 +15,7 @@
 // Frames and units: world frame z up, metres, seconds, radians (docs/scenarios.md).
 #pragma once
 
+#include <any>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -63,6 +64,10 @@ struct PerceptionOutput {
   double stamp = 0.0;  // s, the frame's stamp (not the time the output becomes available)
   std::string camera;
   std::vector<Detection> detections;
+  // A pipeline's own, richer result (e.g. Sun et al.'s localization::Observations, with goal
+  // edges and blob shapes) for the estimator of the same pipeline, which any_casts it; empty
+  // for perception that has nothing beyond `detections`. Derived from the image alone.
+  std::any observations;
 };
 
 // What the robot's own encoders and motor controller report (sim::RobotState's robot side).
@@ -83,12 +88,28 @@ struct EstimatorInput {
   std::vector<PerceptionOutput> perceptions;
 };
 
+// An extra estimate an estimator reports to be scored, besides the one the controller uses:
+// the paper's frame-by-frame pose next to a filter's, an estimate binned by the case that made
+// it, the ball's ground position. The runner scores each entry once, against the truth at
+// `stamp` (not at the tick it arrives: processing latency does not count as error), and
+// writes NAME.position_error_m.{mean,p95,max}, NAME.heading_error_deg.{mean,p95,max} (pose
+// entries) and NAME.count into metrics.json. A ball entry (world_p_ball, no pose) scores the
+// horizontal distance to the true ball as NAME.position_error_m.*. Emit each entry on one tick
+// only (the tick its frame's result arrives). Declare the names in the registry entry.
+struct ScoredEstimate {
+  std::string name;    // metric prefix, e.g. "sun2004.case_I"
+  double stamp = 0.0;  // s, the instant it refers to; no later than the tick's time
+  std::optional<sim::Pose2> world_T_robot;
+  std::optional<Eigen::Vector2d> world_p_ball;  // m, ground position (x, y)
+};
+
 struct Estimate {
   double stamp = 0.0;  // s, the time the estimate refers to
   bool valid = false;  // false: the estimator does not know (the controller should hold still)
   sim::Pose2 world_T_robot;
   std::optional<Eigen::Vector3d> world_p_ball;  // m, when the pipeline estimates the ball
   std::optional<Eigen::Vector3d> world_v_ball;  // m/s
+  std::vector<ScoredEstimate> scored;           // new since the previous tick
 };
 
 struct ControllerInput {

@@ -1,5 +1,5 @@
 // The files of a run (docs/scenarios.md): truth.csv, estimates.csv, metrics.json,
-// trajectory.png and optionally frames/, written atomically.
+// scored.csv, trajectory.png and optionally frames/, written atomically.
 #pragma once
 
 #include <string>
@@ -11,9 +11,13 @@ namespace omnisim::runner {
 
 inline constexpr const char* kTruthHeader = "t,entity,x,y,z,roll,pitch,yaw";
 inline constexpr const char* kEstimatesHeader = "t,robot,quantity,estimate,truth,error,age";
+inline constexpr const char* kScoredHeader =
+    "t,robot,name,x,y,yaw,truth_x,truth_y,truth_yaw,position_error,heading_error_deg";
 
 std::string TruthCsv(const RunResult& result);
 std::string EstimatesCsv(const Scenario& scenario, const RunResult& result);
+// The scored estimates (interfaces.h: ScoredEstimate), in the order they were scored.
+std::string ScoredCsv(const Scenario& scenario, const RunResult& result);
 // {"scenario": NAME, "seed": N, "metrics": {...}}, names sorted, one per line.
 std::string MetricsJson(const RunResult& result);
 // The field map from the world (top-down), with each robot's course, true and estimated
@@ -42,7 +46,7 @@ class OutputFolder {
   bool committed_ = false;
 };
 
-// Writes truth.csv, estimates.csv, metrics.json and trajectory.png into `folder`.
+// Writes truth.csv, estimates.csv, scored.csv, metrics.json and trajectory.png into `folder`.
 void WriteRunFiles(const Scenario& scenario, const RunResult& result, const std::string& folder);
 
 }  // namespace omnisim::runner

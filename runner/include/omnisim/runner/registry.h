@@ -30,11 +30,21 @@ namespace omnisim::runner {
 template <typename Stage>
 using Maker = std::function<std::unique_ptr<Stage>(const RobotContext&)>;
 
+// What a factory knows of the scenario it is loaded for: where its files are (to resolve the
+// stage's own file parameters, relative to the scenario's folder) and the a-priori knowledge a
+// robot's software may have, like a landmark map read from the world file and the ball's size.
+struct StageSetup {
+  std::string scenario_file;
+  std::string world_file;      // the world the scenario runs in
+  double ball_radius = 0.11;   // m
+};
+
 template <typename Stage>
 struct RegistryEntry {
   std::string summary;  // one line, for `omnisim list` and docs
-  // Reads the parameters (every key but `type`) from `params`; throws config::InputError.
-  std::function<Maker<Stage>(config::MapReader& params)> factory;
+  // Reads the parameters (every key but `type`) from `params` and whatever files they name;
+  // throws config::InputError.
+  std::function<Maker<Stage>(config::MapReader& params, const StageSetup& setup)> factory;
   // The metric names (full dotted names) an instance adds through AddMetrics.
   std::vector<std::string> metric_names;
   // Controllers: true when Course() is not empty (the control.* tracking metrics apply).

@@ -39,6 +39,18 @@ struct EstimateRow {
   double age = 0.0;    // s, t - Estimate::stamp
 };
 
+// One scored estimate (interfaces.h: ScoredEstimate) with the truth at its stamp: a row of
+// scored.csv. Ball entries: x, y are the ball's, yaw and heading_error are 0.
+struct ScoredRow {
+  double t = 0.0;  // s, the estimate's stamp
+  int robot = 0;   // index into Scenario::robots
+  std::string name;
+  double x = 0.0, y = 0.0, yaw = 0.0;
+  double truth_x = 0.0, truth_y = 0.0, truth_yaw = 0.0;
+  double position_error = 0.0;  // m
+  double heading_error = 0.0;   // deg, absolute
+};
+
 // The quantities of estimates.csv: x, y (m), yaw (rad), ball_x, ball_y, ball_z (m).
 extern const std::vector<std::string> kEstimateQuantities;
 
@@ -54,6 +66,7 @@ struct RunResult {
   std::vector<std::string> entities;  // robots, occluders, then "ball" when there is one
   std::vector<TruthRow> truth;
   std::vector<EstimateRow> estimates;
+  std::vector<ScoredRow> scored;
   std::map<std::string, double> metrics;
   std::vector<ThresholdResult> expectations;
   bool passed = true;  // every expectation met

@@ -72,16 +72,25 @@ struct ScenarioRobot {
   StageChoice<Controller> controller;
   std::vector<std::string> perception_metrics, localization_metrics, controller_metrics;
   bool controller_has_course = false;
+  // `placements:` a teleport schedule (sweeps over poses): the robot stands at placements[k]
+  // from t = k * placement_period on (placements[0] is its start), at rest. The encoders do
+  // not see the jumps, so to the robot's software each one is a kidnapping. Empty: none.
+  std::vector<sim::Pose2> placements;
+  double placement_period = 0.0;  // s
 };
 
 // How an occluder robot moves. Occluders are scenery: they drive on their true pose.
 struct OccluderMotion {
-  enum class Type { kStatic, kPath, kRandomWalk };
+  enum class Type { kStatic, kPath, kRandomWalk, kFollow };
   Type type = Type::kStatic;
   std::vector<sim::Vec2> waypoints;  // kPath, m
   bool loop = true;                  // kPath: start again from the first waypoint
   double speed = 1.0;                // m/s
   sim::Vec2 area_min = sim::Vec2::Zero(), area_max = sim::Vec2::Zero();  // kRandomWalk, m
+  // kFollow: stays at `offset` (m, in the followed robot's frame: x ahead, y left) from the
+  // robot or occluder `follow` (a marking opponent, an escort), driving on both true poses.
+  std::string follow;
+  sim::Vec2 offset = sim::Vec2::Zero();
 };
 
 struct Occluder {

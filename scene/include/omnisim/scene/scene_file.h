@@ -19,6 +19,7 @@
 #include <string>
 
 #include "omnisim/config/yaml_reader.h"
+#include "omnisim/optics/sensor.h"
 #include "omnisim/scene/robot.h"
 #include "omnisim/scene/scene.h"
 
@@ -33,6 +34,17 @@ Scene LoadSceneFile(const std::string& path);
 // an InputError at `file` that lists every place it looked when none exists.
 std::string ResolveCameraFile(config::MapReader& reader, const std::string& file,
                               const std::string& folder);
+// A camera's `sensor:` section in a scene or scenario (`sensor: {noise_sigma: 3}`): overrides
+// the camera file's sensor model key by key (the IR-filter variant of a camera is the same file
+// with `sensor: {ir_filter: true}`). Without the section, `file_sensor` as it is. Throws an
+// InputError at the broken key.
+optics::SensorModel ReadSensorOverrides(config::MapReader& reader,
+                                        const optics::SensorModel& file_sensor);
+// The same for any data file named under `key` (a colour-thresholds file, a calibration):
+// the error names `key` and says what kind of file (`what`) was looked for.
+std::string ResolveDataFile(config::MapReader& reader, const std::string& key,
+                            const std::string& file, const std::string& folder,
+                            const std::string& what);
 
 enum class RobotKind { kMsl, kGuide };
 

@@ -111,6 +111,9 @@ class Simulation {
   // Puts the ball somewhere with a given velocity and spin (scenario set-up, tests). Start-up
   // overlaps (a ball or robot inside another body) are pushed apart by Bullet: avoid them.
   void SetBallState(const BallState& ball);
+  // Moves a robot to a pose, at rest (sweeps over poses, a kidnapped robot). Its encoders and
+  // odometry do not see the jump. Avoid overlaps, as for SetBallState.
+  void PlaceRobot(std::size_t robot, const Pose2& world_T_robot);
 
  private:
   struct Impl;

@@ -1,0 +1,268 @@
+// omnisim sun2004-view: what Sun et al.'s vision sees in omni frames, drawn (docs/results/
+// sun2004.md): the omni image with the detected blobs outlined, the panorama with the
+// seam-merged blobs boxed, and the area ratio K of the goals and the ball per frame in the
+// panorama and in the original circular image (the paper's Fig. 5 comparison).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "cli.h"
+#include "omnisim/config/camera_file.h"
+#include "omnisim/config/input_error.h"
+#include "omnisim/vision/blobs.h"
+#include "omnisim/vision/colour.h"
+#include "omnisim/vision/perception.h"
+
+namespace omnisim::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ViewArgs {
+  std::vector<std::string> frames;
+  std::string camera, colours, out;
+  double height = 0.60;
+  double ball_radius = 0.11;
+  int scale = 3;
+};
+
+ViewArgs ParseViewArgs(const Args& args) {
+  ViewArgs r;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](const char* what) -> const std::string& {
+      if (i + 1 >= args.size()) throw UsageError{a + " needs " + what};
+      return args[++i];
+    };
+    if (a == "--camera") {
+      r.camera = value("a camera file");
+    } else if (a == "--colours") {
+      r.colours = value("a colour-thresholds file");
+    } else if (a == "--out") {
+      r.out = value("a folder");
+    } else if (a == "--height") {
+      r.height = ParseNumber(value("metres"), "--height");
+      if (!(r.height > 0.0 && r.height < 10.0)) throw UsageError{"--height must lie in (0, 10) m"};
+    } else if (a == "--ball-radius") {
+      r.ball_radius = ParseNumber(value("metres"), "--ball-radius");
+      if (!(r.ball_radius > 0.0 && r.ball_radius < 1.0)) throw UsageError{"--ball-radius must lie in (0, 1) m"};
+    } else if (a == "--scale") {
+      const double s = ParseNumber(value("a factor"), "--scale");
+      if (s < 1 || s > 8 || s != std::floor(s)) throw UsageError{"--scale must be a whole number in [1, 8]"};
+      r.scale = static_cast<int>(s);
+    } else if (!a.empty() && a[0] == '-') {
+      throw UsageError{"unknown option '" + a + "'"};
+    } else {
+      r.frames.push_back(a);
+    }
+  }
+  if (r.frames.empty()) throw UsageError{"expected at least one frame (PNG)"};
+  if (r.camera.empty()) throw UsageError{"--camera CAMERA.yaml is required"};
+  if (r.colours.empty()) throw UsageError{"--colours COLOURS.yaml is required"};
+  if (r.out.empty()) throw UsageError{"--out DIR is required"};
+  return r;
+}
+
+cv::Scalar ClassColour(vision::ColourClass c) {
+  switch (c) {
+    case vision::ColourClass::kGoalBlue: return {255, 120, 0};
+    case vision::ColourClass::kGoalYellow: return {0, 230, 255};
+    case vision::ColourClass::kBall: return {0, 100, 255};
+    case vision::ColourClass::kRobot: return {255, 0, 255};
+    default: return {255, 255, 255};
+  }
+}
+
+// The outline of a panorama blob's box in the omni image: an annular sector.
+void DrawSector(cv::Mat* image, const vision::CylindricalProjection& p, const vision::Blob& b,
+                const cv::Scalar& colour, int scale) {
+  std::vector<cv::Point> outline;
+  auto add = [&](double column, double row) {
+    const cv::Point2d s = p.SourcePixel(std::fmod(column, p.size().width), row);
+    outline.emplace_back(static_cast<int>(std::lround((s.x + 0.5) * scale)),
+                         static_cast<int>(std::lround((s.y + 0.5) * scale)));
+  };
+  const int steps = std::max(2, static_cast<int>(b.width()));
+  for (int k = 0; k <= steps; ++k) add(b.left + b.width() * k / steps, b.top);
+  for (int k = steps; k >= 0; --k) add(b.left + b.width() * k / steps, std::min(b.bottom, p.size().height - 0.01));
+  cv::polylines(*image, outline, true, colour, 2, cv::LINE_AA);
+}
+
+void DrawBox(cv::Mat* image, const vision::Blob& b, int width, const cv::Scalar& colour, int scale,
+             const std::string& label) {
+  // A seam-merged blob runs past the right edge: draw both halves.
+  for (double shift : {0.0, -static_cast<double>(width)}) {
+    const double left = b.left + shift, right = b.right + shift;
+    if (right <= 0.0 || left >= width) continue;
+    cv::rectangle(*image, cv::Point(static_cast<int>(left * scale), static_cast<int>(b.top * scale)),
+                  cv::Point(static_cast<int>(right * scale) - 1, static_cast<int>(b.bottom * scale) - 1),
+                  colour, 2);
+    cv::putText(*image, label, cv::Point(static_cast<int>(std::max(0.0, left) * scale) + 2,
+                                         static_cast<int>(b.top * scale) - 4),
+                cv::FONT_HERSHEY_SIMPLEX, 0.4, colour, 1, cv::LINE_AA);
+  }
+}
+
+struct KRow {
+  std::optional<double> panorama[3], original[3];  // goal_yellow, goal_blue, ball
+};
+
+// A line plot of K per frame: solid the panorama, dashed (dots) the original image.
+cv::Mat PlotK(const std::vector<KRow>& rows) {
+  const int w = 720, h = 360, left = 60, right = 20, top = 30, bottom = 45;
+  cv::Mat plot(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  const auto x_of = [&](std::size_t i) {
+    const double last = static_cast<double>(std::max<std::size_t>(1, rows.size() - 1));
+    return left + static_cast<int>((w - left - right) * static_cast<double>(i) / last);
+  };
+  const auto y_of = [&](double k) { return top + static_cast<int>((h - top - bottom) * (1.0 - k)); };
+  for (double k = 0.0; k <= 1.001; k += 0.25) {
+    cv::line(plot, {left, y_of(k)}, {w - right, y_of(k)}, cv::Scalar(225, 225, 225), 1);
+    char label[16];
+    std::snprintf(label, sizeof label, "%.2f", k);
+    cv::putText(plot, label, {12, y_of(k) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  }
+  cv::rectangle(plot, {left, top}, {w - right, h - bottom}, cv::Scalar(0, 0, 0), 1);
+  const cv::Scalar colours[3] = {{0, 170, 220}, {200, 90, 0}, {0, 90, 255}};
+  const char* names[3] = {"yellow goal", "blue goal", "ball"};
+  for (int c = 0; c < 3; ++c) {
+    for (int source = 0; source < 2; ++source) {
+      std::vector<cv::Point> line;
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        const std::optional<double>& k = source == 0 ? rows[i].panorama[c] : rows[i].original[c];
+        if (k) line.emplace_back(x_of(i), y_of(*k));
+      }
+      if (source == 0) {
+        cv::polylines(plot, line, false, colours[c], 2, cv::LINE_AA);
+      } else {
+        for (const cv::Point& p : line) cv::circle(plot, p, 2, colours[c], -1, cv::LINE_AA);
+      }
+    }
+    cv::putText(plot, names[c], {left + 10 + 150 * c, top - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                colours[c], 1, cv::LINE_AA);
+  }
+  cv::putText(plot, "K = area / bounding box; line: panorama, dots: original image", {left, h - 25},
+              cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(plot, "frame", {w / 2, h - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  return plot;
+}
+
+std::string Opt(const std::optional<double>& v) {
+  if (!v) return "";
+  char s[32];
+  std::snprintf(s, sizeof s, "%.4f", *v);
+  return s;
+}
+
+}  // namespace
+
+int RunSun2004View(const Args& args) {
+  const ViewArgs a = ParseViewArgs(args);
+  const optics::Camera camera = config::LoadCameraFile(a.camera);
+  const vision::ColourThresholds colours = vision::ReadColourThresholds(a.colours);
+  const vision::Sun2004Perception perception =
+      vision::MakeSun2004Perception(camera, a.height, a.ball_radius, colours);
+  const vision::CylindricalProjection& p = perception.projection();
+  fs::create_directories(a.out);
+  const vision::ColourClass k_classes[3] = {vision::ColourClass::kGoalYellow,
+                                            vision::ColourClass::kGoalBlue, vision::ColourClass::kBall};
+  std::vector<KRow> rows;
+  for (const std::string& frame : a.frames) {
+    const cv::Mat image = cv::imread(frame, cv::IMREAD_COLOR);
+    if (image.empty()) throw config::InputError(frame, 0, "image", "cannot be read as an image");
+    if (image.cols != p.source_size().width || image.rows != p.source_size().height) {
+      throw config::InputError(frame, 0, "image", "must be the camera's size (" +
+                                                      std::to_string(p.source_size().width) + "x" +
+                                                      std::to_string(p.source_size().height) + ")");
+    }
+    vision::PerceptionDebug debug;
+    const localization::Observations obs = perception.Process(image, 0.0, &debug);
+    const std::string stem = fs::path(frame).stem().string();
+
+    // The omni image with the blobs' sectors and the ring.
+    cv::Mat omni;
+    cv::resize(image, omni, cv::Size(), a.scale, a.scale, cv::INTER_NEAREST);
+    const vision::ImageCircle& c = p.circle();
+    const cv::Point centre(static_cast<int>((c.cx + 0.5) * a.scale), static_cast<int>((c.cy + 0.5) * a.scale));
+    cv::circle(omni, centre, static_cast<int>(c.outer_radius * a.scale), cv::Scalar(200, 200, 200), 1, cv::LINE_AA);
+    cv::circle(omni, centre, static_cast<int>(c.inner_radius * a.scale), cv::Scalar(200, 200, 200), 1, cv::LINE_AA);
+    cv::Mat pano;
+    cv::resize(debug.panorama, pano, cv::Size(), a.scale, a.scale, cv::INTER_NEAREST);
+    auto both = [&](const vision::Blob& b, const std::string& label) {
+      DrawSector(&omni, p, b, ClassColour(b.colour), a.scale);
+      DrawBox(&pano, b, p.size().width, ClassColour(b.colour), a.scale,
+              label + (b.split_at_seam ? " (seam)" : ""));
+    };
+    for (const vision::Blob& b : debug.goal_blobs) both(b, b.colour == vision::ColourClass::kGoalBlue ? "blue goal" : "yellow goal");
+    for (const vision::Blob& b : debug.post_bands) both(b, "");
+    if (obs.ball && !debug.ball_blobs.empty()) both(debug.ball_blobs.front(), "ball");
+    for (const vision::Blob& b : debug.robot_blobs) both(b, "robot");
+    const std::string omni_path = (fs::path(a.out) / (stem + "_omni.png")).string();
+    const std::string pano_path = (fs::path(a.out) / (stem + "_panorama.png")).string();
+    if (!cv::imwrite(omni_path, omni) || !cv::imwrite(pano_path, pano)) {
+      throw std::runtime_error("cannot write into " + a.out);
+    }
+
+    // K in the panorama (the blobs perception kept) and in the original image (the largest
+    // blob of the class inside the ring).
+    KRow row;
+    for (int k = 0; k < 3; ++k) {
+      for (const vision::Blob& b : debug.goal_blobs) {
+        if (b.colour == k_classes[k]) row.panorama[k] = b.k();
+      }
+    }
+    if (obs.ball && !debug.ball_blobs.empty()) row.panorama[2] = debug.ball_blobs.front().k();
+    cv::Mat labels;
+    perception.colours().Classify(image, &labels);
+    for (int k = 0; k < 3; ++k) {
+      const std::vector<vision::CircularBlob> blobs = vision::ExtractCircularBlobs(labels, k_classes[k], c);
+      if (!blobs.empty() && (k < 2 || row.panorama[2])) row.original[k] = blobs.front().box.k();
+    }
+    rows.push_back(row);
+  }
+  std::ofstream csv(fs::path(a.out) / "k.csv");
+  csv << "frame,goal_yellow_panorama,goal_yellow_original,goal_blue_panorama,goal_blue_original,"
+         "ball_panorama,ball_original\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    csv << fs::path(a.frames[i]).filename().string();
+    for (int k = 0; k < 3; ++k) csv << ',' << Opt(rows[i].panorama[k]) << ',' << Opt(rows[i].original[k]);
+    csv << '\n';
+  }
+  if (!csv) throw std::runtime_error("cannot write k.csv in " + a.out);
+  // Spread of K over the frames: its standard deviation over its mean.
+  const char* names[3] = {"goal_yellow", "goal_blue", "ball"};
+  std::printf("K over %zu frames: mean, coefficient of variation (std / mean)\n", rows.size());
+  for (int k = 0; k < 3; ++k) {
+    for (int source = 0; source < 2; ++source) {
+      double sum = 0.0, sum2 = 0.0;
+      int n = 0;
+      for (const KRow& r : rows) {
+        const std::optional<double>& v = source == 0 ? r.panorama[k] : r.original[k];
+        if (!v) continue;
+        sum += *v;
+        sum2 += *v * *v;
+        ++n;
+      }
+      if (n == 0) continue;
+      const double mean = sum / n, var = std::max(0.0, sum2 / n - mean * mean);
+      std::printf("  %-12s %-9s n=%-4d mean %.3f  cv %.3f\n", names[k], source == 0 ? "panorama" : "original",
+                  n, mean, std::sqrt(var) / mean);
+    }
+  }
+  if (rows.size() > 1 && !cv::imwrite((fs::path(a.out) / "k_plot.png").string(), PlotK(rows))) {
+    throw std::runtime_error("cannot write k_plot.png in " + a.out);
+  }
+  std::printf("wrote %s: per frame NAME_omni.png, NAME_panorama.png; k.csv%s\n", a.out.c_str(),
+              rows.size() > 1 ? ", k_plot.png" : "");
+  return kOk;
+}
+
+}  // namespace omnisim::cli

@@ -1,0 +1,16 @@
+// The seed papers' pipelines as named runner stages (docs/scenarios.md lists them):
+//
+//   perception "sun2004"     Sun, Cao and Hong (2004): conical-mirror colour blobs in the
+//                            cylindrical panorama (pipelines/sun2004.h)
+//   localization "sun2004"   its four-case frame-by-frame localization, an EKF over odometry
+//                            and landmarks, and the ball tracker
+#pragma once
+
+#include "omnisim/runner/registry.h"
+
+namespace omnisim::pipelines {
+
+// Adds every pipeline's stages to `registry`.
+void AddPipelines(runner::Registry* registry);
+
+}  // namespace omnisim::pipelines

@@ -1,0 +1,9 @@
+#include "omnisim/pipelines/pipelines.h"
+
+#include "omnisim/pipelines/sun2004.h"
+
+namespace omnisim::pipelines {
+
+void AddPipelines(runner::Registry* registry) { AddSun2004(registry); }
+
+}  // namespace omnisim::pipelines

@@ -1,0 +1,434 @@
+#include "omnisim/pipelines/sun2004.h"
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "omnisim/config/input_error.h"
+#include "omnisim/config/yaml_reader.h"
+#include "omnisim/localization/cases.h"
+#include "omnisim/localization/frame_localizer.h"
+#include "omnisim/localization/pose_filter.h"
+#include "omnisim/scene/scene_file.h"
+#include "omnisim/vision/ball_tracker.h"
+#include "omnisim/vision/colour.h"
+#include "omnisim/vision/field_map_file.h"
+#include "omnisim/vision/perception.h"
+
+namespace omnisim::pipelines {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using runner::Estimate;
+using runner::EstimatorInput;
+using runner::Maker;
+using runner::MetricValues;
+using runner::PerceptionOutput;
+using runner::RobotContext;
+using runner::ScoredEstimate;
+using runner::StageSetup;
+
+constexpr double kPi = 3.14159265358979323846;
+
+double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
+localization::Pose2 ToLoc(const sim::Pose2& p) { return {p.x, p.y, p.yaw}; }
+sim::Pose2 ToSim(const localization::Pose2& p) { return {p.x, p.y, p.yaw}; }
+
+std::string Fmt(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", v);
+  return buffer;
+}
+
+double InRange(config::MapReader& r, const std::string& key, double fallback, double lo, double hi) {
+  const std::optional<double> v = r.OptionalNumber(key);
+  if (!v) return fallback;
+  if (!(*v >= lo && *v <= hi)) {
+    throw r.Error(key, "must lie in [" + Fmt(lo) + ", " + Fmt(hi) + "], but it is " + Fmt(*v));
+  }
+  return *v;
+}
+
+// ---------------------------------------------------------------------------------------------
+// perception "sun2004"
+
+struct PerceptionConfig {
+  std::string file;    // the scenario file (for errors at run start)
+  std::string camera;  // "" = the robot's only camera
+  double ball_radius = 0.11;
+  vision::ColourThresholds colours;
+  vision::PerceptionOptions options;
+};
+
+class Sun2004PerceptionStage : public runner::Perception {
+ public:
+  Sun2004PerceptionStage(const PerceptionConfig& config, const RobotContext& robot)
+      : camera_(PickCamera(config, robot)),
+        perception_(Make(config, camera_)),
+        ball_radius_(config.ball_radius) {}
+
+  PerceptionOutput Process(const runner::CameraFrame& frame) override {
+    PerceptionOutput out;
+    out.stamp = frame.stamp;
+    out.camera = frame.camera;
+    if (frame.camera != camera_.name || frame.image.empty()) return out;  // another camera, or blank
+    const auto t0 = Clock::now();
+    localization::Observations obs = perception_->Process(frame.image, frame.stamp);
+    total_ms_ += Ms(Clock::now() - t0);
+    ++frames_;
+    const double yaw = perception_->options().sensor_yaw;
+    auto detect = [&](const std::string& label, double bearing, std::optional<double> range,
+                      double height) {
+      runner::Detection d;
+      d.label = label;
+      const double azimuth = bearing - yaw;  // in the sensor frame
+      d.sensor_direction = Eigen::Vector3d(std::cos(azimuth), std::sin(azimuth), 0.0);
+      d.range = range;
+      if (range) {
+        // The pixel of the floor contact (the ball's centre) at that bearing and range.
+        const Eigen::Vector3d robot_p(*range * std::cos(bearing), *range * std::sin(bearing), height);
+        const Eigen::Vector3d sensor_p = camera_.robot_T_sensor.inverse() * robot_p;
+        if (const auto px = camera_.model->Project(sensor_p)) d.pixel = *px;
+        d.sensor_direction = sensor_p.normalized();
+      }
+      out.detections.push_back(d);
+    };
+    for (const localization::GoalObservation& g : obs.goals) {
+      detect(std::string("goal_") + localization::GoalColourName(g.colour), g.bearing_centroid,
+             g.range_centre, 0.0);
+    }
+    for (const localization::PostObservation& p : obs.posts) {
+      detect(std::string("post_") + (p.side_known ? localization::GoalColourName(p.side) : "unknown"),
+             p.bearing, p.range, 0.0);
+    }
+    if (obs.ball) detect("ball", obs.ball->bearing, obs.ball->range, ball_radius_);
+    out.observations = std::move(obs);
+    return out;
+  }
+
+  void AddMetrics(MetricValues* m) const override {
+    (*m)["sun2004.vision.frames"] = frames_;
+    (*m)["timing.vision_ms.mean"] = frames_ > 0 ? total_ms_ / frames_ : 0.0;
+  }
+
+ private:
+  static runner::CameraInfo PickCamera(const PerceptionConfig& c, const RobotContext& robot) {
+    auto fail = [&](const std::string& rule) {
+      return config::InputError(c.file, 0, "robots." + robot.robot + ".perception.camera", rule);
+    };
+    if (c.camera.empty()) {
+      if (robot.cameras.size() != 1) {
+        throw fail("the robot has " + std::to_string(robot.cameras.size()) +
+                   " cameras: name the mirror camera with `camera:`");
+      }
+      return robot.cameras.front();
+    }
+    for (const runner::CameraInfo& info : robot.cameras) {
+      if (info.name == c.camera) return info;
+    }
+    throw fail("the robot has no camera '" + c.camera + "'");
+  }
+
+  static std::unique_ptr<vision::Sun2004Perception> Make(const PerceptionConfig& c,
+                                                         runner::CameraInfo& camera) {
+    auto fail = [&](const std::string& rule) {
+      return config::InputError(c.file, 0, "perception.camera", "'" + camera.name + "': " + rule);
+    };
+    // The paper's geometry: the mirror axis is the robot's vertical axis.
+    const Eigen::Isometry3d& mount = camera.robot_T_sensor;
+    if (mount.translation().head<2>().norm() > 1e-3) {
+      throw fail("must sit on the robot's vertical axis (x, y within 1 mm)");
+    }
+    const Eigen::Vector3d axis = mount.linear() * Eigen::Vector3d::UnitZ();
+    if (axis.z() < std::cos(1.0 * kPi / 180.0)) throw fail("must point straight up (within 1 degree)");
+    const Eigen::Vector3d x = mount.linear() * Eigen::Vector3d::UnitX();
+    vision::PerceptionOptions options = c.options;
+    options.sensor_yaw = std::atan2(x.y(), x.x());
+    try {
+      return std::make_unique<vision::Sun2004Perception>(vision::MakeSun2004Perception(
+          *camera.model, mount.translation().z(), c.ball_radius, c.colours, options));
+    } catch (const std::invalid_argument& e) {
+      throw fail(e.what());
+    }
+  }
+
+  runner::CameraInfo camera_;
+  std::unique_ptr<vision::Sun2004Perception> perception_;
+  double ball_radius_;
+  int frames_ = 0;
+  double total_ms_ = 0.0;
+};
+
+Maker<runner::Perception> PerceptionFactory(config::MapReader& p, const StageSetup& setup) {
+  PerceptionConfig c;
+  c.file = setup.scenario_file;
+  const std::string folder = fs::path(setup.scenario_file).parent_path().string();
+  const std::string colours_file =
+      scene::ResolveDataFile(p, "colours", p.String("colours"), folder, "colour-thresholds file");
+  c.colours = vision::ReadColourThresholds(colours_file);
+  c.camera = p.OptionalString("camera").value_or("");
+  c.ball_radius = InRange(p, "ball_radius", setup.ball_radius, 0.01, 1.0);
+  vision::PerceptionOptions& o = c.options;
+  o.min_goal_e = InRange(p, "min_goal_e", o.min_goal_e, 0.0, 100.0);
+  o.bottom_offset_rows = InRange(p, "bottom_offset_rows", o.bottom_offset_rows, -5.0, 5.0);
+  o.radius_sigma_px = InRange(p, "radius_sigma_px", o.radius_sigma_px, 1e-3, 100.0);
+  o.blobs.merge_seam = p.OptionalBool("merge_seam").value_or(o.blobs.merge_seam);
+  std::string error;
+  if (!o.IsValid(&error)) throw p.Error("type", "perception options: " + error);
+  return [c](const RobotContext& robot) { return std::make_unique<Sun2004PerceptionStage>(c, robot); };
+}
+
+// ---------------------------------------------------------------------------------------------
+// localization "sun2004"
+
+enum class Use { kFused, kFrame, kPaper };
+
+struct LocalizationConfig {
+  localization::FieldMap map;
+  Use use = Use::kFused;
+  bool known_start = false;
+  bool forced_cases = false;
+};
+
+// The odometry of the last couple of seconds, to read it at a frame's stamp.
+class OdometryHistory {
+ public:
+  void Add(double t, const sim::Pose2& odom_T_robot) {
+    if (!samples_.empty() && t <= samples_.back().first) return;
+    samples_.emplace_back(t, ToLoc(odom_T_robot));
+    while (samples_.size() > 2 && samples_[1].first < t - 5.0) samples_.pop_front();
+  }
+  // Linear between the samples around t (the yaw by its shortest turn); the nearest end
+  // outside them.
+  localization::Pose2 At(double t) const {
+    if (t <= samples_.front().first) return samples_.front().second;
+    for (std::size_t i = 1; i < samples_.size(); ++i) {
+      if (samples_[i].first < t) continue;
+      const auto& [t0, a] = samples_[i - 1];
+      const auto& [t1, b] = samples_[i];
+      const double u = (t - t0) / (t1 - t0);
+      const double turn = std::remainder(b.yaw - a.yaw, 2.0 * kPi);
+      return localization::Pose2{a.x + u * (b.x - a.x), a.y + u * (b.y - a.y),
+                                 std::remainder(a.yaw + u * turn, 2.0 * kPi)};
+    }
+    return samples_.back().second;
+  }
+  bool empty() const { return samples_.empty(); }
+
+ private:
+  std::deque<std::pair<double, localization::Pose2>> samples_;
+};
+
+const char* const kCaseNames[] = {"none", "I", "II", "III", "IV"};
+
+class Sun2004Estimator : public runner::Estimator {
+ public:
+  Sun2004Estimator(const LocalizationConfig& c, const RobotContext& robot)
+      : use_(c.use), forced_cases_(c.forced_cases), paper_(c.map, FrameOptions(false)),
+        frame_(c.map, FrameOptions(true)), filter_(c.map) {
+    if (c.known_start) {
+      localization::Mat3 cov = localization::Mat3::Zero();
+      cov.diagonal() << 0.01, 0.01, 0.001;
+      filter_.Initialise(ToLoc(robot.known_world_T_robot_start), cov, 0.0);
+    }
+  }
+
+  Estimate Update(const EstimatorInput& in) override {
+    odometry_.Add(in.t, in.odometry.odom_T_robot);
+    Estimate e;
+    for (const PerceptionOutput& p : in.perceptions) {
+      const auto* obs = std::any_cast<localization::Observations>(&p.observations);
+      if (obs == nullptr) continue;  // another pipeline's or a blank frame's output
+      const auto t0 = Clock::now();
+      const localization::OdometryReading odo{p.stamp, odometry_.At(p.stamp)};
+      const localization::CaseEstimate paper = paper_.Step(*obs, odo);
+      const localization::CaseEstimate frame = frame_.Step(*obs, odo);
+      const localization::FilterEstimate fused = filter_.Step(*obs, odo);
+      ++frames_;
+      ++case_counts_[static_cast<int>(frame.which)];
+      ++paper_case_counts_[static_cast<int>(paper.which)];
+      std::optional<localization::Pose2> chosen;
+      if (use_ == Use::kPaper && paper.valid()) chosen = paper.world_T_robot;
+      if (use_ == Use::kFrame && frame.valid()) chosen = frame.world_T_robot;
+      if (use_ == Use::kFused && fused.initialised) chosen = fused.world_T_robot;
+      if (chosen && obs->ball) {
+        const vision::WorldBall ball = vision::BallInWorld(*obs->ball, *chosen);
+        ball_.Update(p.stamp, ball.position, ball.sigma);
+      }
+      total_ms_ += Ms(Clock::now() - t0);
+      for (const auto& [prefix, estimate] : {std::pair<std::string, const localization::CaseEstimate*>{
+                                                 "sun2004.", &frame},
+                                             {"sun2004.paper.", &paper}}) {
+        if (!estimate->valid()) continue;
+        const sim::Pose2 pose = ToSim(estimate->world_T_robot);
+        e.scored.push_back({prefix + "frame", p.stamp, pose, std::nullopt});
+        e.scored.push_back({prefix + "case_" + kCaseNames[static_cast<int>(estimate->which)],
+                            p.stamp, pose, std::nullopt});
+      }
+      if (fused.initialised) {
+        e.scored.push_back({"sun2004.fused", p.stamp, ToSim(fused.world_T_robot), std::nullopt});
+      }
+      if (obs->ball && chosen) {
+        if (const auto b = ball_.Predict(p.stamp)) {
+          e.scored.push_back({"sun2004.ball", p.stamp, std::nullopt, b->position});
+        }
+      }
+      if (forced_cases_) AddForcedCases(*obs, p.stamp, &e);
+      if (chosen) {
+        fix_ = *chosen;
+        fix_odometry_ = odo.odom_T_robot;
+        fix_stamp_ = p.stamp;
+      }
+    }
+    e.stamp = in.t;
+    if (fix_) {
+      // The estimate at the frame's stamp carried to now by the odometry since.
+      const localization::Pose2 now =
+          *fix_ * localization::Between(fix_odometry_, ToLoc(in.odometry.odom_T_robot));
+      e.valid = true;
+      e.world_T_robot = ToSim(now);
+      e.stamp = in.t;
+      if (const auto b = ball_.Predict(in.t)) {
+        e.world_p_ball = Eigen::Vector3d(b->position.x(), b->position.y(), 0.0);
+        e.world_v_ball = Eigen::Vector3d(b->velocity.x(), b->velocity.y(), 0.0);
+      }
+    }
+    return e;
+  }
+
+  void AddMetrics(MetricValues* m) const override {
+    (*m)["sun2004.frames"] = frames_;
+    for (int k = 0; k < 5; ++k) {
+      (*m)[std::string("sun2004.case_share.") + kCaseNames[k]] =
+          frames_ > 0 ? static_cast<double>(case_counts_[k]) / frames_ : 0.0;
+      (*m)[std::string("sun2004.paper.case_share.") + kCaseNames[k]] =
+          frames_ > 0 ? static_cast<double>(paper_case_counts_[k]) / frames_ : 0.0;
+    }
+    (*m)["timing.localization_ms.mean"] = frames_ > 0 ? total_ms_ / frames_ : 0.0;
+  }
+
+ private:
+  // Cases II and III forced on a frame that has more (an evaluation, not the pipeline): each
+  // goal seen, alone (Case II) and with the frame's corner posts (Case III), the other goal
+  // dropped, solved by both localizers without state.
+  void AddForcedCases(const localization::Observations& obs, double stamp, Estimate* e) const {
+    for (const localization::GoalObservation& goal : obs.goals) {
+      localization::Observations one;
+      one.time = obs.time;
+      one.goals = {goal};
+      localization::Observations with_posts = one;
+      with_posts.posts = obs.posts;
+      for (const auto& [prefix, localizer] :
+           {std::pair<std::string, const localization::FrameLocalizer*>{"sun2004.forced.", &frame_},
+            {"sun2004.paper.forced.", &paper_}}) {
+        for (const auto& [name, input, want] :
+             {std::tuple<const char*, const localization::Observations*, localization::LocalizationCase>{
+                  "case_II", &one, localization::LocalizationCase::kII},
+              {"case_III", &with_posts, localization::LocalizationCase::kIII}}) {
+          if (want == localization::LocalizationCase::kIII && obs.posts.empty()) continue;
+          const std::optional<localization::CaseEstimate> solved = localizer->Solve(*input);
+          if (solved && solved->which == want) {
+            e->scored.push_back({prefix + name, stamp, ToSim(solved->world_T_robot), std::nullopt});
+          }
+        }
+      }
+    }
+  }
+
+  static localization::FrameLocalizerOptions FrameOptions(bool refine) {
+    localization::FrameLocalizerOptions o;
+    o.refine = refine;
+    return o;
+  }
+
+  Use use_;
+  bool forced_cases_;
+  localization::FrameLocalizer paper_;  // the paper's closed forms
+  localization::FrameLocalizer frame_;  // the same cases refined by least squares
+  localization::PoseFilter filter_;
+  vision::BallTracker ball_;
+  OdometryHistory odometry_;
+  std::optional<localization::Pose2> fix_;
+  localization::Pose2 fix_odometry_;
+  double fix_stamp_ = 0.0;
+  int frames_ = 0;
+  int case_counts_[5] = {0, 0, 0, 0, 0};
+  int paper_case_counts_[5] = {0, 0, 0, 0, 0};
+  double total_ms_ = 0.0;
+};
+
+Maker<runner::Estimator> LocalizationFactory(config::MapReader& p, const StageSetup& setup) {
+  LocalizationConfig c;
+  c.map = vision::ReadFieldMap(setup.world_file);
+  const std::string use = p.OptionalString("use").value_or("fused");
+  if (use == "fused") {
+    c.use = Use::kFused;
+  } else if (use == "frame") {
+    c.use = Use::kFrame;
+  } else if (use == "paper") {
+    c.use = Use::kPaper;
+  } else {
+    throw p.Error("use", "must be fused, frame or paper, but it is '" + use + "'");
+  }
+  const std::string start = p.OptionalString("start").value_or("unknown");
+  if (start != "unknown" && start != "known") {
+    throw p.Error("start", "must be unknown or known, but it is '" + start + "'");
+  }
+  c.known_start = start == "known";
+  c.forced_cases = p.OptionalBool("forced_cases").value_or(false);
+  return [c](const RobotContext& robot) { return std::make_unique<Sun2004Estimator>(c, robot); };
+}
+
+}  // namespace
+
+const std::vector<std::string>& Sun2004PerceptionMetrics() {
+  static const std::vector<std::string> names = {"sun2004.vision.frames", "timing.vision_ms.mean"};
+  return names;
+}
+
+const std::vector<std::string>& Sun2004LocalizationMetrics() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n = {"sun2004.frames", "timing.localization_ms.mean"};
+    std::vector<std::string> scored = {"sun2004.fused"};
+    for (const std::string prefix : {"sun2004.", "sun2004.paper."}) {
+      for (const char* c : kCaseNames) n.push_back(prefix + "case_share." + c);
+      scored.push_back(prefix + "frame");
+      for (const char* c : {"I", "II", "III", "IV"}) scored.push_back(prefix + "case_" + c);
+      for (const char* c : {"II", "III"}) scored.push_back(prefix + "forced.case_" + c);
+    }
+    for (const std::string& s : scored) {
+      n.push_back(s + ".count");
+      for (const char* q : {"position_error_m", "heading_error_deg"}) {
+        for (const char* stat : {"mean", "p95", "max"}) n.push_back(s + "." + q + "." + stat);
+      }
+    }
+    n.push_back("sun2004.ball.count");
+    for (const char* stat : {"mean", "p95", "max"}) {
+      n.push_back(std::string("sun2004.ball.position_error_m.") + stat);
+    }
+    return n;
+  }();
+  return names;
+}
+
+void AddSun2004(runner::Registry* registry) {
+  registry->AddPerception(
+      "sun2004", {"Sun et al. 2004: conical-mirror colour blobs in the cylindrical panorama",
+                  PerceptionFactory, Sun2004PerceptionMetrics(), false});
+  registry->AddEstimator(
+      "sun2004", {"Sun et al. 2004: four-case frame-by-frame localization, EKF and ball tracker",
+                  LocalizationFactory, Sun2004LocalizationMetrics(), false});
+}
+
+}  // namespace omnisim::pipelines

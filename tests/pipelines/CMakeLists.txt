@@ -1,0 +1,8 @@
+# tests for pipelines/ (the seed papers' systems as runner stages) and their command-line
+# tools; the short rendered runs are the CI subset of the shipped sun2004 scenarios.
+omnisim_test(pipelines_test
+  SOURCES
+    ${PROJECT_SOURCE_DIR}/tests/localization/synthetic_observations.cpp
+    sun2004_pipeline_test.cpp
+  DEPS pipelines runner vision localization config test_support)
+target_include_directories(pipelines_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/localization)
