@@ -25,6 +25,7 @@ int RunRun(const Args& args);   // run_command.cpp
 int RunList(const Args& args);
 int RunLearnColours(const Args& args);  // learn_command.cpp
 int RunSun2004View(const Args& args);   // sun2004_view_command.cpp
+int RunSun2004Calibrate(const Args& args);  // sun2004_view_command.cpp
 
 // Thrown for a malformed command line; main prints it with the subcommand's usage, exit 2.
 struct UsageError {

@@ -92,6 +92,19 @@ const std::map<std::string, Command>& Commands() {
         "start with ROBOT.CAMERA. Writes the thresholds file (whole or not at all) that\n"
         "perception `sun2004` reads with `colours:`. Exit 2 for a missing or malformed frames\n"
         "folder, 3 when no class gets a sample.\n"}},
+      {"sun2004-calibrate",
+       {omnisim::cli::RunSun2004Calibrate, "Sun et al.'s distance calibration from ball frames",
+        "usage: omnisim sun2004-calibrate FRAMES_DIR --camera CAMERA.yaml --colours COLOURS.yaml\n"
+        "                                 --distances D1,D2,... --nodes N1,N2,...\n"
+        "                                 [--height M] [--ball-radius M]\n"
+        "\n"
+        "The paper's distance calibration (Sec. 3.1, Fig. 6; docs/results/sun2004.md): the\n"
+        "frames of FRAMES_DIR in name order show the ball at --distances, cycling (frame i at\n"
+        "D[i mod n]; scenarios/sun2004_calibration.yaml makes them). Reads the ball blob's image\n"
+        "radius in each, fits radius -> distance on the --nodes distances (mean radius over the\n"
+        "frames at each) by the paper's Lagrange polynomial, a monotone cubic and the camera\n"
+        "model (the mirror height fitted), and prints each fit's error at the other distances.\n"
+        "Exit 2 for bad arguments or files, 3 when the nodes cannot be fitted.\n"}},
       {"sun2004-view",
        {omnisim::cli::RunSun2004View, "draw what Sun et al.'s vision sees in omni frames",
         "usage: omnisim sun2004-view FRAME.png [FRAME.png...] --camera CAMERA.yaml\n"
@@ -121,7 +134,7 @@ void PrintHelp(std::FILE* out) {
                "usage: omnisim COMMAND [ARGS...]    (omnisim COMMAND --help for details)\n\n"
                "commands:\n");
   for (const auto& [name, command] : Commands()) {
-    std::fprintf(out, "  %-14s %s\n", name.c_str(), command.summary);
+    std::fprintf(out, "  %-18s %s\n", name.c_str(), command.summary);
   }
   std::fprintf(out,
                "\nexit codes: 0 ok, 1 a scenario's expect: threshold missed, 2 bad input (the message\n"

@@ -20,6 +20,7 @@
 #include "omnisim/vision/blobs.h"
 #include "omnisim/vision/colour.h"
 #include "omnisim/vision/perception.h"
+#include "omnisim/vision/range_calibration.h"
 
 namespace omnisim::cli {
 namespace {
@@ -262,6 +263,152 @@ int RunSun2004View(const Args& args) {
   }
   std::printf("wrote %s: per frame NAME_omni.png, NAME_panorama.png; k.csv%s\n", a.out.c_str(),
               rows.size() > 1 ? ", k_plot.png" : "");
+  return kOk;
+}
+
+namespace {
+
+std::vector<double> ParseList(const std::string& text, const std::string& what) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const double v = ParseNumber(item, what);
+    if (!(v > 0.0)) throw UsageError{what + " must list distances > 0 m"};
+    out.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+int RunSun2004Calibrate(const Args& args) {
+  std::string folder, camera_file, colours_file;
+  std::vector<double> distances, node_distances;
+  double height = 0.60, ball_radius = 0.11;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](const char* what) -> const std::string& {
+      if (i + 1 >= args.size()) throw UsageError{a + " needs " + what};
+      return args[++i];
+    };
+    if (a == "--camera") {
+      camera_file = value("a camera file");
+    } else if (a == "--colours") {
+      colours_file = value("a colour-thresholds file");
+    } else if (a == "--distances") {
+      distances = ParseList(value("a list"), "--distances");
+    } else if (a == "--nodes") {
+      node_distances = ParseList(value("a list"), "--nodes");
+    } else if (a == "--height") {
+      height = ParseNumber(value("metres"), "--height");
+      if (!(height > 0.0 && height < 10.0)) throw UsageError{"--height must lie in (0, 10) m"};
+    } else if (a == "--ball-radius") {
+      ball_radius = ParseNumber(value("metres"), "--ball-radius");
+      if (!(ball_radius > 0.0 && ball_radius < 1.0)) throw UsageError{"--ball-radius must lie in (0, 1) m"};
+    } else if (!a.empty() && a[0] == '-') {
+      throw UsageError{"unknown option '" + a + "'"};
+    } else if (folder.empty()) {
+      folder = a;
+    } else {
+      throw UsageError{"expected one frames folder"};
+    }
+  }
+  if (folder.empty() || camera_file.empty() || colours_file.empty() || distances.empty() ||
+      node_distances.empty()) {
+    throw UsageError{"needs FRAMES_DIR, --camera, --colours, --distances and --nodes"};
+  }
+  for (double n : node_distances) {
+    if (std::find(distances.begin(), distances.end(), n) == distances.end()) {
+      throw UsageError{"every --nodes distance must be one of --distances"};
+    }
+  }
+  if (!fs::is_directory(folder)) throw config::InputError(folder, 0, "folder", "is not a folder");
+  std::vector<std::string> frames;
+  for (const fs::directory_entry& e : fs::directory_iterator(folder)) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() == ".png" && name.find("_ids.png") == std::string::npos) {
+      frames.push_back(e.path().string());
+    }
+  }
+  std::sort(frames.begin(), frames.end());
+  if (frames.size() < distances.size() || frames.size() % distances.size() != 0) {
+    throw config::InputError(folder, 0, "frames",
+                             "holds " + std::to_string(frames.size()) + " frames, not a multiple of the " +
+                                 std::to_string(distances.size()) + " distances");
+  }
+  const optics::Camera camera = config::LoadCameraFile(camera_file);
+  const vision::Sun2004Perception perception = vision::MakeSun2004Perception(
+      camera, height, ball_radius, vision::ReadColourThresholds(colours_file));
+  // The ball blob's centroid radius in every frame (frame i: distances[i mod n]).
+  std::vector<std::vector<double>> radii(distances.size());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const cv::Mat image = cv::imread(frames[i], cv::IMREAD_COLOR);
+    if (image.empty()) throw config::InputError(frames[i], 0, "image", "cannot be read");
+    vision::PerceptionDebug debug;
+    perception.Process(image, 0.0, &debug);
+    if (debug.ball_blobs.empty()) {
+      std::printf("%s: no ball blob (%.2f m)\n", frames[i].c_str(), distances[i % distances.size()]);
+      continue;
+    }
+    radii[i % distances.size()].push_back(perception.projection().RowRadius(debug.ball_blobs.front().centroid_y));
+  }
+  std::vector<vision::RangeSample> nodes;
+  for (std::size_t k = 0; k < distances.size(); ++k) {
+    if (std::find(node_distances.begin(), node_distances.end(), distances[k]) == node_distances.end()) continue;
+    if (radii[k].empty()) throw config::InputError(folder, 0, "frames", "no ball seen at a node distance");
+    double sum = 0.0;
+    for (double r : radii[k]) sum += r;
+    nodes.push_back({sum / static_cast<double>(radii[k].size()), distances[k]});
+  }
+  std::sort(nodes.begin(), nodes.end(), [](const auto& a, const auto& b) { return a.radius_px < b.radius_px; });
+  std::vector<std::pair<std::string, vision::RangeCurve>> curves;
+  try {
+    curves.emplace_back("Lagrange", vision::RangeCurve::Lagrange(nodes));
+    curves.emplace_back("monotone cubic", vision::RangeCurve::MonotoneCubic(nodes));
+    curves.emplace_back("camera model", vision::RangeCurve::CameraModel(camera, ball_radius, nodes));
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "omnisim sun2004-calibrate: %s\n", e.what());
+    return kNoResult;
+  }
+  std::printf("nodes (mean ball radius over %zu azimuths):", frames.size() / distances.size());
+  for (const auto& n : nodes) std::printf(" %.2f m @ %.2f px", n.distance_m, n.radius_px);
+  std::printf("\ncamera-model fit: mirror %.4f m above the floor (nominal %.4f)\n\n",
+              curves[2].second.sensor_height(), height);
+  std::printf("%-8s %-9s", "distance", "radius");
+  for (const auto& c : curves) std::printf(" %15s", c.first.c_str());
+  std::printf("\n");
+  std::vector<double> sum(curves.size(), 0.0), worst(curves.size(), 0.0);
+  std::vector<int> count(curves.size(), 0), lost(curves.size(), 0);
+  for (std::size_t k = 0; k < distances.size(); ++k) {
+    if (std::find(node_distances.begin(), node_distances.end(), distances[k]) != node_distances.end()) continue;
+    for (double r : radii[k]) {
+      std::printf("%6.2f m %6.2f px", distances[k], r);
+      for (std::size_t c = 0; c < curves.size(); ++c) {
+        const std::optional<double> d = curves[c].second.Distance(r);
+        if (!d) {
+          std::printf(" %15s", "outside");
+          ++lost[c];
+          continue;
+        }
+        const double e = std::abs(*d - distances[k]);
+        std::printf("   %6.3f (%+.3f)", *d, *d - distances[k]);
+        sum[c] += e;
+        worst[c] = std::max(worst[c], e);
+        ++count[c];
+      }
+      std::printf("\n");
+    }
+  }
+  std::printf("\n%-18s", "error mean / max");
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    std::printf("  %s %.3f / %.3f m%s", curves[c].first.c_str(), count[c] ? sum[c] / count[c] : 0.0,
+                worst[c], lost[c] ? (" (" + std::to_string(lost[c]) + " outside)").c_str() : "");
+  }
+  std::printf("\n");
   return kOk;
 }
 

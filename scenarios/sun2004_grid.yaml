@@ -28,7 +28,7 @@ robots:
     cameras:
       - {name: omni, file: cameras/sun2004_conical.yaml, pose: {position: [0, 0, 0.60]},
          rate_hz: 5, phase_s: 0.1, sensor: {noise_sigma: 2.5, blur_sigma: 0.5}}
-    perception: {type: sun2004, colours: sun2004_colours.yaml}
+    perception: {type: sun2004, colours: colours/sun2004_conical.yaml}
     localization: {type: sun2004, use: frame, forced_cases: true}
     processing_time: 0.05
     controller: {type: scripted, commands: [{t: 0}]}

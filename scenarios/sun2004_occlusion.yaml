@@ -24,7 +24,7 @@ robots:
     cameras:
       - {name: omni, file: cameras/sun2004_conical.yaml, pose: {position: [0, 0, 0.60]},
          rate_hz: 15, sensor: {noise_sigma: 2.5, blur_sigma: 0.5}}
-    perception: {type: sun2004, colours: sun2004_colours.yaml}
+    perception: {type: sun2004, colours: colours/sun2004_conical.yaml}
     localization: {type: sun2004, use: fused}
     processing_time: 0.05
     controller:

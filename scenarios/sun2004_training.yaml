@@ -4,7 +4,7 @@
 # which `omnisim learn-colours` learns the thresholds file the sun2004 scenarios use:
 #
 #   omnisim run sun2004_training --out out/sun2004_training
-#   omnisim learn-colours out/sun2004_training/frames --out scenarios/sun2004_colours.yaml
+#   omnisim learn-colours out/sun2004_training/frames --out colours/sun2004_conical.yaml
 #
 # The training poses (seed 7) are not the evaluation poses of sun2004_grid (a 0.5 m grid).
 name: sun2004_training

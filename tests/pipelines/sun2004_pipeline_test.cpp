@@ -51,7 +51,7 @@ std::string Jiaolong(const std::string& where, const std::string& localization,
     cameras:
       - {name: omni, file: cameras/sun2004_conical.yaml, pose: {position: [0, 0, 0.60]},
          rate_hz: )" + std::to_string(rate_hz) + R"(, sensor: {noise_sigma: 2.5, blur_sigma: 0.5}}
-    perception: {type: sun2004, colours: )" + Source("scenarios/sun2004_colours.yaml") + R"(}
+    perception: {type: sun2004, colours: )" + Source("colours/sun2004_conical.yaml") + R"(}
     localization: )" + localization + R"(
     processing_time: 0.05
     controller: )" + controller + "\n";
@@ -202,8 +202,8 @@ TEST(Sun2004Stages, BadParametersNameTheKey) {
   const Case cases[] = {
       {"perception", "{type: sun2004}", "colours", "missing required key"},
       {"perception", "{type: sun2004, colours: nope.yaml}", "colours", "does not exist"},
-      {"perception", "{type: sun2004, colours: sun2004_colours.yaml, min_goal_e: -1}", "min_goal_e", "must lie in"},
-      {"perception", "{type: sun2004, colours: sun2004_colours.yaml, colour: x}", "colour", "unknown key"},
+      {"perception", "{type: sun2004, colours: colours/sun2004_conical.yaml, min_goal_e: -1}", "min_goal_e", "must lie in"},
+      {"perception", "{type: sun2004, colours: colours/sun2004_conical.yaml, colour: x}", "colour", "unknown key"},
       {"localization", "{type: sun2004, use: gps}", "use", "must be fused, frame or paper"},
       {"localization", "{type: sun2004, start: maybe}", "start", "must be unknown or known"},
   };
@@ -216,10 +216,11 @@ robots:)" + Jiaolong("    start: {position: [0, 0]}", c.stage == "localization" 
                                  "{type: scripted, commands: [{t: 0}]}");
     std::string scenario = text;
     if (c.stage == "perception") {
-      const std::string from = "perception: {type: sun2004, colours: " + Source("scenarios/sun2004_colours.yaml") + "}";
+      const std::string from = "perception: {type: sun2004, colours: " + Source("colours/sun2004_conical.yaml") + "}";
       std::string replacement = c.text;
-      const std::size_t at = replacement.find("sun2004_colours.yaml");
-      if (at != std::string::npos) replacement.replace(at, 20, Source("scenarios/sun2004_colours.yaml"));
+      const std::string shipped = "colours/sun2004_conical.yaml";
+      const std::size_t at = replacement.find(shipped);
+      if (at != std::string::npos) replacement.replace(at, shipped.size(), Source(shipped));
       scenario.replace(scenario.find(from), from.size(), "perception: " + replacement);
     }
     try {
@@ -341,6 +342,29 @@ TEST(Sun2004Cli, LearnColoursFromARunsFramesAndViewThem) {
   EXPECT_TRUE(fs::exists(dir / "view" / "k_plot.png"));
   EXPECT_NE(view.out.find("goal_yellow"), std::string::npos);
 
+  // The distance calibration (sun2004_calibration): the smooth fits beat Lagrange's between
+  // the nodes, as on the synthetic frames (docs/sun2004_method.md).
+  const auto calibration = omnisim::testing::RunOmnisim("run sun2004_calibration --no-progress --out " +
+                                                        (dir / "calibration").string());
+  ASSERT_EQ(calibration.exit_code, 0) << calibration.err;
+  const auto fit = omnisim::testing::RunOmnisim(
+      "sun2004-calibrate " + (dir / "calibration" / "frames").string() +
+      " --camera cameras/sun2004_conical.yaml --colours colours/sun2004_conical.yaml"
+      " --distances 0.8,0.9,1,1.25,1.5,1.75,2,2.25,2.5,2.75,3,3.25,3.5,3.75,4,4.5,5"
+      " --nodes 0.8,1,1.5,2,2.5,3,3.5,4,5");
+  ASSERT_EQ(fit.exit_code, 0) << fit.err;
+  double lagrange = 0.0, cubic = 0.0, model = 0.0, dummy = 0.0;
+  const std::size_t at = fit.out.find("error mean / max");
+  ASSERT_NE(at, std::string::npos) << fit.out;
+  ASSERT_EQ(std::sscanf(fit.out.c_str() + at,
+                        "error mean / max Lagrange %lf / %lf m monotone cubic %lf / %lf m camera model %lf",
+                        &lagrange, &dummy, &cubic, &dummy, &model),
+            5)
+      << fit.out.substr(at);
+  EXPECT_LT(cubic, 0.05);
+  EXPECT_LT(model, 0.05);
+  EXPECT_GT(lagrange, 3.0 * cubic);
+
   // Bad input: exit 2, nothing written.
   EXPECT_EQ(omnisim::testing::RunOmnisim("learn-colours " + (dir / "nope").string() + " --out " +
                                          (dir / "x.yaml").string()).exit_code, 2);
@@ -348,6 +372,10 @@ TEST(Sun2004Cli, LearnColoursFromARunsFramesAndViewThem) {
                                          (dir / "x.yaml").string()).exit_code, 2);  // no ids.json
   EXPECT_FALSE(fs::exists(dir / "x.yaml"));
   EXPECT_EQ(omnisim::testing::RunOmnisim("sun2004-view x.png --camera cameras/sun2004_conical.yaml").exit_code, 2);
+  EXPECT_EQ(omnisim::testing::RunOmnisim("sun2004-calibrate " + (dir / "calibration" / "frames").string() +
+                                         " --camera cameras/sun2004_conical.yaml --colours colours/sun2004_conical.yaml"
+                                         " --distances 1,2 --nodes 3").exit_code,
+            2);
   fs::remove_all(dir);
 }
 

@@ -1,7 +1,7 @@
 // Sun, Cao and Hong (2004) as runner stages (docs/sun2004_method.md has the method, docs/
 // results/sun2004.md the measured results):
 //
-//   perception:   {type: sun2004, colours: scenarios/sun2004_colours.yaml}
+//   perception:   {type: sun2004, colours: colours/sun2004_conical.yaml}
 //   localization: {type: sun2004, use: fused}
 //
 // perception "sun2004": vision::Sun2004Perception on every frame of the robot's mirror camera
