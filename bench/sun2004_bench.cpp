@@ -143,6 +143,32 @@ void BM_VisionPlusLocalization(benchmark::State& state) {
 }
 BENCHMARK(BM_VisionPlusLocalization)->Unit(benchmark::kMicrosecond);
 
+// What the runner stages perception "sun2004" + localization "sun2004" do per frame
+// (pipelines/sun2004.h): the perception, the paper's frame localizer, the refined one, the
+// filter and the ball tracker.
+void BM_Sun2004Stages(benchmark::State& state) {
+  localization::FrameLocalizerOptions refined;
+  refined.refine = true;
+  localization::FrameLocalizer paper(S().map), frame(S().map, refined);
+  localization::PoseFilter filter(S().map);
+  vision::BallTracker ball;
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 1.0 / 15.0;
+    const auto obs = S().perception->Process(S().frame, t);
+    const localization::OdometryReading odometry{t, localization::Pose2{}};
+    benchmark::DoNotOptimize(paper.Step(obs, odometry).world_T_robot.x);
+    benchmark::DoNotOptimize(frame.Step(obs, odometry).world_T_robot.x);
+    const auto pose = filter.Step(obs, odometry);
+    if (obs.ball) {
+      const auto w = vision::BallInWorld(*obs.ball, pose.world_T_robot);
+      ball.Update(t, w.position, w.sigma);
+    }
+    benchmark::DoNotOptimize(pose.world_T_robot.x);
+  }
+}
+BENCHMARK(BM_Sun2004Stages)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 
 // OpenCV single-threaded: the per-frame cost on one core, steadier on a shared machine (and a

@@ -17,6 +17,11 @@ double ParseNumber(const std::string& text, const std::string& what) {
   return value;
 }
 
+const std::string& OptionValue(const Args& args, std::size_t* i, const char* what) {
+  if (*i + 1 >= args.size()) throw UsageError{args[*i] + " needs " + what};
+  return args[++*i];
+}
+
 bool WantsHelp(const Args& args) {
   for (const auto& a : args) {
     if (a == "-h" || a == "--help") return true;

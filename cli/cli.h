@@ -34,6 +34,9 @@ struct UsageError {
 
 // Parses a whole argument as a finite number; throws UsageError naming `what` otherwise.
 double ParseNumber(const std::string& text, const std::string& what);
+// The value after the option args[*i] (advancing *i to it); throws UsageError "OPTION needs
+// WHAT" when there is none.
+const std::string& OptionValue(const Args& args, std::size_t* i, const char* what);
 // True when the arguments ask for help (-h or --help anywhere).
 bool WantsHelp(const Args& args);
 

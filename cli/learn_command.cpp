@@ -30,10 +30,7 @@ LearnArgs ParseLearnArgs(const Args& args) {
   LearnArgs r;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&](const char* what) -> const std::string& {
-      if (i + 1 >= args.size()) throw UsageError{a + " needs " + what};
-      return args[++i];
-    };
+    auto value = [&](const char* what) -> const std::string& { return OptionValue(args, &i, what); };
     if (a == "--out") {
       r.out = value("a file");
     } else if (a == "--camera") {

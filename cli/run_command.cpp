@@ -32,10 +32,7 @@ RunArgs ParseRunArgs(const Args& args) {
   RunArgs r;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&](const char* what) -> const std::string& {
-      if (i + 1 >= args.size()) throw UsageError{a + " needs " + what};
-      return args[++i];
-    };
+    auto value = [&](const char* what) -> const std::string& { return OptionValue(args, &i, what); };
     if (a == "--out") {
       r.out = value("a folder");
     } else if (a == "--seed") {

@@ -18,6 +18,7 @@
 #include "omnisim/config/camera_file.h"
 #include "omnisim/config/input_error.h"
 #include "omnisim/vision/blobs.h"
+#include "omnisim/vision/calibration.h"
 #include "omnisim/vision/colour.h"
 #include "omnisim/vision/perception.h"
 #include "omnisim/vision/range_calibration.h"
@@ -39,10 +40,7 @@ ViewArgs ParseViewArgs(const Args& args) {
   ViewArgs r;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&](const char* what) -> const std::string& {
-      if (i + 1 >= args.size()) throw UsageError{a + " needs " + what};
-      return args[++i];
-    };
+    auto value = [&](const char* what) -> const std::string& { return OptionValue(args, &i, what); };
     if (a == "--camera") {
       r.camera = value("a camera file");
     } else if (a == "--colours") {
@@ -187,6 +185,18 @@ int RunSun2004View(const Args& args) {
     vision::PerceptionDebug debug;
     const localization::Observations obs = perception.Process(image, 0.0, &debug);
     const std::string stem = fs::path(frame).stem().string();
+    if (rows.empty()) {
+      // The paper's calibration (centre and rim), without interaction, against the model's.
+      const vision::ImageCircle& m = p.circle();
+      if (const auto e = vision::EstimateImageCircle(image)) {
+        std::printf("image circle of %s: centre (%.2f, %.2f), rim %.2f px (%d of %d rim points "
+                    "inliers, rms %.2f px); the camera model's: (%.2f, %.2f), %.2f px\n",
+                    stem.c_str(), e->circle.cx, e->circle.cy, e->circle.outer_radius, e->inliers,
+                    e->edge_points, e->rms_px, m.cx, m.cy, m.outer_radius);
+      } else {
+        std::printf("image circle of %s: no rim found\n", stem.c_str());
+      }
+    }
 
     // The omni image with the blobs' sectors and the ring.
     cv::Mat omni;
@@ -291,10 +301,7 @@ int RunSun2004Calibrate(const Args& args) {
   double height = 0.60, ball_radius = 0.11;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&](const char* what) -> const std::string& {
-      if (i + 1 >= args.size()) throw UsageError{a + " needs " + what};
-      return args[++i];
-    };
+    auto value = [&](const char* what) -> const std::string& { return OptionValue(args, &i, what); };
     if (a == "--camera") {
       camera_file = value("a camera file");
     } else if (a == "--colours") {
