@@ -110,9 +110,7 @@ void DrawBox(cv::Mat* image, const vision::Blob& b, int width, const cv::Scalar&
   }
 }
 
-struct KRow {
-  std::optional<double> panorama[3], original[3];  // goal_yellow, goal_blue, ball
-};
+using KRow = vision::KComparison;  // goal_yellow, goal_blue, ball
 
 // A line plot of K per frame: solid the panorama, dashed (dots) the original image.
 cv::Mat PlotK(const std::vector<KRow>& rows) {
@@ -171,8 +169,6 @@ int RunSun2004View(const Args& args) {
       vision::MakeSun2004Perception(camera, a.height, a.ball_radius, colours);
   const vision::CylindricalProjection& p = perception.projection();
   fs::create_directories(a.out);
-  const vision::ColourClass k_classes[3] = {vision::ColourClass::kGoalYellow,
-                                            vision::ColourClass::kGoalBlue, vision::ColourClass::kBall};
   std::vector<KRow> rows;
   for (const std::string& frame : a.frames) {
     const cv::Mat image = cv::imread(frame, cv::IMREAD_COLOR);
@@ -222,22 +218,7 @@ int RunSun2004View(const Args& args) {
       throw std::runtime_error("cannot write into " + a.out);
     }
 
-    // K in the panorama (the blobs perception kept) and in the original image (the largest
-    // blob of the class inside the ring).
-    KRow row;
-    for (int k = 0; k < 3; ++k) {
-      for (const vision::Blob& b : debug.goal_blobs) {
-        if (b.colour == k_classes[k]) row.panorama[k] = b.k();
-      }
-    }
-    if (obs.ball && !debug.ball_blobs.empty()) row.panorama[2] = debug.ball_blobs.front().k();
-    cv::Mat labels;
-    perception.colours().Classify(image, &labels);
-    for (int k = 0; k < 3; ++k) {
-      const std::vector<vision::CircularBlob> blobs = vision::ExtractCircularBlobs(labels, k_classes[k], c);
-      if (!blobs.empty() && (k < 2 || row.panorama[2])) row.original[k] = blobs.front().box.k();
-    }
-    rows.push_back(row);
+    rows.push_back(vision::CompareK(perception, image, obs, debug));
   }
   std::ofstream csv(fs::path(a.out) / "k.csv");
   csv << "frame,goal_yellow_panorama,goal_yellow_original,goal_blue_panorama,goal_blue_original,"

@@ -21,7 +21,7 @@ robots:
     cameras:
       - {name: omni, file: cameras/sun2004_conical.yaml, pose: {position: [0, 0, 0.60]},
          rate_hz: 15, sensor: {noise_sigma: 2.5, blur_sigma: 0.5}}
-    perception: {type: sun2004, colours: colours/sun2004_conical.yaml}
+    perception: {type: sun2004, colours: colours/sun2004_conical.yaml, compare_original: true}
     localization: {type: sun2004, use: frame}
     processing_time: 0.05
     # 30 degrees per second for 12 s: one turn.
@@ -31,3 +31,13 @@ ball: {position: [-0.5, 0.5]}
 
 # Every frame, for `omnisim sun2004-view` (K over the turn).
 frames: {every: 1}
+
+expect:
+  sun2004.case_share.I: {min: 1.0}
+  sun2004.case_I.position_error_m.mean: {max: 0.10}
+  sun2004.case_I.heading_error_deg.mean: {max: 1.0}
+  # K's invariance in the panorama (Fig. 5), and its dependence on the heading in the original.
+  sun2004.k.panorama.goal_yellow.cv: {max: 0.05}
+  sun2004.k.panorama.goal_blue.cv: {max: 0.05}
+  sun2004.k.original.goal_yellow.cv: {min: 0.10}
+  sun2004.k.original.goal_blue.cv: {min: 0.10}

@@ -1,5 +1,6 @@
 #include "omnisim/pipelines/sun2004.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -39,6 +40,7 @@ using runner::ScoredEstimate;
 using runner::StageSetup;
 
 constexpr double kPi = 3.14159265358979323846;
+const char* const kKNames[3] = {"goal_yellow", "goal_blue", "ball"};
 
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
@@ -69,6 +71,7 @@ struct PerceptionConfig {
   double ball_radius = 0.11;
   vision::ColourThresholds colours;
   vision::PerceptionOptions options;
+  bool compare_original = false;
 };
 
 class Sun2004PerceptionStage : public runner::Perception {
@@ -76,7 +79,8 @@ class Sun2004PerceptionStage : public runner::Perception {
   Sun2004PerceptionStage(const PerceptionConfig& config, const RobotContext& robot)
       : camera_(PickCamera(config, robot)),
         perception_(Make(config, camera_)),
-        ball_radius_(config.ball_radius) {}
+        ball_radius_(config.ball_radius),
+        compare_original_(config.compare_original) {}
 
   PerceptionOutput Process(const runner::CameraFrame& frame) override {
     PerceptionOutput out;
@@ -84,9 +88,19 @@ class Sun2004PerceptionStage : public runner::Perception {
     out.camera = frame.camera;
     if (frame.camera != camera_.name || frame.image.empty()) return out;  // another camera, or blank
     const auto t0 = Clock::now();
-    localization::Observations obs = perception_->Process(frame.image, frame.stamp);
+    vision::PerceptionDebug debug;
+    localization::Observations obs =
+        perception_->Process(frame.image, frame.stamp, compare_original_ ? &debug : nullptr);
     total_ms_ += Ms(Clock::now() - t0);
     ++frames_;
+    if (compare_original_) {
+      // An evaluation beside the pipeline (not timed): K here and in the original image.
+      const vision::KComparison k = vision::CompareK(*perception_, frame.image, obs, debug);
+      for (int c = 0; c < 3; ++c) {
+        if (k.panorama[c]) k_panorama_[c].push_back(*k.panorama[c]);
+        if (k.original[c]) k_original_[c].push_back(*k.original[c]);
+      }
+    }
     const double yaw = perception_->options().sensor_yaw;
     auto detect = [&](const std::string& label, double bearing, std::optional<double> range,
                       double height) {
@@ -120,6 +134,24 @@ class Sun2004PerceptionStage : public runner::Perception {
   void AddMetrics(MetricValues* m) const override {
     (*m)["sun2004.vision.frames"] = frames_;
     (*m)["timing.vision_ms.mean"] = frames_ > 0 ? total_ms_ / frames_ : 0.0;
+    if (!compare_original_) return;
+    for (int c = 0; c < 3; ++c) {
+      for (const auto& [where, values] : {std::pair<const char*, const std::vector<double>*>{"panorama", &k_panorama_[c]},
+                                          {"original", &k_original_[c]}}) {
+        const std::string name = std::string("sun2004.k.") + where + "." + kKNames[c];
+        (*m)[name + ".count"] = static_cast<double>(values->size());
+        if (values->empty()) continue;
+        double sum = 0.0, sum2 = 0.0;
+        for (double v : *values) {
+          sum += v;
+          sum2 += v * v;
+        }
+        const double n = static_cast<double>(values->size()), mean = sum / n;
+        (*m)[name + ".mean"] = mean;
+        // The spread over the frames, relative: std / mean (the invariance the paper claims).
+        (*m)[name + ".cv"] = std::sqrt(std::max(0.0, sum2 / n - mean * mean)) / mean;
+      }
+    }
   }
 
  private:
@@ -166,8 +198,10 @@ class Sun2004PerceptionStage : public runner::Perception {
   runner::CameraInfo camera_;
   std::unique_ptr<vision::Sun2004Perception> perception_;
   double ball_radius_;
+  bool compare_original_;
   int frames_ = 0;
   double total_ms_ = 0.0;
+  std::vector<double> k_panorama_[3], k_original_[3];
 };
 
 Maker<runner::Perception> PerceptionFactory(config::MapReader& p, const StageSetup& setup) {
@@ -184,6 +218,7 @@ Maker<runner::Perception> PerceptionFactory(config::MapReader& p, const StageSet
   o.bottom_offset_rows = InRange(p, "bottom_offset_rows", o.bottom_offset_rows, -5.0, 5.0);
   o.radius_sigma_px = InRange(p, "radius_sigma_px", o.radius_sigma_px, 1e-3, 100.0);
   o.blobs.merge_seam = p.OptionalBool("merge_seam").value_or(o.blobs.merge_seam);
+  c.compare_original = p.OptionalBool("compare_original").value_or(false);
   std::string error;
   if (!o.IsValid(&error)) throw p.Error("type", "perception options: " + error);
   return [c](const RobotContext& robot) { return std::make_unique<Sun2004PerceptionStage>(c, robot); };
@@ -393,7 +428,17 @@ Maker<runner::Estimator> LocalizationFactory(config::MapReader& p, const StageSe
 }  // namespace
 
 const std::vector<std::string>& Sun2004PerceptionMetrics() {
-  static const std::vector<std::string> names = {"sun2004.vision.frames", "timing.vision_ms.mean"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n = {"sun2004.vision.frames", "timing.vision_ms.mean"};
+    for (const char* where : {"panorama", "original"}) {
+      for (const char* landmark : kKNames) {
+        for (const char* stat : {"count", "mean", "cv"}) {
+          n.push_back(std::string("sun2004.k.") + where + "." + landmark + "." + stat);
+        }
+      }
+    }
+    return n;
+  }();
   return names;
 }
 

@@ -261,6 +261,29 @@ robots:)" + Jiaolong("    start: {position: [-1.5, 0.5], yaw_deg: 0}", "{type: s
 ball: {position: [-0.5, 0.5]}
 )",
                                   "rotate");
+  // K in the original image as well (the paper's Fig. 5), on the same perception stage.
+  runner::Scenario with_k = s;
+  {
+    std::string text = R"(
+world: robocup_msl_2004
+duration: 3
+seed: 1
+metrics: [localization, timing]
+robots:)" + Jiaolong("    start: {position: [-1.5, 0.5], yaw_deg: 0}", "{type: sun2004, use: frame}",
+                     "{type: scripted, commands: [{t: 0, omega_deg: 30}]}") + "ball: {position: [-0.5, 0.5]}\n";
+    const std::string colours = Source("colours/sun2004_conical.yaml") + "}";
+    text.replace(text.find(colours), colours.size(), Source("colours/sun2004_conical.yaml") + ", compare_original: true}");
+    with_k = Load(text, "rotate_k");
+  }
+  const runner::RunResult k = runner::RunScenario(with_k);
+  // A quarter turn: the original image's K swings through half its period, the panorama's not.
+  for (const char* landmark : {"goal_yellow", "goal_blue", "ball"}) {
+    SCOPED_TRACE(landmark);
+    const std::string name = landmark;
+    EXPECT_LT(k.metrics.at("sun2004.k.panorama." + name + ".cv"), 0.05);
+    EXPECT_GT(k.metrics.at("sun2004.k.original." + name + ".cv"),
+              2.0 * k.metrics.at("sun2004.k.panorama." + name + ".cv"));
+  }
   const runner::RunResult r = runner::RunScenario(s);
   const auto& m = r.metrics;
   EXPECT_EQ(m.at("sun2004.case_share.I"), 1.0);

@@ -378,6 +378,28 @@ localization::Observations Sun2004Perception::FromLabels(const cv::Mat& labels, 
   return obs;
 }
 
+KComparison CompareK(const Sun2004Perception& perception, const cv::Mat& image,
+                     const localization::Observations& observations, const PerceptionDebug& debug) {
+  const ColourClass classes[3] = {ColourClass::kGoalYellow, ColourClass::kGoalBlue, ColourClass::kBall};
+  KComparison k;
+  for (int c = 0; c < 2; ++c) {
+    for (const Blob& b : debug.goal_blobs) {
+      if (b.colour == classes[c]) k.panorama[c] = b.k();
+    }
+  }
+  const bool ball = observations.ball.has_value() && !debug.ball_blobs.empty();
+  if (ball) k.panorama[2] = debug.ball_blobs.front().k();
+  cv::Mat labels;
+  perception.colours().Classify(image, &labels);
+  for (int c = 0; c < 3; ++c) {
+    if (c == 2 && !ball) continue;
+    const std::vector<CircularBlob> blobs =
+        ExtractCircularBlobs(labels, classes[c], perception.projection().circle());
+    if (!blobs.empty()) k.original[c] = blobs.front().box.k();
+  }
+  return k;
+}
+
 Sun2004Perception MakeSun2004Perception(const optics::Camera& camera, double sensor_height,
                                         double ball_radius, const ColourThresholds& colours,
                                         PerceptionOptions options) {

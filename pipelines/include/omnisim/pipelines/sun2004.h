@@ -12,8 +12,12 @@
 // Observations (goals, corner posts, the ball, obstacles) in `observations`, and one Detection
 // per goal, post and ball at the pixel of its floor contact (the ball's centre).
 //   Keys (all optional but `colours`): camera, ball_radius (m; the world's ball),
-//   min_goal_e, bottom_offset_rows, radius_sigma_px, merge_seam (vision/perception.h).
-//   Metrics: timing.vision_ms.mean, sun2004.vision.frames.
+//   min_goal_e, bottom_offset_rows, radius_sigma_px, merge_seam (vision/perception.h),
+//   compare_original (false; an evaluation: the area ratio K of the goals and the ball in the
+//   panorama and in the original image every frame, the paper's Fig. 5, not timed).
+//   Metrics: timing.vision_ms.mean, sun2004.vision.frames; with compare_original
+//   sun2004.k.{panorama,original}.{goal_yellow,goal_blue,ball}.{count,mean,cv} (cv: the
+//   standard deviation over the frames divided by the mean).
 //
 // localization "sun2004": per frame result, with the odometry interpolated to the frame's
 // stamp, four estimates side by side:

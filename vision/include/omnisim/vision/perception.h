@@ -102,6 +102,18 @@ class Sun2004Perception {
   PerceptionOptions options_;
 };
 
+// The paper's Fig. 5 comparison for one frame: the area ratio K of the yellow goal, the blue
+// goal and the ball (index 0, 1, 2) in the panorama (the blobs the perception kept: debug's
+// goal_blobs, and the ball blob when a ball was observed) and in the original circular image
+// (the largest blob of the class inside the projection's ring, vision/blobs.h). Absent where
+// the landmark was not found.
+struct KComparison {
+  std::optional<double> panorama[3];
+  std::optional<double> original[3];
+};
+KComparison CompareK(const Sun2004Perception& perception, const cv::Mat& image,
+                     const localization::Observations& observations, const PerceptionDebug& debug);
+
 // The perception of a mirror camera mounted `sensor_height` above the floor on the robot's
 // axis: the paper's table (FromCircle) over the camera's ring (CylindricalProjection::RingOf)
 // at PaperPanoramaSize, the given colour classes, and camera-model range curves for floor
