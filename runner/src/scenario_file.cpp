@@ -348,6 +348,62 @@ void ReadPhysics(MapReader& root, Scenario* s) {
   p.Finish();
 }
 
+// `lights_off: {names: [light_E1, ...]}` or `{count: N}` or `{share: S}` (drawn with the
+// scenario's seed among the world's lights, the primitives that emit). Switches them off in
+// s->world: no emission, the dull grey of an unlit lamp.
+void ReadLightsOff(MapReader& root, Scenario* s) {
+  std::optional<MapReader> section = root.OptionalMap("lights_off");
+  if (!section) return;
+  MapReader& l = *section;
+  std::vector<std::string> lights;
+  for (const scene::Primitive& p : s->world.primitives) {
+    if (p.material.emission > 0.0f && std::find(lights.begin(), lights.end(), p.name) == lights.end()) {
+      lights.push_back(p.name);
+    }
+  }
+  const int kinds = static_cast<int>(l.Has("names")) + static_cast<int>(l.Has("count")) +
+                    static_cast<int>(l.Has("share"));
+  if (kinds != 1) throw root.Error("lights_off", "give exactly one of 'names', 'count' and 'share'");
+  std::vector<std::string>& off = s->lights_off.names;
+  if (l.Has("names")) {
+    for (const std::string& name : l.StringList("names")) {
+      if (std::find(lights.begin(), lights.end(), name) == lights.end()) {
+        throw l.Error("names", "'" + name + "' is not a light of world '" + s->world_file +
+                                   "' (its lights: " + Join(lights) + ")");
+      }
+      if (std::find(off.begin(), off.end(), name) == off.end()) off.push_back(name);
+    }
+  } else {
+    int count = 0;
+    if (l.Has("count")) {
+      count = l.Integer("count");
+      if (count < 0 || count > static_cast<int>(lights.size())) {
+        throw l.Error("count", "must lie in [0, " + std::to_string(lights.size()) +
+                                   "] (the world's lights), but it is " + std::to_string(count));
+      }
+    } else {
+      const double share = Required(l, "share", 0.0, 1.0, false);
+      count = static_cast<int>(std::lround(share * static_cast<double>(lights.size())));
+    }
+    // A seeded partial shuffle: the same seed, the same dark lamps.
+    sim::Rng rng(sim::DeriveSeed(s->seed, 1u << 25));
+    std::vector<std::string> pool = lights;
+    for (int k = 0; k < count; ++k) {
+      const std::size_t left = pool.size() - static_cast<std::size_t>(k);
+      const std::size_t pick = static_cast<std::size_t>(k) +
+                               std::min(left - 1, static_cast<std::size_t>(rng.Uniform01() * static_cast<double>(left)));
+      std::swap(pool[static_cast<std::size_t>(k)], pool[pick]);
+      off.push_back(pool[static_cast<std::size_t>(k)]);
+    }
+  }
+  l.Finish();
+  for (scene::Primitive& p : s->world.primitives) {
+    if (std::find(off.begin(), off.end(), p.name) == off.end()) continue;
+    p.material.emission = 0.0f;
+    p.material.colour = Eigen::Vector3f(0.30f, 0.30f, 0.30f);
+  }
+}
+
 void ReadRender(MapReader& root, Scenario* s) {
   std::optional<MapReader> section = root.OptionalMap("render");
   if (!section) return;
@@ -561,6 +617,7 @@ Scenario Load(MapReader& root, const Registry& registry) {
   }
   ReadPhysics(root, &s);
   ReadRender(root, &s);
+  ReadLightsOff(root, &s);
 
   std::set<std::string> objects;
   for (const scene::Primitive& p : s.world.primitives) objects.insert(p.name);

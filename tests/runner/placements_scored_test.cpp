@@ -3,9 +3,11 @@
 // the truth at their stamps, not at the tick they arrive).
 #include <cmath>
 #include <memory>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
+#include "omnisim/config/input_error.h"
 #include "omnisim/runner/run.h"
 #include "runner_test_util.h"
 
@@ -153,6 +155,64 @@ ball: {position: [0, 0.5]}
   // The ball lies still at (0, 0.5): 0.5 m from the reported (0.5, 1.0)... along a diagonal.
   EXPECT_NEAR(r.metrics.at("probe.ball.position_error_m.mean"), std::hypot(0.5, 0.5), 1e-6);
   EXPECT_EQ(r.metrics.count("probe.ball.heading_error_deg.mean"), 0u);
+}
+
+std::string MuseumWithLightsOff(const std::string& lights_off, int seed = 1) {
+  return R"(
+world: museum_domus
+duration: 1
+seed: )" + std::to_string(seed) + R"(
+lights_off: )" + lights_off + R"(
+robots:
+  - {name: guide, kind: guide, start: {position: [5, -5]}, controller: {type: scripted, commands: [{t: 0}]}}
+)";
+}
+
+std::vector<std::string> DarkLights(const Scenario& s) {
+  std::vector<std::string> dark;
+  for (const scene::Primitive& p : s.world.primitives) {
+    if (p.name.rfind("light_", 0) == 0 && p.name != "light_fixture" && p.material.emission == 0.0f) {
+      dark.push_back(p.name);
+    }
+  }
+  return dark;
+}
+
+TEST(LightsOff, NamedLightsStopEmittingAndKeepTheirPlace) {
+  const Scenario s = testing::LoadText(MuseumWithLightsOff("{names: [light_E1, light_B11]}"), "lights_named");
+  EXPECT_EQ(s.lights_off.names, (std::vector<std::string>{"light_E1", "light_B11"}));
+  EXPECT_EQ(DarkLights(s), (std::vector<std::string>{"light_E1", "light_B11"}));
+  int lit = 0;
+  for (const scene::Primitive& p : s.world.primitives) lit += p.material.emission > 0.0f ? 1 : 0;
+  EXPECT_EQ(lit, 28);  // Table I's 30 lights, two off
+}
+
+TEST(LightsOff, ARandomShareIsSeeded) {
+  const Scenario a = testing::LoadText(MuseumWithLightsOff("{share: 0.2}", 1), "lights_a");
+  const Scenario b = testing::LoadText(MuseumWithLightsOff("{share: 0.2}", 1), "lights_b");
+  const Scenario c = testing::LoadText(MuseumWithLightsOff("{count: 6}", 2), "lights_c");
+  EXPECT_EQ(a.lights_off.names.size(), 6u);  // 20 % of 30
+  EXPECT_EQ(a.lights_off.names, b.lights_off.names);
+  EXPECT_NE(a.lights_off.names, c.lights_off.names);
+  EXPECT_EQ(DarkLights(c).size(), 6u);
+}
+
+TEST(LightsOff, BadSectionsNameTheKey) {
+  for (const auto& [text, key, rule] :
+       {std::tuple<const char*, const char*, const char*>{"{names: [light_Z9]}", "lights_off.names", "is not a light"},
+        {"{count: 31}", "lights_off.count", "must lie in [0, 30]"},
+        {"{share: 1.5}", "lights_off.share", "must lie in [0, 1]"},
+        {"{count: 2, share: 0.1}", "lights_off", "exactly one of"},
+        {"{names: [light_E1], colour: red}", "lights_off.colour", "unknown key"}}) {
+    SCOPED_TRACE(text);
+    try {
+      testing::LoadText(MuseumWithLightsOff(text), "lights_bad");
+      ADD_FAILURE() << "loaded";
+    } catch (const config::InputError& e) {
+      EXPECT_EQ(e.key(), key) << e.what();
+      EXPECT_NE(e.rule().find(rule), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

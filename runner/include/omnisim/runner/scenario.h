@@ -124,6 +124,12 @@ struct RenderSettings {
   int face_size = 0;
 };
 
+// `lights_off:` lights of the world (its emitting primitives) switched off for the whole run:
+// they keep their place and shape but neither emit nor shine (a broken or dark lamp).
+struct LightsOff {
+  std::vector<std::string> names;  // the lights switched off (after the random draw)
+};
+
 struct Scenario {
   std::string file;  // the scenario file
   std::string name;
@@ -143,6 +149,7 @@ struct Scenario {
   std::vector<Threshold> expect;
   FramesOutput frames;
   RenderSettings render;
+  LightsOff lights_off;
 };
 
 // Reads and checks a scenario file (and its world and camera files). `registry` resolves the
