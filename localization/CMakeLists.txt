@@ -8,4 +8,8 @@ omnisim_library(localization
     src/cases.cpp
     src/frame_localizer.cpp
     src/pose_filter.cpp
+    src/gamallo_map.cpp
+    src/gamallo_merit.cpp
+    src/gamallo_search.cpp
+    src/gamallo_mcl.cpp
   DEPS optics Eigen3::Eigen)

@@ -5,5 +5,14 @@ omnisim_library(pipelines
   SOURCES
     src/pipelines.cpp
     src/sun2004.cpp
+    src/gamallo.cpp
   DEPS runner
   PRIVATE_DEPS vision localization config scene opencv_core opencv_imgproc)
+
+# build/omnisim-gamallo-figures: runs a Gamallo et al. scenario and draws the path, error and
+# frame figures of docs/results/gamallo.md (docs/images/gamallo_*.png).
+add_executable(omnisim-gamallo-figures tools/gamallo_figures.cpp)
+target_link_libraries(omnisim-gamallo-figures PRIVATE pipelines runner scene localization config
+                      opencv_core opencv_imgproc opencv_imgcodecs)
+set_target_properties(omnisim-gamallo-figures PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+omnisim_warnings(omnisim-gamallo-figures)

@@ -1,9 +1,13 @@
 #include "omnisim/pipelines/pipelines.h"
 
+#include "omnisim/pipelines/gamallo.h"
 #include "omnisim/pipelines/sun2004.h"
 
 namespace omnisim::pipelines {
 
-void AddPipelines(runner::Registry* registry) { AddSun2004(registry); }
+void AddPipelines(runner::Registry* registry) {
+  AddSun2004(registry);
+  AddGamallo(registry);
+}
 
 }  // namespace omnisim::pipelines

@@ -23,13 +23,18 @@
 #include "omnisim/vision/colour.h"
 #include "omnisim/vision/field_map_file.h"
 #include "omnisim/vision/perception.h"
+#include "stage_util.h"
 
 namespace omnisim::pipelines {
 
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using internal::Clock;
+using internal::InRange;
+using internal::Ms;
+using internal::ToLoc;
+using internal::ToSim;
 using runner::Estimate;
 using runner::EstimatorInput;
 using runner::Maker;
@@ -41,26 +46,6 @@ using runner::StageSetup;
 
 constexpr double kPi = 3.14159265358979323846;
 const char* const kKNames[3] = {"goal_yellow", "goal_blue", "ball"};
-
-double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
-
-localization::Pose2 ToLoc(const sim::Pose2& p) { return {p.x, p.y, p.yaw}; }
-sim::Pose2 ToSim(const localization::Pose2& p) { return {p.x, p.y, p.yaw}; }
-
-std::string Fmt(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", v);
-  return buffer;
-}
-
-double InRange(config::MapReader& r, const std::string& key, double fallback, double lo, double hi) {
-  const std::optional<double> v = r.OptionalNumber(key);
-  if (!v) return fallback;
-  if (!(*v >= lo && *v <= hi)) {
-    throw r.Error(key, "must lie in [" + Fmt(lo) + ", " + Fmt(hi) + "], but it is " + Fmt(*v));
-  }
-  return *v;
-}
 
 // ---------------------------------------------------------------------------------------------
 // perception "sun2004"
@@ -156,20 +141,7 @@ class Sun2004PerceptionStage : public runner::Perception {
 
  private:
   static runner::CameraInfo PickCamera(const PerceptionConfig& c, const RobotContext& robot) {
-    auto fail = [&](const std::string& rule) {
-      return config::InputError(c.file, 0, "robots." + robot.robot + ".perception.camera", rule);
-    };
-    if (c.camera.empty()) {
-      if (robot.cameras.size() != 1) {
-        throw fail("the robot has " + std::to_string(robot.cameras.size()) +
-                   " cameras: name the mirror camera with `camera:`");
-      }
-      return robot.cameras.front();
-    }
-    for (const runner::CameraInfo& info : robot.cameras) {
-      if (info.name == c.camera) return info;
-    }
-    throw fail("the robot has no camera '" + c.camera + "'");
+    return internal::PickCamera(c.file, "perception", c.camera, robot, "the mirror camera");
   }
 
   static std::unique_ptr<vision::Sun2004Perception> Make(const PerceptionConfig& c,

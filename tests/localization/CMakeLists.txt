@@ -9,3 +9,14 @@ omnisim_test(localization_test
     frame_localizer_test.cpp
     pose_filter_test.cpp
   DEPS localization)
+# tests for Gamallo et al.'s localization (localization/gamallo_*.h): Map(P) against the lens
+# model, the merit function, the search, the symmetry report and the Monte Carlo filter; config
+# only to read the shipped camera file.
+omnisim_test(gamallo_localization_test
+  SOURCES
+    gamallo_fixtures.cpp
+    gamallo_map_test.cpp
+    gamallo_merit_test.cpp
+    gamallo_search_test.cpp
+    gamallo_mcl_test.cpp
+  DEPS localization config)

@@ -6,3 +6,8 @@ omnisim_test(pipelines_test
     sun2004_pipeline_test.cpp
   DEPS pipelines runner vision localization config test_support)
 target_include_directories(pipelines_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/localization)
+
+# Gamallo et al.'s pipeline (pipelines/gamallo.h): stages, estimator, the CI subset of its scenarios.
+omnisim_test(gamallo_pipeline_test
+  SOURCES gamallo_pipeline_test.cpp
+  DEPS pipelines runner localization scene config test_support)

@@ -11,4 +11,5 @@ omnisim_test(vision_test
     ball_tracker_test.cpp
     field_map_file_test.cpp
     perception_test.cpp
+    ceiling_lights_test.cpp
   DEPS vision localization config opencv_core opencv_imgproc)

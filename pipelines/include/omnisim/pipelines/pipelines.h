@@ -4,6 +4,10 @@
 //                            cylindrical panorama (pipelines/sun2004.h)
 //   localization "sun2004"   its four-case frame-by-frame localization, an EKF over odometry
 //                            and landmarks, and the ball tracker
+//   perception "gamallo_lights", localization "gamallo_global", "gamallo_mcl"
+//                            Gamallo et al.: ceiling lights in an upward fisheye, the merit
+//                            function's particle search, and a Monte Carlo filter
+//                            (pipelines/gamallo.h)
 #pragma once
 
 #include "omnisim/runner/registry.h"

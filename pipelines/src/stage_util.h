@@ -1,0 +1,67 @@
+// Small helpers the pipelines' stages share (internal to pipelines/src): timing, pose
+// conversion between sim and localization, bounded parameters read strictly, and the camera a
+// stage works on.
+#pragma once
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <string>
+
+#include "omnisim/config/input_error.h"
+#include "omnisim/config/yaml_reader.h"
+#include "omnisim/localization/pose.h"
+#include "omnisim/runner/interfaces.h"
+
+namespace omnisim::pipelines::internal {
+
+using Clock = std::chrono::steady_clock;
+
+inline double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+inline localization::Pose2 ToLoc(const sim::Pose2& p) { return {p.x, p.y, p.yaw}; }
+inline sim::Pose2 ToSim(const localization::Pose2& p) { return {p.x, p.y, p.yaw}; }
+
+inline std::string Fmt(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", v);
+  return buffer;
+}
+
+// An optional number in [lo, hi] (`fallback` when absent); the error names the key and range.
+inline double InRange(config::MapReader& r, const std::string& key, double fallback, double lo, double hi) {
+  const std::optional<double> v = r.OptionalNumber(key);
+  if (!v) return fallback;
+  if (!(*v >= lo && *v <= hi)) {
+    throw r.Error(key, "must lie in [" + Fmt(lo) + ", " + Fmt(hi) + "], but it is " + Fmt(*v));
+  }
+  return *v;
+}
+
+// The same for a whole number.
+inline int IntInRange(config::MapReader& r, const std::string& key, int fallback, int lo, int hi) {
+  const double v = InRange(r, key, fallback, lo, hi);
+  if (v != std::floor(v)) throw r.Error(key, "must be a whole number, but it is " + Fmt(v));
+  return static_cast<int>(v);
+}
+
+// The robot's camera a stage works on: `name`, or the robot's only camera. `what` names it in
+// the error ("the ceiling camera"); the key is robots.ROBOT.STAGE.camera of `file`.
+inline runner::CameraInfo PickCamera(const std::string& file, const std::string& stage, const std::string& name,
+                                     const runner::RobotContext& robot, const std::string& what) {
+  const std::string key = "robots." + robot.robot + "." + stage + ".camera";
+  if (name.empty()) {
+    if (robot.cameras.size() != 1) {
+      throw config::InputError(file, 0, key,
+                               "the robot has " + std::to_string(robot.cameras.size()) +
+                                   " cameras: name " + what + " with `camera:`");
+    }
+    return robot.cameras.front();
+  }
+  for (const runner::CameraInfo& info : robot.cameras) {
+    if (info.name == name) return info;
+  }
+  throw config::InputError(file, 0, key, "the robot has no camera '" + name + "'");
+}
+
+}  // namespace omnisim::pipelines::internal

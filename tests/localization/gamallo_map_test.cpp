@@ -1,0 +1,152 @@
+// Map(P) (Algorithm 1): the beacon file, the free space, and the fast table projector held to
+// the camera model's own Project.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "gamallo_fixtures.h"
+#include "omnisim/localization/gamallo_map.h"
+
+namespace omnisim::localization {
+namespace {
+
+using testing::DomusBeacons;
+using testing::DomusFreeSpace;
+using testing::GamalloSetup;
+
+TEST(GamalloBeacons, ShippedFileHoldsTableOne) {
+  const BeaconMap map = DomusBeacons();
+  ASSERT_EQ(map.beacons.size(), 30u);
+  EXPECT_EQ(map.beacons.front().name, "E1");
+  EXPECT_EQ(map.beacons.front().world_p, Vec3(-3.45, -2.26, 11.39));
+  EXPECT_EQ(map.beacons.back().name, "B65");
+  EXPECT_EQ(map.beacons.back().world_p, Vec3(27.50, -1.27, 3.24));
+  std::string error;
+  EXPECT_TRUE(map.IsValid(&error)) << error;
+}
+
+TEST(GamalloBeacons, BadFilesNameLineColumnAndRule) {
+  struct Case {
+    const char* text;
+    int line;
+    const char* column;
+    const char* rule_part;
+  };
+  const Case cases[] = {
+      {"", 0, "header", "empty"},
+      {"name,x,y\nE1,1,2\n", 1, "header", "name,x,y,z"},
+      {"name,x,y,z\nE1,1,2\n", 2, "row", "4 fields"},
+      {"name,x,y,z\nE1,1,2,3\nE1,4,5,6\n", 3, "name", "given twice"},
+      {"name,x,y,z\nE 1,1,2,3\n", 2, "name", "letters"},
+      {"name,x,y,z\n,1,2,3\n", 2, "name", "empty"},
+      {"name,x,y,z\nE1,1,two,3\n", 2, "y", "finite number"},
+      {"name,x,y,z\nE1,1,2,nan\n", 2, "z", "finite number"},
+      {"name,x,y,z\nE1,1,2,3.5x\n", 2, "z", "finite number"},
+      {"name,x,y,z\n\n", 0, "rows", "at least one"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.text);
+    try {
+      ParseBeaconCsv(c.text, "b.csv");
+      ADD_FAILURE() << "no error";
+    } catch (const BeaconFileError& e) {
+      EXPECT_EQ(e.file(), "b.csv");
+      EXPECT_EQ(e.line(), c.line);
+      EXPECT_EQ(e.column(), c.column);
+      EXPECT_NE(e.rule().find(c.rule_part), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(ReadBeaconCsv("/nonexistent/beacons.csv"), BeaconFileError);
+}
+
+TEST(GamalloFreeSpace, ObstaclesAndHallBounds) {
+  const FreeSpace area = DomusFreeSpace();
+  std::string error;
+  ASSERT_TRUE(area.IsValid(&error)) << error;
+  EXPECT_TRUE(area.Contains(Vec2(5.0, -5.0)));
+  EXPECT_FALSE(area.Contains(Vec2(13.8, -1.5)));   // a column
+  EXPECT_FALSE(area.Contains(Vec2(10.0, -12.3)));  // an exhibit
+  EXPECT_FALSE(area.Contains(Vec2(31.0, 0.0)));    // beyond the wall
+  // 38.9 x 18.9 m, less three columns, the round exhibit, two boxes inside and the one at
+  // y = -12.5 that the rectangle cuts to 1.5 m of its 1.6 m depth.
+  const double expected = 38.9 * 18.9 - 3 * M_PI * 0.55 * 0.55 - M_PI * 0.7 * 0.7 - 1.6 * 2.6 -
+                          3.6 * 1.5 - 2.1 * 2.1;
+  EXPECT_NEAR(area.Area(), expected, 0.5);
+  FreeSpace bad = area;
+  bad.max.x() = bad.min.x();
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("min must be < max"), std::string::npos);
+}
+
+TEST(GamalloMapProjection, TableProjectorAgreesWithTheLensModel) {
+  const BeaconMap map = DomusBeacons();
+  CeilingCameraSetup setup = GamalloSetup(72.0);
+  setup.robot_T_sensor.translation() = Vec3(0.05, -0.02, 1.8);  // off-centre and turned mount
+  setup.robot_T_sensor.linear() = Eigen::AngleAxisd(0.3, Vec3::UnitZ()).toRotationMatrix();
+  const CeilingProjector projector(setup);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> x(-8.0, 30.0), y(-13.0, 5.5), yaw(-M_PI, M_PI);
+  int compared = 0;
+  double worst = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    const Pose2 pose{x(rng), y(rng), yaw(rng)};
+    const auto reference = MapThroughModel(map, setup, pose);
+    const auto fast = projector.Map(map, pose);
+    std::size_t f = 0;
+    for (std::size_t i = 0; i < reference.size(); ++i) {
+      if (!reference[i]) continue;
+      // Every beacon the model images within the limit is in the fast Map(P), at its pixel.
+      ASSERT_LT(f, fast.size());
+      // (A beacon exactly at the limit may fall either side; none of these poses does.)
+      ASSERT_EQ(fast[f].beacon, static_cast<int>(i));
+      worst = std::max(worst, (fast[f].pixel - *reference[i]).norm());
+      ++f;
+      ++compared;
+    }
+    EXPECT_EQ(f, fast.size());
+  }
+  EXPECT_GT(compared, 3000);
+  EXPECT_LT(worst, 2e-3);  // px
+}
+
+TEST(GamalloMapProjection, LimitsAndRejectedSetups) {
+  const BeaconMap map = DomusBeacons();
+  const CeilingCameraSetup setup = GamalloSetup(40.0);
+  const CeilingProjector projector(setup);
+  // E3 straight above: at the image of the optical axis.
+  const Pose2 under_e3{5.9, -2.04, 0.7};
+  const auto px = projector.Project(map.beacons[2].world_p, setup.WorldTSensor(under_e3));
+  ASSERT_TRUE(px.has_value());
+  EXPECT_NEAR((*px - Vec2(319.5, 239.5)).norm(), 0.0, 1e-6);
+  // A beacon below the lens, and one beyond the limit, are not in Map(P).
+  EXPECT_FALSE(projector.Project(Vec3(6.0, -2.0, 1.0), setup.WorldTSensor(under_e3)).has_value());
+  EXPECT_FALSE(projector.Project(Vec3(25.0, -2.0, 11.0), setup.WorldTSensor(under_e3)).has_value());
+
+  CeilingCameraSetup tilted = setup;
+  tilted.robot_T_sensor.linear() = Eigen::AngleAxisd(0.1, Vec3::UnitX()).toRotationMatrix();
+  std::string error;
+  EXPECT_FALSE(tilted.IsValid(&error));
+  EXPECT_NE(error.find("straight up"), std::string::npos);
+  EXPECT_THROW(CeilingProjector{tilted}, std::invalid_argument);
+  CeilingCameraSetup wide = setup;
+  wide.max_zenith = M_PI / 2;
+  EXPECT_FALSE(wide.IsValid(&error));
+  EXPECT_NE(error.find("max_zenith"), std::string::npos);
+  // A camera whose v axis is not a scaled copy of u (a skewed principal point swap) is not
+  // radially symmetric about its axis.
+  optics::FisheyeCamera::Params p = std::get<optics::FisheyeCamera>(setup.camera->model()).params();
+  p.beta = 1.2;  // still symmetric in the table's sense: v = v0 + beta r sin(phi)
+  CeilingCameraSetup stretched = setup;
+  stretched.camera = std::make_shared<const optics::Camera>(optics::FisheyeCamera(p));
+  EXPECT_NO_THROW(CeilingProjector{stretched});
+  optics::PerspectiveCamera::Params q;
+  q.image = {640, 480};
+  q.pinhole = {300, 300, 319.5, 239.5};
+  CeilingCameraSetup narrow = setup;
+  narrow.camera = std::make_shared<const optics::Camera>(optics::PerspectiveCamera(q));
+  narrow.max_zenith = 60.0 * M_PI / 180.0;  // beyond what a 640 px pinhole images
+  EXPECT_THROW(CeilingProjector{narrow}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace omnisim::localization

@@ -1,0 +1,199 @@
+// The Gamallo et al. pipeline as runner stages: the free space of the Domus world, the stages'
+// parameters, the estimator on synthetic detections, and short rendered runs of the shipped
+// scenarios (the CI subset of gamallo_domus_path and gamallo_domus_sweep; the full runs are in
+// docs/results/gamallo.md).
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "cli_runner.h"
+#include "omnisim/config/camera_file.h"
+#include "omnisim/config/input_error.h"
+#include "omnisim/localization/gamallo_map.h"
+#include "omnisim/pipelines/gamallo.h"
+#include "omnisim/pipelines/pipelines.h"
+#include "omnisim/runner/run.h"
+#include "omnisim/runner/scenario.h"
+#include "omnisim/scene/world_file.h"
+
+namespace omnisim::pipelines {
+namespace {
+
+std::string Source(const std::string& path) { return std::string(OMNISIM_SOURCE_DIR) + "/" + path; }
+
+runner::Registry FullRegistry() {
+  runner::Registry registry = runner::Registry::WithBuiltins();
+  AddPipelines(&registry);
+  return registry;
+}
+
+TEST(GamalloStages, FreeSpaceOfTheDomusHall) {
+  const localization::FreeSpace area =
+      GamalloFreeSpace(scene::LoadWorldFile(Source("worlds/museum_domus.yaml")), 0.35);
+  std::string error;
+  ASSERT_TRUE(area.IsValid(&error)) << error;
+  // The floor x -9.0..30.5, y -13.5..6.0 less the clearance.
+  EXPECT_NEAR(area.min.x(), -8.65, 1e-9);
+  EXPECT_NEAR(area.max.y(), 5.65, 1e-9);
+  EXPECT_TRUE(area.Contains({5.0, -5.0}));
+  EXPECT_FALSE(area.Contains({13.8, -1.5}));   // a column
+  EXPECT_FALSE(area.Contains({14.3, -1.5}));   // within the clearance of it
+  EXPECT_FALSE(area.Contains({10.0, -12.2}));  // an exhibit
+  EXPECT_TRUE(area.Contains({22.0, 2.0}));     // under the mezzanine: its ceiling is no obstacle
+  EXPECT_FALSE(area.Contains({-9.0 + 0.2, 0.0}));  // within the clearance of the west wall
+  // 38.8 x 18.8 m less three columns (r 0.6), the round exhibit (r 0.75), the boxes 1.7 x 2.7,
+  // 2.2 x 2.2 and, cut by the rectangle, 3.7 x 1.5 m.
+  EXPECT_NEAR(area.Area(0.02), 38.8 * 18.8 - 3 * M_PI * 0.36 - M_PI * 0.5625 - 1.7 * 2.7 - 2.2 * 2.2 - 3.7 * 1.5, 0.3);
+}
+
+std::string Guide(const std::string& localization, const std::string& extra = "") {
+  return R"(
+world: museum_domus
+duration: 3
+robots:
+  - name: guide
+    kind: guide
+    start: {position: [4.0, -6.0], yaw_deg: 20}
+    cameras:
+      - {name: ceiling, file: cameras/gamallo_fisheye.yaml, pose: {position: [0, 0, 1.80]}, rate_hz: 1,
+         phase_s: 0.5, sensor: {ir_filter: true, noise_sigma: 2.0, blur_sigma: 0.7}}
+    perception: {type: gamallo_lights}
+    localization: )" + localization + R"(
+    controller: {type: scripted, commands: [{t: 0}]}
+)" + extra;
+}
+
+TEST(GamalloStages, BadParametersNameTheKey) {
+  const std::string beacons = "beacons: " + Source("worlds/museum_domus_beacons.csv");
+  struct Case {
+    std::string localization, key, rule;
+  };
+  const Case cases[] = {
+      {"{type: gamallo_global}", "beacons", "missing required key"},
+      {"{type: gamallo_global, beacons: nope.csv}", "beacons", "does not exist"},
+      {"{type: gamallo_global, " + beacons + ", threshold_px: -1}", "threshold_px", "must lie in"},
+      {"{type: gamallo_global, " + beacons + ", particles: 2.5}", "particles", "whole number"},
+      {"{type: gamallo_global, " + beacons + ", grid_heading_step_deg: 7}", "type", "divide 360"},
+      {"{type: gamallo_global, " + beacons + ", sigma_px: 2}", "sigma_px", "unknown key"},
+      {"{type: gamallo_mcl, " + beacons + ", outlier_share: 1.5}", "outlier_share", "must lie in"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.localization);
+    try {
+      runner::LoadScenarioFile(omnisim::testing::WriteTempFile("gamallo_bad.yaml", Guide(c.localization)),
+                               FullRegistry());
+      ADD_FAILURE() << "loaded";
+    } catch (const config::InputError& e) {
+      EXPECT_NE(e.key().find(c.key), std::string::npos) << e.what();
+      EXPECT_NE(e.rule().find(c.rule), std::string::npos) << e.what();
+    }
+  }
+  // A broken beacon file names its own line and column.
+  const std::string bad = omnisim::testing::WriteTempFile("bad_beacons.csv", "name,x,y,z\nE1,1,2,3\nE2,1,x,3\n");
+  try {
+    runner::LoadScenarioFile(omnisim::testing::WriteTempFile(
+                                 "gamallo_bad.yaml", Guide("{type: gamallo_global, beacons: " + bad + "}")),
+                             FullRegistry());
+    ADD_FAILURE() << "loaded";
+  } catch (const config::InputError& e) {
+    EXPECT_EQ(e.file(), bad);
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.key(), "y");
+  }
+}
+
+TEST(GamalloEstimator, ScoresEachImageAtItsStampAndCarriesTheFixByOdometry) {
+  const runner::Registry registry = FullRegistry();
+  config::MapReader reader = config::MapReader::FromString(
+      "{beacons: " + Source("worlds/museum_domus_beacons.csv") + ", seed_detections: 5, refine: true}",
+      "params.yaml");
+  runner::StageSetup setup;
+  setup.scenario_file = Source("scenarios/x.yaml");
+  setup.world_file = Source("worlds/museum_domus.yaml");
+  const auto make = registry.FindEstimator("gamallo_mcl")->factory(reader, setup);
+  runner::RobotContext context;
+  context.robot = "guide";
+  runner::CameraInfo camera;
+  camera.name = "ceiling";
+  camera.model = std::make_shared<const optics::Camera>(config::LoadCameraFile(Source("cameras/gamallo_fisheye.yaml")));
+  camera.robot_T_sensor.translation() = Eigen::Vector3d(0, 0, 1.8);
+  context.cameras.push_back(camera);
+  const auto estimator = make(context);
+
+  localization::CeilingCameraSetup ceiling;
+  ceiling.camera = camera.model;
+  ceiling.robot_T_sensor = camera.robot_T_sensor;
+  ceiling.max_zenith = 70.0 * M_PI / 180.0;
+  const localization::BeaconMap map = localization::ReadBeaconCsv(Source("worlds/museum_domus_beacons.csv"));
+  for (int k = 0; k < 3; ++k) {
+    const localization::Pose2 truth{3.0 + 0.4 * k, -6.0, 0.2};
+    runner::EstimatorInput in;
+    in.t = k + 0.1;
+    in.odometry.stamp = in.t;
+    in.odometry.odom_T_robot = sim::Pose2{0.4 * k + 0.05, 0.0, 0.0};  // 5 cm beyond the frame
+    runner::PerceptionOutput frame;
+    frame.stamp = k;
+    GamalloLights lights;
+    for (const auto& px : localization::MapThroughModel(map, ceiling, truth)) {
+      if (px) lights.pixels.push_back(*px);
+    }
+    frame.observations = lights;
+    // The odometry at the frame's stamp (a tick before the result arrives).
+    runner::EstimatorInput at_frame;
+    at_frame.t = k;
+    at_frame.odometry.odom_T_robot = sim::Pose2{0.4 * k, 0.0, 0.0};
+    estimator->Update(at_frame);
+    in.perceptions.push_back(frame);
+    const runner::Estimate e = estimator->Update(in);
+    ASSERT_EQ(e.scored.size(), 2u);
+    for (const runner::ScoredEstimate& s : e.scored) {
+      EXPECT_TRUE(s.name == "gamallo.global" || s.name == "gamallo.mcl") << s.name;
+      EXPECT_DOUBLE_EQ(s.stamp, frame.stamp);
+      ASSERT_TRUE(s.world_T_robot.has_value());
+      EXPECT_NEAR(s.world_T_robot->x, truth.x, 0.02);
+      EXPECT_NEAR(s.world_T_robot->y, truth.y, 0.02);
+    }
+    // The controller's estimate: the fix carried 5 cm on by the odometry since its frame.
+    ASSERT_TRUE(e.valid);
+    EXPECT_NEAR(e.world_T_robot.x, truth.x + 0.05 * std::cos(0.2), 0.02);
+  }
+  runner::MetricValues metrics;
+  estimator->AddMetrics(&metrics);
+  EXPECT_EQ(metrics.at("gamallo.global.images"), 3.0);
+  EXPECT_EQ(metrics.at("gamallo.global.symmetric_share"), 0.0);
+  EXPECT_GT(metrics.at("gamallo.global.time_ms.mean"), 0.0);
+}
+
+// --- Short rendered runs (the CI subset of the shipped scenarios) ------------------------------
+
+TEST(GamalloRendered, TheShippedPathShortened) {
+  // gamallo_domus_path for its first 10 s: 10 IR images with noise and swing, both estimators.
+  runner::Scenario s = runner::LoadScenarioFile(Source("scenarios/gamallo_domus_path.yaml"), FullRegistry());
+  runner::SetDuration(&s, 10.0, "test");
+  s.expect.clear();
+  const runner::RunResult r = runner::RunScenario(s);
+  const auto& m = r.metrics;
+  EXPECT_EQ(m.at("gamallo.global.count"), 10.0);
+  EXPECT_EQ(m.at("gamallo.mcl.count"), 10.0);
+  EXPECT_GE(m.at("gamallo.vision.lights.mean"), 8.0);
+  EXPECT_LT(m.at("gamallo.global.position_error_m.mean"), 0.10);
+  EXPECT_LT(m.at("gamallo.global.position_error_m.max"), 0.5);
+  EXPECT_LT(m.at("gamallo.global.heading_error_deg.mean"), 1.0);
+  EXPECT_LT(m.at("gamallo.mcl.position_error_m.max"), 0.3);
+  // The paper's search as published is coarser.
+  EXPECT_GT(m.at("gamallo.paper.position_error_m.mean"), m.at("gamallo.global.position_error_m.mean"));
+}
+
+TEST(GamalloRendered, TheShippedSweepsFirstPoses) {
+  runner::Scenario s = runner::LoadScenarioFile(Source("scenarios/gamallo_domus_sweep.yaml"), FullRegistry());
+  runner::SetDuration(&s, 20.0, "test");  // the first 20 of the 500 poses
+  s.expect.clear();
+  const runner::RunResult r = runner::RunScenario(s);
+  EXPECT_EQ(r.metrics.at("gamallo.global.count"), 20.0);
+  EXPECT_LT(r.metrics.at("gamallo.global.position_error_m.max"), 0.5);
+}
+
+}  // namespace
+}  // namespace omnisim::pipelines
