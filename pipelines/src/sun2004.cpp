@@ -206,6 +206,7 @@ struct LocalizationConfig {
   Use use = Use::kFused;
   bool known_start = false;
   bool forced_cases = false;
+  double ball_radius = 0.11;  // m, the world's ball
 };
 
 // The odometry of the last couple of seconds, to read it at a frame's stamp.
@@ -242,7 +243,8 @@ const char* const kCaseNames[] = {"none", "I", "II", "III", "IV"};
 class Sun2004Estimator : public runner::Estimator {
  public:
   Sun2004Estimator(const LocalizationConfig& c, const RobotContext& robot)
-      : use_(c.use), forced_cases_(c.forced_cases), paper_(c.map, FrameOptions(false)),
+      : use_(c.use), forced_cases_(c.forced_cases), ball_radius_(c.ball_radius),
+        paper_(c.map, FrameOptions(false)),
         frame_(c.map, FrameOptions(true)), filter_(c.map) {
     if (c.known_start) {
       localization::Mat3 cov = localization::Mat3::Zero();
@@ -295,7 +297,6 @@ class Sun2004Estimator : public runner::Estimator {
       if (chosen) {
         fix_ = *chosen;
         fix_odometry_ = odo.odom_T_robot;
-        fix_stamp_ = p.stamp;
       }
     }
     e.stamp = in.t;
@@ -305,9 +306,9 @@ class Sun2004Estimator : public runner::Estimator {
           *fix_ * localization::Between(fix_odometry_, ToLoc(in.odometry.odom_T_robot));
       e.valid = true;
       e.world_T_robot = ToSim(now);
-      e.stamp = in.t;
       if (const auto b = ball_.Predict(in.t)) {
-        e.world_p_ball = Eigen::Vector3d(b->position.x(), b->position.y(), 0.0);
+        // On the floor: its centre one radius up.
+        e.world_p_ball = Eigen::Vector3d(b->position.x(), b->position.y(), ball_radius_);
         e.world_v_ball = Eigen::Vector3d(b->velocity.x(), b->velocity.y(), 0.0);
       }
     }
@@ -361,6 +362,7 @@ class Sun2004Estimator : public runner::Estimator {
 
   Use use_;
   bool forced_cases_;
+  double ball_radius_;
   localization::FrameLocalizer paper_;  // the paper's closed forms
   localization::FrameLocalizer frame_;  // the same cases refined by least squares
   localization::PoseFilter filter_;
@@ -368,7 +370,6 @@ class Sun2004Estimator : public runner::Estimator {
   OdometryHistory odometry_;
   std::optional<localization::Pose2> fix_;
   localization::Pose2 fix_odometry_;
-  double fix_stamp_ = 0.0;
   int frames_ = 0;
   int case_counts_[5] = {0, 0, 0, 0, 0};
   int paper_case_counts_[5] = {0, 0, 0, 0, 0};
@@ -378,6 +379,7 @@ class Sun2004Estimator : public runner::Estimator {
 Maker<runner::Estimator> LocalizationFactory(config::MapReader& p, const StageSetup& setup) {
   LocalizationConfig c;
   c.map = vision::ReadFieldMap(setup.world_file);
+  c.ball_radius = setup.ball_radius;
   const std::string use = p.OptionalString("use").value_or("fused");
   if (use == "fused") {
     c.use = Use::kFused;

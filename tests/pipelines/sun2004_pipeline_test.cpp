@@ -291,8 +291,15 @@ robots:)" + Jiaolong("    start: {position: [-1.5, 0.5], yaw_deg: 0}", "{type: s
   EXPECT_LT(m.at("sun2004.case_I.position_error_m.mean"), 0.10);
   EXPECT_LT(m.at("sun2004.case_I.heading_error_deg.mean"), 1.0);
   EXPECT_LT(m.at("sun2004.fused.position_error_m.mean"), 0.10);
-  // The ball 1 m away: within 0.2 m.
+  // The ball 1 m away: within 0.2 m; the controller's estimate puts its centre one radius up.
   EXPECT_LT(m.at("sun2004.ball.position_error_m.mean"), 0.2);
+  int ball_z = 0;
+  for (const runner::EstimateRow& row : r.estimates) {
+    if (runner::kEstimateQuantities[static_cast<std::size_t>(row.quantity)] != "ball_z") continue;
+    EXPECT_DOUBLE_EQ(row.estimate, 0.11);
+    ++ball_z;
+  }
+  EXPECT_GT(ball_z, 100);
   EXPECT_GT(m.at("timing.vision_ms.mean"), 0.0);
 }
 
