@@ -4,7 +4,8 @@
 # the floor less 0.35 m, minus the columns, walls and exhibits grown by 0.35 m), the mezzanine
 # included, headings uniform; the list below was made by
 #   build/omnisim-gamallo-figures --sample-poses 500 --world worlds/museum_domus.yaml --seed 1
-# (the scenario format's `random:` placements have no obstacle rule). docs/results/gamallo.md
+# (exactly the free space the localization searches; `random: {..., clearance: 0.35}` draws
+# poses off the obstacles too, from another stream, so it would give other poses). docs/results/gamallo.md
 # has the error distribution and the failure share (error above 1 m).
 name: gamallo_domus_sweep
 description: Gamallo et al.'s global localization from 500 random poses in the Domus hall's free space

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <set>
 #include <variant>
 
@@ -428,6 +429,31 @@ void ReadRender(MapReader& root, Scenario* s) {
   r.Finish();
 }
 
+// Horizontal distance (m) from `p` to an obstacle collider's footprint, for a body `height`
+// tall standing on the floor; +inf for a collider the body passes under or over, and for ground.
+double ObstacleDistance(const sim::StaticCollider& c, const sim::Vec2& p, double height) {
+  constexpr double kFar = std::numeric_limits<double>::infinity();
+  if (c.role != sim::ColliderRole::kObstacle) return kFar;
+  const Eigen::Vector3d centre = c.world_T_body.translation();
+  const auto overlaps = [&](double half_z) { return centre.z() - half_z < height && centre.z() + half_z > 0.0; };
+  if (const auto* box = std::get_if<sim::BoxShape>(&c.shape)) {
+    if (!overlaps(0.5 * box->size.z())) return kFar;
+    const Eigen::Vector3d local = c.world_T_body.inverse() * Eigen::Vector3d(p.x(), p.y(), centre.z());
+    const double dx = std::max(0.0, std::abs(local.x()) - 0.5 * box->size.x());
+    const double dy = std::max(0.0, std::abs(local.y()) - 0.5 * box->size.y());
+    return std::hypot(dx, dy);
+  }
+  if (const auto* cylinder = std::get_if<sim::CylinderShape>(&c.shape)) {
+    if (!overlaps(0.5 * cylinder->height)) return kFar;
+    return std::max(0.0, (p - centre.head<2>()).norm() - cylinder->radius);
+  }
+  if (const auto* sphere = std::get_if<sim::SphereShape>(&c.shape)) {
+    if (!overlaps(sphere->radius)) return kFar;
+    return std::max(0.0, (p - centre.head<2>()).norm() - sphere->radius);
+  }
+  return kFar;
+}
+
 // `placements: {every_s: T, poses: [...] | grid: {...} | random: {...}}` (docs/scenarios.md).
 void ReadPlacements(MapReader& r, const Scenario& s, std::size_t robot_index, ScenarioRobot* robot) {
   MapReader p = r.Map("placements");
@@ -474,18 +500,51 @@ void ReadPlacements(MapReader& r, const Scenario& s, std::size_t robot_index, Sc
     MapReader q = p.Map("random");
     const int count = q.Integer("count");
     const std::vector<double> lo = q.NumberList("min", 2), hi = q.NumberList("max", 2);
+    const std::optional<double> clearance = q.OptionalNumber("clearance");
+    if (clearance && !(*clearance >= 0.0 && *clearance <= 10.0)) {
+      throw q.Error("clearance", "must lie in [0, 10] m, but it is " + Fmt(*clearance));
+    }
     q.Finish();
     if (count < 1 || count > 1000000) {
       throw p.Error("random", "count must lie in [1, 1000000], but it is " + std::to_string(count));
     }
     if (!(lo[0] <= hi[0] && lo[1] <= hi[1])) throw p.Error("random", "min must not exceed max");
+    // With a clearance: poses whose body (its circumscribed circle) comes closer than that to
+    // an obstacle of the world are drawn again.
+    std::vector<sim::StaticCollider> obstacles;
+    double reach = 0.0, height = 0.0;
+    if (clearance) {
+      obstacles = PhysicsWorld(s.world).colliders;
+      const sim::RobotSpec spec = RobotSpecOf(robot->name, robot->body, sim::Pose2{}, s.ball.radius);
+      if (const auto* circle = std::get_if<sim::CircleFootprint>(&spec.footprint)) {
+        reach = circle->radius;
+      } else {
+        const auto& rectangle = std::get<sim::RectangleFootprint>(spec.footprint);
+        reach = 0.5 * std::hypot(rectangle.length, rectangle.width);
+      }
+      reach += *clearance;
+      height = spec.height;
+    }
+    const auto free = [&](double x, double y) {
+      for (const sim::StaticCollider& c : obstacles) {
+        if (ObstacleDistance(c, sim::Vec2(x, y), height) < reach) return false;
+      }
+      return true;
+    };
     // Its own stream of the scenario seed: the same seed, the same poses.
     sim::Rng rng(sim::DeriveSeed(s.seed, (1u << 24) + robot_index));
-    for (int k = 0; k < count; ++k) {
+    const long long max_draws = 1000LL * count;
+    long long draws = 0;
+    while (static_cast<int>(out.size()) < count) {
+      if (++draws > max_draws) {
+        throw q.Error("clearance", "only " + std::to_string(out.size()) + " of " + std::to_string(count) +
+                                       " poses in 1000 draws each keep " + Fmt(*clearance) +
+                                       " m from the world's obstacles: widen the area or lower it");
+      }
       const double x = lo[0] + (hi[0] - lo[0]) * rng.Uniform01();
       const double y = lo[1] + (hi[1] - lo[1]) * rng.Uniform01();
       const double yaw = sim::WrapAngle(2.0 * kPi * rng.Uniform01() - kPi);
-      out.push_back(sim::Pose2{x, y, yaw});
+      if (free(x, y)) out.push_back(sim::Pose2{x, y, yaw});
     }
   }
   p.Finish();

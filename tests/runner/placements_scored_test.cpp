@@ -86,6 +86,51 @@ robots:
   EXPECT_GT(spread, 10.0);  // another seed, other poses
 }
 
+// The largest distance the physics moved the robot from its placement, over the second half of
+// each dwell: a pose overlapping an obstacle is pushed out of it.
+double LargestPush(const Scenario& s, const RunResult& r) {
+  const double every = s.robots[0].placement_period;
+  double worst = 0.0;
+  for (const TruthRow& row : r.truth) {
+    if (row.entity != 0) continue;
+    const double k = std::floor(row.t / every + 1e-9);
+    if (row.t - k * every < 0.5 * every - 1e-9 || k >= static_cast<double>(s.robots[0].placements.size())) continue;
+    const sim::Pose2& p = s.robots[0].placements[static_cast<std::size_t>(k)];
+    worst = std::max(worst, std::hypot(row.x - p.x, row.y - p.y));
+  }
+  return worst;
+}
+
+TEST(Placements, RandomPosesWithAClearanceKeepOffTheObstacles) {
+  // 300 poses over the whole museum hall (walls, columns, exhibits), each held 0.05 s.
+  const auto load = [](const std::string& clearance) {
+    return testing::LoadText(R"(
+world: museum_domus
+duration: 15.1
+seed: 4
+robots:
+  - name: guide
+    kind: guide
+    placements: {every_s: 0.05, random: {count: 300, min: [-8.9, -13.4], max: [30.4, 5.9])" + clearance + R"(}}
+    controller: {type: scripted, commands: [{t: 0}]}
+)",
+                             "random_clearance");
+  };
+  const Scenario without = load(""), with = load(", clearance: 0.05");
+  // Without the rule some poses overlap an obstacle and the physics pushes the robot out;
+  // with it, every pose is kept as drawn.
+  EXPECT_GT(LargestPush(without, RunScenario(without, {})), 0.01);
+  EXPECT_LT(LargestPush(with, RunScenario(with, {})), 1e-6);
+  // A clearance no pose can keep is an error, not a shorter list.
+  try {
+    load(", clearance: 9");
+    ADD_FAILURE() << "loaded";
+  } catch (const config::InputError& e) {
+    EXPECT_EQ(e.key(), "robots[0].placements.random.clearance") << e.what();
+    EXPECT_NE(e.rule().find("keep 9 m from the world's obstacles"), std::string::npos) << e.what();
+  }
+}
+
 // Test-only estimator: on every perception output, the true pose at the output's stamp (from
 // the TruthLog) as "probe.exact", the same moved by (0.3, 0.4) m and turned by 2 degrees as
 // "probe.offset", and a ball 0.5 m from the true ball as "probe.ball".
