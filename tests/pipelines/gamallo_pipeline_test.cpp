@@ -14,6 +14,7 @@
 #include "omnisim/localization/gamallo_map.h"
 #include "omnisim/pipelines/gamallo.h"
 #include "omnisim/pipelines/pipelines.h"
+#include "pipeline_test_util.h"
 #include "omnisim/runner/run.h"
 #include "omnisim/runner/scenario.h"
 #include "omnisim/scene/world_file.h"
@@ -21,13 +22,8 @@
 namespace omnisim::pipelines {
 namespace {
 
-std::string Source(const std::string& path) { return std::string(OMNISIM_SOURCE_DIR) + "/" + path; }
-
-runner::Registry FullRegistry() {
-  runner::Registry registry = runner::Registry::WithBuiltins();
-  AddPipelines(&registry);
-  return registry;
-}
+using testing::FullRegistry;
+using testing::Source;
 
 TEST(GamalloStages, FreeSpaceOfTheDomusHall) {
   const localization::FreeSpace area =
@@ -170,9 +166,7 @@ TEST(GamalloEstimator, ScoresEachImageAtItsStampAndCarriesTheFixByOdometry) {
 
 TEST(GamalloRendered, TheShippedPathShortened) {
   // gamallo_domus_path for its first 10 s: 10 IR images with noise and swing, both estimators.
-  runner::Scenario s = runner::LoadScenarioFile(Source("scenarios/gamallo_domus_path.yaml"), FullRegistry());
-  runner::SetDuration(&s, 10.0, "test");
-  s.expect.clear();
+  const runner::Scenario s = testing::ShippedShortened("gamallo_domus_path", 10.0);
   const runner::RunResult r = runner::RunScenario(s);
   const auto& m = r.metrics;
   EXPECT_EQ(m.at("gamallo.global.count"), 10.0);
@@ -187,9 +181,7 @@ TEST(GamalloRendered, TheShippedPathShortened) {
 }
 
 TEST(GamalloRendered, TheShippedSweepsFirstPoses) {
-  runner::Scenario s = runner::LoadScenarioFile(Source("scenarios/gamallo_domus_sweep.yaml"), FullRegistry());
-  runner::SetDuration(&s, 20.0, "test");  // the first 20 of the 500 poses
-  s.expect.clear();
+  const runner::Scenario s = testing::ShippedShortened("gamallo_domus_sweep", 20.0);  // 20 of the 500 poses
   const runner::RunResult r = runner::RunScenario(s);
   EXPECT_EQ(r.metrics.at("gamallo.global.count"), 20.0);
   EXPECT_LT(r.metrics.at("gamallo.global.position_error_m.max"), 0.5);

@@ -13,6 +13,7 @@
 #include "cli_runner.h"
 #include "omnisim/config/input_error.h"
 #include "omnisim/pipelines/pipelines.h"
+#include "pipeline_test_util.h"
 #include "omnisim/pipelines/sun2004.h"
 #include "omnisim/runner/run.h"
 #include "omnisim/runner/scenario.h"
@@ -25,13 +26,8 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kPi = 3.14159265358979323846;
 
-runner::Registry FullRegistry() {
-  runner::Registry registry = runner::Registry::WithBuiltins();
-  AddPipelines(&registry);
-  return registry;
-}
-
-std::string Source(const std::string& path) { return std::string(OMNISIM_SOURCE_DIR) + "/" + path; }
+using testing::FullRegistry;
+using testing::Source;
 
 runner::Scenario Load(const std::string& text, const std::string& name) {
   return runner::LoadScenarioFile(omnisim::testing::WriteTempFile(name + ".yaml", text), FullRegistry());
@@ -332,10 +328,7 @@ robots:)" + Jiaolong(R"(    placements:
 
 TEST(Sun2004Rendered, TheShippedClosedLoopCourseShortened) {
   // sun2004_closed_loop for its first 12 s: the first fixes, the first two legs.
-  runner::Scenario s = runner::LoadScenarioFile(Source("scenarios/sun2004_closed_loop.yaml"), FullRegistry());
-  runner::SetDuration(&s, 12.0, "test");
-  s.expect.clear();
-  const runner::RunResult r = runner::RunScenario(s);
+  const runner::RunResult r = runner::RunScenario(testing::ShippedShortened("sun2004_closed_loop", 12.0));
   const auto& m = r.metrics;
   EXPECT_GE(m.at("control.waypoints_reached"), 2.0);
   EXPECT_LT(m.at("sun2004.fused.position_error_m.mean"), 0.10);
