@@ -1,6 +1,18 @@
 # build/omnisim-bench: Google Benchmark programs (docs/physics.md quotes the numbers).
+add_library(bench_scene STATIC bench_scene.cpp)
+target_link_libraries(bench_scene PUBLIC render scene config)
+target_compile_definitions(bench_scene PRIVATE OMNISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+omnisim_warnings(bench_scene)
+
 add_executable(omnisim-bench physics_bench.cpp render_bench.cpp runner_bench.cpp)
-target_link_libraries(omnisim-bench PRIVATE sim render scene config runner benchmark::benchmark)
+target_link_libraries(omnisim-bench PRIVATE bench_scene sim render scene config runner benchmark::benchmark)
 target_compile_definitions(omnisim-bench PRIVATE OMNISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(omnisim-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 omnisim_warnings(omnisim-bench)
+
+# build/omnisim-render-frames: a fixed number of benchmark frames, for instruction counts under
+# callgrind (docs/benchmarks.md).
+add_executable(omnisim-render-frames render_frames.cpp)
+target_link_libraries(omnisim-render-frames PRIVATE bench_scene render opencv_imgcodecs)
+set_target_properties(omnisim-render-frames PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+omnisim_warnings(omnisim-render-frames)

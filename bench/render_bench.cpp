@@ -11,14 +11,15 @@
 
 #include <benchmark/benchmark.h>
 
-#include "omnisim/config/camera_file.h"
+#include "bench_scene.h"
 #include "omnisim/render/renderer.h"
-#include "omnisim/scene/pose.h"
-#include "omnisim/scene/scene_file.h"
 
 namespace {
 
 using namespace omnisim;
+using bench::BenchScene;
+using bench::Model;
+using bench::MovedBodies;
 
 // CPU seconds of every thread of the process (llvmpipe rasterises on worker threads).
 double ProcessCpuSeconds() {
@@ -26,92 +27,6 @@ double ProcessCpuSeconds() {
   getrusage(RUSAGE_SELF, &usage);
   return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
          1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
-
-std::string Source(const std::string& path) { return std::string(OMNISIM_SOURCE_DIR) + "/" + path; }
-
-optics::Camera Scaled(const optics::Camera& camera, double factor) {
-  // The same optics on a sensor with `factor` times the pixels per axis.
-  const auto scale_image = [factor](optics::ImageSize s) {
-    return optics::ImageSize{static_cast<int>(std::lround(s.width * factor)),
-                             static_cast<int>(std::lround(s.height * factor))};
-  };
-  const auto scale_pinhole = [factor](optics::Pinhole k) {
-    return optics::Pinhole{k.fx * factor, k.fy * factor, (k.cx + 0.5) * factor - 0.5,
-                           (k.cy + 0.5) * factor - 0.5};
-  };
-  if (const auto* h = std::get_if<optics::HyperbolicCamera>(&camera.model())) {
-    auto p = h->params();
-    p.image = scale_image(p.image);
-    p.pinhole = scale_pinhole(p.pinhole);
-    return optics::Camera(optics::HyperbolicCamera(p));
-  }
-  if (const auto* c = std::get_if<optics::ConicalCamera>(&camera.model())) {
-    auto p = c->params();
-    p.image = scale_image(p.image);
-    p.pinhole = scale_pinhole(p.pinhole);
-    return optics::Camera(optics::ConicalCamera(p));
-  }
-  if (const auto* f = std::get_if<optics::FisheyeCamera>(&camera.model())) {
-    auto p = f->params();
-    p.image = scale_image(p.image);
-    p.a *= factor;
-    p.c *= factor;
-    p.u0 = (p.u0 + 0.5) * factor - 0.5;
-    p.v0 = (p.v0 + 0.5) * factor - 0.5;
-    return optics::Camera(optics::FisheyeCamera(p));
-  }
-  const auto& k = std::get<optics::PerspectiveCamera>(camera.model());
-  auto p = k.params();
-  p.image = scale_image(p.image);
-  p.pinhole = scale_pinhole(p.pinhole);
-  return optics::Camera(optics::PerspectiveCamera(p));
-}
-
-enum Model { kHyperbolic, kFisheye, kConical, kPerspective };
-
-// The benchmark scene with one camera of `model` at `width` pixels across, on robot cyan_4
-// (near the centre circle, facing the magenta half): the omni cameras on its mast, the fisheye
-// looking straight down from the same place, the perspective camera looking forward.
-scene::Scene BenchScene(Model model, int width) {
-  scene::Scene scene = scene::LoadSceneFile(Source("scenes/msl_8robots.yaml"));
-  optics::Camera camera = config::LoadCameraFile(Source("cameras/default_hyperbolic.yaml"));
-  Eigen::Isometry3d body_T_sensor = scene::PoseFromRpyDeg({0, 0, 0.7082}, {0, 0, 0});
-  switch (model) {
-    case kHyperbolic:
-      break;
-    case kFisheye:
-      camera = config::LoadCameraFile(Source("cameras/gamallo_fisheye.yaml"));
-      body_T_sensor = scene::PoseFromRpyDeg({0, 0, 0.75}, {180, 0, 0});
-      break;
-    case kConical:
-      camera = config::LoadCameraFile(Source("cameras/sun2004_conical.yaml"));
-      body_T_sensor = scene::PoseFromRpyDeg({0, 0, 0.7082}, {0, 0, 0});
-      break;
-    case kPerspective:
-      camera = config::LoadCameraFile(Source("cameras/stuttgart_front.yaml"));
-      body_T_sensor = scene::PoseFromRpyDeg({0.2, 0, 0.45}, {-90, 0, -90});
-      break;
-  }
-  camera = Scaled(camera, double(width) / camera.image().width);
-  scene::SceneCamera c{"bench", "", camera, {}, "cyan_4", body_T_sensor};
-  scene.cameras = {c};
-  return scene;
-}
-
-// The bodies move every frame, as in the closed loop: the robots drive slowly and the ball
-// rolls.
-std::vector<Eigen::Isometry3d> MovedBodies(const scene::Scene& scene, std::int64_t frame) {
-  std::vector<Eigen::Isometry3d> poses;
-  const double t = 0.033 * static_cast<double>(frame % 300);
-  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
-    Eigen::Isometry3d pose = scene.bodies[b].world_T_body;
-    pose.translation().x() += 0.2 * std::sin(0.5 * t + double(b));
-    pose.translation().y() += 0.2 * std::cos(0.4 * t + double(b));
-    pose.rotate(Eigen::AngleAxisd(0.1 * t, Eigen::Vector3d::UnitZ()));
-    poses.push_back(pose);
-  }
-  return poses;
 }
 
 void RenderFrames(benchmark::State& state, Model model, int width, bool ground_truth,
@@ -154,10 +69,10 @@ void Register() {
   const struct {
     const char* name;
     Model model;
-  } models[] = {{"hyperbolic", kHyperbolic},
-                {"fisheye", kFisheye},
-                {"conical", kConical},
-                {"perspective", kPerspective}};
+  } models[] = {{"hyperbolic", bench::kHyperbolic},
+                {"fisheye", bench::kFisheye},
+                {"conical", bench::kConical},
+                {"perspective", bench::kPerspective}};
   const auto add = [](const std::string& name, Model model, int width, bool ground_truth,
                       bool profile, int supersampling) {
     benchmark::RegisterBenchmark(name.c_str(), RenderFrames, model, width, ground_truth, profile,

@@ -1,0 +1,167 @@
+// build/omnisim-render-frames: renders a fixed number of frames of the renderer benchmarks' scene
+// (bench_scene.h) and prints their wall times. Its work does not depend on the machine's load,
+// so that under callgrind the instructions of its frames (all threads; the set-up is left out
+// where valgrind's header was found at build time) measure the renderer's cost in a way that
+// other programs on the machine do not move (docs/benchmarks.md, "Instructions per frame").
+//
+//   omnisim-render-frames --camera hyperbolic|fisheye|conical|perspective [--width 640]
+//                         [--frames 100] [--supersampling 2] [--ground-truth] [--profile]
+//                         [--image last.png]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#define OMNISIM_CALLGRIND 1
+#endif
+
+#include "bench_scene.h"
+#include "omnisim/render/renderer.h"
+
+namespace {
+
+using namespace omnisim;
+
+struct Options {
+  bench::Model model = bench::kHyperbolic;
+  int width = 640;
+  int frames = 100;
+  int supersampling = 2;
+  bool ground_truth = false;
+  bool profile = false;
+  std::string image;
+};
+
+[[noreturn]] void Usage(const std::string& error) {
+  std::fprintf(stderr,
+               "omnisim-render-frames: %s\n"
+               "usage: omnisim-render-frames --camera hyperbolic|fisheye|conical|perspective "
+               "[--width W] [--frames N] [--supersampling S] [--ground-truth] [--profile] "
+               "[--image FILE.png]\n",
+               error.c_str());
+  std::exit(2);
+}
+
+int IntValue(const std::string& flag, const std::string& text, int lo, int hi) {
+  std::size_t used = 0;
+  int value = 0;
+  try {
+    value = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || value < lo || value > hi) {
+    Usage(flag + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+          "], got '" + text + "'");
+  }
+  return value;
+}
+
+Options Parse(int argc, char** argv) {
+  Options o;
+  bool camera = false;
+  const std::map<std::string, bench::Model> models = {{"hyperbolic", bench::kHyperbolic},
+                                                      {"fisheye", bench::kFisheye},
+                                                      {"conical", bench::kConical},
+                                                      {"perspective", bench::kPerspective}};
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= argc) Usage(flag + " needs a value");
+      return argv[++i];
+    };
+    if (flag == "--camera") {
+      const std::string name = value();
+      const auto it = models.find(name);
+      if (it == models.end()) Usage("--camera: unknown model '" + name + "'");
+      o.model = it->second;
+      camera = true;
+    } else if (flag == "--width") {
+      o.width = IntValue(flag, value(), 16, 4096);
+    } else if (flag == "--frames") {
+      o.frames = IntValue(flag, value(), 0, 1000000);
+    } else if (flag == "--supersampling") {
+      o.supersampling = IntValue(flag, value(), 1, 4);
+    } else if (flag == "--ground-truth") {
+      o.ground_truth = true;
+    } else if (flag == "--profile") {
+      o.profile = true;
+    } else if (flag == "--image") {
+      o.image = value();
+    } else {
+      Usage("unknown argument '" + flag + "'");
+    }
+  }
+  if (!camera) Usage("--camera is required");
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = Parse(argc, argv);
+  try {
+    const scene::Scene scene = bench::BenchScene(o.model, o.width);
+    render::RenderOptions options;
+    options.supersampling = o.supersampling;
+    options.profile = o.profile;
+    render::Renderer renderer(scene, options);
+    render::OutputSelection selection;
+    selection.ids = selection.distance = o.ground_truth;
+    render::RenderOutputs out;
+    renderer.Render(0, {}, &out, selection);  // set-up: the camera's ray table, the programs
+    for (int frame = 0; frame < 5; ++frame) {   // warm-up: every program the motion needs
+      renderer.Render(0, bench::MovedBodies(scene, frame), &out, selection);
+    }
+    using Clock = std::chrono::steady_clock;
+    std::vector<double> ms;
+    double prepare = 0, rasterise = 0, map = 0, readback = 0;
+#ifdef OMNISIM_CALLGRIND
+    CALLGRIND_ZERO_STATS;  // under callgrind: count the frames only, not the set-up
+#endif
+    for (int frame = 0; frame < o.frames; ++frame) {
+      const auto t0 = Clock::now();
+      renderer.Render(0, bench::MovedBodies(scene, frame), &out, selection,
+                      static_cast<std::uint64_t>(frame));
+      ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      const render::RenderTimings& t = renderer.last_timings();
+      prepare += t.prepare;
+      rasterise += t.rasterise;
+      map += t.map;
+      readback += t.readback;
+    }
+#ifdef OMNISIM_CALLGRIND
+    CALLGRIND_DUMP_STATS_AT("frames");
+#endif
+    if (!o.image.empty() && !cv::imwrite(o.image, out.colour)) {
+      std::fprintf(stderr, "omnisim-render-frames: cannot write %s\n", o.image.c_str());
+      return 1;
+    }
+    std::printf("frames %d, %dx%d, supersampling %d%s\n", o.frames, out.colour.cols,
+                out.colour.rows, o.supersampling, o.ground_truth ? ", ground truth" : "");
+    if (!ms.empty()) {
+      double sum = 0;
+      for (const double v : ms) sum += v;
+      std::sort(ms.begin(), ms.end());
+      const double n = static_cast<double>(ms.size());
+      std::printf("wall ms per frame: mean %.3f, median %.3f, min %.3f\n", sum / n,
+                  ms[ms.size() / 2], ms.front());
+      if (o.profile) {
+        std::printf("stages ms: prepare %.3f, raster %.3f, map %.3f, readback %.3f\n",
+                    prepare / n, rasterise / n, map / n, readback / n);
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "omnisim-render-frames: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
