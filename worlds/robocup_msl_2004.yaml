@@ -23,7 +23,13 @@ illumination:
 
 objects:
   # --- Surroundings: a hall floor 2 mm below the carpet, walls and a ceiling -------------------
-  - box: {name: floor, position: [0, 0, -0.052], size: [20.4, 16.4, 0.1], colour: hall_floor, variation: 0.05}
+  # The hall floor (20.4 x 16.4 m) is a frame around the 12 x 8 m carpet, not a slab under it:
+  # a slab would be hidden by the carpet everywhere on the field, and the renderer would still
+  # rasterise it for every camera (docs/rendering.md).
+  - box: {name: floor, position: [0, 6.1, -0.052], size: [20.4, 4.2, 0.1], colour: hall_floor, variation: 0.05}
+  - box: {name: floor, position: [0, -6.1, -0.052], size: [20.4, 4.2, 0.1], colour: hall_floor, variation: 0.05}
+  - box: {name: floor, position: [8.1, 0, -0.052], size: [4.2, 8.0, 0.1], colour: hall_floor, variation: 0.05}
+  - box: {name: floor, position: [-8.1, 0, -0.052], size: [4.2, 8.0, 0.1], colour: hall_floor, variation: 0.05}
   - box: {name: wall, position: [10.1, 0, 1.5], size: [0.2, 16.4, 3.0], colour: hall_wall, variation: 0.04}
   - box: {name: wall, position: [-10.1, 0, 1.5], size: [0.2, 16.4, 3.0], colour: hall_wall, variation: 0.04}
   - box: {name: wall, position: [0, 8.1, 1.5], size: [20.4, 0.2, 3.0], colour: hall_wall, variation: 0.04}

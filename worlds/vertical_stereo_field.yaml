@@ -18,7 +18,12 @@ illumination:
     - {direction: [0.2, -0.3, -1.0], intensity: 0.60}
 
 objects:
-  - box: {name: floor, position: [0, 0, -0.052], size: [10.4, 7.4, 0.1], colour: lab_floor, variation: 0.05}
+  # The lab floor (10.4 x 7.4 m) is a frame around the 5 x 3 m carpet, not a slab under it (see
+  # robocup_msl_2004.yaml).
+  - box: {name: floor, position: [0, 2.6, -0.052], size: [10.4, 2.2, 0.1], colour: lab_floor, variation: 0.05}
+  - box: {name: floor, position: [0, -2.6, -0.052], size: [10.4, 2.2, 0.1], colour: lab_floor, variation: 0.05}
+  - box: {name: floor, position: [3.85, 0, -0.052], size: [2.7, 3.0, 0.1], colour: lab_floor, variation: 0.05}
+  - box: {name: floor, position: [-3.85, 0, -0.052], size: [2.7, 3.0, 0.1], colour: lab_floor, variation: 0.05}
   - box: {name: wall, position: [5.1, 0, 1.25], size: [0.2, 7.4, 2.5], colour: lab_wall}
   - box: {name: wall, position: [-5.1, 0, 1.25], size: [0.2, 7.4, 2.5], colour: lab_wall}
   - box: {name: wall, position: [0, 3.6, 1.25], size: [10.4, 0.2, 2.5], colour: lab_wall}

@@ -101,6 +101,28 @@ TEST(MslWorld, CarpetIsTwelveByEightMetresWithItsTopAtZeroAndVaryingShade) {
   EXPECT_TRUE(AnyContains(world, "wall", {0.0, -8.05, 1.0}));
 }
 
+// The hall floor and the lab floor are frames around their carpets: every point of the room's
+// floor is floor or carpet, and no floor lies under a carpet, where it would be hidden and
+// still rasterised for every camera (docs/scenes.md).
+TEST(ShippedWorlds, FloorsFrameTheCarpetWithoutGapsOrHiddenSlabs) {
+  for (const auto& [name, half] : std::vector<std::pair<std::string, Eigen::Vector2d>>{
+           {"robocup_msl_2004", {10.2, 8.2}}, {"vertical_stereo_field", {5.2, 3.7}}}) {
+    const World world = Load(name);
+    int gaps = 0, hidden = 0;
+    for (double x = -half.x() + 0.05; x < half.x(); x += 0.1) {
+      for (double y = -half.y() + 0.05; y < half.y(); y += 0.1) {
+        const bool carpet = AnyContains(world, "carpet", {x, y, -0.001});
+        const bool floor = AnyContains(world, "floor", {x, y, -0.003});
+        gaps += !carpet && !floor;
+        // Under the field's carpet (the goals' carpet lies on the floor frame).
+        hidden += carpet && floor && std::abs(x) < 5.95;
+      }
+    }
+    EXPECT_EQ(gaps, 0) << name << ": points of the room with neither floor nor carpet";
+    EXPECT_EQ(hidden, 0) << name << ": points with a floor hidden under the carpet";
+  }
+}
+
 TEST(MslWorld, LinesAreFiftyMillimetresWideAtTheRulesPositions) {
   const World world = Load("robocup_msl_2004");
   // Outline: corners at (+-6, +-4), every side covered, and only 25 mm either side of it.
