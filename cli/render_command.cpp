@@ -182,9 +182,11 @@ int RunRender(const Args& args) {
                 std::string(c.camera.model_name()).c_str(), c.camera.image().width,
                 c.camera.image().height, c.file.c_str());
     const auto faces = renderer.face_sizes(camera);
-    std::printf("%s:", faces.size() == 6 ? "cube faces +x -x +y -y +z -z (texels)"
-                                         : "frustum (texels)");
-    for (const auto& [fw, fh] : faces) std::printf(" %dx%d", fw, fh);
+    const auto face_names = renderer.face_names(camera);
+    std::printf("%s (texels):", face_names.size() == 1 ? "environment" : "cube faces");
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      std::printf(" %s %dx%d", face_names[f].c_str(), faces[f].first, faces[f].second);
+    }
     std::printf("\n");
     std::printf("supersampling: %d x %d rays per pixel\n", r.options.supersampling,
                 r.options.supersampling);

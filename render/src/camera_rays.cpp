@@ -10,6 +10,7 @@ namespace {
 // (half a pixel beyond it) and their bilinear footprints; the map pass clamps to the face.
 constexpr int kGuardTexels = 4;
 constexpr int kUseMargin = 2;  // texels around the looked-up ones that the renderer also draws
+constexpr double kClampMargin = 0.01;  // texels: see CameraRays::clamp_to_face
 
 }  // namespace
 
@@ -43,6 +44,119 @@ double Percentile5(std::vector<double>* values) {
   auto nth = values->begin() + static_cast<std::ptrdiff_t>(values->size() / 20);
   std::nth_element(values->begin(), nth, values->end());
   return *nth;
+}
+
+// One pixel's look into a cube face, for choosing the face's bands: its up-tangent b and its
+// reach (tangent units per pixel) along the face's two axes.
+struct BandSample {
+  double b, reach_a, reach_b;
+};
+
+// Texels of a band of tangents [lo, hi] along b (times 2 along a) at its pixels' finest 5 %.
+Eigen::Vector2i BandCore(const RenderOptions& options, std::vector<BandSample>::const_iterator first,
+                         std::vector<BandSample>::const_iterator last, double lo, double hi) {
+  std::vector<double> a, b;
+  for (auto it = first; it != last; ++it) {
+    a.push_back(it->reach_a);
+    b.push_back(it->reach_b);
+  }
+  // ChooseFaceSize sizes the 2 units of tangent of a whole face.
+  const int across = ChooseFaceSize(options, Percentile5(&a));
+  const double per_tangent = ChooseFaceSize(options, Percentile5(&b)) / 2.0;
+  const int up = std::max(8, static_cast<int>(std::ceil((hi - lo) * per_tangent / 8.0)) * 8);
+  return {across, up};
+}
+
+// A cube face's rows as up to options.face_bands bands, each as fine as its own pixels need:
+// a mirror or lens images the elevations of one face at very different densities (the
+// hyperbolic mirror's side faces need four times the texels per degree near the rim that they
+// need 45 degrees below the horizon), and one density for the whole face renders most of it
+// far finer than it is looked at. The split is chosen among boundaries at eighths of the
+// pixels (sorted by b) to minimise the texels rendered (the rows the pixels use, guard bands
+// included, and a tile's worth per band for its draws), and kept only where it saves at least
+// a tenth of them; otherwise the face is one band (the plain cube face).
+std::vector<FaceBand> ChooseBands(int cube_face, std::vector<BandSample>* samples,
+                                  const RenderOptions& options, int guard) {
+  std::sort(samples->begin(), samples->end(),
+            [](const BandSample& x, const BandSample& y) { return x.b < y.b; });
+  const auto whole = [&]() {
+    FaceBand band;
+    band.cube_face = cube_face;
+    std::vector<double> a, b;
+    for (const BandSample& p : *samples) {
+      a.push_back(p.reach_a);
+      b.push_back(p.reach_b);
+    }
+    band.core = {ChooseFaceSize(options, Percentile5(&a)), ChooseFaceSize(options, Percentile5(&b))};
+    return std::vector<FaceBand>{band};
+  };
+  constexpr int kParts = 8;
+  constexpr double kBandOverhead = 64.0 * 64.0;  // texels: one llvmpipe tile
+  const std::size_t n = samples->size();
+  if (options.face_bands <= 1 || options.face_size > 0 || n < 64 * kParts) return whole();
+  // Boundary k (0..kParts) at sample index k n / kParts; the tangent between its neighbours.
+  std::array<std::size_t, kParts + 1> index;
+  std::array<double, kParts + 1> at;
+  for (int k = 0; k <= kParts; ++k) {
+    index[k] = n * static_cast<std::size_t>(k) / kParts;
+    if (k == 0) {
+      at[k] = (*samples)[0].b;
+    } else if (k == kParts) {
+      at[k] = (*samples)[n - 1].b;
+    } else {
+      at[k] = 0.5 * ((*samples)[index[k] - 1].b + (*samples)[index[k]].b);
+    }
+  }
+  // Cost and size of a band over parts [i, j).
+  std::array<std::array<Eigen::Vector2i, kParts + 1>, kParts + 1> core{};
+  std::array<std::array<double, kParts + 1>, kParts + 1> cost{};
+  for (int i = 0; i < kParts; ++i) {
+    for (int j = i + 1; j <= kParts; ++j) {
+      core[i][j] = BandCore(options, samples->begin() + static_cast<std::ptrdiff_t>(index[i]),
+                            samples->begin() + static_cast<std::ptrdiff_t>(index[j]), at[i], at[j]);
+      cost[i][j] = double(core[i][j].x() + 2 * guard) * (core[i][j].y() + 2 * guard) + kBandOverhead;
+    }
+  }
+  // The best split into at most face_bands bands (dynamic programming over the boundaries).
+  const int max_bands = std::min(options.face_bands, kParts);
+  std::vector<std::array<double, kParts + 1>> best(static_cast<std::size_t>(max_bands) + 1);
+  std::vector<std::array<int, kParts + 1>> from(static_cast<std::size_t>(max_bands) + 1);
+  for (auto& row : best) row.fill(1e300);
+  best[0][0] = 0.0;
+  for (int m = 1; m <= max_bands; ++m) {
+    for (int j = 1; j <= kParts; ++j) {
+      for (int i = 0; i < j; ++i) {
+        const double c = best[m - 1][i] + cost[i][j];
+        if (c < best[m][j]) {
+          best[m][j] = c;
+          from[m][j] = i;
+        }
+      }
+    }
+  }
+  int bands = 1;
+  for (int m = 2; m <= max_bands; ++m) {
+    if (best[m][kParts] < best[bands][kParts]) bands = m;
+  }
+  if (bands == 1 || best[bands][kParts] > 0.9 * cost[0][kParts]) return whole();
+  std::vector<int> cuts = {kParts};
+  for (int m = bands, j = kParts; m > 0; --m) {
+    j = from[m][j];
+    cuts.insert(cuts.begin(), j);
+  }
+  std::vector<FaceBand> result;
+  for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+    const int i = cuts[k], j = cuts[k + 1];
+    FaceBand band;
+    band.cube_face = cube_face;
+    band.core_bottom = at[i];
+    band.core_top = at[j];
+    band.select_lo = k == 0 ? -1e300 : at[i];
+    band.select_hi = k + 2 == cuts.size() ? 1e300 : at[j];
+    band.core = core[i][j];
+    result.push_back(band);
+  }
+  return result;
 }
 
 }  // namespace
@@ -87,6 +201,7 @@ CameraRays BuildCameraRays(const optics::Camera& camera, const RenderOptions& op
   constexpr double kStep = 0.25;  // pixels, for the central differences
   std::vector<double> spacing;
   std::vector<std::vector<double>> extent_a(face_count), extent_b(face_count);
+  std::vector<std::vector<BandSample>> band_samples(face_count);
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const auto ray = camera.Unproject({double(u), double(v)});
@@ -116,6 +231,8 @@ CameraRays BuildCameraRays(const optics::Camera& camera, const RenderOptions& op
       const Eigen::Vector2d reach = look.jacobian.rowwise().norm();
       extent_a[static_cast<std::size_t>(look.face)].push_back(reach.x());
       extent_b[static_cast<std::size_t>(look.face)].push_back(reach.y());
+      band_samples[static_cast<std::size_t>(look.face)].push_back(
+          {look.tangent.y(), reach.x(), reach.y()});
       if (u + 1 < w && v + 1 < h) {
         spacing.push_back(std::min(look.jacobian.col(0).norm(), look.jacobian.col(1).norm()));
       }
@@ -144,7 +261,29 @@ CameraRays BuildCameraRays(const optics::Camera& camera, const RenderOptions& op
       sizes[f] = Eigen::Vector2i(ChooseFaceSize(options, Percentile5(&extent_a[f])),
                                  ChooseFaceSize(options, Percentile5(&extent_b[f])));
     }
-    rays.environment = MakeCube(sizes, kGuardTexels);
+    // Central cameras only: the conical mirror's warped world is subdivided for whole faces
+    // (pieces.cpp), and Sun et al.'s near-field ball lives in the rows a band would coarsen.
+    RenderOptions band_options = options;
+    if (conical != nullptr) band_options.face_bands = 1;
+    std::vector<FaceBand> bands;
+    bool split = false;
+    for (std::size_t f = 0; f < 6; ++f) {
+      if (band_samples[f].empty()) continue;
+      const std::vector<FaceBand> face_bands =
+          ChooseBands(static_cast<int>(f), &band_samples[f], band_options, kGuardTexels);
+      split = split || face_bands.size() > 1;
+      bands.insert(bands.end(), face_bands.begin(), face_bands.end());
+    }
+    if (split) {
+      rays.environment = MakeBandedCube(bands, kGuardTexels);
+      // Each pixel's face is now its band (the same orientation, so its tangent and Jacobian
+      // stay).
+      for (PixelLook& look : looks) {
+        if (look.face >= 0) look.face = rays.environment.FaceOf(look.ray.direction);
+      }
+    } else {
+      rays.environment = MakeCube(sizes, kGuardTexels);
+    }
   }
   const Environment& env = rays.environment;
 
@@ -179,6 +318,13 @@ CameraRays BuildCameraRays(const optics::Camera& camera, const RenderOptions& op
       p.y() = std::clamp(p.y(), face.y0 + 0.0, std::nextafter(face.y0 + double(face.height), 0.0));
       const Eigen::Matrix2d jac = face.TexelsPerTangent().asDiagonal() * look.jacobian;
       mark(look.face, p);
+      // What the mapping pass computes, from the tables as uploaded (floats); the margin
+      // covers its single-precision arithmetic (under 1e-3 texels at these sizes).
+      const Eigen::Vector2d p_table = p.cast<float>().cast<double>();
+      const Eigen::Matrix2d jac_table = jac.cast<float>().cast<double>();
+      const Eigen::Vector2d cell_lo(face.x0 + 0.5 + kClampMargin, face.y0 + 0.5 + kClampMargin);
+      const Eigen::Vector2d cell_hi(face.x0 + face.width - 0.5 - kClampMargin,
+                                    face.y0 + face.height - 0.5 - kClampMargin);
       int mask = 0;
       for (int sj = 0; sj < s; ++sj) {
         for (int si = 0; si < s; ++si) {
@@ -186,6 +332,10 @@ CameraRays BuildCameraRays(const optics::Camera& camera, const RenderOptions& op
           if (!camera.Unproject(Eigen::Vector2d(u, v) + offset)) continue;
           mask |= 1 << (sj * s + si);
           mark(look.face, p + jac * offset);
+          const Eigen::Vector2d a = p_table + jac_table * offset;
+          if ((a.array() < cell_lo.array()).any() || (a.array() > cell_hi.array()).any()) {
+            rays.clamp_to_face = true;
+          }
         }
       }
       rays.centre[4 * i + 0] = static_cast<float>(p.x());

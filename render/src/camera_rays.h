@@ -41,6 +41,10 @@ struct CameraRays {
   // d/du then d/dv). The sub-pixel rays are centre + J * offset, which stays exact to second
   // order and, at a face's edge, lands in the face's guard band rather than the next face.
   std::vector<float> jacobian;
+  // Whether some sub-pixel ray's bilinear footprint would reach past its centre ray's face
+  // (guard band included): only then does the mapping pass clamp the sub-pixel rays, which
+  // otherwise costs it a twentieth of a frame for nothing (docs/rendering.md).
+  bool clamp_to_face = false;
   std::vector<TexelRect> face_use;  // per face: the atlas texels any ray looks at (+ margin)
   TexelRect image_use;              // the pixels whose centre has a ray (their bounding box)
   double pixel_angle = 0.0;  // tangent units between neighbouring pixel rays, 5th percentile

@@ -30,7 +30,15 @@ int Environment::FaceOf(const Eigen::Vector3d& d) const {
   int axis = 0;
   d.cwiseAbs().maxCoeff(&axis);
   if (!(std::abs(d[axis]) > 0.0)) return -1;
-  return 2 * axis + (d[axis] > 0.0 ? 0 : 1);
+  const int cube_face = 2 * axis + (d[axis] > 0.0 ? 0 : 1);
+  if (!banded) return cube_face;
+  const Eigen::Vector3d q = CubeFaceRotation(cube_face) * d;
+  const double b = q.y() / q.z();
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    const Face& f = faces[i];
+    if (f.cube_face == cube_face && b >= f.band_lo && b < f.band_hi) return static_cast<int>(i);
+  }
+  return -1;
 }
 
 std::optional<Eigen::Vector2d> Environment::AtlasPoint(const Eigen::Vector3d& d) const {
@@ -65,6 +73,7 @@ Environment MakeCube(const std::array<Eigen::Vector2i, 6>& sizes, int guard) {
     int x = 0, row_height = 0;
     for (int i = 3 * row; i < 3 * row + 3; ++i) {
       Face f;
+      f.cube_face = i;
       f.face_T_sensor = CubeFaceRotation(i);
       const Eigen::Vector2i core = sizes[static_cast<std::size_t>(i)];
       const bool used = core.x() > 0 && core.y() > 0;
@@ -88,6 +97,57 @@ Environment MakeCube(const std::array<Eigen::Vector2i, 6>& sizes, int guard) {
     row_y += row_height;
   }
   env.atlas_height = row_y;
+  return env;
+}
+
+Environment MakeBandedCube(const std::vector<FaceBand>& bands, int guard) {
+  Environment env;
+  env.cube = true;
+  env.banded = true;
+  env.guard = guard;
+  long area = 0;
+  int widest = 0;
+  for (const FaceBand& band : bands) {
+    Face f;
+    f.cube_face = band.cube_face;
+    f.face_T_sensor = CubeFaceRotation(band.cube_face);
+    f.band_lo = band.select_lo;
+    f.band_hi = band.select_hi;
+    const double half_x = 1.0 + 2.0 * guard / band.core.x();
+    const double per_texel_b = (band.core_top - band.core_bottom) / band.core.y();
+    f.left = -half_x;
+    f.right = half_x;
+    f.bottom = band.core_bottom - guard * per_texel_b;
+    f.top = band.core_top + guard * per_texel_b;
+    f.width = band.core.x() + 2 * guard;
+    f.height = band.core.y() + 2 * guard;
+    env.face_size = std::max({env.face_size, band.core.x(), band.core.y()});
+    area += long(f.width) * f.height;
+    widest = std::max(widest, f.width);
+    env.faces.push_back(f);
+  }
+  // Shelves, tallest first, about as wide as the atlas is tall.
+  std::vector<std::size_t> order(env.faces.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&env](std::size_t a, std::size_t b) {
+    return env.faces[a].height > env.faces[b].height;
+  });
+  const int shelf_width = std::max(widest, static_cast<int>(std::ceil(std::sqrt(double(area)))));
+  int x = 0, y = 0, shelf_height = 0;
+  for (const std::size_t i : order) {
+    Face& f = env.faces[i];
+    if (x > 0 && x + f.width > shelf_width) {
+      y += shelf_height;
+      x = 0;
+      shelf_height = 0;
+    }
+    f.x0 = x;
+    f.y0 = y;
+    x += f.width;
+    shelf_height = std::max(shelf_height, f.height);
+    env.atlas_width = std::max(env.atlas_width, x);
+  }
+  env.atlas_height = y + shelf_height;
   return env;
 }
 

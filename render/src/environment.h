@@ -22,6 +22,12 @@ struct Face {
   Eigen::Matrix3d face_T_sensor = Eigen::Matrix3d::Identity();
   double left = -1.0, right = 1.0, bottom = -1.0, top = 1.0;
   int x0 = 0, y0 = 0, width = 0, height = 0;
+  // Cube: which of the six directions this face looks along (CubeFaceRotation), and the band of
+  // up-tangents b = y / z whose directions it holds, [band_lo, band_hi) (-inf and +inf at the
+  // cube face's own edges). A cube face is one face, or a stack of bands of its rows, each with
+  // its own texel density (MakeBandedCube). -1 for the perspective view.
+  int cube_face = -1;
+  double band_lo = -1e300, band_hi = 1e300;
 
   // Atlas position (texel units: texel (i, j) covers [i, i + 1) x [j, j + 1)) of a direction
   // in view coordinates with z > 0.
@@ -37,6 +43,7 @@ struct Environment {
   int face_size = 0;     // cube: the most texels across any face's core (90 degrees); 0 for
                          // perspective
   int guard = 0;         // cube: extra texels rendered around each face's core
+  bool banded = false;   // cube: some cube face is split into bands (faces != the six)
   int atlas_width = 0;
   int atlas_height = 0;
 
@@ -53,6 +60,19 @@ Eigen::Matrix3d CubeFaceRotation(int face);
 // face nobody looks at) and `guard` texels of margin rendered around it (a slightly wider
 // frustum); faces 0-2 side by side in the atlas's first row, 3-5 in the second.
 Environment MakeCube(const std::array<Eigen::Vector2i, 6>& sizes, int guard);
+
+// One band of a cube face's rows: the directions of cube face `cube_face` whose up-tangent lies
+// in [select_lo, select_hi), imaged with `core` texels (across, up) over the tangents
+// [-1, 1] x [core_bottom, core_top], plus the guard band around them.
+struct FaceBand {
+  int cube_face = 0;
+  double select_lo = -1e300, select_hi = 1e300;
+  double core_bottom = -1.0, core_top = 1.0;
+  Eigen::Vector2i core = Eigen::Vector2i::Zero();
+};
+// The cube as bands (each cube face's bands in order of b, bottom up, covering all of it),
+// packed into the atlas in shelves.
+Environment MakeBandedCube(const std::vector<FaceBand>& bands, int guard);
 // The camera's own frustum at `scale` texels per pixel (odd, so a pixel centre is a texel centre).
 Environment MakePerspectiveView(const optics::PerspectiveCamera& camera, int scale);
 

@@ -32,6 +32,7 @@ bool RenderOptions::IsValid(std::string* error) const {
   if (!(texels_per_pixel >= 0.25 && texels_per_pixel <= 8.0)) {
     return fail("texels_per_pixel must lie in [0.25, 8]");
   }
+  if (face_bands < 1 || face_bands > 8) return fail("face_bands must lie in [1, 8]");
   if (face_size != 0 && (face_size < 16 || face_size > 4096)) {
     return fail("face_size must be 0 (automatic) or lie in [16, 4096]");
   }
@@ -246,9 +247,14 @@ void Renderer::Impl::SetUpGeometry() {
   empty_vao = gl::VertexArray(vao);
 
   constexpr int kNoiseSize = 256;
+  // RGBA8 with the noise in every channel: llvmpipe filters four 8-bit channels on its fast
+  // packed path and one (R8) on its general one, at about twice the cost; the filtered value is
+  // the same bytes either way (docs/rendering.md).
   const std::vector<std::uint8_t> noise = detail::ShadeNoiseTexture(kNoiseSize);
-  shade_noise = gl::MakeTexture2D(GL_R8, kNoiseSize, kNoiseSize);
-  gl::Upload(shade_noise, kNoiseSize, kNoiseSize, GL_RED, GL_UNSIGNED_BYTE, noise.data());
+  std::vector<std::uint8_t> rgba(4 * noise.size());
+  for (std::size_t i = 0; i < noise.size(); ++i) std::fill_n(rgba.begin() + 4 * i, 4, noise[i]);
+  shade_noise = gl::MakeTexture2D(GL_RGBA8, kNoiseSize, kNoiseSize);
+  gl::Upload(shade_noise, kNoiseSize, kNoiseSize, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
   glBindTexture(GL_TEXTURE_2D, shade_noise.get());
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -582,6 +588,26 @@ std::vector<std::pair<int, int>> Renderer::face_sizes(std::size_t camera) const 
   return sizes;
 }
 
+std::vector<std::string> Renderer::face_names(std::size_t camera) const {
+  if (camera >= impl_->cameras.size()) throw std::invalid_argument("no such camera");
+  impl_->context.MakeCurrent();
+  static const char* const kCube[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+  const detail::Environment& env = impl_->State(camera).rays.environment;
+  std::vector<std::string> names;
+  std::map<int, int> bands, seen;
+  for (const auto& face : env.faces) ++bands[face.cube_face];
+  for (const auto& face : env.faces) {
+    if (!env.cube || face.cube_face < 0) {
+      names.emplace_back("frustum");
+      continue;
+    }
+    std::string name = kCube[face.cube_face];
+    if (bands[face.cube_face] > 1) name += "/" + std::to_string(++seen[face.cube_face]);
+    names.push_back(name);
+  }
+  return names;
+}
+
 void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometry3d>& world_T_bodies,
                       RenderOutputs* outputs, const OutputSelection& selection,
                       std::uint64_t frame) {
@@ -622,8 +648,10 @@ void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometr
   const optics::SensorModel& sensor = camera.sensor;
   const bool blur = sensor.blur_sigma > 0.0;
   const bool noise = sensor.noise_sigma > 0.0;
-  std::string defines = "#define SAMPLES " + std::to_string(rays.samples) + "\n";
+  std::string defines = "#define SAMPLES " + std::to_string(rays.samples) + "\n#define FACES " +
+                        std::to_string(rays.environment.faces.size()) + "\n";
   if (m.options.bilinear) defines += "#define BILINEAR 1\n";
+  if (rays.clamp_to_face) defines += "#define CLAMP_TO_FACE 1\n";
   if (ground_truth) defines += "#define GROUND_TRUTH 1\n";
   if (blur) defines += "#define LINEAR_OUT 1\n";
   if (sensor.vignetting > 0.0) defines += "#define VIGNETTING 1\n";

@@ -259,10 +259,20 @@ void main() {
 namespace {
 
 // The sensor's last steps: sRGB encoding, additive Gaussian noise in 8-bit levels (seeded,
-// per pixel), quantisation by the RGBA8 target.
+// per pixel), quantisation by the RGBA8 target. SrgbCurve is the sRGB curve
+// 1.055 c^(1/2.4) - 0.055 on [0.0031308, 1] as a degree-5 polynomial in x = (c^(1/8) - m) / h,
+// which maps that interval onto [-1, 1] (three square roots and five multiply-adds instead of
+// llvmpipe's pow, a third of the mapping pass): fitted at Chebyshev nodes, it stays within
+// 1e-4 of an 8-bit level of the exact curve (tests/render/sensor_test.cpp checks it).
 const char* kEncode = R"(
 uniform float u_noise_sigma;   // 8-bit grey levels
 uniform uvec2 u_seed;
+
+vec3 SrgbCurve(vec3 c) {
+  vec3 x = (sqrt(sqrt(sqrt(c))) - 0.743179477) * 3.89376981;
+  return 0.337251802 + x * (0.451834648 + x * (0.182161859 + x * (0.0279783816 +
+         x * (0.000811175432 + x * -3.79756109e-05))));
+}
 
 uint Mix(uint h) {
   h ^= h >> 16; h *= 0x7feb352du; h ^= h >> 15; h *= 0x846ca68bu; h ^= h >> 16;
@@ -272,7 +282,7 @@ float Uniform01(uint h) { return (float(h >> 8) + 0.5) * (1.0 / 16777216.0); }
 
 vec3 Encode(vec3 linear, ivec2 pixel) {
   vec3 c = clamp(linear, 0.0, 1.0);
-  vec3 srgb = mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
+  vec3 srgb = mix(c * 12.92, SrgbCurve(c), step(0.0031308, c));
   vec3 levels = srgb * 255.0;
 #ifdef NOISE
   {
@@ -296,15 +306,16 @@ vec3 Encode(vec3 linear, ivec2 pixel) {
 
 std::string MapFragmentShader(const std::string& defines) {
   return std::string("#version 450 core\n") + defines + R"(
-// Compile-time: SAMPLES (rays per pixel and axis), BILINEAR, GROUND_TRUTH, LINEAR_OUT (a blur
-// follows), VIGNETTING, NOISE.
+// Compile-time: SAMPLES (rays per pixel and axis), FACES (the environment's), BILINEAR, CLAMP_TO_FACE (some sub-pixel ray
+// would leave its face, camera_rays.h), GROUND_TRUTH, LINEAR_OUT (a blur follows), VIGNETTING,
+// NOISE.
 uniform sampler2D u_atlas_colour;     // sqrt(radiance), see kShading
 uniform usampler2D u_atlas_id;
 uniform sampler2D u_atlas_distance;
 uniform sampler2D u_centre_rays;      // atlas x, y, distance offset, flags (camera_rays.h)
 uniform sampler2D u_jacobians;        // d atlas / du, d atlas / dv
 uniform vec2 u_atlas_size;
-uniform vec4 u_face_rect[6];          // each face's atlas texels, x0, y0, x1, y1
+uniform vec4 u_face_rect[FACES];      // each face's atlas texels, x0, y0, x1, y1
 uniform float u_vignetting;
 uniform vec2 u_image_centre;
 uniform float u_corner_radius;
@@ -330,16 +341,22 @@ void main() {
   uint mask = (flags >> 1) & 0xffffu;
   vec4 j = texelFetch(u_jacobians, pixel, 0);
   mat2 jacobian = mat2(j.xy, j.zw);
+#ifdef CLAMP_TO_FACE
   // Sub-pixel rays stay inside the centre ray's face (its guard band included).
   vec4 rect = u_face_rect[flags >> 17];
   vec2 cell_lo = rect.xy + 0.5;
   vec2 cell_hi = rect.zw - 0.5;
+#endif
   vec3 sum = vec3(0.0);
   for (int sj = 0; sj < SAMPLES; ++sj) {
     for (int si = 0; si < SAMPLES; ++si) {
       if ((mask & (1u << uint(sj * SAMPLES + si))) == 0u) continue;  // no ray: black
       vec2 offset = (vec2(si, sj) + 0.5) / float(SAMPLES) - 0.5;
+#ifdef CLAMP_TO_FACE
       vec2 a = clamp(centre.xy + jacobian * offset, cell_lo, cell_hi);
+#else
+      vec2 a = centre.xy + jacobian * offset;
+#endif
 #ifdef BILINEAR
       vec3 c = textureLod(u_atlas_colour, a / u_atlas_size, 0.0).rgb;
 #else

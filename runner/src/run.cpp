@@ -349,6 +349,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
       ro.supersampling = s.render.supersampling;
       ro.texels_per_pixel = s.render.texels_per_pixel;
       ro.face_size = s.render.face_size;
+      ro.face_bands = s.render.face_bands;
       ro.noise_seed = sim::DeriveSeed(s.seed, 1u << 20);
       frames = std::make_unique<RendererFrameSource>(scene, ro);
     } else {

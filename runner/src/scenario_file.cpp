@@ -426,6 +426,14 @@ void ReadRender(MapReader& root, Scenario* s) {
     }
     s->render.face_size = fs;
   }
+  if (r.Has("face_bands")) {
+    const int bands = r.Integer("face_bands");
+    if (bands < 1 || bands > 8) {
+      throw r.Error("face_bands", "must be in [1, 8] (1: whole cube faces), but it is " +
+                                      std::to_string(bands));
+    }
+    s->render.face_bands = bands;
+  }
   r.Finish();
 }
 

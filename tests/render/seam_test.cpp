@@ -167,6 +167,61 @@ TEST(RenderSeams, BoxesAcrossFaceEdgesHaveNoCracks) {
   }
 }
 
+// Every sub-pixel ray reads texels that were rendered, across the cube's face edges too: inside
+// a closed room of one emissive colour (no lamps, no ambient light), every pixel that has a ray
+// is that colour. At the default texel density the sub-pixel rays stay well inside their face's
+// guard band and the mapping pass does not clamp them; at 8 texels per pixel they reach past it
+// and are clamped (camera_rays.h). Both must read only the room.
+TEST(RenderSeams, SubPixelRaysReadOnlyRenderedTexelsAcrossFaceEdges) {
+  // The room's radiance g = 0.25 is kept as sqrt(g) = 0.5 in 8 bits (128 / 255), so every
+  // pixel encodes (128 / 255)^2 in sRGB: 137.
+  const double c = (128.0 / 255.0) * (128.0 / 255.0);
+  const int expected = static_cast<int>(std::lround(255.0 * (1.055 * std::pow(c, 1.0 / 2.4) - 0.055)));
+  for (const char* file : {"default_hyperbolic.yaml", "gamallo_fisheye.yaml", "sun2004_conical.yaml"}) {
+    for (const double texels_per_pixel : {1.0, 8.0}) {
+      scene::Scene scene;
+      scene.world.illumination.ambient = 0.0f;
+      scene.world.illumination.directional.clear();
+      // Six slabs (boxes are seen from outside) closing a 5 x 4 x 3 m room around the camera.
+      const Vec3 centre(0.3, -0.2, 0.1), half(2.5, 2.0, 1.5);
+      for (int axis = 0; axis < 3; ++axis) {
+        for (const double side : {-1.0, 1.0}) {
+          Vec3 at = centre, size = 2.0 * half + Vec3::Constant(0.2);
+          at[axis] += side * (half[axis] + 0.05);
+          size[axis] = 0.1;
+          scene::Primitive wall = Box("room", at, size, {0.25f, 0.25f, 0.25f});
+          wall.material.emission = 1.0f;
+          scene.world.primitives.push_back(wall);
+        }
+      }
+      scene.cameras.push_back(StaticCamera(CameraFromFile(file), Eigen::Isometry3d::Identity()));
+      RenderOptions options;
+      options.supersampling = 4;  // the widest sub-pixel offsets, +-3/8 px
+      options.texels_per_pixel = texels_per_pixel;
+      Renderer renderer(scene, options);
+      RenderOutputs out;
+      renderer.Render(0, {}, &out, OutputSelection{true, true, false});
+      const cv::Mat& ids = out.ids;
+      int wrong = 0, inside = 0;
+      for (int v = 1; v + 1 < ids.rows; ++v) {
+        for (int u = 1; u + 1 < ids.cols; ++u) {
+          // Pixels next to one without a ray may lose sub-pixel rays at the image's rim.
+          bool rim = false;
+          for (int dv = -1; dv <= 1; ++dv) {
+            for (int du = -1; du <= 1; ++du) rim = rim || ids.at<std::uint16_t>(v + dv, u + du) == 0;
+          }
+          if (rim) continue;
+          ++inside;
+          const cv::Vec3b bgr = out.colour.at<cv::Vec3b>(v, u);
+          for (int ch = 0; ch < 3; ++ch) wrong += bgr[ch] != expected;
+        }
+      }
+      EXPECT_GT(inside, 10000) << file;
+      EXPECT_EQ(wrong, 0) << file << " at " << texels_per_pixel << " texels per pixel";
+    }
+  }
+}
+
 // Pixels of `id` in the id image with a 4-neighbour of another id: the outline.
 int OutlinePixels(const cv::Mat& ids, std::uint16_t id) {
   int n = 0;
@@ -178,6 +233,49 @@ int OutlinePixels(const cv::Mat& ids, std::uint16_t id) {
     }
   }
   return n;
+}
+
+// The hyperbolic camera's side faces are rendered as bands of rows with their own texel
+// densities (docs/rendering.md); vertical poles from the floor to above the rim's elevation cross
+// every band boundary, at several azimuths (cube face centres and edges). Each renders as one
+// region that matches the ray cast up to its outline, as with whole faces.
+TEST(RenderSeams, HyperbolicPolesAcrossEveryFaceBandHaveNoCracks) {
+  const optics::Camera camera = CameraFromFile("default_hyperbolic.yaml");
+  Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();  // upright: boxes stay
+  world_T_sensor.translation() = Vec3(1.0, -2.0, 0.7);                // axis-aligned
+  const double deg = M_PI / 180.0;
+  scene::Scene scene;
+  std::vector<std::pair<std::string, Vec3>> poles;  // name, centre (sensor frame)
+  for (const double az : {0.0, 45.0, 100.0, 135.0, 200.0, 290.0}) {
+    const Vec3 c(1.3 * std::cos(az * deg), 1.3 * std::sin(az * deg), 0.0);
+    poles.emplace_back("pole_" + std::to_string(static_cast<int>(az)), c);
+  }
+  // 0.12 m square, from 1.5 m below the viewpoint (elevation -49 degrees) to 0.6 m above (+25).
+  const Vec3 size(0.12, 0.12, 2.1), offset(0.0, 0.0, -0.45);
+  for (const auto& [name, c] : poles) {
+    scene.world.primitives.push_back(Box(name, world_T_sensor * (c + offset), size));
+  }
+  scene.cameras.push_back(StaticCamera(camera, world_T_sensor));
+  Renderer renderer(scene);
+  ASSERT_GT(renderer.face_sizes(0).size(), 6u) << "the side faces are expected to be banded";
+  RenderOutputs out;
+  renderer.Render(0, {}, &out);
+  std::vector<CpuShape> shapes;
+  for (const auto& [name, c] : poles) {
+    shapes.push_back({renderer.legend().Id(name), false, world_T_sensor * (c + offset), 0.5 * size});
+  }
+  const cv::Mat reference = RayCastIds(camera, world_T_sensor, shapes);
+  for (const CpuShape& s : shapes) {
+    const Blob expected = FindBlob(reference, s.id);
+    ASSERT_GT(expected.pixels, 100);
+    const int outline = OutlinePixels(reference, s.id);
+    const int mismatched = MismatchedPixels(out.ids, reference, s.id);
+    std::printf("  %-8s %5d px (ray cast %5d), %4d px differ, outline %4d px\n",
+                renderer.legend().Name(s.id).c_str(), FindBlob(out.ids, s.id).pixels,
+                expected.pixels, mismatched, outline);
+    EXPECT_EQ(ConnectedRegions(out.ids, s.id), 1) << renderer.legend().Name(s.id);
+    EXPECT_LE(mismatched, 0.35 * outline) << renderer.legend().Name(s.id);
+  }
 }
 
 // The conical mirror's per-azimuth viewpoints bend straight edges that pass near the robot;

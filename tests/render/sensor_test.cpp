@@ -167,6 +167,54 @@ TEST(RenderSensor, ExposureAndVignettingScaleTheRadiance) {
   EXPECT_GT(MeanGrey(v.colour, centre), 0.97 * MeanGrey(base.colour, centre));
 }
 
+// The 8-bit encoding against the sRGB curve. With no ambient light and no lamps, an emissive
+// surface of colour g and emission 1 has radiance g. The atlas keeps sqrt(radiance) in 8 bits, so
+// g = (k / 255)^2 comes back as exactly (k / 255)^2 for every k, and the pixel must be the exact
+// sRGB encoding of it rounded to the nearest level: every level 0..255 is checked, each on its
+// own patch of a 16 x 16 grid under a camera looking straight down.
+TEST(RenderSensor, EightBitOutputIsTheSrgbCurveRoundedToTheNearestLevel) {
+  scene::Scene s;
+  s.world.illumination.ambient = 0.0f;
+  s.world.illumination.directional.clear();
+  constexpr double kCell = 0.1;
+  for (int k = 0; k < 256; ++k) {
+    const double x = (k % 16 - 7.5) * kCell, y = (k / 16 - 7.5) * kCell;
+    const float g = static_cast<float>((k / 255.0) * (k / 255.0));
+    scene::Primitive patch = Box("patch_" + std::to_string(k), Vec3(x, y, 0.005),
+                                 Vec3(kCell, kCell, 0.01), {g, g, g});
+    patch.material.emission = 1.0f;
+    s.world.primitives.push_back(patch);
+  }
+  optics::PerspectiveCamera::Params p;
+  p.image = {320, 320};
+  p.pinhole = {375, 375, 159.5, 159.5};
+  Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();
+  world_T_sensor.translation() = Vec3(0, 0, 2.0);
+  world_T_sensor.linear() = Eigen::AngleAxisd(M_PI, Vec3::UnitX()).toRotationMatrix();
+  const optics::Camera camera{optics::PerspectiveCamera(p)};
+  s.cameras.push_back(StaticCamera(camera, world_T_sensor));
+  Renderer renderer(s);
+  RenderOutputs out;
+  renderer.Render(0, {}, &out);
+  double worst = 0.0;
+  for (int k = 0; k < 256; ++k) {
+    const Vec3 centre((k % 16 - 7.5) * kCell, (k / 16 - 7.5) * kCell, 0.01);
+    const auto px = camera.Project(world_T_sensor.inverse() * centre);
+    ASSERT_TRUE(px.has_value());
+    const cv::Vec3b bgr = out.colour.at<cv::Vec3b>(static_cast<int>(std::lround(px->y())),
+                                                   static_cast<int>(std::lround(px->x())));
+    const double c = (k / 255.0) * (k / 255.0);
+    const double exact = 255.0 * (c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055);
+    for (int ch = 0; ch < 3; ++ch) {
+      // Rounded to the nearest level: within half a level, and a hair more where the exact
+      // value lies on a rounding boundary (the polynomial is within 1e-4 of a level).
+      EXPECT_LE(std::abs(bgr[ch] - exact), 0.5 + 2e-4) << "k " << k << " channel " << ch;
+      worst = std::max(worst, std::abs(bgr[ch] - exact));
+    }
+  }
+  EXPECT_GT(worst, 0.4);  // the check is not vacuous: some levels do round by almost half
+}
+
 TEST(RenderSensor, IrFilterLeavesOnlyEmissiveSurfacesBright) {
   Renderer visible(TestScene({}));
   RenderOutputs out;
@@ -273,6 +321,10 @@ TEST(RenderOptionsRules, InvalidOptionsAreRejectedWithTheRule) {
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("supersampling"), std::string::npos);
   EXPECT_THROW(Renderer(TestScene({}), o), std::invalid_argument);
+  o = RenderOptions{};
+  o.face_bands = 9;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("face_bands"), std::string::npos);
 }
 
 TEST(RenderContext, ReportsTheGlRenderer) {

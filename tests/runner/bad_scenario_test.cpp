@@ -64,6 +64,8 @@ std::vector<BadCase> Cases() {
       {"duration_quoted", Replace("duration: 2", "duration: '2'"), "duration", "quoted string"},
       {"seed_negative", Replace("seed: 3", "seed: -1"), "seed", "must be >= 0"},
       {"seed_not_integer", Replace("seed: 3", "seed: 1.5"), "seed", "must be an integer"},
+      {"face_bands_zero", Replace("seed: 3", "seed: 3\nrender: {face_bands: 0}"), "render.face_bands",
+       "must be in [1, 8]"},
       {"unknown_world", Replace("world: robocup_msl_2004", "world: moon_base"), "world", "unknown world"},
       {"time_step_too_large", Replace("time_step: 0.001", "time_step: 0.05"), "physics.time_step",
        "must lie in (0, 0.01]"},

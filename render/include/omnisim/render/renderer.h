@@ -38,6 +38,9 @@ struct RenderOptions {
                                   // each face, where the face's finest 5 % of pixels look
   int face_size = 0;              // square cube faces of this many texels instead; 0 = from the
                                   // above
+  int face_bands = 3;             // at most this many bands of rows per cube face, each with the
+                                  // texel density its own pixels need, in [1, 8]; 1 = whole
+                                  // faces; central cameras only (docs/rendering.md)
   bool bilinear = true;           // colour rays interpolate between cube texels
   // Conical mirror: render with the exact per-azimuth viewpoints (true) or look every ray up
   // from the apex as if the camera were central (false; wrong for near objects, for tests).
@@ -99,8 +102,12 @@ class Renderer {
   // along each of its axes for the pixels that look into it); 0 for the perspective camera.
   int face_size(std::size_t camera) const;
   // Texels across and up each face, guard band included: six cube faces (+x, -x, +y, -y, +z,
-  // -z; 0 x 0 where the camera never looks), or the perspective camera's one frustum.
+  // -z; 0 x 0 where the camera never looks), the bands of the cube faces that are split
+  // (RenderOptions::face_bands), or the perspective camera's one frustum.
   std::vector<std::pair<int, int>> face_sizes(std::size_t camera) const;
+  // The faces' names, in the order of face_sizes: "+x" .. "-z", "+x/1" .. for the bands of a
+  // split cube face from the bottom up, or "frustum".
+  std::vector<std::string> face_names(std::size_t camera) const;
   std::string gl_renderer() const;  // GL_RENDERER: "llvmpipe (LLVM ...)" on a CPU
   std::string gl_version() const;   // GL_VERSION
 

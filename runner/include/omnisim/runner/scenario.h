@@ -122,6 +122,7 @@ struct RenderSettings {
   int supersampling = 2;          // render::RenderOptions
   double texels_per_pixel = 1.0;
   int face_size = 0;
+  int face_bands = 3;
 };
 
 // `lights_off:` lights of the world (its emitting primitives) switched off for the whole run:
