@@ -13,6 +13,18 @@ namespace {
 
 using namespace testing;
 
+// A perspective camera of width x height pixels, focal length f px, `above` metres over the
+// world origin looking straight down.
+scene::SceneCamera DownwardCamera(int width, int height, double f, double above) {
+  optics::PerspectiveCamera::Params p;
+  p.image = {width, height};
+  p.pinhole = {f, f, 0.5 * (width - 1), 0.5 * (height - 1)};
+  Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();
+  world_T_sensor.translation() = Vec3(0, 0, above);
+  world_T_sensor.linear() = Eigen::AngleAxisd(M_PI, Vec3::UnitX()).toRotationMatrix();
+  return StaticCamera(optics::Camera(optics::PerspectiveCamera(p)), world_T_sensor);
+}
+
 // A perspective camera 2 m above a grey floor, looking down, with a lit box, an orange ball
 // and an emissive disc (a lamp) in view.
 scene::Scene TestScene(const optics::SensorModel& sensor) {
@@ -28,13 +40,7 @@ scene::Scene TestScene(const optics::SensorModel& sensor) {
   lamp.material.colour = {1.0f, 0.95f, 0.85f};
   lamp.material.emission = 4.0f;
   s.world.primitives.push_back(lamp);
-  optics::PerspectiveCamera::Params p;
-  p.image = {320, 240};
-  p.pinhole = {250, 250, 159.5, 119.5};
-  Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();
-  world_T_sensor.translation() = Vec3(0, 0, 2.0);
-  world_T_sensor.linear() = Eigen::AngleAxisd(M_PI, Vec3::UnitX()).toRotationMatrix();
-  scene::SceneCamera camera = StaticCamera(optics::Camera(optics::PerspectiveCamera(p)), world_T_sensor);
+  scene::SceneCamera camera = DownwardCamera(320, 240, 250.0, 2.0);
   camera.sensor = sensor;
   s.cameras.push_back(camera);
   return s;
@@ -185,14 +191,9 @@ TEST(RenderSensor, EightBitOutputIsTheSrgbCurveRoundedToTheNearestLevel) {
     patch.material.emission = 1.0f;
     s.world.primitives.push_back(patch);
   }
-  optics::PerspectiveCamera::Params p;
-  p.image = {320, 320};
-  p.pinhole = {375, 375, 159.5, 159.5};
-  Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();
-  world_T_sensor.translation() = Vec3(0, 0, 2.0);
-  world_T_sensor.linear() = Eigen::AngleAxisd(M_PI, Vec3::UnitX()).toRotationMatrix();
-  const optics::Camera camera{optics::PerspectiveCamera(p)};
-  s.cameras.push_back(StaticCamera(camera, world_T_sensor));
+  s.cameras.push_back(DownwardCamera(320, 320, 375.0, 2.0));
+  const optics::Camera& camera = s.cameras.back().camera;
+  const Eigen::Isometry3d world_T_sensor = s.cameras.back().parent_T_sensor;
   Renderer renderer(s);
   RenderOutputs out;
   renderer.Render(0, {}, &out);
