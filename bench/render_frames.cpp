@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
     }
     using Clock = std::chrono::steady_clock;
     std::vector<double> ms;
-    double prepare = 0, rasterise = 0, map = 0, readback = 0;
+    double prepare = 0, rasterise = 0, map = 0, readback = 0, draws = 0, triangles = 0;
 #ifdef OMNISIM_CALLGRIND
     CALLGRIND_ZERO_STATS;  // under callgrind: count the frames only, not the set-up
 #endif
@@ -137,6 +137,8 @@ int main(int argc, char** argv) {
       rasterise += t.rasterise;
       map += t.map;
       readback += t.readback;
+      draws += static_cast<double>(t.draws);
+      triangles += static_cast<double>(t.triangles);
     }
 #ifdef OMNISIM_CALLGRIND
     CALLGRIND_DUMP_STATS_AT("frames");
@@ -154,6 +156,7 @@ int main(int argc, char** argv) {
       const double n = static_cast<double>(ms.size());
       std::printf("wall ms per frame: mean %.3f, median %.3f, min %.3f\n", sum / n,
                   ms[ms.size() / 2], ms.front());
+      std::printf("per frame: %.1f instanced draws, %.0f triangles\n", draws / n, triangles / n);
       if (o.profile) {
         std::printf("stages ms: prepare %.3f, raster %.3f, map %.3f, readback %.3f\n",
                     prepare / n, rasterise / n, map / n, readback / n);
