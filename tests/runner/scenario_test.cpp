@@ -131,7 +131,7 @@ TEST(Scenario, WorldCollidersComeFromTheWorldFile) {
     if (name.rfind("post_", 0) == 0) ++posts;
     if (name == "field_line") ++lines;
   }
-  EXPECT_EQ(ground, 4) << "hall floor and three carpet boxes";
+  EXPECT_EQ(ground, 7) << "the hall floor's four boxes around the carpet and three carpet boxes";
   EXPECT_GE(goal, 2 * 5) << "posts, crossbar, back and side walls of both goals";
   EXPECT_EQ(posts, 4 * 3) << "four corner posts of three bands";
   EXPECT_EQ(lines, 0) << "painted lines do not collide";
