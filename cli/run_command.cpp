@@ -138,8 +138,9 @@ int RunRun(const Args& args) {
                              "no such scenario: not a file, nor a name in " +
                                  runner::ScenariosFolder() + " (" + KnownScenarios() + ")");
   }
-  runner::Scenario scenario = runner::LoadScenarioFile(*file);
-  if (a.seed) scenario.seed = *a.seed;
+  runner::ScenarioOverrides overrides;
+  overrides.seed = a.seed;
+  runner::Scenario scenario = runner::LoadScenarioFile(*file, overrides);
   if (a.duration) runner::SetDuration(&scenario, *a.duration, "--duration");
   const std::string out = a.out.empty() ? (fs::path("out") / scenario.name).string() : a.out;
   runner::OutputFolder folder(out);  // checked before anything runs

@@ -660,7 +660,7 @@ void CheckNoOverlap(MapReader& r, const std::string& name, const sim::RobotSpec&
   placed->push_back(p);
 }
 
-Scenario Load(MapReader& root, const Registry& registry) {
+Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registry& registry) {
   Scenario s;
   s.file = root.file();
   const fs::path folder = fs::path(s.file).parent_path();
@@ -682,6 +682,7 @@ Scenario Load(MapReader& root, const Registry& registry) {
     if (seed < 0) throw root.Error("seed", "must be >= 0, but it is " + std::to_string(seed));
     s.seed = static_cast<std::uint64_t>(seed);
   }
+  if (overrides.seed) s.seed = *overrides.seed;  // before the draws below (lights, placements)
   ReadPhysics(root, &s);
   ReadRender(root, &s);
   ReadLightsOff(root, &s);
@@ -850,14 +851,24 @@ std::vector<std::string> MetricNames(const Scenario& s) {
 }
 
 Scenario LoadScenarioFile(const std::string& path, const Registry& registry) {
+  return LoadScenarioFile(path, ScenarioOverrides{}, registry);
+}
+
+Scenario LoadScenarioFile(const std::string& path, const ScenarioOverrides& overrides,
+                          const Registry& registry) {
   MapReader root = MapReader::FromFile(path);
-  return Load(root, registry);
+  return Load(root, overrides, registry);
 }
 
 Scenario LoadScenarioString(const std::string& text, const std::string& file,
                             const Registry& registry) {
+  return LoadScenarioString(text, file, ScenarioOverrides{}, registry);
+}
+
+Scenario LoadScenarioString(const std::string& text, const std::string& file,
+                            const ScenarioOverrides& overrides, const Registry& registry) {
   MapReader root = MapReader::FromString(text, file);
-  return Load(root, registry);
+  return Load(root, overrides, registry);
 }
 
 void SetDuration(Scenario* scenario, double duration, const std::string& what) {

@@ -1,5 +1,8 @@
 // The same scenario and seed give byte-identical outputs (timing.* aside: wall-clock figures);
-// a different seed changes the noise.
+// a different seed changes the noise; `--seed N` is the file with `seed: N`.
+#include <filesystem>
+#include <map>
+
 #include <gtest/gtest.h>
 
 #include "cli_runner.h"
@@ -9,8 +12,10 @@
 namespace omnisim::runner {
 namespace {
 
+namespace fs = std::filesystem;
 using omnisim::testing::CliResult;
 using omnisim::testing::RunOmnisim;
+using omnisim::testing::WriteTempFile;
 
 CliResult RunShort(const std::string& out, const std::string& extra = "") {
   // The whole scenario (0.1 s of wall time): its expect: thresholds hold, so exit 0.
@@ -43,6 +48,80 @@ TEST(Determinism, DifferentSeedChangesTheNoise) {
   EXPECT_EQ(ma.seed, 1);
   EXPECT_EQ(mb.seed, 2);
   EXPECT_NE(ma.metrics.at("odometry.position_error_m.final"), mb.metrics.at("odometry.position_error_m.final"));
+}
+
+// Every file under `folder` (frames/ included), by its path relative to the folder.
+std::map<std::string, std::string> FilesUnder(const std::string& folder) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(folder)) {
+    if (entry.is_regular_file()) {
+      files[fs::relative(entry.path(), folder).string()] = testing::ReadFile(entry.path().string());
+    }
+  }
+  return files;
+}
+
+// Random placements and random dark lamps, both drawn while the file loads; a ceiling camera
+// whose frames show which lamps are dark. No timing group: metrics.json is deterministic whole.
+std::string RandomlyPlacedGuide(int seed) {
+  return R"(
+name: seeded
+world: museum_domus
+duration: 2
+seed: )" + std::to_string(seed) + R"(
+lights_off: {share: 0.3}
+robots:
+  - name: guide
+    kind: guide
+    cameras: [{name: ceiling, file: cameras/gamallo_fisheye.yaml, pose: {position: [0, 0, 1.8]}, rate_hz: 1, phase_s: 0.5}]
+    controller: {type: scripted, commands: [{t: 0}]}
+    placements: {every_s: 1, random: {count: 2, min: [-5, -10], max: [25, 3]}}
+metrics: [localization, control, odometry]
+frames: {every: 1}
+)";
+}
+
+TEST(Determinism, SeedOptionReproducesTheFileWithThatSeed) {
+  const std::string file_1 = WriteTempFile("seeded_1.yaml", RandomlyPlacedGuide(1));
+  const std::string file_2 = WriteTempFile("seeded_2.yaml", RandomlyPlacedGuide(2));
+  // What is drawn at load time follows the override.
+  const Scenario loaded_1 = LoadScenarioFile(file_1);
+  ScenarioOverrides seed_2;
+  seed_2.seed = 2;
+  const Scenario overridden = LoadScenarioFile(file_1, seed_2);
+  const Scenario loaded_2 = LoadScenarioFile(file_2);
+  EXPECT_EQ(overridden.seed, 2u);
+  EXPECT_EQ(overridden.lights_off.names, loaded_2.lights_off.names);
+  EXPECT_NE(overridden.lights_off.names, loaded_1.lights_off.names);
+  ASSERT_EQ(overridden.robots.at(0).placements.size(), 2u);
+  EXPECT_EQ(overridden.robots[0].placements[1].x, loaded_2.robots.at(0).placements.at(1).x);
+  EXPECT_NE(overridden.robots[0].placements[1].x, loaded_1.robots.at(0).placements.at(1).x);
+
+  // And so does every output file, byte for byte.
+  const std::string a = testing::TempFolder("seed_option") + "/run";
+  const std::string b = testing::TempFolder("seed_file") + "/run";
+  const std::string c = testing::TempFolder("seed_one") + "/run";
+  const CliResult ra = RunOmnisim("run '" + file_1 + "' --seed 2 --no-progress --out '" + a + "'");
+  const CliResult rb = RunOmnisim("run '" + file_2 + "' --no-progress --out '" + b + "'");
+  const CliResult rc = RunOmnisim("run '" + file_1 + "' --seed 1 --no-progress --out '" + c + "'");
+  ASSERT_EQ(ra.exit_code, 0) << ra.err;
+  ASSERT_EQ(rb.exit_code, 0) << rb.err;
+  ASSERT_EQ(rc.exit_code, 0) << rc.err;
+  const std::map<std::string, std::string> fa = FilesUnder(a), fb = FilesUnder(b), fc = FilesUnder(c);
+  for (const char* f : {"truth.csv", "estimates.csv", "scored.csv", "metrics.json", "trajectory.png",
+                        "frames/guide.ceiling_000000.png", "frames/guide.ceiling_000001.png"}) {
+    EXPECT_TRUE(fa.count(f)) << f;
+  }
+  ASSERT_EQ(fa.size(), fb.size());
+  for (const auto& [name, bytes] : fa) {
+    ASSERT_TRUE(fb.count(name)) << name;
+    EXPECT_TRUE(bytes == fb.at(name)) << name << " differs between --seed 2 and seed: 2";
+  }
+  EXPECT_EQ(testing::ParseMetricsJson(fa.at("metrics.json")).seed, 2);
+  EXPECT_EQ(testing::ParseMetricsJson(fc.at("metrics.json")).seed, 1);
+  for (const char* f : {"truth.csv", "frames/guide.ceiling_000000.png"}) {
+    EXPECT_FALSE(fa.at(f) == fc.at(f)) << f << ": --seed 1 and --seed 2 place the guide alike";
+  }
 }
 
 // Through the library, a busy scenario: occluders on a random walk and a path, a chip kick

@@ -153,11 +153,23 @@ struct Scenario {
   LightsOff lights_off;
 };
 
+// What the command line sets over the file (`omnisim run --seed`). Applied while loading, before
+// anything is drawn: random placements and `lights_off` come from the seed, so a seed set after
+// loading would not reproduce the run that metrics.json records.
+struct ScenarioOverrides {
+  std::optional<std::uint64_t> seed;  // replaces the file's `seed:`
+};
+
 // Reads and checks a scenario file (and its world and camera files). `registry` resolves the
 // stage types.
 Scenario LoadScenarioFile(const std::string& path, const Registry& registry = Registry::Default());
+Scenario LoadScenarioFile(const std::string& path, const ScenarioOverrides& overrides,
+                          const Registry& registry = Registry::Default());
 // The same for text given in memory, as if it were the file `file`.
 Scenario LoadScenarioString(const std::string& text, const std::string& file,
+                            const Registry& registry = Registry::Default());
+Scenario LoadScenarioString(const std::string& text, const std::string& file,
+                            const ScenarioOverrides& overrides,
                             const Registry& registry = Registry::Default());
 
 // Sets the duration (and checks every kick still lies inside it), e.g. for --duration.
