@@ -181,7 +181,6 @@ struct GamalloConfig {
   bool paper_baseline = false;  // also run the paper's search as published, scored as gamallo.paper
   loc::MclOptions mcl;
   bool use_mcl = false;
-  std::uint64_t seed = 1;
 };
 
 // The odometry readings of the last seconds, to read the one nearest a frame's stamp (the
@@ -207,10 +206,10 @@ class OdometryLog {
 class GamalloEstimator : public runner::Estimator {
  public:
   GamalloEstimator(const GamalloConfig& c, const RobotContext& robot)
-      : use_mcl_(c.use_mcl), seed_(c.seed), search_(Make(c, c.search, robot)) {
+      : use_mcl_(c.use_mcl), seed_(robot.seed), search_(Make(c, c.search, robot)) {
     if (c.paper_baseline) paper_ = Make(c, loc::SearchOptions{}, robot);
     if (use_mcl_) {
-      mcl_.emplace(c.map, search_->evaluator().projector().setup(), c.area, c.merit, c.mcl, c.seed);
+      mcl_.emplace(c.map, search_->evaluator().projector().setup(), c.area, c.merit, c.mcl, robot.seed);
     }
   }
 
@@ -348,7 +347,6 @@ Maker<runner::Estimator> GamalloFactory(config::MapReader& p, const StageSetup& 
   s.seed_detections = IntInRange(p, "seed_detections", s.seed_detections, 0, 100);
   c.paper_baseline = p.OptionalBool("paper_baseline").value_or(false);
   if (!s.IsValid(&error)) throw p.Error("type", "search options: " + error);
-  c.seed = static_cast<std::uint64_t>(IntInRange(p, "seed", 1, 0, 1000000000));
   if (use_mcl) {
     loc::MclOptions& m = c.mcl;
     m.particles = IntInRange(p, "mcl_particles", m.particles, 10, 1000000);

@@ -322,6 +322,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
     rt.context.limits = r.spec.limits;
     rt.context.known_world_T_robot_start = r.spec.initial_world_T_robot;
     rt.context.control_period = 1.0 / r.control_rate_hz;
+    rt.context.seed = sim::DeriveSeed(s.seed, sim::Stream::kStage, i);
     for (const CameraMount& m : r.cameras) {
       CameraRuntime cam;
       cam.scene_index = scene.cameras.size();
@@ -350,7 +351,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
       ro.texels_per_pixel = s.render.texels_per_pixel;
       ro.face_size = s.render.face_size;
       ro.face_bands = s.render.face_bands;
-      ro.noise_seed = sim::DeriveSeed(s.seed, 1u << 20);
+      ro.noise_seed = sim::DeriveSeed(s.seed, sim::Stream::kSensorNoise);
       frames = std::make_unique<RendererFrameSource>(scene, ro);
     } else {
       frames = std::make_unique<BlankFrameSource>();
@@ -362,7 +363,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
   std::vector<OccluderDriver> occluders;
   for (std::size_t i = 0; i < s.occluders.size(); ++i) {
     const std::string& followed = s.occluders[i].motion.follow;
-    occluders.emplace_back(s.occluders[i], sim::DeriveSeed(s.seed, (1u << 16) + i),
+    occluders.emplace_back(s.occluders[i], sim::DeriveSeed(s.seed, sim::Stream::kOccluderWalk, i),
                            followed.empty() ? 0 : simulation.FindRobot(followed).value());
   }
   const std::int64_t occluder_period = std::max<std::int64_t>(1, StepOf(0.01, dt));

@@ -387,7 +387,7 @@ void ReadLightsOff(MapReader& root, Scenario* s) {
       count = static_cast<int>(std::lround(share * static_cast<double>(lights.size())));
     }
     // A seeded partial shuffle: the same seed, the same dark lamps.
-    sim::Rng rng(sim::DeriveSeed(s->seed, 1u << 25));
+    sim::Rng rng(sim::DeriveSeed(s->seed, sim::Stream::kLightsOff));
     std::vector<std::string> pool = lights;
     for (int k = 0; k < count; ++k) {
       const std::size_t left = pool.size() - static_cast<std::size_t>(k);
@@ -540,7 +540,7 @@ void ReadPlacements(MapReader& r, const Scenario& s, std::size_t robot_index, Sc
       return true;
     };
     // Its own stream of the scenario seed: the same seed, the same poses.
-    sim::Rng rng(sim::DeriveSeed(s.seed, (1u << 24) + robot_index));
+    sim::Rng rng(sim::DeriveSeed(s.seed, sim::Stream::kPlacements, robot_index));
     const long long max_draws = 1000LL * count;
     long long draws = 0;
     while (static_cast<int>(out.size()) < count) {

@@ -4,6 +4,23 @@
 
 namespace omnisim::sim {
 
+std::uint64_t StreamId(Stream stream, std::uint64_t index) {
+  switch (stream) {
+    case Stream::kOdometry: return 2 * index;
+    case Stream::kMountSwing: return 2 * index + 1;
+    case Stream::kOccluderWalk: return (1u << 16) + index;
+    case Stream::kSensorNoise: return 1u << 20;
+    case Stream::kPlacements: return (1u << 24) + index;
+    case Stream::kLightsOff: return 1u << 25;
+    case Stream::kStage: return (1u << 26) + index;
+  }
+  return 0;  // not reached: every stream is listed
+}
+
+std::uint64_t DeriveSeed(std::uint64_t seed, Stream stream, std::uint64_t index) {
+  return DeriveSeed(seed, StreamId(stream, index));
+}
+
 std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t stream) {
   // SplitMix64 (Steele, Lea and Flood 2014) over the seed and the stream number.
   std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (stream + 1);

@@ -208,8 +208,8 @@ void Simulation::Impl::BuildRobots() {
     RobotRuntime runtime{
         nullptr, nullptr, WheelJacobian(spec.wheels), WheelBaseRadius(spec.wheels), 0.0,
         0.5 * spec.height,
-        Odometry(spec.wheels, spec.odometry, DeriveSeed(seed, 2 * i)),
-        Rng(DeriveSeed(seed, 2 * i + 1))};
+        Odometry(spec.wheels, spec.odometry, DeriveSeed(seed, Stream::kOdometry, i)),
+        Rng(DeriveSeed(seed, Stream::kMountSwing, i))};
     if (const auto* circle = std::get_if<CircleFootprint>(&spec.footprint)) {
       runtime.shape = std::make_unique<btCylinderShapeZ>(
           btVector3(circle->radius, circle->radius, 0.5 * spec.height));

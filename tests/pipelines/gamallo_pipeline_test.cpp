@@ -74,6 +74,8 @@ TEST(GamalloStages, BadParametersNameTheKey) {
       {"{type: gamallo_global, " + beacons + ", grid_heading_step_deg: 7}", "type", "divide 360"},
       {"{type: gamallo_global, " + beacons + ", sigma_px: 2}", "sigma_px", "unknown key"},
       {"{type: gamallo_mcl, " + beacons + ", outlier_share: 1.5}", "outlier_share", "must lie in"},
+      // The draws follow the scenario's seed (RobotContext::seed): no key of their own.
+      {"{type: gamallo_global, " + beacons + ", seed: 3}", "seed", "unknown key"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.localization);
@@ -160,6 +162,55 @@ TEST(GamalloEstimator, ScoresEachImageAtItsStampAndCarriesTheFixByOdometry) {
   EXPECT_EQ(metrics.at("gamallo.global.images"), 3.0);
   EXPECT_EQ(metrics.at("gamallo.global.symmetric_share"), 0.0);
   EXPECT_GT(metrics.at("gamallo.global.time_ms.mean"), 0.0);
+}
+
+// The search's particles follow the robot's stream of the scenario seed (RobotContext::seed):
+// the same seed, the same pose to the bit; another seed, other particles.
+sim::Pose2 OneSearch(std::uint64_t seed) {
+  config::MapReader reader = config::MapReader::FromString(
+      "{beacons: " + Source("worlds/museum_domus_beacons.csv") + "}", "params.yaml");
+  runner::StageSetup setup;
+  setup.scenario_file = Source("scenarios/x.yaml");
+  setup.world_file = Source("worlds/museum_domus.yaml");
+  const auto make = FullRegistry().FindEstimator("gamallo_global")->factory(reader, setup);
+  runner::RobotContext context;
+  context.robot = "guide";
+  context.seed = seed;
+  runner::CameraInfo camera;
+  camera.name = "ceiling";
+  camera.model = std::make_shared<const optics::Camera>(config::LoadCameraFile(Source("cameras/gamallo_fisheye.yaml")));
+  camera.robot_T_sensor.translation() = Eigen::Vector3d(0, 0, 1.8);
+  context.cameras.push_back(camera);
+  const auto estimator = make(context);
+  localization::CeilingCameraSetup ceiling;
+  ceiling.camera = camera.model;
+  ceiling.robot_T_sensor = camera.robot_T_sensor;
+  ceiling.max_zenith = 70.0 * M_PI / 180.0;
+  const localization::BeaconMap map = localization::ReadBeaconCsv(Source("worlds/museum_domus_beacons.csv"));
+  runner::PerceptionOutput frame;
+  GamalloLights lights;
+  for (const auto& px : localization::MapThroughModel(map, ceiling, localization::Pose2{3.0, -6.0, 0.2})) {
+    if (px) lights.pixels.push_back(*px);
+  }
+  frame.observations = lights;
+  runner::EstimatorInput in;
+  in.t = 0.1;
+  in.perceptions.push_back(frame);
+  const runner::Estimate e = estimator->Update(in);
+  EXPECT_EQ(e.scored.size(), 1u);
+  if (e.scored.empty() || !e.scored[0].world_T_robot) return {};
+  return *e.scored[0].world_T_robot;
+}
+
+TEST(GamalloEstimator, ItsParticlesFollowTheRobotsSeed) {
+  const sim::Pose2 a = OneSearch(7), b = OneSearch(7), c = OneSearch(8);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.yaw, b.yaw);
+  EXPECT_TRUE(a.x != c.x || a.y != c.y || a.yaw != c.yaw) << "another seed, the same particles";
+  // Both find the pose: the seed changes the draws, not the answer.
+  EXPECT_NEAR(a.x, 3.0, 0.5);
+  EXPECT_NEAR(c.y, -6.0, 0.5);
 }
 
 // --- Short rendered runs (the CI subset of the shipped scenarios) ------------------------------

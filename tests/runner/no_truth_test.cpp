@@ -69,13 +69,14 @@ constexpr bool kSame = std::is_same_v<A, B>;
 }
 
 [[maybe_unused]] void RobotContextKnowsNoTruth(const RobotContext& r, const CameraInfo& c) {
-  const auto& [robot, drive, limits, known_start, cameras, control_period] = r;
+  const auto& [robot, drive, limits, known_start, cameras, control_period, seed] = r;
   static_assert(kSame<std::decay_t<decltype(robot)>, std::string>);
   static_assert(kSame<std::decay_t<decltype(drive)>, sim::DriveKind>);
   static_assert(kSame<std::decay_t<decltype(limits)>, sim::RobotLimits>);
   static_assert(kSame<std::decay_t<decltype(known_start)>, sim::Pose2>);
   static_assert(kSame<std::decay_t<decltype(cameras)>, std::vector<CameraInfo>>);
   static_assert(kSame<std::decay_t<decltype(control_period)>, double>);
+  static_assert(kSame<std::decay_t<decltype(seed)>, std::uint64_t>);
   const auto& [name, model, robot_T_sensor, rate_hz] = c;
   static_assert(kSame<std::decay_t<decltype(name)>, std::string>);
   static_assert(kSame<std::decay_t<decltype(model)>, std::shared_ptr<const optics::Camera>>);

@@ -8,4 +8,5 @@ omnisim_test(sim_test
     determinism_test.cpp
     museum_test.cpp
     model_test.cpp
+    random_test.cpp
   DEPS sim)

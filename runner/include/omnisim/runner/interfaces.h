@@ -158,6 +158,10 @@ struct RobotContext {
   sim::Pose2 known_world_T_robot_start;
   std::vector<CameraInfo> cameras;
   double control_period = 0.01;  // s
+  // This robot's stream of the scenario seed (sim::Stream::kStage), for the stages' own
+  // randomness (particles, RANSAC): the same scenario seed, the same draws. A stage that needs
+  // several streams derives them from it (sim::DeriveSeed(seed, k)).
+  std::uint64_t seed = 0;
 };
 
 }  // namespace omnisim::runner
