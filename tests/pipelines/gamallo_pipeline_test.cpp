@@ -102,29 +102,43 @@ TEST(GamalloStages, BadParametersNameTheKey) {
   }
 }
 
-TEST(GamalloEstimator, ScoresEachImageAtItsStampAndCarriesTheFixByOdometry) {
-  const runner::Registry registry = FullRegistry();
+// A Gamallo estimator of `type` with the extra `params` for the guide, its fisheye 1.8 m up,
+// drawing from `seed` (RobotContext::seed).
+std::unique_ptr<runner::Estimator> GuideEstimator(const std::string& type, const std::string& params,
+                                                  std::uint64_t seed) {
   config::MapReader reader = config::MapReader::FromString(
-      "{beacons: " + Source("worlds/museum_domus_beacons.csv") + ", seed_detections: 5, refine: true}",
-      "params.yaml");
+      "{beacons: " + Source("worlds/museum_domus_beacons.csv") + params + "}", "params.yaml");
   runner::StageSetup setup;
   setup.scenario_file = Source("scenarios/x.yaml");
   setup.world_file = Source("worlds/museum_domus.yaml");
-  const auto make = registry.FindEstimator("gamallo_mcl")->factory(reader, setup);
+  const auto make = FullRegistry().FindEstimator(type)->factory(reader, setup);
   runner::RobotContext context;
   context.robot = "guide";
+  context.seed = seed;
   runner::CameraInfo camera;
   camera.name = "ceiling";
   camera.model = std::make_shared<const optics::Camera>(config::LoadCameraFile(Source("cameras/gamallo_fisheye.yaml")));
   camera.robot_T_sensor.translation() = Eigen::Vector3d(0, 0, 1.8);
   context.cameras.push_back(camera);
-  const auto estimator = make(context);
+  return make(context);
+}
 
+// The beacons' exact pixels in the guide's camera at `truth`, as gamallo_lights reports them.
+GamalloLights LightsSeenFrom(const localization::Pose2& truth) {
   localization::CeilingCameraSetup ceiling;
-  ceiling.camera = camera.model;
-  ceiling.robot_T_sensor = camera.robot_T_sensor;
+  ceiling.camera = std::make_shared<const optics::Camera>(config::LoadCameraFile(Source("cameras/gamallo_fisheye.yaml")));
+  ceiling.robot_T_sensor.translation() = Eigen::Vector3d(0, 0, 1.8);
   ceiling.max_zenith = 70.0 * M_PI / 180.0;
   const localization::BeaconMap map = localization::ReadBeaconCsv(Source("worlds/museum_domus_beacons.csv"));
+  GamalloLights lights;
+  for (const auto& px : localization::MapThroughModel(map, ceiling, truth)) {
+    if (px) lights.pixels.push_back(*px);
+  }
+  return lights;
+}
+
+TEST(GamalloEstimator, ScoresEachImageAtItsStampAndCarriesTheFixByOdometry) {
+  const auto estimator = GuideEstimator("gamallo_mcl", ", seed_detections: 5, refine: true", 0);
   for (int k = 0; k < 3; ++k) {
     const localization::Pose2 truth{3.0 + 0.4 * k, -6.0, 0.2};
     runner::EstimatorInput in;
@@ -133,11 +147,7 @@ TEST(GamalloEstimator, ScoresEachImageAtItsStampAndCarriesTheFixByOdometry) {
     in.odometry.odom_T_robot = sim::Pose2{0.4 * k + 0.05, 0.0, 0.0};  // 5 cm beyond the frame
     runner::PerceptionOutput frame;
     frame.stamp = k;
-    GamalloLights lights;
-    for (const auto& px : localization::MapThroughModel(map, ceiling, truth)) {
-      if (px) lights.pixels.push_back(*px);
-    }
-    frame.observations = lights;
+    frame.observations = LightsSeenFrom(truth);
     // The odometry at the frame's stamp (a tick before the result arrives).
     runner::EstimatorInput at_frame;
     at_frame.t = k;
@@ -167,32 +177,9 @@ TEST(GamalloEstimator, ScoresEachImageAtItsStampAndCarriesTheFixByOdometry) {
 // The search's particles follow the robot's stream of the scenario seed (RobotContext::seed):
 // the same seed, the same pose to the bit; another seed, other particles.
 sim::Pose2 OneSearch(std::uint64_t seed) {
-  config::MapReader reader = config::MapReader::FromString(
-      "{beacons: " + Source("worlds/museum_domus_beacons.csv") + "}", "params.yaml");
-  runner::StageSetup setup;
-  setup.scenario_file = Source("scenarios/x.yaml");
-  setup.world_file = Source("worlds/museum_domus.yaml");
-  const auto make = FullRegistry().FindEstimator("gamallo_global")->factory(reader, setup);
-  runner::RobotContext context;
-  context.robot = "guide";
-  context.seed = seed;
-  runner::CameraInfo camera;
-  camera.name = "ceiling";
-  camera.model = std::make_shared<const optics::Camera>(config::LoadCameraFile(Source("cameras/gamallo_fisheye.yaml")));
-  camera.robot_T_sensor.translation() = Eigen::Vector3d(0, 0, 1.8);
-  context.cameras.push_back(camera);
-  const auto estimator = make(context);
-  localization::CeilingCameraSetup ceiling;
-  ceiling.camera = camera.model;
-  ceiling.robot_T_sensor = camera.robot_T_sensor;
-  ceiling.max_zenith = 70.0 * M_PI / 180.0;
-  const localization::BeaconMap map = localization::ReadBeaconCsv(Source("worlds/museum_domus_beacons.csv"));
+  const auto estimator = GuideEstimator("gamallo_global", "", seed);
   runner::PerceptionOutput frame;
-  GamalloLights lights;
-  for (const auto& px : localization::MapThroughModel(map, ceiling, localization::Pose2{3.0, -6.0, 0.2})) {
-    if (px) lights.pixels.push_back(*px);
-  }
-  frame.observations = lights;
+  frame.observations = LightsSeenFrom(localization::Pose2{3.0, -6.0, 0.2});
   runner::EstimatorInput in;
   in.t = 0.1;
   in.perceptions.push_back(frame);
