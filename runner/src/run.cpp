@@ -1,3 +1,7 @@
+// RunScenario as MuJoCo keeps a run: a description fixed once built (RunDescription: the step
+// counts, the rendered scene) apart from the state the phases change (ScenarioRun: the
+// simulation, the stages, the scores so far), each phase of run.h's step a named method.
+// metric_table.h lists the runner's metrics, which MetricNames reads too.
 #include "omnisim/runner/run.h"
 
 #include <algorithm>
@@ -12,6 +16,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "metric_table.h"
 #include "omnisim/render/renderer.h"
 #include "omnisim/runner/world_physics.h"
 #include "omnisim/scene/scene.h"
@@ -158,34 +163,6 @@ class OccluderDriver {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Statistics.
-
-struct Stats {
-  std::vector<double> values;
-  void Add(double v) { values.push_back(v); }
-  double Mean() const {
-    if (values.empty()) return 0.0;
-    double sum = 0.0;
-    for (double v : values) sum += v;
-    return sum / static_cast<double>(values.size());
-  }
-  double Max() const {
-    double m = 0.0;
-    for (double v : values) m = std::max(m, v);
-    return m;
-  }
-  // Nearest rank: the smallest value with at least 95 % of the samples at or below it.
-  double P95() const {
-    if (values.empty()) return 0.0;
-    std::vector<double> sorted = values;
-    std::sort(sorted.begin(), sorted.end());
-    const auto rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(sorted.size())));
-    return sorted[std::max<std::size_t>(rank, 1) - 1];
-  }
-  void Append(const Stats& other) {
-    values.insert(values.end(), other.values.begin(), other.values.end());
-  }
-};
 
 double DistanceToPolyline(const sim::Vec2& p, const std::vector<sim::Vec2>& line) {
   if (line.empty()) return 0.0;
@@ -199,7 +176,94 @@ double DistanceToPolyline(const sim::Vec2& p, const std::vector<sim::Vec2>& line
   return best;
 }
 
+Eigen::Isometry3d RenderPose(const sim::RobotState& r) {
+  // The camera-mount swing tilts the whole (rigid) robot about its base: roll about robot x,
+  // then pitch about robot y (R = Ry(pitch) Rx(roll), as in docs/scenes.md).
+  Eigen::Isometry3d pose = r.world_T_robot.ToIsometry3();
+  pose.rotate(Eigen::AngleAxisd(r.mount_pitch, Eigen::Vector3d::UnitY()));
+  pose.rotate(Eigen::AngleAxisd(r.mount_roll, Eigen::Vector3d::UnitX()));
+  return pose;
+}
+
 // ---------------------------------------------------------------------------------------------
+// The description of a run (MuJoCo's mjModel): fixed once built, read by every phase.
+
+struct RunDescription {
+  const Scenario* scenario = nullptr;
+  const RunOptions* options = nullptr;
+  double dt = 0.001;                 // s, the physics step
+  std::int64_t steps = 0;            // physics steps in the run
+  std::int64_t output_every = 1;     // steps between truth.csv rows
+  std::int64_t occluder_period = 1;  // steps between occluder commands (10 ms)
+  std::size_t bots = 0;              // the simulation's robots: the scenario's, then the occluders
+  int ball_entity = -1;              // the ball's entity in truth.csv; -1 without a ball
+  bool write_frames = false;         // Scenario::frames goes to RunOptions::frames_folder
+  scene::Scene scene;                // what is rendered: the world, every body, every camera
+};
+
+// The physics model of a scenario: its world and bodies; a scenario without a ball parks the
+// ball on a collider far below the floor.
+sim::SimModel PhysicsModel(const Scenario& s) {
+  sim::SimModel model;
+  model.world = s.physics_world;
+  model.ball.radius = s.ball.radius;
+  model.time_step = s.time_step;
+  model.ball_initial_position = s.ball.position;
+  if (!s.ball.present) {
+    sim::StaticCollider park;
+    park.name = "runner.ball_park";
+    park.shape = sim::BoxShape{sim::Vec3(1.0, 1.0, 1.0)};
+    park.world_T_body.translation() = sim::Vec3(0.0, 0.0, -kBallParkDepth - 0.5);
+    park.role = sim::ColliderRole::kGround;
+    model.world.colliders.push_back(park);
+    model.ball_initial_position = sim::Vec3(0.0, 0.0, -kBallParkDepth + s.ball.radius);
+  }
+  for (const ScenarioRobot& r : s.robots) model.robots.push_back(r.spec);
+  for (const Occluder& o : s.occluders) model.robots.push_back(o.spec);
+  return model;
+}
+
+// The scene the renderer draws: the world without its loose bodies, every robot's and
+// occluder's body, the ball, and every mounted camera (robot by robot, in mount order).
+scene::Scene RenderScene(const Scenario& s) {
+  scene::Scene scene;
+  scene.world = s.world;
+  scene.world.bodies.clear();
+  for (const ScenarioRobot& r : s.robots) scene.bodies.push_back(RobotBodyOf(r.name, r.body));
+  for (const Occluder& o : s.occluders) scene.bodies.push_back(RobotBodyOf(o.name, o.body));
+  if (s.ball.present) {
+    scene::Body ball = scene::MakeBall("ball", s.ball.radius);
+    for (const scene::Body& b : s.world.bodies) {
+      if (b.name == "ball") ball = b;
+    }
+    scene.bodies.push_back(ball);
+  }
+  for (const ScenarioRobot& r : s.robots) {
+    for (const CameraMount& m : r.cameras) {
+      scene.cameras.push_back(scene::SceneCamera{r.name + "." + m.name, m.file, m.camera->camera,
+                                                 m.camera->sensor, r.name, m.robot_T_sensor});
+    }
+  }
+  return scene;
+}
+
+RunDescription Describe(const Scenario& s, const RunOptions& options) {
+  RunDescription d;
+  d.scenario = &s;
+  d.options = &options;
+  d.dt = s.time_step;
+  d.steps = StepOf(s.duration, d.dt);
+  d.output_every = std::max<std::int64_t>(1, StepOf(s.output_interval, d.dt));
+  d.occluder_period = std::max<std::int64_t>(1, StepOf(0.01, d.dt));
+  d.bots = s.robots.size() + s.occluders.size();
+  d.ball_entity = s.ball.present ? static_cast<int>(d.bots) : -1;
+  d.write_frames = s.frames.every > 0 && !options.frames_folder.empty();
+  d.scene = RenderScene(s);
+  return d;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The state of a run (mjData): everything the phases change.
 
 struct CameraRuntime {
   std::size_t scene_index = 0;
@@ -228,7 +292,7 @@ struct RobotRuntime {
   std::int64_t next_control_step = 0;
   std::vector<sim::Vec2> course;
   // Scores.
-  Stats position_error, heading_error_deg, cross_track;
+  metrics::Stats position_error, heading_error_deg, cross_track;
   double final_position_error = 0.0, final_heading_error_deg = 0.0;
   double distance = 0.0;
   std::optional<double> done_time;
@@ -240,240 +304,186 @@ struct RobotRuntime {
 // The errors of an estimator's scored estimates (interfaces.h: ScoredEstimate) of one name.
 struct ScoredStats {
   bool pose = false;  // pose entries (else ball entries)
-  Stats position_error, heading_error_deg;
+  metrics::Stats position_error, heading_error_deg;
 };
 
-Eigen::Isometry3d RenderPose(const sim::RobotState& r) {
-  // The camera-mount swing tilts the whole (rigid) robot about its base: roll about robot x,
-  // then pitch about robot y (R = Ry(pitch) Rx(roll), as in docs/scenes.md).
-  Eigen::Isometry3d pose = r.world_T_robot.ToIsometry3();
-  pose.rotate(Eigen::AngleAxisd(r.mount_pitch, Eigen::Vector3d::UnitY()));
-  pose.rotate(Eigen::AngleAxisd(r.mount_roll, Eigen::Vector3d::UnitX()));
-  return pose;
-}
+// The ball's flight so far.
+struct BallTrack {
+  double max_z = 0.0;   // m
+  double travel = 0.0;  // m, horizontal
+  int bounces = 0;
+  bool falling = false;
+  sim::Vec3 last = sim::Vec3::Zero();
+};
 
-}  // namespace
-
-RunResult RunScenario(const Scenario& s, const RunOptions& options) {
-  const auto wall_start = Clock::now();
-  RunResult result;
-  result.scenario = s.name;
-  result.seed = s.seed;
-  const double dt = s.time_step;
-
-  // --- Physics -----------------------------------------------------------------------------
-  sim::SimModel model;
-  model.world = s.physics_world;
-  model.ball.radius = s.ball.radius;
-  model.time_step = dt;
-  model.ball_initial_position = s.ball.position;
-  if (!s.ball.present) {
-    sim::StaticCollider park;
-    park.name = "runner.ball_park";
-    park.shape = sim::BoxShape{sim::Vec3(1.0, 1.0, 1.0)};
-    park.world_T_body.translation() = sim::Vec3(0.0, 0.0, -kBallParkDepth - 0.5);
-    park.role = sim::ColliderRole::kGround;
-    model.world.colliders.push_back(park);
-    model.ball_initial_position = sim::Vec3(0.0, 0.0, -kBallParkDepth + s.ball.radius);
-  }
-  for (const ScenarioRobot& r : s.robots) model.robots.push_back(r.spec);
-  for (const Occluder& o : s.occluders) model.robots.push_back(o.spec);
-  sim::Simulation simulation(model, s.seed);
-  if (s.ball.present && s.ball.velocity.squaredNorm() > 0.0) {
-    sim::BallState ball = simulation.state().ball;
-    ball.world_v_ball = s.ball.velocity;
-    simulation.SetBallState(ball);
-  }
-  if (s.ball.present) {
-    for (const sim::Kick& kick : s.ball.kicks) {
-      std::string error;
-      if (!simulation.ScheduleKick(kick, &error)) throw std::runtime_error("kick: " + error);
-    }
+// One run: the description, built first, then the state, then the loop's phases per step and
+// the scores at the end.
+class ScenarioRun {
+ public:
+  ScenarioRun(const Scenario& s, const RunOptions& options)
+      : wall_start_(Clock::now()), d_(Describe(s, options)), s_(s), simulation_(PhysicsModel(s), s.seed) {
+    result_.scenario = s.name;
+    result_.seed = s.seed;
+    BuildBall();
+    for (const ScenarioRobot& r : s.robots) result_.entities.push_back(r.name);
+    for (const Occluder& o : s.occluders) result_.entities.push_back(o.name);
+    if (s.ball.present) result_.entities.push_back("ball");
+    BuildRobots();
+    BuildFrameSource();
+    BuildOccluders();
+    poses_.assign(d_.scene.bodies.size(), Eigen::Isometry3d::Identity());
+    before_.resize(robots_.size());
   }
 
-  // --- Names -------------------------------------------------------------------------------
-  for (const ScenarioRobot& r : s.robots) result.entities.push_back(r.name);
-  for (const Occluder& o : s.occluders) result.entities.push_back(o.name);
-  const int ball_entity = s.ball.present ? static_cast<int>(result.entities.size()) : -1;
-  if (s.ball.present) result.entities.push_back("ball");
-
-  // --- Rendering: the world, every robot's body, the ball, every mounted camera -------------
-  scene::Scene scene;
-  scene.world = s.world;
-  scene.world.bodies.clear();
-  for (const ScenarioRobot& r : s.robots) scene.bodies.push_back(RobotBodyOf(r.name, r.body));
-  for (const Occluder& o : s.occluders) scene.bodies.push_back(RobotBodyOf(o.name, o.body));
-  if (s.ball.present) {
-    scene::Body ball = scene::MakeBall("ball", s.ball.radius);
-    for (const scene::Body& b : s.world.bodies) {
-      if (b.name == "ball") ball = b;
+  RunResult Run() {
+    for (std::int64_t n = 0;; ++n) {
+      const double t = static_cast<double>(n) * d_.dt;
+      Place(n);
+      RecordTruth(n, t);
+      if (n == d_.steps) break;
+      Cameras(n, t);
+      Control(n, t);
+      DriveOccluders(n);
+      Physics();
     }
-    scene.bodies.push_back(ball);
+    WriteIdLegend();
+    Metrics();
+    JudgeExpectations();
+    return std::move(result_);
   }
 
-  std::vector<RobotRuntime> robots(s.robots.size());
-  for (std::size_t i = 0; i < s.robots.size(); ++i) {
-    const ScenarioRobot& r = s.robots[i];
-    RobotRuntime& rt = robots[i];
-    rt.robot = &r;
-    rt.sim_index = i;
-    rt.context.robot = r.name;
-    rt.context.drive = r.spec.drive;
-    rt.context.limits = r.spec.limits;
-    rt.context.known_world_T_robot_start = r.spec.initial_world_T_robot;
-    rt.context.control_period = 1.0 / r.control_rate_hz;
-    rt.context.seed = sim::DeriveSeed(s.seed, sim::Stream::kStage, i);
-    for (const CameraMount& m : r.cameras) {
-      CameraRuntime cam;
-      cam.scene_index = scene.cameras.size();
-      cam.mount = &m;
-      cam.model = std::make_shared<const optics::Camera>(m.camera->camera);
-      cam.next_step = StepOf(m.phase_s, dt);
-      rt.cameras.push_back(cam);
-      rt.context.cameras.push_back(CameraInfo{m.name, cam.model, m.robot_T_sensor, m.rate_hz});
-      scene.cameras.push_back(scene::SceneCamera{r.name + "." + m.name, m.file, m.camera->camera,
-                                                 m.camera->sensor, r.name, m.robot_T_sensor});
+ private:
+  // --- Build ---------------------------------------------------------------------------------
+
+  void BuildBall() {
+    if (s_.ball.present && s_.ball.velocity.squaredNorm() > 0.0) {
+      sim::BallState ball = simulation_.state().ball;
+      ball.world_v_ball = s_.ball.velocity;
+      simulation_.SetBallState(ball);
     }
-    rt.latency_steps = StepOf(r.processing_time, dt);
-    rt.perception = r.perception.make(rt.context);
-    rt.estimator = r.localization.make(rt.context);
-    rt.controller = r.controller.make(rt.context);
-    rt.course = rt.controller->Course();
-    result.courses.push_back(rt.course);
-    result.estimated_paths.emplace_back();
+    if (s_.ball.present) {
+      for (const sim::Kick& kick : s_.ball.kicks) {
+        std::string error;
+        if (!simulation_.ScheduleKick(kick, &error)) throw std::runtime_error("kick: " + error);
+      }
+    }
+    ball_.max_z = s_.ball.position.z();
+    ball_.last = simulation_.state().ball.world_p_ball;
   }
 
-  std::unique_ptr<FrameSource> frames;
-  if (!scene.cameras.empty()) {
-    if (options.frame_mode == FrameMode::kRender) {
-      render::RenderOptions ro;
-      ro.supersampling = s.render.supersampling;
-      ro.texels_per_pixel = s.render.texels_per_pixel;
-      ro.face_size = s.render.face_size;
-      ro.face_bands = s.render.face_bands;
-      ro.noise_seed = sim::DeriveSeed(s.seed, sim::Stream::kSensorNoise);
-      frames = std::make_unique<RendererFrameSource>(scene, ro);
-    } else {
-      frames = std::make_unique<BlankFrameSource>();
+  // Each robot's context (what its stages know), cameras on their schedule, and stages.
+  void BuildRobots() {
+    robots_.resize(s_.robots.size());
+    std::size_t scene_camera = 0;
+    for (std::size_t i = 0; i < s_.robots.size(); ++i) {
+      const ScenarioRobot& r = s_.robots[i];
+      RobotRuntime& rt = robots_[i];
+      rt.robot = &r;
+      rt.sim_index = i;
+      rt.context.robot = r.name;
+      rt.context.drive = r.spec.drive;
+      rt.context.limits = r.spec.limits;
+      rt.context.known_world_T_robot_start = r.spec.initial_world_T_robot;
+      rt.context.control_period = 1.0 / r.control_rate_hz;
+      rt.context.seed = sim::DeriveSeed(s_.seed, sim::Stream::kStage, i);
+      for (const CameraMount& m : r.cameras) {
+        CameraRuntime cam;
+        cam.scene_index = scene_camera++;
+        cam.mount = &m;
+        cam.model = std::make_shared<const optics::Camera>(m.camera->camera);
+        cam.next_step = StepOf(m.phase_s, d_.dt);
+        rt.cameras.push_back(cam);
+        rt.context.cameras.push_back(CameraInfo{m.name, cam.model, m.robot_T_sensor, m.rate_hz});
+      }
+      rt.latency_steps = StepOf(r.processing_time, d_.dt);
+      rt.perception = r.perception.make(rt.context);
+      rt.estimator = r.localization.make(rt.context);
+      rt.controller = r.controller.make(rt.context);
+      rt.course = rt.controller->Course();
+      result_.courses.push_back(rt.course);
+      result_.estimated_paths.emplace_back();
     }
   }
-  const bool write_frames = s.frames.every > 0 && !options.frames_folder.empty();
-  if (write_frames) fs::create_directories(options.frames_folder);
 
-  std::vector<OccluderDriver> occluders;
-  for (std::size_t i = 0; i < s.occluders.size(); ++i) {
-    const std::string& followed = s.occluders[i].motion.follow;
-    occluders.emplace_back(s.occluders[i], sim::DeriveSeed(s.seed, sim::Stream::kOccluderWalk, i),
-                           followed.empty() ? 0 : simulation.FindRobot(followed).value());
+  void BuildFrameSource() {
+    if (!d_.scene.cameras.empty()) {
+      if (d_.options->frame_mode == FrameMode::kRender) {
+        render::RenderOptions ro;
+        ro.supersampling = s_.render.supersampling;
+        ro.texels_per_pixel = s_.render.texels_per_pixel;
+        ro.face_size = s_.render.face_size;
+        ro.face_bands = s_.render.face_bands;
+        ro.noise_seed = sim::DeriveSeed(s_.seed, sim::Stream::kSensorNoise);
+        frames_ = std::make_unique<RendererFrameSource>(d_.scene, ro);
+      } else {
+        frames_ = std::make_unique<BlankFrameSource>();
+      }
+    }
+    if (d_.write_frames) fs::create_directories(d_.options->frames_folder);
   }
-  const std::int64_t occluder_period = std::max<std::int64_t>(1, StepOf(0.01, dt));
 
-  // --- The loop ----------------------------------------------------------------------------
-  const std::int64_t steps = StepOf(s.duration, dt);
-  const std::int64_t output_every = std::max<std::int64_t>(1, StepOf(s.output_interval, dt));
-  Stats render_ms, perception_ms;
-  double physics_ms = 0.0;
-  double ball_max_z = s.ball.position.z(), ball_travel = 0.0;
-  int ball_bounces = 0;
-  bool ball_falling = false;
-  sim::Vec3 ball_last = simulation.state().ball.world_p_ball;
-  double next_progress = 0.1;
-  std::vector<Eigen::Isometry3d> poses(scene.bodies.size(), Eigen::Isometry3d::Identity());
-  const std::size_t n_bots = s.robots.size() + s.occluders.size();
-  std::vector<sim::Vec2> before(robots.size());
-  std::vector<sim::Vec2> ball_history;
-  std::map<std::string, ScoredStats> scored;
-  const auto score = [&](const RobotRuntime& rt, const ScoredEstimate& e, std::int64_t now) {
-    if (e.world_T_robot.has_value() == e.world_p_ball.has_value()) {
-      throw std::logic_error("scored estimate '" + e.name + "' of robot '" + rt.robot->name +
-                             "' must hold either a pose or a ball position");
+  void BuildOccluders() {
+    for (std::size_t i = 0; i < s_.occluders.size(); ++i) {
+      const std::string& followed = s_.occluders[i].motion.follow;
+      occluders_.emplace_back(s_.occluders[i], sim::DeriveSeed(s_.seed, sim::Stream::kOccluderWalk, i),
+                              followed.empty() ? 0 : simulation_.FindRobot(followed).value());
     }
-    if (!(std::isfinite(e.stamp) && e.stamp <= static_cast<double>(now) * dt + 1e-9)) {
-      throw std::logic_error("scored estimate '" + e.name + "' of robot '" + rt.robot->name +
-                             "' has a stamp in the future");
-    }
-    const std::size_t k = static_cast<std::size_t>(std::max<std::int64_t>(0, StepOf(e.stamp, dt)));
-    auto [it, added] = scored.try_emplace(e.name);
-    ScoredStats& st = it->second;
-    if (added) st.pose = e.world_T_robot.has_value();
-    if (st.pose != e.world_T_robot.has_value()) {
-      throw std::logic_error("scored estimate '" + e.name + "' mixes poses and ball positions");
-    }
-    ScoredRow row;
-    row.t = e.stamp;
-    row.robot = static_cast<int>(&rt - robots.data());
-    row.name = e.name;
-    if (e.world_T_robot) {
-      const sim::Pose2& truth = rt.history[k];
-      row.x = e.world_T_robot->x;
-      row.y = e.world_T_robot->y;
-      row.yaw = e.world_T_robot->yaw;
-      row.truth_x = truth.x;
-      row.truth_y = truth.y;
-      row.truth_yaw = truth.yaw;
-      row.position_error = (e.world_T_robot->Translation() - truth.Translation()).norm();
-      row.heading_error = std::abs(sim::WrapAngle(e.world_T_robot->yaw - truth.yaw)) * kRadToDeg;
-      st.heading_error_deg.Add(row.heading_error);
-    } else if (s.ball.present) {
-      row.x = e.world_p_ball->x();
-      row.y = e.world_p_ball->y();
-      row.truth_x = ball_history[k].x();
-      row.truth_y = ball_history[k].y();
-      row.position_error = (*e.world_p_ball - ball_history[k]).norm();
-    } else {
-      return;
-    }
-    st.position_error.Add(row.position_error);
-    result.scored.push_back(std::move(row));
-  };
+  }
 
-  for (std::int64_t n = 0;; ++n) {
-    for (RobotRuntime& rt : robots) {
+  // --- The phases of step n (run.h gives the order) -----------------------------------------
+
+  // Placements due now move their robots (without their encoders noticing).
+  void Place(std::int64_t n) {
+    for (RobotRuntime& rt : robots_) {
       const ScenarioRobot& r = *rt.robot;
       if (rt.next_placement < r.placements.size() &&
-          StepOf(static_cast<double>(rt.next_placement) * r.placement_period, dt) <= n) {
-        simulation.PlaceRobot(rt.sim_index, r.placements[rt.next_placement++]);
+          StepOf(static_cast<double>(rt.next_placement) * r.placement_period, d_.dt) <= n) {
+        simulation_.PlaceRobot(rt.sim_index, r.placements[rt.next_placement++]);
       }
     }
-    const sim::SimState& state = simulation.state();
-    const double t = static_cast<double>(n) * dt;
+  }
 
-    // 1. Truth.
-    if (n % output_every == 0) {
-      for (std::size_t i = 0; i < n_bots; ++i) {
+  // 1. truth.csv rows every output interval; the truth history for scoring at stamps.
+  void RecordTruth(std::int64_t n, double t) {
+    const sim::SimState& state = simulation_.state();
+    if (n % d_.output_every == 0) {
+      for (std::size_t i = 0; i < d_.bots; ++i) {
         const sim::RobotState& r = state.robots[i];
-        result.truth.push_back(TruthRow{t, static_cast<int>(i), r.world_T_robot.x, r.world_T_robot.y,
-                                        0.0, r.mount_roll, r.mount_pitch, r.world_T_robot.yaw});
+        result_.truth.push_back(TruthRow{t, static_cast<int>(i), r.world_T_robot.x, r.world_T_robot.y,
+                                         0.0, r.mount_roll, r.mount_pitch, r.world_T_robot.yaw});
       }
-      if (ball_entity >= 0) {
+      if (d_.ball_entity >= 0) {
         const sim::Vec3& b = state.ball.world_p_ball;
-        result.truth.push_back(TruthRow{t, ball_entity, b.x(), b.y(), b.z(), 0.0, 0.0, 0.0});
+        result_.truth.push_back(TruthRow{t, d_.ball_entity, b.x(), b.y(), b.z(), 0.0, 0.0, 0.0});
       }
     }
-    for (RobotRuntime& rt : robots) rt.history.push_back(state.robots[rt.sim_index].world_T_robot);
-    ball_history.push_back(state.ball.world_p_ball.head<2>());
-    if (n == steps) break;
+    for (RobotRuntime& rt : robots_) rt.history.push_back(state.robots[rt.sim_index].world_T_robot);
+    ball_history_.push_back(state.ball.world_p_ball.head<2>());
+  }
 
-    // 2. Camera frames.
+  // 2. The camera frames due now: rendered, perceived, queued for their processing time.
+  void Cameras(std::int64_t n, double t) {
+    const sim::SimState& state = simulation_.state();
+    const Scenario& s = s_;
     bool poses_ready = false;
-    for (RobotRuntime& rt : robots) {
+    for (RobotRuntime& rt : robots_) {
       for (CameraRuntime& cam : rt.cameras) {
         if (cam.next_step > n) continue;
         if (!poses_ready) {
-          for (std::size_t i = 0; i < n_bots; ++i) poses[i] = RenderPose(state.robots[i]);
+          for (std::size_t i = 0; i < d_.bots; ++i) poses_[i] = RenderPose(state.robots[i]);
           if (s.ball.present) {
-            poses[n_bots] = Eigen::Isometry3d::Identity();
-            poses[n_bots].translation() = state.ball.world_p_ball;
+            poses_[d_.bots] = Eigen::Isometry3d::Identity();
+            poses_[d_.bots].translation() = state.ball.world_p_ball;
           }
           poses_ready = true;
         }
-        const bool write = write_frames && cam.next_index % static_cast<std::uint64_t>(s.frames.every) == 0;
+        const bool write = d_.write_frames && cam.next_index % static_cast<std::uint64_t>(s.frames.every) == 0;
         GroundTruthImages truth;
         const auto r0 = Clock::now();
         CameraFrame frame;
-        frame.image = frames->Render(cam.scene_index, poses,
-                                     (static_cast<std::uint64_t>(cam.scene_index) << 32) + cam.next_index,
-                                     write && s.frames.ids ? &truth : nullptr);
+        frame.image = frames_->Render(cam.scene_index, poses_,
+                                      (static_cast<std::uint64_t>(cam.scene_index) << 32) + cam.next_index,
+                                      write && s.frames.ids ? &truth : nullptr);
         const auto r1 = Clock::now();
         frame.stamp = t;
         frame.index = cam.next_index;
@@ -482,31 +492,38 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
         frame.robot_T_sensor = cam.mount->robot_T_sensor;
         PerceptionOutput out = rt.perception->Process(frame);
         const auto r2 = Clock::now();
-        render_ms.Add(Ms(r1 - r0));
-        perception_ms.Add(Ms(r2 - r1));
-        ++result.frames_rendered;
+        totals_.render_ms.Add(Ms(r1 - r0));
+        totals_.perception_ms.Add(Ms(r2 - r1));
+        ++result_.frames_rendered;
         rt.pending.push_back(Pending{n + rt.latency_steps, std::move(out)});
-        if (write && !frame.image.empty()) {
-          char stem[64];
-          std::snprintf(stem, sizeof stem, "_%06llu", static_cast<unsigned long long>(cam.next_index));
-          const std::string base =
-              (fs::path(options.frames_folder) / (rt.robot->name + "." + cam.mount->name + stem)).string();
-          if (!cv::imwrite(base + ".png", frame.image) ||
-              (!truth.ids.empty() && !cv::imwrite(base + "_ids.png", truth.ids))) {
-            throw std::runtime_error("cannot write the frame " + base + ".png");
-          }
-          ++result.frames_written;
-        }
+        if (write && !frame.image.empty()) WriteFrame(rt, cam, frame.image, truth);
         ++cam.next_index;
         cam.next_step = StepOf(cam.mount->phase_s + static_cast<double>(cam.next_index) /
                                                         cam.mount->rate_hz,
-                               dt);
+                               d_.dt);
       }
     }
+  }
 
-    // 3. Control.
-    for (std::size_t i = 0; i < robots.size(); ++i) {
-      RobotRuntime& rt = robots[i];
+  void WriteFrame(const RobotRuntime& rt, const CameraRuntime& cam, const cv::Mat& image,
+                  const GroundTruthImages& truth) {
+    char stem[64];
+    std::snprintf(stem, sizeof stem, "_%06llu", static_cast<unsigned long long>(cam.next_index));
+    const std::string base =
+        (fs::path(d_.options->frames_folder) / (rt.robot->name + "." + cam.mount->name + stem)).string();
+    if (!cv::imwrite(base + ".png", image) ||
+        (!truth.ids.empty() && !cv::imwrite(base + "_ids.png", truth.ids))) {
+      throw std::runtime_error("cannot write the frame " + base + ".png");
+    }
+    ++result_.frames_written;
+  }
+
+  // 3. The control ticks due now: estimator (odometry and the perception outputs available),
+  // scoring of the estimate, controller, command.
+  void Control(std::int64_t n, double t) {
+    const sim::SimState& state = simulation_.state();
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+      RobotRuntime& rt = robots_[i];
       if (rt.next_control_step > n) continue;
       const sim::RobotState& rs = state.robots[rt.sim_index];
       EstimatorInput in;
@@ -521,205 +538,272 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
         rt.pending.pop_front();
       }
       const Estimate estimate = rt.estimator->Update(in);
-      for (const ScoredEstimate& e : estimate.scored) score(rt, e, n);
+      for (const ScoredEstimate& e : estimate.scored) ScoreAtStamp(rt, e, n);
       const sim::Pose2& truth = rs.world_T_robot;
-      if (estimate.valid) {
-        const double age = t - estimate.stamp;
-        const sim::Pose2& e = estimate.world_T_robot;
-        const int ri = static_cast<int>(i);
-        result.estimates.push_back(EstimateRow{t, ri, 0, e.x, truth.x, e.x - truth.x, age});
-        result.estimates.push_back(EstimateRow{t, ri, 1, e.y, truth.y, e.y - truth.y, age});
-        result.estimates.push_back(
-            EstimateRow{t, ri, 2, e.yaw, truth.yaw, sim::WrapAngle(e.yaw - truth.yaw), age});
-        if (estimate.world_p_ball && s.ball.present) {
-          const sim::Vec3& b = state.ball.world_p_ball;
-          const Eigen::Vector3d& eb = *estimate.world_p_ball;
-          for (int k = 0; k < 3; ++k) {
-            result.estimates.push_back(EstimateRow{t, ri, 3 + k, eb[k], b[k], eb[k] - b[k], age});
-          }
-        }
-        rt.final_position_error = (e.Translation() - truth.Translation()).norm();
-        rt.final_heading_error_deg = std::abs(sim::WrapAngle(e.yaw - truth.yaw)) * kRadToDeg;
-        rt.position_error.Add(rt.final_position_error);
-        rt.heading_error_deg.Add(rt.final_heading_error_deg);
-        result.estimated_paths[i].push_back(e.Translation());
-      }
+      if (estimate.valid) ScoreEstimate(i, estimate, t);
       ControllerInput ci;
       ci.t = t;
       ci.estimate = estimate;
-      simulation.SetCommand(rt.sim_index, rt.controller->Command(ci));
+      simulation_.SetCommand(rt.sim_index, rt.controller->Command(ci));
       if (!rt.done_time && rt.controller->Done()) rt.done_time = t;
       if (!rt.course.empty()) rt.cross_track.Add(DistanceToPolyline(truth.Translation(), rt.course));
       ++rt.next_control_tick;
       rt.next_control_step =
-          StepOf(static_cast<double>(rt.next_control_tick) / rt.robot->control_rate_hz, dt);
+          StepOf(static_cast<double>(rt.next_control_tick) / rt.robot->control_rate_hz, d_.dt);
     }
-    if (n % occluder_period == 0) {
-      for (std::size_t i = 0; i < occluders.size(); ++i) {
-        const std::size_t k = s.robots.size() + i;
-        simulation.SetCommand(k, occluders[i].Command(state.robots[k].world_T_robot, state));
+  }
+
+  // The estimate robot i's controller gets, against the truth now: estimates.csv and the
+  // localization scores.
+  void ScoreEstimate(std::size_t i, const Estimate& estimate, double t) {
+    RobotRuntime& rt = robots_[i];
+    const sim::SimState& state = simulation_.state();
+    const sim::Pose2& truth = state.robots[rt.sim_index].world_T_robot;
+    const double age = t - estimate.stamp;
+    const sim::Pose2& e = estimate.world_T_robot;
+    const int ri = static_cast<int>(i);
+    result_.estimates.push_back(EstimateRow{t, ri, 0, e.x, truth.x, e.x - truth.x, age});
+    result_.estimates.push_back(EstimateRow{t, ri, 1, e.y, truth.y, e.y - truth.y, age});
+    result_.estimates.push_back(
+        EstimateRow{t, ri, 2, e.yaw, truth.yaw, sim::WrapAngle(e.yaw - truth.yaw), age});
+    if (estimate.world_p_ball && s_.ball.present) {
+      const sim::Vec3& b = state.ball.world_p_ball;
+      const Eigen::Vector3d& eb = *estimate.world_p_ball;
+      for (int k = 0; k < 3; ++k) {
+        result_.estimates.push_back(EstimateRow{t, ri, 3 + k, eb[k], b[k], eb[k] - b[k], age});
       }
     }
+    rt.final_position_error = (e.Translation() - truth.Translation()).norm();
+    rt.final_heading_error_deg = std::abs(sim::WrapAngle(e.yaw - truth.yaw)) * kRadToDeg;
+    rt.position_error.Add(rt.final_position_error);
+    rt.heading_error_deg.Add(rt.final_heading_error_deg);
+    result_.estimated_paths[i].push_back(e.Translation());
+  }
 
-    // 4. Physics.
-    for (std::size_t i = 0; i < robots.size(); ++i) before[i] = state.robots[i].world_T_robot.Translation();
+  // A scored estimate (interfaces.h) against the truth at its stamp: scored.csv and NAME.*.
+  void ScoreAtStamp(const RobotRuntime& rt, const ScoredEstimate& e, std::int64_t now) {
+    if (e.world_T_robot.has_value() == e.world_p_ball.has_value()) {
+      throw std::logic_error("scored estimate '" + e.name + "' of robot '" + rt.robot->name +
+                             "' must hold either a pose or a ball position");
+    }
+    if (!(std::isfinite(e.stamp) && e.stamp <= static_cast<double>(now) * d_.dt + 1e-9)) {
+      throw std::logic_error("scored estimate '" + e.name + "' of robot '" + rt.robot->name +
+                             "' has a stamp in the future");
+    }
+    const std::size_t k = static_cast<std::size_t>(std::max<std::int64_t>(0, StepOf(e.stamp, d_.dt)));
+    auto [it, added] = scored_.try_emplace(e.name);
+    ScoredStats& st = it->second;
+    if (added) st.pose = e.world_T_robot.has_value();
+    if (st.pose != e.world_T_robot.has_value()) {
+      throw std::logic_error("scored estimate '" + e.name + "' mixes poses and ball positions");
+    }
+    ScoredRow row;
+    row.t = e.stamp;
+    row.robot = static_cast<int>(&rt - robots_.data());
+    row.name = e.name;
+    if (e.world_T_robot) {
+      const sim::Pose2& truth = rt.history[k];
+      row.x = e.world_T_robot->x;
+      row.y = e.world_T_robot->y;
+      row.yaw = e.world_T_robot->yaw;
+      row.truth_x = truth.x;
+      row.truth_y = truth.y;
+      row.truth_yaw = truth.yaw;
+      row.position_error = (e.world_T_robot->Translation() - truth.Translation()).norm();
+      row.heading_error = std::abs(sim::WrapAngle(e.world_T_robot->yaw - truth.yaw)) * kRadToDeg;
+      st.heading_error_deg.Add(row.heading_error);
+    } else if (s_.ball.present) {
+      row.x = e.world_p_ball->x();
+      row.y = e.world_p_ball->y();
+      row.truth_x = ball_history_[k].x();
+      row.truth_y = ball_history_[k].y();
+      row.position_error = (*e.world_p_ball - ball_history_[k]).norm();
+    } else {
+      return;
+    }
+    st.position_error.Add(row.position_error);
+    result_.scored.push_back(std::move(row));
+  }
+
+  // Occluders get their scripted commands every 10 ms, from their true poses.
+  void DriveOccluders(std::int64_t n) {
+    if (n % d_.occluder_period != 0) return;
+    const sim::SimState& state = simulation_.state();
+    for (std::size_t i = 0; i < occluders_.size(); ++i) {
+      const std::size_t k = s_.robots.size() + i;
+      simulation_.SetCommand(k, occluders_[i].Command(state.robots[k].world_T_robot, state));
+    }
+  }
+
+  // 4. One physics step; the distances driven and the ball's flight.
+  void Physics() {
+    const sim::SimState& state = simulation_.state();
+    for (std::size_t i = 0; i < robots_.size(); ++i) before_[i] = state.robots[i].world_T_robot.Translation();
     const auto p0 = Clock::now();
-    simulation.Step();
-    physics_ms += Ms(Clock::now() - p0);
-    const sim::SimState& after = simulation.state();
-    for (std::size_t i = 0; i < robots.size(); ++i) {
-      robots[i].distance += (after.robots[i].world_T_robot.Translation() - before[i]).norm();
+    simulation_.Step();
+    totals_.physics_ms += Ms(Clock::now() - p0);
+    const sim::SimState& after = simulation_.state();
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+      robots_[i].distance += (after.robots[i].world_T_robot.Translation() - before_[i]).norm();
     }
-    if (s.ball.present) {
+    if (s_.ball.present) {
       const sim::BallState& b = after.ball;
-      ball_max_z = std::max(ball_max_z, b.world_p_ball.z());
-      ball_travel += (b.world_p_ball.head<2>() - ball_last.head<2>()).norm();
-      ball_last = b.world_p_ball;
-      const bool near_floor = b.world_p_ball.z() < s.ball.radius + 0.02;
-      if (b.world_v_ball.z() < -0.2) ball_falling = true;
-      if (ball_falling && near_floor && b.world_v_ball.z() > 0.0) {
-        ++ball_bounces;
-        ball_falling = false;
+      ball_.max_z = std::max(ball_.max_z, b.world_p_ball.z());
+      ball_.travel += (b.world_p_ball.head<2>() - ball_.last.head<2>()).norm();
+      ball_.last = b.world_p_ball;
+      const bool near_floor = b.world_p_ball.z() < s_.ball.radius + 0.02;
+      if (b.world_v_ball.z() < -0.2) ball_.falling = true;
+      if (ball_.falling && near_floor && b.world_v_ball.z() > 0.0) {
+        ++ball_.bounces;
+        ball_.falling = false;
       }
     }
+    const RunOptions& options = *d_.options;
     if (options.on_step) options.on_step(after);
-    if (options.progress && after.time >= next_progress) {
-      options.progress(after.time, std::chrono::duration<double>(Clock::now() - wall_start).count());
-      next_progress += 0.1;
+    if (options.progress && after.time >= next_progress_) {
+      options.progress(after.time, std::chrono::duration<double>(Clock::now() - wall_start_).count());
+      next_progress_ += 0.1;
     }
   }
 
-  if (write_frames && s.frames.ids && frames) {
-    const std::string legend = frames->LegendJson();
-    if (!legend.empty()) {
-      const std::string path = (fs::path(options.frames_folder) / "ids.json").string();
-      std::FILE* f = std::fopen(path.c_str(), "wb");
-      const bool ok = f != nullptr && std::fwrite(legend.data(), 1, legend.size(), f) == legend.size();
-      if (f != nullptr && std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
-      if (!ok) throw std::runtime_error("cannot write " + path);
-    }
+  // --- The end -------------------------------------------------------------------------------
+
+  void WriteIdLegend() const {
+    if (!(d_.write_frames && s_.frames.ids && frames_)) return;
+    const std::string legend = frames_->LegendJson();
+    if (legend.empty()) return;
+    const std::string path = (fs::path(d_.options->frames_folder) / "ids.json").string();
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    const bool ok = f != nullptr && std::fwrite(legend.data(), 1, legend.size(), f) == legend.size();
+    if (f != nullptr && std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
+    if (!ok) throw std::runtime_error("cannot write " + path);
   }
 
-  // --- Scores ------------------------------------------------------------------------------
-  const sim::SimState& end = simulation.state();
-  std::map<std::string, double>& m = result.metrics;
-  const auto has = [&](const char* group) {
-    return std::find(s.metric_groups.begin(), s.metric_groups.end(), group) != s.metric_groups.end();
-  };
-  m["run.duration_s"] = s.duration;
-  m["run.steps"] = static_cast<double>(steps);
-  m["run.frames_rendered"] = result.frames_rendered;
-  m["run.physics_resets"] = end.warnings.non_finite_resets;
+  // What the run measured of the robots in `set`, pooled.
+  metrics::RobotTotals Pool(const std::vector<const RobotRuntime*>& set) const {
+    const sim::SimState& end = simulation_.state();
+    metrics::RobotTotals t;
+    for (const RobotRuntime* r : set) {
+      t.position_error.Append(r->position_error);
+      t.heading_error_deg.Append(r->heading_error_deg);
+      t.final_position_error = std::max(t.final_position_error, r->final_position_error);
+      t.final_heading_error_deg = std::max(t.final_heading_error_deg, r->final_heading_error_deg);
+      t.distance += r->distance;
+      t.waypoints_reached += r->controller->WaypointsReached();
+      if (!r->course.empty()) {
+        t.cross_track.Append(r->cross_track);
+        t.goal_error = std::max(t.goal_error, (end.robots[r->sim_index].world_T_robot.Translation() - r->course.back()).norm());
+        t.course_time = std::max(t.course_time, r->done_time.value_or(s_.duration));
+        t.courses_done += r->done_time ? 1.0 : 0.0;
+      }
+      const sim::RobotState& rs = end.robots[r->sim_index];
+      const sim::Pose2 odom = r->robot->spec.initial_world_T_robot * rs.odom_T_robot;
+      t.odometry_position_error = std::max(t.odometry_position_error, (odom.Translation() - rs.world_T_robot.Translation()).norm());
+      t.odometry_heading_error_deg = std::max(t.odometry_heading_error_deg,
+                                              std::abs(sim::WrapAngle(odom.yaw - rs.world_T_robot.yaw)) * kRadToDeg);
+      t.slip += rs.slip_distance;
+    }
+    return t;
+  }
 
-  auto robot_metrics = [&](const std::string& prefix, const std::vector<const RobotRuntime*>& set) {
+  void AddRobotMetrics(const std::string& prefix, const std::vector<const RobotRuntime*>& set) {
     if (set.empty()) return;
-    if (has("localization")) {
-      Stats pos, head;
-      double pos_final = 0.0, head_final = 0.0;
-      for (const RobotRuntime* r : set) {
-        pos.Append(r->position_error);
-        head.Append(r->heading_error_deg);
-        pos_final = std::max(pos_final, r->final_position_error);
-        head_final = std::max(head_final, r->final_heading_error_deg);
-      }
-      m[prefix + "localization.position_error_m.mean"] = pos.Mean();
-      m[prefix + "localization.position_error_m.p95"] = pos.P95();
-      m[prefix + "localization.position_error_m.max"] = pos.Max();
-      m[prefix + "localization.position_error_m.final"] = pos_final;
-      m[prefix + "localization.heading_error_deg.mean"] = head.Mean();
-      m[prefix + "localization.heading_error_deg.p95"] = head.P95();
-      m[prefix + "localization.heading_error_deg.max"] = head.Max();
-      m[prefix + "localization.heading_error_deg.final"] = head_final;
-    }
-    if (has("control")) {
-      double distance = 0.0, reached = 0.0;
-      bool any_course = false;
-      Stats cross;
-      double goal = 0.0, course_time = 0.0, done = 0.0;
-      for (const RobotRuntime* r : set) {
-        distance += r->distance;
-        reached += r->controller->WaypointsReached();
-        if (r->course.empty()) continue;
-        any_course = true;
-        cross.Append(r->cross_track);
-        goal = std::max(goal, (end.robots[r->sim_index].world_T_robot.Translation() - r->course.back()).norm());
-        course_time = std::max(course_time, r->done_time.value_or(s.duration));
-        done += r->done_time ? 1.0 : 0.0;
-      }
-      m[prefix + "control.distance_m"] = distance;
-      m[prefix + "control.waypoints_reached"] = reached;
-      if (any_course) {
-        m[prefix + "control.goal_error_m"] = goal;
-        m[prefix + "control.cross_track_error_m.mean"] = cross.Mean();
-        m[prefix + "control.cross_track_error_m.max"] = cross.Max();
-        m[prefix + "control.course_time_s"] = course_time;
-        m[prefix + "control.courses_done"] = done;
-      }
-    }
-    if (has("odometry")) {
-      double pos = 0.0, head = 0.0, slip = 0.0;
-      for (const RobotRuntime* r : set) {
-        const sim::RobotState& rs = end.robots[r->sim_index];
-        const sim::Pose2 odom = r->robot->spec.initial_world_T_robot * rs.odom_T_robot;
-        pos = std::max(pos, (odom.Translation() - rs.world_T_robot.Translation()).norm());
-        head = std::max(head, std::abs(sim::WrapAngle(odom.yaw - rs.world_T_robot.yaw)) * kRadToDeg);
-        slip += rs.slip_distance;
-      }
-      m[prefix + "odometry.position_error_m.final"] = pos;
-      m[prefix + "odometry.heading_error_deg.final"] = head;
-      m[prefix + "odometry.slip_m"] = slip;
-    }
-  };
-  std::vector<const RobotRuntime*> all;
-  for (const RobotRuntime& r : robots) all.push_back(&r);
-  robot_metrics("", all);
-  if (robots.size() > 1) {
-    for (const RobotRuntime& r : robots) robot_metrics("robot." + r.robot->name + ".", {&r});
-  }
-  for (const auto& [name, st] : scored) {
-    m[name + ".count"] = static_cast<double>(st.position_error.values.size());
-    if (st.position_error.values.empty()) continue;
-    m[name + ".position_error_m.mean"] = st.position_error.Mean();
-    m[name + ".position_error_m.p95"] = st.position_error.P95();
-    m[name + ".position_error_m.max"] = st.position_error.Max();
-    if (!st.pose) continue;
-    m[name + ".heading_error_deg.mean"] = st.heading_error_deg.Mean();
-    m[name + ".heading_error_deg.p95"] = st.heading_error_deg.P95();
-    m[name + ".heading_error_deg.max"] = st.heading_error_deg.Max();
-  }
-  for (const RobotRuntime& r : robots) {
-    r.perception->AddMetrics(&m);
-    r.estimator->AddMetrics(&m);
-    r.controller->AddMetrics(&m);
-  }
-  if (has("ball") && s.ball.present) {
-    m["ball.max_height_m"] = ball_max_z;
-    m["ball.travel_m"] = ball_travel;
-    m["ball.bounces"] = ball_bounces;
-    m["ball.final_speed_mps"] = end.ball.world_v_ball.norm();
-  }
-  result.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  if (has("timing")) {
-    m["timing.wall_s"] = result.wall_seconds;
-    m["timing.realtime_factor"] = s.duration / std::max(result.wall_seconds, 1e-9);
-    m["timing.physics_us_per_step"] = 1000.0 * physics_ms / static_cast<double>(std::max<std::int64_t>(steps, 1));
-    if (!scene.cameras.empty()) {
-      m["timing.render_ms.mean"] = render_ms.Mean();
-      m["timing.render_ms.max"] = render_ms.Max();
-      m["timing.perception_ms.mean"] = perception_ms.Mean();
+    metrics::Conditions c;
+    for (const RobotRuntime* r : set) c.course = c.course || !r->course.empty();
+    const metrics::RobotTotals totals = Pool(set);
+    for (const auto& entry : metrics::RobotTable()) {
+      if (metrics::Written(entry, s_.metric_groups, c)) result_.metrics[prefix + entry.name] = entry.value(totals);
     }
   }
 
-  for (const Threshold& th : s.expect) {
-    ThresholdResult tr;
-    tr.threshold = th;
-    const auto it = m.find(th.metric);
-    tr.value = it == m.end() ? std::nan("") : it->second;
-    tr.passed = it != m.end() && (!th.min || tr.value >= *th.min) && (!th.max || tr.value <= *th.max);
-    result.passed = result.passed && tr.passed;
-    result.expectations.push_back(tr);
+  // `run_group`: the run.* metrics (written first), else the ball's and the timing.
+  void AddRunMetrics(bool run_group) {
+    metrics::Conditions c;
+    c.ball = s_.ball.present;
+    c.camera = !d_.scene.cameras.empty();
+    for (const auto& entry : metrics::RunTable()) {
+      if ((std::string(entry.group) == "run") != run_group) continue;
+      if (metrics::Written(entry, s_.metric_groups, c)) result_.metrics[entry.name] = entry.value(totals_);
+    }
   }
-  return result;
+
+  // metrics.json: the runner's (metric_table.h), the scored estimates', the stages'.
+  void Metrics() {
+    const sim::SimState& end = simulation_.state();
+    totals_.duration = s_.duration;
+    totals_.steps = static_cast<double>(d_.steps);
+    totals_.frames_rendered = result_.frames_rendered;
+    totals_.physics_resets = end.warnings.non_finite_resets;
+    totals_.ball_max_height = ball_.max_z;
+    totals_.ball_travel = ball_.travel;
+    totals_.ball_bounces = ball_.bounces;
+    totals_.ball_final_speed = end.ball.world_v_ball.norm();
+    AddRunMetrics(true);
+
+    std::vector<const RobotRuntime*> all;
+    for (const RobotRuntime& r : robots_) all.push_back(&r);
+    AddRobotMetrics("", all);
+    if (robots_.size() > 1) {
+      for (const RobotRuntime& r : robots_) AddRobotMetrics("robot." + r.robot->name + ".", {&r});
+    }
+    std::map<std::string, double>& m = result_.metrics;
+    for (const auto& [name, st] : scored_) {
+      m[name + ".count"] = static_cast<double>(st.position_error.values.size());
+      if (st.position_error.values.empty()) continue;
+      m[name + ".position_error_m.mean"] = st.position_error.Mean();
+      m[name + ".position_error_m.p95"] = st.position_error.P95();
+      m[name + ".position_error_m.max"] = st.position_error.Max();
+      if (!st.pose) continue;
+      m[name + ".heading_error_deg.mean"] = st.heading_error_deg.Mean();
+      m[name + ".heading_error_deg.p95"] = st.heading_error_deg.P95();
+      m[name + ".heading_error_deg.max"] = st.heading_error_deg.Max();
+    }
+    for (const RobotRuntime& r : robots_) {
+      r.perception->AddMetrics(&m);
+      r.estimator->AddMetrics(&m);
+      r.controller->AddMetrics(&m);
+    }
+    result_.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start_).count();
+    totals_.wall_s = result_.wall_seconds;
+    AddRunMetrics(false);
+  }
+
+  void JudgeExpectations() {
+    const std::map<std::string, double>& m = result_.metrics;
+    for (const Threshold& th : s_.expect) {
+      ThresholdResult tr;
+      tr.threshold = th;
+      const auto it = m.find(th.metric);
+      tr.value = it == m.end() ? std::nan("") : it->second;
+      tr.passed = it != m.end() && (!th.min || tr.value >= *th.min) && (!th.max || tr.value <= *th.max);
+      result_.passed = result_.passed && tr.passed;
+      result_.expectations.push_back(tr);
+    }
+  }
+
+  // The description.
+  const Clock::time_point wall_start_;
+  const RunDescription d_;
+  const Scenario& s_;
+  // The state.
+  sim::Simulation simulation_;
+  std::vector<RobotRuntime> robots_;
+  std::vector<OccluderDriver> occluders_;
+  std::unique_ptr<FrameSource> frames_;       // none without cameras
+  std::vector<Eigen::Isometry3d> poses_;      // the bodies' render poses, scene order
+  std::vector<sim::Vec2> before_;             // robot positions before the physics step
+  std::vector<sim::Vec2> ball_history_;       // the ball's (x, y) at every step so far
+  BallTrack ball_;
+  std::map<std::string, ScoredStats> scored_;
+  metrics::RunTotals totals_;
+  double next_progress_ = 0.1;  // s, simulated time of the next progress call
+  RunResult result_;
+};
+
+}  // namespace
+
+RunResult RunScenario(const Scenario& s, const RunOptions& options) {
+  return ScenarioRun(s, options).Run();
 }
 
 }  // namespace omnisim::runner

@@ -8,6 +8,7 @@
 #include <set>
 #include <variant>
 
+#include "metric_table.h"
 #include "omnisim/config/camera_file.h"
 #include "omnisim/config/yaml_reader.h"
 #include "omnisim/runner/scenario.h"
@@ -775,10 +776,6 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
   return s;
 }
 
-bool Has(const std::vector<std::string>& v, const std::string& x) {
-  return std::find(v.begin(), v.end(), x) != v.end();
-}
-
 }  // namespace
 
 const std::vector<std::string>& MetricGroups() {
@@ -788,61 +785,29 @@ const std::vector<std::string>& MetricGroups() {
 }
 
 std::vector<std::string> MetricNames(const Scenario& s) {
-  std::vector<std::string> names = {"run.duration_s", "run.steps", "run.frames_rendered",
-                                    "run.physics_resets"};
-  const bool per_robot = s.robots.size() > 1;
-  bool any_course = false, any_camera = false;
-  for (const ScenarioRobot& r : s.robots) {
-    any_course = any_course || r.controller_has_course;
-    any_camera = any_camera || !r.cameras.empty();
+  std::vector<std::string> names;
+  metrics::Conditions run;
+  run.ball = s.ball.present;
+  for (const ScenarioRobot& r : s.robots) run.camera = run.camera || !r.cameras.empty();
+  for (const auto& entry : metrics::RunTable()) {
+    if (metrics::Written(entry, s.metric_groups, run)) names.push_back(entry.name);
   }
-  auto add_robot_metrics = [&](const std::string& prefix, bool course) {
-    if (Has(s.metric_groups, "localization")) {
-      for (const char* q : {"position_error_m", "heading_error_deg"}) {
-        for (const char* stat : {"mean", "p95", "max", "final"}) {
-          names.push_back(prefix + "localization." + q + "." + stat);
-        }
-      }
-    }
-    if (Has(s.metric_groups, "control")) {
-      names.push_back(prefix + "control.distance_m");
-      names.push_back(prefix + "control.waypoints_reached");
-      if (course) {
-        names.push_back(prefix + "control.goal_error_m");
-        names.push_back(prefix + "control.cross_track_error_m.mean");
-        names.push_back(prefix + "control.cross_track_error_m.max");
-        names.push_back(prefix + "control.course_time_s");
-        names.push_back(prefix + "control.courses_done");
-      }
-    }
-    if (Has(s.metric_groups, "odometry")) {
-      names.push_back(prefix + "odometry.position_error_m.final");
-      names.push_back(prefix + "odometry.heading_error_deg.final");
-      names.push_back(prefix + "odometry.slip_m");
+  const auto add_robot_metrics = [&](const std::string& prefix, bool course) {
+    metrics::Conditions c;
+    c.course = course;
+    for (const auto& entry : metrics::RobotTable()) {
+      if (metrics::Written(entry, s.metric_groups, c)) names.push_back(prefix + entry.name);
     }
   };
+  bool any_course = false;
+  for (const ScenarioRobot& r : s.robots) any_course = any_course || r.controller_has_course;
   if (!s.robots.empty()) add_robot_metrics("", any_course);
-  if (per_robot) {
+  if (s.robots.size() > 1) {
     for (const ScenarioRobot& r : s.robots) add_robot_metrics("robot." + r.name + ".", r.controller_has_course);
   }
   for (const ScenarioRobot& r : s.robots) {
     for (const auto* list : {&r.perception_metrics, &r.localization_metrics, &r.controller_metrics}) {
       for (const std::string& m : *list) names.push_back(m);
-    }
-  }
-  if (Has(s.metric_groups, "ball") && s.ball.present) {
-    for (const char* m : {"ball.max_height_m", "ball.travel_m", "ball.bounces", "ball.final_speed_mps"}) {
-      names.push_back(m);
-    }
-  }
-  if (Has(s.metric_groups, "timing")) {
-    names.push_back("timing.wall_s");
-    names.push_back("timing.realtime_factor");
-    names.push_back("timing.physics_us_per_step");
-    if (any_camera) {
-      names.push_back("timing.render_ms.mean");
-      names.push_back("timing.render_ms.max");
-      names.push_back("timing.perception_ms.mean");
     }
   }
   std::sort(names.begin(), names.end());
