@@ -25,6 +25,7 @@ include(OmnisimTargets)
 # The binaries land at the top of the build tree: build/omnisim, build/omnisim-bench.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+add_subdirectory(core)
 add_subdirectory(optics)
 add_subdirectory(config)
 add_subdirectory(sim)

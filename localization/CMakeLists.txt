@@ -2,7 +2,6 @@
 # Eigen and optics only: never OpenCV, OSMesa or Bullet, so estimators run anywhere.
 omnisim_library(localization
   SOURCES
-    src/pose.cpp
     src/field_map.cpp
     src/measurement.cpp
     src/cases.cpp
@@ -12,4 +11,4 @@ omnisim_library(localization
     src/gamallo_merit.cpp
     src/gamallo_search.cpp
     src/gamallo_mcl.cpp
-  DEPS optics Eigen3::Eigen)
+  DEPS optics core Eigen3::Eigen)

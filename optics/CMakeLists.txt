@@ -10,4 +10,4 @@ omnisim_library(optics
     src/fisheye.cpp
     src/camera.cpp
     src/sensor.cpp
-  DEPS Eigen3::Eigen)
+  DEPS core Eigen3::Eigen)

@@ -12,4 +12,4 @@ omnisim_library(render
     src/renderer.cpp
     src/shaders.cpp
   DEPS optics scene opencv_core opencv_imgproc
-  PRIVATE_DEPS PkgConfig::OSMESA)
+  PRIVATE_DEPS core PkgConfig::OSMESA)

@@ -2,8 +2,6 @@
 # headers need only Eigen, so code that includes them does not see Bullet.
 omnisim_library(sim
   SOURCES
-    src/types.cpp
-    src/random.cpp
     src/world.cpp
     src/ball.cpp
     src/wheels.cpp
@@ -12,5 +10,5 @@ omnisim_library(sim
     src/kick.cpp
     src/path_follower.cpp
     src/simulation.cpp
-  DEPS Eigen3::Eigen
+  DEPS core Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::BULLET)

@@ -1,6 +1,7 @@
 # tests/ mirrors the source tree; every TEST is registered with ctest by gtest_discover_tests.
 include(GoogleTest)
 add_subdirectory(support)
+add_subdirectory(core)
 add_subdirectory(optics)
 add_subdirectory(config)
 add_subdirectory(scene)

@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "camera_rays.h"
+#include "omnisim/core/random.h"
 #include "gl_context.h"
 #include "meshes.h"
 #include "pieces.h"
@@ -56,13 +57,6 @@ using Clock = std::chrono::steady_clock;
 
 double Ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
-}
-
-std::uint64_t SplitMix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
 }
 
 void UniformMatrix4(GLuint program, const char* name, const Eigen::Matrix4d& m) {
@@ -699,8 +693,8 @@ void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometr
   glProgramUniform2f(map, glGetUniformLocation(map, "u_image_centre"), 0.5f * float(w - 1),
                      0.5f * float(h - 1));
   Uniform1f(map, "u_corner_radius", 0.5 * std::hypot(w - 1.0, h - 1.0));
-  const std::uint64_t seed = SplitMix64(m.options.noise_seed ^ SplitMix64(camera_index));
-  const std::uint64_t frame_seed = SplitMix64(seed ^ frame);
+  const std::uint64_t seed = core::SplitMix64(m.options.noise_seed ^ core::SplitMix64(camera_index));
+  const std::uint64_t frame_seed = core::SplitMix64(seed ^ frame);
   const auto set_noise = [&](GLuint program) {
     Uniform1f(program, "u_noise_sigma", sensor.noise_sigma);
     glProgramUniform2ui(program, glGetUniformLocation(program, "u_seed"),

@@ -99,7 +99,7 @@ Estimate OdometryEstimator::Update(const EstimatorInput& input) {
 WaypointController::WaypointController(const WaypointConfig& config, const RobotContext& robot)
     : config_(config),
       drive_(robot.drive),
-      start_(robot.known_world_T_robot_start.Translation()),
+      start_(robot.known_world_T_robot_start.translation()),
       target_yaw_(robot.known_world_T_robot_start.yaw) {
   if (drive_ == sim::DriveKind::kDifferential) {
     std::vector<sim::Vec2> path{start_};
@@ -140,7 +140,7 @@ int WaypointController::WaypointsReached() const {
 }
 
 sim::Twist2 WaypointController::OmniCommand(const sim::Pose2& pose) {
-  const sim::Vec2 p = pose.Translation();
+  const sim::Vec2 p = pose.translation();
   const std::size_t last = config_.waypoints.size() - 1;
   while (target_ < last && (config_.waypoints[target_].position - p).norm() < config_.tolerance) {
     if (config_.waypoints[target_].yaw) target_yaw_ = *config_.waypoints[target_].yaw;

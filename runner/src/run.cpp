@@ -105,7 +105,7 @@ class OccluderDriver {
     } else {
       goal = target_;
     }
-    sim::Vec2 to_go = goal - pose.Translation();
+    sim::Vec2 to_go = goal - pose.translation();
     if (motion_.type != OccluderMotion::Type::kFollow && to_go.norm() < kReached) {
       if (motion_.type == OccluderMotion::Type::kPath) {
         if (index_ + 1 < motion_.waypoints.size()) {
@@ -121,7 +121,7 @@ class OccluderDriver {
         target_ = RandomTarget();
         goal = target_;
       }
-      to_go = goal - pose.Translation();
+      to_go = goal - pose.translation();
     }
     const double d = to_go.norm();
     const double v = std::min(motion_.speed, 2.0 * d);
@@ -410,7 +410,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
       row.truth_x = truth.x;
       row.truth_y = truth.y;
       row.truth_yaw = truth.yaw;
-      row.position_error = (e.world_T_robot->Translation() - truth.Translation()).norm();
+      row.position_error = (e.world_T_robot->Translation() - truth.translation()).norm();
       row.heading_error = std::abs(sim::WrapAngle(e.world_T_robot->yaw - truth.yaw)) * kRadToDeg;
       st.heading_error_deg.Add(row.heading_error);
     } else if (s.ball.present) {
@@ -537,18 +537,18 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
             result.estimates.push_back(EstimateRow{t, ri, 3 + k, eb[k], b[k], eb[k] - b[k], age});
           }
         }
-        rt.final_position_error = (e.Translation() - truth.Translation()).norm();
+        rt.final_position_error = (e.translation() - truth.translation()).norm();
         rt.final_heading_error_deg = std::abs(sim::WrapAngle(e.yaw - truth.yaw)) * kRadToDeg;
         rt.position_error.Add(rt.final_position_error);
         rt.heading_error_deg.Add(rt.final_heading_error_deg);
-        result.estimated_paths[i].push_back(e.Translation());
+        result.estimated_paths[i].push_back(e.translation());
       }
       ControllerInput ci;
       ci.t = t;
       ci.estimate = estimate;
       simulation.SetCommand(rt.sim_index, rt.controller->Command(ci));
       if (!rt.done_time && rt.controller->Done()) rt.done_time = t;
-      if (!rt.course.empty()) rt.cross_track.Add(DistanceToPolyline(truth.Translation(), rt.course));
+      if (!rt.course.empty()) rt.cross_track.Add(DistanceToPolyline(truth.translation(), rt.course));
       ++rt.next_control_tick;
       rt.next_control_step =
           StepOf(static_cast<double>(rt.next_control_tick) / rt.robot->control_rate_hz, dt);
@@ -561,13 +561,13 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
     }
 
     // 4. Physics.
-    for (std::size_t i = 0; i < robots.size(); ++i) before[i] = state.robots[i].world_T_robot.Translation();
+    for (std::size_t i = 0; i < robots.size(); ++i) before[i] = state.robots[i].world_T_robot.translation();
     const auto p0 = Clock::now();
     simulation.Step();
     physics_ms += Ms(Clock::now() - p0);
     const sim::SimState& after = simulation.state();
     for (std::size_t i = 0; i < robots.size(); ++i) {
-      robots[i].distance += (after.robots[i].world_T_robot.Translation() - before[i]).norm();
+      robots[i].distance += (after.robots[i].world_T_robot.translation() - before[i]).norm();
     }
     if (s.ball.present) {
       const sim::BallState& b = after.ball;
@@ -641,7 +641,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
         if (r->course.empty()) continue;
         any_course = true;
         cross.Append(r->cross_track);
-        goal = std::max(goal, (end.robots[r->sim_index].world_T_robot.Translation() - r->course.back()).norm());
+        goal = std::max(goal, (end.robots[r->sim_index].world_T_robot.translation() - r->course.back()).norm());
         course_time = std::max(course_time, r->done_time.value_or(s.duration));
         done += r->done_time ? 1.0 : 0.0;
       }
@@ -660,7 +660,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
       for (const RobotRuntime* r : set) {
         const sim::RobotState& rs = end.robots[r->sim_index];
         const sim::Pose2 odom = r->robot->spec.initial_world_T_robot * rs.odom_T_robot;
-        pos = std::max(pos, (odom.Translation() - rs.world_T_robot.Translation()).norm());
+        pos = std::max(pos, (odom.translation() - rs.world_T_robot.translation()).norm());
         head = std::max(head, std::abs(sim::WrapAngle(odom.yaw - rs.world_T_robot.yaw)) * kRadToDeg);
         slip += rs.slip_distance;
       }

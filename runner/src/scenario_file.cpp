@@ -649,7 +649,7 @@ struct Placed {
 // physics would push them apart at t = 0.
 void CheckNoOverlap(MapReader& r, const std::string& name, const sim::RobotSpec& spec,
                     std::vector<Placed>* placed) {
-  const Placed p{name, spec.initial_world_T_robot.Translation(), InscribedRadius(spec.footprint)};
+  const Placed p{name, spec.initial_world_T_robot.translation(), InscribedRadius(spec.footprint)};
   for (const Placed& other : *placed) {
     const double d = (other.position - p.position).norm();
     if (d < other.radius + p.radius) {

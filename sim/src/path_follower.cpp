@@ -43,7 +43,7 @@ Vec2 PathFollower::PointAt(double s) const {
 }
 
 Twist2 PathFollower::Command(const Pose2& world_T_robot) {
-  const Vec2 p = world_T_robot.Translation();
+  const Vec2 p = world_T_robot.translation();
   if (done_ || (p - path_.back()).norm() < config_.goal_tolerance) {
     done_ = true;
     return {};

@@ -432,7 +432,7 @@ void Simulation::Impl::AfterStep(double dt) {
 
     const MountSwingSpec& swing = spec.mount_swing;
     if (swing.roll_stddev > 0.0 || swing.pitch_stddev > 0.0) {
-      const double ds = (rs.world_T_robot.Translation() - before.Translation()).norm();
+      const double ds = (rs.world_T_robot.translation() - before.translation()).norm();
       const double a = std::exp(-ds / swing.correlation_length);
       const double b = std::sqrt(std::max(0.0, 1.0 - a * a));
       rs.mount_roll = a * rs.mount_roll + swing.roll_stddev * b * r.swing_rng.Normal();

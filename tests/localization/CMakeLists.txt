@@ -3,7 +3,6 @@
 omnisim_test(localization_test
   SOURCES
     synthetic_observations.cpp
-    pose_test.cpp
     measurement_test.cpp
     cases_test.cpp
     frame_localizer_test.cpp

@@ -35,7 +35,7 @@ TEST(MuseumRobot, FollowsAPathWithoutSideSlip) {
     max_lateral = std::max(max_lateral, std::abs(-std::sin(yaw) * v.vx + std::cos(yaw) * v.vy));
     max_speed = std::max(max_speed, std::hypot(v.vx, v.vy));
     // Distance from the polyline.
-    const Vec2 p = sim.state().robots[0].world_T_robot.Translation();
+    const Vec2 p = sim.state().robots[0].world_T_robot.translation();
     double d = 1e9;
     for (std::size_t i = 1; i < path.size(); ++i) {
       const Vec2 ab = path[i] - path[i - 1];
@@ -49,7 +49,7 @@ TEST(MuseumRobot, FollowsAPathWithoutSideSlip) {
               "max side velocity %.2e\n", sim.state().time, end.x, end.y, max_deviation,
               max_speed, max_lateral);
   ASSERT_TRUE(follower.done()) << "did not reach the end of the path";
-  EXPECT_LT((end.Translation() - path.back()).norm(), 0.06);
+  EXPECT_LT((end.translation() - path.back()).norm(), 0.06);
   EXPECT_LT(max_deviation, 0.35);   // corners are cut by about the lookahead
   EXPECT_LE(max_speed, 0.5 * (1 + 1e-9));
   EXPECT_LT(max_lateral, 1e-9);     // a differential base does not move sideways

@@ -161,7 +161,7 @@ double OdometryError(const Simulation& sim, std::size_t i = 0) {
   const RobotState& r = sim.state().robots[i];
   const Pose2 world_T_odom = sim.model().robots[i].initial_world_T_robot;
   const Pose2 estimate = world_T_odom * r.odom_T_robot;
-  return (estimate.Translation() - r.world_T_robot.Translation()).norm();
+  return (estimate.translation() - r.world_T_robot.translation()).norm();
 }
 
 TEST(OdometryInSim, FreeDrivingWithoutNoiseTracksTheTruth) {

@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include "omnisim/core/param_error.h"
+
 namespace omnisim::optics {
 
 using Vec2 = Eigen::Vector2d;  // pixel (u, v)
@@ -34,12 +36,9 @@ struct ImageSize {
   }
 };
 
-// A broken parameter rule: `key` is the camera-file path of the offending value
-// ("mirror.a", "lens.b"), `rule` says what the value must satisfy, in words.
-struct ParamError {
-  std::string key;
-  std::string rule;
-};
+// A broken parameter rule (omnisim/core/param_error.h): `key` is the camera-file path of the
+// offending value ("mirror.a", "lens.b"), `rule` says what the value must satisfy, in words.
+using core::ParamError;
 
 // The ideal pinhole that looks at a mirror (or is the perspective camera): a direction
 // (X, Y, Z) with Z > 0 leaving the pinhole is imaged at u = cx + fx X / Z, v = cy + fy Y / Z.

@@ -1,48 +1,16 @@
-// Planar poses and twists shared by the physics, the odometry and the controllers.
-//
-// Frames and units (docs/physics.md): the world frame is right-handed with z up; lengths in
-// metres, times in seconds, angles in radians. The top of the floor is z = 0. A robot's base
-// frame sits on the floor under its centre with x ahead and y to the left. A pose is named by
-// the frames it connects: world_T_robot maps a point p_robot to p_world = world_T_robot * p_robot.
+// Planar poses and twists shared by the physics, the odometry and the controllers: the core's
+// (omnisim/core/pose2.h), under the names sim's code has always used.
 #pragma once
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
+#include "omnisim/core/pose2.h"
 
 namespace omnisim::sim {
 
-using Vec2 = Eigen::Vector2d;
-using Vec3 = Eigen::Vector3d;
-
-// Wraps an angle into (-pi, pi].
-double WrapAngle(double angle);  // rad
-
-// A rigid motion of the plane: a rotation by yaw followed by the translation (x, y).
-struct Pose2 {
-  double x = 0.0;    // m
-  double y = 0.0;    // m
-  double yaw = 0.0;  // rad, kept in (-pi, pi]
-
-  Vec2 Translation() const { return {x, y}; }
-  // a_T_b * p_b = p_a.
-  Vec2 operator*(const Vec2& p) const;
-  // a_T_b * b_T_c = a_T_c.
-  Pose2 operator*(const Pose2& b_T_c) const;
-  Pose2 Inverse() const;
-  // The same motion in 3D, with the base frame on the floor (z = 0).
-  Eigen::Isometry3d ToIsometry3() const;
-};
-
-// A planar velocity: linear (vx, vy) and angular (omega, about z). The frame its components
-// are expressed in is in the variable's name (command_robot, world_v_robot).
-struct Twist2 {
-  double vx = 0.0;     // m/s
-  double vy = 0.0;     // m/s
-  double omega = 0.0;  // rad/s
-};
-
-// Exact SE(2) exponential: the pose reached after moving with a constant body twist for 1 s
-// (pass twist * dt for an increment over dt).
-Pose2 ExpSE2(const Twist2& body_increment);
+using core::ExpSE2;
+using core::Pose2;
+using core::Twist2;
+using core::Vec2;
+using core::Vec3;
+using core::WrapAngle;
 
 }  // namespace omnisim::sim
