@@ -16,3 +16,18 @@ add_executable(omnisim-render-frames render_frames.cpp)
 target_link_libraries(omnisim-render-frames PRIVATE bench_scene render opencv_imgcodecs)
 set_target_properties(omnisim-render-frames PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 omnisim_warnings(omnisim-render-frames)
+
+# build/omnisim-bench-sun2004: vision + localization per 320x240 frame (docs/sun2004_method.md).
+add_executable(omnisim-bench-sun2004 sun2004_bench.cpp)
+target_link_libraries(omnisim-bench-sun2004 PRIVATE vision localization pipelines scene config benchmark::benchmark)
+target_compile_definitions(omnisim-bench-sun2004 PRIVATE OMNISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(omnisim-bench-sun2004 PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+omnisim_warnings(omnisim-bench-sun2004)
+
+# build/omnisim-bench-gamallo: Gamallo et al.'s light detection, merit function, search and
+# Monte Carlo step per image, single-threaded (docs/results/gamallo.md).
+add_executable(omnisim-bench-gamallo gamallo_bench.cpp)
+target_link_libraries(omnisim-bench-gamallo PRIVATE vision localization pipelines scene config opencv_imgproc benchmark::benchmark)
+target_compile_definitions(omnisim-bench-gamallo PRIVATE OMNISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(omnisim-bench-gamallo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+omnisim_warnings(omnisim-bench-gamallo)

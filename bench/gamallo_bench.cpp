@@ -2,7 +2,7 @@
 // (docs/results/gamallo.md quotes the numbers; the paper: about 300 ms for 2502 poses on a
 // Pentium 4, the target: at most 3 ms).
 //
-// Inputs: cameras/gamallo_fisheye.yaml 1.8 m up, worlds/museum_domus_beacons.csv, the hall's
+// Inputs: cameras/gamallo_fisheye.yaml 1.8 m up, the lights of worlds/museum_domus.yaml, the hall's
 // free space typed in (as in tests/localization/gamallo_fixtures.cpp), detections of the
 // beacons seen from (8, -6, 23 degrees) with 1 px noise and one clutter point, and an IR frame
 // with those lights drawn as saturated spots on a noisy dark background.
@@ -17,6 +17,8 @@
 #include "omnisim/config/camera_file.h"
 #include "omnisim/localization/gamallo_mcl.h"
 #include "omnisim/localization/gamallo_search.h"
+#include "omnisim/pipelines/world_maps.h"
+#include "omnisim/scene/world_file.h"
 #include "omnisim/vision/ceiling_lights.h"
 
 namespace {
@@ -41,8 +43,9 @@ localization::FreeSpace Hall() {
 struct Setup {
   std::shared_ptr<const optics::Camera> camera = std::make_shared<const optics::Camera>(
       config::LoadCameraFile(OMNISIM_SOURCE_DIR "/cameras/gamallo_fisheye.yaml"));
+  std::string world_file = OMNISIM_SOURCE_DIR "/worlds/museum_domus.yaml";
   localization::BeaconMap map =
-      localization::ReadBeaconCsv(OMNISIM_SOURCE_DIR "/worlds/museum_domus_beacons.csv");
+      pipelines::BeaconMapFromWorld(scene::LoadWorldFile(world_file), world_file);
   localization::FreeSpace area = Hall();
   localization::CeilingCameraSetup ceiling;
   Pose2 truth{8.0, -6.0, 23.0 * M_PI / 180.0};

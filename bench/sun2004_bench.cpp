@@ -15,7 +15,9 @@
 #include "omnisim/localization/pose_filter.h"
 #include "omnisim/vision/ball_tracker.h"
 #include "omnisim/vision/blobs.h"
-#include "omnisim/vision/field_map_file.h"
+#include "omnisim/pipelines/world_maps.h"
+#include "omnisim/scene/world_file.h"
+#include "omnisim/sim/ball.h"
 #include "omnisim/vision/perception.h"
 #include "omnisim/vision/synthetic_field.h"
 
@@ -25,7 +27,8 @@ using namespace omnisim;
 
 struct Setup {
   optics::Camera camera = config::LoadCameraFile(OMNISIM_SOURCE_DIR "/cameras/sun2004_conical.yaml");
-  localization::FieldMap map = vision::ReadFieldMap(OMNISIM_SOURCE_DIR "/worlds/robocup_msl_2004.yaml");
+  const std::string world_file = OMNISIM_SOURCE_DIR "/worlds/robocup_msl_2004.yaml";
+  localization::FieldMap map = pipelines::FieldMapFromWorld(scene::LoadWorldFile(world_file), world_file);
   cv::Mat frame;
   std::optional<vision::Sun2004Perception> perception;
 
@@ -43,7 +46,7 @@ struct Setup {
       training.push_back({f.bgr, f.ids, f.legend});
     }
     const auto thresholds = vision::LearnColourThresholds(training, vision::MslLearningOptions());
-    perception.emplace(vision::MakeSun2004Perception(camera, 0.60, 0.11, thresholds));
+    perception.emplace(vision::MakeSun2004Perception(camera, 0.60, sim::kFifaSize5Radius, thresholds));
     vision::SyntheticRobot magenta{"magenta_1", {1.5, -1.2, 2.8}};
     magenta.marker_rgb = {0.85f, 0.05f, 0.65f};
     options.seed = 99;

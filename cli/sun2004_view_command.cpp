@@ -17,6 +17,7 @@
 #include "cli.h"
 #include "omnisim/config/camera_file.h"
 #include "omnisim/config/input_error.h"
+#include "omnisim/sim/ball.h"
 #include "omnisim/vision/blobs.h"
 #include "omnisim/vision/calibration.h"
 #include "omnisim/vision/colour.h"
@@ -32,7 +33,7 @@ struct ViewArgs {
   std::vector<std::string> frames;
   std::string camera, colours, out;
   double height = 0.60;
-  double ball_radius = 0.11;
+  double ball_radius = sim::kFifaSize5Radius;  // m
   int scale = 3;
 };
 
@@ -279,7 +280,7 @@ std::vector<double> ParseList(const std::string& text, const std::string& what) 
 int RunSun2004Calibrate(const Args& args) {
   std::string folder, camera_file, colours_file;
   std::vector<double> distances, node_distances;
-  double height = 0.60, ball_radius = 0.11;
+  double height = 0.60, ball_radius = sim::kFifaSize5Radius;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&](const char* what) -> const std::string& { return OptionValue(args, &i, what); };

@@ -22,7 +22,7 @@ robots:
         sensor: {ir_filter: true, noise_sigma: 2.0, blur_sigma: 0.7, vignetting: 0.15}
     mount_swing: {roll_deg: 0.5, pitch_deg: 0.5, correlation_length: 0.25}
     perception: {type: gamallo_lights}
-    localization: {type: gamallo_mcl, beacons: worlds/museum_domus_beacons.csv, seed_detections: 5, refine: true,
+    localization: {type: gamallo_mcl, seed_detections: 5, refine: true,
                    refine_tilt: true,
                    paper_baseline: true}
     processing_time: 0.05

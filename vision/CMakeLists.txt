@@ -13,26 +13,6 @@ omnisim_library(vision
     src/perception.cpp
     src/ball_tracker.cpp
     src/synthetic_field.cpp
-    src/field_map_file.cpp
     src/ceiling_lights.cpp
   DEPS optics localization opencv_core opencv_imgproc
-  PRIVATE_DEPS config)
-
-# build/omnisim-bench-sun2004: vision + localization per 320x240 frame (docs/sun2004_method.md).
-if(OMNISIM_BUILD_BENCHMARKS)
-  add_executable(omnisim-bench-sun2004 ${PROJECT_SOURCE_DIR}/bench/sun2004_bench.cpp)
-  target_link_libraries(omnisim-bench-sun2004 PRIVATE vision localization config benchmark::benchmark)
-  target_compile_definitions(omnisim-bench-sun2004 PRIVATE OMNISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  set_target_properties(omnisim-bench-sun2004 PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-  omnisim_warnings(omnisim-bench-sun2004)
-endif()
-
-# build/omnisim-bench-gamallo: Gamallo et al.'s light detection, merit function, search and
-# Monte Carlo step per image, single-threaded (docs/results/gamallo.md).
-if(OMNISIM_BUILD_BENCHMARKS)
-  add_executable(omnisim-bench-gamallo ${PROJECT_SOURCE_DIR}/bench/gamallo_bench.cpp)
-  target_link_libraries(omnisim-bench-gamallo PRIVATE vision localization config opencv_imgproc benchmark::benchmark)
-  target_compile_definitions(omnisim-bench-gamallo PRIVATE OMNISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  set_target_properties(omnisim-bench-gamallo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-  omnisim_warnings(omnisim-bench-gamallo)
-endif()
+  PRIVATE_DEPS core config)

@@ -1,8 +1,8 @@
 # The section of the Domus museum hall (A Coruna) where Gamallo, Quintia, Regueiro and
 # Mucientes localize their guide robot from the ceiling lights (seed 003). The 30 lights of
 # Table I ("Position in metres of the beacons") are the light_table elements below, copied
-# digit for digit; museum_domus_beacons.csv holds the same table for the localizer, and a test
-# checks that the two agree. Everything else (hall outline, ceiling structure, clutter) is
+# digit for digit; the localizer's beacon map is built from them (pipelines/world_maps.h), and
+# tests hold both to the paper's table. Everything else (hall outline, ceiling structure, clutter) is
 # chosen around them (docs/scenes.md).
 #
 # World frame: the frame of Table I and Fig. 3(a), metres, z up from the floor (the camera

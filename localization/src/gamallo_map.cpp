@@ -1,45 +1,9 @@
 #include "omnisim/localization/gamallo_map.h"
 
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 namespace omnisim::localization {
-namespace {
-
-bool IsNameChar(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-         c == '-';
-}
-
-std::vector<std::string> SplitCommas(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
-std::string Trim(const std::string& s) {
-  const auto begin = s.find_first_not_of(" \t\r");
-  if (begin == std::string::npos) return "";
-  const auto end = s.find_last_not_of(" \t\r");
-  return s.substr(begin, end - begin + 1);
-}
-
-Eigen::Isometry3d Isometry(const Pose2& pose) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = Vec3(pose.x, pose.y, 0.0);
-  t.linear() = Eigen::AngleAxisd(pose.yaw, Vec3::UnitZ()).toRotationMatrix();
-  return t;
-}
-
-}  // namespace
-
 bool BeaconMap::IsValid(std::string* error) const {
   auto fail = [&](const std::string& rule) {
     if (error) *error = rule;
@@ -53,76 +17,6 @@ bool BeaconMap::IsValid(std::string* error) const {
     if (!b.world_p.allFinite()) return fail("beacon '" + b.name + "' has a non-finite position");
   }
   return true;
-}
-
-BeaconFileError::BeaconFileError(std::string file, int line, std::string column, std::string rule)
-    : std::runtime_error(file + ":" + std::to_string(line) + ": " + column + ": " + rule),
-      file_(std::move(file)),
-      line_(line),
-      column_(std::move(column)),
-      rule_(std::move(rule)) {}
-
-BeaconMap ReadBeaconCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw BeaconFileError(path, 0, "file", "cannot be read (missing or unreadable)");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseBeaconCsv(text.str(), path);
-}
-
-BeaconMap ParseBeaconCsv(const std::string& text, const std::string& file) {
-  std::istringstream in(text);
-  std::string line;
-  int number = 0;
-  bool header = false;
-  BeaconMap map;
-  std::set<std::string> names;
-  while (std::getline(in, line)) {
-    ++number;
-    if (Trim(line).empty()) continue;
-    const std::vector<std::string> fields = SplitCommas(line);
-    if (!header) {
-      if (fields.size() != 4 || Trim(fields[0]) != "name" || Trim(fields[1]) != "x" ||
-          Trim(fields[2]) != "y" || Trim(fields[3]) != "z") {
-        throw BeaconFileError(file, number, "header", "must be exactly 'name,x,y,z'");
-      }
-      header = true;
-      continue;
-    }
-    if (fields.size() != 4) {
-      throw BeaconFileError(file, number, "row",
-                            "must have 4 fields (name,x,y,z), has " + std::to_string(fields.size()));
-    }
-    Beacon beacon;
-    beacon.name = Trim(fields[0]);
-    if (beacon.name.empty()) throw BeaconFileError(file, number, "name", "must not be empty");
-    for (char c : beacon.name) {
-      if (!IsNameChar(c)) {
-        throw BeaconFileError(file, number, "name",
-                              "'" + beacon.name + "': only letters, digits, '_' and '-'");
-      }
-    }
-    if (!names.insert(beacon.name).second) {
-      throw BeaconFileError(file, number, "name", "'" + beacon.name + "' is given twice");
-    }
-    const char* columns[] = {"x", "y", "z"};
-    for (int k = 0; k < 3; ++k) {
-      const std::string token = Trim(fields[k + 1]);
-      char* end = nullptr;
-      errno = 0;
-      const double value = token.empty() ? 0.0 : std::strtod(token.c_str(), &end);
-      if (token.empty() || end != token.c_str() + token.size() || errno != 0 ||
-          !std::isfinite(value)) {
-        throw BeaconFileError(file, number, columns[k],
-                              "'" + token + "' must be a finite number (metres)");
-      }
-      beacon.world_p[k] = value;
-    }
-    map.beacons.push_back(beacon);
-  }
-  if (!header) throw BeaconFileError(file, 0, "header", "the file is empty: needs 'name,x,y,z'");
-  if (map.beacons.empty()) throw BeaconFileError(file, 0, "rows", "the map needs at least one beacon");
-  return map;
 }
 
 bool FreeSpace::Contains(const Vec2& p) const {
@@ -207,7 +101,7 @@ std::vector<std::optional<Vec2>> MapThroughModel(const BeaconMap& map,
   std::string error;
   if (!setup.IsValid(&error)) throw std::invalid_argument("CeilingCameraSetup: " + error);
   // Eq. (3): B^C = R_C B^W - C^W, as one isometry: sensor_T_world = (world_T_robot robot_T_sensor)^-1.
-  const Eigen::Isometry3d sensor_T_world = (Isometry(world_T_robot) * setup.robot_T_sensor).inverse();
+  const Eigen::Isometry3d sensor_T_world = (world_T_robot.ToIsometry3() * setup.robot_T_sensor).inverse();
   std::vector<std::optional<Vec2>> pixels;
   pixels.reserve(map.beacons.size());
   for (const Beacon& b : map.beacons) {

@@ -13,10 +13,11 @@
 #include "omnisim/config/yaml_reader.h"
 #include "omnisim/localization/gamallo_mcl.h"
 #include "omnisim/localization/gamallo_search.h"
+#include "omnisim/pipelines/world_maps.h"
 #include "omnisim/runner/world_physics.h"
 #include "omnisim/scene/scene_file.h"
-#include "omnisim/scene/world_file.h"
 #include "omnisim/vision/ceiling_lights.h"
+#include "odometry_history.h"
 #include "stage_util.h"
 
 namespace omnisim::pipelines {
@@ -184,26 +185,6 @@ struct GamalloConfig {
   std::uint64_t seed = 1;
 };
 
-// The odometry readings of the last seconds, to read the one nearest a frame's stamp (the
-// control ticks are 10 ms apart: a few millimetres at the guide's speed).
-class OdometryLog {
- public:
-  void Add(double t, const sim::Pose2& odom_T_robot) {
-    log_.emplace_back(t, ToLoc(odom_T_robot));
-    while (log_.size() > 2 && log_.front().first < t - 10.0) log_.pop_front();
-  }
-  loc::Pose2 Nearest(double t) const {
-    const auto* best = &log_.front();
-    for (const auto& entry : log_) {
-      if (std::abs(entry.first - t) < std::abs(best->first - t)) best = &entry;
-    }
-    return best->second;
-  }
-
- private:
-  std::deque<std::pair<double, loc::Pose2>> log_;
-};
-
 class GamalloEstimator : public runner::Estimator {
  public:
   GamalloEstimator(const GamalloConfig& c, const RobotContext& robot)
@@ -302,7 +283,9 @@ class GamalloEstimator : public runner::Estimator {
   std::unique_ptr<loc::GamalloSearch> search_;
   std::unique_ptr<loc::GamalloSearch> paper_;  // the paper's search as published, or none
   std::optional<loc::GamalloMcl> mcl_;
-  OdometryLog odometry_;
+  // The last seconds of odometry, read at a frame's stamp by the nearest sample (the control
+  // ticks are 10 ms apart: a few millimetres at the guide's speed).
+  internal::OdometryHistory odometry_{10.0};  // s
   std::optional<loc::Pose2> mcl_odometry_;
   std::optional<loc::Pose2> fix_;
   loc::Pose2 fix_odometry_;
@@ -319,16 +302,14 @@ Maker<runner::Estimator> GamalloFactory(config::MapReader& p, const StageSetup& 
   GamalloConfig c;
   c.file = setup.scenario_file;
   c.use_mcl = use_mcl;
-  const std::string folder = fs::path(setup.scenario_file).parent_path().string();
-  const std::string beacons = scene::ResolveDataFile(p, "beacons", p.String("beacons"), folder, "beacon file");
-  try {
-    c.map = loc::ReadBeaconCsv(beacons);
-  } catch (const loc::BeaconFileError& e) {
-    throw config::InputError(e.file(), e.line(), e.column(), e.rule());
+  if (p.Has("beacons")) {
+    throw p.Error("beacons", "is no longer read: the beacon map is the world's lights (its "
+                             "light and light_table elements); remove the key");
   }
+  c.map = BeaconMapFromWorld(internal::WorldOf(setup), setup.world_file);
   c.camera = p.OptionalString("camera").value_or("");
   const double clearance = InRange(p, "clearance", 0.35, 0.0, 5.0);
-  c.area = GamalloFreeSpace(scene::LoadWorldFile(setup.world_file), clearance);
+  c.area = GamalloFreeSpace(internal::WorldOf(setup), clearance);
   std::string error;
   if (!c.area.IsValid(&error)) {
     throw p.Error("clearance", "the world '" + setup.world_file + "' leaves no free space: " + error);

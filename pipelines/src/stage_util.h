@@ -7,12 +7,15 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "omnisim/config/input_error.h"
 #include "omnisim/config/yaml_reader.h"
 #include "omnisim/localization/pose.h"
 #include "omnisim/runner/interfaces.h"
+#include "omnisim/runner/registry.h"
+#include "omnisim/scene/world.h"
 
 namespace omnisim::pipelines::internal {
 
@@ -26,6 +29,13 @@ inline std::string Fmt(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%g", v);
   return buffer;
+}
+
+// The world a stage is loaded for (the runner always sets it; a program composing its own
+// StageSetup must too).
+inline const scene::World& WorldOf(const runner::StageSetup& setup) {
+  if (!setup.world) throw std::invalid_argument("StageSetup::world is not set (load the world first)");
+  return *setup.world;
 }
 
 // An optional number in [lo, hi] (`fallback` when absent); the error names the key and range.

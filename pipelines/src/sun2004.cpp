@@ -18,11 +18,12 @@
 #include "omnisim/localization/cases.h"
 #include "omnisim/localization/frame_localizer.h"
 #include "omnisim/localization/pose_filter.h"
+#include "omnisim/pipelines/world_maps.h"
 #include "omnisim/scene/scene_file.h"
 #include "omnisim/vision/ball_tracker.h"
 #include "omnisim/vision/colour.h"
-#include "omnisim/vision/field_map_file.h"
 #include "omnisim/vision/perception.h"
+#include "odometry_history.h"
 #include "stage_util.h"
 
 namespace omnisim::pipelines {
@@ -53,7 +54,7 @@ const char* const kKNames[3] = {"goal_yellow", "goal_blue", "ball"};
 struct PerceptionConfig {
   std::string file;    // the scenario file (for errors at run start)
   std::string camera;  // "" = the robot's only camera
-  double ball_radius = 0.11;
+  double ball_radius = sim::kFifaSize5Radius;  // m, the world's ball
   vision::ColourThresholds colours;
   vision::PerceptionOptions options;
   bool compare_original = false;
@@ -206,36 +207,7 @@ struct LocalizationConfig {
   Use use = Use::kFused;
   bool known_start = false;
   bool forced_cases = false;
-  double ball_radius = 0.11;  // m, the world's ball
-};
-
-// The odometry of the last couple of seconds, to read it at a frame's stamp.
-class OdometryHistory {
- public:
-  void Add(double t, const sim::Pose2& odom_T_robot) {
-    if (!samples_.empty() && t <= samples_.back().first) return;
-    samples_.emplace_back(t, ToLoc(odom_T_robot));
-    while (samples_.size() > 2 && samples_[1].first < t - 5.0) samples_.pop_front();
-  }
-  // Linear between the samples around t (the yaw by its shortest turn); the nearest end
-  // outside them.
-  localization::Pose2 At(double t) const {
-    if (t <= samples_.front().first) return samples_.front().second;
-    for (std::size_t i = 1; i < samples_.size(); ++i) {
-      if (samples_[i].first < t) continue;
-      const auto& [t0, a] = samples_[i - 1];
-      const auto& [t1, b] = samples_[i];
-      const double u = (t - t0) / (t1 - t0);
-      const double turn = std::remainder(b.yaw - a.yaw, 2.0 * kPi);
-      return localization::Pose2{a.x + u * (b.x - a.x), a.y + u * (b.y - a.y),
-                                 std::remainder(a.yaw + u * turn, 2.0 * kPi)};
-    }
-    return samples_.back().second;
-  }
-  bool empty() const { return samples_.empty(); }
-
- private:
-  std::deque<std::pair<double, localization::Pose2>> samples_;
+  double ball_radius = sim::kFifaSize5Radius;  // m, the world's ball
 };
 
 const char* const kCaseNames[] = {"none", "I", "II", "III", "IV"};
@@ -367,7 +339,8 @@ class Sun2004Estimator : public runner::Estimator {
   localization::FrameLocalizer frame_;  // the same cases refined by least squares
   localization::PoseFilter filter_;
   vision::BallTracker ball_;
-  OdometryHistory odometry_;
+  // The odometry of the last seconds, read at a frame's stamp (interpolated).
+  internal::OdometryHistory odometry_{5.0};  // s
   std::optional<localization::Pose2> fix_;
   localization::Pose2 fix_odometry_;
   int frames_ = 0;
@@ -378,7 +351,7 @@ class Sun2004Estimator : public runner::Estimator {
 
 Maker<runner::Estimator> LocalizationFactory(config::MapReader& p, const StageSetup& setup) {
   LocalizationConfig c;
-  c.map = vision::ReadFieldMap(setup.world_file);
+  c.map = FieldMapFromWorld(internal::WorldOf(setup), setup.world_file);
   c.ball_radius = setup.ball_radius;
   const std::string use = p.OptionalString("use").value_or("fused");
   if (use == "fused") {

@@ -42,6 +42,7 @@
 #include "omnisim/config/input_error.h"
 #include "omnisim/localization/gamallo_map.h"
 #include "omnisim/pipelines/gamallo.h"
+#include "omnisim/pipelines/world_maps.h"
 #include "omnisim/runner/builtins.h"
 #include "omnisim/runner/run.h"
 #include "omnisim/runner/scenario.h"
@@ -486,8 +487,8 @@ int Main(int argc, char** argv) {
     if (r.truth && r.mcl) mcl.Add(*r.mcl, *r.truth);
     images.push_back(r);
   }
-  const loc::BeaconMap beacons = loc::ReadBeaconCsv(scene::WorldsFolder() + "/museum_domus_beacons.csv");
-  const loc::FreeSpace area = pipelines::GamalloFreeSpace(scene::LoadWorldFile(scenario.world_file), 0.35);
+  const loc::BeaconMap beacons = pipelines::BeaconMapFromWorld(scenario.world, scenario.world_file);
+  const loc::FreeSpace area = pipelines::GamalloFreeSpace(scenario.world, 0.35);
   const std::string stem = (fs::path(out) / ("gamallo_" + scenario.name.substr(scenario.name.find('_') + 1))).string();
   const bool sweep = !scenario.robots.front().placements.empty();
   if (!sweep) DrawPath(images, beacons, area, scenario.name + ": the estimates of each image", stem + "_path.png");

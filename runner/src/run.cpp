@@ -410,7 +410,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& options) {
       row.truth_x = truth.x;
       row.truth_y = truth.y;
       row.truth_yaw = truth.yaw;
-      row.position_error = (e.world_T_robot->Translation() - truth.translation()).norm();
+      row.position_error = (e.world_T_robot->translation() - truth.translation()).norm();
       row.heading_error = std::abs(sim::WrapAngle(e.world_T_robot->yaw - truth.yaw)) * kRadToDeg;
       st.heading_error_deg.Add(row.heading_error);
     } else if (s.ball.present) {

@@ -186,6 +186,7 @@ StageChoice<T> ReadStage(MapReader& r, const std::string& key, const std::string
   StageSetup setup;
   setup.scenario_file = r.file();
   setup.world_file = scenario.world_file;
+  setup.world = &scenario.world;
   setup.ball_radius = scenario.ball.radius;
   choice.make = entry->factory(params, setup);
   params.Finish();

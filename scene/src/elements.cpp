@@ -72,7 +72,19 @@ Eigen::Isometry3d YawAbout(const Eigen::Vector3d& t, double yaw_rad) {
 
 bool Collides(MapReader& e, bool fallback) { return e.OptionalBool("collides").value_or(fallback); }
 
-using Out = std::vector<Primitive>;
+// The element's place in its file: the line of its `name` (read already), else of the mapping.
+ElementSource SourceOf(const MapReader& e) {
+  const std::string key = e.Has("name") ? "name" : "";
+  return {key.empty() ? e.ErrorAtPath(e.path(), "").line() : e.Error(key, "").line(), e.path()};
+}
+
+// Where an element's reader puts what it makes: its primitives, and its landmark record
+// (goals, corner posts, lights) when the caller keeps them.
+struct Out {
+  std::vector<Primitive>* primitives;
+  Landmarks* landmarks;  // nullptr: not kept
+  void push_back(Primitive p) { primitives->push_back(std::move(p)); }
+};
 
 // --- Primitives -----------------------------------------------------------------------------
 
@@ -179,6 +191,8 @@ void ReadGoal(MapReader& e, const Palette& palette, Out* out) {
   Material frame = walls;
   frame.colour = e.Has("frame_colour") ? ReadColour(e, "frame_colour", palette) : palette.at("white");
 
+  if (out->landmarks) out->landmarks->goals.push_back({SourceOf(e), name, position, yaw, w, h, d, t, wt});
+
   const Eigen::Isometry3d world_T_goal = YawAbout({position.x(), position.y(), 0.0}, yaw);
   auto box = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Material& m) {
     out->push_back(Make(name, Shape::kBox, world_T_goal * Translation(0.5 * (lo + hi)), hi - lo, m, true));
@@ -205,6 +219,7 @@ void ReadCornerPost(MapReader& e, const Palette& palette, Out* out) {
   const double z = e.OptionalNumber("z").value_or(0.0);
   Material m;
   m.specular = static_cast<float>(InUnitRange(e, "specular", 0.2));
+  if (out->landmarks) out->landmarks->corner_posts.push_back({SourceOf(e), name, position, r, h, z, bands});
   const double band_h = h / static_cast<double>(bands.size());
   for (std::size_t i = 0; i < bands.size(); ++i) {
     const auto it = palette.find(bands[i]);
@@ -254,7 +269,8 @@ LightStyle ReadLightStyle(MapReader& e, const Palette& palette) {
 // An emitting disc facing down (-z) centred at `p`, its housing just above it, and a stem from
 // the housing up to the ceiling.
 void AddLight(MapReader& e, const std::string& stem_key, const std::string& name,
-              const Eigen::Vector3d& p, const LightStyle& s, Out* out) {
+              const std::string& label, const Eigen::Vector3d& p, const LightStyle& s, Out* out) {
+  if (out->landmarks) out->landmarks->lights.push_back({SourceOf(e), name, label, p, s.radius});
   Eigen::Isometry3d world_T_disc = Translation(p);
   world_T_disc.linear() = Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()).toRotationMatrix();
   out->push_back(Make(name, Shape::kDisc, world_T_disc, {s.radius, s.radius, 0.0}, s.material, false));
@@ -281,7 +297,7 @@ void ReadLight(MapReader& e, const Palette& palette, Out* out) {
   const std::string name = ReadName(e);
   const Eigen::Vector3d p = ReadPoint(e, "position");
   const LightStyle style = ReadLightStyle(e, palette);
-  AddLight(e, "stem_to", name, p, style, out);
+  AddLight(e, "stem_to", name, name, p, style, out);
 }
 
 // A table of lights in one style: `positions: {LABEL: [x, y, z], ...}`, each named
@@ -292,7 +308,7 @@ void ReadLightTable(MapReader& e, const Palette& palette, Out* out) {
   MapReader positions = e.Map("positions");
   for (const std::string& label : positions.Keys()) {
     const Eigen::Vector3d p = ReadPoint(positions, label);
-    AddLight(e, "stem_to", prefix + label, p, style, out);
+    AddLight(e, "stem_to", prefix + label, label, p, style, out);
   }
   positions.Finish();
 }
@@ -413,7 +429,8 @@ const std::vector<std::string>& ElementTypes() {
 }
 
 void ReadElements(MapReader& reader, const std::string& key, const Palette& palette,
-                  std::vector<Primitive>* primitives) {
+                  std::vector<Primitive>* primitives, Landmarks* landmarks) {
+  Out out{primitives, landmarks};
   if (!reader.Has(key)) return;
   for (MapReader& item : reader.MapList(key)) {
     const std::vector<std::string> keys = item.Keys();
@@ -431,7 +448,7 @@ void ReadElements(MapReader& reader, const std::string& key, const Palette& pale
       throw item.Error(type, "unknown element type (known: " + Join(ElementTypes()) + ")");
     }
     MapReader element = item.Map(type);
-    read(element, palette, primitives);
+    read(element, palette, &out);
     element.Finish();
     item.Finish();
   }

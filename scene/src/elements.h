@@ -38,9 +38,10 @@ Eigen::Vector2d ReadPoint2(config::MapReader& reader, const std::string& key);
 // `position: [x, y, z]` and optional `rpy_deg: [r, p, y]` of this mapping: parent_T_child.
 Eigen::Isometry3d ReadPlacement(config::MapReader& reader);
 
-// Appends the primitives of every element of the list `key` (`- box: {...}`, ...).
+// Appends the primitives of every element of the list `key` (`- box: {...}`, ...), and the
+// landmark records of its goals, corner posts and lights to `landmarks`.
 void ReadElements(config::MapReader& reader, const std::string& key, const Palette& palette,
-                  std::vector<Primitive>* primitives);
+                  std::vector<Primitive>* primitives, Landmarks* landmarks);
 
 // The element types ReadElements knows, for messages and docs.
 const std::vector<std::string>& ElementTypes();

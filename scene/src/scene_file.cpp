@@ -178,7 +178,7 @@ Scene LoadSceneFile(const std::string& path) {
   Scene scene;
   scene.world = LoadWorldFile(*world_file);
   const Palette palette = scene.world.palette;
-  detail::ReadElements(root, "props", palette, &scene.world.primitives);
+  detail::ReadElements(root, "props", palette, &scene.world.primitives, &scene.world.landmarks);
   scene.bodies = std::move(scene.world.bodies);
   scene.world.bodies.clear();
 

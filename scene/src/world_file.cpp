@@ -88,7 +88,7 @@ World ReadWorld(MapReader& root) {
   if (std::optional<MapReader> section = root.OptionalMap("illumination")) {
     world.illumination = ReadIllumination(*section);
   }
-  ReadElements(root, "objects", palette, &world.primitives);
+  ReadElements(root, "objects", palette, &world.primitives, &world.landmarks);
   if (std::optional<MapReader> ball = root.OptionalMap("ball")) {
     world.bodies.push_back(ReadBall(*ball, palette, nullptr));
   }

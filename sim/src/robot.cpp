@@ -5,6 +5,8 @@
 
 #include <Eigen/LU>
 
+#include "omnisim/sim/ball.h"
+
 namespace omnisim::sim {
 
 double FootprintRadius(const Footprint& footprint) {
@@ -79,7 +81,7 @@ RobotSpec MslRobotSpec(const std::string& name, const Pose2& initial_world_T_rob
   spec.limits = RobotLimits{};
   // Three 0.05 m omni-wheels on a 0.20 m circle, one pointing backwards (a common MSL layout).
   spec.wheels = OmniWheels(3, 0.20, 0.05, M_PI / 3.0);
-  spec.robot_p_kicker = Vec2(0.26 + 0.11 + 0.01, 0.0);
+  spec.robot_p_kicker = Vec2(0.26 + kFifaSize5Radius + 0.01, 0.0);  // bumper, ball, gap
   spec.initial_world_T_robot = initial_world_T_robot;
   spec.odometry.noise = TypicalOmniOdometryNoise();
   return spec;
@@ -98,7 +100,7 @@ RobotSpec MuseumRobotSpec(const std::string& name, const Pose2& initial_world_T_
   spec.limits.max_omega = 1.0;
   spec.limits.max_angular_acceleration = 2.0;
   spec.wheels = DifferentialWheels(0.40, 0.08);
-  spec.robot_p_kicker = Vec2(0.25 + 0.11 + 0.01, 0.0);
+  spec.robot_p_kicker = Vec2(0.25 + kFifaSize5Radius + 0.01, 0.0);
   spec.initial_world_T_robot = initial_world_T_robot;
   spec.odometry.noise = TypicalOmniOdometryNoise();
   const double half_degree = 0.5 * M_PI / 180.0;

@@ -18,4 +18,4 @@ omnisim_test(gamallo_localization_test
     gamallo_merit_test.cpp
     gamallo_search_test.cpp
     gamallo_mcl_test.cpp
-  DEPS localization config)
+  DEPS localization config test_support)

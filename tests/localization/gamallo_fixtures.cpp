@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "gamallo_table_one.h"
 #include "omnisim/config/camera_file.h"
 
 namespace omnisim::localization::testing {
@@ -14,7 +15,13 @@ std::shared_ptr<const optics::Camera> GamalloFisheye() {
   return camera;
 }
 
-BeaconMap DomusBeacons() { return ReadBeaconCsv(OMNISIM_SOURCE_DIR "/worlds/museum_domus_beacons.csv"); }
+BeaconMap DomusBeacons() {
+  BeaconMap map;
+  for (const omnisim::testing::TableOneBeacon& b : omnisim::testing::GamalloTableOne()) {
+    map.beacons.push_back({b.label, Vec3(b.x, b.y, b.z)});
+  }
+  return map;
+}
 
 FreeSpace DomusFreeSpace() {
   FreeSpace area;

@@ -12,7 +12,7 @@
 namespace omnisim::localization::testing {
 
 std::shared_ptr<const optics::Camera> GamalloFisheye();  // cameras/gamallo_fisheye.yaml
-BeaconMap DomusBeacons();                               // worlds/museum_domus_beacons.csv
+BeaconMap DomusBeacons();                               // Gamallo et al.'s Table I
 // The hall x -9.0..30.5, y -13.5..6.0, less 0.3 m, minus the columns and exhibits grown by
 // 0.3 m (the guide robot's radius).
 FreeSpace DomusFreeSpace();

@@ -2,7 +2,9 @@
 // the camera model's own Project.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <string>
 
 #include "gamallo_fixtures.h"
 #include "omnisim/localization/gamallo_map.h"
@@ -14,49 +16,19 @@ using testing::DomusBeacons;
 using testing::DomusFreeSpace;
 using testing::GamalloSetup;
 
-TEST(GamalloBeacons, ShippedFileHoldsTableOne) {
-  const BeaconMap map = DomusBeacons();
-  ASSERT_EQ(map.beacons.size(), 30u);
-  EXPECT_EQ(map.beacons.front().name, "E1");
-  EXPECT_EQ(map.beacons.front().world_p, Vec3(-3.45, -2.26, 11.39));
-  EXPECT_EQ(map.beacons.back().name, "B65");
-  EXPECT_EQ(map.beacons.back().world_p, Vec3(27.50, -1.27, 3.24));
+TEST(GamalloBeacons, MapRules) {
+  BeaconMap map = DomusBeacons();
   std::string error;
   EXPECT_TRUE(map.IsValid(&error)) << error;
-}
-
-TEST(GamalloBeacons, BadFilesNameLineColumnAndRule) {
-  struct Case {
-    const char* text;
-    int line;
-    const char* column;
-    const char* rule_part;
-  };
-  const Case cases[] = {
-      {"", 0, "header", "empty"},
-      {"name,x,y\nE1,1,2\n", 1, "header", "name,x,y,z"},
-      {"name,x,y,z\nE1,1,2\n", 2, "row", "4 fields"},
-      {"name,x,y,z\nE1,1,2,3\nE1,4,5,6\n", 3, "name", "given twice"},
-      {"name,x,y,z\nE 1,1,2,3\n", 2, "name", "letters"},
-      {"name,x,y,z\n,1,2,3\n", 2, "name", "empty"},
-      {"name,x,y,z\nE1,1,two,3\n", 2, "y", "finite number"},
-      {"name,x,y,z\nE1,1,2,nan\n", 2, "z", "finite number"},
-      {"name,x,y,z\nE1,1,2,3.5x\n", 2, "z", "finite number"},
-      {"name,x,y,z\n\n", 0, "rows", "at least one"},
-  };
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.text);
-    try {
-      ParseBeaconCsv(c.text, "b.csv");
-      ADD_FAILURE() << "no error";
-    } catch (const BeaconFileError& e) {
-      EXPECT_EQ(e.file(), "b.csv");
-      EXPECT_EQ(e.line(), c.line);
-      EXPECT_EQ(e.column(), c.column);
-      EXPECT_NE(e.rule().find(c.rule_part), std::string::npos) << e.what();
-    }
-  }
-  EXPECT_THROW(ReadBeaconCsv("/nonexistent/beacons.csv"), BeaconFileError);
+  map.beacons.push_back(map.beacons.front());
+  EXPECT_FALSE(map.IsValid(&error));
+  EXPECT_NE(error.find("given twice"), std::string::npos) << error;
+  map.beacons.pop_back();
+  map.beacons.back().world_p.z() = std::nan("");
+  EXPECT_FALSE(map.IsValid(&error));
+  EXPECT_NE(error.find("non-finite"), std::string::npos) << error;
+  EXPECT_FALSE(BeaconMap{}.IsValid(&error));
+  EXPECT_NE(error.find("at least one"), std::string::npos) << error;
 }
 
 TEST(GamalloFreeSpace, ObstaclesAndHallBounds) {

@@ -4,7 +4,8 @@ omnisim_test(pipelines_test
   SOURCES
     ${PROJECT_SOURCE_DIR}/tests/localization/synthetic_observations.cpp
     sun2004_pipeline_test.cpp
-  DEPS pipelines runner vision localization config test_support)
+    world_maps_test.cpp
+  DEPS pipelines runner vision localization scene config test_support)
 target_include_directories(pipelines_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/localization)
 
 # Gamallo et al.'s pipeline (pipelines/gamallo.h): stages, estimator, the CI subset of its scenarios.

@@ -14,6 +14,7 @@
 #include "omnisim/localization/gamallo_map.h"
 #include "omnisim/pipelines/gamallo.h"
 #include "omnisim/pipelines/pipelines.h"
+#include "omnisim/pipelines/world_maps.h"
 #include "pipeline_test_util.h"
 #include "omnisim/runner/run.h"
 #include "omnisim/runner/scenario.h"
@@ -62,18 +63,16 @@ robots:
 }
 
 TEST(GamalloStages, BadParametersNameTheKey) {
-  const std::string beacons = "beacons: " + Source("worlds/museum_domus_beacons.csv");
   struct Case {
     std::string localization, key, rule;
   };
   const Case cases[] = {
-      {"{type: gamallo_global}", "beacons", "missing required key"},
-      {"{type: gamallo_global, beacons: nope.csv}", "beacons", "does not exist"},
-      {"{type: gamallo_global, " + beacons + ", threshold_px: -1}", "threshold_px", "must lie in"},
-      {"{type: gamallo_global, " + beacons + ", particles: 2.5}", "particles", "whole number"},
-      {"{type: gamallo_global, " + beacons + ", grid_heading_step_deg: 7}", "type", "divide 360"},
-      {"{type: gamallo_global, " + beacons + ", sigma_px: 2}", "sigma_px", "unknown key"},
-      {"{type: gamallo_mcl, " + beacons + ", outlier_share: 1.5}", "outlier_share", "must lie in"},
+      {"{type: gamallo_global, beacons: worlds/museum_domus_beacons.csv}", "beacons", "the world's lights"},
+      {"{type: gamallo_global, threshold_px: -1}", "threshold_px", "must lie in"},
+      {"{type: gamallo_global, particles: 2.5}", "particles", "whole number"},
+      {"{type: gamallo_global, grid_heading_step_deg: 7}", "type", "divide 360"},
+      {"{type: gamallo_global, sigma_px: 2}", "sigma_px", "unknown key"},
+      {"{type: gamallo_mcl, outlier_share: 1.5}", "outlier_share", "must lie in"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.localization);
@@ -86,28 +85,34 @@ TEST(GamalloStages, BadParametersNameTheKey) {
       EXPECT_NE(e.rule().find(c.rule), std::string::npos) << e.what();
     }
   }
-  // A broken beacon file names its own line and column.
-  const std::string bad = omnisim::testing::WriteTempFile("bad_beacons.csv", "name,x,y,z\nE1,1,2,3\nE2,1,x,3\n");
+}
+
+TEST(GamalloStages, AWorldWithoutLightsIsAnErrorAtTheWorld) {
+  const std::string world = omnisim::testing::WriteTempFile(
+      "gamallo_dark_world.yaml", "name: dark\nobjects:\n  - box: {name: floor, position: [0, 0, -0.05], size: [20, 20, 0.1], colour: grey}\n");
+  std::string scenario = Guide("{type: gamallo_global}");
+  const std::string from = "world: museum_domus";
+  ASSERT_NE(scenario.find(from), std::string::npos);
+  scenario.replace(scenario.find(from), from.size(), "world: " + world);
   try {
-    runner::LoadScenarioFile(omnisim::testing::WriteTempFile(
-                                 "gamallo_bad.yaml", Guide("{type: gamallo_global, beacons: " + bad + "}")),
-                             FullRegistry());
+    runner::LoadScenarioFile(omnisim::testing::WriteTempFile("gamallo_dark.yaml", scenario), FullRegistry());
     ADD_FAILURE() << "loaded";
   } catch (const config::InputError& e) {
-    EXPECT_EQ(e.file(), bad);
-    EXPECT_EQ(e.line(), 3);
-    EXPECT_EQ(e.key(), "y");
+    EXPECT_EQ(e.file(), world);
+    EXPECT_NE(e.rule().find("at least one beacon"), std::string::npos) << e.what();
   }
 }
 
 TEST(GamalloEstimator, ScoresEachImageAtItsStampAndCarriesTheFixByOdometry) {
   const runner::Registry registry = FullRegistry();
   config::MapReader reader = config::MapReader::FromString(
-      "{beacons: " + Source("worlds/museum_domus_beacons.csv") + ", seed_detections: 5, refine: true}",
+      "{seed_detections: 5, refine: true}",
       "params.yaml");
   runner::StageSetup setup;
   setup.scenario_file = Source("scenarios/x.yaml");
   setup.world_file = Source("worlds/museum_domus.yaml");
+  const scene::World world = scene::LoadWorldFile(setup.world_file);
+  setup.world = &world;
   const auto make = registry.FindEstimator("gamallo_mcl")->factory(reader, setup);
   runner::RobotContext context;
   context.robot = "guide";
@@ -122,7 +127,7 @@ TEST(GamalloEstimator, ScoresEachImageAtItsStampAndCarriesTheFixByOdometry) {
   ceiling.camera = camera.model;
   ceiling.robot_T_sensor = camera.robot_T_sensor;
   ceiling.max_zenith = 70.0 * M_PI / 180.0;
-  const localization::BeaconMap map = localization::ReadBeaconCsv(Source("worlds/museum_domus_beacons.csv"));
+  const localization::BeaconMap map = BeaconMapFromWorld(world, setup.world_file);
   for (int k = 0; k < 3; ++k) {
     const localization::Pose2 truth{3.0 + 0.4 * k, -6.0, 0.2};
     runner::EstimatorInput in;

@@ -17,6 +17,7 @@
 #include "omnisim/pipelines/sun2004.h"
 #include "omnisim/runner/run.h"
 #include "omnisim/runner/scenario.h"
+#include "omnisim/scene/world_file.h"
 #include "omnisim/vision/colour.h"
 #include "synthetic_observations.h"
 
@@ -64,6 +65,8 @@ struct EstimatorHarness {
     runner::StageSetup setup;
     setup.scenario_file = Source("scenarios/x.yaml");
     setup.world_file = Source("worlds/robocup_msl_2004.yaml");
+    const scene::World world = scene::LoadWorldFile(setup.world_file);
+    setup.world = &world;
     const runner::Maker<runner::Estimator> make = registry.FindEstimator("sun2004")->factory(reader, setup);
     runner::RobotContext context;
     context.robot = "r";

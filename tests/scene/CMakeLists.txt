@@ -5,4 +5,4 @@ omnisim_test(scene_test
     scene_files_test.cpp
     malformed_files_test.cpp
     robot_test.cpp
-  DEPS scene config)
+  DEPS scene config test_support)

@@ -1,15 +1,14 @@
 // The shipped world files: they load, and their numbers are the seed papers' (docs/scenes.md).
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "omnisim/config/input_error.h"
 #include "omnisim/scene/world_file.h"
+#include "gamallo_table_one.h"
 #include "scene_test_util.h"
 
 namespace omnisim::scene {
@@ -287,53 +286,41 @@ TEST(VerticalStereoWorld, FourPostsAtTheTwoThousandTenByOneThousandCorners) {
   EXPECT_EQ(colours.size(), 4u);  // each post its own colour
 }
 
+TEST(MslWorld, LandmarksRecordTheGoalsAndCornerPostsAsWritten) {
+  // Sun et al.'s field map is built from these records (pipelines/world_maps.h).
+  const World world = Load("robocup_msl_2004");
+  ASSERT_EQ(world.landmarks.goals.size(), 2u);
+  const GoalLandmark& yellow = world.landmarks.goals[0].name == "goal_yellow" ? world.landmarks.goals[0]
+                                                                              : world.landmarks.goals[1];
+  EXPECT_EQ(yellow.name, "goal_yellow");
+  EXPECT_EQ(yellow.mouth_centre, Eigen::Vector2d(6.0, 0.0));
+  EXPECT_DOUBLE_EQ(yellow.width, 2.0);
+  EXPECT_DOUBLE_EQ(yellow.height, 1.0);
+  EXPECT_DOUBLE_EQ(yellow.depth, 0.5);
+  EXPECT_GT(yellow.post_thickness, 0.0);
+  EXPECT_GT(yellow.wall_thickness, 0.0);
+  EXPECT_GT(yellow.source.line, 0);
+  // Every goal primitive of that name lies within the recorded goal's outline.
+  for (const Primitive* p : Named(world, "goal_yellow")) {
+    EXPECT_GE(p->world_T_body.translation().x(), yellow.mouth_centre.x() - yellow.post_thickness);
+  }
+  ASSERT_EQ(world.landmarks.corner_posts.size(), 4u);
+  for (const CornerPostLandmark& post : world.landmarks.corner_posts) {
+    SCOPED_TRACE(post.name);
+    EXPECT_EQ(post.bands.size(), 3u);
+    const std::vector<const Primitive*> bands = Named(world, post.name);
+    ASSERT_EQ(bands.size(), post.bands.size());
+    EXPECT_EQ(bands[0]->world_T_body.translation().head<2>(), post.position);
+    EXPECT_DOUBLE_EQ(bands[0]->size.x(), post.radius);
+  }
+  EXPECT_TRUE(world.landmarks.lights.empty());
+}
+
 // ---------------------------------------------------------------------------------------------
 // museum_domus
 
-struct Beacon {
-  std::string label;
-  double x, y, z;
-};
-
-// Gamallo et al., Table I (seed 003), as printed (its last row, "R65", is B65).
-const std::vector<Beacon>& TableOne() {
-  static const std::vector<Beacon> table = {
-      {"E1", -3.45, -2.26, 11.39},  {"E2", 1.34, -2.15, 11.24},   {"E3", 5.9, -2.04, 11.29},
-      {"E4", 10.56, -2.25, 11.43},  {"E5", 15.8, -2.50, 11.48},   {"E6", 21.1, -2.80, 11.60},
-      {"A1", -6.45, -10.00, 11.39}, {"A2", 0.34, -9.15, 10.50},   {"A3", 5.9, -10.24, 10.50},
-      {"A4", 10.56, -11.25, 10.50}, {"A5", 15.8, -10.50, 10.50},  {"A6", 21.1, -5.70, 10.50},
-      {"B11", 14.98, 2.86, 3.25},   {"B12", 14.98, 2.00, 3.25},   {"B13", 14.99, 1.69, 3.29},
-      {"B21", 17.71, 3.51, 3.24},   {"B22", 17.5, 2.28, 3.24},    {"B31", 20.16, 3.21, 3.16},
-      {"B41", 22.13, 3.08, 3.16},   {"B42", 22.13, 2.08, 3.16},   {"B43", 22.13, 0.3, 3.16},
-      {"B51", 24.34, 2.47, 3.14},   {"B52", 24.34, 2.07, 3.14},   {"B53", 24.54, 1.77, 3.14},
-      {"B54", 24.34, -0.97, 3.24},  {"B61", 27.50, 1.97, 3.24},   {"B62", 27.50, 1.67, 3.24},
-      {"B63", 27.50, 1.37, 3.24},   {"B64", 27.50, 0.17, 3.24},   {"B65", 27.50, -1.27, 3.24},
-  };
-  return table;
-}
-
-std::vector<Beacon> ReadBeaconCsv(const fs::path& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line, "name,x,y,z");
-  std::vector<Beacon> beacons;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::stringstream row(line);
-    Beacon b;
-    std::string x, y, z;
-    std::getline(row, b.label, ',');
-    std::getline(row, x, ',');
-    std::getline(row, y, ',');
-    std::getline(row, z, ',');
-    b.x = std::stod(x);
-    b.y = std::stod(y);
-    b.z = std::stod(z);
-    beacons.push_back(b);
-  }
-  return beacons;
-}
+using Beacon = omnisim::testing::TableOneBeacon;
+const std::vector<Beacon>& TableOne() { return omnisim::testing::GamalloTableOne(); }
 
 TEST(MuseumWorld, LightsAreEmissiveDiscsFacingDownAtExactlyTableOne) {
   const World world = Load("museum_domus");
@@ -360,17 +347,21 @@ TEST(MuseumWorld, LightsAreEmissiveDiscsFacingDownAtExactlyTableOne) {
   EXPECT_EQ(lights, static_cast<int>(TableOne().size()));
 }
 
-TEST(MuseumWorld, BeaconCsvAgreesWithTheWorldsLights) {
+TEST(MuseumWorld, LandmarksListTheLightsInTableOrder) {
+  // The beacon map of Gamallo's localization is built from these records (world_maps.h).
   const World world = Load("museum_domus");
-  const std::vector<Beacon> csv = ReadBeaconCsv(SourceDir() / "worlds" / "museum_domus_beacons.csv");
-  ASSERT_EQ(csv.size(), TableOne().size());
-  for (std::size_t i = 0; i < csv.size(); ++i) {
-    SCOPED_TRACE(csv[i].label);
-    EXPECT_EQ(csv[i].label, TableOne()[i].label);
-    const std::vector<const Primitive*> light = Named(world, "light_" + csv[i].label);
-    ASSERT_EQ(light.size(), 1u);
-    EXPECT_EQ(light[0]->world_T_body.translation(), Eigen::Vector3d(csv[i].x, csv[i].y, csv[i].z));
+  ASSERT_EQ(world.landmarks.lights.size(), TableOne().size());
+  for (std::size_t i = 0; i < TableOne().size(); ++i) {
+    const LightLandmark& light = world.landmarks.lights[i];
+    SCOPED_TRACE(light.name);
+    EXPECT_EQ(light.label, TableOne()[i].label);
+    EXPECT_EQ(light.name, "light_" + TableOne()[i].label);
+    EXPECT_EQ(light.position, Eigen::Vector3d(TableOne()[i].x, TableOne()[i].y, TableOne()[i].z));
+    EXPECT_GT(light.source.line, 90);  // the light_table elements' lines in the world file
+    EXPECT_EQ(light.source.path.rfind("objects[", 0), 0u) << light.source.path;
   }
+  EXPECT_TRUE(world.landmarks.goals.empty());
+  EXPECT_TRUE(world.landmarks.corner_posts.empty());
 }
 
 TEST(MuseumWorld, EveryLightHangsJustBelowACeilingAndAboveTheFloor) {

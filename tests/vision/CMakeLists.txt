@@ -1,5 +1,6 @@
 # tests for vision/: the projection table, calibration, colours, blobs and the seam, distance
-# calibration, ball tracking and the whole perception step on synthetic frames.
+# calibration, ball tracking and the whole perception step on synthetic frames; the field map
+# comes from the shipped world through pipelines::FieldMapFromWorld, as in a run.
 omnisim_test(vision_test
   SOURCES
     vision_fixtures.cpp
@@ -9,7 +10,6 @@ omnisim_test(vision_test
     blobs_test.cpp
     range_calibration_test.cpp
     ball_tracker_test.cpp
-    field_map_file_test.cpp
     perception_test.cpp
     ceiling_lights_test.cpp
-  DEPS vision localization config opencv_core opencv_imgproc)
+  DEPS vision localization config scene pipelines opencv_core opencv_imgproc)

@@ -3,7 +3,8 @@
 #include <cmath>
 
 #include "omnisim/config/camera_file.h"
-#include "omnisim/vision/field_map_file.h"
+#include "omnisim/pipelines/world_maps.h"
+#include "omnisim/scene/world_file.h"
 
 namespace omnisim::vision::testing {
 
@@ -14,8 +15,9 @@ const optics::Camera& SunCamera() {
 }
 
 const localization::FieldMap& MslField() {
+  static const std::string file = OMNISIM_SOURCE_DIR "/worlds/robocup_msl_2004.yaml";
   static const localization::FieldMap map =
-      ReadFieldMap(OMNISIM_SOURCE_DIR "/worlds/robocup_msl_2004.yaml");
+      pipelines::FieldMapFromWorld(scene::LoadWorldFile(file), file);
   return map;
 }
 

@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
+
+#include "omnisim/core/random.h"
 
 namespace omnisim::vision {
 namespace {
@@ -130,7 +131,7 @@ std::optional<CircleEstimate> EstimateImageCircle(const cv::Mat& bgr,
 
   CircleEstimate result;
   std::vector<cv::Point2d> inliers;
-  std::mt19937 rng(12345);  // deterministic: the same image gives the same answer
+  core::Rng rng(options.seed);  // portable draws: the same image gives the same answer anywhere
   for (int pass = 0; pass < std::max(1, options.passes); ++pass) {
     // Rim crossings: walking in from well outside, the first sample above the threshold.
     std::vector<cv::Point2d> edges;
@@ -155,11 +156,14 @@ std::optional<CircleEstimate> EstimateImageCircle(const cv::Mat& bgr,
     }
     if (edges.size() < 8) return std::nullopt;
     // RANSAC.
-    std::uniform_int_distribution<std::size_t> pick(0, edges.size() - 1);
     std::optional<Circle> best;
     std::size_t best_count = 0;
     for (int it = 0; it < options.ransac_iterations; ++it) {
-      const auto c = CircleThrough(edges[pick(rng)], edges[pick(rng)], edges[pick(rng)]);
+      // Drawn one by one: the order of a call's arguments is unspecified.
+      const std::size_t first = rng.UniformIndex(edges.size());
+      const std::size_t second = rng.UniformIndex(edges.size());
+      const std::size_t third = rng.UniformIndex(edges.size());
+      const auto c = CircleThrough(edges[first], edges[second], edges[third]);
       if (!c || c->radius < 4.0) continue;
       std::size_t count = 0;
       for (const cv::Point2d& p : edges) count += Distance(*c, p) <= options.inlier_px ? 1 : 0;

@@ -1,7 +1,7 @@
 // The landmarks localization knows: the field's two coloured goals and its corner posts.
 //
 // A FieldMap is data. Nothing in localization knows the size of a field: the runner fills the
-// map from the world file (vision::ReadFieldMap reads the `goal` and `corner_post` elements of
+// map from the loaded world (pipelines::FieldMapFromWorld takes the `goal` and `corner_post` elements of
 // worlds/robocup_msl_2004.yaml), tests fill it the same way. World frame, metres.
 //
 //              left post (seen from the field, looking into the goal)

@@ -51,30 +51,6 @@ struct BeaconMap {
   bool IsValid(std::string* error) const;
 };
 
-// A beacon file that breaks a rule: FILE:LINE: COLUMN: RULE, like config::InputError (which
-// localization does not link; the runner's pipelines convert one into the other).
-class BeaconFileError : public std::runtime_error {
- public:
-  BeaconFileError(std::string file, int line, std::string column, std::string rule);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }  // 1-based; 0 for the file as a whole
-  const std::string& column() const { return column_; }
-  const std::string& rule() const { return rule_; }
-
- private:
-  std::string file_;
-  int line_;
-  std::string column_;
-  std::string rule_;
-};
-
-// worlds/museum_domus_beacons.csv: the header `name,x,y,z`, then one beacon a line, metres.
-// Empty lines are skipped. Errors (BeaconFileError): a missing or unreadable file, another
-// header, a row without exactly four fields, a name that is empty, not letters, digits, '_' and
-// '-', or given twice, a coordinate that is not a finite number, no beacon at all.
-BeaconMap ReadBeaconCsv(const std::string& path);
-BeaconMap ParseBeaconCsv(const std::string& text, const std::string& file);
-
 // Where the robot may stand: a rectangle of floor minus obstacles' footprints (already grown by
 // the robot's radius). The search's grid and the sweep's poses lie in it.
 struct FreeSpace {

@@ -2,8 +2,8 @@
 // has the method, docs/results/gamallo.md the measured results):
 //
 //   perception:   {type: gamallo_lights, threshold: 128, max_zenith_deg: 70}
-//   localization: {type: gamallo_global, beacons: worlds/museum_domus_beacons.csv}
-//   localization: {type: gamallo_mcl, beacons: worlds/museum_domus_beacons.csv}
+//   localization: {type: gamallo_global}
+//   localization: {type: gamallo_mcl}
 //
 // perception "gamallo_lights": vision::CeilingLightDetector on every frame of the robot's
 // upward fisheye (its only camera, or the one `camera:` names). Its PerceptionOutput carries a
@@ -19,7 +19,9 @@
 // localization "gamallo_mcl": the same search on every image (scored as gamallo.global too) and
 // the Monte Carlo filter (localization::GamalloMcl) that it initialises and resets, scored as
 // gamallo.mcl; the controller gets the filter's estimate.
-//   Keys: beacons (the beacon file, required), camera, clearance (m the free space keeps from
+//   The beacon map is the world's lights (BeaconMapFromWorld, world_maps.h), the free space
+//   GamalloFreeSpace(world, clearance).
+//   Keys: camera, clearance (m the free space keeps from
 //   the world's obstacles, 0.35), max_zenith_deg (Map(P)'s horizon limit: the detector's plus a
 //   margin, 72), threshold_px (THRESHOLD, 20), the search's grid_step, grid_heading_step_deg,
 //   particles, iterations, position_noise, heading_noise_deg, and beyond the paper
@@ -28,7 +30,6 @@
 //   score it as gamallo.paper); gamallo_mcl also mcl_particles, sigma_px, outlier_share,
 //   likelihood_exponent, reset_share (localization/gamallo_*.h). With refine on, the MCL's mode
 //   is polished on each image like the search's best.
-//   The free space is GamalloFreeSpace(world, clearance).
 //   Metrics: gamallo.global.time_ms.mean (the search per image, wall clock),
 //   gamallo.global.symmetric_share (share of images whose best particles form two groups),
 //   gamallo.global.images, gamallo.global.evaluations.mean, gamallo.paper.time_ms.mean and

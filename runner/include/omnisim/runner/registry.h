@@ -24,6 +24,8 @@
 
 #include "omnisim/config/yaml_reader.h"
 #include "omnisim/runner/interfaces.h"
+#include "omnisim/scene/world.h"
+#include "omnisim/sim/ball.h"
 
 namespace omnisim::runner {
 
@@ -32,11 +34,13 @@ using Maker = std::function<std::unique_ptr<Stage>(const RobotContext&)>;
 
 // What a factory knows of the scenario it is loaded for: where its files are (to resolve the
 // stage's own file parameters, relative to the scenario's folder) and the a-priori knowledge a
-// robot's software may have, like a landmark map read from the world file and the ball's size.
+// robot's software may have: the world as loaded (its landmarks, lights and obstacles, from
+// which a stage builds its map; never parse the world file again) and the ball's size.
 struct StageSetup {
   std::string scenario_file;
-  std::string world_file;      // the world the scenario runs in
-  double ball_radius = 0.11;   // m
+  std::string world_file;                // the world's file, for messages
+  const scene::World* world = nullptr;   // the loaded world; valid while the factory runs
+  double ball_radius = sim::kFifaSize5Radius;  // m, the world's ball
 };
 
 template <typename Stage>

@@ -35,6 +35,7 @@
 #include "omnisim/scene/robot.h"
 #include "omnisim/scene/scene_file.h"
 #include "omnisim/scene/world.h"
+#include "omnisim/sim/ball.h"
 #include "omnisim/sim/kick.h"
 #include "omnisim/sim/robot.h"
 #include "omnisim/sim/world.h"
@@ -102,9 +103,9 @@ struct Occluder {
 
 struct ScenarioBall {
   bool present = true;  // false: no ball in the world file nor the scenario
-  Eigen::Vector3d position = Eigen::Vector3d(0.0, 0.0, 0.11);  // m, centre
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();         // m/s at t = 0
-  double radius = 0.11;                                       // m (the world's ball)
+  Eigen::Vector3d position = Eigen::Vector3d(0.0, 0.0, sim::kFifaSize5Radius);  // m, centre
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();                          // m/s at t = 0
+  double radius = sim::kFifaSize5Radius;                                       // m (the world's ball)
   std::vector<sim::Kick> kicks;
 };
 

@@ -47,7 +47,9 @@ struct GuideRobotParams {
 };
 Body MakeGuideRobot(const GuideRobotParams& params);
 
-// An orange MSL ball (FIFA size 5: diameter 0.22 m), one sphere at the body origin.
+// An orange MSL ball (FIFA size 5: diameter 0.22 m), one sphere at the body origin. The
+// radius is a world file's default for its `ball:`; the physics' ball (sim::kFifaSize5Radius)
+// is the same size, which a test checks, and a run takes the world's ball for both.
 inline constexpr double kMslBallRadius = 0.11;
 Eigen::Vector3f BallColour();  // orange
 Body MakeBall(const std::string& name = "ball", double radius = kMslBallRadius);

@@ -62,9 +62,57 @@ struct Body {
   Eigen::Isometry3d world_T_body = Eigen::Isometry3d::Identity();
 };
 
+// The landmarks of a world as the file states them, beside the primitives they expand to: what a
+// robot's software may know a priori (the field map of Sun et al., the beacon map of Gamallo et
+// al.) is built from these, so that a world file is read once and by one parser.
+// Where a landmark's element stands in its file, so that a rule a map's builder finds later
+// (say, a goal that no colour can be told from) still names the file's line and key.
+struct ElementSource {
+  int line = 0;      // 1-based line of the element's `name`; 0 when not read from a file
+  std::string path;  // key path of the element's mapping: "objects[3].goal"
+};
+
+struct GoalLandmark {
+  ElementSource source;
+  std::string name;                                   // object name: "goal_yellow", "goal_blue"
+  Eigen::Vector2d mouth_centre = Eigen::Vector2d::Zero();  // m, middle of the mouth on the goal line
+  double yaw = 0.0;          // rad, the direction from the field into the goal
+  double width = 0.0;        // m, the opening between the posts' inner faces
+  double height = 0.0;       // m, floor to the crossbar's underside
+  double depth = 0.0;        // m, goal line to the back wall's inner face
+  double post_thickness = 0.0;  // m, square posts and crossbar
+  double wall_thickness = 0.0;  // m, back and side walls
+};
+
+struct CornerPostLandmark {
+  ElementSource source;
+  std::string name;                                   // object name: "post_1"
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // m, the axis
+  double radius = 0.0;                                 // m
+  double height = 0.0;                                 // m, all bands together
+  double z = 0.0;                                      // m, the bottom
+  std::vector<std::string> bands;                      // palette names, bottom to top
+};
+
+struct LightLandmark {
+  ElementSource source;
+  std::string name;   // object name of the emitting disc: "light_E1"
+  std::string label;  // the light's own label: a light_table's key ("E1"), else the name
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m, centre of the emitting disc
+  double radius = 0.0;                                 // m
+};
+
+struct Landmarks {
+  std::vector<GoalLandmark> goals;               // in file order
+  std::vector<CornerPostLandmark> corner_posts;  // in file order
+  std::vector<LightLandmark> lights;             // in file order (a table's in its key order)
+};
+
 struct World {
   std::string name;                    // "robocup_msl_2004", "museum_domus", ...
   std::vector<Primitive> primitives;
+  // The goals, corner posts and lights among the primitives, as their elements give them.
+  Landmarks landmarks;
   Illumination illumination;
   // Movable bodies the world brings, at their rest pose (the MSL ball on the centre spot).
   // LoadSceneFile moves them into Scene::bodies, so a loaded scene's world has none.

@@ -16,6 +16,7 @@
 // same crossings walking outwards from the centre (their median).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 
 #include <opencv2/core.hpp>
@@ -30,6 +31,7 @@ struct CircleEstimationOptions {
   double inlier_px = 1.0;        // RANSAC inlier distance
   int ransac_iterations = 300;
   int passes = 2;                // steps 3-4 repeated from the refined centre
+  std::uint64_t seed = 12345;    // RANSAC's draws (core::Rng): fixed, so one image, one answer
 };
 
 struct CircleEstimate {
