@@ -110,7 +110,7 @@ class OccluderDriver {
     } else {
       goal = target_;
     }
-    sim::Vec2 to_go = goal - pose.Translation();
+    sim::Vec2 to_go = goal - pose.translation();
     if (motion_.type != OccluderMotion::Type::kFollow && to_go.norm() < kReached) {
       if (motion_.type == OccluderMotion::Type::kPath) {
         if (index_ + 1 < motion_.waypoints.size()) {
@@ -126,7 +126,7 @@ class OccluderDriver {
         target_ = RandomTarget();
         goal = target_;
       }
-      to_go = goal - pose.Translation();
+      to_go = goal - pose.translation();
     }
     const double d = to_go.norm();
     const double v = std::min(motion_.speed, 2.0 * d);
@@ -546,7 +546,7 @@ class ScenarioRun {
       ci.estimate = estimate;
       simulation_.SetCommand(rt.sim_index, rt.controller->Command(ci));
       if (!rt.done_time && rt.controller->Done()) rt.done_time = t;
-      if (!rt.course.empty()) rt.cross_track.Add(DistanceToPolyline(truth.Translation(), rt.course));
+      if (!rt.course.empty()) rt.cross_track.Add(DistanceToPolyline(truth.translation(), rt.course));
       ++rt.next_control_tick;
       rt.next_control_step =
           StepOf(static_cast<double>(rt.next_control_tick) / rt.robot->control_rate_hz, d_.dt);
@@ -573,11 +573,11 @@ class ScenarioRun {
         result_.estimates.push_back(EstimateRow{t, ri, 3 + k, eb[k], b[k], eb[k] - b[k], age});
       }
     }
-    rt.final_position_error = (e.Translation() - truth.Translation()).norm();
+    rt.final_position_error = (e.translation() - truth.translation()).norm();
     rt.final_heading_error_deg = std::abs(sim::WrapAngle(e.yaw - truth.yaw)) * kRadToDeg;
     rt.position_error.Add(rt.final_position_error);
     rt.heading_error_deg.Add(rt.final_heading_error_deg);
-    result_.estimated_paths[i].push_back(e.Translation());
+    result_.estimated_paths[i].push_back(e.translation());
   }
 
   // A scored estimate (interfaces.h) against the truth at its stamp: scored.csv and NAME.*.
@@ -609,7 +609,7 @@ class ScenarioRun {
       row.truth_x = truth.x;
       row.truth_y = truth.y;
       row.truth_yaw = truth.yaw;
-      row.position_error = (e.world_T_robot->Translation() - truth.Translation()).norm();
+      row.position_error = (e.world_T_robot->translation() - truth.translation()).norm();
       row.heading_error = std::abs(sim::WrapAngle(e.world_T_robot->yaw - truth.yaw)) * kRadToDeg;
       st.heading_error_deg.Add(row.heading_error);
     } else if (s_.ball.present) {
@@ -638,13 +638,13 @@ class ScenarioRun {
   // 4. One physics step; the distances driven and the ball's flight.
   void Physics() {
     const sim::SimState& state = simulation_.state();
-    for (std::size_t i = 0; i < robots_.size(); ++i) before_[i] = state.robots[i].world_T_robot.Translation();
+    for (std::size_t i = 0; i < robots_.size(); ++i) before_[i] = state.robots[i].world_T_robot.translation();
     const auto p0 = Clock::now();
     simulation_.Step();
     totals_.physics_ms += Ms(Clock::now() - p0);
     const sim::SimState& after = simulation_.state();
     for (std::size_t i = 0; i < robots_.size(); ++i) {
-      robots_[i].distance += (after.robots[i].world_T_robot.Translation() - before_[i]).norm();
+      robots_[i].distance += (after.robots[i].world_T_robot.translation() - before_[i]).norm();
     }
     if (s_.ball.present) {
       const sim::BallState& b = after.ball;
@@ -692,13 +692,13 @@ class ScenarioRun {
       t.waypoints_reached += r->controller->WaypointsReached();
       if (!r->course.empty()) {
         t.cross_track.Append(r->cross_track);
-        t.goal_error = std::max(t.goal_error, (end.robots[r->sim_index].world_T_robot.Translation() - r->course.back()).norm());
+        t.goal_error = std::max(t.goal_error, (end.robots[r->sim_index].world_T_robot.translation() - r->course.back()).norm());
         t.course_time = std::max(t.course_time, r->done_time.value_or(s_.duration));
         t.courses_done += r->done_time ? 1.0 : 0.0;
       }
       const sim::RobotState& rs = end.robots[r->sim_index];
       const sim::Pose2 odom = r->robot->spec.initial_world_T_robot * rs.odom_T_robot;
-      t.odometry_position_error = std::max(t.odometry_position_error, (odom.Translation() - rs.world_T_robot.Translation()).norm());
+      t.odometry_position_error = std::max(t.odometry_position_error, (odom.translation() - rs.world_T_robot.translation()).norm());
       t.odometry_heading_error_deg = std::max(t.odometry_heading_error_deg,
                                               std::abs(sim::WrapAngle(odom.yaw - rs.world_T_robot.yaw)) * kRadToDeg);
       t.slip += rs.slip_distance;

@@ -187,6 +187,7 @@ StageChoice<T> ReadStage(MapReader& r, const std::string& key, const std::string
   StageSetup setup;
   setup.scenario_file = r.file();
   setup.world_file = scenario.world_file;
+  setup.world = &scenario.world;
   setup.ball_radius = scenario.ball.radius;
   choice.make = entry->factory(params, setup);
   params.Finish();
@@ -650,7 +651,7 @@ struct Placed {
 // physics would push them apart at t = 0.
 void CheckNoOverlap(MapReader& r, const std::string& name, const sim::RobotSpec& spec,
                     std::vector<Placed>* placed) {
-  const Placed p{name, spec.initial_world_T_robot.Translation(), InscribedRadius(spec.footprint)};
+  const Placed p{name, spec.initial_world_T_robot.translation(), InscribedRadius(spec.footprint)};
   for (const Placed& other : *placed) {
     const double d = (other.position - p.position).norm();
     if (d < other.radius + p.radius) {

@@ -3,7 +3,6 @@
 omnisim_test(localization_test
   SOURCES
     synthetic_observations.cpp
-    pose_test.cpp
     measurement_test.cpp
     cases_test.cpp
     frame_localizer_test.cpp
@@ -19,4 +18,4 @@ omnisim_test(gamallo_localization_test
     gamallo_merit_test.cpp
     gamallo_search_test.cpp
     gamallo_mcl_test.cpp
-  DEPS localization config)
+  DEPS localization config test_support)

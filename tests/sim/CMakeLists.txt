@@ -8,5 +8,4 @@ omnisim_test(sim_test
     determinism_test.cpp
     museum_test.cpp
     model_test.cpp
-    random_test.cpp
   DEPS sim)

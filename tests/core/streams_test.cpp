@@ -1,11 +1,11 @@
-// The random streams of a run: the table of stream numbers (sim/random.h) and what it keeps apart.
+// The random streams of a run: the table of stream numbers (core/random.h) and what it keeps apart.
 #include <set>
 
 #include <gtest/gtest.h>
 
-#include "omnisim/sim/random.h"
+#include "omnisim/core/random.h"
 
-namespace omnisim::sim {
+namespace omnisim::core {
 namespace {
 
 TEST(RandomStreams, NumbersAreTheTablesOnes) {
@@ -42,4 +42,4 @@ TEST(RandomStreams, EveryStreamOfEveryEntityIsItsOwn) {
 }
 
 }  // namespace
-}  // namespace omnisim::sim
+}  // namespace omnisim::core
