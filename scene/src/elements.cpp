@@ -4,6 +4,7 @@
 #include <functional>
 #include <utility>
 
+#include "omnisim/scene/goal_geometry.h"
 #include "omnisim/scene/pose.h"
 
 namespace omnisim::scene::detail {
@@ -160,36 +161,28 @@ void ReadRing(MapReader& e, const Palette& palette, Out* out) {
 
 // --- Goal -------------------------------------------------------------------------------------
 
-// Goal frame: origin at the middle of the goal mouth on the goal line, x from the field into
-// the goal (yaw_deg gives its direction in the world), z up. The opening is exactly width x
-// height and the back wall's inner face is `depth` behind the goal line. Posts (square,
-// post_thickness) stand on the goal line beside the opening and the crossbar lies on them, in
-// frame_colour; the back and side walls (wall_thickness) are in `colour`.
+// The boxes of omnisim/scene/goal_geometry.h, placed at `position`, x turned to yaw_deg; the
+// frame in frame_colour, the walls in `colour`.
 void ReadGoal(MapReader& e, const Palette& palette, Out* out) {
   const std::string name = ReadName(e);
   const Eigen::Vector2d position = ReadPoint2(e, "position");
   const double yaw = e.OptionalNumber("yaw_deg").value_or(0.0) * kPi / 180.0;
-  const double w = Positive(e, "width");
-  const double h = Positive(e, "height");
-  const double d = Positive(e, "depth");
-  const double t = OptionalPositive(e, "post_thickness", 0.10);
-  const double wt = OptionalPositive(e, "wall_thickness", 0.02);
-  if (t >= 2.0 * d) throw e.Error("post_thickness", "must be < 2 depth");
+  GoalGeometry goal;
+  goal.width = Positive(e, "width");
+  goal.height = Positive(e, "height");
+  goal.depth = Positive(e, "depth");
+  goal.post_thickness = OptionalPositive(e, "post_thickness", kGoalPostThickness);
+  goal.wall_thickness = OptionalPositive(e, "wall_thickness", kGoalWallThickness);
+  if (goal.post_thickness >= 2.0 * goal.depth) throw e.Error("post_thickness", "must be < 2 depth");
   const Material walls = ReadMaterial(e, palette);
   Material frame = walls;
   frame.colour = e.Has("frame_colour") ? ReadColour(e, "frame_colour", palette) : palette.at("white");
 
   const Eigen::Isometry3d world_T_goal = YawAbout({position.x(), position.y(), 0.0}, yaw);
-  auto box = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Material& m) {
-    out->push_back(Make(name, Shape::kBox, world_T_goal * Translation(0.5 * (lo + hi)), hi - lo, m, true));
-  };
-  const double y0 = 0.5 * w;
-  box({-0.5 * t, y0, 0.0}, {0.5 * t, y0 + t, h}, frame);                 // left post
-  box({-0.5 * t, -y0 - t, 0.0}, {0.5 * t, -y0, h}, frame);               // right post
-  box({-0.5 * t, -y0 - t, h}, {0.5 * t, y0 + t, h + t}, frame);          // crossbar
-  box({d, -y0 - wt, 0.0}, {d + wt, y0 + wt, h}, walls);                  // back wall
-  box({0.5 * t, y0, 0.0}, {d, y0 + wt, h}, walls);                       // side walls
-  box({0.5 * t, -y0 - wt, 0.0}, {d, -y0, h}, walls);
+  for (const GoalBox& b : GoalBoxes(goal)) {
+    out->push_back(Make(name, Shape::kBox, world_T_goal * Translation(0.5 * (b.lo + b.hi)), b.hi - b.lo,
+                        b.frame ? frame : walls, true));
+  }
 }
 
 // --- Corner post ------------------------------------------------------------------------------
