@@ -1,8 +1,8 @@
 # vision: Sun, Cao and Hong's omnidirectional vision (docs/sun2004_method.md): cylindrical
 # projection, colour classes, blobs, distance calibration, ball tracking, and the perception
 # step that turns an omni image into localization's observations. OpenCV, optics, config (for
-# the strict colour-thresholds and world files) and localization's observation types; never
-# Bullet, OSMesa, render or sim.
+# the strict colour-thresholds and world files), localization's observation types and scene
+# (privately: the goal's geometry for the synthetic field); never Bullet, OSMesa, render or sim.
 omnisim_library(vision
   SOURCES
     src/panorama.cpp
@@ -16,7 +16,7 @@ omnisim_library(vision
     src/field_map_file.cpp
     src/ceiling_lights.cpp
   DEPS optics localization opencv_core opencv_imgproc
-  PRIVATE_DEPS config)
+  PRIVATE_DEPS config scene)
 
 # build/omnisim-bench-sun2004: vision + localization per 320x240 frame (docs/sun2004_method.md).
 if(OMNISIM_BUILD_BENCHMARKS)

@@ -1,9 +1,12 @@
 #include "omnisim/vision/synthetic_field.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include <opencv2/imgproc.hpp>
+
+#include "omnisim/scene/goal_geometry.h"
 
 namespace omnisim::vision {
 namespace {
@@ -124,6 +127,225 @@ double CellNoise(double x, double y) {
   return static_cast<double>(h & 0xFFFF) / 32767.5 - 1.0;
 }
 
+// The hall around the field: a ceiling kCeilingHeight above the floor, walls at
+// x = +-kHallHalfSize[0], y = +-kHallHalfSize[1].
+constexpr double kCeilingHeight = 6.0;            // m
+constexpr double kHallHalfSize[2] = {10.0, 8.0};  // m
+
+// Object ids in the order of first use, from 1; each new name enters the legend.
+class IdTable {
+ public:
+  explicit IdTable(std::map<std::uint16_t, std::string>* legend) : legend_(legend) {}
+  std::uint16_t Of(const std::string& name) {
+    auto it = ids_.find(name);
+    if (it != ids_.end()) return it->second;
+    const auto id = static_cast<std::uint16_t>(ids_.size() + 1);
+    ids_[name] = id;
+    (*legend_)[id] = name;
+    return id;
+  }
+
+ private:
+  std::map<std::string, std::uint16_t> ids_;
+  std::map<std::uint16_t, std::string>* legend_;
+};
+
+// What a frame shows besides the hall and the floor, world frame.
+struct Shapes {
+  std::vector<Box> boxes;
+  std::vector<Cylinder> cylinders;
+  std::vector<Sphere> spheres;
+};
+
+// The goal element's boxes (scene/goal_geometry.h, its default thicknesses): a white frame and
+// walls in the goal's colour.
+void AddGoal(const localization::FieldGoal& g, const SyntheticFieldOptions& o, std::uint16_t id,
+             std::vector<Box>* boxes) {
+  const cv::Vec3f colour = g.colour == localization::GoalColour::kYellow ? o.goal_yellow : o.goal_blue;
+  const double yaw = std::atan2(g.into.y(), g.into.x());
+  scene::GoalGeometry geometry;
+  geometry.width = g.width;
+  geometry.height = g.height;
+  geometry.depth = g.depth;
+  for (const scene::GoalBox& b : scene::GoalBoxes(geometry)) {
+    const cv::Vec3d lo(b.lo.x(), b.lo.y(), b.lo.z()), hi(b.hi.x(), b.hi.y(), b.hi.z());
+    const cv::Vec3d c = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+    const Vec2 centre = g.mouth_centre + c[0] * g.into + c[1] * g.left();
+    boxes->push_back({cv::Vec3d(centre.x(), centre.y(), c[2]), half, yaw, b.frame ? o.white : colour, id});
+  }
+}
+
+// Three equal bands, the middle one in the other goal's colour.
+void AddCornerPost(const localization::CornerPost& p, const SyntheticFieldOptions& o, std::uint16_t id,
+                   std::vector<Cylinder>* cylinders) {
+  const bool yellow = p.side == localization::GoalColour::kYellow;
+  const cv::Vec3f own = yellow ? o.goal_yellow : o.goal_blue;
+  const cv::Vec3f other = yellow ? o.goal_blue : o.goal_yellow;
+  const double band = p.height / 3.0;
+  for (int k = 0; k < 3; ++k) {
+    cylinders->push_back({p.position.x(), p.position.y(), p.radius, k * band, (k + 1) * band,
+                          k == 1 ? other : own, id});
+  }
+}
+
+// The black body and, 0.05 to 0.15 m below its top, the marker band standing out 5 mm.
+void AddRobot(const SyntheticRobot& r, const SyntheticFieldOptions& o, std::uint16_t id,
+              std::vector<Box>* boxes) {
+  const Vec2 c = r.world_T_robot.translation();
+  boxes->push_back({cv::Vec3d(c.x(), c.y(), 0.5 * r.height),
+                    cv::Vec3d(r.half_size, r.half_size, 0.5 * r.height), r.world_T_robot.yaw,
+                    o.robot, id});
+  boxes->push_back({cv::Vec3d(c.x(), c.y(), r.height - 0.10),
+                    cv::Vec3d(r.half_size + 0.005, r.half_size + 0.005, 0.05),
+                    r.world_T_robot.yaw, r.marker_rgb, id});
+}
+
+// Goals, corner posts, the ball and the robots, in that order of ids.
+Shapes BuildShapes(const localization::FieldMap& map, const std::optional<Vec2>& ball_world,
+                   const std::vector<SyntheticRobot>& robots, const SyntheticFieldOptions& o,
+                   IdTable* ids) {
+  Shapes shapes;
+  for (const localization::FieldGoal& g : map.goals) AddGoal(g, o, ids->Of(g.name), &shapes.boxes);
+  for (const localization::CornerPost& p : map.posts) {
+    AddCornerPost(p, o, ids->Of(p.name), &shapes.cylinders);
+  }
+  if (ball_world) {
+    shapes.spheres.push_back({cv::Vec3d(ball_world->x(), ball_world->y(), o.ball_radius), o.ball_radius,
+                              o.ball, ids->Of("ball")});
+  }
+  for (const SyntheticRobot& r : robots) AddRobot(r, o, ids->Of(r.name), &shapes.boxes);
+  return shapes;
+}
+
+// The ids of the hall and the floor's paint, the first of every frame.
+struct HallIds {
+  std::uint16_t carpet, line, floor, wall, ceiling;
+};
+
+HallIds HallIdsOf(IdTable* ids) {
+  const std::uint16_t carpet = ids->Of("carpet"), line = ids->Of("field_line");
+  const std::uint16_t floor = ids->Of("floor"), wall = ids->Of("wall"), ceiling = ids->Of("ceiling");
+  return {carpet, line, floor, wall, ceiling};
+}
+
+// Casts the rays of one robot pose: the hall, the shapes, the floor's paint; lit by one
+// directional light (the world file's default: travelling along (0.3, 0.2, -1)) and an ambient
+// term of 0.35.
+class Tracer {
+ public:
+  Tracer(const Shapes& shapes, const HallIds& ids, const SyntheticFieldOptions& o,
+         const localization::Pose2& world_T_robot)
+      : shapes_(shapes),
+        ids_(ids),
+        o_(o),
+        cy_(std::cos(world_T_robot.yaw)),
+        sy_(std::sin(world_T_robot.yaw)),
+        sensor_(world_T_robot.x, world_T_robot.y, o.sensor_height) {
+    to_light_ = cv::Vec3d(-0.3, -0.2, 1.0);
+    to_light_ /= cv::norm(to_light_);
+  }
+
+  // The linear RGB seen along a sensor-frame ray, and the object id there (0: nothing).
+  cv::Vec3f Trace(const cv::Vec3d& ray_origin, const cv::Vec3d& ray_direction, std::uint16_t* id) const {
+    const cv::Vec3d origin(sensor_[0] + cy_ * ray_origin[0] - sy_ * ray_origin[1],
+                           sensor_[1] + sy_ * ray_origin[0] + cy_ * ray_origin[1],
+                           sensor_[2] + ray_origin[2]);
+    const cv::Vec3d d(cy_ * ray_direction[0] - sy_ * ray_direction[1],
+                      sy_ * ray_direction[0] + cy_ * ray_direction[1], ray_direction[2]);
+    Hit hit = HitHall(origin, d);
+    for (const Box& b : shapes_.boxes) IntersectBox(b, origin, d, &hit);
+    for (const Cylinder& c : shapes_.cylinders) IntersectCylinder(c, origin, d, &hit);
+    for (const Sphere& s : shapes_.spheres) IntersectSphere(s, origin, d, &hit);
+    if (hit.floor) PaintFloor(origin[0] + hit.t * d[0], origin[1] + hit.t * d[1], &hit);
+    if (!std::isfinite(hit.t)) {
+      *id = 0;
+      return {0, 0, 0};
+    }
+    *id = hit.id;
+    const double shade = 0.35 + 0.65 * std::max(0.0, hit.normal.dot(to_light_));
+    return hit.rgb * static_cast<float>(shade);
+  }
+
+ private:
+  // The floor (painted afterwards) or the ceiling, and the nearer wall.
+  Hit HitHall(const cv::Vec3d& origin, const cv::Vec3d& d) const {
+    Hit hit;
+    if (d[2] < 0.0) {
+      hit.t = -origin[2] / d[2];
+      hit.normal = {0, 0, 1};
+      hit.floor = true;
+    } else if (d[2] > 0.0) {
+      hit.t = (kCeilingHeight - origin[2]) / d[2];
+      hit.normal = {0, 0, -1};
+      hit.rgb = o_.ceiling;
+      hit.id = ids_.ceiling;
+    }
+    for (int axis = 0; axis < 2; ++axis) {
+      if (std::abs(d[axis]) < 1e-15) continue;
+      const double t = ((d[axis] > 0 ? kHallHalfSize[axis] : -kHallHalfSize[axis]) - origin[axis]) / d[axis];
+      if (t > 0.0 && t < hit.t) {
+        hit.t = t;
+        hit.normal = cv::Vec3d(0, 0, 0);
+        hit.normal[axis] = d[axis] > 0 ? -1.0 : 1.0;
+        hit.rgb = o_.hall_wall;
+        hit.id = ids_.wall;
+        hit.floor = false;
+      }
+    }
+    return hit;
+  }
+
+  // The floor at (x, y): the field's lines (outline, halfway line, centre circle of 1 m), the
+  // carpet (the field and the goals' areas behind the goal lines) with its cell shading, or the
+  // hall's floor.
+  void PaintFloor(double x, double y, Hit* hit) const {
+    const double hx = o_.field_half_size[0], hy = o_.field_half_size[1], lw = 0.5 * o_.line_width;
+    const bool on_carpet = (std::abs(x) <= hx && std::abs(y) <= hy) ||
+                           (std::abs(x) <= hx + 0.54 && std::abs(y) <= 1.02);
+    const double r = std::hypot(x, y);
+    const bool line =
+        std::abs(x) <= hx + lw && std::abs(y) <= hy + lw &&
+        (std::abs(std::abs(x) - hx) <= lw || std::abs(std::abs(y) - hy) <= lw ||
+         std::abs(x) <= lw || std::abs(r - 1.0) <= lw);
+    if (line) {
+      hit->rgb = o_.white;
+      hit->id = ids_.line;
+    } else if (on_carpet) {
+      hit->rgb = o_.carpet * static_cast<float>(1.0 + 0.12 * CellNoise(x, y));
+      hit->id = ids_.carpet;
+    } else {
+      hit->rgb = o_.hall_floor;
+      hit->id = ids_.floor;
+    }
+  }
+
+  const Shapes& shapes_;
+  const HallIds ids_;
+  const SyntheticFieldOptions& o_;
+  const double cy_, sy_;    // the robot's heading
+  const cv::Vec3d sensor_;  // world
+  cv::Vec3d to_light_;      // world, unit
+};
+
+cv::Vec3b ToSrgbBgr(const cv::Vec3f& rgb) {
+  return cv::Vec3b(cv::saturate_cast<std::uint8_t>(255.0f * ToSrgb(rgb[2])),
+                   cv::saturate_cast<std::uint8_t>(255.0f * ToSrgb(rgb[1])),
+                   cv::saturate_cast<std::uint8_t>(255.0f * ToSrgb(rgb[0])));
+}
+
+// The camera's blur, then its Gaussian noise (seeded).
+void AddSensorEffects(const SyntheticFieldOptions& o, cv::Mat* bgr) {
+  if (o.blur_sigma > 0.0) cv::GaussianBlur(*bgr, *bgr, cv::Size(), o.blur_sigma);
+  if (o.noise_sigma > 0.0) {
+    cv::Mat noise(bgr->size(), CV_32FC3), image;
+    cv::RNG rng(o.seed);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, o.noise_sigma);
+    bgr->convertTo(image, CV_32FC3);
+    image += noise;
+    image.convertTo(*bgr, CV_8UC3);
+  }
+}
+
 }  // namespace
 
 SyntheticField::SyntheticField(const localization::FieldMap& map, const optics::Camera& camera,
@@ -154,137 +376,13 @@ SyntheticFrame SyntheticField::Render(const localization::Pose2& world_T_robot,
                                       const std::optional<localization::Vec2>& ball_world,
                                       const std::vector<SyntheticRobot>& robots) const {
   SyntheticFrame frame;
-  std::map<std::string, std::uint16_t> ids;
-  auto id_of = [&](const std::string& name) {
-    auto it = ids.find(name);
-    if (it != ids.end()) return it->second;
-    const auto id = static_cast<std::uint16_t>(ids.size() + 1);
-    ids[name] = id;
-    frame.legend[id] = name;
-    return id;
-  };
-  const std::uint16_t carpet_id = id_of("carpet"), line_id = id_of("field_line");
-  const std::uint16_t floor_id = id_of("floor"), wall_id = id_of("wall"), ceiling_id = id_of("ceiling");
-
-  std::vector<Box> boxes;
-  std::vector<Cylinder> cylinders;
-  std::vector<Sphere> spheres;
-  const SyntheticFieldOptions& o = options_;
-  for (const localization::FieldGoal& g : map_.goals) {
-    const std::uint16_t id = id_of(g.name);
-    const cv::Vec3f colour = g.colour == localization::GoalColour::kYellow ? o.goal_yellow : o.goal_blue;
-    const double yaw = std::atan2(g.into.y(), g.into.x());
-    const double t = 0.10, wt = 0.02, y0 = 0.5 * g.width, h = g.height, d = g.depth;
-    auto box = [&](cv::Vec3d lo, cv::Vec3d hi, const cv::Vec3f& rgb) {
-      const cv::Vec3d c = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
-      const Vec2 centre = g.mouth_centre + c[0] * g.into + c[1] * g.left();
-      boxes.push_back({cv::Vec3d(centre.x(), centre.y(), c[2]), half, yaw, rgb, id});
-    };
-    box({-0.5 * t, y0, 0.0}, {0.5 * t, y0 + t, h}, o.white);
-    box({-0.5 * t, -y0 - t, 0.0}, {0.5 * t, -y0, h}, o.white);
-    box({-0.5 * t, -y0 - t, h}, {0.5 * t, y0 + t, h + t}, o.white);
-    box({d, -y0 - wt, 0.0}, {d + wt, y0 + wt, h}, colour);
-    box({0.5 * t, y0, 0.0}, {d, y0 + wt, h}, colour);
-    box({0.5 * t, -y0 - wt, 0.0}, {d, -y0, h}, colour);
-  }
-  for (const localization::CornerPost& p : map_.posts) {
-    const std::uint16_t id = id_of(p.name);
-    const bool yellow = p.side == localization::GoalColour::kYellow;
-    const cv::Vec3f own = yellow ? o.goal_yellow : o.goal_blue;
-    const cv::Vec3f other = yellow ? o.goal_blue : o.goal_yellow;
-    const double band = p.height / 3.0;
-    for (int k = 0; k < 3; ++k) {
-      cylinders.push_back({p.position.x(), p.position.y(), p.radius, k * band, (k + 1) * band,
-                           k == 1 ? other : own, id});
-    }
-  }
-  if (ball_world) {
-    spheres.push_back({cv::Vec3d(ball_world->x(), ball_world->y(), o.ball_radius), o.ball_radius,
-                       o.ball, id_of("ball")});
-  }
-  for (const SyntheticRobot& r : robots) {
-    const std::uint16_t id = id_of(r.name);
-    const Vec2 c = r.world_T_robot.translation();
-    boxes.push_back({cv::Vec3d(c.x(), c.y(), 0.5 * r.height),
-                     cv::Vec3d(r.half_size, r.half_size, 0.5 * r.height), r.world_T_robot.yaw,
-                     o.robot, id});
-    boxes.push_back({cv::Vec3d(c.x(), c.y(), r.height - 0.10),
-                     cv::Vec3d(r.half_size + 0.005, r.half_size + 0.005, 0.05),
-                     r.world_T_robot.yaw, r.marker_rgb, id});
-  }
-
-  // The light (world file default): travelling along (0.3, 0.2, -1); ambient 0.35.
-  cv::Vec3d to_light(-0.3, -0.2, 1.0);
-  to_light /= cv::norm(to_light);
-  const double cy = std::cos(world_T_robot.yaw), sy = std::sin(world_T_robot.yaw);
-  const cv::Vec3d sensor(world_T_robot.x, world_T_robot.y, o.sensor_height);
-  const double hx = o.field_half_size[0], hy = o.field_half_size[1], lw = 0.5 * o.line_width;
-
-  auto trace = [&](const Ray& ray, std::uint16_t* id) -> cv::Vec3f {
-    const cv::Vec3d origin(sensor[0] + cy * ray.origin[0] - sy * ray.origin[1],
-                           sensor[1] + sy * ray.origin[0] + cy * ray.origin[1],
-                           sensor[2] + ray.origin[2]);
-    const cv::Vec3d d(cy * ray.direction[0] - sy * ray.direction[1],
-                      sy * ray.direction[0] + cy * ray.direction[1], ray.direction[2]);
-    Hit hit;
-    // The hall: floor, ceiling at 6 m, walls at x = +-10, y = +-8.
-    if (d[2] < 0.0) {
-      hit.t = -origin[2] / d[2];
-      hit.normal = {0, 0, 1};
-      hit.floor = true;
-    } else if (d[2] > 0.0) {
-      hit.t = (6.0 - origin[2]) / d[2];
-      hit.normal = {0, 0, -1};
-      hit.rgb = o.ceiling;
-      hit.id = ceiling_id;
-    }
-    const double walls[2] = {10.0, 8.0};
-    for (int axis = 0; axis < 2; ++axis) {
-      if (std::abs(d[axis]) < 1e-15) continue;
-      const double t = ((d[axis] > 0 ? walls[axis] : -walls[axis]) - origin[axis]) / d[axis];
-      if (t > 0.0 && t < hit.t) {
-        hit.t = t;
-        hit.normal = cv::Vec3d(0, 0, 0);
-        hit.normal[axis] = d[axis] > 0 ? -1.0 : 1.0;
-        hit.rgb = o.hall_wall;
-        hit.id = wall_id;
-        hit.floor = false;
-      }
-    }
-    for (const Box& b : boxes) IntersectBox(b, origin, d, &hit);
-    for (const Cylinder& c : cylinders) IntersectCylinder(c, origin, d, &hit);
-    for (const Sphere& s : spheres) IntersectSphere(s, origin, d, &hit);
-    if (hit.floor) {
-      const double x = origin[0] + hit.t * d[0], y = origin[1] + hit.t * d[1];
-      const bool on_carpet = (std::abs(x) <= hx && std::abs(y) <= hy) ||
-                             (std::abs(x) <= hx + 0.54 && std::abs(y) <= 1.02);
-      const double r = std::hypot(x, y);
-      const bool line =
-          std::abs(x) <= hx + lw && std::abs(y) <= hy + lw &&
-          (std::abs(std::abs(x) - hx) <= lw || std::abs(std::abs(y) - hy) <= lw ||
-           std::abs(x) <= lw || std::abs(r - 1.0) <= lw);
-      if (line) {
-        hit.rgb = o.white;
-        hit.id = line_id;
-      } else if (on_carpet) {
-        hit.rgb = o.carpet * static_cast<float>(1.0 + 0.12 * CellNoise(x, y));
-        hit.id = carpet_id;
-      } else {
-        hit.rgb = o.hall_floor;
-        hit.id = floor_id;
-      }
-    }
-    if (!std::isfinite(hit.t)) {
-      *id = 0;
-      return {0, 0, 0};
-    }
-    *id = hit.id;
-    const double shade = 0.35 + 0.65 * std::max(0.0, hit.normal.dot(to_light));
-    return hit.rgb * static_cast<float>(shade);
-  };
-
+  IdTable ids(&frame.legend);
+  const HallIds hall = HallIdsOf(&ids);
+  const Shapes shapes = BuildShapes(map_, ball_world, robots, options_, &ids);
+  const Tracer tracer(shapes, hall, options_, world_T_robot);
+  // Each pixel: the mean colour of its sub-samples, the object id at its centre.
   const int w = camera_.image().width, h = camera_.image().height;
-  const int s = std::max(1, o.supersampling), per_pixel = s * s + 1;
+  const int s = std::max(1, options_.supersampling), per_pixel = s * s + 1;
   frame.bgr.create(h, w, CV_8UC3);
   frame.ids.create(h, w, CV_16UC1);
   for (int v = 0; v < h; ++v) {
@@ -293,26 +391,15 @@ SyntheticFrame SyntheticField::Render(const localization::Pose2& world_T_robot,
       cv::Vec3f sum(0, 0, 0);
       std::uint16_t id = 0;
       for (int k = 0; k < s * s; ++k) {
-        if (rays[k].valid) sum += trace(rays[k], &id);
+        if (rays[k].valid) sum += tracer.Trace(rays[k].origin, rays[k].direction, &id);
       }
       id = 0;
-      if (rays[s * s].valid) trace(rays[s * s], &id);
-      const cv::Vec3f rgb = sum / static_cast<float>(s * s);
-      frame.bgr.at<cv::Vec3b>(v, u) = cv::Vec3b(cv::saturate_cast<std::uint8_t>(255.0f * ToSrgb(rgb[2])),
-                                               cv::saturate_cast<std::uint8_t>(255.0f * ToSrgb(rgb[1])),
-                                               cv::saturate_cast<std::uint8_t>(255.0f * ToSrgb(rgb[0])));
+      if (rays[s * s].valid) tracer.Trace(rays[s * s].origin, rays[s * s].direction, &id);
+      frame.bgr.at<cv::Vec3b>(v, u) = ToSrgbBgr(sum / static_cast<float>(s * s));
       frame.ids.at<std::uint16_t>(v, u) = id;
     }
   }
-  if (o.blur_sigma > 0.0) cv::GaussianBlur(frame.bgr, frame.bgr, cv::Size(), o.blur_sigma);
-  if (o.noise_sigma > 0.0) {
-    cv::Mat noise(frame.bgr.size(), CV_32FC3), image;
-    cv::RNG rng(o.seed);
-    rng.fill(noise, cv::RNG::NORMAL, 0.0, o.noise_sigma);
-    frame.bgr.convertTo(image, CV_32FC3);
-    image += noise;
-    image.convertTo(frame.bgr, CV_8UC3);
-  }
+  AddSensorEffects(options_, &frame.bgr);
   return frame;
 }
 

@@ -1,10 +1,11 @@
 // Synthetic omnidirectional frames of a RoboCup field, drawn through a camera model by casting
 // every pixel's ray (Unproject) into a handful of analytic shapes: the carpet with its outline,
-// goals (coloured back and side walls, white posts and crossbar), banded corner posts, the
-// ball, black robots with a marker band, the hall's walls and ceiling. Each pixel also gets
-// the object id a renderer's id image would give it, so the frames serve as labelled training
-// images. For tests, benchmarks and documentation pictures, not a renderer (render/ is);
-// lighting is one directional light and an ambient term, colours are converted to sRGB.
+// goals (the world's goal element, scene/goal_geometry.h: coloured back and side walls, white
+// posts and crossbar), banded corner posts, the ball, black robots with a marker band, the
+// hall's walls and ceiling. Each pixel also gets the object id a renderer's id image would give
+// it, so the frames serve as labelled training images. For tests, benchmarks and documentation
+// pictures, not a renderer (render/ is); lighting is one directional light and an ambient
+// term, colours are converted to sRGB.
 #pragma once
 
 #include <cstdint>
