@@ -115,6 +115,299 @@ double OverlapColumns(const Blob& a, const Blob& b, int width) {
   return std::min(a.right, s.right) - std::max(a.left, s.left);
 }
 
+// Bearings of panorama columns and ranges of floor contacts, as perception.h states them.
+struct Measures {
+  const CylindricalProjection& projection;
+  const RangeCurve& floor_range;
+  const RangeCurve& ball_range;
+  const PerceptionOptions& options;
+
+  double Bearing(double column) const {
+    return WrapAngle(projection.ColumnAzimuth(column) + options.sensor_yaw);
+  }
+  // The range of the floor contact of a blob whose last pixel row is `row` (the contact lies
+  // bottom_offset_rows below the row's bottom edge), with its sigma (set only with a range).
+  std::optional<double> FloorContactRange(int row, double* sigma) const {
+    const double radius = projection.RowRadius(row + 1.0 + options.bottom_offset_rows);
+    const auto d = floor_range.Distance(radius);
+    if (d) *sigma = std::abs(floor_range.Slope(radius)) * options.radius_sigma_px;
+    return d;
+  }
+};
+
+// A classified panorama with the component labels its blobs refer to.
+struct LabelledPanorama {
+  const cv::Mat& labels;      // CV_8UC1, ColourClass
+  const cv::Mat& components;  // CV_32SC1
+  int width() const { return labels.cols; }
+  int FloorContact(const Blob& b, int column) const {
+    return FloorContactRow(labels, components, b, column);
+  }
+};
+
+// --- Step 3: the blobs of the classes of interest --------------------------------------------
+
+struct ClassBlobs {
+  std::vector<Blob> goal_coloured;  // both goal colours, by left edge
+  std::vector<Blob> balls, robots;  // largest first
+  cv::Mat components;
+};
+
+// Every class of interest in one sweep, each blob kept if it has its class's minimum area.
+ClassBlobs ExtractClassBlobs(const cv::Mat& labels, const PerceptionOptions& options) {
+  ClassBlobs out;
+  BlobOptions blob_options = options.blobs;
+  blob_options.min_area = 1;
+  for (Blob& b : ExtractPanoramaBlobs(labels,
+                                      {ColourClass::kGoalYellow, ColourClass::kGoalBlue,
+                                       ColourClass::kBall, ColourClass::kRobot},
+                                      blob_options, &out.components)) {
+    const int min_area = b.colour == ColourClass::kBall    ? options.min_ball_area
+                         : b.colour == ColourClass::kRobot ? options.min_robot_area
+                                                           : options.min_post_band_area;
+    if (b.area < min_area) continue;
+    (b.colour == ColourClass::kBall ? out.balls : b.colour == ColourClass::kRobot ? out.robots : out.goal_coloured)
+        .push_back(std::move(b));
+  }
+  std::sort(out.goal_coloured.begin(), out.goal_coloured.end(),
+            [](const Blob& a, const Blob& b) { return a.left < b.left; });
+  return out;
+}
+
+// --- Step 4: corner posts, bands of alternating colours stacked at one azimuth ---------------
+
+// Blob i and the unused blobs stacked with it: overlapping its columns by at least half the
+// narrower width, the wider at most twice the narrower plus a pixel.
+std::vector<std::size_t> StackedWith(const std::vector<Blob>& blobs, std::size_t i,
+                                     const std::vector<bool>& used, int width) {
+  std::vector<std::size_t> members = {i};
+  for (std::size_t j = 0; j < blobs.size(); ++j) {
+    if (j == i || used[j]) continue;
+    const double narrow = std::min(blobs[i].width(), blobs[j].width());
+    const double wide = std::max(blobs[i].width(), blobs[j].width());
+    if (OverlapColumns(blobs[i], blobs[j], width) >= 0.5 * narrow && wide <= 2.0 * narrow + 1.0) {
+      members.push_back(j);
+    }
+  }
+  return members;
+}
+
+// The members' bands next to the first member, bottom band first, when each touches the one
+// below it (at most 3 rows apart) in the other colour; none otherwise.
+std::optional<std::vector<Blob>> BandStack(const std::vector<Blob>& blobs,
+                                           const std::vector<std::size_t>& members, int width) {
+  std::vector<Blob> stack;
+  const Blob& first = blobs[members.front()];
+  for (std::size_t k : members) {
+    stack.push_back(ShiftedNear(blobs[k], 0.5 * (first.left + first.right), width));
+  }
+  std::sort(stack.begin(), stack.end(),
+            [](const Blob& a, const Blob& b) { return a.bottom > b.bottom; });  // bottom first
+  bool alternating = true;
+  for (std::size_t k = 1; k < stack.size(); ++k) {
+    alternating &= stack[k].colour != stack[k - 1].colour &&
+                   std::abs(stack[k - 1].top - stack[k].bottom) <= 3.0;
+  }
+  if (!alternating) return std::nullopt;
+  return stack;
+}
+
+localization::PostObservation MeasurePost(const LabelledPanorama& panorama,
+                                          const std::vector<Blob>& stack, const Measures& m) {
+  const Blob& base = stack.front();
+  localization::PostObservation p;
+  p.side = base.colour == ColourClass::kGoalYellow ? GoalColour::kYellow : GoalColour::kBlue;
+  const int bottom = panorama.FloorContact(base, static_cast<int>(std::floor(base.centroid_x)));
+  // Three bands: bottom and top name the side. Two: the lower one is the bottom band only
+  // if its floor contact shows (a robot in front may hide the real bottom band).
+  p.side_known = stack.size() >= 3 || bottom >= 0;
+  double sx = 0.0;
+  int area = 0;
+  for (const Blob& b : stack) {
+    sx += b.area * b.centroid_x;
+    area += b.area;
+  }
+  p.bearing = m.Bearing(sx / area);
+  if (bottom >= 0) p.range = m.FloorContactRange(bottom, &p.range_sigma);
+  p.shape.area_px = area;
+  p.shape.k = base.k();
+  p.shape.e = EigenArea(base, m.projection);
+  return p;
+}
+
+// Found first, among all goal-coloured blobs: a near post's top band stands high in the
+// panorama, so its own E can reach a far goal's. Marks the blobs taken as bands in *used and
+// appends the bands to *bands (when given).
+std::vector<localization::PostObservation> FindCornerPosts(const LabelledPanorama& panorama,
+                                                           const std::vector<Blob>& blobs,
+                                                           const Measures& m, std::vector<bool>* used,
+                                                           std::vector<Blob>* bands) {
+  std::vector<localization::PostObservation> posts;
+  for (std::size_t i = 0; i < blobs.size(); ++i) {
+    if ((*used)[i]) continue;
+    const std::vector<std::size_t> members = StackedWith(blobs, i, *used, panorama.width());
+    if (members.size() < 2) continue;
+    const std::optional<std::vector<Blob>> stack = BandStack(blobs, members, panorama.width());
+    if (!stack) continue;
+    for (std::size_t k : members) (*used)[k] = true;
+    posts.push_back(MeasurePost(panorama, *stack, m));
+    if (bands) bands->insert(bands->end(), stack->begin(), stack->end());
+  }
+  return posts;
+}
+
+// --- Step 5: goals ----------------------------------------------------------------------------
+
+// The largest of the unused blobs of `colour` with a goal's area and eigen-area, joined with
+// the fragments that a robot in front split off (at most max_goal_gap_deg away, the gap mostly
+// robot columns); none without a candidate.
+std::optional<Blob> FindGoal(const LabelledPanorama& panorama, const std::vector<Blob>& blobs,
+                             const std::vector<bool>& used, ColourClass colour, const Measures& m) {
+  const int W = panorama.width();
+  std::vector<Blob> goals;
+  for (std::size_t i = 0; i < blobs.size(); ++i) {
+    const Blob& b = blobs[i];
+    if (!used[i] && b.colour == colour && b.area >= m.options.min_goal_area &&
+        EigenArea(b, m.projection) >= m.options.min_goal_e) {
+      goals.push_back(b);
+    }
+  }
+  if (goals.empty()) return std::nullopt;
+  std::sort(goals.begin(), goals.end(), [](const Blob& a, const Blob& b) { return a.area > b.area; });
+  Blob goal = goals.front();
+  const double max_gap = m.options.max_goal_gap_deg * W / 360.0;
+  for (std::size_t k = 1; k < goals.size(); ++k) {
+    const Blob f = ShiftedNear(goals[k], 0.5 * (goal.left + goal.right), W);
+    const double gap_from = f.left > goal.left ? goal.right : f.right;
+    const double gap_to = f.left > goal.left ? f.left : goal.left;
+    if (gap_to - gap_from > max_gap) continue;
+    const int top = static_cast<int>(std::min(goal.top, f.top));
+    const int bottom = static_cast<int>(std::max(goal.bottom, f.bottom));
+    if (gap_to <= gap_from ||
+        ColumnsWithRobot(panorama.labels, static_cast<int>(gap_from), static_cast<int>(gap_to), top,
+                         bottom) >= 0.5) {
+      goal = Join(goal, f);
+    }
+  }
+  return goal;
+}
+
+// The range at the centroid's column, or the nearest column whose bottom is the floor
+// contact (a robot in front may hide it): range_centre, its sigma and range_bearing.
+void MeasureGoalCentreRange(const LabelledPanorama& panorama, const Blob& goal, const Measures& m,
+                            localization::GoalObservation* o) {
+  const int centre = static_cast<int>(std::floor(goal.centroid_x));
+  const int half_width = static_cast<int>(std::ceil(0.5 * goal.width()));
+  for (int step = 0; step <= half_width; ++step) {
+    bool found = false;
+    for (int column : {centre - step, centre + step}) {
+      if (column < goal.left || column >= goal.right) continue;
+      const int row = panorama.FloorContact(goal, column);
+      if (row < 0) continue;
+      o->range_centre = m.FloorContactRange(row, &o->range_centre_sigma);
+      o->range_bearing = m.Bearing(column + 0.5);
+      found = o->range_centre.has_value();
+      if (found) break;
+    }
+    if (found) break;
+  }
+}
+
+// The floor contact next to an edge: the lowest of the three columns from `first` inwards
+// (`step` +1 or -1), with its sigma and bearing; none when no column shows the contact.
+std::optional<double> GoalEdgeRange(const LabelledPanorama& panorama, const Blob& goal, int first,
+                                    int step, const Measures& m, double* sigma, double* bearing) {
+  int lowest = -1, at = first;
+  for (int k = 0; k < 3; ++k) {
+    const int column = first + k * step;
+    if (column < goal.left || column >= goal.right) break;
+    const int row = panorama.FloorContact(goal, column);
+    if (row > lowest) {
+      lowest = row;
+      at = column;
+    }
+  }
+  if (lowest < 0) return std::nullopt;
+  *bearing = m.Bearing(at + 0.5);
+  return m.FloorContactRange(lowest, sigma);
+}
+
+// The goal's edges (occluded where robot pixels lie right beside them), ranges and shape.
+localization::GoalObservation MeasureGoal(const LabelledPanorama& panorama, const Blob& goal,
+                                          GoalColour colour, const Measures& m) {
+  localization::GoalObservation o;
+  o.colour = colour;
+  o.bearing_cw = m.Bearing(goal.left);
+  o.bearing_ccw = m.Bearing(goal.right);
+  const int top = static_cast<int>(goal.top), bottom = static_cast<int>(goal.bottom);
+  const double occluder_share = m.options.occluder_share;
+  o.cw_edge_occluded = RobotShare(panorama.labels, static_cast<int>(goal.left) - 2,
+                                  static_cast<int>(goal.left), top, bottom) >= occluder_share;
+  o.ccw_edge_occluded = RobotShare(panorama.labels, static_cast<int>(goal.right),
+                                   static_cast<int>(goal.right) + 2, top, bottom) >= occluder_share;
+  o.bearing_centroid = m.Bearing(goal.centroid_x);
+  MeasureGoalCentreRange(panorama, goal, m, &o);
+  // The nearest floor contact over all columns.
+  int nearest = -1;
+  for (int column = static_cast<int>(goal.left); column < static_cast<int>(goal.right); ++column) {
+    nearest = std::max(nearest, panorama.FloorContact(goal, column));
+  }
+  if (nearest >= 0) o.range_min = m.FloorContactRange(nearest, &o.range_min_sigma);
+  o.range_cw = GoalEdgeRange(panorama, goal, static_cast<int>(goal.left), 1, m, &o.range_cw_sigma,
+                             &o.range_cw_bearing);
+  o.range_ccw = GoalEdgeRange(panorama, goal, static_cast<int>(goal.right) - 1, -1, m,
+                              &o.range_ccw_sigma, &o.range_ccw_bearing);
+  o.shape.area_px = goal.area;
+  o.shape.k = goal.k();
+  o.shape.e = EigenArea(goal, m.projection);
+  o.shape.centroid_lean = (goal.centroid_x - 0.5 * (goal.left + goal.right)) / (0.5 * goal.width());
+  return o;
+}
+
+// --- Step 6: the ball -------------------------------------------------------------------------
+
+// The largest ball-coloured blob that fills its box like a ball and has a range.
+std::optional<localization::BallObservation> FindBall(const std::vector<Blob>& balls, const Measures& m) {
+  for (const Blob& b : balls) {
+    if (b.k() < m.options.ball_min_k) continue;
+    const double radius = m.projection.RowRadius(b.centroid_y);
+    const auto range = m.ball_range.Distance(radius);
+    if (!range) continue;
+    localization::BallObservation ball;
+    ball.bearing = m.Bearing(b.centroid_x);
+    ball.range = *range;
+    ball.range_sigma = std::abs(m.ball_range.Slope(radius)) * m.options.radius_sigma_px;
+    ball.shape.area_px = b.area;
+    ball.shape.k = b.k();
+    ball.shape.e = EigenArea(b, m.projection);
+    ball.split_at_seam = b.split_at_seam;
+    return ball;
+  }
+  return std::nullopt;
+}
+
+// --- Step 7: robots ---------------------------------------------------------------------------
+
+// Every robot blob but the robot's own body is an obstacle; the blobs kept go to *kept (when
+// given).
+std::vector<localization::ObstacleObservation> FindObstacles(const LabelledPanorama& panorama,
+                                                             const std::vector<Blob>& robots,
+                                                             const Measures& m, std::vector<Blob>* kept) {
+  std::vector<localization::ObstacleObservation> obstacles;
+  for (const Blob& b : robots) {
+    if (b.width() > m.options.own_body_columns * panorama.width()) continue;  // the robot's own body
+    localization::ObstacleObservation o;
+    o.bearing_cw = m.Bearing(b.left);
+    o.bearing_ccw = m.Bearing(b.right);
+    const int bottom = ColumnBottom(panorama.components, b, static_cast<int>(std::floor(b.centroid_x)));
+    double sigma = 0.0;
+    if (bottom >= 0) o.range = m.FloorContactRange(bottom, &sigma);
+    obstacles.push_back(o);
+    if (kept) kept->push_back(b);
+  }
+  return obstacles;
+}
+
 }  // namespace
 
 bool PerceptionOptions::IsValid(std::string* error) const {
@@ -153,17 +446,6 @@ Sun2004Perception::Sun2004Perception(CylindricalProjection projection, ColourLut
   if (!options_.IsValid(&error)) throw std::invalid_argument("PerceptionOptions: " + error);
 }
 
-double Sun2004Perception::Bearing(double column) const {
-  return WrapAngle(projection_.ColumnAzimuth(column) + options_.sensor_yaw);
-}
-
-std::optional<double> Sun2004Perception::FloorRange(double row_boundary, double* sigma) const {
-  const double radius = projection_.RowRadius(row_boundary);
-  const auto d = floor_range_.Distance(radius);
-  if (d) *sigma = std::abs(floor_range_.Slope(radius)) * options_.radius_sigma_px;
-  return d;
-}
-
 localization::Observations Sun2004Perception::Process(const cv::Mat& image, double time,
                                                       PerceptionDebug* debug) const {
   if (image.type() != CV_8UC3 || image.size() != projection_.source_size()) {
@@ -178,203 +460,25 @@ localization::Observations Sun2004Perception::Process(const cv::Mat& image, doub
 
 localization::Observations Sun2004Perception::FromLabels(const cv::Mat& labels, double time,
                                                          PerceptionDebug* debug) const {
-  const int W = labels.cols;
   localization::Observations obs;
   obs.time = time;
   if (debug) debug->labels = labels;
-
-  // --- Corner posts: bands of alternating colours stacked at one azimuth ------------------------
-  // Found first, among all goal-coloured blobs: a near post's top band stands high in the
-  // panorama, so its own E can reach a far goal's.
+  const Measures m{projection_, floor_range_, ball_range_, options_};
+  const ClassBlobs blobs = ExtractClassBlobs(labels, options_);
+  const LabelledPanorama panorama{labels, blobs.components};
+  std::vector<bool> used(blobs.goal_coloured.size(), false);
+  obs.posts = FindCornerPosts(panorama, blobs.goal_coloured, m, &used, debug ? &debug->post_bands : nullptr);
   const ColourClass goal_classes[2] = {ColourClass::kGoalYellow, ColourClass::kGoalBlue};
   const GoalColour goal_colours[2] = {GoalColour::kYellow, GoalColour::kBlue};
-  // Every class of interest in one sweep; the minimum areas per class below.
-  cv::Mat comp;
-  BlobOptions blob_options = options_.blobs;
-  blob_options.min_area = 1;
-  std::vector<Blob> blobs, balls, robots;
-  for (Blob& b : ExtractPanoramaBlobs(labels,
-                                      {ColourClass::kGoalYellow, ColourClass::kGoalBlue,
-                                       ColourClass::kBall, ColourClass::kRobot},
-                                      blob_options, &comp)) {
-    const int min_area = b.colour == ColourClass::kBall    ? options_.min_ball_area
-                         : b.colour == ColourClass::kRobot ? options_.min_robot_area
-                                                           : options_.min_post_band_area;
-    if (b.area < min_area) continue;
-    (b.colour == ColourClass::kBall ? balls : b.colour == ColourClass::kRobot ? robots : blobs)
-        .push_back(std::move(b));
-  }
-  std::sort(blobs.begin(), blobs.end(), [](const Blob& a, const Blob& b) { return a.left < b.left; });
-  std::vector<bool> used(blobs.size(), false);
-  for (std::size_t i = 0; i < blobs.size(); ++i) {
-    if (used[i]) continue;
-    std::vector<std::size_t> members = {i};
-    for (std::size_t j = 0; j < blobs.size(); ++j) {
-      if (j == i || used[j]) continue;
-      const double narrow = std::min(blobs[i].width(), blobs[j].width());
-      const double wide = std::max(blobs[i].width(), blobs[j].width());
-      if (OverlapColumns(blobs[i], blobs[j], W) >= 0.5 * narrow && wide <= 2.0 * narrow + 1.0) {
-        members.push_back(j);
-      }
-    }
-    if (members.size() < 2) continue;
-    std::vector<Blob> stack;
-    for (std::size_t k : members) {
-      stack.push_back(ShiftedNear(blobs[k], 0.5 * (blobs[i].left + blobs[i].right), W));
-    }
-    std::sort(stack.begin(), stack.end(),
-              [](const Blob& a, const Blob& b) { return a.bottom > b.bottom; });  // bottom first
-    bool alternating = true;
-    for (std::size_t k = 1; k < stack.size(); ++k) {
-      alternating &= stack[k].colour != stack[k - 1].colour &&
-                     std::abs(stack[k - 1].top - stack[k].bottom) <= 3.0;
-    }
-    if (!alternating) continue;
-    for (std::size_t k : members) used[k] = true;
-    const Blob& base = stack.front();
-    localization::PostObservation p;
-    p.side = base.colour == ColourClass::kGoalYellow ? GoalColour::kYellow : GoalColour::kBlue;
-    const int bottom = FloorContactRow(labels, comp, base, static_cast<int>(std::floor(base.centroid_x)));
-    // Three bands: bottom and top name the side. Two: the lower one is the bottom band only
-    // if its floor contact shows (a robot in front may hide the real bottom band).
-    p.side_known = stack.size() >= 3 || bottom >= 0;
-    double sx = 0.0;
-    int area = 0;
-    for (const Blob& b : stack) {
-      sx += b.area * b.centroid_x;
-      area += b.area;
-    }
-    p.bearing = Bearing(sx / area);
-    if (bottom >= 0) p.range = FloorRange(bottom + 1.0 + options_.bottom_offset_rows, &p.range_sigma);
-    p.shape.area_px = area;
-    p.shape.k = base.k();
-    p.shape.e = EigenArea(base, projection_);
-    obs.posts.push_back(p);
-    if (debug) debug->post_bands.insert(debug->post_bands.end(), stack.begin(), stack.end());
-  }
-
-  // --- Goals: the other goal-coloured blobs with a goal's eigen-area ------------------------------
   for (int g = 0; g < 2; ++g) {
-    std::vector<Blob> goals;
-    for (std::size_t i = 0; i < blobs.size(); ++i) {
-      const Blob& b = blobs[i];
-      if (!used[i] && b.colour == goal_classes[g] && b.area >= options_.min_goal_area &&
-          EigenArea(b, projection_) >= options_.min_goal_e) {
-        goals.push_back(b);
-      }
-    }
-    if (goals.empty()) continue;
-    std::sort(goals.begin(), goals.end(), [](const Blob& a, const Blob& b) { return a.area > b.area; });
-    // The largest candidate, joined with fragments that a robot in front split off.
-    Blob goal = goals.front();
-    const double max_gap = options_.max_goal_gap_deg * W / 360.0;
-    for (std::size_t k = 1; k < goals.size(); ++k) {
-      const Blob f = ShiftedNear(goals[k], 0.5 * (goal.left + goal.right), W);
-      const double gap_from = f.left > goal.left ? goal.right : f.right;
-      const double gap_to = f.left > goal.left ? f.left : goal.left;
-      if (gap_to - gap_from > max_gap) continue;
-      const int top = static_cast<int>(std::min(goal.top, f.top));
-      const int bottom = static_cast<int>(std::max(goal.bottom, f.bottom));
-      if (gap_to <= gap_from ||
-          ColumnsWithRobot(labels, static_cast<int>(gap_from), static_cast<int>(gap_to), top,
-                           bottom) >= 0.5) {
-        goal = Join(goal, f);
-      }
-    }
-    localization::GoalObservation o;
-    o.colour = goal_colours[g];
-    o.bearing_cw = Bearing(goal.left);
-    o.bearing_ccw = Bearing(goal.right);
-    const int top = static_cast<int>(goal.top), bottom = static_cast<int>(goal.bottom);
-    o.cw_edge_occluded = RobotShare(labels, static_cast<int>(goal.left) - 2,
-                                    static_cast<int>(goal.left), top, bottom) >= options_.occluder_share;
-    o.ccw_edge_occluded = RobotShare(labels, static_cast<int>(goal.right),
-                                     static_cast<int>(goal.right) + 2, top, bottom) >= options_.occluder_share;
-    o.bearing_centroid = Bearing(goal.centroid_x);
-    // The range at the centroid's column, or the nearest column whose bottom is the floor
-    // contact (a robot in front may hide it).
-    const int centre = static_cast<int>(std::floor(goal.centroid_x));
-    const int half_width = static_cast<int>(std::ceil(0.5 * goal.width()));
-    for (int step = 0; step <= half_width; ++step) {
-      bool found = false;
-      for (int column : {centre - step, centre + step}) {
-        if (column < goal.left || column >= goal.right) continue;
-        const int row = FloorContactRow(labels, comp, goal, column);
-        if (row < 0) continue;
-        o.range_centre = FloorRange(row + 1.0 + options_.bottom_offset_rows, &o.range_centre_sigma);
-        o.range_bearing = Bearing(column + 0.5);
-        found = o.range_centre.has_value();
-        if (found) break;
-      }
-      if (found) break;
-    }
-    // The nearest floor contact over all columns.
-    int nearest = -1;
-    for (int column = static_cast<int>(goal.left); column < static_cast<int>(goal.right); ++column) {
-      nearest = std::max(nearest, FloorContactRow(labels, comp, goal, column));
-    }
-    if (nearest >= 0) {
-      o.range_min = FloorRange(nearest + 1.0 + options_.bottom_offset_rows, &o.range_min_sigma);
-    }
-    // The floor contact next to each edge: the lowest of the edge's three columns.
-    auto edge_range = [&](int first, int step, double* sigma, double* bearing) -> std::optional<double> {
-      int lowest = -1, at = first;
-      for (int k = 0; k < 3; ++k) {
-        const int column = first + k * step;
-        if (column < goal.left || column >= goal.right) break;
-        const int row = FloorContactRow(labels, comp, goal, column);
-        if (row > lowest) {
-          lowest = row;
-          at = column;
-        }
-      }
-      if (lowest < 0) return std::nullopt;
-      *bearing = Bearing(at + 0.5);
-      return FloorRange(lowest + 1.0 + options_.bottom_offset_rows, sigma);
-    };
-    o.range_cw = edge_range(static_cast<int>(goal.left), 1, &o.range_cw_sigma, &o.range_cw_bearing);
-    o.range_ccw = edge_range(static_cast<int>(goal.right) - 1, -1, &o.range_ccw_sigma,
-                             &o.range_ccw_bearing);
-    o.shape.area_px = goal.area;
-    o.shape.k = goal.k();
-    o.shape.e = EigenArea(goal, projection_);
-    o.shape.centroid_lean =
-        (goal.centroid_x - 0.5 * (goal.left + goal.right)) / (0.5 * goal.width());
-    obs.goals.push_back(o);
-    if (debug) debug->goal_blobs.push_back(goal);
+    const std::optional<Blob> goal = FindGoal(panorama, blobs.goal_coloured, used, goal_classes[g], m);
+    if (!goal) continue;
+    obs.goals.push_back(MeasureGoal(panorama, *goal, goal_colours[g], m));
+    if (debug) debug->goal_blobs.push_back(*goal);
   }
-
-  // --- Ball ---------------------------------------------------------------------------------------
-  if (debug) debug->ball_blobs = balls;
-  for (const Blob& b : balls) {
-    if (b.k() < options_.ball_min_k) continue;
-    const double radius = projection_.RowRadius(b.centroid_y);
-    const auto range = ball_range_.Distance(radius);
-    if (!range) continue;
-    localization::BallObservation ball;
-    ball.bearing = Bearing(b.centroid_x);
-    ball.range = *range;
-    ball.range_sigma = std::abs(ball_range_.Slope(radius)) * options_.radius_sigma_px;
-    ball.shape.area_px = b.area;
-    ball.shape.k = b.k();
-    ball.shape.e = EigenArea(b, projection_);
-    ball.split_at_seam = b.split_at_seam;
-    obs.ball = ball;
-    break;
-  }
-
-  // --- Robots -------------------------------------------------------------------------------------
-  for (const Blob& b : robots) {
-    if (b.width() > options_.own_body_columns * W) continue;  // the robot's own body
-    localization::ObstacleObservation o;
-    o.bearing_cw = Bearing(b.left);
-    o.bearing_ccw = Bearing(b.right);
-    const int bottom = ColumnBottom(comp, b, static_cast<int>(std::floor(b.centroid_x)));
-    double sigma = 0.0;
-    if (bottom >= 0) o.range = FloorRange(bottom + 1.0 + options_.bottom_offset_rows, &sigma);
-    obs.obstacles.push_back(o);
-    if (debug) debug->robot_blobs.push_back(b);
-  }
+  if (debug) debug->ball_blobs = blobs.balls;
+  obs.ball = FindBall(blobs.balls, m);
+  obs.obstacles = FindObstacles(panorama, blobs.robots, m, debug ? &debug->robot_blobs : nullptr);
   return obs;
 }
 

@@ -91,10 +91,6 @@ class Sun2004Perception {
   const PerceptionOptions& options() const { return options_; }
 
  private:
-  double Bearing(double column) const;
-  // Range at a panorama row boundary (the bottom edge of a pixel row), with its sigma.
-  std::optional<double> FloorRange(double row_boundary, double* sigma) const;
-
   CylindricalProjection projection_;
   ColourLut colours_;
   RangeCurve floor_range_;
