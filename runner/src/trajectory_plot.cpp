@@ -85,24 +85,29 @@ const cv::Scalar kBallRolling(0, 90, 230);
 const cv::Scalar kBallFlying(140, 170, 255);
 const cv::Scalar kEstimateColours[] = {{0, 230, 255}, {255, 230, 0}, {150, 255, 150}, {255, 170, 255}};
 
-}  // namespace
-
-void WriteTrajectoryPng(const Scenario& scenario, const RunResult& result, const std::string& path) {
-  // What is drawn, lowest top first so that lines lie on the carpet.
-  struct Item {
-    double top;
-    const scene::Primitive* p;
-    std::vector<Eigen::Vector3d> pts;
-  };
-  std::vector<Item> items;
+// The world rectangle (x, y) that the map shows.
+struct Bounds {
   double xmin = std::numeric_limits<double>::max(), xmax = -xmin, ymin = xmin, ymax = -xmin;
-  auto extend = [&](double x, double y) {
+  void Extend(double x, double y) {
     xmin = std::min(xmin, x);
     xmax = std::max(xmax, x);
     ymin = std::min(ymin, y);
     ymax = std::max(ymax, y);
-  };
-  for (const scene::Primitive& p : scenario.world.primitives) {
+  }
+};
+
+// A primitive seen from above: the hull of its surface points.
+struct Footprint {
+  double top;
+  const scene::Primitive* p;
+  std::vector<Eigen::Vector3d> pts;
+};
+
+// The primitives that are drawn (bottom below kMaxDrawnBottom), lowest top first so that lines
+// lie on the carpet; each extends `bounds`.
+std::vector<Footprint> Footprints(const std::vector<scene::Primitive>& primitives, Bounds* bounds) {
+  std::vector<Footprint> items;
+  for (const scene::Primitive& p : primitives) {
     std::vector<Eigen::Vector3d> pts = SurfacePoints(p);
     double bottom = std::numeric_limits<double>::max(), top = -bottom;
     for (const auto& q : pts) {
@@ -114,43 +119,60 @@ void WriteTrajectoryPng(const Scenario& scenario, const RunResult& result, const
       top += p.size.x();
     }
     if (bottom >= kMaxDrawnBottom) continue;
-    for (const auto& q : pts) extend(q.x(), q.y());
+    for (const auto& q : pts) bounds->Extend(q.x(), q.y());
     items.push_back({top, &p, std::move(pts)});
   }
-  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.top < b.top; });
-  std::vector<std::vector<sim::Vec2>> paths(result.entities.size());
-  std::vector<std::vector<double>> heights(result.entities.size());
-  for (const TruthRow& r : result.truth) {
-    paths[static_cast<std::size_t>(r.entity)].emplace_back(r.x, r.y);
-    heights[static_cast<std::size_t>(r.entity)].push_back(r.z);
-    extend(r.x, r.y);
-  }
-  for (const auto& course : result.courses) {
-    for (const auto& q : course) extend(q.x(), q.y());
-  }
-  if (xmin > xmax) {
-    xmin = ymin = -1.0;
-    xmax = ymax = 1.0;
-  }
-  Map map;
-  const double span = std::max({xmax - xmin, ymax - ymin, 1.0});
-  map.scale = std::min(100.0, (kMaxSide - 2.0 * kMargin) / span);
-  map.x0 = xmin;
-  map.y1 = ymax;
-  const int width = static_cast<int>(std::ceil((xmax - xmin) * map.scale)) + 2 * kMargin;
-  const int map_height = static_cast<int>(std::ceil((ymax - ymin) * map.scale)) + 2 * kMargin;
-  // A panel with the ball's height over time when the ball leaves the floor.
-  const int ball_row = static_cast<int>(result.entities.size()) - 1;
-  double ball_top = 0.0;
-  if (scenario.ball.present && ball_row >= 0) {
-    for (double z : heights[static_cast<std::size_t>(ball_row)]) ball_top = std::max(ball_top, z);
-  }
-  const bool height_panel = scenario.ball.present && ball_top > scenario.ball.radius + 0.05;
-  const int panel = height_panel ? 150 : 0;
-  const int height = map_height + panel + 60;
-  cv::Mat img(height, width, CV_8UC3, cv::Scalar(245, 245, 245));
+  std::stable_sort(items.begin(), items.end(),
+                   [](const Footprint& a, const Footprint& b) { return a.top < b.top; });
+  return items;
+}
 
-  for (const Item& it : items) {
+// Every entity's path (x, y) and height over time, from the truth rows, in RunResult::entities'
+// order; each point extends `bounds`.
+struct Tracks {
+  std::vector<std::vector<sim::Vec2>> paths;
+  std::vector<std::vector<double>> heights;
+};
+
+Tracks TracksOf(const RunResult& result, Bounds* bounds) {
+  Tracks tracks;
+  tracks.paths.resize(result.entities.size());
+  tracks.heights.resize(result.entities.size());
+  for (const TruthRow& r : result.truth) {
+    tracks.paths[static_cast<std::size_t>(r.entity)].emplace_back(r.x, r.y);
+    tracks.heights[static_cast<std::size_t>(r.entity)].push_back(r.z);
+    bounds->Extend(r.x, r.y);
+  }
+  return tracks;
+}
+
+// The picture's parts, top to bottom: the map, the ball's height panel (panel > 0 only when the
+// ball leaves the floor), the legend strip.
+struct Layout {
+  Map map;
+  int width = 0, map_height = 0, panel = 0, height = 0;
+};
+
+Layout LayoutFor(Bounds bounds, bool height_panel) {
+  if (bounds.xmin > bounds.xmax) {
+    bounds.xmin = bounds.ymin = -1.0;
+    bounds.xmax = bounds.ymax = 1.0;
+  }
+  Layout layout;
+  const double span = std::max({bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin, 1.0});
+  layout.map.scale = std::min(100.0, (kMaxSide - 2.0 * kMargin) / span);
+  layout.map.x0 = bounds.xmin;
+  layout.map.y1 = bounds.ymax;
+  layout.width = static_cast<int>(std::ceil((bounds.xmax - bounds.xmin) * layout.map.scale)) + 2 * kMargin;
+  layout.map_height = static_cast<int>(std::ceil((bounds.ymax - bounds.ymin) * layout.map.scale)) + 2 * kMargin;
+  layout.panel = height_panel ? 150 : 0;
+  layout.height = layout.map_height + layout.panel + 60;
+  return layout;
+}
+
+// The world: annuli lying flat as circles, everything else as its filled footprint.
+void DrawWorld(cv::Mat& img, const Map& map, const std::vector<Footprint>& items) {
+  for (const Footprint& it : items) {
     const scene::Primitive& p = *it.p;
     const cv::Scalar colour = ToBgr(p.material.colour);
     const bool horizontal = std::abs(p.world_T_body.linear()(2, 2)) > 0.999;
@@ -173,41 +195,48 @@ void WriteTrajectoryPng(const Scenario& scenario, const RunResult& result, const
     }
     if (poly.size() >= 3) cv::fillConvexPoly(img, poly, colour, cv::LINE_AA, 4);
   }
+}
 
-  const std::size_t n_robots = scenario.robots.size();
-  const std::size_t n_occluders = scenario.occluders.size();
-  // Occluders: thin grey paths.
-  for (std::size_t i = 0; i < n_occluders; ++i) {
-    Polyline(img, map, paths[n_robots + i], cv::Scalar(90, 90, 90), 1);
-    if (!paths[n_robots + i].empty()) {
-      const sim::Vec2 e = paths[n_robots + i].back();
+// Occluders (paths[first], the next `count`): thin grey paths, a circle where each ends.
+void DrawOccluders(cv::Mat& img, const Map& map, const std::vector<std::vector<sim::Vec2>>& paths,
+                   std::size_t first, std::size_t count) {
+  for (std::size_t i = first; i < first + count; ++i) {
+    const std::vector<sim::Vec2>& path = paths[i];
+    Polyline(img, map, path, cv::Scalar(90, 90, 90), 1);
+    if (!path.empty()) {
+      const sim::Vec2 e = path.back();
       cv::circle(img, map.P(e.x(), e.y()), static_cast<int>(0.25 * map.scale * 16), cv::Scalar(60, 60, 60), 1,
                  cv::LINE_AA, 4);
     }
   }
-  // The ball: orange on the floor, yellow-white in the air.
-  if (scenario.ball.present && ball_row >= 0) {
-    const auto& bp = paths[static_cast<std::size_t>(ball_row)];
-    const auto& bz = heights[static_cast<std::size_t>(ball_row)];
-    for (std::size_t k = 1; k < bp.size(); ++k) {
-      const bool flying = bz[k] > scenario.ball.radius + 0.03;
-      cv::line(img, map.P(bp[k - 1].x(), bp[k - 1].y()), map.P(bp[k].x(), bp[k].y()),
-               flying ? kBallFlying : kBallRolling, flying ? 3 : 2,
-               cv::LINE_AA, 4);
-    }
-    for (const sim::Kick& kick : scenario.ball.kicks) {
-      // The ball's position at the kick, from the truth rows.
-      const double dt = scenario.output_interval;
-      const std::size_t k = std::min(bp.size() - 1, static_cast<std::size_t>(std::max(0.0, kick.time / dt)));
-      if (!bp.empty()) {
-        cv::drawMarker(img, cv::Point(static_cast<int>(map.Px(bp[k].x(), bp[k].y()).x),
-                                      static_cast<int>(map.Px(bp[k].x(), bp[k].y()).y)),
-                       cv::Scalar(0, 0, 0), cv::MARKER_STAR, 14, 1, cv::LINE_AA);
-      }
+}
+
+// The ball: orange on the floor, yellow-white in the air, a star where it was kicked.
+void DrawBall(cv::Mat& img, const Map& map, const Scenario& scenario, const std::vector<sim::Vec2>& bp,
+              const std::vector<double>& bz) {
+  for (std::size_t k = 1; k < bp.size(); ++k) {
+    const bool flying = bz[k] > scenario.ball.radius + 0.03;
+    cv::line(img, map.P(bp[k - 1].x(), bp[k - 1].y()), map.P(bp[k].x(), bp[k].y()),
+             flying ? kBallFlying : kBallRolling, flying ? 3 : 2,
+             cv::LINE_AA, 4);
+  }
+  for (const sim::Kick& kick : scenario.ball.kicks) {
+    // The ball's position at the kick, from the truth rows.
+    const double dt = scenario.output_interval;
+    const std::size_t k = std::min(bp.size() - 1, static_cast<std::size_t>(std::max(0.0, kick.time / dt)));
+    if (!bp.empty()) {
+      cv::drawMarker(img, cv::Point(static_cast<int>(map.Px(bp[k].x(), bp[k].y()).x),
+                                    static_cast<int>(map.Px(bp[k].x(), bp[k].y()).y)),
+                     cv::Scalar(0, 0, 0), cv::MARKER_STAR, 14, 1, cv::LINE_AA);
     }
   }
-  // Robots: course (white), true path (solid), estimate (thin, light).
-  for (std::size_t i = 0; i < n_robots; ++i) {
+}
+
+// Robots: course (white, a cross at each waypoint), true path (solid), estimate (thin, light);
+// a ring at the start with the robot's name, a dot at the end.
+void DrawRobots(cv::Mat& img, const Map& map, const Scenario& scenario, const RunResult& result,
+                const std::vector<std::vector<sim::Vec2>>& paths) {
+  for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
     const cv::Scalar colour = kRobotColours[i % 4];
     const cv::Scalar est = kEstimateColours[i % 4];
     if (i < result.courses.size()) {
@@ -229,33 +258,38 @@ void WriteTrajectoryPng(const Scenario& scenario, const RunResult& result, const
                   cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
     }
   }
+}
 
-  if (height_panel) {
-    const int top = map_height + 10, bottom = map_height + panel - 22, left = 60, right = width - 20;
-    cv::rectangle(img, cv::Point(0, map_height), cv::Point(width, map_height + panel), cv::Scalar(255, 255, 255), -1);
-    cv::line(img, cv::Point(left, bottom), cv::Point(right, bottom), cv::Scalar(0, 0, 0), 1);
-    cv::line(img, cv::Point(left, top), cv::Point(left, bottom), cv::Scalar(0, 0, 0), 1);
-    const auto& bz = heights[static_cast<std::size_t>(ball_row)];
-    std::vector<cv::Point> pts;
-    for (std::size_t k = 0; k < bz.size(); ++k) {
-      const double t = static_cast<double>(k) * scenario.output_interval;
-      const double u = left + (right - left) * t / std::max(scenario.duration, 1e-9);
-      const double v = bottom - (bottom - top) * bz[k] / ball_top;
-      pts.emplace_back(static_cast<int>(std::lround(u * 16.0)), static_cast<int>(std::lround(v * 16.0)));
-    }
-    cv::polylines(img, pts, false, kBallRolling, 2, cv::LINE_AA, 4);
-    char label[160];
-    std::snprintf(label, sizeof label, "ball centre height (0 - %.2f m) over time (0 - %.1f s)", ball_top,
-                  scenario.duration);
-    int baseline = 0;
-    const cv::Size size = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline);
-    cv::putText(img, label, cv::Point(right - size.width, top + 12), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+// The panel below the map: axes, the ball centre's height over time (0 to ball_top), a label.
+void DrawHeightPanel(cv::Mat& img, const Layout& layout, const Scenario& scenario,
+                     const std::vector<double>& bz, double ball_top) {
+  const int map_height = layout.map_height, width = layout.width;
+  const int top = map_height + 10, bottom = map_height + layout.panel - 22, left = 60, right = width - 20;
+  cv::rectangle(img, cv::Point(0, map_height), cv::Point(width, map_height + layout.panel),
+                cv::Scalar(255, 255, 255), -1);
+  cv::line(img, cv::Point(left, bottom), cv::Point(right, bottom), cv::Scalar(0, 0, 0), 1);
+  cv::line(img, cv::Point(left, top), cv::Point(left, bottom), cv::Scalar(0, 0, 0), 1);
+  std::vector<cv::Point> pts;
+  for (std::size_t k = 0; k < bz.size(); ++k) {
+    const double t = static_cast<double>(k) * scenario.output_interval;
+    const double u = left + (right - left) * t / std::max(scenario.duration, 1e-9);
+    const double v = bottom - (bottom - top) * bz[k] / ball_top;
+    pts.emplace_back(static_cast<int>(std::lround(u * 16.0)), static_cast<int>(std::lround(v * 16.0)));
   }
+  cv::polylines(img, pts, false, kBallRolling, 2, cv::LINE_AA, 4);
+  char label[160];
+  std::snprintf(label, sizeof label, "ball centre height (0 - %.2f m) over time (0 - %.1f s)", ball_top,
+                scenario.duration);
+  int baseline = 0;
+  const cv::Size size = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline);
+  cv::putText(img, label, cv::Point(right - size.width, top + 12), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+}
 
-  // Legend strip at the bottom.
-  const int y0 = height - 52;
-  cv::rectangle(img, cv::Point(0, y0 - 6), cv::Point(width, height), cv::Scalar(255, 255, 255), -1);
+// The strip at the bottom: the scenario's name, seed and duration, and a key per line style.
+void DrawLegend(cv::Mat& img, const Layout& layout, const Scenario& scenario) {
+  const int y0 = layout.height - 52;
+  cv::rectangle(img, cv::Point(0, y0 - 6), cv::Point(layout.width, layout.height), cv::Scalar(255, 255, 255), -1);
   char title[256];
   std::snprintf(title, sizeof title, "%s  seed %llu  %.1f s", scenario.name.c_str(),
                 static_cast<unsigned long long>(scenario.seed), scenario.duration);
@@ -268,7 +302,7 @@ void WriteTrajectoryPng(const Scenario& scenario, const RunResult& result, const
                 cv::LINE_AA);
     x += 40 + static_cast<int>(label.size()) * 8;
   };
-  for (std::size_t i = 0; i < n_robots && i < 4; ++i) {
+  for (std::size_t i = 0; i < scenario.robots.size() && i < 4; ++i) {
     key(kRobotColours[i], 2, scenario.robots[i].name + " true");
     key(kEstimateColours[i], 2, scenario.robots[i].name + " estimated");
   }
@@ -277,7 +311,40 @@ void WriteTrajectoryPng(const Scenario& scenario, const RunResult& result, const
     key(kBallRolling, 2, "ball on the floor");
     key(kBallFlying, 3, "ball in the air");
   }
-  if (n_occluders) key(cv::Scalar(90, 90, 90), 1, "occluders");
+  if (!scenario.occluders.empty()) key(cv::Scalar(90, 90, 90), 1, "occluders");
+}
+
+}  // namespace
+
+void WriteTrajectoryPng(const Scenario& scenario, const RunResult& result, const std::string& path) {
+  Bounds bounds;
+  const std::vector<Footprint> items = Footprints(scenario.world.primitives, &bounds);
+  const Tracks tracks = TracksOf(result, &bounds);
+  for (const auto& course : result.courses) {
+    for (const auto& q : course) bounds.Extend(q.x(), q.y());
+  }
+  // The ball is the last entity; the height panel shows when it leaves the floor.
+  const int ball_row = static_cast<int>(result.entities.size()) - 1;
+  const bool ball = scenario.ball.present && ball_row >= 0;
+  double ball_top = 0.0;
+  if (ball) {
+    for (double z : tracks.heights[static_cast<std::size_t>(ball_row)]) ball_top = std::max(ball_top, z);
+  }
+  const bool height_panel = scenario.ball.present && ball_top > scenario.ball.radius + 0.05;
+  const Layout layout = LayoutFor(bounds, height_panel);
+  cv::Mat img(layout.height, layout.width, CV_8UC3, cv::Scalar(245, 245, 245));
+
+  DrawWorld(img, layout.map, items);
+  DrawOccluders(img, layout.map, tracks.paths, scenario.robots.size(), scenario.occluders.size());
+  if (ball) {
+    DrawBall(img, layout.map, scenario, tracks.paths[static_cast<std::size_t>(ball_row)],
+             tracks.heights[static_cast<std::size_t>(ball_row)]);
+  }
+  DrawRobots(img, layout.map, scenario, result, tracks.paths);
+  if (height_panel) {
+    DrawHeightPanel(img, layout, scenario, tracks.heights[static_cast<std::size_t>(ball_row)], ball_top);
+  }
+  DrawLegend(img, layout, scenario);
   if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write " + path);
 }
 
