@@ -1,8 +1,9 @@
 # vision: Sun, Cao and Hong's omnidirectional vision (docs/sun2004_method.md): cylindrical
 # projection, colour classes, blobs, distance calibration, ball tracking, and the perception
 # step that turns an omni image into localization's observations. OpenCV, optics, config (for
-# the strict colour-thresholds and world files), localization's observation types and scene
-# (privately: the goal's geometry for the synthetic field); never Bullet, OSMesa, render or sim.
+# the strict colour-thresholds and world files), localization's data types (observations, field
+# map, pose; none of its estimators) and scene (privately: the goal's geometry for the synthetic
+# field); never Bullet, OSMesa, render or sim.
 omnisim_library(vision
   SOURCES
     src/panorama.cpp
