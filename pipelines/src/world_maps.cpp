@@ -36,9 +36,9 @@ localization::FieldMap FieldMapFromWorld(const scene::World& world, const std::s
     goal.colour = *colour;
     goal.mouth_centre = g.mouth_centre;
     goal.into = {std::cos(g.yaw), std::sin(g.yaw)};
-    goal.width = g.width;
-    goal.height = g.height;
-    goal.depth = g.depth;
+    goal.width = g.geometry.width;
+    goal.height = g.geometry.height;
+    goal.depth = g.geometry.depth;
     map.goals.push_back(goal);
   }
   for (const scene::CornerPostLandmark& p : world.landmarks.corner_posts) {

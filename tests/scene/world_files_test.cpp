@@ -294,15 +294,15 @@ TEST(MslWorld, LandmarksRecordTheGoalsAndCornerPostsAsWritten) {
                                                                               : world.landmarks.goals[1];
   EXPECT_EQ(yellow.name, "goal_yellow");
   EXPECT_EQ(yellow.mouth_centre, Eigen::Vector2d(6.0, 0.0));
-  EXPECT_DOUBLE_EQ(yellow.width, 2.0);
-  EXPECT_DOUBLE_EQ(yellow.height, 1.0);
-  EXPECT_DOUBLE_EQ(yellow.depth, 0.5);
-  EXPECT_GT(yellow.post_thickness, 0.0);
-  EXPECT_GT(yellow.wall_thickness, 0.0);
+  EXPECT_DOUBLE_EQ(yellow.geometry.width, 2.0);
+  EXPECT_DOUBLE_EQ(yellow.geometry.height, 1.0);
+  EXPECT_DOUBLE_EQ(yellow.geometry.depth, 0.5);
+  EXPECT_GT(yellow.geometry.post_thickness, 0.0);
+  EXPECT_GT(yellow.geometry.wall_thickness, 0.0);
   EXPECT_GT(yellow.source.line, 0);
   // Every goal primitive of that name lies within the recorded goal's outline.
   for (const Primitive* p : Named(world, "goal_yellow")) {
-    EXPECT_GE(p->world_T_body.translation().x(), yellow.mouth_centre.x() - yellow.post_thickness);
+    EXPECT_GE(p->world_T_body.translation().x(), yellow.mouth_centre.x() - yellow.geometry.post_thickness);
   }
   ASSERT_EQ(world.landmarks.corner_posts.size(), 4u);
   for (const CornerPostLandmark& post : world.landmarks.corner_posts) {

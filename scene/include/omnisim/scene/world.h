@@ -15,6 +15,8 @@
 
 #include <Eigen/Geometry>
 
+#include "omnisim/scene/goal_geometry.h"
+
 namespace omnisim::scene {
 
 enum class Shape {
@@ -77,11 +79,7 @@ struct GoalLandmark {
   std::string name;                                   // object name: "goal_yellow", "goal_blue"
   Eigen::Vector2d mouth_centre = Eigen::Vector2d::Zero();  // m, middle of the mouth on the goal line
   double yaw = 0.0;          // rad, the direction from the field into the goal
-  double width = 0.0;        // m, the opening between the posts' inner faces
-  double height = 0.0;       // m, floor to the crossbar's underside
-  double depth = 0.0;        // m, goal line to the back wall's inner face
-  double post_thickness = 0.0;  // m, square posts and crossbar
-  double wall_thickness = 0.0;  // m, back and side walls
+  GoalGeometry geometry;     // the opening, depth and thicknesses (goal_geometry.h)
 };
 
 struct CornerPostLandmark {
