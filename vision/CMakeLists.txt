@@ -1,8 +1,8 @@
 # vision: Sun, Cao and Hong's omnidirectional vision (docs/sun2004_method.md): cylindrical
 # projection, colour classes, blobs, distance calibration, ball tracking, and the perception
 # step that turns an omni image into localization's observations. OpenCV, optics, config (for
-# the strict colour-thresholds and world files), localization's data types (observations, field
-# map, pose; none of its estimators) and scene (privately: the goal's geometry for the synthetic
+# the strict colour-thresholds file), localization's data types (observations, field map, pose;
+# none of its estimators) and scene (the goal's geometry and the ball's size for the synthetic
 # field); never Bullet, OSMesa, render or sim.
 omnisim_library(vision
   SOURCES
@@ -15,5 +15,5 @@ omnisim_library(vision
     src/ball_tracker.cpp
     src/synthetic_field.cpp
     src/ceiling_lights.cpp
-  DEPS optics localization opencv_core opencv_imgproc
-  PRIVATE_DEPS core config scene)
+  DEPS optics localization scene opencv_core opencv_imgproc
+  PRIVATE_DEPS core config)

@@ -19,6 +19,7 @@
 #include "omnisim/localization/field_map.h"
 #include "omnisim/localization/pose.h"
 #include "omnisim/optics/camera.h"
+#include "omnisim/scene/robot.h"
 
 namespace omnisim::vision {
 
@@ -34,7 +35,7 @@ struct SyntheticFieldOptions {
   double sensor_height = 0.60;   // m: the sensor origin (the cone's apex) above the floor
   cv::Vec2d field_half_size{6.0, 4.0};  // m: the outline's half length and half width
   double line_width = 0.05;      // m
-  double ball_radius = 0.11;     // m
+  double ball_radius = scene::kMslBallRadius;  // m
   int supersampling = 2;         // s x s rays per pixel, averaged (antialiasing)
   double noise_sigma = 0.0;      // grey levels of Gaussian noise
   double blur_sigma = 0.0;       // px of Gaussian blur
