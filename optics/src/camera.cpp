@@ -32,4 +32,31 @@ std::string_view Camera::model_name() const {
                     model_);
 }
 
+std::optional<ViewpointCircle> Camera::viewpoint_circle() const {
+  if (const auto* conical = std::get_if<ConicalCamera>(&model_)) {
+    return conical->viewpoint_circle();
+  }
+  return std::nullopt;
+}
+
+double Camera::ViewpointDistance(const Ray& ray) const {
+  if (const auto* conical = std::get_if<ConicalCamera>(&model_)) {
+    return conical->VirtualPinholeDistance(ray.origin);
+  }
+  return 0.0;
+}
+
+std::optional<Frustum> Camera::perspective_frustum() const {
+  const auto* perspective = std::get_if<PerspectiveCamera>(&model_);
+  if (perspective == nullptr) return std::nullopt;
+  const Pinhole& k = perspective->params().pinhole;
+  const ImageSize& image = perspective->image();
+  Frustum f;
+  f.x_min = (-0.5 - k.cx) / k.fx;
+  f.x_max = (image.width - 0.5 - k.cx) / k.fx;
+  f.y_min = (-0.5 - k.cy) / k.fy;
+  f.y_max = (image.height - 0.5 - k.cy) / k.fy;
+  return f;
+}
+
 }  // namespace omnisim::optics

@@ -97,4 +97,20 @@ Vec3 ConicalCamera::MirrorNormal(const Vec3& p_mirror) const {
               -std::sin(params_.half_angle));
 }
 
+Vec3 ConicalCamera::VirtualPinhole(const Vec3& p_mirror) const {
+  const Vec3 pinhole = pinhole_position();
+  const Vec3 n = MirrorNormal(p_mirror);
+  return pinhole - 2.0 * (pinhole - p_mirror).dot(n) * n;
+}
+
+double ConicalCamera::VirtualPinholeDistance(const Vec3& p_mirror) const {
+  return (p_mirror - VirtualPinhole(p_mirror)).norm();
+}
+
+ViewpointCircle ConicalCamera::viewpoint_circle() const {
+  const double d = params_.pinhole_distance;
+  const double tau = params_.half_angle;
+  return {Vec3(0.0, 0.0, -d * std::cos(2.0 * tau)), d * std::sin(2.0 * tau)};
+}
+
 }  // namespace omnisim::optics

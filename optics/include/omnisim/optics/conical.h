@@ -15,6 +15,10 @@
 // planar problem: mirroring the world point across the cone's generator line in that plane and
 // joining the mirrored point to the pinhole gives the reflection point in closed form.
 // Unproject returns the reflected ray, starting on the mirror surface.
+// A cone's tangent plane is the same along a whole generator, so every reflected ray at azimuth
+// phi, extended backwards, passes through one point: the pinhole's mirror image C'(phi) in that
+// plane (the ray's "virtual pinhole"). These viewpoints lie on a circle around the axis
+// (ViewpointCircle); the camera is central per azimuth (docs/rendering.md renders it that way).
 // Valid region: mirror points with blind_radius <= radius <= base_radius, imaged inside the
 // image; world points on the air side of the cone and off the axis.
 #pragma once
@@ -24,6 +28,13 @@
 #include "omnisim/optics/types.h"
 
 namespace omnisim::optics {
+
+// The circle on which a non-central camera's viewpoints lie: in the plane z = centre.z(),
+// around the axis through `centre` parallel to the sensor's z axis.
+struct ViewpointCircle {
+  Vec3 centre;    // sensor frame, metres
+  double radius;  // metres
+};
 
 class ConicalCamera {
  public:
@@ -48,6 +59,18 @@ class ConicalCamera {
   std::optional<Vec3> MirrorPoint(const Vec2& px) const;
   // Unit outward normal of the cone at a point on it (off the axis).
   Vec3 MirrorNormal(const Vec3& p_mirror) const;
+  // The virtual pinhole of the ray reflected at mirror point p_mirror (sensor frame, metres,
+  // off the axis): the pinhole mirrored in the cone's tangent plane there, C'(phi) for the
+  // point's azimuth phi; the reflected ray, extended backwards, passes through it. Sensor frame,
+  // metres; it lies on viewpoint_circle().
+  Vec3 VirtualPinhole(const Vec3& p_mirror) const;
+  // |p_mirror - VirtualPinhole(p_mirror)|, metres: how far the ray reflected at p_mirror starts
+  // beyond its viewpoint (equal to the pinhole's distance from p_mirror).
+  double VirtualPinholeDistance(const Vec3& p_mirror) const;
+  // The circle of the virtual pinholes C'(phi) = (-r' cos phi, -r' sin phi, z') of all
+  // azimuths phi: centre (0, 0, z'), z' = -pinhole_distance cos(2 tau), and radius
+  // r' = pinhole_distance sin(2 tau); sensor frame, metres.
+  ViewpointCircle viewpoint_circle() const;
 
   double height() const { return params_.base_radius / std::tan(params_.half_angle); }
   Vec3 pinhole_position() const { return {0.0, 0.0, -params_.pinhole_distance}; }
