@@ -1,7 +1,9 @@
 #include "camera_rays.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <optional>
 
 namespace omnisim::render::detail {
 namespace {
@@ -13,14 +15,6 @@ constexpr int kUseMargin = 2;  // texels around the looked-up ones that the rend
 constexpr double kClampMargin = 0.01;  // texels: see CameraRays::clamp_to_face
 
 }  // namespace
-
-void ConicalViewpointCircle(const optics::ConicalCamera& camera, Eigen::Vector3d* centre,
-                            double* radius) {
-  const double d = camera.params().pinhole_distance;
-  const double tau = camera.params().half_angle;
-  *centre = Eigen::Vector3d(0.0, 0.0, -d * std::cos(2.0 * tau));
-  *radius = d * std::sin(2.0 * tau);
-}
 
 int ChooseFaceSize(const RenderOptions& options, double tangent_per_pixel) {
   if (options.face_size > 0) return options.face_size;
@@ -159,38 +153,38 @@ std::vector<FaceBand> ChooseBands(int cube_face, std::vector<BandSample>* sample
   return result;
 }
 
-}  // namespace
+// Per pixel centre: its ray, its face, and where it and its neighbourhood look in that face's
+// tangent plane (a = x / z, b = y / z): the position and d(a, b) / d(u, v).
+struct PixelLook {
+  optics::Ray ray;
+  int face = -1;  // -1: no ray, or (perspective) outside the frustum
+  Eigen::Vector2d tangent;
+  Eigen::Matrix2d jacobian;  // tangent units per pixel
+};
 
-CameraRays BuildCameraRays(const optics::Camera& camera, const RenderOptions& options) {
-  CameraRays rays;
-  const optics::ImageSize& image = camera.image();
-  const int w = image.width;
-  const int h = image.height;
-  const int s = options.supersampling;
-  rays.width = w;
-  rays.height = h;
-  rays.samples = s;
+// What the pixels' rays need of the environment, before its faces are sized.
+struct PixelSampling {
+  std::vector<PixelLook> looks;  // row-major, row 0 = top
+  // Per face: the pixel pitch along the face's two axes (tangent units), and the pixels'
+  // looks for its bands.
+  std::vector<std::vector<double>> extent_a, extent_b;
+  std::vector<std::vector<BandSample>> band_samples;
+  // The finer pixel pitch (tangent units) of each pixel with a right and a lower neighbour.
+  std::vector<double> spacing;
+};
 
-  const auto* conical = std::get_if<optics::ConicalCamera>(&camera.model());
-  const bool warp = conical != nullptr && options.conical_correction;
-  if (warp) ConicalViewpointCircle(*conical, &rays.eye_sensor, &rays.warp_radius);
-  const auto* perspective = std::get_if<optics::PerspectiveCamera>(&camera.model());
-
-  // Per pixel centre: its ray, its face, and where it and its neighbourhood look in that face's
-  // tangent plane (a = x / z, b = y / z): the position and d(a, b) / d(u, v).
-  struct PixelLook {
-    optics::Ray ray;
-    int face = -1;
-    Eigen::Vector2d tangent;
-    Eigen::Matrix2d jacobian;  // tangent units per pixel
-  };
-  std::vector<PixelLook> looks(static_cast<std::size_t>(w) * h);
-  // The faces' orientations (their sizes come later): the perspective frustum, or the cube.
-  const Environment probe = perspective ? MakePerspectiveView(*perspective, 1) : Environment{};
+// Phase 1: every pixel centre's ray and its footprint in the tangent plane of its face, the
+// faces oriented (their sizes come later) as the perspective frustum or the cube.
+PixelSampling SamplePixels(const optics::Camera& camera,
+                           const std::optional<optics::Frustum>& frustum) {
+  const int w = camera.image().width;
+  const int h = camera.image().height;
+  const Environment probe = frustum ? MakePerspectiveView(*frustum, camera.image(), 1)
+                                    : Environment{};
   const auto rotation = [&](int face) {
-    return perspective ? probe.faces[0].face_T_sensor : CubeFaceRotation(face);
+    return frustum ? probe.faces[0].face_T_sensor : CubeFaceRotation(face);
   };
-  const std::size_t face_count = perspective ? 1 : 6;
+  const std::size_t face_count = frustum ? 1 : 6;
   const auto tangent_in = [&](int face, const Eigen::Vector2d& px) -> std::optional<Eigen::Vector2d> {
     const auto ray = camera.Unproject(px);
     if (!ray) return std::nullopt;
@@ -199,16 +193,18 @@ CameraRays BuildCameraRays(const optics::Camera& camera, const RenderOptions& op
     return Eigen::Vector2d(q.x() / q.z(), q.y() / q.z());
   };
   constexpr double kStep = 0.25;  // pixels, for the central differences
-  std::vector<double> spacing;
-  std::vector<std::vector<double>> extent_a(face_count), extent_b(face_count);
-  std::vector<std::vector<BandSample>> band_samples(face_count);
+  PixelSampling sampling;
+  sampling.looks.resize(static_cast<std::size_t>(w) * h);
+  sampling.extent_a.resize(face_count);
+  sampling.extent_b.resize(face_count);
+  sampling.band_samples.resize(face_count);
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const auto ray = camera.Unproject({double(u), double(v)});
       if (!ray) continue;
-      PixelLook& look = looks[std::size_t(v) * w + u];
+      PixelLook& look = sampling.looks[std::size_t(v) * w + u];
       look.ray = *ray;
-      look.face = perspective ? probe.FaceOf(ray->direction) : CubeFace(ray->direction);
+      look.face = frustum ? probe.FaceOf(ray->direction) : CubeFace(ray->direction);
       if (look.face < 0) continue;
       const Eigen::Vector2d centre(u, v);
       const Eigen::Vector3d q = rotation(look.face) * ray->direction;
@@ -229,64 +225,67 @@ CameraRays BuildCameraRays(const optics::Camera& camera, const RenderOptions& op
       // The pixel pitch along the face's two axes, in tangent units (for a pixel grid at any
       // angle to the face's axes, the row norms of the Jacobian).
       const Eigen::Vector2d reach = look.jacobian.rowwise().norm();
-      extent_a[static_cast<std::size_t>(look.face)].push_back(reach.x());
-      extent_b[static_cast<std::size_t>(look.face)].push_back(reach.y());
-      band_samples[static_cast<std::size_t>(look.face)].push_back(
-          {look.tangent.y(), reach.x(), reach.y()});
+      const std::size_t f = static_cast<std::size_t>(look.face);
+      sampling.extent_a[f].push_back(reach.x());
+      sampling.extent_b[f].push_back(reach.y());
+      sampling.band_samples[f].push_back({look.tangent.y(), reach.x(), reach.y()});
       if (u + 1 < w && v + 1 < h) {
-        spacing.push_back(std::min(look.jacobian.col(0).norm(), look.jacobian.col(1).norm()));
+        sampling.spacing.push_back(
+            std::min(look.jacobian.col(0).norm(), look.jacobian.col(1).norm()));
       }
     }
   }
-  rays.pixel_angle = Percentile5(&spacing);
-  rays.min_elevation = 10.0;
-  rays.max_elevation = -10.0;
-  for (const PixelLook& look : looks) {
-    if (look.face < 0) continue;
-    const double elevation = std::asin(std::clamp(look.ray.direction.z(), -1.0, 1.0));
-    rays.min_elevation = std::min(rays.min_elevation, elevation);
-    rays.max_elevation = std::max(rays.max_elevation, elevation);
-  }
+  return sampling;
+}
 
-  if (perspective) {
-    rays.environment = MakePerspectiveView(*perspective, s | 1);
-  } else {
-    // Each face as fine as its finest 5 % of pixels need, along each of its axes.
-    std::array<Eigen::Vector2i, 6> sizes;
-    for (std::size_t f = 0; f < 6; ++f) {
-      if (extent_a[f].empty()) {
-        sizes[f] = Eigen::Vector2i::Zero();
-        continue;
-      }
-      sizes[f] = Eigen::Vector2i(ChooseFaceSize(options, Percentile5(&extent_a[f])),
-                                 ChooseFaceSize(options, Percentile5(&extent_b[f])));
+// Phase 2: the environment, its faces sized for the pixels that look into them: the perspective
+// camera's frustum at s | 1 texels per pixel; otherwise the cube, each face as fine as its
+// finest 5 % of pixels need along each of its axes, its rows split into bands where that pays.
+Environment ChooseEnvironment(const optics::Camera& camera,
+                              const std::optional<optics::Frustum>& frustum,
+                              const RenderOptions& options, PixelSampling* sampling) {
+  if (frustum) return MakePerspectiveView(*frustum, camera.image(), options.supersampling | 1);
+  std::array<Eigen::Vector2i, 6> sizes;
+  for (std::size_t f = 0; f < 6; ++f) {
+    if (sampling->extent_a[f].empty()) {
+      sizes[f] = Eigen::Vector2i::Zero();
+      continue;
     }
-    // Central cameras only: the conical mirror's warped world is subdivided for whole faces
-    // (pieces.cpp), and Sun et al.'s near-field ball lives in the rows a band would coarsen.
-    RenderOptions band_options = options;
-    if (conical != nullptr) band_options.face_bands = 1;
-    std::vector<FaceBand> bands;
-    bool split = false;
-    for (std::size_t f = 0; f < 6; ++f) {
-      if (band_samples[f].empty()) continue;
-      const std::vector<FaceBand> face_bands =
-          ChooseBands(static_cast<int>(f), &band_samples[f], band_options, kGuardTexels);
-      split = split || face_bands.size() > 1;
-      bands.insert(bands.end(), face_bands.begin(), face_bands.end());
-    }
-    if (split) {
-      rays.environment = MakeBandedCube(bands, kGuardTexels);
-      // Each pixel's face is now its band (the same orientation, so its tangent and Jacobian
-      // stay).
-      for (PixelLook& look : looks) {
-        if (look.face >= 0) look.face = rays.environment.FaceOf(look.ray.direction);
-      }
-    } else {
-      rays.environment = MakeCube(sizes, kGuardTexels);
-    }
+    sizes[f] = Eigen::Vector2i(ChooseFaceSize(options, Percentile5(&sampling->extent_a[f])),
+                               ChooseFaceSize(options, Percentile5(&sampling->extent_b[f])));
   }
-  const Environment& env = rays.environment;
+  // Central cameras only: the conical mirror's warped world is subdivided for whole faces
+  // (pieces.cpp), and Sun et al.'s near-field ball lives in the rows a band would coarsen.
+  RenderOptions band_options = options;
+  if (!camera.is_central()) band_options.face_bands = 1;
+  std::vector<FaceBand> bands;
+  bool split = false;
+  for (std::size_t f = 0; f < 6; ++f) {
+    if (sampling->band_samples[f].empty()) continue;
+    const std::vector<FaceBand> face_bands =
+        ChooseBands(static_cast<int>(f), &sampling->band_samples[f], band_options, kGuardTexels);
+    split = split || face_bands.size() > 1;
+    bands.insert(bands.end(), face_bands.begin(), face_bands.end());
+  }
+  if (!split) return MakeCube(sizes, kGuardTexels);
+  Environment env = MakeBandedCube(bands, kGuardTexels);
+  // Each pixel's face is now its band (the same orientation, so its tangent and Jacobian stay).
+  for (PixelLook& look : sampling->looks) {
+    if (look.face >= 0) look.face = env.FaceOf(look.ray.direction);
+  }
+  return env;
+}
 
+// Phase 3: the ray tables (CameraRays::centre, jacobian, clamp_to_face) from the pixels' looks
+// into rays->environment, and the atlas texels and pixels they use (face_use, image_use).
+// `warp`: the conical mirror rendered from its viewpoint circle's centre, whose distances start
+// at each ray's viewpoint.
+void PackRayTables(const optics::Camera& camera, const std::vector<PixelLook>& looks, bool warp,
+                   CameraRays* rays) {
+  const int w = rays->width;
+  const int h = rays->height;
+  const int s = rays->samples;
+  const Environment& env = rays->environment;
   std::vector<Eigen::Vector2d> lo(env.faces.size(), Eigen::Vector2d::Constant(1e30));
   std::vector<Eigen::Vector2d> hi(env.faces.size(), Eigen::Vector2d::Constant(-1e30));
   const auto mark = [&](int face, const Eigen::Vector2d& p) {
@@ -294,18 +293,8 @@ CameraRays BuildCameraRays(const optics::Camera& camera, const RenderOptions& op
     hi[face] = hi[face].cwiseMax(p);
   };
 
-  // Where the conical ray's environment distance starts: the stored distance is |P - C'|, the
-  // ray from the mirror point M measures |P - M| = |P - C'| - |M - C'|.
-  const auto distance_offset = [&](const optics::Ray& ray) {
-    if (!warp) return 0.0;
-    const Eigen::Vector3d pinhole = conical->pinhole_position();
-    const Eigen::Vector3d n = conical->MirrorNormal(ray.origin);
-    const Eigen::Vector3d virtual_pinhole = pinhole - 2.0 * (pinhole - ray.origin).dot(n) * n;
-    return (ray.origin - virtual_pinhole).norm();
-  };
-
-  rays.centre.assign(std::size_t(w) * h * 4, 0.0f);
-  rays.jacobian.assign(std::size_t(w) * h * 4, 0.0f);
+  rays->centre.assign(std::size_t(w) * h * 4, 0.0f);
+  rays->jacobian.assign(std::size_t(w) * h * 4, 0.0f);
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const std::size_t i = std::size_t(v) * w + u;
@@ -334,40 +323,75 @@ CameraRays BuildCameraRays(const optics::Camera& camera, const RenderOptions& op
           mark(look.face, p + jac * offset);
           const Eigen::Vector2d a = p_table + jac_table * offset;
           if ((a.array() < cell_lo.array()).any() || (a.array() > cell_hi.array()).any()) {
-            rays.clamp_to_face = true;
+            rays->clamp_to_face = true;
           }
         }
       }
-      rays.centre[4 * i + 0] = static_cast<float>(p.x());
-      rays.centre[4 * i + 1] = static_cast<float>(p.y());
-      rays.centre[4 * i + 2] = static_cast<float>(distance_offset(look.ray));
-      rays.centre[4 * i + 3] = static_cast<float>(1 + 2 * mask + (look.face << 17));
-      rays.jacobian[4 * i + 0] = static_cast<float>(jac(0, 0));
-      rays.jacobian[4 * i + 1] = static_cast<float>(jac(1, 0));
-      rays.jacobian[4 * i + 2] = static_cast<float>(jac(0, 1));
-      rays.jacobian[4 * i + 3] = static_cast<float>(jac(1, 1));
+      // Where the ray's environment distance starts: for the conical mirror the stored distance
+      // is |P - C'|, from the ray's viewpoint C', and the ray from the mirror point M measures
+      // |P - M| = |P - C'| - |M - C'|.
+      const double distance_offset = warp ? camera.ViewpointDistance(look.ray) : 0.0;
+      rays->centre[4 * i + 0] = static_cast<float>(p.x());
+      rays->centre[4 * i + 1] = static_cast<float>(p.y());
+      rays->centre[4 * i + 2] = static_cast<float>(distance_offset);
+      rays->centre[4 * i + 3] = static_cast<float>(1 + 2 * mask + (look.face << 17));
+      rays->jacobian[4 * i + 0] = static_cast<float>(jac(0, 0));
+      rays->jacobian[4 * i + 1] = static_cast<float>(jac(1, 0));
+      rays->jacobian[4 * i + 2] = static_cast<float>(jac(0, 1));
+      rays->jacobian[4 * i + 3] = static_cast<float>(jac(1, 1));
     }
   }
 
-  rays.image_use = {w, h, 0, 0};
+  rays->image_use = {w, h, 0, 0};
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       if (looks[std::size_t(v) * w + u].face < 0) continue;
-      rays.image_use = {std::min(rays.image_use.x0, u), std::min(rays.image_use.y0, v),
-                        std::max(rays.image_use.x1, u + 1), std::max(rays.image_use.y1, v + 1)};
+      rays->image_use = {std::min(rays->image_use.x0, u), std::min(rays->image_use.y0, v),
+                         std::max(rays->image_use.x1, u + 1), std::max(rays->image_use.y1, v + 1)};
     }
   }
 
-  rays.face_use.resize(env.faces.size());
+  rays->face_use.resize(env.faces.size());
   for (std::size_t f = 0; f < env.faces.size(); ++f) {
     if (lo[f].x() > hi[f].x()) continue;
     const Face& face = env.faces[f];
-    TexelRect& r = rays.face_use[f];
+    TexelRect& r = rays->face_use[f];
     r.x0 = std::max(face.x0, static_cast<int>(std::floor(lo[f].x())) - kUseMargin);
     r.y0 = std::max(face.y0, static_cast<int>(std::floor(lo[f].y())) - kUseMargin);
     r.x1 = std::min(face.x0 + face.width, static_cast<int>(std::floor(hi[f].x())) + 1 + kUseMargin);
     r.y1 = std::min(face.y0 + face.height, static_cast<int>(std::floor(hi[f].y())) + 1 + kUseMargin);
   }
+}
+
+}  // namespace
+
+CameraRays BuildCameraRays(const optics::Camera& camera, const RenderOptions& options) {
+  CameraRays rays;
+  rays.width = camera.image().width;
+  rays.height = camera.image().height;
+  rays.samples = options.supersampling;
+
+  // The conical mirror's viewpoints lie on a circle; rendered from its centre (the warp).
+  const std::optional<optics::ViewpointCircle> circle = camera.viewpoint_circle();
+  const bool warp = circle.has_value() && options.conical_correction;
+  if (warp) {
+    rays.eye_sensor = circle->centre;
+    rays.warp_radius = circle->radius;
+  }
+  const std::optional<optics::Frustum> frustum = camera.perspective_frustum();
+
+  PixelSampling sampling = SamplePixels(camera, frustum);
+  rays.pixel_angle = Percentile5(&sampling.spacing);
+  rays.min_elevation = 10.0;
+  rays.max_elevation = -10.0;
+  for (const PixelLook& look : sampling.looks) {
+    if (look.face < 0) continue;
+    const double elevation = std::asin(std::clamp(look.ray.direction.z(), -1.0, 1.0));
+    rays.min_elevation = std::min(rays.min_elevation, elevation);
+    rays.max_elevation = std::max(rays.max_elevation, elevation);
+  }
+  rays.environment = ChooseEnvironment(camera, frustum, options, &sampling);
+  PackRayTables(camera, sampling.looks, warp, &rays);
   return rays;
 }
 

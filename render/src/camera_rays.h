@@ -4,10 +4,15 @@
 // unprojected through the camera model and turned into atlas positions. The viewpoint of the
 // environment is the sensor origin for central cameras. For the conical mirror (no single
 // viewpoint) every ray at azimuth phi passes through the mirror image C'(phi) of the pinhole in
-// the cone's tangent plane; those points lie on a circle of radius warp_radius = D sin(2 tau)
-// around the axis at height -D cos(2 tau). The renderer moves each world point horizontally
-// away from the axis by warp_radius (the "warp"), which takes C'(phi) of the point's azimuth to
-// the circle's centre `eye`: rays from eye in the warped world are exactly the mirror's rays.
+// the cone's tangent plane; those points lie on a circle (optics::Camera::viewpoint_circle, of
+// radius warp_radius = D sin(2 tau) around the axis at height -D cos(2 tau)). The renderer
+// moves each world point horizontally away from the axis by warp_radius (the "warp"), which
+// takes C'(phi) of the point's azimuth to the circle's centre `eye`: rays from eye in the
+// warped world are exactly the mirror's rays.
+//
+// BuildCameraRays works in three phases: it samples every pixel's ray and its footprint in the
+// tangent plane of the face it looks into, chooses the environment (the perspective frustum,
+// or the cube with each face, or band of a face, sized for its pixels), and packs the tables.
 #pragma once
 
 #include <vector>
@@ -58,10 +63,5 @@ struct CameraRays {
 int ChooseFaceSize(const RenderOptions& options, double tangent_per_pixel);
 
 CameraRays BuildCameraRays(const optics::Camera& camera, const RenderOptions& options);
-
-// The conical camera's viewpoint circle: the centre (sensor frame) and radius of the locus of
-// the pinhole's mirror images (see above).
-void ConicalViewpointCircle(const optics::ConicalCamera& camera, Eigen::Vector3d* centre,
-                            double* radius);
 
 }  // namespace omnisim::render::detail

@@ -151,18 +151,17 @@ Environment MakeBandedCube(const std::vector<FaceBand>& bands, int guard) {
   return env;
 }
 
-Environment MakePerspectiveView(const optics::PerspectiveCamera& camera, int scale) {
-  const optics::Pinhole& k = camera.params().pinhole;
-  const optics::ImageSize& image = camera.image();
+Environment MakePerspectiveView(const optics::Frustum& frustum, const optics::ImageSize& image,
+                                int scale) {
   Environment env;
   env.cube = false;
   Face f;
   // Sensor frame: x right, y down, z forward; the face's up is -y.
   f.face_T_sensor << 1, 0, 0, 0, -1, 0, 0, 0, 1;
-  f.left = (-0.5 - k.cx) / k.fx;
-  f.right = (image.width - 0.5 - k.cx) / k.fx;
-  f.bottom = (k.cy - (image.height - 0.5)) / k.fy;
-  f.top = (k.cy + 0.5) / k.fy;
+  f.left = frustum.x_min;
+  f.right = frustum.x_max;
+  f.bottom = -frustum.y_max;
+  f.top = -frustum.y_min;
   f.width = scale * image.width;
   f.height = scale * image.height;
   env.faces.push_back(f);

@@ -73,7 +73,9 @@ struct FaceBand {
 // The cube as bands (each cube face's bands in order of b, bottom up, covering all of it),
 // packed into the atlas in shelves.
 Environment MakeBandedCube(const std::vector<FaceBand>& bands, int guard);
-// The camera's own frustum at `scale` texels per pixel (odd, so a pixel centre is a texel centre).
-Environment MakePerspectiveView(const optics::PerspectiveCamera& camera, int scale);
+// A perspective camera's own frustum (optics::Camera::perspective_frustum) over its image of
+// `image` pixels, at `scale` texels per pixel (odd, so a pixel centre is a texel centre).
+Environment MakePerspectiveView(const optics::Frustum& frustum, const optics::ImageSize& image,
+                                int scale);
 
 }  // namespace omnisim::render::detail
