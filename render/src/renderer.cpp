@@ -84,6 +84,28 @@ void Uniform1i(GLuint program, const char* name, int v) {
   glProgramUniform1i(program, glGetUniformLocation(program, name), v);
 }
 
+// The sensor noise of a pass: its sigma and the frame's seed (as two 32-bit halves).
+void SetNoiseUniforms(GLuint program, double noise_sigma, std::uint64_t frame_seed) {
+  Uniform1f(program, "u_noise_sigma", noise_sigma);
+  glProgramUniform2ui(program, glGetUniformLocation(program, "u_seed"),
+                      static_cast<GLuint>(frame_seed), static_cast<GLuint>(frame_seed >> 32));
+}
+
+// The blur's normalised Gaussian weights for offsets 0 .. kMaxBlurRadius (0 beyond *radius,
+// the 3 sigma it reaches, at most kMaxBlurRadius pixels).
+std::vector<float> BlurWeights(double sigma, int* radius) {
+  *radius = std::min(kMaxBlurRadius, static_cast<int>(std::ceil(3.0 * sigma)));
+  std::vector<float> weights(kMaxBlurRadius + 1, 0.0f);
+  double total = 0.0;
+  for (int k = 0; k <= *radius; ++k) {
+    const double wk = std::exp(-0.5 * k * k / (sigma * sigma));
+    weights[static_cast<std::size_t>(k)] = static_cast<float>(wk);
+    total += k == 0 ? wk : 2.0 * wk;
+  }
+  for (float& wk : weights) wk = static_cast<float>(wk / total);
+  return weights;
+}
+
 // The GL side of one camera: its ray tables and, shared by cameras of the same sizes, the
 // atlas and the image targets.
 struct CameraState {
@@ -165,6 +187,15 @@ struct Renderer::Impl {
                                 bool ground_truth);
   void Submit(const std::vector<Draw>& draws, const ScenePrograms& programs,
               const CameraRays& rays, bool ground_truth);
+  // The phases of Renderer::Render after DrawScene: the map pass (rays into the atlas, sensor
+  // model; the 8-bit image, or a linear one when a blur follows), the blur (two separable
+  // passes, then the noise and the 8-bit encoding), and the read-back into cv::Mats.
+  void MapPass(const CameraState& state, const optics::SensorModel& sensor,
+               const ImageTargets& image, bool ground_truth, std::uint64_t frame_seed);
+  void BlurPass(const optics::SensorModel& sensor, const ImageTargets& image,
+                std::uint64_t frame_seed);
+  void ReadBack(const ImageTargets& image, int width, int height, bool blurred,
+                bool ground_truth, const OutputSelection& selection, RenderOutputs* outputs);
 };
 
 Renderer::Impl::Impl(const scene::Scene& scene, const RenderOptions& opts) : options(opts) {
@@ -608,6 +639,122 @@ std::vector<std::string> Renderer::face_names(std::size_t camera) const {
   return names;
 }
 
+void Renderer::Impl::MapPass(const CameraState& state, const optics::SensorModel& sensor,
+                             const ImageTargets& image, bool ground_truth,
+                             std::uint64_t frame_seed) {
+  const CameraRays& rays = state.rays;
+  const int w = rays.width;
+  const int h = rays.height;
+  const bool blur = sensor.blur_sigma > 0.0;
+  const bool noise = sensor.noise_sigma > 0.0;
+  std::string defines = "#define SAMPLES " + std::to_string(rays.samples) + "\n#define FACES " +
+                        std::to_string(rays.environment.faces.size()) + "\n";
+  if (options.bilinear) defines += "#define BILINEAR 1\n";
+  if (rays.clamp_to_face) defines += "#define CLAMP_TO_FACE 1\n";
+  if (ground_truth) defines += "#define GROUND_TRUTH 1\n";
+  if (blur) defines += "#define LINEAR_OUT 1\n";
+  if (sensor.vignetting > 0.0) defines += "#define VIGNETTING 1\n";
+  if (noise && !blur) defines += "#define NOISE 1\n";
+  const GLuint map = MapProgram(defines);
+  const Atlas& atlas = AtlasFor(rays);
+  glBindFramebuffer(GL_FRAMEBUFFER, image.map[ground_truth][blur].get());
+  glDisable(GL_SCISSOR_TEST);
+  glViewport(0, 0, w, h);
+  // Pixels without a ray are black, id 0, distance 0: cleared (whole-framebuffer clears are
+  // fast), and the pass runs only over the box of pixels that have one.
+  const GLfloat black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+  const GLuint none[4] = {0, 0, 0, 0};
+  const GLfloat zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  glClearBufferfv(GL_COLOR, 0, black);
+  if (ground_truth) {
+    glClearBufferuiv(GL_COLOR, 1, none);
+    glClearBufferfv(GL_COLOR, 2, zero);
+  }
+  const detail::TexelRect& valid = rays.image_use;
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(valid.x0, valid.y0, std::max(0, valid.x1 - valid.x0), std::max(0, valid.y1 - valid.y0));
+  glUseProgram(map);
+  glBindVertexArray(empty_vao.get());
+  gl::BindTexture(0, atlas.colour);
+  gl::BindTexture(1, atlas.id);
+  gl::BindTexture(2, atlas.distance);
+  gl::BindTexture(3, state.centre_rays);
+  gl::BindTexture(4, state.jacobians);
+  Uniform1i(map, "u_atlas_colour", 0);
+  Uniform1i(map, "u_atlas_id", 1);
+  Uniform1i(map, "u_atlas_distance", 2);
+  Uniform1i(map, "u_centre_rays", 3);
+  Uniform1i(map, "u_jacobians", 4);
+  const detail::Environment& env = rays.environment;
+  glProgramUniform2f(map, glGetUniformLocation(map, "u_atlas_size"), float(env.atlas_width),
+                     float(env.atlas_height));
+  for (std::size_t f = 0; f < env.faces.size(); ++f) {
+    const detail::Face& face = env.faces[f];
+    const std::string name = "u_face_rect[" + std::to_string(f) + "]";
+    glProgramUniform4f(map, glGetUniformLocation(map, name.c_str()), float(face.x0),
+                       float(face.y0), float(face.x0 + face.width), float(face.y0 + face.height));
+  }
+  Uniform1f(map, "u_vignetting", sensor.vignetting);
+  glProgramUniform2f(map, glGetUniformLocation(map, "u_image_centre"), 0.5f * float(w - 1),
+                     0.5f * float(h - 1));
+  Uniform1f(map, "u_corner_radius", 0.5 * std::hypot(w - 1.0, h - 1.0));
+  SetNoiseUniforms(map, sensor.noise_sigma, frame_seed);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glDisable(GL_SCISSOR_TEST);
+}
+
+void Renderer::Impl::BlurPass(const optics::SensorModel& sensor, const ImageTargets& image,
+                              std::uint64_t frame_seed) {
+  const bool noise = sensor.noise_sigma > 0.0;
+  int radius = 0;
+  const std::vector<float> weights = BlurWeights(sensor.blur_sigma, &radius);
+  // Horizontally from the map pass's linear image, then vertically into the 8-bit image; the
+  // centre-ray table is still bound to unit 3 by MapPass (its masked pixels stay black).
+  for (int pass = 0; pass < 2; ++pass) {
+    const GLuint program =
+        BlurProgram(pass == 0 ? "" : (noise ? "#define ENCODE 1\n#define NOISE 1\n"
+                                            : "#define ENCODE 1\n"));
+    glUseProgram(program);
+    Uniform1i(program, "u_source", 0);
+    Uniform1i(program, "u_centre_rays", 3);
+    Uniform1i(program, "u_radius", radius);
+    glProgramUniform1fv(program, glGetUniformLocation(program, "u_weights"),
+                        static_cast<GLsizei>(weights.size()), weights.data());
+    glProgramUniform2i(program, glGetUniformLocation(program, "u_direction"), pass == 0,
+                       pass == 1);
+    SetNoiseUniforms(program, sensor.noise_sigma, frame_seed);
+    glBindFramebuffer(GL_FRAMEBUFFER, pass == 0 ? image.blur_h.get() : image.blur_v.get());
+    gl::BindTexture(0, pass == 0 ? image.linear : image.blur);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+}
+
+void Renderer::Impl::ReadBack(const ImageTargets& image, int w, int h, bool blurred,
+                              bool ground_truth, const OutputSelection& selection,
+                              RenderOutputs* outputs) {
+  // Rows come out in image order: the passes write image row v to framebuffer row v.
+  if (selection.colour) {
+    bgra.create(h, w, CV_8UC4);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER,
+                      blurred ? image.blur_v.get() : image.map[ground_truth][0].get());
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glReadPixels(0, 0, w, h, GL_BGRA, GL_UNSIGNED_BYTE, bgra.data);
+    cv::cvtColor(bgra, outputs->colour, cv::COLOR_BGRA2BGR);
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, image.map[1][0].get());
+  if (selection.ids) {
+    outputs->ids.create(h, w, CV_16UC1);
+    glReadBuffer(GL_COLOR_ATTACHMENT1);
+    glReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_SHORT, outputs->ids.data);
+  }
+  if (selection.distance) {
+    outputs->distance.create(h, w, CV_32FC1);
+    glReadBuffer(GL_COLOR_ATTACHMENT2);
+    glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, outputs->distance.data);
+  }
+  gl::CheckErrors("render");
+}
+
 void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometry3d>& world_T_bodies,
                       RenderOutputs* outputs, const OutputSelection& selection,
                       std::uint64_t frame) {
@@ -634,10 +781,9 @@ void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometr
                                               camera.parent_T_sensor;
   CameraState& state = m.State(camera_index);
   const CameraRays& rays = state.rays;
-  const int w = rays.width;
-  const int h = rays.height;
-  ImageTargets& targets = m.TargetsFor(w, h);
+  ImageTargets& targets = m.TargetsFor(rays.width, rays.height);
 
+  // The environment: the scene rasterised into the atlas.
   const bool ground_truth = selection.ids || selection.distance;
   m.DrawScene(state, camera, world_T_sensor, poses, body, ground_truth);
   const auto t1 = Clock::now();
@@ -645,124 +791,15 @@ void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometr
   const auto t2 = Clock::now();
 
   // The camera image: rays into the atlas, sensor model.
-  const optics::SensorModel& sensor = camera.sensor;
-  const bool blur = sensor.blur_sigma > 0.0;
-  const bool noise = sensor.noise_sigma > 0.0;
-  std::string defines = "#define SAMPLES " + std::to_string(rays.samples) + "\n#define FACES " +
-                        std::to_string(rays.environment.faces.size()) + "\n";
-  if (m.options.bilinear) defines += "#define BILINEAR 1\n";
-  if (rays.clamp_to_face) defines += "#define CLAMP_TO_FACE 1\n";
-  if (ground_truth) defines += "#define GROUND_TRUTH 1\n";
-  if (blur) defines += "#define LINEAR_OUT 1\n";
-  if (sensor.vignetting > 0.0) defines += "#define VIGNETTING 1\n";
-  if (noise && !blur) defines += "#define NOISE 1\n";
-  const GLuint map = m.MapProgram(defines);
-  const Atlas& atlas = m.AtlasFor(rays);
-  glBindFramebuffer(GL_FRAMEBUFFER, targets.map[ground_truth][blur].get());
-  glDisable(GL_SCISSOR_TEST);
-  glViewport(0, 0, w, h);
-  // Pixels without a ray are black, id 0, distance 0: cleared (whole-framebuffer clears are
-  // fast), and the pass runs only over the box of pixels that have one.
-  const GLfloat black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-  const GLuint none[4] = {0, 0, 0, 0};
-  const GLfloat zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  glClearBufferfv(GL_COLOR, 0, black);
-  if (ground_truth) {
-    glClearBufferuiv(GL_COLOR, 1, none);
-    glClearBufferfv(GL_COLOR, 2, zero);
-  }
-  const detail::TexelRect& valid = rays.image_use;
-  glEnable(GL_SCISSOR_TEST);
-  glScissor(valid.x0, valid.y0, std::max(0, valid.x1 - valid.x0), std::max(0, valid.y1 - valid.y0));
-  glUseProgram(map);
-  glBindVertexArray(m.empty_vao.get());
-  gl::BindTexture(0, atlas.colour);
-  gl::BindTexture(1, atlas.id);
-  gl::BindTexture(2, atlas.distance);
-  gl::BindTexture(3, state.centre_rays);
-  gl::BindTexture(4, state.jacobians);
-  Uniform1i(map, "u_atlas_colour", 0);
-  Uniform1i(map, "u_atlas_id", 1);
-  Uniform1i(map, "u_atlas_distance", 2);
-  Uniform1i(map, "u_centre_rays", 3);
-  Uniform1i(map, "u_jacobians", 4);
-  const detail::Environment& env = rays.environment;
-  glProgramUniform2f(map, glGetUniformLocation(map, "u_atlas_size"), float(env.atlas_width),
-                     float(env.atlas_height));
-  for (std::size_t f = 0; f < env.faces.size(); ++f) {
-    const detail::Face& face = env.faces[f];
-    const std::string name = "u_face_rect[" + std::to_string(f) + "]";
-    glProgramUniform4f(map, glGetUniformLocation(map, name.c_str()), float(face.x0),
-                       float(face.y0), float(face.x0 + face.width), float(face.y0 + face.height));
-  }
-  Uniform1f(map, "u_vignetting", sensor.vignetting);
-  glProgramUniform2f(map, glGetUniformLocation(map, "u_image_centre"), 0.5f * float(w - 1),
-                     0.5f * float(h - 1));
-  Uniform1f(map, "u_corner_radius", 0.5 * std::hypot(w - 1.0, h - 1.0));
   const std::uint64_t seed = SplitMix64(m.options.noise_seed ^ SplitMix64(camera_index));
   const std::uint64_t frame_seed = SplitMix64(seed ^ frame);
-  const auto set_noise = [&](GLuint program) {
-    Uniform1f(program, "u_noise_sigma", sensor.noise_sigma);
-    glProgramUniform2ui(program, glGetUniformLocation(program, "u_seed"),
-                        static_cast<GLuint>(frame_seed), static_cast<GLuint>(frame_seed >> 32));
-  };
-  set_noise(map);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  glDisable(GL_SCISSOR_TEST);
-
-  if (blur) {
-    const int radius = std::min(kMaxBlurRadius, static_cast<int>(std::ceil(3.0 * sensor.blur_sigma)));
-    std::vector<float> weights(kMaxBlurRadius + 1, 0.0f);
-    double total = 0.0;
-    for (int k = 0; k <= radius; ++k) {
-      const double wk = std::exp(-0.5 * k * k / (sensor.blur_sigma * sensor.blur_sigma));
-      weights[static_cast<std::size_t>(k)] = static_cast<float>(wk);
-      total += k == 0 ? wk : 2.0 * wk;
-    }
-    for (float& wk : weights) wk = static_cast<float>(wk / total);
-    for (int pass = 0; pass < 2; ++pass) {
-      const GLuint program =
-          m.BlurProgram(pass == 0 ? "" : (noise ? "#define ENCODE 1\n#define NOISE 1\n"
-                                                : "#define ENCODE 1\n"));
-      glUseProgram(program);
-      Uniform1i(program, "u_source", 0);
-      Uniform1i(program, "u_centre_rays", 3);
-      Uniform1i(program, "u_radius", radius);
-      glProgramUniform1fv(program, glGetUniformLocation(program, "u_weights"),
-                          static_cast<GLsizei>(weights.size()), weights.data());
-      glProgramUniform2i(program, glGetUniformLocation(program, "u_direction"), pass == 0,
-                         pass == 1);
-      set_noise(program);
-      glBindFramebuffer(GL_FRAMEBUFFER, pass == 0 ? targets.blur_h.get() : targets.blur_v.get());
-      gl::BindTexture(0, pass == 0 ? targets.linear : targets.blur);
-      glDrawArrays(GL_TRIANGLES, 0, 3);
-    }
-  }
+  m.MapPass(state, camera.sensor, targets, ground_truth, frame_seed);
+  const bool blur = camera.sensor.blur_sigma > 0.0;
+  if (blur) m.BlurPass(camera.sensor, targets, frame_seed);
   if (m.options.profile) glFinish();
   const auto t4 = Clock::now();
 
-  // Read back. Rows come out in image order: the passes write image row v to framebuffer row v.
-  if (selection.colour) {
-    cv::Mat& bgra = m.bgra;
-    bgra.create(h, w, CV_8UC4);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER,
-                      blur ? targets.blur_v.get() : targets.map[ground_truth][0].get());
-    glReadBuffer(GL_COLOR_ATTACHMENT0);
-    glReadPixels(0, 0, w, h, GL_BGRA, GL_UNSIGNED_BYTE, bgra.data);
-    cv::cvtColor(bgra, outputs->colour, cv::COLOR_BGRA2BGR);
-  }
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, targets.map[1][0].get());
-  if (selection.ids) {
-    outputs->ids.create(h, w, CV_16UC1);
-    glReadBuffer(GL_COLOR_ATTACHMENT1);
-    glReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_SHORT, outputs->ids.data);
-  }
-  if (selection.distance) {
-    outputs->distance.create(h, w, CV_32FC1);
-    glReadBuffer(GL_COLOR_ATTACHMENT2);
-    glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, outputs->distance.data);
-  }
-  gl::CheckErrors("render");
+  m.ReadBack(targets, rays.width, rays.height, blur, ground_truth, selection, outputs);
   const auto t5 = Clock::now();
   m.timings.prepare = Ms(t0, t1);
   m.timings.rasterise = Ms(t1, t2);
