@@ -33,11 +33,6 @@ if(NOT OpenCV_FOUND)
   omnisim_missing("OpenCV contrib module ccalib (cv::omnidir)" "libopencv-contrib-dev")
 endif()
 
-find_package(glm QUIET)
-if(NOT glm_FOUND)
-  omnisim_missing("GLM" "libglm-dev")
-endif()
-
 if(NOT PKG_CONFIG_FOUND)
   omnisim_missing("pkg-config" "pkg-config")
 endif()

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 
 PACKAGES=(build-essential cmake pkg-config
           libeigen3-dev libyaml-cpp-dev libopencv-dev libopencv-contrib-dev
-          libosmesa6-dev libglm-dev libbullet-dev
+          libosmesa6-dev libbullet-dev
           googletest libgtest-dev libbenchmark-dev)
 
 # --werror turns warnings into errors; without it an existing build keeps its setting, so that
