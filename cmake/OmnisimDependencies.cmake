@@ -28,10 +28,8 @@ find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs)
 if(NOT OpenCV_FOUND)
   omnisim_missing("OpenCV (core, imgproc, imgcodecs)" "libopencv-dev")
 endif()
-find_package(OpenCV QUIET COMPONENTS ccalib)
-if(NOT OpenCV_FOUND)
-  omnisim_missing("OpenCV contrib module ccalib (cv::omnidir)" "libopencv-contrib-dev")
-endif()
+# OpenCV's contrib module ccalib (cv::omnidir) is needed by one test only, optics_opencv_test:
+# tests/optics/CMakeLists.txt requires it there; no library uses it.
 
 if(NOT PKG_CONFIG_FOUND)
   omnisim_missing("pkg-config" "pkg-config")

@@ -10,6 +10,13 @@ omnisim_test(optics_test
   DEPS optics)
 
 # optics_opencv_test: the hyperbolic model against OpenCV's unified model (cv::omnidir).
+# The only user of OpenCV's contrib module ccalib (libopencv-contrib-dev): required here, for
+# this test, and by none of the libraries.
+find_package(OpenCV QUIET COMPONENTS ccalib)
+if(NOT OpenCV_FOUND)
+  omnisim_missing("OpenCV contrib module ccalib (cv::omnidir, for optics_opencv_test)"
+                  "libopencv-contrib-dev")
+endif()
 omnisim_test(optics_opencv_test
   SOURCES
     hyperbolic_omnidir_test.cpp
