@@ -4,4 +4,5 @@ omnisim_library(config
     src/input_error.cpp
     src/yaml_reader.cpp
     src/camera_file.cpp
-  DEPS optics yaml-cpp::yaml-cpp)
+  DEPS optics
+  PRIVATE_DEPS yaml-cpp::yaml-cpp)

@@ -6,9 +6,22 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
+#include <yaml-cpp/yaml.h>
+
 namespace omnisim::config {
+
+struct MapReader::Node {
+  YAML::Node value;
+};
+
+struct MapReader::Source {
+  std::string file;
+  std::map<std::string, int> key_lines;  // key path -> 1-based line
+};
+
 namespace {
 
 int LineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
@@ -62,10 +75,12 @@ void CheckKeys(const YAML::Node& node, const std::string& path, const std::strin
 
 }  // namespace
 
-MapReader::MapReader(YAML::Node node, std::shared_ptr<YamlSource> source, std::string path,
-                     int line)
-    : node_(std::move(node)), source_(std::move(source)), path_(std::move(path)), line_(line) {
-  for (const auto& kv : node_) {
+MapReader::MapReader(Node node, std::shared_ptr<Source> source, std::string path, int line)
+    : node_(std::make_shared<Node>(std::move(node))),
+      source_(std::move(source)),
+      path_(std::move(path)),
+      line_(line) {
+  for (const auto& kv : node_->value) {
     source_->key_lines[PathOf(kv.first.Scalar())] = LineOf(kv.first);
   }
 }
@@ -84,9 +99,9 @@ MapReader MapReader::FromString(const std::string& text, const std::string& file
                          KindName(root));
   }
   CheckKeys(root, "", file);
-  auto source = std::make_shared<YamlSource>();
+  auto source = std::make_shared<Source>();
   source->file = file;
-  return MapReader(root, source, "", 1);
+  return MapReader(Node{root}, source, "", 1);
 }
 
 MapReader MapReader::FromFile(const std::string& path) {
@@ -107,7 +122,12 @@ MapReader MapReader::FromFile(const std::string& path) {
 
 std::string MapReader::PathOf(const std::string& key) const { return Join(path_, key); }
 
-bool MapReader::Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+const std::string& MapReader::file() const { return source_->file; }
+
+bool MapReader::Has(const std::string& key) const {
+  const YAML::Node& node = node_->value;
+  return static_cast<bool>(node[key]);
+}
 
 InputError MapReader::Error(const std::string& key, const std::string& rule) const {
   return ErrorAtPath(PathOf(key), rule);
@@ -125,24 +145,24 @@ InputError MapReader::ErrorAtPath(const std::string& path, const std::string& ru
   return InputError(source_->file, line_, path, rule);
 }
 
-YAML::Node MapReader::Require(const std::string& key) {
+MapReader::Node MapReader::Require(const std::string& key) {
   used_.insert(key);
-  const YAML::Node value = node_[key];
+  const YAML::Node value = node_->value[key];
   // At the line of the section that lacks it (its key's line), like every other error.
   if (!value) throw Error(key, "missing required key");
-  return value;
+  return Node{value};
 }
 
-YAML::Node MapReader::Scalar(const std::string& key, const char* what) {
-  const YAML::Node value = Require(key);
+MapReader::Node MapReader::Scalar(const std::string& key, const char* what) {
+  const YAML::Node value = Require(key).value;
   if (!value.IsScalar()) {
     throw Error(key, std::string("must be ") + what + ", but it is " + KindName(value));
   }
-  return value;
+  return Node{value};
 }
 
 double MapReader::Number(const std::string& key) {
-  const YAML::Node value = Scalar(key, "a number");
+  const YAML::Node value = Scalar(key, "a number").value;
   if (IsString(value)) {
     throw Error(key, "must be a number, but it is a quoted string '" + value.Scalar() + "'");
   }
@@ -157,7 +177,7 @@ double MapReader::Number(const std::string& key) {
 }
 
 int MapReader::Integer(const std::string& key) {
-  const YAML::Node value = Scalar(key, "an integer");
+  const YAML::Node value = Scalar(key, "an integer").value;
   if (IsString(value)) {
     throw Error(key, "must be an integer, but it is a quoted string '" + value.Scalar() + "'");
   }
@@ -169,11 +189,11 @@ int MapReader::Integer(const std::string& key) {
 }
 
 std::string MapReader::String(const std::string& key) {
-  return Scalar(key, "a string").Scalar();
+  return Scalar(key, "a string").value.Scalar();
 }
 
 bool MapReader::Bool(const std::string& key) {
-  const YAML::Node value = Scalar(key, "true or false");
+  const YAML::Node value = Scalar(key, "true or false").value;
   if (IsString(value)) {
     throw Error(key, "must be true or false, but it is a quoted string '" + value.Scalar() + "'");
   }
@@ -185,11 +205,11 @@ bool MapReader::Bool(const std::string& key) {
 }
 
 MapReader MapReader::Map(const std::string& key) {
-  const YAML::Node value = Require(key);
+  const YAML::Node value = Require(key).value;
   if (!value.IsMap()) {
     throw Error(key, std::string("must be a mapping of keys, but it is ") + KindName(value));
   }
-  return MapReader(value, source_, PathOf(key), LineOf(value));
+  return MapReader(Node{value}, source_, PathOf(key), LineOf(value));
 }
 
 std::optional<double> MapReader::OptionalNumber(const std::string& key) {
@@ -217,7 +237,8 @@ std::optional<MapReader> MapReader::OptionalMap(const std::string& key) {
 }
 
 void MapReader::Finish() const {
-  for (const auto& kv : node_) {
+  const YAML::Node& node = node_->value;
+  for (const auto& kv : node) {
     const std::string key = kv.first.Scalar();
     if (used_.count(key)) continue;
     std::string known;
@@ -248,12 +269,13 @@ std::string NumberProblem(const YAML::Node& value, double* number) {
 }  // namespace
 
 bool MapReader::IsList(const std::string& key) const {
-  const YAML::Node value = node_[key];
+  const YAML::Node& node = node_->value;
+  const YAML::Node value = node[key];
   return value && value.IsSequence();
 }
 
 std::vector<MapReader> MapReader::MapList(const std::string& key) {
-  const YAML::Node value = Require(key);
+  const YAML::Node value = Require(key).value;
   if (!value.IsSequence()) {
     throw Error(key, std::string("must be a list, but it is ") + KindName(value));
   }
@@ -266,7 +288,7 @@ std::vector<MapReader> MapReader::MapList(const std::string& key) {
                        std::string("must be a mapping of keys, but it is ") + KindName(element));
     }
     source_->key_lines[path] = LineOf(element);
-    elements.push_back(MapReader(element, source_, path, LineOf(element)));
+    elements.push_back(MapReader(Node{element}, source_, path, LineOf(element)));
   }
   return elements;
 }
@@ -282,7 +304,7 @@ std::vector<double> MapReader::NumberList(const std::string& key, std::size_t mi
           ? "a list of " + std::to_string(min_size) + " numbers"
           : "a list of " + std::to_string(min_size) + " to " + std::to_string(max_size) +
                 " numbers";
-  const YAML::Node value = Require(key);
+  const YAML::Node value = Require(key).value;
   if (!value.IsSequence()) {
     throw Error(key, "must be " + wanted + ", but it is " + KindName(value));
   }
@@ -301,7 +323,7 @@ std::vector<double> MapReader::NumberList(const std::string& key, std::size_t mi
 }
 
 std::vector<std::string> MapReader::StringList(const std::string& key) {
-  const YAML::Node value = Require(key);
+  const YAML::Node value = Require(key).value;
   if (!value.IsSequence()) {
     throw Error(key, std::string("must be a list of names, but it is ") + KindName(value));
   }
@@ -319,8 +341,15 @@ std::vector<std::string> MapReader::StringList(const std::string& key) {
 
 std::vector<std::string> MapReader::Keys() const {
   std::vector<std::string> keys;
-  for (const auto& kv : node_) keys.push_back(kv.first.Scalar());
+  const YAML::Node& node = node_->value;
+  for (const auto& kv : node) keys.push_back(kv.first.Scalar());
   return keys;
+}
+
+std::optional<std::string> PeekTopLevelScalar(const std::string& path, const std::string& key) {
+  const YAML::Node root = YAML::LoadFile(path);
+  if (root.IsMap() && root[key] && root[key].IsScalar()) return root[key].Scalar();
+  return std::nullopt;
 }
 
 }  // namespace omnisim::config

@@ -890,12 +890,8 @@ std::vector<ScenarioListing> ListScenarios() {
     item.name = entry.path().stem().string();
     item.file = entry.path().string();
     try {
-      const YAML::Node root = YAML::LoadFile(item.file);
-      if (root.IsMap() && root["description"] && root["description"].IsScalar()) {
-        item.description = root["description"].Scalar();
-      } else {
-        item.description = "(no description)";
-      }
+      item.description =
+          config::PeekTopLevelScalar(item.file, "description").value_or("(no description)");
     } catch (const std::exception& e) {
       item.description = std::string("(unreadable: ") + e.what() + ")";
     }

@@ -4,7 +4,6 @@
 #include "omnisim/config/camera_file.h"
 
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -19,6 +18,7 @@
 
 #include "cli_runner.h"
 #include "omnisim/config/input_error.h"
+#include "omnisim/config/yaml_reader.h"
 
 namespace omnisim::config {
 namespace {
@@ -97,10 +97,11 @@ TEST(ShippedCameraFiles, EveryFileLoadsAndIsTheModelItNames) {
     const std::string path = entry.path().string();
     names.insert(entry.path().stem().string());
     SCOPED_TRACE(path);
-    const std::string model = YAML::LoadFile(path)["model"].as<std::string>();
+    const std::optional<std::string> model = PeekTopLevelScalar(path, "model");
+    ASSERT_TRUE(model) << "the file names no model";
     try {
       const optics::Camera camera = LoadCameraFile(path);
-      EXPECT_EQ(camera.model_name(), model);
+      EXPECT_EQ(camera.model_name(), *model);
       EXPECT_GT(camera.image().width, 0);
       // Every camera sees something a fifth of the image height right of the image centre.
       const double u = 0.5 * camera.image().width + 0.2 * camera.image().height;

@@ -4,27 +4,20 @@
 // Reading a key marks it used; Finish() then rejects every key that nobody read, so a typo
 // never silently falls back to a default. Wrong types, non-finite numbers, duplicate keys,
 // syntax errors and missing files all become an InputError naming file, line, key and rule.
+// yaml-cpp stays inside config: this header names no yaml-cpp type, so its includers neither
+// see nor link yaml-cpp.
 #pragma once
 
-#include <map>
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "omnisim/config/input_error.h"
 
 namespace omnisim::config {
-
-// What the readers of one file share: its name, and the line of every key read so far (so
-// that an error found after reading, e.g. a parameter rule, can still point at its line).
-struct YamlSource {
-  std::string file;
-  std::map<std::string, int> key_lines;  // key path -> 1-based line
-};
 
 class MapReader {
  public:
@@ -71,21 +64,33 @@ class MapReader {
   // An InputError at a full key path ("mirror.a"), with the line recorded when it was read.
   InputError ErrorAtPath(const std::string& path, const std::string& rule) const;
 
-  const std::string& file() const { return source_->file; }
+  const std::string& file() const;
   const std::string& path() const { return path_; }  // "" at the top level
 
  private:
-  MapReader(YAML::Node node, std::shared_ptr<YamlSource> source, std::string path, int line);
+  // The yaml-cpp node of this mapping, and what the readers of one file share (its name, the
+  // line of every key read so far); both defined in yaml_reader.cpp.
+  struct Node;
+  struct Source;
+
+  MapReader(Node node, std::shared_ptr<Source> source, std::string path, int line);
 
   std::string PathOf(const std::string& key) const;
-  YAML::Node Require(const std::string& key);
-  YAML::Node Scalar(const std::string& key, const char* what);
+  Node Require(const std::string& key);
+  Node Scalar(const std::string& key, const char* what);
 
-  YAML::Node node_;
-  std::shared_ptr<YamlSource> source_;
+  // Copies share the node, as copies of a yaml-cpp node do; each copy has its own used_.
+  std::shared_ptr<Node> node_;
+  std::shared_ptr<Source> source_;
   std::string path_;
   int line_;
   std::set<std::string> used_;
 };
+
+// The scalar at the top-level `key` of the YAML file `path`, read without MapReader's rules (for
+// listings that show every file, a broken one too): nullopt when the file holds no mapping or
+// `key` is absent or not a scalar. Throws a std::exception with yaml-cpp's message when the file
+// cannot be opened or parsed.
+std::optional<std::string> PeekTopLevelScalar(const std::string& path, const std::string& key);
 
 }  // namespace omnisim::config

@@ -1,0 +1,87 @@
+// MapReader's value semantics behind its opaque node, and PeekTopLevelScalar, the lax read that
+// lets a listing show every file, a broken one too.
+#include "omnisim/config/yaml_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+
+#include "omnisim/config/input_error.h"
+
+namespace omnisim::config {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Writes `text` to a file of the test's temporary folder and returns its path.
+std::string TempYaml(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "omnisim_yaml_reader_test";
+  fs::create_directories(dir);
+  const fs::path path = dir / name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path.string();
+}
+
+TEST(MapReader, ACopyKeepsItsOwnRecordOfTheKeysRead) {
+  MapReader original = MapReader::FromString("a: 1\nb: 2\n", "copy.yaml");
+  MapReader copy = original;
+  EXPECT_EQ(copy.Number("a"), 1.0);
+  EXPECT_EQ(copy.Number("b"), 2.0);
+  EXPECT_NO_THROW(copy.Finish());
+  // The original read nothing: its first key is still unknown to it.
+  try {
+    original.Finish();
+    ADD_FAILURE() << "Finish accepted keys nobody read";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "copy.yaml:1: a: unknown key: nothing is read here");
+  }
+}
+
+TEST(MapReader, NestedReadersOutliveTheReaderTheyCameFrom) {
+  std::optional<MapReader> inner;
+  {
+    MapReader root = MapReader::FromString("outer:\n  x: 5\n", "nested.yaml");
+    inner = root.Map("outer");
+  }
+  EXPECT_EQ(inner->Number("x"), 5.0);
+  EXPECT_EQ(inner->file(), "nested.yaml");
+  EXPECT_EQ(inner->path(), "outer");
+  try {
+    inner->Number("y");
+    ADD_FAILURE() << "a missing key was read";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "nested.yaml:1: outer.y: missing required key");
+  }
+}
+
+TEST(PeekTopLevelScalar, ReadsOnlyTopLevelScalars) {
+  const std::string path =
+      TempYaml("peek.yaml", "description: a short run\nlist: [1, 2]\nmap: {description: x}\n");
+  EXPECT_EQ(PeekTopLevelScalar(path, "description"), std::optional<std::string>("a short run"));
+  EXPECT_EQ(PeekTopLevelScalar(path, "list"), std::nullopt);
+  EXPECT_EQ(PeekTopLevelScalar(path, "map"), std::nullopt);
+  EXPECT_EQ(PeekTopLevelScalar(path, "absent"), std::nullopt);
+}
+
+TEST(PeekTopLevelScalar, IgnoresWhatMapReaderRejects) {
+  // An unknown-key check or a type rule is not its business; a file without a mapping has no
+  // top-level keys.
+  EXPECT_EQ(PeekTopLevelScalar(TempYaml("list.yaml", "- description\n- b\n"), "description"),
+            std::nullopt);
+  EXPECT_EQ(PeekTopLevelScalar(TempYaml("number.yaml", "description: 4\n"), "description"),
+            std::optional<std::string>("4"));
+}
+
+TEST(PeekTopLevelScalar, ThrowsForAFileItCannotReadOrParse) {
+  const fs::path missing = fs::path(::testing::TempDir()) / "omnisim_yaml_reader_test_missing";
+  EXPECT_THROW(PeekTopLevelScalar(missing.string(), "description"), std::exception);
+  EXPECT_THROW(PeekTopLevelScalar(TempYaml("broken.yaml", "description: [1, 2\n"), "description"),
+               std::exception);
+}
+
+}  // namespace
+}  // namespace omnisim::config
