@@ -6,7 +6,8 @@ omnisim_library(scene
     src/robot.cpp
     src/world_file.cpp
     src/scene_file.cpp
-  DEPS optics config Eigen3::Eigen)
+  DEPS optics Eigen3::Eigen
+  PRIVATE_DEPS config)
 # Bare world names resolve in <data root>/worlds; the data root is $OMNISIM_DATA_DIR, else this
 # source tree.
 target_compile_definitions(scene PRIVATE OMNISIM_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}")

@@ -33,7 +33,6 @@
 #include "omnisim/config/camera_file.h"
 #include "omnisim/runner/registry.h"
 #include "omnisim/scene/robot.h"
-#include "omnisim/scene/scene_file.h"
 #include "omnisim/scene/world.h"
 #include "omnisim/sim/kick.h"
 #include "omnisim/sim/robot.h"

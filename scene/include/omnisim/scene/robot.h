@@ -47,6 +47,16 @@ struct GuideRobotParams {
 };
 Body MakeGuideRobot(const GuideRobotParams& params);
 
+enum class RobotKind { kMsl, kGuide };
+
+// The body of a robot as a scene or scenario file describes it (docs/scenes.md);
+// ReadRobotBodyParams (scene_file.h) reads it.
+struct RobotBodyParams {
+  RobotKind kind = RobotKind::kMsl;
+  MslRobotParams msl;      // kind msl
+  GuideRobotParams guide;  // kind guide
+};
+
 // An orange MSL ball (FIFA size 5: diameter 0.22 m), one sphere at the body origin.
 inline constexpr double kMslBallRadius = 0.11;
 Eigen::Vector3f BallColour();  // orange

@@ -16,12 +16,20 @@
 // name used twice, a camera mounted on a body that does not exist, ...).
 #pragma once
 
+#include <map>
 #include <string>
 
-#include "omnisim/config/yaml_reader.h"
+#include <Eigen/Core>
+
 #include "omnisim/optics/sensor.h"
 #include "omnisim/scene/robot.h"
 #include "omnisim/scene/scene.h"
+
+// The readers below take the reader of the file they read; callers include
+// omnisim/config/yaml_reader.h (and link config) to make one.
+namespace omnisim::config {
+class MapReader;
+}  // namespace omnisim::config
 
 namespace omnisim::scene {
 
@@ -45,15 +53,6 @@ optics::SensorModel ReadSensorOverrides(config::MapReader& reader,
 std::string ResolveDataFile(config::MapReader& reader, const std::string& key,
                             const std::string& file, const std::string& folder,
                             const std::string& what);
-
-enum class RobotKind { kMsl, kGuide };
-
-// The body of a robot as a scene or scenario file describes it (docs/scenes.md).
-struct RobotBodyParams {
-  RobotKind kind = RobotKind::kMsl;
-  MslRobotParams msl;      // kind msl
-  GuideRobotParams guide;  // kind guide
-};
 
 // Reads a robot entry's body keys: `kind` (msl, the default, or guide); for msl `team`,
 // `footprint`, `height`, `mast_height`, `mirror_radius`, `mirror_height`; for guide `radius`,
