@@ -47,6 +47,11 @@ struct GuideRobotParams {
 };
 Body MakeGuideRobot(const GuideRobotParams& params);
 
+// An orange MSL ball (FIFA size 5: diameter 0.22 m), one sphere at the body origin.
+inline constexpr double kMslBallRadius = 0.11;
+Eigen::Vector3f BallColour();  // orange
+Body MakeBall(const std::string& name = "ball", double radius = kMslBallRadius);
+
 enum class RobotKind { kMsl, kGuide };
 
 // The body of a robot as a scene or scenario file describes it (docs/scenes.md);
@@ -56,10 +61,5 @@ struct RobotBodyParams {
   MslRobotParams msl;      // kind msl
   GuideRobotParams guide;  // kind guide
 };
-
-// An orange MSL ball (FIFA size 5: diameter 0.22 m), one sphere at the body origin.
-inline constexpr double kMslBallRadius = 0.11;
-Eigen::Vector3f BallColour();  // orange
-Body MakeBall(const std::string& name = "ball", double radius = kMslBallRadius);
 
 }  // namespace omnisim::scene
