@@ -54,4 +54,14 @@ inline constexpr double kMslBallRadius = 0.11;
 Eigen::Vector3f BallColour();  // orange
 Body MakeBall(const std::string& name = "ball", double radius = kMslBallRadius);
 
+enum class RobotKind { kMsl, kGuide };
+
+// The body of a robot as a scene or scenario file describes it (docs/scenes.md);
+// ReadRobotBodyParams (scene_file.h) reads it.
+struct RobotBodyParams {
+  RobotKind kind = RobotKind::kMsl;
+  MslRobotParams msl;      // kind msl
+  GuideRobotParams guide;  // kind guide
+};
+
 }  // namespace omnisim::scene
