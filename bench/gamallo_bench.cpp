@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "omnisim/config/camera_file.h"
+#include "omnisim/core/math.h"
 #include "omnisim/localization/gamallo_mcl.h"
 #include "omnisim/localization/gamallo_search.h"
 #include "omnisim/pipelines/world_maps.h"
@@ -48,7 +49,7 @@ struct Setup {
       pipelines::BeaconMapFromWorld(scene::LoadWorldFile(world_file), world_file);
   localization::FreeSpace area = Hall();
   localization::CeilingCameraSetup ceiling;
-  Pose2 truth{8.0, -6.0, 23.0 * M_PI / 180.0};
+  Pose2 truth{8.0, -6.0, 23.0 * core::kPi / 180.0};
   std::vector<Vec2> detected;
   std::vector<Pose2> poses;  // 2502
   cv::Mat frame;
@@ -56,9 +57,9 @@ struct Setup {
   Setup() {
     ceiling.camera = camera;
     ceiling.robot_T_sensor.translation() = Vec3(0, 0, 1.8);
-    ceiling.max_zenith = 72.0 * M_PI / 180.0;
+    ceiling.max_zenith = 72.0 * core::kPi / 180.0;
     localization::CeilingCameraSetup seen = ceiling;
-    seen.max_zenith = 70.0 * M_PI / 180.0;
+    seen.max_zenith = 70.0 * core::kPi / 180.0;
     std::mt19937 rng(1);
     std::normal_distribution<double> noise(0.0, 1.0);
     for (const auto& px : localization::MapThroughModel(map, seen, truth)) {

@@ -2,10 +2,11 @@
 
 #include <cmath>
 
+#include "omnisim/core/math.h"
+
 namespace omnisim::config {
 namespace {
 
-constexpr double kDegree = M_PI / 180.0;
 
 optics::ImageSize ReadImage(MapReader& root) {
   MapReader image = root.Map("image");
@@ -66,7 +67,7 @@ optics::Camera ReadConical(MapReader& root) {
   p.image = ReadImage(root);
   p.pinhole = ReadPinhole(root);
   MapReader mirror = root.Map("mirror");
-  p.half_angle = mirror.Number("half_angle_deg") * kDegree;
+  p.half_angle = mirror.Number("half_angle_deg") * core::kDegToRad;
   p.base_radius = mirror.Number("base_radius");
   p.pinhole_distance = mirror.Number("pinhole_distance");
   p.blind_radius = mirror.OptionalNumber("blind_radius").value_or(0.0);
@@ -86,7 +87,7 @@ optics::Camera ReadFisheye(MapReader& root) {
   p.u0 = lens.Number("u0");
   p.v0 = lens.Number("v0");
   p.beta = lens.Number("beta");
-  p.max_theta = lens.Number("max_theta_deg") * kDegree;
+  p.max_theta = lens.Number("max_theta_deg") * core::kDegToRad;
   lens.Finish();
   root.Finish();
   return Build<optics::FisheyeCamera>(root, p);

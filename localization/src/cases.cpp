@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "omnisim/core/math.h"
+
 namespace omnisim::localization {
 namespace {
 
@@ -40,7 +42,7 @@ const char* CaseName(LocalizationCase which) {
 
 double GoalObservation::subtended() const {
   const double d = WrapAngle(bearing_ccw - bearing_cw);
-  return d < 0.0 ? d + 2.0 * M_PI : d;
+  return d < 0.0 ? d + 2.0 * core::kPi : d;
 }
 
 const GoalObservation* Observations::Goal(GoalColour colour) const {
@@ -81,8 +83,8 @@ std::optional<Pose2> SolveCaseI(const GoalObservation& yellow, const GoalObserva
   const Vec2 u = (B - A) / c;
   const double psi_ao = Heading(u) + side * theta_a;   // world direction A -> robot
   const double psi_bo = Heading(-u) - side * theta_b;  // world direction B -> robot
-  const double headings[2] = {psi_ao + M_PI - yellow.bearing_centroid,
-                              psi_bo + M_PI - blue.bearing_centroid};
+  const double headings[2] = {psi_ao + core::kPi - yellow.bearing_centroid,
+                              psi_bo + core::kPi - blue.bearing_centroid};
   const double weights[2] = {1.0, 1.0};
   const double yaw = CircularMean(headings, weights, 2);
   const double d = a * b * std::abs(std::sin(delta)) / c;
@@ -103,7 +105,7 @@ CaseIICandidates SolveCaseIICandidates(const GoalObservation& goal, const FieldM
   const FieldGoal* g = map.Goal(goal.colour);
   if (!g || !goal.range_min || !(*goal.range_min > 0.0)) return out;
   const double gamma = WrapAngle(goal.bearing_ccw - goal.bearing_cw);
-  if (!(gamma > 1e-6) || !(gamma < M_PI - 1e-6)) return out;
+  if (!(gamma > 1e-6) || !(gamma < core::kPi - 1e-6)) return out;
   const Vec2 L = g->LeftPost(), R = g->RightPost();
   const Vec2 C = InscribedCircleCentre(R, L, gamma);
   const double rho = (L - R).norm() / (2.0 * std::sin(gamma));

@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 
+#include "omnisim/core/math.h"
+
 namespace omnisim::localization {
 
 FrameLocalizer::FrameLocalizer(FieldMap map, FrameLocalizerOptions options)
@@ -25,7 +27,7 @@ std::vector<const CornerPost*> FrameLocalizer::IdentifyPosts(const Observations&
   std::vector<const CornerPost*> out;
   for (const PostObservation& seen : observations.posts) {
     const CornerPost* best = nullptr;
-    double best_error = M_PI;
+    double best_error = core::kPi;
     for (const CornerPost* post : CandidatesFor(seen)) {
       const Vec2 d = post->position - world_T_robot.translation();
       const double error =

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <set>
 
+#include "omnisim/core/math.h"
+
 namespace omnisim::localization {
 bool BeaconMap::IsValid(std::string* error) const {
   auto fail = [&](const std::string& rule) {
@@ -77,7 +79,7 @@ bool CeilingCameraSetup::IsValid(std::string* error) const {
     return fail("the camera must look straight up: sensor z along the robot's z");
   }
   if (!(robot_T_sensor.translation().z() > 0.0)) return fail("the lens must be above the floor");
-  if (!(max_zenith > 0.0 && max_zenith < 0.5 * M_PI)) {
+  if (!(max_zenith > 0.0 && max_zenith < 0.5 * core::kPi)) {
     return fail("max_zenith must lie strictly between 0 and 90 degrees");
   }
   return true;
@@ -143,7 +145,7 @@ CeilingProjector::CeilingProjector(const CeilingCameraSetup& setup, int table_si
                                   "max_zenith");
     }
     for (int k = 0; k < 8; ++k) {
-      const double phi = 2.0 * M_PI * (k + 0.37) / 8.0;
+      const double phi = 2.0 * core::kPi * (k + 0.37) / 8.0;
       const auto p = camera.Project(Vec3(std::sin(theta) * std::cos(phi),
                                          std::sin(theta) * std::sin(phi), std::cos(theta)));
       const Vec2 expected = centre_ + Vec2(ru * std::cos(phi), rv * std::sin(phi));

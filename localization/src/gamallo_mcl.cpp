@@ -6,16 +6,16 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "omnisim/core/math.h"
+
 namespace omnisim::localization {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 // Standard normal from two 53-bit uniforms (Box-Muller): the same numbers on every library.
 double Gaussian(std::mt19937_64& rng) {
   const double u1 = (static_cast<double>(rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0);
   const double u2 = static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * core::kPi * u2);
 }
 
 double Uniform(std::mt19937_64& rng) {
@@ -66,10 +66,10 @@ GamalloMcl::GamalloMcl(const BeaconMap& map, const CeilingCameraSetup& setup, co
   const double zenith = setup.max_zenith;
   const auto edge = setup.camera->Project(Vec3(std::sin(zenith), 0.0, std::cos(zenith)));
   const double radius = edge ? (*edge - evaluator_.projector().centre()).norm() : 1.0;
-  const double area_px = M_PI * radius * radius;
+  const double area_px = core::kPi * radius * radius;
   const double s2 = options_.sigma_px * options_.sigma_px;
   log_outlier_ = std::log(options_.outlier_share / area_px);
-  log_inlier_ = std::log((1.0 - options_.outlier_share) / (2.0 * M_PI * s2));
+  log_inlier_ = std::log((1.0 - options_.outlier_share) / (2.0 * core::kPi * s2));
 }
 
 double GamalloMcl::LogLikelihood(const std::vector<Vec2>& detected, const Pose2& world_T_robot) {
@@ -108,7 +108,7 @@ void GamalloMcl::InitialiseFrom(const SearchResult& search) {
   for (int i = 0; i < n; ++i) {
     const Pose2& centre = search.particles[i % sources].world_T_robot;
     particles_.push_back({DrawAround(centre, options_.init_position_sigma,
-                                     options_.init_heading_sigma_deg * kDeg),
+                                     options_.init_heading_sigma_deg * core::kDegToRad),
                           0.0});
   }
   estimate_.initialised = true;
@@ -119,7 +119,7 @@ void GamalloMcl::Predict(const Pose2& motion) {
   const double d = std::hypot(motion.x, motion.y);
   const double sigma_xy = std::sqrt(options_.translation_variance_per_metre * d +
                                     options_.min_position_sigma * options_.min_position_sigma);
-  const double min_yaw = options_.min_heading_sigma_deg * kDeg;
+  const double min_yaw = options_.min_heading_sigma_deg * core::kDegToRad;
   const double sigma_yaw = std::sqrt(options_.rotation_variance_per_radian * std::abs(motion.yaw) +
                                      options_.rotation_variance_per_metre * d + min_yaw * min_yaw);
   for (Particle& p : particles_) {
@@ -149,7 +149,7 @@ MclEstimate GamalloMcl::Update(const std::vector<Vec2>& detected, const SearchRe
     for (int k = 0; k < reset; ++k) {
       const Pose2& centre = search.particles[k % sources].world_T_robot;
       particles_[n - 1 - k] = {DrawAround(centre, options_.init_position_sigma,
-                                          options_.init_heading_sigma_deg * kDeg),
+                                          options_.init_heading_sigma_deg * core::kDegToRad),
                                log_mean};
     }
   }
@@ -202,7 +202,7 @@ void GamalloMcl::ComputeEstimate() {
   for (const Particle& p : particles_) {
     const auto key = std::make_tuple(static_cast<int>(std::floor(p.world_T_robot.x)),
                                      static_cast<int>(std::floor(p.world_T_robot.y)),
-                                     static_cast<int>(std::floor((p.world_T_robot.yaw + M_PI) / (30.0 * kDeg))));
+                                     static_cast<int>(std::floor((p.world_T_robot.yaw + core::kPi) / (30.0 * core::kDegToRad))));
     bins[key] += std::exp(p.log_weight);
   }
   const auto heaviest = std::max_element(bins.begin(), bins.end(),
@@ -223,12 +223,12 @@ void GamalloMcl::ComputeEstimate() {
   const Pose2 bin_mean = mean_of([&](const Particle& p) {
     return std::make_tuple(static_cast<int>(std::floor(p.world_T_robot.x)),
                            static_cast<int>(std::floor(p.world_T_robot.y)),
-                           static_cast<int>(std::floor((p.world_T_robot.yaw + M_PI) / (30.0 * kDeg)))) ==
+                           static_cast<int>(std::floor((p.world_T_robot.yaw + core::kPi) / (30.0 * core::kDegToRad)))) ==
            heaviest->first;
   }).first;
   auto near = [&](const Particle& p) {
     return PositionDistance(p.world_T_robot, bin_mean) <= options_.estimate_radius_m &&
-           HeadingDistance(p.world_T_robot, bin_mean) <= options_.estimate_radius_deg * kDeg;
+           HeadingDistance(p.world_T_robot, bin_mean) <= options_.estimate_radius_deg * core::kDegToRad;
   };
   const auto [mode, mode_weight] = mean_of(near);
   double total = 0.0, spread = 0.0;

@@ -9,10 +9,10 @@
 
 #include <Eigen/Dense>
 
+#include "omnisim/core/math.h"
+
 namespace omnisim::localization {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 int ShareOf(double share, int count) {
   return static_cast<int>(std::floor(share * count + 1e-9));
@@ -114,7 +114,7 @@ GamalloSearch::GamalloSearch(const BeaconMap& map, const CeilingCameraSetup& set
   const Vec2 origin = area_.min + 0.5 * (span - step * Vec2(nx - 1, ny - 1));
   const int headings = static_cast<int>(std::lround(360.0 / options_.grid_heading_step_deg));
   for (int k = 0; k < headings; ++k) {
-    grid_headings_.push_back(WrapAngle(-M_PI + (k + 1) * options_.grid_heading_step_deg * kDeg));
+    grid_headings_.push_back(WrapAngle(-core::kPi + (k + 1) * options_.grid_heading_step_deg * core::kDegToRad));
     grid_cos_.push_back(std::cos(grid_headings_.back()));
     grid_sin_.push_back(std::sin(grid_headings_.back()));
   }
@@ -159,7 +159,7 @@ SearchResult GamalloSearch::Search(const std::vector<Vec2>& detected, std::uint6
   KeepBest(&set, options_.particles);
   result.initial = set;
   // 2. Resample.
-  const double heading_noise = options_.heading_noise_deg * kDeg;
+  const double heading_noise = options_.heading_noise_deg * core::kDegToRad;
   auto child_of = [&](const Pose2& parent) -> std::optional<Pose2> {
     for (int attempt = 0; attempt < 20; ++attempt) {
       const double dx = options_.position_noise * Symmetric(rng);
@@ -195,7 +195,7 @@ SearchResult GamalloSearch::Search(const std::vector<Vec2>& detected, std::uint6
   std::vector<Pose2> poses;
   for (int i = 0; i < top; ++i) poses.push_back(set[i].world_T_robot);
   const std::vector<int> group = GroupPoses(poses, options_.group_link_m,
-                                            options_.group_link_deg * kDeg);
+                                            options_.group_link_deg * core::kDegToRad);
   const int groups = *std::max_element(group.begin(), group.end()) + 1;
   result.groups.resize(groups);
   for (int i = top - 1; i >= 0; --i) {  // best last, so that `best` ends as each group's best
@@ -237,7 +237,7 @@ std::vector<Pose2> GamalloSearch::SeedPoses(const std::vector<Vec2>& detected) c
     if (!ray || !(ray->direction.z() > 0.0)) continue;
     rays.push_back({ray->direction.head<2>() / ray->direction.z(), 1.0 / std::pow(ray->direction.z(), 2)});
   }
-  const double angle_error = 1.5 * kDeg;
+  const double angle_error = 1.5 * core::kDegToRad;
   const BeaconMap& map = evaluator_.map();
   std::vector<double> dz(map.beacons.size());
   for (std::size_t i = 0; i < dz.size(); ++i) dz[i] = map.beacons[i].world_p.z() - projector.lens_height();
@@ -297,7 +297,7 @@ ScoredPose GamalloSearch::Refine(const ScoredPose& start, Vec2* tilt) const {
   Vec5 q;
   q << start.world_T_robot.x, start.world_T_robot.y, start.world_T_robot.yaw, 0.0, 0.0;
   // The tilt's prior, in the residuals' units: 1 px of image noise against tilt_prior_deg.
-  const double prior = 1.0 / std::pow(options_.tilt_prior_deg * kDeg, 2);
+  const double prior = 1.0 / std::pow(options_.tilt_prior_deg * core::kDegToRad, 2);
   auto cost = [&](const Vec5& x, Mat5* JtJ, Vec5* Jtr) {
     double sum = 0.0;
     if (JtJ) {

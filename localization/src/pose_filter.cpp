@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 
+#include "omnisim/core/math.h"
+
 namespace omnisim::localization {
 namespace {
 
@@ -15,7 +17,7 @@ Mat3 WithFloor(const Mat3& covariance, const Vec3& floor) {
   return out;
 }
 
-const Vec3 kInitialFloor(0.05 * 0.05, 0.05 * 0.05, std::pow(2.0 * M_PI / 180.0, 2));
+const Vec3 kInitialFloor(0.05 * 0.05, 0.05 * 0.05, std::pow(2.0 * core::kPi / 180.0, 2));
 
 }  // namespace
 

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "omnisim/core/math.h"
 #include "rim.h"
 
 namespace omnisim::optics {
@@ -10,7 +11,7 @@ std::optional<ParamError> ConicalCamera::Validate(const Params& params) {
   if (auto e = ValidateImage(params.image)) return e;
   if (auto e = ValidatePinhole(params.pinhole)) return e;
   if (!std::isfinite(params.half_angle) || params.half_angle <= 0.0 ||
-      params.half_angle >= M_PI / 2.0) {
+      params.half_angle >= core::kPi / 2.0) {
     return ParamError{"mirror.half_angle_deg",
                       "must lie strictly between 0 and 90 degrees (the angle between the axis "
                       "and the cone's surface)"};

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "omnisim/core/math.h"
+
 namespace omnisim::optics {
 namespace {
 
@@ -32,13 +34,13 @@ std::optional<ParamError> FisheyeCamera::Validate(const Params& params) {
   for (const auto& f : finite) {
     if (!std::isfinite(f.value)) return ParamError{f.key, "must be a finite number"};
   }
-  if (params.max_theta <= 0.0 || params.max_theta >= M_PI) {
+  if (params.max_theta <= 0.0 || params.max_theta >= core::kPi) {
     return ParamError{"lens.max_theta_deg", "must lie strictly between 0 and 180 degrees"};
   }
   if (params.b <= 0.0) return ParamError{"lens.b", "must be > 0"};
   if (params.d <= 0.0) return ParamError{"lens.d", "must be > 0"};
   if (params.beta <= 0.0) return ParamError{"lens.beta", "must be > 0"};
-  if (params.max_theta / params.b >= M_PI / 2.0) {
+  if (params.max_theta / params.b >= core::kPi / 2.0) {
     return ParamError{"lens.b",
                       "must exceed 2 max_theta / pi, so that tan(theta / b) stays finite up to "
                       "max_theta"};
@@ -56,7 +58,7 @@ std::optional<ParamError> FisheyeCamera::Validate(const Params& params) {
       std::ostringstream rule;
       rule << "r(theta) = a tan(theta / b) + c sin(theta / d) must increase strictly on "
               "[0, max_theta], but it stops increasing at theta = "
-           << theta * 180.0 / M_PI << " degrees";
+           << theta * 180.0 / core::kPi << " degrees";
       return ParamError{"lens", rule.str()};
     }
     previous = r;

@@ -11,6 +11,7 @@
 
 #include "omnisim/config/input_error.h"
 #include "omnisim/config/yaml_reader.h"
+#include "omnisim/core/math.h"
 #include "omnisim/localization/gamallo_mcl.h"
 #include "omnisim/localization/gamallo_search.h"
 #include "omnisim/pipelines/world_maps.h"
@@ -30,8 +31,6 @@ using internal::Clock;
 using internal::InRange;
 using internal::IntInRange;
 using internal::Ms;
-using internal::ToLoc;
-using internal::ToSim;
 using runner::Estimate;
 using runner::EstimatorInput;
 using runner::Maker;
@@ -39,8 +38,6 @@ using runner::MetricValues;
 using runner::PerceptionOutput;
 using runner::RobotContext;
 using runner::StageSetup;
-
-constexpr double kDeg = M_PI / 180.0;
 
 runner::CameraInfo PickCamera(const std::string& file, const std::string& stage, const std::string& name,
                               const RobotContext& robot) {
@@ -176,7 +173,7 @@ struct GamalloConfig {
   std::string camera;
   loc::BeaconMap map;
   loc::FreeSpace area;
-  double max_zenith = 72.0 * kDeg;
+  double max_zenith = 72.0 * core::kDegToRad;
   loc::MeritOptions merit;
   loc::SearchOptions search;
   bool paper_baseline = false;  // also run the paper's search as published, scored as gamallo.paper
@@ -208,7 +205,7 @@ class GamalloEstimator : public runner::Estimator {
       evaluations_ += result.evaluations;
       if (result.symmetric) ++symmetric_;
       if (result.found()) {
-        e.scored.push_back({"gamallo.global", p.stamp, ToSim(result.best.world_T_robot), std::nullopt});
+        e.scored.push_back({"gamallo.global", p.stamp, result.best.world_T_robot, std::nullopt});
         if (!use_mcl_) Fix(result.best.world_T_robot, odom_at_frame);
       }
       if (paper_) {
@@ -217,7 +214,7 @@ class GamalloEstimator : public runner::Estimator {
         paper_ms_ += Ms(Clock::now() - t2);
         if (paper.symmetric) ++paper_symmetric_;
         if (paper.found()) {
-          e.scored.push_back({"gamallo.paper", p.stamp, ToSim(paper.best.world_T_robot), std::nullopt});
+          e.scored.push_back({"gamallo.paper", p.stamp, paper.best.world_T_robot, std::nullopt});
         }
       }
       if (mcl_) {
@@ -228,7 +225,7 @@ class GamalloEstimator : public runner::Estimator {
         if (estimate.initialised) {
           // The filter's mode, polished on this image like the search's best (refine).
           const loc::Pose2 pose = search_->Polish(estimate.world_T_robot).world_T_robot;
-          e.scored.push_back({"gamallo.mcl", p.stamp, ToSim(pose), std::nullopt});
+          e.scored.push_back({"gamallo.mcl", p.stamp, pose, std::nullopt});
           Fix(pose, odom_at_frame);
         }
         mcl_ms_ += Ms(Clock::now() - t1);
@@ -238,7 +235,7 @@ class GamalloEstimator : public runner::Estimator {
     if (fix_) {
       // The estimate at the frame's stamp, carried to now by the odometry since.
       e.valid = true;
-      e.world_T_robot = ToSim(*fix_ * loc::Between(fix_odometry_, ToLoc(in.odometry.odom_T_robot)));
+      e.world_T_robot = *fix_ * loc::Between(fix_odometry_, in.odometry.odom_T_robot);
     }
     return e;
   }
@@ -313,7 +310,7 @@ Maker<runner::Estimator> GamalloFactory(config::MapReader& p, const StageSetup& 
   if (!c.area.IsValid(&error)) {
     throw p.Error("clearance", "the world '" + setup.world_file + "' leaves no free space: " + error);
   }
-  c.max_zenith = InRange(p, "max_zenith_deg", 72.0, 1.0, 89.0) * kDeg;
+  c.max_zenith = InRange(p, "max_zenith_deg", 72.0, 1.0, 89.0) * core::kDegToRad;
   c.merit.threshold_px = InRange(p, "threshold_px", c.merit.threshold_px, 0.1, 1000.0);
   loc::SearchOptions& s = c.search;
   s.grid_step = InRange(p, "grid_step", s.grid_step, 0.1, 100.0);

@@ -22,8 +22,6 @@ namespace omnisim::pipelines::internal {
 using Clock = std::chrono::steady_clock;
 
 inline double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
-inline localization::Pose2 ToLoc(const sim::Pose2& p) { return {p.x, p.y, p.yaw}; }
-inline sim::Pose2 ToSim(const localization::Pose2& p) { return {p.x, p.y, p.yaw}; }
 
 inline std::string Fmt(double v) {
   char buffer[32];

@@ -15,6 +15,7 @@
 
 #include "omnisim/config/input_error.h"
 #include "omnisim/config/yaml_reader.h"
+#include "omnisim/core/math.h"
 #include "omnisim/localization/cases.h"
 #include "omnisim/localization/frame_localizer.h"
 #include "omnisim/localization/pose_filter.h"
@@ -34,8 +35,6 @@ namespace fs = std::filesystem;
 using internal::Clock;
 using internal::InRange;
 using internal::Ms;
-using internal::ToLoc;
-using internal::ToSim;
 using runner::Estimate;
 using runner::EstimatorInput;
 using runner::Maker;
@@ -45,7 +44,6 @@ using runner::RobotContext;
 using runner::ScoredEstimate;
 using runner::StageSetup;
 
-constexpr double kPi = 3.14159265358979323846;
 const char* const kKNames[3] = {"goal_yellow", "goal_blue", "ball"};
 
 // ---------------------------------------------------------------------------------------------
@@ -156,7 +154,7 @@ class Sun2004PerceptionStage : public runner::Perception {
       throw fail("must sit on the robot's vertical axis (x, y within 1 mm)");
     }
     const Eigen::Vector3d axis = mount.linear() * Eigen::Vector3d::UnitZ();
-    if (axis.z() < std::cos(1.0 * kPi / 180.0)) throw fail("must point straight up (within 1 degree)");
+    if (axis.z() < std::cos(1.0 * core::kPi / 180.0)) throw fail("must point straight up (within 1 degree)");
     const Eigen::Vector3d x = mount.linear() * Eigen::Vector3d::UnitX();
     vision::PerceptionOptions options = c.options;
     options.sensor_yaw = std::atan2(x.y(), x.x());
@@ -221,7 +219,7 @@ class Sun2004Estimator : public runner::Estimator {
     if (c.known_start) {
       localization::Mat3 cov = localization::Mat3::Zero();
       cov.diagonal() << 0.01, 0.01, 0.001;
-      filter_.Initialise(ToLoc(robot.known_world_T_robot_start), cov, 0.0);
+      filter_.Initialise(robot.known_world_T_robot_start, cov, 0.0);
     }
   }
 
@@ -252,13 +250,13 @@ class Sun2004Estimator : public runner::Estimator {
                                                  "sun2004.", &frame},
                                              {"sun2004.paper.", &paper}}) {
         if (!estimate->valid()) continue;
-        const sim::Pose2 pose = ToSim(estimate->world_T_robot);
+        const sim::Pose2 pose = estimate->world_T_robot;
         e.scored.push_back({prefix + "frame", p.stamp, pose, std::nullopt});
         e.scored.push_back({prefix + "case_" + kCaseNames[static_cast<int>(estimate->which)],
                             p.stamp, pose, std::nullopt});
       }
       if (fused.initialised) {
-        e.scored.push_back({"sun2004.fused", p.stamp, ToSim(fused.world_T_robot), std::nullopt});
+        e.scored.push_back({"sun2004.fused", p.stamp, fused.world_T_robot, std::nullopt});
       }
       if (obs->ball && chosen) {
         if (const auto b = ball_.Predict(p.stamp)) {
@@ -275,9 +273,9 @@ class Sun2004Estimator : public runner::Estimator {
     if (fix_) {
       // The estimate at the frame's stamp carried to now by the odometry since.
       const localization::Pose2 now =
-          *fix_ * localization::Between(fix_odometry_, ToLoc(in.odometry.odom_T_robot));
+          *fix_ * localization::Between(fix_odometry_, in.odometry.odom_T_robot);
       e.valid = true;
-      e.world_T_robot = ToSim(now);
+      e.world_T_robot = now;
       if (const auto b = ball_.Predict(in.t)) {
         // On the floor: its centre one radius up.
         e.world_p_ball = Eigen::Vector3d(b->position.x(), b->position.y(), ball_radius_);
@@ -319,7 +317,7 @@ class Sun2004Estimator : public runner::Estimator {
           if (want == localization::LocalizationCase::kIII && obs.posts.empty()) continue;
           const std::optional<localization::CaseEstimate> solved = localizer->Solve(*input);
           if (solved && solved->which == want) {
-            e->scored.push_back({prefix + name, stamp, ToSim(solved->world_T_robot), std::nullopt});
+            e->scored.push_back({prefix + name, stamp, solved->world_T_robot, std::nullopt});
           }
         }
       }

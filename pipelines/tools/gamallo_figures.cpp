@@ -40,6 +40,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "omnisim/config/input_error.h"
+#include "omnisim/core/math.h"
 #include "omnisim/localization/gamallo_map.h"
 #include "omnisim/pipelines/gamallo.h"
 #include "omnisim/pipelines/world_maps.h"
@@ -53,8 +54,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace loc = omnisim::localization;
 using namespace omnisim;
-
-constexpr double kDeg = M_PI / 180.0;
 
 struct ImageRecord {
   double stamp = 0.0;
@@ -151,7 +150,7 @@ runner::Registry RecordingRegistry(const std::shared_ptr<Recorder>& rec) {
 
 double PositionError(const sim::Pose2& a, const sim::Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
 double HeadingErrorDeg(const sim::Pose2& a, const sim::Pose2& b) {
-  return std::abs(std::remainder(a.yaw - b.yaw, 2.0 * M_PI)) / kDeg;
+  return std::abs(std::remainder(a.yaw - b.yaw, 2.0 * core::kPi)) / core::kDegToRad;
 }
 
 // A world-to-picture mapping for the hall map.
@@ -190,7 +189,7 @@ void DrawPath(const std::vector<ImageRecord>& images, const loc::BeaconMap& beac
     cv::RotatedRect r(cv::Point2f(view(b.centre.x(), b.centre.y())),
                       cv::Size2f(static_cast<float>(2 * b.half_size.x() * view.scale),
                                  static_cast<float>(2 * b.half_size.y() * view.scale)),
-                      static_cast<float>(-b.yaw / kDeg));
+                      static_cast<float>(-b.yaw / core::kDegToRad));
     cv::Point2f corners[4];
     r.points(corners);
     std::vector<cv::Point> poly(corners, corners + 4);
@@ -362,10 +361,10 @@ void DrawFrame(const Recorder& rec, const ImageRecord& image, const loc::BeaconM
   loc::CeilingCameraSetup setup;
   setup.camera = std::make_shared<const optics::Camera>(mount.camera->camera);
   setup.robot_T_sensor = mount.robot_T_sensor;
-  setup.max_zenith = 72.0 * kDeg;
+  setup.max_zenith = 72.0 * core::kDegToRad;
   // Fig. 7's shaded region: beyond the detector's 70 degrees.
   const Eigen::Vector2d centre = *setup.camera->Project(Eigen::Vector3d::UnitZ());
-  const double z70 = 70.0 * kDeg;
+  const double z70 = 70.0 * core::kDegToRad;
   const double radius = (*setup.camera->Project(Eigen::Vector3d(std::sin(z70), 0, std::cos(z70))) - centre).norm();
   cv::Mat shade = img.clone();
   cv::Mat mask(img.size(), CV_8UC1, cv::Scalar(255));

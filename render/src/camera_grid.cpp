@@ -8,10 +8,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "omnisim/core/math.h"
+
 namespace omnisim::render {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 // Distance in pixels from a pixel to the nearest line value = k * step, given the value and its
 // gradient magnitude there; `period` handles the azimuth's wrap-around.
@@ -60,8 +60,8 @@ cv::Mat DrawCameraGrid(const optics::Camera& camera, const CameraGridOptions& op
       if (!ray) continue;
       const optics::Vec3& d = ray->direction;
       valid(v, u) = 255;
-      azimuth(v, u) = std::atan2(d.y(), d.x()) * kRadToDeg;
-      polar(v, u) = std::acos(std::clamp(d.z(), -1.0, 1.0)) * kRadToDeg;
+      azimuth(v, u) = std::atan2(d.y(), d.x()) * core::kRadToDeg;
+      polar(v, u) = std::acos(std::clamp(d.z(), -1.0, 1.0)) * core::kRadToDeg;
     }
   }
 

@@ -1,11 +1,10 @@
+#include "omnisim/core/math.h"
 #include "meshes.h"
 
 #include <cmath>
 
 namespace omnisim::render::detail {
 namespace {
-
-constexpr double kTwoPi = 6.283185307179586;
 
 class Builder {
  public:
@@ -54,7 +53,7 @@ void Grid(Builder& b, int nu, int nv) {
 void Cylinder(Builder& b, int n) {
   b.Begin({MeshKind::kCylinder, n, 0});
   for (int k = 0; k <= n; ++k) {
-    const double a = kTwoPi * k / n;
+    const double a = core::kTwoPi * k / n;
     const double c = std::cos(a), s = std::sin(a);
     b.Add(c, s, -0.5, c, s, 0);
     b.Add(c, s, 0.5, c, s, 0);
@@ -68,7 +67,7 @@ void Cylinder(Builder& b, int n) {
   const std::uint32_t bottom = b.Add(0, 0, -0.5, 0, 0, -1);
   std::vector<std::uint32_t> top_rim, bottom_rim;
   for (int k = 0; k <= n; ++k) {
-    const double a = kTwoPi * k / n;
+    const double a = core::kTwoPi * k / n;
     top_rim.push_back(b.Add(std::cos(a), std::sin(a), 0.5, 0, 0, 1));
     bottom_rim.push_back(b.Add(std::cos(a), std::sin(a), -0.5, 0, 0, -1));
   }
@@ -83,7 +82,7 @@ void Disc(Builder& b, int n) {
   b.Begin({MeshKind::kDisc, n, 0});
   const std::uint32_t centre = b.Add(0, 0, 0, 0, 0, 1);
   for (int k = 0; k <= n; ++k) {
-    const double a = kTwoPi * k / n;
+    const double a = core::kTwoPi * k / n;
     b.Add(std::cos(a), std::sin(a), 0, 0, 0, 1);
   }
   for (int k = 0; k < n; ++k) {
@@ -95,7 +94,7 @@ void Disc(Builder& b, int n) {
 void Annulus(Builder& b, int n) {
   b.Begin({MeshKind::kAnnulus, n, 0});
   for (int k = 0; k <= n; ++k) {
-    const double a = kTwoPi * k / n;
+    const double a = core::kTwoPi * k / n;
     b.Add(std::cos(a), std::sin(a), 0, 0, 0, 1);  // outer
     b.Add(std::cos(a), std::sin(a), 1, 0, 0, 1);  // inner (scaled in the vertex shader)
   }

@@ -1,3 +1,4 @@
+#include "omnisim/core/math.h"
 #include "pieces.h"
 
 #include <algorithm>
@@ -6,7 +7,6 @@
 namespace omnisim::render::detail {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // The warp's grading treats faces nearer the axis than this as this near (docs/rendering.md).
 constexpr double kMinAxisDistance = 0.25;
 // A cell of a graded face spans at most this many radians of azimuth about the axis: the warp's
@@ -44,7 +44,7 @@ Instance BaseInstance(const Drawable& d) {
 // sagitta stays under a quarter texel.
 int Segments(double radius, double distance, double texel_angle) {
   const double tolerance = 0.25 * texel_angle * std::max(distance, 0.05);
-  const double n = kPi * std::sqrt(radius / (2.0 * tolerance));
+  const double n = core::kPi * std::sqrt(radius / (2.0 * tolerance));
   return PowerOfTwoAtLeast(n, kMinSegments, kMaxSegments);
 }
 

@@ -4,13 +4,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "omnisim/core/math.h"
 #include "omnisim/runner/registry.h"
 
 namespace omnisim::runner {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 double Clamp(double v, double lo, double hi) { return std::max(lo, std::min(hi, v)); }
 
@@ -37,7 +35,7 @@ WaypointConfig ReadWaypointConfig(config::MapReader& p) {
     Waypoint wp;
     const std::vector<double> xy = w.NumberList("position", 2);
     wp.position = sim::Vec2(xy[0], xy[1]);
-    if (std::optional<double> yaw = w.OptionalNumber("yaw_deg")) wp.yaw = sim::WrapAngle(*yaw * kDeg);
+    if (std::optional<double> yaw = w.OptionalNumber("yaw_deg")) wp.yaw = sim::WrapAngle(*yaw * core::kDegToRad);
     w.Finish();
     c.waypoints.push_back(wp);
   }
@@ -67,7 +65,7 @@ std::vector<ScriptedCommand> ReadScript(config::MapReader& p) {
     }
     sc.command_robot.vx = c.OptionalNumber("vx").value_or(0.0);
     sc.command_robot.vy = c.OptionalNumber("vy").value_or(0.0);
-    sc.command_robot.omega = c.OptionalNumber("omega_deg").value_or(0.0) * kDeg;
+    sc.command_robot.omega = c.OptionalNumber("omega_deg").value_or(0.0) * core::kDegToRad;
     c.Finish();
     commands.push_back(sc);
   }
@@ -164,7 +162,7 @@ sim::Twist2 WaypointController::OmniCommand(const sim::Pose2& pose) {
     v = std::min({config_.speed, std::sqrt(2.0 * config_.acceleration * d),
                   config_.position_gain * d});
     const bool heading_ok =
-        !wp.yaw || std::abs(sim::WrapAngle(*wp.yaw - pose.yaw)) < 2.0 * kDeg;
+        !wp.yaw || std::abs(sim::WrapAngle(*wp.yaw - pose.yaw)) < 2.0 * core::kDegToRad;
     if (d < config_.final_tolerance && heading_ok) done_ = true;
   }
   sim::Vec2 world_v = sim::Vec2::Zero();

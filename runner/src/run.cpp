@@ -17,6 +17,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "metric_table.h"
+#include "omnisim/core/math.h"
 #include "omnisim/render/renderer.h"
 #include "omnisim/runner/world_physics.h"
 #include "omnisim/scene/scene.h"
@@ -31,8 +32,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadToDeg = 180.0 / kPi;
 constexpr double kBallParkDepth = 100.0;  // m below the floor, where a scenario without a ball keeps it
 
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
@@ -574,7 +573,7 @@ class ScenarioRun {
       }
     }
     rt.final_position_error = (e.translation() - truth.translation()).norm();
-    rt.final_heading_error_deg = std::abs(sim::WrapAngle(e.yaw - truth.yaw)) * kRadToDeg;
+    rt.final_heading_error_deg = std::abs(sim::WrapAngle(e.yaw - truth.yaw)) * core::kRadToDeg;
     rt.position_error.Add(rt.final_position_error);
     rt.heading_error_deg.Add(rt.final_heading_error_deg);
     result_.estimated_paths[i].push_back(e.translation());
@@ -610,7 +609,7 @@ class ScenarioRun {
       row.truth_y = truth.y;
       row.truth_yaw = truth.yaw;
       row.position_error = (e.world_T_robot->translation() - truth.translation()).norm();
-      row.heading_error = std::abs(sim::WrapAngle(e.world_T_robot->yaw - truth.yaw)) * kRadToDeg;
+      row.heading_error = std::abs(sim::WrapAngle(e.world_T_robot->yaw - truth.yaw)) * core::kRadToDeg;
       st.heading_error_deg.Add(row.heading_error);
     } else if (s_.ball.present) {
       row.x = e.world_p_ball->x();
@@ -700,7 +699,7 @@ class ScenarioRun {
       const sim::Pose2 odom = r->robot->spec.initial_world_T_robot * rs.odom_T_robot;
       t.odometry_position_error = std::max(t.odometry_position_error, (odom.translation() - rs.world_T_robot.translation()).norm());
       t.odometry_heading_error_deg = std::max(t.odometry_heading_error_deg,
-                                              std::abs(sim::WrapAngle(odom.yaw - rs.world_T_robot.yaw)) * kRadToDeg);
+                                              std::abs(sim::WrapAngle(odom.yaw - rs.world_T_robot.yaw)) * core::kRadToDeg);
       t.slip += rs.slip_distance;
     }
     return t;

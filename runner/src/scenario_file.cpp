@@ -11,6 +11,7 @@
 #include "metric_table.h"
 #include "omnisim/config/camera_file.h"
 #include "omnisim/config/yaml_reader.h"
+#include "omnisim/core/math.h"
 #include "omnisim/runner/scenario.h"
 #include "omnisim/runner/world_physics.h"
 #include "omnisim/scene/pose.h"
@@ -24,8 +25,6 @@ namespace {
 namespace fs = std::filesystem;
 using config::MapReader;
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 constexpr double kMaxDuration = 3600.0;  // s
 
 std::string Fmt(double v) {
@@ -87,7 +86,7 @@ sim::Pose2 ReadStart(MapReader& r) {
   const std::vector<double> xy = s.NumberList("position", 2);
   const double yaw = s.OptionalNumber("yaw_deg").value_or(0.0);
   s.Finish();
-  return sim::Pose2{xy[0], xy[1], sim::WrapAngle(yaw * kDeg)};
+  return sim::Pose2{xy[0], xy[1], sim::WrapAngle(yaw * core::kDegToRad)};
 }
 
 void ReadOdometry(MapReader& r, sim::OdometryConfig* odometry) {
@@ -130,8 +129,8 @@ void ReadLimits(MapReader& r, sim::RobotLimits* limits) {
 void ReadMountSwing(MapReader& r, sim::MountSwingSpec* swing) {
   std::optional<MapReader> m = r.OptionalMap("mount_swing");
   if (!m) return;
-  swing->roll_stddev = Optional(*m, "roll_deg", swing->roll_stddev / kDeg, 0.0, 10.0, false) * kDeg;
-  swing->pitch_stddev = Optional(*m, "pitch_deg", swing->pitch_stddev / kDeg, 0.0, 10.0, false) * kDeg;
+  swing->roll_stddev = Optional(*m, "roll_deg", swing->roll_stddev / core::kDegToRad, 0.0, 10.0, false) * core::kDegToRad;
+  swing->pitch_stddev = Optional(*m, "pitch_deg", swing->pitch_stddev / core::kDegToRad, 0.0, 10.0, false) * core::kDegToRad;
   swing->correlation_length =
       Optional(*m, "correlation_length", swing->correlation_length, 0.0, 100.0, true);
   m->Finish();
@@ -254,8 +253,8 @@ sim::Kick ReadKick(MapReader& k, double duration, const std::set<std::string>& r
                            Fmt(kick.time));
   }
   kick.speed = Required(k, "speed", 0.0, 50.0, false);
-  kick.azimuth = k.OptionalNumber("azimuth_deg").value_or(0.0) * kDeg;
-  kick.elevation = Optional(k, "elevation_deg", 0.0, -90.0, 90.0, false) * kDeg;
+  kick.azimuth = k.OptionalNumber("azimuth_deg").value_or(0.0) * core::kDegToRad;
+  kick.elevation = Optional(k, "elevation_deg", 0.0, -90.0, 90.0, false) * core::kDegToRad;
   if (k.Has("spin")) {
     const std::vector<double> w = k.NumberList("spin", 3);
     kick.kick_omega_ball = sim::Vec3(w[0], w[1], w[2]);
@@ -483,7 +482,7 @@ void ReadPlacements(MapReader& r, const Scenario& s, std::size_t robot_index, Sc
       const std::vector<double> xy = q.NumberList("position", 2);
       const double yaw = q.OptionalNumber("yaw_deg").value_or(0.0);
       q.Finish();
-      out.push_back(sim::Pose2{xy[0], xy[1], sim::WrapAngle(yaw * kDeg)});
+      out.push_back(sim::Pose2{xy[0], xy[1], sim::WrapAngle(yaw * core::kDegToRad)});
     }
     if (out.empty()) throw p.Error("poses", "must list at least one pose");
   } else if (p.Has("grid")) {
@@ -502,7 +501,7 @@ void ReadPlacements(MapReader& r, const Scenario& s, std::size_t robot_index, Sc
     for (int j = 0; j < ny; ++j) {
       for (int i = 0; i < nx; ++i) {
         for (double yaw : yaws) {
-          out.push_back(sim::Pose2{lo[0] + i * step, lo[1] + j * step, sim::WrapAngle(yaw * kDeg)});
+          out.push_back(sim::Pose2{lo[0] + i * step, lo[1] + j * step, sim::WrapAngle(yaw * core::kDegToRad)});
         }
       }
     }
@@ -553,7 +552,7 @@ void ReadPlacements(MapReader& r, const Scenario& s, std::size_t robot_index, Sc
       }
       const double x = lo[0] + (hi[0] - lo[0]) * rng.Uniform01();
       const double y = lo[1] + (hi[1] - lo[1]) * rng.Uniform01();
-      const double yaw = sim::WrapAngle(2.0 * kPi * rng.Uniform01() - kPi);
+      const double yaw = sim::WrapAngle(2.0 * core::kPi * rng.Uniform01() - core::kPi);
       if (free(x, y)) out.push_back(sim::Pose2{x, y, yaw});
     }
   }

@@ -8,12 +8,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "omnisim/core/math.h"
 #include "omnisim/runner/outputs.h"
 
 namespace omnisim::runner {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kMaxDrawnBottom = 2.0;  // m: ceilings, lights and beams are left out
 constexpr int kMaxSide = 1400;           // px, the longer side of the map
 constexpr int kMargin = 24;              // px
@@ -44,7 +44,7 @@ std::vector<Eigen::Vector3d> SurfacePoints(const scene::Primitive& p) {
       const double r = s.x();
       const double h = p.shape == scene::Shape::kCylinder ? 0.5 * s.z() : 0.0;
       for (int k = 0; k < 32; ++k) {
-        const double a = 2.0 * kPi * k / 32.0;
+        const double a = 2.0 * core::kPi * k / 32.0;
         body.emplace_back(r * std::cos(a), r * std::sin(a), -h);
         body.emplace_back(r * std::cos(a), r * std::sin(a), h);
       }

@@ -4,6 +4,7 @@
 #include <functional>
 #include <utility>
 
+#include "omnisim/core/math.h"
 #include "omnisim/scene/goal_geometry.h"
 #include "omnisim/scene/pose.h"
 
@@ -12,7 +13,6 @@ namespace {
 
 using config::MapReader;
 
-constexpr double kPi = 3.14159265358979323846;
 // Painted lines are boxes this thick, lying on the floor (a ring's top is at the same height).
 constexpr double kPaintThickness = 0.002;
 // A light's housing starts this far above its emitting disc, so the two never share a plane.
@@ -178,7 +178,7 @@ void ReadRing(MapReader& e, const Palette& palette, Out* out) {
 void ReadGoal(MapReader& e, const Palette& palette, Out* out) {
   const std::string name = ReadName(e);
   const Eigen::Vector2d position = ReadPoint2(e, "position");
-  const double yaw = e.OptionalNumber("yaw_deg").value_or(0.0) * kPi / 180.0;
+  const double yaw = e.OptionalNumber("yaw_deg").value_or(0.0) * core::kPi / 180.0;
   GoalGeometry goal;
   goal.width = Positive(e, "width");
   goal.height = Positive(e, "height");
@@ -265,7 +265,7 @@ void AddLight(MapReader& e, const std::string& stem_key, const std::string& name
               const std::string& label, const Eigen::Vector3d& p, const LightStyle& s, Out* out) {
   if (out->landmarks) out->landmarks->lights.push_back({SourceOf(e), name, label, p, s.radius});
   Eigen::Isometry3d world_T_disc = Translation(p);
-  world_T_disc.linear() = Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  world_T_disc.linear() = Eigen::AngleAxisd(core::kPi, Eigen::Vector3d::UnitX()).toRotationMatrix();
   out->push_back(Make(name, Shape::kDisc, world_T_disc, {s.radius, s.radius, 0.0}, s.material, false));
   double top = p.z();
   if (s.housing_radius > 0.0) {

@@ -5,6 +5,8 @@
 
 #include <Eigen/QR>
 
+#include "omnisim/core/math.h"
+
 namespace omnisim::sim {
 
 OdometryNoise TypicalOmniOdometryNoise() {
@@ -12,7 +14,7 @@ OdometryNoise TypicalOmniOdometryNoise() {
   noise.translation_variance_per_metre = 0.02 * 0.02;  // (2 cm)^2 per m
   noise.translation_variance_per_radian = 0.0;
   noise.rotation_variance_per_radian = 0.02 * 0.02;    // (2 % of 1 rad)^2 per rad
-  const double one_degree = M_PI / 180.0;
+  const double one_degree = core::kPi / 180.0;
   noise.rotation_variance_per_metre = one_degree * one_degree;  // (1 deg)^2 per m
   return noise;
 }
@@ -51,7 +53,7 @@ Odometry::Odometry(const std::vector<Wheel>& true_wheels, const OdometryConfig& 
 
 double Odometry::Quantize(double angle) const {
   if (config_.encoder_ticks_per_revolution == 0) return angle;
-  const double tick = 2.0 * M_PI / config_.encoder_ticks_per_revolution;
+  const double tick = 2.0 * core::kPi / config_.encoder_ticks_per_revolution;
   return std::floor(angle / tick) * tick;
 }
 

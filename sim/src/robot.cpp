@@ -5,6 +5,7 @@
 
 #include <Eigen/LU>
 
+#include "omnisim/core/math.h"
 #include "omnisim/sim/ball.h"
 
 namespace omnisim::sim {
@@ -80,7 +81,7 @@ RobotSpec MslRobotSpec(const std::string& name, const Pose2& initial_world_T_rob
   spec.traction_coefficient = 0.8;
   spec.limits = RobotLimits{};
   // Three 0.05 m omni-wheels on a 0.20 m circle, one pointing backwards (a common MSL layout).
-  spec.wheels = OmniWheels(3, 0.20, 0.05, M_PI / 3.0);
+  spec.wheels = OmniWheels(3, 0.20, 0.05, core::kPi / 3.0);
   spec.robot_p_kicker = Vec2(0.26 + kFifaSize5Radius + 0.01, 0.0);  // bumper, ball, gap
   spec.initial_world_T_robot = initial_world_T_robot;
   spec.odometry.noise = TypicalOmniOdometryNoise();
@@ -103,7 +104,7 @@ RobotSpec MuseumRobotSpec(const std::string& name, const Pose2& initial_world_T_
   spec.robot_p_kicker = Vec2(0.25 + kFifaSize5Radius + 0.01, 0.0);
   spec.initial_world_T_robot = initial_world_T_robot;
   spec.odometry.noise = TypicalOmniOdometryNoise();
-  const double half_degree = 0.5 * M_PI / 180.0;
+  const double half_degree = 0.5 * core::kPi / 180.0;
   spec.mount_swing = MountSwingSpec{half_degree, half_degree, 0.25};
   return spec;
 }

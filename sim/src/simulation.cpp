@@ -8,6 +8,7 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include "omnisim/core/math.h"
 #include "omnisim/sim/odometry.h"
 #include "omnisim/sim/random.h"
 
@@ -359,7 +360,7 @@ void Simulation::Impl::ApplyAirForces() {
   const Vec3 v = FromBt(ball->getLinearVelocity());
   const double speed = v.norm();
   if (speed <= 0.0) return;
-  const double area = M_PI * spec.radius * spec.radius;
+  const double area = core::kPi * spec.radius * spec.radius;
   Vec3 force = -0.5 * rho * spec.drag_coefficient * area * speed * v;
   if (spec.magnus_lift_slope > 0.0) {
     const Vec3 omega = FromBt(ball->getAngularVelocity());
@@ -499,7 +500,7 @@ bool Simulation::ScheduleKick(const Kick& kick, std::string* error) {
     return fail("kick.time must not be in the past");
   if (!std::isfinite(kick.speed) || kick.speed < 0.0) return fail("kick.speed must be >= 0");
   if (!std::isfinite(kick.azimuth)) return fail("kick.azimuth must be finite");
-  if (!std::isfinite(kick.elevation) || std::abs(kick.elevation) > 0.5 * M_PI)
+  if (!std::isfinite(kick.elevation) || std::abs(kick.elevation) > 0.5 * core::kPi)
     return fail("kick.elevation must be in [-pi/2, pi/2]");
   if (!kick.kick_omega_ball.allFinite()) return fail("kick.kick_omega_ball must be finite");
   if (kick.world_p_ball && !kick.world_p_ball->allFinite())

@@ -3,13 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "omnisim/core/math.h"
+
 namespace omnisim::sim {
 
 std::vector<Wheel> OmniWheels(int count, double base_radius, double wheel_radius,
                               double first_angle) {
   std::vector<Wheel> wheels;
   for (int i = 0; i < count; ++i) {
-    const double angle = first_angle + 2.0 * M_PI * i / count;
+    const double angle = first_angle + 2.0 * core::kPi * i / count;
     Wheel wheel;
     wheel.robot_p_wheel = base_radius * Vec2(std::cos(angle), std::sin(angle));
     wheel.robot_drive_dir = Vec2(-std::sin(angle), std::cos(angle));

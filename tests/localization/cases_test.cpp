@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "omnisim/core/math.h"
 #include "omnisim/localization/cases.h"
 #include "synthetic_observations.h"
 
@@ -17,15 +18,13 @@ namespace {
 using testing::MslField;
 using testing::Observe;
 
-constexpr double kDeg = M_PI / 180.0;
-
 // Poses on a 0.5 m grid over the field (inside the lines by 0.5 m) at six headings.
 std::vector<Pose2> GridPoses() {
   std::vector<Pose2> poses;
   for (double x = -5.5; x <= 5.5 + 1e-9; x += 0.5) {
     for (double y = -3.5; y <= 3.5 + 1e-9; y += 0.5) {
       for (double yaw_deg : {-150.0, -60.0, 0.0, 45.0, 120.0, 180.0}) {
-        poses.push_back(Pose2{x, y, WrapAngle(yaw_deg * kDeg)});
+        poses.push_back(Pose2{x, y, WrapAngle(yaw_deg * core::kDegToRad)});
       }
     }
   }
@@ -34,7 +33,7 @@ std::vector<Pose2> GridPoses() {
 
 TEST(InscribedCircleCentre, SeesTheChordAtTheAngle) {
   const Vec2 a(1.0, 0.0), b(-1.0, 0.0);
-  for (double angle : {20.0 * kDeg, 90.0 * kDeg, 150.0 * kDeg, -40.0 * kDeg}) {
+  for (double angle : {20.0 * core::kDegToRad, 90.0 * core::kDegToRad, 150.0 * core::kDegToRad, -40.0 * core::kDegToRad}) {
     const Vec2 c = InscribedCircleCentre(a, b, angle);
     const double radius = (a - c).norm();
     EXPECT_NEAR((b - c).norm(), radius, 1e-12);
@@ -80,7 +79,7 @@ TEST(CaseI, ExactWithPerfectInputsWhereThePapersModelHolds) {
 TEST(CaseI, NoisyInputsGiveBoundedErrors) {
   const FieldMap map = MslField();
   std::mt19937 rng(5);
-  const testing::ObservationNoise noise{0.5 * kDeg, 0.03};
+  const testing::ObservationNoise noise{0.5 * core::kDegToRad, 0.03};
   double sum_position = 0.0, sum_heading = 0.0, max_position = 0.0;
   int n = 0;
   for (const Pose2& truth : GridPoses()) {
@@ -93,7 +92,7 @@ TEST(CaseI, NoisyInputsGiveBoundedErrors) {
     sum_heading += HeadingDistance(*pose, truth);
     ++n;
   }
-  const double mean_position = sum_position / n, mean_heading = sum_heading / n / kDeg;
+  const double mean_position = sum_position / n, mean_heading = sum_heading / n / core::kDegToRad;
   std::printf("Case I, noise 0.5 deg / 3 %%: mean %.3f m, max %.3f m, heading %.2f deg (%d poses)\n",
               mean_position, max_position, mean_heading, n);
   // Observed: mean 0.26 m, heading 2.5 degrees; the ranges dominate (3 % of 6 m is 0.18 m).

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "omnisim/core/math.h"
 #include "omnisim/localization/frame_localizer.h"
 #include "synthetic_observations.h"
 
@@ -16,8 +17,6 @@ using testing::MslField;
 using testing::Observe;
 using testing::WithoutGoal;
 using testing::WithoutPosts;
-
-constexpr double kDeg = M_PI / 180.0;
 
 OdometryReading Odom(double time, const Pose2& odom_T_robot) { return {time, odom_T_robot}; }
 
@@ -84,7 +83,7 @@ TEST(FrameLocalizer, RefinementReducesNoisyCaseIErrors) {
   options.refine = true;
   FrameLocalizer refined(map, options);
   std::mt19937 rng(11);
-  const testing::ObservationNoise noise{0.5 * kDeg, 0.05};
+  const testing::ObservationNoise noise{0.5 * core::kDegToRad, 0.05};
   double paper_sum = 0.0, refined_sum = 0.0;
   int n = 0;
   for (double x = -5.0; x <= 5.0; x += 0.5) {

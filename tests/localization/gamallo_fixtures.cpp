@@ -6,6 +6,7 @@
 
 #include "gamallo_table_one.h"
 #include "omnisim/config/camera_file.h"
+#include "omnisim/core/math.h"
 
 namespace omnisim::localization::testing {
 
@@ -53,7 +54,7 @@ CeilingCameraSetup GamalloSetup(double max_zenith_deg) {
   CeilingCameraSetup setup;
   setup.camera = GamalloFisheye();
   setup.robot_T_sensor.translation() = Vec3(0.0, 0.0, 1.8);
-  setup.max_zenith = max_zenith_deg * M_PI / 180.0;
+  setup.max_zenith = max_zenith_deg * core::kPi / 180.0;
   return setup;
 }
 
@@ -64,8 +65,8 @@ std::vector<Vec2> SyntheticDetections(const BeaconMap& map, const Pose2& world_T
   Eigen::Isometry3d world_T_base = Eigen::Isometry3d::Identity();
   world_T_base.translation() = Vec3(world_T_robot.x, world_T_robot.y, 0.0);
   world_T_base.linear() = (Eigen::AngleAxisd(world_T_robot.yaw, Vec3::UnitZ()) *
-                           Eigen::AngleAxisd(noise.roll_deg * M_PI / 180.0, Vec3::UnitX()) *
-                           Eigen::AngleAxisd(noise.pitch_deg * M_PI / 180.0, Vec3::UnitY()))
+                           Eigen::AngleAxisd(noise.roll_deg * core::kPi / 180.0, Vec3::UnitX()) *
+                           Eigen::AngleAxisd(noise.pitch_deg * core::kPi / 180.0, Vec3::UnitY()))
                               .toRotationMatrix();
   const Eigen::Isometry3d sensor_T_world = (world_T_base * setup.robot_T_sensor).inverse();
   std::vector<std::optional<Vec2>> pixels;
@@ -88,10 +89,10 @@ std::vector<Vec2> SyntheticDetections(const BeaconMap& map, const Pose2& world_T
     out.push_back(p);
   }
   const auto centre = *setup.camera->Project(Vec3::UnitZ());
-  const double zenith = noise.max_zenith_deg * M_PI / 180.0;
+  const double zenith = noise.max_zenith_deg * core::kPi / 180.0;
   const double radius = (*setup.camera->Project(Vec3(std::sin(zenith), 0, std::cos(zenith))) - centre).norm();
   for (int k = 0; k < noise.clutter; ++k) {
-    const double r = radius * std::sqrt(uniform(*rng)), a = 2.0 * M_PI * uniform(*rng);
+    const double r = radius * std::sqrt(uniform(*rng)), a = 2.0 * core::kPi * uniform(*rng);
     out.push_back(centre + r * Vec2(std::cos(a), std::sin(a)));
   }
   if (rng) std::shuffle(out.begin(), out.end(), *rng);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "gamallo_fixtures.h"
+#include "omnisim/core/math.h"
 #include "omnisim/localization/gamallo_map.h"
 
 namespace omnisim::localization {
@@ -41,7 +42,7 @@ TEST(GamalloFreeSpace, ObstaclesAndHallBounds) {
   EXPECT_FALSE(area.Contains(Vec2(31.0, 0.0)));    // beyond the wall
   // 38.9 x 18.9 m, less three columns, the round exhibit, two boxes inside and the one at
   // y = -12.5 that the rectangle cuts to 1.5 m of its 1.6 m depth.
-  const double expected = 38.9 * 18.9 - 3 * M_PI * 0.55 * 0.55 - M_PI * 0.7 * 0.7 - 1.6 * 2.6 -
+  const double expected = 38.9 * 18.9 - 3 * core::kPi * 0.55 * 0.55 - core::kPi * 0.7 * 0.7 - 1.6 * 2.6 -
                           3.6 * 1.5 - 2.1 * 2.1;
   EXPECT_NEAR(area.Area(), expected, 0.5);
   FreeSpace bad = area;
@@ -57,7 +58,7 @@ TEST(GamalloMapProjection, TableProjectorAgreesWithTheLensModel) {
   setup.robot_T_sensor.linear() = Eigen::AngleAxisd(0.3, Vec3::UnitZ()).toRotationMatrix();
   const CeilingProjector projector(setup);
   std::mt19937 rng(5);
-  std::uniform_real_distribution<double> x(-8.0, 30.0), y(-13.0, 5.5), yaw(-M_PI, M_PI);
+  std::uniform_real_distribution<double> x(-8.0, 30.0), y(-13.0, 5.5), yaw(-core::kPi, core::kPi);
   int compared = 0;
   double worst = 0.0;
   for (int k = 0; k < 500; ++k) {
@@ -101,7 +102,7 @@ TEST(GamalloMapProjection, LimitsAndRejectedSetups) {
   EXPECT_NE(error.find("straight up"), std::string::npos);
   EXPECT_THROW(CeilingProjector{tilted}, std::invalid_argument);
   CeilingCameraSetup wide = setup;
-  wide.max_zenith = M_PI / 2;
+  wide.max_zenith = core::kPi / 2;
   EXPECT_FALSE(wide.IsValid(&error));
   EXPECT_NE(error.find("max_zenith"), std::string::npos);
   // A camera whose v axis is not a scaled copy of u (a skewed principal point swap) is not
@@ -116,7 +117,7 @@ TEST(GamalloMapProjection, LimitsAndRejectedSetups) {
   q.pinhole = {300, 300, 319.5, 239.5};
   CeilingCameraSetup narrow = setup;
   narrow.camera = std::make_shared<const optics::Camera>(optics::PerspectiveCamera(q));
-  narrow.max_zenith = 60.0 * M_PI / 180.0;  // beyond what a 640 px pinhole images
+  narrow.max_zenith = 60.0 * core::kPi / 180.0;  // beyond what a 640 px pinhole images
   EXPECT_THROW(CeilingProjector{narrow}, std::invalid_argument);
 }
 

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "gamallo_fixtures.h"
+#include "omnisim/core/math.h"
 #include "omnisim/localization/gamallo_mcl.h"
 #include "omnisim/localization/gamallo_search.h"
 
@@ -83,7 +84,7 @@ TEST(GamalloMcl, SettlesALocallySymmetricViewByDriving) {
   }
   EXPECT_TRUE(first_symmetric);
   EXPECT_LT(PositionDistance(mcl.estimate().world_T_robot, truth), 0.15);
-  EXPECT_LT(HeadingDistance(mcl.estimate().world_T_robot, truth), 2.0 * M_PI / 180.0);
+  EXPECT_LT(HeadingDistance(mcl.estimate().world_T_robot, truth), 2.0 * core::kPi / 180.0);
 }
 
 TEST(GamalloMcl, LikelihoodPeaksAtTheTruth) {

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "gamallo_fixtures.h"
+#include "omnisim/core/math.h"
 #include "omnisim/localization/gamallo_search.h"
 
 namespace omnisim::localization {
@@ -12,8 +13,6 @@ namespace {
 using testing::DomusBeacons;
 using testing::DomusFreeSpace;
 using testing::GamalloSetup;
-
-constexpr double kDeg = M_PI / 180.0;
 
 TEST(GamalloSearch, FindsKnownPosesOfTheHall) {
   const BeaconMap map = DomusBeacons();
@@ -31,9 +30,9 @@ TEST(GamalloSearch, FindsKnownPosesOfTheHall) {
     EXPECT_EQ(result.evaluations, result.grid_poses + 6 * 192);
     ASSERT_TRUE(result.found());
     EXPECT_LT(PositionDistance(result.best_unrefined.world_T_robot, truth), 0.4);
-    EXPECT_LT(HeadingDistance(result.best_unrefined.world_T_robot, truth), 4.0 * kDeg);
+    EXPECT_LT(HeadingDistance(result.best_unrefined.world_T_robot, truth), 4.0 * core::kDegToRad);
     EXPECT_LT(PositionDistance(result.best.world_T_robot, truth), 0.1);
-    EXPECT_LT(HeadingDistance(result.best.world_T_robot, truth), 1.0 * kDeg);
+    EXPECT_LT(HeadingDistance(result.best.world_T_robot, truth), 1.0 * core::kDegToRad);
     EXPECT_FALSE(result.symmetric);
     // Deterministic for a seed.
     const SearchResult again = search.Search(detected, 17);
@@ -61,7 +60,7 @@ TEST(GamalloSearch, SeedsAndTiltRefinementUnderTheLowCeiling) {
     EXPECT_GT(result.seed_poses, 0);
     EXPECT_EQ(result.evaluations, result.grid_poses + result.seed_poses + 6 * 192);
     EXPECT_LT(PositionDistance(result.best.world_T_robot, truth), 0.05);
-    EXPECT_LT(HeadingDistance(result.best.world_T_robot, truth), 0.5 * kDeg);
+    EXPECT_LT(HeadingDistance(result.best.world_T_robot, truth), 0.5 * core::kDegToRad);
     // The seeds alone hold a pose near the truth.
     double nearest = 1e9;
     for (const Pose2& seed : search.SeedPoses(detected)) nearest = std::min(nearest, PositionDistance(seed, truth));
@@ -79,7 +78,7 @@ TEST(GamalloSearch, TiltRefinementRemovesMostOfTheSwingsPositionError) {
   GamalloSearch b(map, GamalloSetup(72.0), DomusFreeSpace(), MeritOptions{}, tilt);
   std::mt19937 rng(4);
   std::normal_distribution<double> swing(0.0, 0.5);  // degrees, the guide's mount swing
-  std::uniform_real_distribution<double> x(-5.0, 20.0), y(-10.0, -3.0), yaw(-M_PI, M_PI);
+  std::uniform_real_distribution<double> x(-5.0, 20.0), y(-10.0, -3.0), yaw(-core::kPi, core::kPi);
   double without = 0.0, with = 0.0;
   const int n = 12;
   for (int k = 0; k < n; ++k) {
@@ -121,8 +120,8 @@ TEST(GamalloSearch, SymmetricCeilingIsReportedAsTwoGroups) {
   area.max = Vec2(18.0, 6.0);
   SearchOptions options;
   GamalloSearch search(map, GamalloSetup(75.0), area, MeritOptions{}, options);
-  const Pose2 truth{12.0, 1.5, 30.0 * kDeg};
-  const Pose2 twin{8.0, -1.5, WrapAngle(210.0 * kDeg)};
+  const Pose2 truth{12.0, 1.5, 30.0 * core::kDegToRad};
+  const Pose2 twin{8.0, -1.5, WrapAngle(210.0 * core::kDegToRad)};
   std::mt19937 rng(9);
   const auto detected = testing::SyntheticDetections(map, truth, {0.5, 0.0, 0, 72.0}, &rng);
   ASSERT_GE(detected.size(), 8u);
@@ -136,9 +135,9 @@ TEST(GamalloSearch, SymmetricCeilingIsReportedAsTwoGroups) {
   const Pose2& near_truth = ordered ? a : b;
   const Pose2& near_twin = ordered ? b : a;
   EXPECT_LT(PositionDistance(near_truth, truth), 0.5);
-  EXPECT_LT(HeadingDistance(near_truth, truth), 5.0 * kDeg);
+  EXPECT_LT(HeadingDistance(near_truth, truth), 5.0 * core::kDegToRad);
   EXPECT_LT(PositionDistance(near_twin, twin), 0.5);
-  EXPECT_LT(HeadingDistance(near_twin, twin), 5.0 * kDeg);
+  EXPECT_LT(HeadingDistance(near_twin, twin), 5.0 * core::kDegToRad);
 
   // Break the symmetry (one beacon moved): the same view is no longer ambiguous.
   BeaconMap broken = map;
@@ -152,7 +151,7 @@ TEST(GamalloSearch, SymmetricCeilingIsReportedAsTwoGroups) {
 
 TEST(GamalloSearch, GroupPosesLinksNeighboursOnly) {
   const std::vector<Pose2> poses = {{0, 0, 0}, {0.8, 0, 0}, {1.6, 0, 0.1}, {5, 5, 0}, {0, 0, 2.0}};
-  const std::vector<int> group = GroupPoses(poses, 1.0, 20.0 * kDeg);
+  const std::vector<int> group = GroupPoses(poses, 1.0, 20.0 * core::kDegToRad);
   EXPECT_EQ(group, (std::vector<int>{0, 0, 0, 1, 2}));
 }
 

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "omnisim/core/math.h"
 #include "omnisim/localization/measurement.h"
 #include "synthetic_observations.h"
 
@@ -23,7 +24,7 @@ TEST(RayIntoGoal, HitsTheBackWallOrASideWall) {
   const Vec2 d = to - from;
   EXPECT_NEAR(*RayIntoGoal(yellow, from, std::atan2(d.y(), d.x())), d.norm(), 1e-12);
   // Away from the goal: no hit.
-  EXPECT_FALSE(RayIntoGoal(yellow, {0.0, 0.0}, M_PI).has_value());
+  EXPECT_FALSE(RayIntoGoal(yellow, {0.0, 0.0}, core::kPi).has_value());
 }
 
 TEST(Predict, JacobiansMatchFiniteDifferences) {

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "omnisim/core/math.h"
 #include "omnisim/localization/frame_localizer.h"
 #include "omnisim/localization/pose_filter.h"
 #include "synthetic_observations.h"
@@ -17,7 +18,6 @@ namespace {
 using testing::MslField;
 using testing::Observe;
 
-constexpr double kDeg = M_PI / 180.0;
 constexpr double kDt = 1.0 / 15.0;  // the paper's 15 frames per second
 
 // A drive: the true poses and what a slightly noisy odometry reports, frame by frame.
@@ -72,7 +72,7 @@ TEST(PoseFilter, OneBadBlobDoesNotThrowTheRobotAcrossTheField) {
   PoseFilter filter(map);
   FrameLocalizer paper(map);
   std::mt19937 rng(3);
-  const testing::ObservationNoise noise{0.3 * kDeg, 0.02};
+  const testing::ObservationNoise noise{0.3 * core::kDegToRad, 0.02};
   const Pose2 truth{-2.0, 1.0, 0.3};
   FilterEstimate before;
   for (int i = 0; i < 20; ++i) {
@@ -82,10 +82,10 @@ TEST(PoseFilter, OneBadBlobDoesNotThrowTheRobotAcrossTheField) {
   auto bad = Observe(map, truth, 20 * kDt, noise, &rng);
   for (GoalObservation& g : bad.goals) {
     if (g.colour != GoalColour::kBlue) continue;
-    g.bearing_cw += 40 * kDeg;
-    g.bearing_ccw += 40 * kDeg;
-    g.bearing_centroid += 40 * kDeg;
-    g.range_bearing += 40 * kDeg;
+    g.bearing_cw += 40 * core::kDegToRad;
+    g.bearing_ccw += 40 * core::kDegToRad;
+    g.bearing_centroid += 40 * core::kDegToRad;
+    g.range_bearing += 40 * core::kDegToRad;
     *g.range_centre *= 0.5;
   }
   bad.posts.clear();
@@ -96,7 +96,7 @@ TEST(PoseFilter, OneBadBlobDoesNotThrowTheRobotAcrossTheField) {
               PositionDistance(jumped.world_T_robot, truth));
   EXPECT_GE(after.rejected, 2);  // both edges (the halved range's ray misses the goal)
   EXPECT_LT(PositionDistance(after.world_T_robot, truth), 0.05);
-  EXPECT_LT(HeadingDistance(after.world_T_robot, truth), 1.0 * kDeg);
+  EXPECT_LT(HeadingDistance(after.world_T_robot, truth), 1.0 * core::kDegToRad);
   EXPECT_GT(PositionDistance(jumped.world_T_robot, truth), 0.5);
 }
 
@@ -106,9 +106,9 @@ TEST(PoseFilter, RecoversFromAKidnappedStart) {
   std::mt19937 rng(7);
   const Drive drive = MakeDrive(Pose2{-3.0, -1.0, 0.2}, Vec3(0.8, 0.0, 0.3), 40, 0.02, rng);
   // The filter believes, confidently, it is 2.5 m and 50 degrees away.
-  const Pose2 wrong = drive.truth[0] * Pose2{2.0, 1.5, 50 * kDeg};
+  const Pose2 wrong = drive.truth[0] * Pose2{2.0, 1.5, 50 * core::kDegToRad};
   filter.Initialise(wrong, Vec3(0.01, 0.01, 0.001).asDiagonal(), 0.0);
-  const testing::ObservationNoise noise{0.3 * kDeg, 0.03};
+  const testing::ObservationNoise noise{0.3 * core::kDegToRad, 0.03};
   int recovered_at = -1;
   for (int i = 1; i < static_cast<int>(drive.truth.size()); ++i) {
     const auto obs = Observe(map, drive.truth[i], i * kDt, noise, &rng);
@@ -165,7 +165,7 @@ TEST(PoseFilter, BeatsTheFrameByFrameMethodOnANoisyDrive) {
   FrameLocalizer paper(map);
   std::mt19937 rng(17);
   const Drive drive = MakeDrive(Pose2{-4.0, 2.0, -0.4}, Vec3(1.0, 0.2, 0.2), 150, 0.02, rng);
-  const testing::ObservationNoise noise{0.5 * kDeg, 0.05};
+  const testing::ObservationNoise noise{0.5 * core::kDegToRad, 0.05};
   double filter_sum = 0.0, paper_sum = 0.0;
   int n = 0;
   for (int i = 0; i < static_cast<int>(drive.truth.size()); ++i) {

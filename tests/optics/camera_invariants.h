@@ -43,6 +43,7 @@
 
 #include <Eigen/Geometry>
 
+#include "omnisim/core/math.h"
 #include "omnisim/optics/camera.h"
 
 namespace omnisim::optics::testing {
@@ -726,7 +727,7 @@ void CheckBoundaries(const Model& m, const InvariantOptions& o, FailureLog& log,
   const ImageSize& image = m.image();
   const Vec2 centre = WalkCentre(m);
   for (int i = 0; i < o.radial_walks; ++i) {
-    const double alpha = 2.0 * M_PI * (i + 0.37) / o.radial_walks;
+    const double alpha = 2.0 * core::kPi * (i + 0.37) / o.radial_walks;
     const Vec2 w(std::cos(alpha), std::sin(alpha));
     auto visible = [&](double s) { return m.Unproject(centre + s * w).has_value(); };
     double prev_s = 0.0;

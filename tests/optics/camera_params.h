@@ -6,11 +6,10 @@
 
 #include <cmath>
 
+#include "omnisim/core/math.h"
 #include "omnisim/optics/camera.h"
 
 namespace omnisim::optics::testing {
-
-constexpr double kDeg = M_PI / 180.0;
 
 // --- perspective ---------------------------------------------------------------------------
 
@@ -86,7 +85,7 @@ inline ConicalCamera::Params ConicalSetA() {
   ConicalCamera::Params p;
   p.image = {640, 480};
   p.pinhole = {500.0, 500.0, 319.5, 239.5};
-  p.half_angle = 60.0 * kDeg;
+  p.half_angle = 60.0 * core::kDegToRad;
   p.base_radius = 0.04;
   p.pinhole_distance = 0.1;
   p.blind_radius = 0.0;
@@ -98,7 +97,7 @@ inline ConicalCamera::Params ConicalSetB() {
   ConicalCamera::Params p;
   p.image = {800, 600};
   p.pinhole = {620.0, 580.0, 405.2, 288.9};
-  p.half_angle = 65.0 * kDeg;
+  p.half_angle = 65.0 * core::kDegToRad;
   p.base_radius = 0.05;
   p.pinhole_distance = 0.08;
   p.blind_radius = 0.01;
@@ -110,7 +109,7 @@ inline ConicalCamera::Params ConicalSetC() {
   ConicalCamera::Params p;
   p.image = {320, 240};
   p.pinhole = {300.0, 300.0, 170.0, 110.0};
-  p.half_angle = 70.0 * kDeg;
+  p.half_angle = 70.0 * core::kDegToRad;
   p.base_radius = 0.03;
   p.pinhole_distance = 0.05;
   p.blind_radius = 0.004;
@@ -131,7 +130,7 @@ inline FisheyeCamera::Params FisheyeSetA() {
   p.u0 = 320.0;
   p.v0 = 240.0;
   p.beta = 1.0;
-  p.max_theta = 92.5 * kDeg;
+  p.max_theta = 92.5 * core::kDegToRad;
   return p;
 }
 
@@ -146,7 +145,7 @@ inline FisheyeCamera::Params FisheyeSetB() {
   p.u0 = 250.5;
   p.v0 = 190.25;
   p.beta = 1.25;
-  p.max_theta = 140.0 * kDeg;
+  p.max_theta = 140.0 * core::kDegToRad;
   return p;
 }
 
@@ -161,7 +160,7 @@ inline FisheyeCamera::Params FisheyeSetC() {
   p.u0 = 410.0;
   p.v0 = 395.0;
   p.beta = 0.9;
-  p.max_theta = 100.0 * kDeg;
+  p.max_theta = 100.0 * core::kDegToRad;
   return p;
 }
 

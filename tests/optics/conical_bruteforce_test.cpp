@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "camera_params.h"
+#include "omnisim/core/math.h"
 #include "omnisim/optics/conical.h"
 
 namespace omnisim::optics::testing {
@@ -55,7 +56,7 @@ class BruteForce {
     double best_z = 0.0;
     double best = std::numeric_limits<double>::infinity();
     for (int i = 0; i < kCoarsePhi; ++i) {
-      const double phi = -M_PI + 2.0 * M_PI * i / kCoarsePhi;
+      const double phi = -core::kPi + 2.0 * core::kPi * i / kCoarsePhi;
       const double c = std::cos(phi);
       const double s = std::sin(phi);
       for (int j = 0; j < kCoarseZ; ++j) {
@@ -68,7 +69,7 @@ class BruteForce {
         }
       }
     }
-    double half_phi = 2.0 * (2.0 * M_PI / kCoarsePhi);
+    double half_phi = 2.0 * (2.0 * core::kPi / kCoarsePhi);
     double half_z = 2.0 * height_ / (kCoarseZ - 1);
     for (int round = 0; round < kRounds; ++round) {
       const double phi0 = best_phi;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "camera_params.h"
+#include "omnisim/core/math.h"
 #include "omnisim/optics/fisheye.h"
 
 namespace omnisim::optics::testing {
@@ -180,7 +181,7 @@ TEST(FisheyeCamera, ValidateRejectsImpossibleLenses) {
       {"beta < 0", [](auto& p) { p.beta = -1.0; }, "lens.beta"},
       {"max_theta = 0", [](auto& p) { p.max_theta = 0.0; }, "lens.max_theta_deg"},
       {"max_theta < 0", [](auto& p) { p.max_theta = -0.1; }, "lens.max_theta_deg"},
-      {"max_theta = 180 deg", [](auto& p) { p.max_theta = M_PI; }, "lens.max_theta_deg"},
+      {"max_theta = 180 deg", [](auto& p) { p.max_theta = core::kPi; }, "lens.max_theta_deg"},
       {"max_theta = 200 deg", [](auto& p) { p.max_theta = 200.0 * kDeg; }, "lens.max_theta_deg"},
       {"a NaN", [](auto& p) { p.a = std::numeric_limits<double>::quiet_NaN(); }, "lens.a"},
       {"c infinite", [](auto& p) { p.c = std::numeric_limits<double>::infinity(); }, "lens.c"},

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "camera_params.h"
+#include "omnisim/core/math.h"
 #include "omnisim/optics/camera.h"
 
 namespace omnisim::optics::testing {
@@ -106,7 +107,7 @@ TEST(HyperbolicCamera, ValidateRules) {
 TEST(ConicalCamera, ValidateRules) {
   const RuleCase<ConicalCamera> cases[] = {
       {"tau = 0", [](auto& p) { p.half_angle = 0.0; }, "mirror.half_angle_deg"},
-      {"tau = 90 deg", [](auto& p) { p.half_angle = M_PI / 2.0; }, "mirror.half_angle_deg"},
+      {"tau = 90 deg", [](auto& p) { p.half_angle = core::kPi / 2.0; }, "mirror.half_angle_deg"},
       {"tau < 0", [](auto& p) { p.half_angle = -0.5; }, "mirror.half_angle_deg"},
       {"tau > 90 deg", [](auto& p) { p.half_angle = 100.0 * kDeg; }, "mirror.half_angle_deg"},
       {"tau NaN", [](auto& p) { p.half_angle = kNaN; }, "mirror.half_angle_deg"},

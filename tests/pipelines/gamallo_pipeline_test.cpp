@@ -11,6 +11,7 @@
 #include "cli_runner.h"
 #include "omnisim/config/camera_file.h"
 #include "omnisim/config/input_error.h"
+#include "omnisim/core/math.h"
 #include "omnisim/localization/gamallo_map.h"
 #include "omnisim/pipelines/gamallo.h"
 #include "omnisim/pipelines/pipelines.h"
@@ -42,7 +43,7 @@ TEST(GamalloStages, FreeSpaceOfTheDomusHall) {
   EXPECT_FALSE(area.Contains({-9.0 + 0.2, 0.0}));  // within the clearance of the west wall
   // 38.8 x 18.8 m less three columns (r 0.6), the round exhibit (r 0.75), the boxes 1.7 x 2.7,
   // 2.2 x 2.2 and, cut by the rectangle, 3.7 x 1.5 m.
-  EXPECT_NEAR(area.Area(0.02), 38.8 * 18.8 - 3 * M_PI * 0.36 - M_PI * 0.5625 - 1.7 * 2.7 - 2.2 * 2.2 - 3.7 * 1.5, 0.3);
+  EXPECT_NEAR(area.Area(0.02), 38.8 * 18.8 - 3 * core::kPi * 0.36 - core::kPi * 0.5625 - 1.7 * 2.7 - 2.2 * 2.2 - 3.7 * 1.5, 0.3);
 }
 
 std::string Guide(const std::string& localization, const std::string& extra = "") {
@@ -133,7 +134,7 @@ GamalloLights LightsSeenFrom(const localization::Pose2& truth) {
   localization::CeilingCameraSetup ceiling;
   ceiling.camera = std::make_shared<const optics::Camera>(config::LoadCameraFile(Source("cameras/gamallo_fisheye.yaml")));
   ceiling.robot_T_sensor.translation() = Eigen::Vector3d(0, 0, 1.8);
-  ceiling.max_zenith = 70.0 * M_PI / 180.0;
+  ceiling.max_zenith = 70.0 * core::kPi / 180.0;
   const std::string world_file = Source("worlds/museum_domus.yaml");
   const localization::BeaconMap map = BeaconMapFromWorld(scene::LoadWorldFile(world_file), world_file);
   GamalloLights lights;

@@ -12,6 +12,7 @@
 
 #include "cli_runner.h"
 #include "omnisim/config/input_error.h"
+#include "omnisim/core/math.h"
 #include "omnisim/pipelines/pipelines.h"
 #include "pipeline_test_util.h"
 #include "omnisim/pipelines/sun2004.h"
@@ -25,7 +26,6 @@ namespace omnisim::pipelines {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kPi = 3.14159265358979323846;
 
 using testing::FullRegistry;
 using testing::Source;
@@ -86,7 +86,7 @@ runner::PerceptionOutput Frame(const localization::Pose2& truth, double stamp) {
 TEST(Sun2004Estimator, ScoresEveryLocalizerAtTheFrameStampAndCarriesTheFixByOdometry) {
   EstimatorHarness h("{type: sun2004, use: frame}");
   // The robot stands at (1, -1, 40 deg); the odometry frame is its start, so odom = identity.
-  const localization::Pose2 truth{1.0, -1.0, 40.0 * kPi / 180.0};
+  const localization::Pose2 truth{1.0, -1.0, 40.0 * core::kPi / 180.0};
   runner::EstimatorInput in;
   in.t = 0.0;
   runner::Estimate e = h.estimator->Update(in);

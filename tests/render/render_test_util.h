@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "omnisim/config/camera_file.h"
+#include "omnisim/core/math.h"
 #include "omnisim/optics/camera.h"
 #include "omnisim/render/renderer.h"
 #include "omnisim/scene/scene.h"
@@ -28,7 +29,7 @@ inline optics::Camera Conical640() {
   optics::ConicalCamera::Params p;
   p.image = {640, 480};
   p.pinhole = {172.0, 172.0, 334.0, 254.0};
-  p.half_angle = 67.5 * M_PI / 180.0;
+  p.half_angle = 67.5 * core::kPi / 180.0;
   p.base_radius = 0.06;
   p.pinhole_distance = 0.0212;
   p.blind_radius = 0.002;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "omnisim/core/math.h"
 #include "render_test_util.h"
 
 namespace omnisim::render {
@@ -60,7 +61,7 @@ void CheckSeamsAndRim(const optics::Camera& camera, const std::vector<Placed>& o
     const Blob rendered = FindBlob(out.ids, s.id);
     const Blob expected = FindBlob(reference, s.id);
     ASSERT_GT(expected.pixels, 30) << name << ": the test object must be seen";
-    const double outline = 2.0 * std::sqrt(M_PI * expected.pixels);
+    const double outline = 2.0 * std::sqrt(core::kPi * expected.pixels);
     const int mismatched = MismatchedPixels(out.ids, reference, s.id);
     std::printf("  %-12s %5d px (ray cast %5d), %3d px differ (outline ~%.0f px), %d region(s)\n",
                 name.c_str(), rendered.pixels, expected.pixels, mismatched, outline,
@@ -86,7 +87,7 @@ void CheckSeamsAndRim(const optics::Camera& camera, const std::vector<Placed>& o
 std::vector<Placed> SeamObjects(const optics::Camera& camera, double distance) {
   const double corner_el = -std::atan(1.0 / std::sqrt(2.0));
   const double rim = RimElevation(camera);
-  const double deg = M_PI / 180.0;
+  const double deg = core::kPi / 180.0;
   const double r = 0.08 * distance;
   // Axis-aligned boxes in the sensor frame: SomePose() rotates them, so the world reference
   // uses boxes that are axis-aligned there; keep boxes symmetric cubes and compare loosely.
@@ -110,7 +111,7 @@ TEST(RenderSeams, ConicalSeamsAndRimHaveNoCracksOrDuplicates) {
   // The cone sees elevations -45 to +7.5 degrees: the side faces' vertical edges (azimuth 45,
   // 135) are its seams; the objects are near (1.2 m), where the per-azimuth viewpoints matter.
   const optics::Camera camera = Conical640();
-  const double deg = M_PI / 180.0, rim = RimElevation(camera), r = 0.1;
+  const double deg = core::kPi / 180.0, rim = RimElevation(camera), r = 0.1;
   CheckSeamsAndRim(camera, {
                                {"edge_45", true, 1.2 * Direction(45 * deg, -20 * deg), Vec3(r, r, r)},
                                {"edge_135", true, 1.2 * Direction(135 * deg, -30 * deg), Vec3(r, r, r)},
@@ -123,7 +124,7 @@ TEST(RenderSeams, ConicalSeamsAndRimHaveNoCracksOrDuplicates) {
 TEST(RenderSeams, FisheyeFaceEdgesAndLensCircleHaveNoCracksOrDuplicates) {
   const optics::Camera camera = CameraFromFile("gamallo_fisheye.yaml");
   // The fisheye looks along +z: its cube seams are at 45 degrees off the axis, its rim at 92.5.
-  const double deg = M_PI / 180.0;
+  const double deg = core::kPi / 180.0;
   const auto along = [](double polar, double azimuth) {
     return Vec3(std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth),
                 std::cos(polar));
@@ -161,7 +162,7 @@ TEST(RenderSeams, BoxesAcrossFaceEdgesHaveNoCracks) {
   for (const CpuShape& s : shapes) {
     const Blob expected = FindBlob(reference, s.id);
     ASSERT_GT(expected.pixels, 100);
-    const double outline = 2.0 * std::sqrt(M_PI * expected.pixels);
+    const double outline = 2.0 * std::sqrt(core::kPi * expected.pixels);
     EXPECT_EQ(ConnectedRegions(out.ids, s.id), 1);
     EXPECT_LE(MismatchedPixels(out.ids, reference, s.id), 0.35 * outline);
   }
@@ -243,7 +244,7 @@ TEST(RenderSeams, HyperbolicPolesAcrossEveryFaceBandHaveNoCracks) {
   const optics::Camera camera = CameraFromFile("default_hyperbolic.yaml");
   Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();  // upright: boxes stay
   world_T_sensor.translation() = Vec3(1.0, -2.0, 0.7);                // axis-aligned
-  const double deg = M_PI / 180.0;
+  const double deg = core::kPi / 180.0;
   scene::Scene scene;
   std::vector<std::pair<std::string, Vec3>> poles;  // name, centre (sensor frame)
   for (const double az : {0.0, 45.0, 100.0, 135.0, 200.0, 290.0}) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "omnisim/core/math.h"
 #include "render_test_util.h"
 
 namespace omnisim::render {
@@ -21,7 +22,7 @@ scene::SceneCamera DownwardCamera(int width, int height, double f, double above)
   p.pinhole = {f, f, 0.5 * (width - 1), 0.5 * (height - 1)};
   Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();
   world_T_sensor.translation() = Vec3(0, 0, above);
-  world_T_sensor.linear() = Eigen::AngleAxisd(M_PI, Vec3::UnitX()).toRotationMatrix();
+  world_T_sensor.linear() = Eigen::AngleAxisd(core::kPi, Vec3::UnitX()).toRotationMatrix();
   return StaticCamera(optics::Camera(optics::PerspectiveCamera(p)), world_T_sensor);
 }
 

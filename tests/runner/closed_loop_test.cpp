@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "omnisim/core/math.h"
 #include "omnisim/runner/run.h"
 #include "runner_test_util.h"
 
@@ -79,7 +80,7 @@ TEST(ClosedLoop, OdometryDriftMatchesTranslationNoise) {
 // integral, RMS sqrt(k_rt D^3 / 3) (docs/physics.md). 32 seeds: about 13 % (1 / sqrt(2 N));
 // tolerance 40 %.
 TEST(ClosedLoop, OdometryDriftMatchesHeadingNoise) {
-  const double k = std::pow(M_PI / 180.0, 2);  // (1 degree)^2 per metre
+  const double k = std::pow(core::kPi / 180.0, 2);  // (1 degree)^2 per metre
   const Drift d = DriveOnOdometry("{translation_variance_per_metre: 0, rotation_variance_per_radian: 0, "
                                   "rotation_variance_per_metre: 0.000304617}",
                                   32);

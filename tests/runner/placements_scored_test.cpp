@@ -8,13 +8,12 @@
 #include <gtest/gtest.h>
 
 #include "omnisim/config/input_error.h"
+#include "omnisim/core/math.h"
 #include "omnisim/runner/run.h"
 #include "runner_test_util.h"
 
 namespace omnisim::runner {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(Placements, TheRobotStandsAtEachPoseInTurnAndOdometryDoesNotSeeTheJumps) {
   const Scenario s = testing::LoadText(R"(
@@ -33,7 +32,7 @@ robots:
   ASSERT_EQ(s.robots[0].placements.size(), 18u);
   // Row-major over the grid, headings innermost.
   EXPECT_DOUBLE_EQ(s.robots[0].placements[0].x, -1.0);
-  EXPECT_DOUBLE_EQ(s.robots[0].placements[1].yaw, 0.5 * kPi);
+  EXPECT_DOUBLE_EQ(s.robots[0].placements[1].yaw, 0.5 * core::kPi);
   EXPECT_DOUBLE_EQ(s.robots[0].placements[2].x, 0.0);
   EXPECT_DOUBLE_EQ(s.robots[0].placements[6].y, 0.0);
 
@@ -47,7 +46,7 @@ robots:
     const sim::Pose2& p = s.robots[0].placements[static_cast<std::size_t>(k)];
     EXPECT_NEAR(row.x, p.x, 1e-6) << "t = " << row.t;
     EXPECT_NEAR(row.y, p.y, 1e-6) << "t = " << row.t;
-    EXPECT_NEAR(std::remainder(row.yaw - p.yaw, 2 * kPi), 0.0, 1e-6) << "t = " << row.t;
+    EXPECT_NEAR(std::remainder(row.yaw - p.yaw, 2 * core::kPi), 0.0, 1e-6) << "t = " << row.t;
     ++checked;
   }
   EXPECT_EQ(checked, 18);
@@ -147,7 +146,7 @@ class ProbeEstimator : public Estimator {
       const sim::Pose2 truth = log_->At(robot_, p.stamp);
       e.scored.push_back({"probe.exact", p.stamp, truth, std::nullopt});
       e.scored.push_back({"probe.offset", p.stamp,
-                          sim::Pose2{truth.x + 0.3, truth.y + 0.4, truth.yaw + 2.0 * kPi / 180.0},
+                          sim::Pose2{truth.x + 0.3, truth.y + 0.4, truth.yaw + 2.0 * core::kPi / 180.0},
                           std::nullopt});
       e.scored.push_back({"probe.ball", p.stamp, std::nullopt, Eigen::Vector2d(0.5, 1.0)});
     }

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "omnisim/core/math.h"
 #include "omnisim/runner/scenario.h"
 #include "omnisim/runner/world_physics.h"
 #include "omnisim/scene/world_file.h"
@@ -73,7 +74,7 @@ robots:
   EXPECT_EQ(r.localization.type, "odometry");
   EXPECT_DOUBLE_EQ(r.control_rate_hz, 100.0);
   EXPECT_DOUBLE_EQ(r.processing_time, 0.0);
-  EXPECT_NEAR(r.spec.initial_world_T_robot.yaw, M_PI / 2, 1e-12);
+  EXPECT_NEAR(r.spec.initial_world_T_robot.yaw, core::kPi / 2, 1e-12);
   EXPECT_DOUBLE_EQ(r.spec.initial_world_T_robot.x, 1.0);
   // The world's ball, on the centre spot.
   EXPECT_TRUE(s.ball.present);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "omnisim/config/input_error.h"
+#include "omnisim/core/math.h"
 #include "omnisim/scene/world_file.h"
 #include "gamallo_table_one.h"
 #include "scene_test_util.h"
@@ -143,7 +144,7 @@ TEST(MslWorld, LinesAreFiftyMillimetresWideAtTheRulesPositions) {
   EXPECT_FALSE(OnFieldLine(world, 0.026, 0.5));
   // Centre circle: radius 1 m to the middle of the line.
   for (int k = 0; k < 36; ++k) {
-    const double a = k * 10.0 * M_PI / 180.0;
+    const double a = k * 10.0 * core::kPi / 180.0;
     EXPECT_TRUE(OnFieldLine(world, 1.0 * std::cos(a), 1.0 * std::sin(a))) << k;
     EXPECT_TRUE(OnFieldLine(world, 1.024 * std::cos(a), 1.024 * std::sin(a))) << k;
     if (k != 9 && k != 27) {  // away from the halfway line

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "omnisim/core/math.h"
 #include "omnisim/sim/simulation.h"
 #include "test_worlds.h"
 
@@ -27,7 +28,7 @@ struct FlightSummary {
 // c = 1/2 rho Cd pi r^2 written out here from the numbers, not from the simulation's code.
 FlightSummary Rk4Flight(const Vec3& p0, const Vec3& v0, double rho, double cd, double radius,
                         double mass, const Vec3& gravity) {
-  const double c_over_m = 0.5 * rho * cd * M_PI * radius * radius / mass;
+  const double c_over_m = 0.5 * rho * cd * core::kPi * radius * radius / mass;
   auto accel = [&](const Vec3& v) -> Vec3 { return gravity - c_over_m * v.norm() * v; };
   const double h = 1e-4;
   Vec3 p = p0;
@@ -85,7 +86,7 @@ TEST(BallFlight, ChipKickMatchesRk4WithDrag) {
   chip.time = 0.0;
   chip.speed = 9.0;                  // m/s, a strong MSL chip
   chip.azimuth = 0.5;                // rad
-  chip.elevation = 40.0 * M_PI / 180.0;
+  chip.elevation = 40.0 * core::kPi / 180.0;
   ASSERT_TRUE(sim.ScheduleKick(chip));
   const FlightSummary simulated = SimulatedFlight(sim, launch.z());
 
@@ -221,7 +222,7 @@ TEST(BallRolling, FlatKickSlidesRollsAndStops) {
     if (sim.state().ball.world_v_ball.norm() < 0.005) stopped_at = sim.state().time;
   }
   ASSERT_GT(stopped_at, 0.0) << "the ball never stopped";
-  const double c_over_m = 0.5 * 1.2 * 0.25 * M_PI * r * r / model.ball.mass;
+  const double c_over_m = 0.5 * 1.2 * 0.25 * core::kPi * r * r / model.ball.mass;
   const double reference =
       FlatKickReferenceDistance(4.0, kCarpetBallFriction, kCarpetBallRollingResistance,
                                 model.ball.inertia_factor, r, c_over_m);
@@ -256,7 +257,7 @@ TEST(BallSpin, BackspinCarriesAChipFurther) {
   Simulation backspin(model, 1);
   Kick chip;
   chip.speed = 8.0;
-  chip.elevation = 30.0 * M_PI / 180.0;
+  chip.elevation = 30.0 * core::kPi / 180.0;
   ASSERT_TRUE(plain.ScheduleKick(chip));
   chip.kick_omega_ball = Vec3(0, -40.0, 0);  // backspin: omega x v points up (Magnus lift)
   ASSERT_TRUE(backspin.ScheduleKick(chip));
@@ -270,7 +271,7 @@ TEST(BallSpin, BackspinCarriesAChipFurther) {
 
 TEST(BallKick, FromRobotLeavesTheKickerAlongItsHeading) {
   SimModel model = ModelOn(FloorOnly());
-  model.robots.push_back(MslRobotSpec("striker", Pose2{1.0, 2.0, M_PI / 2}));
+  model.robots.push_back(MslRobotSpec("striker", Pose2{1.0, 2.0, core::kPi / 2}));
   Simulation sim(model, 1);
   Kick kick;
   kick.robot = "striker";

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "omnisim/core/math.h"
 #include "omnisim/sim/simulation.h"
 #include "test_worlds.h"
 
@@ -84,18 +85,18 @@ TEST(Pose2, ComposeInverseAndWrap) {
   const Vec2 direct = (a_T_b * b_T_c) * p_c;
   const Vec2 stepwise = a_T_b * (b_T_c * p_c);
   EXPECT_NEAR((direct - stepwise).norm(), 0.0, 1e-12);
-  EXPECT_NEAR((a_T_b * b_T_c).yaw, 4.0 - 2.0 * M_PI, 1e-12);  // wrapped into (-pi, pi]
-  EXPECT_DOUBLE_EQ(WrapAngle(-M_PI), M_PI);
+  EXPECT_NEAR((a_T_b * b_T_c).yaw, 4.0 - 2.0 * core::kPi, 1e-12);  // wrapped into (-pi, pi]
+  EXPECT_DOUBLE_EQ(WrapAngle(-core::kPi), core::kPi);
   const Eigen::Vector3d p3 = a_T_b.ToIsometry3() * Eigen::Vector3d(p_c.x(), p_c.y(), 0.0);
   EXPECT_NEAR((p3.head<2>() - a_T_b * p_c).norm(), 0.0, 1e-12);
 }
 
 TEST(Pose2, ExponentialOfATurnIsAnArc) {
   // Quarter circle of radius 1: forward pi/2 m while turning pi/2 rad.
-  const Pose2 end = ExpSE2(Twist2{M_PI / 2, 0.0, M_PI / 2});
+  const Pose2 end = ExpSE2(Twist2{core::kPi / 2, 0.0, core::kPi / 2});
   EXPECT_NEAR(end.x, 1.0, 1e-12);
   EXPECT_NEAR(end.y, 1.0, 1e-12);
-  EXPECT_NEAR(end.yaw, M_PI / 2, 1e-12);
+  EXPECT_NEAR(end.yaw, core::kPi / 2, 1e-12);
 }
 
 TEST(Wheels, OmniWheelsTurnAlikeForAPureRotation) {

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "omnisim/core/math.h"
 #include "omnisim/sim/odometry.h"
 #include "omnisim/sim/simulation.h"
 #include "test_worlds.h"
@@ -87,7 +88,7 @@ TEST(Odometry, TranslationDriftGrowsAsTheSquareRootOfDistance) {
 
 TEST(Odometry, HeadingDriftMakesTheLateralErrorGrowAsDistanceToTheThreeHalves) {
   OdometryConfig config;
-  const double sigma2 = std::pow(M_PI / 180.0, 2);  // (1 deg)^2 per metre
+  const double sigma2 = std::pow(core::kPi / 180.0, 2);  // (1 deg)^2 per metre
   config.noise.rotation_variance_per_metre = sigma2;
   const int seeds = 200;
   double previous = 0.0;
@@ -125,7 +126,7 @@ TEST(Odometry, QuantisedEncodersGiveABoundedError) {
   // Each reading is at most one tick short. The wheels' readings then never disagree by more
   // than a tick each, so the heading is wrong by at most r * 3 ticks / (3 R) (R = 0.20 m wheel
   // base), and the position by that angle times the distance plus a tick of travel.
-  const double tick = 2.0 * M_PI / 512;
+  const double tick = 2.0 * core::kPi / 512;
   const double heading_bound = 0.05 * 3 * tick / (3 * 0.20);
   std::printf("512-tick encoders over %.0f m: position error %.4f m (bound %.4f), heading "
               "%.5f rad (bound %.5f)\n", distance, errors[0].head<2>().norm(),

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "omnisim/core/math.h"
 #include "omnisim/sim/simulation.h"
 #include "test_worlds.h"
 
@@ -103,14 +104,14 @@ TEST(RobotDrive, AccelerationLimitHoldsWithoutTurning) {
 
 TEST(RobotDrive, CommandIsInTheRobotFrame) {
   SimModel model = RobotModel(FloorOnly());
-  model.robots.push_back(MslRobotSpec("r", Pose2{0, 0, M_PI / 2}));  // facing +y
+  model.robots.push_back(MslRobotSpec("r", Pose2{0, 0, core::kPi / 2}));  // facing +y
   Simulation sim(model, 1);
   sim.SetCommand(0, Twist2{0.0, 1.0, 0.0});  // to the robot's left = world -x
   sim.Advance(2.0);
   const Pose2& p = sim.state().robots[0].world_T_robot;
   EXPECT_LT(p.x, -1.5);
   EXPECT_NEAR(p.y, 0.0, 1e-9);
-  EXPECT_NEAR(p.yaw, M_PI / 2, 1e-9);
+  EXPECT_NEAR(p.yaw, core::kPi / 2, 1e-9);
 }
 
 TEST(RobotCollision, StopsAtTheWall) {
@@ -171,7 +172,7 @@ TEST(RobotCollision, StrongerRobotPushesAWeakerOne) {
 TEST(RobotCollision, EqualRobotsPushingHeadOnStall) {
   SimModel model = RobotModel(FloorOnly());
   model.robots = {MslRobotSpec("a", Pose2{-0.5, 0.0, 0.0}),
-                  MslRobotSpec("b", Pose2{0.5, 0.0, M_PI})};
+                  MslRobotSpec("b", Pose2{0.5, 0.0, core::kPi})};
   Simulation sim(model, 1);
   sim.SetCommand(0, Twist2{1.0, 0.0, 0.0});
   sim.SetCommand(1, Twist2{1.0, 0.0, 0.0});

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "omnisim/core/math.h"
 #include "omnisim/vision/ball_tracker.h"
 
 namespace omnisim::vision {
@@ -100,10 +101,10 @@ TEST(BallTrackerOptions, RejectsOptionsOutOfRange) {
 
 TEST(BallInWorld, RotatesAndTranslates) {
   localization::BallObservation ball;
-  ball.bearing = M_PI / 2;
+  ball.bearing = core::kPi / 2;
   ball.range = 2.0;
   ball.range_sigma = 0.1;
-  const WorldBall w = BallInWorld(ball, localization::Pose2{1.0, 1.0, M_PI / 2}, 0.0);
+  const WorldBall w = BallInWorld(ball, localization::Pose2{1.0, 1.0, core::kPi / 2}, 0.0);
   EXPECT_NEAR(w.position.x(), -1.0, 1e-12);
   EXPECT_NEAR(w.position.y(), 1.0, 1e-12);
   EXPECT_NEAR(w.sigma, 0.1, 1e-12);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "omnisim/core/math.h"
 #include "omnisim/vision/blobs.h"
 
 namespace omnisim::vision {
@@ -34,7 +35,7 @@ TEST(ExtractPanoramaBlobs, AGoalSplitAtTheSeamIsOneBlob) {
   EXPECT_DOUBLE_EQ(b.centroid_x, 355.0);
   EXPECT_DOUBLE_EQ(b.k(), 1.0);
   // Centre azimuth 355 columns = +175 degrees.
-  EXPECT_NEAR(PaperProjection().ColumnAzimuth(b.centroid_x) * 180.0 / M_PI, 175.0, 1e-9);
+  EXPECT_NEAR(PaperProjection().ColumnAzimuth(b.centroid_x) * 180.0 / core::kPi, 175.0, 1e-9);
   // Without mending: two blobs, the larger one first.
   BlobOptions no_merge;
   no_merge.merge_seam = false;
@@ -60,8 +61,8 @@ TEST(ExtractPanoramaBlobs, TheBallSplitAtTheSeamKeepsItsCentre) {
     ASSERT_EQ(blobs.size(), 1u) << centre;
     const double azimuth = projection.ColumnAzimuth(blobs[0].centroid_x);
     const double expected = projection.ColumnAzimuth(centre);
-    EXPECT_NEAR(std::remainder(azimuth - expected, 2 * M_PI) * 180.0 / M_PI, 0.0, 0.5) << centre;
-    EXPECT_NEAR(blobs[0].k(), M_PI / 4.0, 0.1);
+    EXPECT_NEAR(std::remainder(azimuth - expected, 2 * core::kPi) * 180.0 / core::kPi, 0.0, 0.5) << centre;
+    EXPECT_NEAR(blobs[0].k(), core::kPi / 4.0, 0.1);
   }
 }
 
@@ -115,7 +116,7 @@ TEST(BlobShape, KIsRotationInvariantInThePanoramaOnly) {
     for (int v = 0; v < 240; ++v) {
       for (int u = 0; u < 320; ++u) {
         const double r = std::hypot(u - circle.cx, v - circle.cy);
-        const double a = std::atan2(v - circle.cy, u - circle.cx) * 180.0 / M_PI;
+        const double a = std::atan2(v - circle.cy, u - circle.cx) * 180.0 / core::kPi;
         const double d = std::remainder(a - heading, 360.0);
         // A 30-degree goal, 40 px tall.
         if (r >= 50.0 && r <= 90.0 && std::abs(d) <= 15.0) image.at<std::uint8_t>(v, u) = kYellow;
@@ -132,8 +133,8 @@ TEST(BlobShape, KIsRotationInvariantInThePanoramaOnly) {
     k_orig_min = std::min(k_orig_min, orig[0].box.k());
     k_orig_max = std::max(k_orig_max, orig[0].box.k());
     // The circular image's polar description agrees with the panorama's columns.
-    EXPECT_NEAR(std::remainder(orig[0].azimuth_centroid * 180.0 / M_PI - heading, 360.0), 0.0, 0.5);
-    EXPECT_NEAR(std::remainder(projection.ColumnAzimuth(pano[0].centroid_x) * 180.0 / M_PI - heading, 360.0),
+    EXPECT_NEAR(std::remainder(orig[0].azimuth_centroid * 180.0 / core::kPi - heading, 360.0), 0.0, 0.5);
+    EXPECT_NEAR(std::remainder(projection.ColumnAzimuth(pano[0].centroid_x) * 180.0 / core::kPi - heading, 360.0),
                 0.0, 0.5);
   }
   std::printf("K over a full turn: panorama %.3f..%.3f, original image %.3f..%.3f\n", k_cp_min,

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "omnisim/core/math.h"
 #include "omnisim/vision/calibration.h"
 #include "vision_fixtures.h"
 
@@ -28,7 +29,7 @@ cv::Mat RimImage(double cx, double cy, double radius, double inner, bool robots)
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int i = 0; i < 60; ++i) {
-    const double r = (0.2 + 0.7 * std::abs(u(rng))) * radius, a = M_PI * u(rng);
+    const double r = (0.2 + 0.7 * std::abs(u(rng))) * radius, a = core::kPi * u(rng);
     cv::circle(big, at(cx + r * std::cos(a), cy + r * std::sin(a)), 6 * k,
                cv::Scalar(40 + 100 * std::abs(u(rng)), 200 * std::abs(u(rng)), 220), cv::FILLED);
   }

@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "omnisim/config/camera_file.h"
+#include "omnisim/core/math.h"
 #include "omnisim/vision/ceiling_lights.h"
 
 namespace omnisim::vision {
@@ -39,7 +40,7 @@ TEST(CeilingLights, SubPixelCentroidsAndTheHorizonRule) {
   const CeilingLightDetector detector(camera, options);
   ASSERT_TRUE(detector.horizon_radius_px().has_value());
   EXPECT_NEAR(*detector.horizon_radius_px(), camera->Project(Eigen::Vector3d(
-                  std::sin(70 * M_PI / 180), 0, std::cos(70 * M_PI / 180)))->x() - 319.5, 1e-9);
+                  std::sin(70 * core::kPi / 180), 0, std::cos(70 * core::kPi / 180)))->x() - 319.5, 1e-9);
 
   cv::Mat grey(480, 640, CV_8UC1, cv::Scalar(10));
   std::mt19937 rng(4);
@@ -52,7 +53,7 @@ TEST(CeilingLights, SubPixelCentroidsAndTheHorizonRule) {
   // Lights at zeniths 5..65 degrees, all azimuths, at sub-pixel positions.
   std::vector<Eigen::Vector2d> truth;
   for (int k = 0; k < 7; ++k) {
-    const double zenith = (5.0 + 10.0 * k) * M_PI / 180.0, azimuth = 0.9 * k + 0.3;
+    const double zenith = (5.0 + 10.0 * k) * core::kPi / 180.0, azimuth = 0.9 * k + 0.3;
     const auto px = camera->Project(Eigen::Vector3d(std::sin(zenith) * std::cos(azimuth),
                                                     std::sin(zenith) * std::sin(azimuth),
                                                     std::cos(zenith)));
@@ -61,7 +62,7 @@ TEST(CeilingLights, SubPixelCentroidsAndTheHorizonRule) {
     DrawSpot(&grey, *px, 1.2 + 0.2 * k, 400.0 - 20 * k);  // saturated cores, like the renders
   }
   // Near the horizon (80 degrees): a real light the rule must set apart.
-  const double z80 = 80.0 * M_PI / 180.0;
+  const double z80 = 80.0 * core::kPi / 180.0;
   const Eigen::Vector2d low = *camera->Project(Eigen::Vector3d(0, std::sin(z80), std::cos(z80)));
   DrawSpot(&grey, low, 1.5, 300.0);
   // A one-pixel speck.
@@ -72,7 +73,7 @@ TEST(CeilingLights, SubPixelCentroidsAndTheHorizonRule) {
   EXPECT_EQ(found.too_small, 1);
   ASSERT_EQ(found.near_horizon.size(), 1u);
   EXPECT_LT((found.near_horizon[0].pixel - low).norm(), 0.1);
-  EXPECT_GT(found.near_horizon[0].zenith, options.max_zenith_deg * M_PI / 180.0);
+  EXPECT_GT(found.near_horizon[0].zenith, options.max_zenith_deg * core::kPi / 180.0);
   for (const Eigen::Vector2d& t : truth) {
     double best = 1e9;
     const CeilingLight* match = nullptr;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "omnisim/core/math.h"
 #include "omnisim/vision/panorama.h"
 #include "vision_fixtures.h"
 
@@ -14,8 +15,6 @@ namespace omnisim::vision {
 namespace {
 
 using testing::SunCamera;
-
-constexpr double kDeg = M_PI / 180.0;
 
 // An image whose every pixel holds what the camera model says about its ray: cos and sin of
 // its azimuth, its elevation (rad) and its radius from the principal point (px).
@@ -75,13 +74,13 @@ TEST(CylindricalProjection, ColumnsAreAzimuthsAndRowsAreRadii) {
       const cv::Vec4f p = panorama.at<cv::Vec4f>(i, j);
       const double azimuth = std::atan2(p[1], p[0]);
       worst_azimuth = std::max(worst_azimuth, std::abs(std::remainder(
-                                                  azimuth - projection.ColumnAzimuth(j + 0.5), 2 * M_PI)));
+                                                  azimuth - projection.ColumnAzimuth(j + 0.5), 2 * core::kPi)));
       worst_radius = std::max(worst_radius, std::abs(p[3] - projection.RowRadius(i + 0.5)));
     }
   }
   std::printf("paper table: worst azimuth error %.4f deg, radius error %.4f px\n",
-              worst_azimuth / kDeg, worst_radius);
-  EXPECT_LT(worst_azimuth, 0.5 * kDeg);
+              worst_azimuth / core::kDegToRad, worst_radius);
+  EXPECT_LT(worst_azimuth, 0.5 * core::kDegToRad);
   EXPECT_LT(worst_radius, 0.5);
   // Row i's centre is at radius outer - (i + 0.5) (outer - inner) / H: 1 px per row here.
   EXPECT_NEAR(projection.RowRadius(0.5), ring.outer_radius - 0.5 * (ring.outer_radius - ring.inner_radius) / 104, 1e-12);
@@ -101,14 +100,14 @@ TEST(CylindricalProjection, FromTheCameraRowsAreElevations) {
     for (int j = 0; j < panorama.cols; ++j) {
       const cv::Vec4f p = panorama.at<cv::Vec4f>(i, j);
       worst_azimuth = std::max(worst_azimuth, std::abs(std::remainder(
-          std::atan2(p[1], p[0]) - projection.ColumnAzimuth(j + 0.5), 2 * M_PI)));
+          std::atan2(p[1], p[0]) - projection.ColumnAzimuth(j + 0.5), 2 * core::kPi)));
       worst_elevation = std::max(worst_elevation, std::abs(p[2] - *projection.RowElevation(i + 0.5)));
     }
   }
   // The elevations: -39.8 degrees at the blind tip (-39.7 at 8 px, docs/seed_cameras.md),
   // +7.5 at the rim.
-  EXPECT_NEAR(*projection.RowElevation(104.0) / kDeg, -39.8, 0.1);
-  EXPECT_NEAR(*projection.RowElevation(0.0) / kDeg, 7.5, 0.1);
+  EXPECT_NEAR(*projection.RowElevation(104.0) / core::kDegToRad, -39.8, 0.1);
+  EXPECT_NEAR(*projection.RowElevation(0.0) / core::kDegToRad, 7.5, 0.1);
   // How far the paper's rows (linear in radius) are from the model's (linear in elevation).
   const auto paper = CylindricalProjection::FromCircle(ring, {320, 240}, {360, 104});
   double worst_row_radius = 0.0;
@@ -118,11 +117,11 @@ TEST(CylindricalProjection, FromTheCameraRowsAreElevations) {
   }
   std::printf("model table: worst azimuth error %.4f deg, elevation error %.4f deg; "
               "rows differ from the paper's by up to %.2f px\n",
-              worst_azimuth / kDeg, worst_elevation / kDeg, worst_row_radius);
-  EXPECT_LT(worst_azimuth, 0.5 * kDeg);
+              worst_azimuth / core::kDegToRad, worst_elevation / core::kDegToRad, worst_row_radius);
+  EXPECT_LT(worst_azimuth, 0.5 * core::kDegToRad);
   // Half a row is 0.23 degrees; the rest is bilinear sampling of a non-linear image and
   // cv::remap's 1/32 px fixed point near the centre.
-  EXPECT_LT(worst_elevation, 0.3 * kDeg);
+  EXPECT_LT(worst_elevation, 0.3 * core::kDegToRad);
   EXPECT_GT(worst_row_radius, 1.0);  // the two tables do differ
 }
 
@@ -131,7 +130,7 @@ TEST(CylindricalProjection, ProjectedPointsLandInTheirColumnAndRow) {
   const ImageCircle ring = CylindricalProjection::RingOf(SunCamera());
   const auto projection = CylindricalProjection::FromCircle(ring, {320, 240}, {360, 104});
   for (double azimuth_deg = -179.0; azimuth_deg < 180.0; azimuth_deg += 7.3) {
-    const double a = azimuth_deg * kDeg;
+    const double a = azimuth_deg * core::kDegToRad;
     const auto px = SunCamera().Project(optics::Vec3(3.0 * std::cos(a), 3.0 * std::sin(a), -0.6));
     ASSERT_TRUE(px);
     const double radius = std::hypot(px->x() - ring.cx, px->y() - ring.cy);
@@ -149,9 +148,9 @@ TEST(CylindricalProjection, ProjectedPointsLandInTheirColumnAndRow) {
 TEST(CylindricalProjection, Orientation) {
   const auto projection = CylindricalProjection::FromCircle({167, 127, 8, 112}, {320, 240});
   EXPECT_DOUBLE_EQ(projection.AzimuthColumn(0.0), 180.0);
-  EXPECT_DOUBLE_EQ(projection.AzimuthColumn(M_PI / 2), 270.0);
-  EXPECT_DOUBLE_EQ(projection.AzimuthColumn(-M_PI / 2), 90.0);
-  EXPECT_DOUBLE_EQ(projection.ColumnAzimuth(0.0), -M_PI);
+  EXPECT_DOUBLE_EQ(projection.AzimuthColumn(core::kPi / 2), 270.0);
+  EXPECT_DOUBLE_EQ(projection.AzimuthColumn(-core::kPi / 2), 90.0);
+  EXPECT_DOUBLE_EQ(projection.ColumnAzimuth(0.0), -core::kPi);
   cv::Mat image(240, 320, CV_8UC1, cv::Scalar(0)), panorama;
   cv::circle(image, {167, 127 + 60}, 3, 255, cv::FILLED);  // below the centre: sensor +y
   projection.Apply(image, &panorama);

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "omnisim/core/math.h"
 #include "omnisim/localization/frame_localizer.h"
 #include "vision_fixtures.h"
 
@@ -19,8 +20,6 @@ using localization::WrapAngle;
 using testing::BearingFrom;
 using testing::MslField;
 using testing::SunPerception;
-
-constexpr double kDeg = M_PI / 180.0;
 
 struct Truth {
   Pose2 pose;
@@ -57,7 +56,7 @@ TEST(Sun2004Perception, GoalEdgesPostsAndBallMatchTheTruth) {
     }
     // Every post seen is one of the map's on its side, at the right bearing.
     for (const auto& p : obs.posts) {
-      double best = M_PI;
+      double best = core::kPi;
       for (const auto* post : MslField().PostsOnSide(p.side)) {
         best = std::min(best, std::abs(WrapAngle(p.bearing - BearingFrom(t.pose, post->position))));
       }
@@ -70,12 +69,12 @@ TEST(Sun2004Perception, GoalEdgesPostsAndBallMatchTheTruth) {
     worst_ball_range = std::max(worst_ball_range, std::abs(obs.ball->range - range) / range);
   }
   std::printf("worst errors: goal edge %.2f deg, goal range %.1f %%, post %.2f deg, ball %.2f deg "
-              "and %.1f %%\n", worst_edge / kDeg, 100 * worst_goal_range, worst_post / kDeg,
-              worst_ball_bearing / kDeg, 100 * worst_ball_range);
-  EXPECT_LT(worst_edge, 1.0 * kDeg);
+              "and %.1f %%\n", worst_edge / core::kDegToRad, 100 * worst_goal_range, worst_post / core::kDegToRad,
+              worst_ball_bearing / core::kDegToRad, 100 * worst_ball_range);
+  EXPECT_LT(worst_edge, 1.0 * core::kDegToRad);
   EXPECT_LT(worst_goal_range, 0.06);  // observed 3.8 %: half a pixel is 4 % at 9 m
-  EXPECT_LT(worst_post, 1.0 * kDeg);
-  EXPECT_LT(worst_ball_bearing, 1.0 * kDeg);
+  EXPECT_LT(worst_post, 1.0 * core::kDegToRad);
+  EXPECT_LT(worst_ball_bearing, 1.0 * core::kDegToRad);
   EXPECT_LT(worst_ball_range, 0.05);
 }
 
@@ -90,8 +89,8 @@ TEST(Sun2004Perception, AGoalBehindTheRobotIsMendedAtTheSeam) {
   for (const Blob& b : debug.goal_blobs) split |= b.split_at_seam;
   EXPECT_TRUE(split);
   const auto& goal = *MslField().Goal(GoalColour::kBlue);
-  EXPECT_NEAR(WrapAngle(blue->bearing_ccw - BearingFrom(pose, goal.LeftPost())), 0.0, 1.0 * kDeg);
-  EXPECT_NEAR(WrapAngle(blue->bearing_cw - BearingFrom(pose, goal.RightPost())), 0.0, 1.0 * kDeg);
+  EXPECT_NEAR(WrapAngle(blue->bearing_ccw - BearingFrom(pose, goal.LeftPost())), 0.0, 1.0 * core::kDegToRad);
+  EXPECT_NEAR(WrapAngle(blue->bearing_cw - BearingFrom(pose, goal.RightPost())), 0.0, 1.0 * core::kDegToRad);
 }
 
 // And the ball straight behind it too (paper Fig. 7c).
@@ -101,7 +100,7 @@ TEST(Sun2004Perception, TheBallBehindTheRobotIsMendedAtTheSeam) {
   const auto obs = SunPerception().Process(testing::Frame(pose, ball).bgr, 0.0);
   ASSERT_TRUE(obs.ball);
   EXPECT_TRUE(obs.ball->split_at_seam);
-  EXPECT_NEAR(std::abs(obs.ball->bearing), M_PI, 1.0 * kDeg);
+  EXPECT_NEAR(std::abs(obs.ball->bearing), core::kPi, 1.0 * core::kDegToRad);
   EXPECT_NEAR(obs.ball->range, 1.2, 0.06);
 }
 
@@ -120,11 +119,11 @@ TEST(Sun2004Perception, AnOccludedGoalEdgeIsMarked) {
   // The edge seen there is the robot's, degrees away from the post.
   EXPECT_GT(std::abs(WrapAngle(yellow->bearing_cw -
                                BearingFrom(pose, MslField().Goal(GoalColour::kYellow)->RightPost()))),
-            2.0 * kDeg);
+            2.0 * core::kDegToRad);
   EXPECT_FALSE(yellow->ccw_edge_occluded);
   EXPECT_NEAR(WrapAngle(yellow->bearing_ccw -
                         BearingFrom(pose, MslField().Goal(GoalColour::kYellow)->LeftPost())),
-              0.0, 1.0 * kDeg);
+              0.0, 1.0 * core::kDegToRad);
   EXPECT_FALSE(obs.obstacles.empty());
 }
 
@@ -137,7 +136,7 @@ TEST(Sun2004Perception, AGoalBottomHiddenByARobotIsRangedBesideIt) {
   const auto* yellow = obs.Goal(GoalColour::kYellow);
   ASSERT_NE(yellow, nullptr);
   ASSERT_TRUE(yellow->range_centre);
-  EXPECT_GT(std::abs(yellow->range_bearing), 3.0 * kDeg);  // beside the robot (+-3.2 degrees)
+  EXPECT_GT(std::abs(yellow->range_bearing), 3.0 * core::kDegToRad);  // beside the robot (+-3.2 degrees)
   const double truth = *localization::RayIntoGoal(*MslField().Goal(GoalColour::kYellow),
                                                   pose.translation(), yellow->range_bearing);
   EXPECT_NEAR(*yellow->range_centre, truth, 0.06 * truth);
@@ -154,7 +153,7 @@ TEST(Sun2004Perception, APostWithItsBottomHiddenHasNoSide) {
   const double expected = BearingFrom(pose, post.position);
   const localization::PostObservation* seen = nullptr;
   for (const auto& p : obs.posts) {
-    if (std::abs(WrapAngle(p.bearing - expected)) < 2.0 * kDeg) seen = &p;
+    if (std::abs(WrapAngle(p.bearing - expected)) < 2.0 * core::kDegToRad) seen = &p;
   }
   ASSERT_NE(seen, nullptr);
   EXPECT_FALSE(seen->side_known);
@@ -189,9 +188,9 @@ TEST(Sun2004Perception, FramesLocalizeTheRobot) {
     ++n;
   }
   std::printf("synthetic frames, mean position error: paper Case I %.3f m, refined %.3f m "
-              "(heading %.2f deg)\n", paper_sum / n, refined_sum / n, refined_heading / n / kDeg);
+              "(heading %.2f deg)\n", paper_sum / n, refined_sum / n, refined_heading / n / core::kDegToRad);
   EXPECT_LT(refined_sum / n, 0.10);
-  EXPECT_LT(refined_heading / n, 1.0 * kDeg);
+  EXPECT_LT(refined_heading / n, 1.0 * core::kDegToRad);
   EXPECT_LT(paper_sum / n, 0.3);  // observed 0.19 m: the ranges' errors
 }
 
@@ -255,7 +254,7 @@ namespace {
 // edges, which stay right; the refined pose stays good.
 TEST(Sun2004Perception, TheSceneWithRobotsInFrontOfTheGoals) {
   auto robot = [](const char* name, double x, double y, double yaw_deg, bool magenta) {
-    SyntheticRobot r{name, {x, y, yaw_deg * kDeg}};
+    SyntheticRobot r{name, {x, y, yaw_deg * core::kDegToRad}};
     if (magenta) r.marker_rgb = {0.85f, 0.05f, 0.65f};
     return r;
   };
@@ -274,14 +273,14 @@ TEST(Sun2004Perception, TheSceneWithRobotsInFrontOfTheGoals) {
     ASSERT_TRUE(g.range_centre);
     const double truth = *localization::RayIntoGoal(goal, pose.translation(), pose.yaw + g.range_bearing);
     std::printf("  %s goal: range %.2f m at %.1f deg (centroid %.1f deg), truth %.2f m\n",
-                localization::GoalColourName(g.colour), *g.range_centre, g.range_bearing / kDeg,
-                g.bearing_centroid / kDeg, truth);
+                localization::GoalColourName(g.colour), *g.range_centre, g.range_bearing / core::kDegToRad,
+                g.bearing_centroid / core::kDegToRad, truth);
     EXPECT_NEAR(*g.range_centre, truth, 0.06 * truth);
     if (!g.ccw_edge_occluded) {
-      EXPECT_NEAR(WrapAngle(g.bearing_ccw - BearingFrom(pose, goal.LeftPost())), 0.0, 1.0 * kDeg);
+      EXPECT_NEAR(WrapAngle(g.bearing_ccw - BearingFrom(pose, goal.LeftPost())), 0.0, 1.0 * core::kDegToRad);
     }
     if (!g.cw_edge_occluded) {
-      EXPECT_NEAR(WrapAngle(g.bearing_cw - BearingFrom(pose, goal.RightPost())), 0.0, 1.0 * kDeg);
+      EXPECT_NEAR(WrapAngle(g.bearing_cw - BearingFrom(pose, goal.RightPost())), 0.0, 1.0 * core::kDegToRad);
     }
   }
   EXPECT_GE(obs.obstacles.size(), 4u);
@@ -293,9 +292,9 @@ TEST(Sun2004Perception, TheSceneWithRobotsInFrontOfTheGoals) {
   std::printf("scene with robots: %d goal edges occluded, %zu obstacles, refined error %.3f m, "
               "%.2f deg\n", occluded, obs.obstacles.size(),
               localization::PositionDistance(estimate->world_T_robot, pose),
-              localization::HeadingDistance(estimate->world_T_robot, pose) / kDeg);
+              localization::HeadingDistance(estimate->world_T_robot, pose) / core::kDegToRad);
   EXPECT_LT(localization::PositionDistance(estimate->world_T_robot, pose), 0.15);
-  EXPECT_LT(localization::HeadingDistance(estimate->world_T_robot, pose), 1.0 * kDeg);
+  EXPECT_LT(localization::HeadingDistance(estimate->world_T_robot, pose), 1.0 * core::kDegToRad);
 }
 
 }  // namespace

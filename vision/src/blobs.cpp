@@ -6,6 +6,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "omnisim/core/math.h"
+
 namespace omnisim::vision {
 namespace {
 
@@ -18,8 +20,8 @@ int Find(std::vector<int>& parent, int a) {
 }
 
 double WrapPi(double a) {
-  a = std::remainder(a, 2.0 * M_PI);
-  return a <= -M_PI ? a + 2.0 * M_PI : a;
+  a = std::remainder(a, 2.0 * core::kPi);
+  return a <= -core::kPi ? a + 2.0 * core::kPi : a;
 }
 
 }  // namespace
@@ -249,7 +251,7 @@ std::vector<CircularBlob> ExtractCircularBlobs(const cv::Mat& labels, ColourClas
     b.azimuth_ccw = WrapPi(b.azimuth_centroid + hi);
     b.radius_min = rmin;
     b.radius_max = rmax;
-    b.e = EigenArea(rmin - circle.inner_radius, lo * 180.0 / M_PI, hi * 180.0 / M_PI);
+    b.e = EigenArea(rmin - circle.inner_radius, lo * 180.0 / core::kPi, hi * 180.0 / core::kPi);
     out.push_back(b);
   }
   std::sort(out.begin(), out.end(),

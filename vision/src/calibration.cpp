@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "omnisim/core/math.h"
 #include "omnisim/core/random.h"
 
 namespace omnisim::vision {
@@ -127,7 +128,7 @@ std::optional<CircleEstimate> EstimateImageCircle(const cv::Mat& bgr,
   }
   const cv::Moments m = cv::moments(bright, true);
   if (m.m00 < 100.0 || m.m00 > 0.98 * static_cast<double>(grey.total())) return std::nullopt;  // no dark surround
-  Circle circle{{m.m10 / m.m00, m.m01 / m.m00}, std::sqrt(m.m00 / M_PI)};
+  Circle circle{{m.m10 / m.m00, m.m01 / m.m00}, std::sqrt(m.m00 / core::kPi)};
 
   CircleEstimate result;
   std::vector<cv::Point2d> inliers;
@@ -137,7 +138,7 @@ std::optional<CircleEstimate> EstimateImageCircle(const cv::Mat& bgr,
     std::vector<cv::Point2d> edges;
     const double r_far = 1.25 * circle.radius + 4.0;
     for (int k = 0; k < options.rays; ++k) {
-      const double a = 2.0 * M_PI * k / options.rays;
+      const double a = 2.0 * core::kPi * k / options.rays;
       const cv::Point2d d(std::cos(a), std::sin(a));
       double r = r_far;
       while (r > 0.5 * circle.radius && !Inside(grey, circle.centre.x + r * d.x, circle.centre.y + r * d.y)) {
@@ -198,7 +199,7 @@ std::optional<CircleEstimate> EstimateImageCircle(const cv::Mat& bgr,
       Sample(grey, circle.centre.x, circle.centre.y) < threshold) {
     std::vector<double> inner;
     for (int k = 0; k < options.rays; ++k) {
-      const double a = 2.0 * M_PI * k / options.rays;
+      const double a = 2.0 * core::kPi * k / options.rays;
       const cv::Point2d d(std::cos(a), std::sin(a));
       for (double r = 0.5; r < 0.5 * circle.radius; r += 0.5) {
         if (!Inside(grey, circle.centre.x + r * d.x, circle.centre.y + r * d.y)) break;

@@ -6,6 +6,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "omnisim/core/math.h"
+
 namespace omnisim::vision {
 
 bool CeilingLightOptions::IsValid(std::string* error) const {
@@ -28,7 +30,7 @@ CeilingLightDetector::CeilingLightDetector(std::shared_ptr<const optics::Camera>
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument("CeilingLightOptions: " + error);
   if (!camera_) throw std::invalid_argument("CeilingLightDetector: no camera model");
-  const double zenith = options_.max_zenith_deg * M_PI / 180.0;
+  const double zenith = options_.max_zenith_deg * core::kPi / 180.0;
   cos_max_zenith_ = std::cos(zenith);
   const auto axis = camera_->Project(Eigen::Vector3d::UnitZ());
   const auto edge = camera_->Project(Eigen::Vector3d(std::sin(zenith), 0.0, std::cos(zenith)));

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "omnisim/config/yaml_reader.h"
+#include "omnisim/core/math.h"
 
 namespace omnisim::vision {
 namespace {
@@ -82,10 +83,10 @@ HlsBox LearnBox(const std::vector<HlsColour>& samples, const LearningOptions& o)
   // The hue arc around the circular mean.
   double sx = 0.0, sy = 0.0;
   for (const HlsColour& c : samples) {
-    sx += std::cos(c.hue_deg * M_PI / 180.0);
-    sy += std::sin(c.hue_deg * M_PI / 180.0);
+    sx += std::cos(c.hue_deg * core::kPi / 180.0);
+    sy += std::sin(c.hue_deg * core::kPi / 180.0);
   }
-  const double mean = std::atan2(sy, sx) * 180.0 / M_PI;
+  const double mean = std::atan2(sy, sx) * 180.0 / core::kPi;
   for (const HlsColour& c : samples) h.push_back(HueDiff(c.hue_deg, mean));
   const double lo = Quantile(h, o.tail) - o.hue_margin_deg;
   const double hi = Quantile(h, 1.0 - o.tail) + o.hue_margin_deg;

@@ -5,6 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "omnisim/core/math.h"
 #include "camera_util.h"
 
 namespace omnisim::vision {
@@ -153,11 +154,11 @@ void CylindricalProjection::Apply(const cv::Mat& source, cv::Mat* panorama,
 }
 
 double CylindricalProjection::ColumnAzimuth(double column) const {
-  return -M_PI + column * (2.0 * M_PI / size_.width);
+  return -core::kPi + column * (2.0 * core::kPi / size_.width);
 }
 
 double CylindricalProjection::AzimuthColumn(double azimuth) const {
-  double c = (azimuth + M_PI) * size_.width / (2.0 * M_PI);
+  double c = (azimuth + core::kPi) * size_.width / (2.0 * core::kPi);
   c = std::fmod(c, static_cast<double>(size_.width));
   if (c < 0.0) c += size_.width;
   return c;

@@ -34,6 +34,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "omnisim/core/math.h"
 #include "omnisim/localization/pose.h"
 #include "omnisim/optics/camera.h"
 
@@ -87,7 +88,7 @@ struct CeilingCameraSetup {
   Eigen::Isometry3d robot_T_sensor = Eigen::Isometry3d::Identity();  // nominal mount
   // Beacons further than this from the optical axis are near the horizon (Fig. 7's shaded
   // region) and left out of Map(P).
-  double max_zenith = 70.0 * M_PI / 180.0;  // rad, (0, pi/2)
+  double max_zenith = 70.0 * core::kPi / 180.0;  // rad, (0, pi/2)
 
   bool IsValid(std::string* error) const;
   // The camera's pose in the plane: x, y of the lens, yaw of the sensor's x axis.

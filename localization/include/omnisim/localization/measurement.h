@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "omnisim/core/math.h"
 #include "omnisim/localization/field_map.h"
 #include "omnisim/localization/observation.h"
 #include "omnisim/localization/pose.h"
@@ -48,8 +49,8 @@ std::optional<double> Innovation(const ScalarMeasurement& m, const Pose2& world_
 std::optional<double> RayIntoGoal(const FieldGoal& goal, const Vec2& p_world, double angle);
 
 struct MeasurementOptions {
-  double edge_bearing_sigma = 0.6 * M_PI / 180.0;  // rad: a goal post's edge in the panorama
-  double post_bearing_sigma = 0.6 * M_PI / 180.0;  // rad: a corner post's centre
+  double edge_bearing_sigma = 0.6 * core::kPi / 180.0;  // rad: a goal post's edge in the panorama
+  double post_bearing_sigma = 0.6 * core::kPi / 180.0;  // rad: a corner post's centre
   double min_range_sigma = 0.02;                   // m: floor under every range sigma
   bool use_goal_ranges = true;
   // The floor contacts next to a goal blob's edges: off, as they cost Case I more than they
