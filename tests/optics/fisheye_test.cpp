@@ -34,8 +34,8 @@ void ExpectTable(const FisheyeCamera& camera, const std::vector<TableRow>& table
   for (const TableRow& row : table) {
     SCOPED_TRACE("theta " + std::to_string(row.theta_deg) + " deg, phi " +
                  std::to_string(row.phi_deg) + " deg");
-    const double theta = row.theta_deg * kDeg;
-    const double phi = row.phi_deg * kDeg;
+    const double theta = row.theta_deg * core::kDegToRad;
+    const double phi = row.phi_deg * core::kDegToRad;
     const Vec2 expected(row.u, row.v);
     for (const double distance : {0.1, 1.0, 7.0}) {
       const auto px = camera.Project(distance * Direction(theta, phi));
@@ -158,19 +158,19 @@ TEST(FisheyeCamera, ValidateRejectsImpossibleLenses) {
          p.a = 100.0;
          p.c = 30.0;
          p.d = 0.2;
-         p.max_theta = 90.0 * kDeg;
+         p.max_theta = 90.0 * core::kDegToRad;
        },
        "lens"},
       // b must exceed 2 max_theta / pi: 2 * 100 / 180 = 1.111...
       {"b too small for max_theta",
        [](auto& p) {
-         p.max_theta = 100.0 * kDeg;
+         p.max_theta = 100.0 * core::kDegToRad;
          p.b = 1.1;
        },
        "lens.b"},
       {"b exactly 2 max_theta / pi",
        [](auto& p) {
-         p.max_theta = 90.0 * kDeg;
+         p.max_theta = 90.0 * core::kDegToRad;
          p.b = 1.0;
        },
        "lens.b"},
@@ -182,7 +182,7 @@ TEST(FisheyeCamera, ValidateRejectsImpossibleLenses) {
       {"max_theta = 0", [](auto& p) { p.max_theta = 0.0; }, "lens.max_theta_deg"},
       {"max_theta < 0", [](auto& p) { p.max_theta = -0.1; }, "lens.max_theta_deg"},
       {"max_theta = 180 deg", [](auto& p) { p.max_theta = core::kPi; }, "lens.max_theta_deg"},
-      {"max_theta = 200 deg", [](auto& p) { p.max_theta = 200.0 * kDeg; }, "lens.max_theta_deg"},
+      {"max_theta = 200 deg", [](auto& p) { p.max_theta = 200.0 * core::kDegToRad; }, "lens.max_theta_deg"},
       {"a NaN", [](auto& p) { p.a = std::numeric_limits<double>::quiet_NaN(); }, "lens.a"},
       {"c infinite", [](auto& p) { p.c = std::numeric_limits<double>::infinity(); }, "lens.c"},
       {"principal point outside", [](auto& p) { p.u0 = 640.0; }, "lens.u0"},
@@ -208,7 +208,7 @@ TEST(FisheyeCamera, ValidateAcceptsEdgeCases) {
     EXPECT_NO_THROW(FisheyeCamera{params});
   }
   FisheyeCamera::Params p = FisheyeSetA();
-  p.max_theta = 100.0 * kDeg;
+  p.max_theta = 100.0 * core::kDegToRad;
   p.b = 1.12;  // just above 2 * 100 / 180
   EXPECT_FALSE(FisheyeCamera::Validate(p).has_value());
   p = FisheyeSetA();

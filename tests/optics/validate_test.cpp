@@ -109,7 +109,7 @@ TEST(ConicalCamera, ValidateRules) {
       {"tau = 0", [](auto& p) { p.half_angle = 0.0; }, "mirror.half_angle_deg"},
       {"tau = 90 deg", [](auto& p) { p.half_angle = core::kPi / 2.0; }, "mirror.half_angle_deg"},
       {"tau < 0", [](auto& p) { p.half_angle = -0.5; }, "mirror.half_angle_deg"},
-      {"tau > 90 deg", [](auto& p) { p.half_angle = 100.0 * kDeg; }, "mirror.half_angle_deg"},
+      {"tau > 90 deg", [](auto& p) { p.half_angle = 100.0 * core::kDegToRad; }, "mirror.half_angle_deg"},
       {"tau NaN", [](auto& p) { p.half_angle = kNaN; }, "mirror.half_angle_deg"},
       {"base_radius = 0", [](auto& p) { p.base_radius = 0.0; }, "mirror.base_radius"},
       {"base_radius < 0", [](auto& p) { p.base_radius = -0.04; }, "mirror.base_radius"},
@@ -130,9 +130,9 @@ TEST(ConicalCamera, ValidateRules) {
       {"rim right of the image", [](auto& p) { p.pinhole.cx = 2000.0; }, "mirror.base_radius"},
       {"rim above the image", [](auto& p) { p.pinhole.cy = -400.0; }, "mirror.base_radius"},
       {"rim partly inside", [](auto& p) { p.pinhole.cy = -100.0; }, nullptr},
-      {"tau = 1 deg (tall needle)", [](auto& p) { p.half_angle = 1.0 * kDeg; }, nullptr},
-      {"tau = 89.9 deg (flat)", [](auto& p) { p.half_angle = 89.9 * kDeg; }, nullptr},
-      {"tau = 45 deg", [](auto& p) { p.half_angle = 45.0 * kDeg; }, nullptr},
+      {"tau = 1 deg (tall needle)", [](auto& p) { p.half_angle = 1.0 * core::kDegToRad; }, nullptr},
+      {"tau = 89.9 deg (flat)", [](auto& p) { p.half_angle = 89.9 * core::kDegToRad; }, nullptr},
+      {"tau = 45 deg", [](auto& p) { p.half_angle = 45.0 * core::kDegToRad; }, nullptr},
   };
   ExpectRules<ConicalCamera>(ConicalSetA(), cases);
 }
