@@ -5,12 +5,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <set>
 #include <variant>
 
 #include "metric_table.h"
 #include "omnisim/config/camera_file.h"
 #include "omnisim/config/yaml_reader.h"
+#include "omnisim/core/param_error.h"
 #include "omnisim/runner/scenario.h"
 #include "omnisim/runner/world_physics.h"
 #include "omnisim/scene/pose.h"
@@ -582,6 +584,11 @@ ScenarioRobot ReadRobot(MapReader& r, const Scenario& s, const fs::path& folder,
   ReadOdometry(r, &robot.spec.odometry);
   ReadLimits(r, &robot.spec.limits);
   ReadMountSwing(r, &robot.spec.mount_swing);
+  // The physics model must accept what was read (the rules above should imply it); its keys are
+  // this entry's.
+  if (const std::optional<core::ParamError> error = robot.spec.Validate()) {
+    throw r.Error(error->key, error->rule);
+  }
   robot.control_rate_hz = Optional(r, "control_rate_hz", robot.control_rate_hz, 0.0,
                                    1.0 / s.time_step, true);
   robot.processing_time = Optional(r, "processing_time", 0.0, 0.0, 10.0, false);
@@ -768,12 +775,6 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
     expect->Finish();
   }
   root.Finish();
-
-  // The physics model must accept what was read (the rules above should imply it).
-  for (const ScenarioRobot& r : s.robots) {
-    std::string error;
-    if (!r.spec.IsValid(&error)) throw config::InputError(s.file, 0, "robots." + r.name, error);
-  }
   return s;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include <Eigen/QR>
 
@@ -17,29 +18,26 @@ OdometryNoise TypicalOmniOdometryNoise() {
   return noise;
 }
 
-bool OdometryConfig::IsValid(std::string* error) const {
-  auto fail = [error](const char* message) {
-    if (error != nullptr) *error = message;
-    return false;
-  };
-  auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  if (!non_negative(noise.translation_variance_per_metre) ||
-      !non_negative(noise.translation_variance_per_radian) ||
-      !non_negative(noise.rotation_variance_per_radian) ||
-      !non_negative(noise.rotation_variance_per_metre))
-    return fail("odometry.noise variances must be >= 0");
+std::optional<core::ParamError> OdometryConfig::Validate() const {
+  const std::pair<const char*, double> variances[] = {
+      {"translation_variance_per_metre", noise.translation_variance_per_metre},
+      {"translation_variance_per_radian", noise.translation_variance_per_radian},
+      {"rotation_variance_per_radian", noise.rotation_variance_per_radian},
+      {"rotation_variance_per_metre", noise.rotation_variance_per_metre}};
+  for (const auto& [key, v] : variances) {
+    if (!std::isfinite(v) || v < 0.0) return core::ParamError{key, "must be >= 0"};
+  }
   if (!std::isfinite(wheel_radius_scale) || wheel_radius_scale <= 0.0)
-    return fail("odometry.wheel_radius_scale must be > 0");
+    return core::ParamError{"wheel_radius_scale", "must be > 0"};
   if (encoder_ticks_per_revolution < 0)
-    return fail("odometry.encoder_ticks_per_revolution must be >= 0");
-  return true;
+    return core::ParamError{"encoder_ticks_per_revolution", "must be >= 0"};
+  return std::nullopt;
 }
 
 Odometry::Odometry(const std::vector<Wheel>& true_wheels, const OdometryConfig& config,
                    std::uint64_t seed, const Pose2& odom_T_robot_start)
     : config_(config), odom_T_robot_(odom_T_robot_start), rng_(seed) {
-  std::string error;
-  if (!config.IsValid(&error)) throw std::invalid_argument(error);
+  if (const auto error = config.Validate()) throw std::invalid_argument("odometry." + error->Message());
   if (true_wheels.empty()) throw std::invalid_argument("odometry needs at least one wheel");
   std::vector<Wheel> believed = true_wheels;
   for (Wheel& w : believed) w.radius *= config.wheel_radius_scale;

@@ -3,27 +3,27 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace omnisim::sim {
 
-bool PathFollowerConfig::IsValid(std::string* error) const {
-  auto fail = [error](const char* message) {
-    if (error != nullptr) *error = message;
-    return false;
-  };
-  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (!positive(cruise_speed)) return fail("path_follower.cruise_speed must be > 0");
-  if (!positive(lookahead)) return fail("path_follower.lookahead must be > 0");
-  if (!positive(max_omega)) return fail("path_follower.max_omega must be > 0");
-  if (!positive(goal_tolerance)) return fail("path_follower.goal_tolerance must be > 0");
-  if (!positive(slowdown_distance)) return fail("path_follower.slowdown_distance must be > 0");
-  return true;
+std::optional<core::ParamError> PathFollowerConfig::Validate() const {
+  const std::pair<const char*, double> values[] = {{"cruise_speed", cruise_speed},
+                                                   {"lookahead", lookahead},
+                                                   {"max_omega", max_omega},
+                                                   {"goal_tolerance", goal_tolerance},
+                                                   {"slowdown_distance", slowdown_distance}};
+  for (const auto& [key, v] : values) {
+    if (!std::isfinite(v) || v <= 0.0) return core::ParamError{key, "must be > 0"};
+  }
+  return std::nullopt;
 }
 
 PathFollower::PathFollower(std::vector<Vec2> world_path, const PathFollowerConfig& config)
     : path_(std::move(world_path)), config_(config) {
-  std::string error;
-  if (!config.IsValid(&error)) throw std::invalid_argument(error);
+  if (const auto error = config.Validate()) {
+    throw std::invalid_argument("path_follower." + error->Message());
+  }
   if (path_.size() < 2) throw std::invalid_argument("path_follower: at least two waypoints");
   cumulative_.push_back(0.0);
   for (std::size_t i = 1; i < path_.size(); ++i)

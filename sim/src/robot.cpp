@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include <Eigen/LU>
 
@@ -15,59 +17,66 @@ double FootprintRadius(const Footprint& footprint) {
   return 0.5 * std::hypot(rectangle.length, rectangle.width);
 }
 
-bool RobotSpec::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& message) {
-    if (error != nullptr) *error = message;
-    return false;
-  };
+std::optional<core::ParamError> RobotSpec::Validate() const {
+  using core::ParamError;
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (name.empty()) return fail("name must not be empty");
+  if (name.empty()) return ParamError{"name", "must not be empty"};
   if (const auto* circle = std::get_if<CircleFootprint>(&footprint)) {
-    if (!positive(circle->radius)) return fail("footprint radius must be > 0");
+    if (!positive(circle->radius)) return ParamError{"footprint.radius", "must be > 0"};
   } else {
     const auto& rectangle = std::get<RectangleFootprint>(footprint);
-    if (!positive(rectangle.length) || !positive(rectangle.width))
-      return fail("footprint length and width must be > 0");
+    if (!positive(rectangle.length)) return ParamError{"footprint.length", "must be > 0"};
+    if (!positive(rectangle.width)) return ParamError{"footprint.width", "must be > 0"};
   }
-  if (!positive(height)) return fail("height must be > 0");
-  if (!positive(mass)) return fail("mass must be > 0");
-  if (!positive(traction_coefficient)) return fail("traction_coefficient must be > 0");
-  if (!positive(limits.max_speed)) return fail("limits.max_speed must be > 0");
-  if (!positive(limits.max_acceleration)) return fail("limits.max_acceleration must be > 0");
-  if (!positive(limits.max_omega)) return fail("limits.max_omega must be > 0");
-  if (!positive(limits.max_angular_acceleration))
-    return fail("limits.max_angular_acceleration must be > 0");
+  const std::pair<const char*, double> positives[] = {
+      {"height", height},
+      {"mass", mass},
+      {"traction_coefficient", traction_coefficient},
+      {"limits.max_speed", limits.max_speed},
+      {"limits.max_acceleration", limits.max_acceleration},
+      {"limits.max_omega", limits.max_omega},
+      {"limits.max_angular_acceleration", limits.max_angular_acceleration}};
+  for (const auto& [key, v] : positives) {
+    if (!positive(v)) return ParamError{key, "must be > 0"};
+  }
   const std::size_t min_wheels = drive == DriveKind::kOmni ? 3 : 2;
-  if (wheels.size() < min_wheels)
-    return fail(drive == DriveKind::kOmni ? "an omni base needs at least 3 wheels"
-                                          : "a differential base needs at least 2 wheels");
-  for (const Wheel& w : wheels) {
-    if (!positive(w.radius)) return fail("wheel radius must be > 0");
-    if (!w.robot_p_wheel.allFinite() || std::abs(w.robot_drive_dir.norm() - 1.0) > 1e-9)
-      return fail("wheel drive direction must be a unit vector");
+  if (wheels.size() < min_wheels) {
+    return ParamError{"wheels", drive == DriveKind::kOmni ? "an omni base needs at least 3 wheels"
+                                                          : "a differential base needs at least 2 wheels"};
+  }
+  for (std::size_t i = 0; i < wheels.size(); ++i) {
+    const Wheel& w = wheels[i];
+    const std::string key = "wheels[" + std::to_string(i) + "]";
+    if (!positive(w.radius)) return ParamError{key + ".radius", "must be > 0"};
+    if (!w.robot_p_wheel.allFinite()) return ParamError{key + ".robot_p_wheel", "must be finite"};
+    if (std::abs(w.robot_drive_dir.norm() - 1.0) > 1e-9)
+      return ParamError{key + ".robot_drive_dir", "must be a unit vector"};
   }
   // The odometry must be able to recover the driven degrees of freedom from the wheels.
   Eigen::MatrixXd jacobian = WheelJacobian(wheels);
   const Eigen::Index needed_rank = drive == DriveKind::kOmni ? 3 : 2;
   if (jacobian.fullPivLu().rank() < needed_rank)
-    return fail("wheels must determine the driven motion (wheel Jacobian rank too low)");
+    return ParamError{"wheels", "must determine the driven motion (wheel Jacobian rank too low)"};
   if (!std::isfinite(material.restitution) || material.restitution < 0.0 ||
       material.restitution > 1.0)
-    return fail("material.restitution must be in [0, 1]");
+    return ParamError{"material.restitution", "must be in [0, 1]"};
   if (!std::isfinite(material.friction) || material.friction < 0.0)
-    return fail("material.friction must be >= 0");
-  if (!robot_p_kicker.allFinite()) return fail("robot_p_kicker must be finite");
+    return ParamError{"material.friction", "must be >= 0"};
+  if (!robot_p_kicker.allFinite()) return ParamError{"robot_p_kicker", "must be finite"};
   if (!std::isfinite(initial_world_T_robot.x) || !std::isfinite(initial_world_T_robot.y) ||
       !std::isfinite(initial_world_T_robot.yaw))
-    return fail("initial_world_T_robot must be finite");
-  std::string odometry_error;
-  if (!odometry.IsValid(&odometry_error)) return fail(odometry_error);
-  if (!std::isfinite(mount_swing.roll_stddev) || mount_swing.roll_stddev < 0.0 ||
-      !std::isfinite(mount_swing.pitch_stddev) || mount_swing.pitch_stddev < 0.0)
-    return fail("mount_swing stddevs must be >= 0");
+    return ParamError{"initial_world_T_robot", "must be finite"};
+  if (std::optional<ParamError> error = odometry.Validate()) {
+    error->key = "odometry." + error->key;
+    return error;
+  }
+  if (!std::isfinite(mount_swing.roll_stddev) || mount_swing.roll_stddev < 0.0)
+    return ParamError{"mount_swing.roll_deg", "must be >= 0"};
+  if (!std::isfinite(mount_swing.pitch_stddev) || mount_swing.pitch_stddev < 0.0)
+    return ParamError{"mount_swing.pitch_deg", "must be >= 0"};
   if (!positive(mount_swing.correlation_length))
-    return fail("mount_swing.correlation_length must be > 0");
-  return true;
+    return ParamError{"mount_swing.correlation_length", "must be > 0"};
+  return std::nullopt;
 }
 
 RobotSpec MslRobotSpec(const std::string& name, const Pose2& initial_world_T_robot) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -442,8 +441,7 @@ void Simulation::Impl::AfterStep(double dt) {
 }
 
 Simulation::Simulation(SimModel model, std::uint64_t seed) {
-  std::string error;
-  if (!model.IsValid(&error)) throw std::invalid_argument("sim model: " + error);
+  if (const auto error = model.Validate()) throw std::invalid_argument("sim model: " + error->Message());
   impl_ = std::make_unique<Impl>(std::move(model), seed);
 }
 
@@ -524,25 +522,26 @@ void Simulation::SetBallState(const BallState& ball) {
   impl_->PlaceBall(ball.world_p_ball, ball.world_v_ball, ball.world_omega_ball);
 }
 
-bool SimModel::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& message) {
-    if (error != nullptr) *error = message;
-    return false;
+std::optional<core::ParamError> SimModel::Validate() const {
+  using core::ParamError;
+  // A part's rule, its key under `prefix` and `suffix` (which robot) after its words.
+  const auto under = [](const std::string& prefix, ParamError error, const std::string& suffix) {
+    return ParamError{prefix + error.key, error.rule + suffix};
   };
-  std::string problem;
-  if (!world.IsValid(&problem)) return fail(problem);
-  if (!ball.IsValid(&problem)) return fail(problem);
-  if (!ball_initial_position.allFinite()) return fail("ball_initial_position must be finite");
-  if (!std::isfinite(time_step) || time_step <= 0.0) return fail("time_step must be > 0");
-  if (solver_iterations < 1) return fail("solver_iterations must be >= 1");
+  if (std::optional<ParamError> problem = world.Validate()) return under("world.", *problem, "");
+  if (std::optional<ParamError> problem = ball.Validate()) return under("ball.", *problem, "");
+  if (!ball_initial_position.allFinite()) return ParamError{"ball_initial_position", "must be finite"};
+  if (!std::isfinite(time_step) || time_step <= 0.0) return ParamError{"time_step", "must be > 0"};
+  if (solver_iterations < 1) return ParamError{"solver_iterations", "must be >= 1"};
   for (std::size_t i = 0; i < robots.size(); ++i) {
-    std::ostringstream where;
-    where << "robots[" << i << "] '" << robots[i].name << "': ";
-    if (!robots[i].IsValid(&problem)) return fail(where.str() + problem);
-    for (std::size_t j = 0; j < i; ++j)
-      if (robots[j].name == robots[i].name) return fail(where.str() + "name must be unique");
+    const std::string where = "robots[" + std::to_string(i) + "].";
+    const std::string which = " (robot '" + robots[i].name + "')";
+    if (std::optional<ParamError> problem = robots[i].Validate()) return under(where, *problem, which);
+    for (std::size_t j = 0; j < i; ++j) {
+      if (robots[j].name == robots[i].name) return ParamError{where + "name", "must be unique" + which};
+    }
   }
-  return true;
+  return std::nullopt;
 }
 
 }  // namespace omnisim::sim

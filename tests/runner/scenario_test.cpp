@@ -1,6 +1,7 @@
 // Scenario files: the shipped ones load, defaults, the world's colliders, robot bodies.
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <variant>
 
 #include <gtest/gtest.h>
@@ -113,8 +114,8 @@ robots:
 TEST(Scenario, WorldCollidersComeFromTheWorldFile) {
   const scene::World world = scene::LoadWorld("robocup_msl_2004");
   const sim::WorldDescription w = PhysicsWorld(world);
-  std::string error;
-  EXPECT_TRUE(w.IsValid(&error)) << error;
+  const std::optional<core::ParamError> error = w.Validate();
+  EXPECT_FALSE(error.has_value()) << error->Message();
   int ground = 0, goal = 0, posts = 0, lines = 0;
   for (const sim::StaticCollider& c : w.colliders) {
     const std::string name = c.name.substr(0, c.name.find('#'));

@@ -1,55 +1,73 @@
 // The constant description: validation messages, planar algebra, wheel kinematics.
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "omnisim/sim/path_follower.h"
 #include "omnisim/sim/simulation.h"
 #include "test_worlds.h"
 
 namespace omnisim::sim {
 namespace {
 
+// The model's broken rule as "key: rule" ("" when it is valid).
 std::string ErrorOf(const SimModel& model) {
-  std::string error;
-  EXPECT_FALSE(model.IsValid(&error));
-  return error;
+  const std::optional<core::ParamError> error = model.Validate();
+  EXPECT_TRUE(error.has_value());
+  return error ? error->Message() : "";
+}
+
+// The message of the std::invalid_argument that `make` throws; "" when it throws none.
+template <class F>
+std::string InvalidArgument(F make) {
+  try {
+    make();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
 }
 
 TEST(SimModel, TheMslFieldIsValid) {
   SimModel model = testing::ModelOn(testing::MslField());
   model.robots.push_back(MslRobotSpec("a", Pose2{1, 1, 0}));
   model.robots.push_back(MuseumRobotSpec("b", Pose2{-1, 1, 0}));
-  std::string error;
-  EXPECT_TRUE(model.IsValid(&error)) << error;
+  const std::optional<core::ParamError> error = model.Validate();
+  EXPECT_FALSE(error.has_value()) << error->Message();
 }
 
 TEST(SimModel, ErrorsNameTheBrokenRule) {
   SimModel model = testing::ModelOn(testing::MslField());
   model.world.colliders[3].shape = CylinderShape{-0.1, 1.0};
   const std::string name = model.world.colliders[3].name;
-  EXPECT_EQ(ErrorOf(model), "colliders[3] '" + name + "': cylinder radius must be > 0");
+  EXPECT_EQ(ErrorOf(model),
+            "world.colliders[3].shape.radius: cylinder radius must be > 0 (collider '" + name + "')");
 
   model = testing::ModelOn(testing::MslField());
   model.world.colliders[2].name = model.world.colliders[1].name;
-  EXPECT_NE(ErrorOf(model).find("name must be unique"), std::string::npos);
+  EXPECT_EQ(ErrorOf(model), "world.colliders[2].name: must be unique (collider '" +
+                               model.world.colliders[2].name + "')");
 
   model = testing::ModelOn(testing::FloorOnly());
   model.world.colliders[0].material.restitution = 1.5;
-  EXPECT_NE(ErrorOf(model).find("restitution must be in [0, 1]"), std::string::npos);
+  EXPECT_EQ(model.world.Validate()->key, "colliders[0].material.restitution");
+  EXPECT_NE(ErrorOf(model).find("restitution: must be in [0, 1]"), std::string::npos);
 
   model = testing::ModelOn(testing::FloorOnly());
   model.world.colliders[0].world_T_body.linear() *= 2.0;
+  EXPECT_EQ(model.world.Validate()->key, "colliders[0].world_T_body");
   EXPECT_NE(ErrorOf(model).find("rigid transform"), std::string::npos);
 
   model = testing::ModelOn(testing::FloorOnly());
   model.robots = {MslRobotSpec("a", Pose2{}), MslRobotSpec("a", Pose2{2, 0, 0})};
-  EXPECT_EQ(ErrorOf(model), "robots[1] 'a': name must be unique");
+  EXPECT_EQ(ErrorOf(model), "robots[1].name: must be unique (robot 'a')");
 
   model.robots = {MslRobotSpec("a", Pose2{})};
   model.robots[0].limits.max_speed = 0.0;
-  EXPECT_EQ(ErrorOf(model), "robots[0] 'a': limits.max_speed must be > 0");
+  EXPECT_EQ(ErrorOf(model), "robots[0].limits.max_speed: must be > 0 (robot 'a')");
 
   model.robots[0] = MslRobotSpec("a", Pose2{});
   model.robots[0].wheels.pop_back();
@@ -57,20 +75,52 @@ TEST(SimModel, ErrorsNameTheBrokenRule) {
 
   model.robots[0] = MslRobotSpec("a", Pose2{});
   model.robots[0].odometry.wheel_radius_scale = -1.0;
-  EXPECT_NE(ErrorOf(model).find("wheel_radius_scale"), std::string::npos);
+  EXPECT_EQ(model.Validate()->key, "robots[0].odometry.wheel_radius_scale");
+
+  model.robots[0] = MslRobotSpec("a", Pose2{});
+  model.robots[0].mount_swing.pitch_stddev = -0.1;
+  EXPECT_EQ(model.robots[0].Validate()->key, "mount_swing.pitch_deg");
 
   model = testing::ModelOn(testing::FloorOnly());
   model.time_step = 0.0;
-  EXPECT_EQ(ErrorOf(model), "time_step must be > 0");
+  EXPECT_EQ(ErrorOf(model), "time_step: must be > 0");
   model.time_step = 0.001;
   model.ball.mass = -1.0;
-  EXPECT_EQ(ErrorOf(model), "ball.mass must be > 0");
+  EXPECT_EQ(ErrorOf(model), "ball.mass: must be > 0");
+  EXPECT_EQ(model.ball.Validate()->key, "mass");
+
+  model = testing::ModelOn(testing::FloorOnly());
+  model.world.air_density = -1.0;
+  EXPECT_EQ(model.world.Validate()->key, "air_density");
+  EXPECT_EQ(ErrorOf(model), "world.air_density: must be >= 0");
 }
 
 TEST(SimModel, SimulationRefusesAnInvalidModel) {
   SimModel model = testing::ModelOn(testing::FloorOnly());
   model.time_step = -1.0;
-  EXPECT_THROW(Simulation(model, 1), std::invalid_argument);
+  EXPECT_EQ(InvalidArgument([&] { Simulation simulation(model, 1); }),
+            "sim model: time_step: must be > 0");
+}
+
+TEST(Odometry, RulesNameTheScenarioKey) {
+  OdometryConfig config;
+  EXPECT_FALSE(config.Validate().has_value());
+  config.noise.rotation_variance_per_metre = -1e-3;
+  EXPECT_EQ(config.Validate()->key, "rotation_variance_per_metre");
+  config = OdometryConfig{};
+  config.encoder_ticks_per_revolution = -1;
+  EXPECT_EQ(config.Validate()->Message(), "encoder_ticks_per_revolution: must be >= 0");
+  EXPECT_EQ(InvalidArgument([&] { Odometry odometry(OmniWheels(3, 0.2, 0.05, 0.3), config, 1); }),
+            "odometry.encoder_ticks_per_revolution: must be >= 0");
+}
+
+TEST(PathFollower, RulesNameTheKey) {
+  PathFollowerConfig config;
+  EXPECT_FALSE(config.Validate().has_value());
+  config.goal_tolerance = 0.0;
+  EXPECT_EQ(config.Validate()->key, "goal_tolerance");
+  EXPECT_EQ(InvalidArgument([&] { PathFollower follower({Vec2(0.0, 0.0), Vec2(1.0, 0.0)}, config); }),
+            "path_follower.goal_tolerance: must be > 0");
 }
 
 TEST(Pose2, ComposeInverseAndWrap) {

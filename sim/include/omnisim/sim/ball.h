@@ -23,7 +23,10 @@
 //                                  via trajectory analysis").
 #pragma once
 
+#include <optional>
 #include <string>
+
+#include "omnisim/core/param_error.h"
 
 namespace omnisim::sim {
 
@@ -42,7 +45,8 @@ struct BallSpec {
   double magnus_lift_slope = kBallMagnusLiftSlope;  // dC_L/dS; 0 switches the Magnus force off
   double magnus_max_lift = kBallMagnusMaxLift;      // cap on C_L
 
-  bool IsValid(std::string* error) const;
+  // The first broken rule (key "radius", "mass", ...), or nothing.
+  std::optional<core::ParamError> Validate() const;
 };
 
 }  // namespace omnisim::sim

@@ -21,10 +21,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "omnisim/core/param_error.h"
 
 #include "omnisim/sim/random.h"
 #include "omnisim/sim/types.h"
@@ -48,7 +51,9 @@ struct OdometryConfig {
   double wheel_radius_scale = 1.0;       // believed radius / true radius, > 0
   int encoder_ticks_per_revolution = 0;  // >= 0; 0 = ideal encoders
 
-  bool IsValid(std::string* error) const;
+  // The first broken rule, keyed as a scenario's `odometry` section spells it
+  // ("translation_variance_per_metre", "wheel_radius_scale", ...), or nothing.
+  std::optional<core::ParamError> Validate() const;
 };
 
 class Odometry {

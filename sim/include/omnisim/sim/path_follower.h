@@ -8,9 +8,11 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "omnisim/core/param_error.h"
 #include "omnisim/sim/types.h"
 
 namespace omnisim::sim {
@@ -22,7 +24,8 @@ struct PathFollowerConfig {
   double goal_tolerance = 0.05;  // m
   double slowdown_distance = 1.0;  // m before the goal where the speed ramps to zero
 
-  bool IsValid(std::string* error) const;
+  // The first broken rule (key "cruise_speed", "lookahead", ...), or nothing.
+  std::optional<core::ParamError> Validate() const;
 };
 
 class PathFollower {

@@ -26,6 +26,7 @@
 // guide robot moved ~0.4 m between images taken once per second).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -88,7 +89,10 @@ struct RobotSpec {
   OdometryConfig odometry;
   MountSwingSpec mount_swing;
 
-  bool IsValid(std::string* error) const;
+  // The first broken rule, keyed as a scenario's robot entry spells it where it has the value
+  // ("limits.max_speed", "odometry.wheel_radius_scale", "mount_swing.roll_deg"), else by the
+  // field ("wheels[2].radius", "material.friction"); or nothing.
+  std::optional<core::ParamError> Validate() const;
 };
 
 // An MSL soccer robot with the defaults above: round 0.52 m footprint, three omni-wheels.

@@ -42,9 +42,10 @@ struct SimModel {
   double time_step = 0.001;   // s, > 0
   int solver_iterations = 20;  // Bullet sequential-impulse iterations per step, >= 1
 
-  // Checks the world, ball, every robot, the step, and that robot names are unique. The message
-  // names the broken rule ("robots[1] 'r2': limits.max_speed must be > 0").
-  bool IsValid(std::string* error) const;
+  // Checks the world, ball, every robot, the step, and that robot names are unique: the first
+  // broken rule, keyed by the field's path, robots named in the rule ({"robots[1].limits.max_speed",
+  // "must be > 0 (robot 'r2')"}), or nothing.
+  std::optional<core::ParamError> Validate() const;
 };
 
 struct BallState {
@@ -84,7 +85,7 @@ struct SimState {
 
 class Simulation {
  public:
-  // Throws std::invalid_argument with IsValid's message if the model is not valid.
+  // Throws std::invalid_argument with Validate's message if the model is not valid.
   Simulation(SimModel model, std::uint64_t seed);
   ~Simulation();
   Simulation(const Simulation&) = delete;

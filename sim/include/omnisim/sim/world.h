@@ -12,12 +12,14 @@
 // ball. Against a robot, the collider's coefficients are multiplied by the robot's.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "omnisim/core/param_error.h"
 #include "omnisim/sim/types.h"
 
 namespace omnisim::sim {
@@ -85,9 +87,10 @@ struct WorldDescription {
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);  // m/s^2
   double air_density = 1.2;             // kg/m^3, sea level at 20 C; 0 switches air forces off
 
-  // False, with `error` naming the broken rule ("colliders[3] 'goal.post': cylinder radius must
-  // be > 0"), when a value is out of range or a name repeats.
-  bool IsValid(std::string* error) const;
+  // The first broken rule when a value is out of range or a name repeats, or nothing. The key
+  // is the field's path, the rule names the collider: {"colliders[3].shape.radius", "cylinder
+  // radius must be > 0 (collider 'goal.post')"}.
+  std::optional<core::ParamError> Validate() const;
 };
 
 }  // namespace omnisim::sim
