@@ -10,31 +10,37 @@ const char* GoalColourName(GoalColour colour) {
   return colour == GoalColour::kYellow ? "yellow" : "blue";
 }
 
-bool FieldMap::IsValid(std::string* error) const {
-  auto fail = [&](const std::string& rule) {
-    if (error) *error = rule;
-    return false;
-  };
+std::optional<core::ParamError> FieldMap::Validate() const {
+  using core::ParamError;
   std::set<std::string> names;
   int yellow = 0, blue = 0;
-  for (const FieldGoal& g : goals) {
+  for (std::size_t i = 0; i < goals.size(); ++i) {
+    const FieldGoal& g = goals[i];
+    const std::string key = "goals[" + std::to_string(i) + "].";
+    const std::string which = " (goal '" + g.name + "')";
     (g.colour == GoalColour::kYellow ? yellow : blue)++;
-    if (!(g.width > 0.0) || !(g.height > 0.0) || !(g.depth >= 0.0)) {
-      return fail("goal " + g.name + ": width and height must be > 0, depth >= 0");
+    if (!(g.width > 0.0)) return ParamError{key + "width", "must be > 0" + which};
+    if (!(g.height > 0.0)) return ParamError{key + "height", "must be > 0" + which};
+    if (!(g.depth >= 0.0)) return ParamError{key + "depth", "must be >= 0" + which};
+    if (!g.mouth_centre.allFinite()) return ParamError{key + "mouth_centre", "must be finite" + which};
+    if (!(std::abs(g.into.norm() - 1.0) < 1e-9)) return ParamError{key + "into", "must be a unit vector" + which};
+    if (!names.insert(g.name).second) {
+      return ParamError{key + "name", "landmark name given twice: " + g.name};
     }
-    if (!g.mouth_centre.allFinite() || !(std::abs(g.into.norm() - 1.0) < 1e-9)) {
-      return fail("goal " + g.name + ": mouth_centre must be finite and `into` a unit vector");
-    }
-    if (!names.insert(g.name).second) return fail("landmark name given twice: " + g.name);
   }
-  if (yellow != 1 || blue != 1) return fail("a field map needs exactly one goal of each colour");
-  for (const CornerPost& p : posts) {
-    if (!(p.radius > 0.0) || !(p.height > 0.0) || !p.position.allFinite()) {
-      return fail("post " + p.name + ": radius and height must be > 0, position finite");
+  if (yellow != 1 || blue != 1) return ParamError{"goals", "a field map needs exactly one goal of each colour"};
+  for (std::size_t i = 0; i < posts.size(); ++i) {
+    const CornerPost& p = posts[i];
+    const std::string key = "posts[" + std::to_string(i) + "].";
+    const std::string which = " (post '" + p.name + "')";
+    if (!(p.radius > 0.0)) return ParamError{key + "radius", "must be > 0" + which};
+    if (!(p.height > 0.0)) return ParamError{key + "height", "must be > 0" + which};
+    if (!p.position.allFinite()) return ParamError{key + "position", "must be finite" + which};
+    if (!names.insert(p.name).second) {
+      return ParamError{key + "name", "landmark name given twice: " + p.name};
     }
-    if (!names.insert(p.name).second) return fail("landmark name given twice: " + p.name);
   }
-  return true;
+  return std::nullopt;
 }
 
 const FieldGoal* FieldMap::Goal(GoalColour colour) const {

@@ -9,8 +9,7 @@ namespace omnisim::localization {
 
 FrameLocalizer::FrameLocalizer(FieldMap map, FrameLocalizerOptions options)
     : map_(std::move(map)), options_(options) {
-  std::string error;
-  if (!map_.IsValid(&error)) throw std::invalid_argument("FieldMap: " + error);
+  if (const auto error = map_.Validate()) throw std::invalid_argument("FieldMap: " + error->Message());
 }
 
 std::vector<const CornerPost*> FrameLocalizer::CandidatesFor(const PostObservation& seen) const {

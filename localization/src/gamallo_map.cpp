@@ -2,21 +2,23 @@
 
 #include <cmath>
 #include <set>
+#include <string>
 
 namespace omnisim::localization {
-bool BeaconMap::IsValid(std::string* error) const {
-  auto fail = [&](const std::string& rule) {
-    if (error) *error = rule;
-    return false;
-  };
-  if (beacons.empty()) return fail("the map needs at least one beacon");
+std::optional<core::ParamError> BeaconMap::Validate() const {
+  using core::ParamError;
+  if (beacons.empty()) return ParamError{"beacons", "the map needs at least one beacon"};
   std::set<std::string> names;
-  for (const Beacon& b : beacons) {
-    if (b.name.empty()) return fail("a beacon has no name");
-    if (!names.insert(b.name).second) return fail("beacon '" + b.name + "' is given twice");
-    if (!b.world_p.allFinite()) return fail("beacon '" + b.name + "' has a non-finite position");
+  for (std::size_t i = 0; i < beacons.size(); ++i) {
+    const Beacon& b = beacons[i];
+    const std::string key = "beacons[" + std::to_string(i) + "].";
+    if (b.name.empty()) return ParamError{key + "name", "a beacon has no name"};
+    if (!names.insert(b.name).second) return ParamError{key + "name", "beacon '" + b.name + "' is given twice"};
+    if (!b.world_p.allFinite()) {
+      return ParamError{key + "world_p", "beacon '" + b.name + "' has a non-finite position"};
+    }
   }
-  return true;
+  return std::nullopt;
 }
 
 bool FreeSpace::Contains(const Vec2& p) const {
@@ -43,44 +45,47 @@ double FreeSpace::Area(double cell) const {
   return area;
 }
 
-bool FreeSpace::IsValid(std::string* error) const {
-  auto fail = [&](const char* rule) {
-    if (error) *error = rule;
-    return false;
-  };
-  if (!min.allFinite() || !max.allFinite()) return fail("free space: min and max must be finite");
-  if (!(min.x() < max.x() && min.y() < max.y())) return fail("free space: min must be < max");
-  for (const Disc& d : discs) {
-    if (!d.centre.allFinite() || !(d.radius > 0.0) || !std::isfinite(d.radius)) {
-      return fail("free space: an obstacle disc needs a finite centre and a radius > 0");
+std::optional<core::ParamError> FreeSpace::Validate() const {
+  using core::ParamError;
+  if (!min.allFinite()) return ParamError{"min", "must be finite"};
+  if (!max.allFinite()) return ParamError{"max", "must be finite"};
+  if (!(min.x() < max.x() && min.y() < max.y())) return ParamError{"min", "must be < max"};
+  for (std::size_t i = 0; i < discs.size(); ++i) {
+    const Disc& d = discs[i];
+    const std::string key = "discs[" + std::to_string(i) + "].";
+    if (!d.centre.allFinite()) return ParamError{key + "centre", "an obstacle disc's centre must be finite"};
+    if (!(d.radius > 0.0) || !std::isfinite(d.radius)) {
+      return ParamError{key + "radius", "an obstacle disc's radius must be a finite number > 0"};
     }
   }
-  for (const Box& b : boxes) {
-    if (!b.centre.allFinite() || !std::isfinite(b.yaw) || !(b.half_size.x() > 0.0) ||
-        !(b.half_size.y() > 0.0) || !b.half_size.allFinite()) {
-      return fail("free space: an obstacle box needs a finite centre and yaw, half sizes > 0");
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const Box& b = boxes[i];
+    const std::string key = "boxes[" + std::to_string(i) + "].";
+    if (!b.centre.allFinite()) return ParamError{key + "centre", "an obstacle box's centre must be finite"};
+    if (!std::isfinite(b.yaw)) return ParamError{key + "yaw", "an obstacle box's yaw must be finite"};
+    if (!(b.half_size.x() > 0.0) || !(b.half_size.y() > 0.0) || !b.half_size.allFinite()) {
+      return ParamError{key + "half_size", "an obstacle box's half sizes must be finite and > 0"};
     }
   }
-  return true;
+  return std::nullopt;
 }
 
-bool CeilingCameraSetup::IsValid(std::string* error) const {
-  auto fail = [&](const char* rule) {
-    if (error) *error = rule;
-    return false;
-  };
-  if (!camera) return fail("no camera model");
-  if (!camera->is_central()) return fail("the camera model must be central (one viewpoint)");
-  if (!robot_T_sensor.matrix().allFinite()) return fail("robot_T_sensor must be finite");
+std::optional<core::ParamError> CeilingCameraSetup::Validate() const {
+  using core::ParamError;
+  if (!camera) return ParamError{"camera", "no camera model"};
+  if (!camera->is_central()) return ParamError{"camera", "the camera model must be central (one viewpoint)"};
+  if (!robot_T_sensor.matrix().allFinite()) return ParamError{"robot_T_sensor", "must be finite"};
   const Vec3 axis = robot_T_sensor.linear() * Vec3::UnitZ();
   if ((axis - Vec3::UnitZ()).norm() > 1e-9) {
-    return fail("the camera must look straight up: sensor z along the robot's z");
+    return ParamError{"robot_T_sensor", "the camera must look straight up: sensor z along the robot's z"};
   }
-  if (!(robot_T_sensor.translation().z() > 0.0)) return fail("the lens must be above the floor");
+  if (!(robot_T_sensor.translation().z() > 0.0)) {
+    return ParamError{"robot_T_sensor", "the lens must be above the floor"};
+  }
   if (!(max_zenith > 0.0 && max_zenith < 0.5 * M_PI)) {
-    return fail("max_zenith must lie strictly between 0 and 90 degrees");
+    return ParamError{"max_zenith", "must lie strictly between 0 and 90 degrees"};
   }
-  return true;
+  return std::nullopt;
 }
 
 Pose2 CeilingCameraSetup::WorldTSensor(const Pose2& world_T_robot) const {
@@ -98,8 +103,9 @@ Pose2 CeilingCameraSetup::WorldTRobot(const Pose2& world_T_sensor) const {
 std::vector<std::optional<Vec2>> MapThroughModel(const BeaconMap& map,
                                                  const CeilingCameraSetup& setup,
                                                  const Pose2& world_T_robot) {
-  std::string error;
-  if (!setup.IsValid(&error)) throw std::invalid_argument("CeilingCameraSetup: " + error);
+  if (const auto error = setup.Validate()) {
+    throw std::invalid_argument("CeilingCameraSetup: " + error->Message());
+  }
   // Eq. (3): B^C = R_C B^W - C^W, as one isometry: sensor_T_world = (world_T_robot robot_T_sensor)^-1.
   const Eigen::Isometry3d sensor_T_world = (world_T_robot.ToIsometry3() * setup.robot_T_sensor).inverse();
   std::vector<std::optional<Vec2>> pixels;
@@ -117,8 +123,9 @@ std::vector<std::optional<Vec2>> MapThroughModel(const BeaconMap& map,
 }
 
 CeilingProjector::CeilingProjector(const CeilingCameraSetup& setup, int table_size) : setup_(setup) {
-  std::string error;
-  if (!setup_.IsValid(&error)) throw std::invalid_argument("CeilingCameraSetup: " + error);
+  if (const auto error = setup_.Validate()) {
+    throw std::invalid_argument("CeilingCameraSetup: " + error->Message());
+  }
   if (table_size < 16) throw std::invalid_argument("CeilingProjector: table_size must be >= 16");
   const optics::Camera& camera = *setup_.camera;
   lens_height_ = setup_.robot_T_sensor.translation().z();

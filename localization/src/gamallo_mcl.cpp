@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 #include <tuple>
+#include <utility>
 
 namespace omnisim::localization {
 namespace {
@@ -24,45 +25,48 @@ double Uniform(std::mt19937_64& rng) {
 
 }  // namespace
 
-bool MclOptions::IsValid(std::string* error) const {
-  auto fail = [&](const char* rule) {
-    if (error) *error = rule;
-    return false;
-  };
+std::optional<core::ParamError> MclOptions::Validate() const {
+  using core::ParamError;
   auto non_negative = [](double v) { return v >= 0.0 && std::isfinite(v); };
-  if (particles < 10) return fail("particles must be >= 10");
-  if (!(sigma_px > 0.0) || !std::isfinite(sigma_px)) return fail("sigma_px must be > 0 (pixels)");
-  if (!(outlier_share > 0.0 && outlier_share < 1.0)) return fail("outlier_share must lie in (0, 1)");
+  auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (particles < 10) return ParamError{"particles", "must be >= 10"};
+  if (!positive(sigma_px)) return ParamError{"sigma_px", "must be > 0 (pixels)"};
+  if (!(outlier_share > 0.0 && outlier_share < 1.0)) return ParamError{"outlier_share", "must lie in (0, 1)"};
   if (!(likelihood_exponent > 0.0 && likelihood_exponent <= 1.0)) {
-    return fail("likelihood_exponent must lie in (0, 1]");
+    return ParamError{"likelihood_exponent", "must lie in (0, 1]"};
   }
-  if (!non_negative(translation_variance_per_metre) || !non_negative(rotation_variance_per_radian) ||
-      !non_negative(rotation_variance_per_metre)) {
-    return fail("motion noise variances must be finite and >= 0");
+  const std::pair<const char*, double> variances[] = {
+      {"translation_variance_per_metre", translation_variance_per_metre},
+      {"rotation_variance_per_radian", rotation_variance_per_radian},
+      {"rotation_variance_per_metre", rotation_variance_per_metre}};
+  for (const auto& [key, v] : variances) {
+    if (!non_negative(v)) return ParamError{key, "must be finite and >= 0"};
   }
-  if (!(min_position_sigma > 0.0) || !(min_heading_sigma_deg > 0.0) ||
-      !std::isfinite(min_position_sigma) || !std::isfinite(min_heading_sigma_deg)) {
-    return fail("min_position_sigma and min_heading_sigma_deg must be > 0");
+  const std::pair<const char*, double> sigmas[] = {{"min_position_sigma", min_position_sigma},
+                                                   {"min_heading_sigma_deg", min_heading_sigma_deg}};
+  for (const auto& [key, v] : sigmas) {
+    if (!positive(v)) return ParamError{key, "must be > 0"};
   }
   if (!(resample_ess_share > 0.0 && resample_ess_share <= 1.0)) {
-    return fail("resample_ess_share must lie in (0, 1]");
+    return ParamError{"resample_ess_share", "must lie in (0, 1]"};
   }
-  if (!(reset_share >= 0.0 && reset_share < 1.0)) return fail("reset_share must lie in [0, 1)");
-  if (!(init_position_sigma > 0.0) || !(init_heading_sigma_deg > 0.0) ||
-      !std::isfinite(init_position_sigma) || !std::isfinite(init_heading_sigma_deg)) {
-    return fail("init_position_sigma and init_heading_sigma_deg must be > 0");
+  if (!(reset_share >= 0.0 && reset_share < 1.0)) return ParamError{"reset_share", "must lie in [0, 1)"};
+  const std::pair<const char*, double> init[] = {{"init_position_sigma", init_position_sigma},
+                                                 {"init_heading_sigma_deg", init_heading_sigma_deg}};
+  for (const auto& [key, v] : init) {
+    if (!positive(v)) return ParamError{key, "must be > 0"};
   }
-  if (!(estimate_radius_m > 0.0) || !(estimate_radius_deg > 0.0 && estimate_radius_deg <= 180.0)) {
-    return fail("estimate_radius_m must be > 0 and estimate_radius_deg in (0, 180]");
+  if (!(estimate_radius_m > 0.0)) return ParamError{"estimate_radius_m", "must be > 0"};
+  if (!(estimate_radius_deg > 0.0 && estimate_radius_deg <= 180.0)) {
+    return ParamError{"estimate_radius_deg", "must lie in (0, 180]"};
   }
-  return true;
+  return std::nullopt;
 }
 
 GamalloMcl::GamalloMcl(const BeaconMap& map, const CeilingCameraSetup& setup, const FreeSpace& area,
                        MeritOptions merit, MclOptions options, std::uint64_t seed)
     : evaluator_(map, setup, area, merit), area_(area), options_(options), rng_(seed) {
-  std::string error;
-  if (!options_.IsValid(&error)) throw std::invalid_argument("MclOptions: " + error);
+  if (const auto error = options_.Validate()) throw std::invalid_argument("MclOptions: " + error->Message());
   const double zenith = setup.max_zenith;
   const auto edge = setup.camera->Project(Vec3(std::sin(zenith), 0.0, std::cos(zenith)));
   const double radius = edge ? (*edge - evaluator_.projector().centre()).norm() : 1.0;

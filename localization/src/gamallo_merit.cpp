@@ -6,12 +6,11 @@
 
 namespace omnisim::localization {
 
-bool MeritOptions::IsValid(std::string* error) const {
+std::optional<core::ParamError> MeritOptions::Validate() const {
   if (!(threshold_px > 0.0) || !std::isfinite(threshold_px)) {
-    if (error) *error = "threshold_px must be a finite number > 0 (pixels)";
-    return false;
+    return core::ParamError{"threshold_px", "must be a finite number > 0 (pixels)"};
   }
-  return true;
+  return std::nullopt;
 }
 
 bool MeritBetter(const std::optional<double>& a, const std::optional<double>& b) {
@@ -40,10 +39,11 @@ MeritTerms EvaluateMerit(const std::vector<Vec2>& projected, const std::vector<V
 MeritEvaluator::MeritEvaluator(const BeaconMap& map, const CeilingCameraSetup& setup,
                                const FreeSpace& area, MeritOptions options)
     : map_(map), projector_(setup), options_(options) {
-  std::string error;
-  if (!map_.IsValid(&error)) throw std::invalid_argument("BeaconMap: " + error);
-  if (!area.IsValid(&error)) throw std::invalid_argument("FreeSpace: " + error);
-  if (!options_.IsValid(&error)) throw std::invalid_argument("MeritOptions: " + error);
+  if (const auto error = map_.Validate()) throw std::invalid_argument("BeaconMap: " + error->Message());
+  if (const auto error = area.Validate()) throw std::invalid_argument("FreeSpace: " + error->Message());
+  if (const auto error = options_.Validate()) {
+    throw std::invalid_argument("MeritOptions: " + error->Message());
+  }
   const double h = projector_.lens_height();
   const double reach_per_metre = std::tan(setup.max_zenith);
   std::vector<double> reach(map_.beacons.size(), -1.0);  // m of horizontal reach; < 0: never

@@ -42,38 +42,37 @@ double Symmetric(std::mt19937_64& rng) {
 
 }  // namespace
 
-bool SearchOptions::IsValid(std::string* error) const {
-  auto fail = [&](const char* rule) {
-    if (error) *error = rule;
-    return false;
-  };
-  if (!(grid_step > 0.0) || !std::isfinite(grid_step)) return fail("grid_step must be > 0 (m)");
+std::optional<core::ParamError> SearchOptions::Validate() const {
+  using core::ParamError;
+  if (!(grid_step > 0.0) || !std::isfinite(grid_step)) return ParamError{"grid_step", "must be > 0 (m)"};
   if (!(grid_heading_step_deg > 0.0 && grid_heading_step_deg <= 360.0)) {
-    return fail("grid_heading_step_deg must lie in (0, 360]");
+    return ParamError{"grid_heading_step_deg", "must lie in (0, 360]"};
   }
   const double turns = 360.0 / grid_heading_step_deg;
-  if (std::abs(turns - std::round(turns)) > 1e-9) return fail("grid_heading_step_deg must divide 360");
-  if (particles < 1) return fail("particles must be >= 1");
-  if (iterations < 0) return fail("iterations must be >= 0");
-  if (!(best_share > 0.0 && best_share <= 1.0)) return fail("best_share must lie in (0, 1]");
-  if (children_per_best < 0) return fail("children_per_best must be >= 0");
-  if (!(rest_share >= 0.0 && rest_share <= 1.0)) return fail("rest_share must lie in [0, 1]");
+  if (std::abs(turns - std::round(turns)) > 1e-9) return ParamError{"grid_heading_step_deg", "must divide 360"};
+  if (particles < 1) return ParamError{"particles", "must be >= 1"};
+  if (iterations < 0) return ParamError{"iterations", "must be >= 0"};
+  if (!(best_share > 0.0 && best_share <= 1.0)) return ParamError{"best_share", "must lie in (0, 1]"};
+  if (children_per_best < 0) return ParamError{"children_per_best", "must be >= 0"};
+  if (!(rest_share >= 0.0 && rest_share <= 1.0)) return ParamError{"rest_share", "must lie in [0, 1]"};
   if (!(position_noise >= 0.0) || !std::isfinite(position_noise)) {
-    return fail("position_noise must be >= 0 (m)");
+    return ParamError{"position_noise", "must be >= 0 (m)"};
   }
   if (!(heading_noise_deg >= 0.0 && heading_noise_deg <= 180.0)) {
-    return fail("heading_noise_deg must lie in [0, 180]");
+    return ParamError{"heading_noise_deg", "must lie in [0, 180]"};
   }
-  if (!(group_share > 0.0 && group_share <= 1.0)) return fail("group_share must lie in (0, 1]");
-  if (!(group_link_m > 0.0) || !std::isfinite(group_link_m)) return fail("group_link_m must be > 0");
-  if (!(group_link_deg > 0.0 && group_link_deg <= 180.0)) return fail("group_link_deg must lie in (0, 180]");
+  if (!(group_share > 0.0 && group_share <= 1.0)) return ParamError{"group_share", "must lie in (0, 1]"};
+  if (!(group_link_m > 0.0) || !std::isfinite(group_link_m)) return ParamError{"group_link_m", "must be > 0"};
+  if (!(group_link_deg > 0.0 && group_link_deg <= 180.0)) {
+    return ParamError{"group_link_deg", "must lie in (0, 180]"};
+  }
   if (!(second_group_min_share > 0.0 && second_group_min_share <= 0.5)) {
-    return fail("second_group_min_share must lie in (0, 0.5]");
+    return ParamError{"second_group_min_share", "must lie in (0, 0.5]"};
   }
-  if (refine_iterations < 1) return fail("refine_iterations must be >= 1");
-  if (!(tilt_prior_deg > 0.0 && tilt_prior_deg <= 10.0)) return fail("tilt_prior_deg must lie in (0, 10]");
-  if (seed_detections < 0) return fail("seed_detections must be >= 0");
-  return true;
+  if (refine_iterations < 1) return ParamError{"refine_iterations", "must be >= 1"};
+  if (!(tilt_prior_deg > 0.0 && tilt_prior_deg <= 10.0)) return ParamError{"tilt_prior_deg", "must lie in (0, 10]"};
+  if (seed_detections < 0) return ParamError{"seed_detections", "must be >= 0"};
+  return std::nullopt;
 }
 
 std::vector<int> GroupPoses(const std::vector<Pose2>& poses, double link_m, double link_rad) {
@@ -104,8 +103,9 @@ std::vector<int> GroupPoses(const std::vector<Pose2>& poses, double link_m, doub
 GamalloSearch::GamalloSearch(const BeaconMap& map, const CeilingCameraSetup& setup,
                              const FreeSpace& area, MeritOptions merit, SearchOptions options)
     : evaluator_(map, setup, area, merit), area_(area), options_(options) {
-  std::string error;
-  if (!options_.IsValid(&error)) throw std::invalid_argument("SearchOptions: " + error);
+  if (const auto error = options_.Validate()) {
+    throw std::invalid_argument("SearchOptions: " + error->Message());
+  }
   // The grid, centred in the free space's rectangle.
   const double step = options_.grid_step;
   const Vec2 span = area_.max - area_.min;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -19,27 +20,29 @@ const Vec3 kInitialFloor(0.05 * 0.05, 0.05 * 0.05, std::pow(2.0 * M_PI / 180.0, 
 
 }  // namespace
 
-bool PoseFilterOptions::IsValid(std::string* error) const {
-  auto fail = [&](const char* rule) {
-    if (error) *error = rule;
-    return false;
-  };
-  for (double v : {translation_variance_per_metre, rotation_variance_per_radian,
-                   rotation_variance_per_metre, position_variance_per_second,
-                   yaw_variance_per_second}) {
-    if (!(v >= 0.0) || !std::isfinite(v)) return fail("noise variances must be finite and >= 0");
+std::optional<core::ParamError> PoseFilterOptions::Validate() const {
+  using core::ParamError;
+  const std::pair<const char*, double> variances[] = {
+      {"translation_variance_per_metre", translation_variance_per_metre},
+      {"rotation_variance_per_radian", rotation_variance_per_radian},
+      {"rotation_variance_per_metre", rotation_variance_per_metre},
+      {"position_variance_per_second", position_variance_per_second},
+      {"yaw_variance_per_second", yaw_variance_per_second}};
+  for (const auto& [key, v] : variances) {
+    if (!(v >= 0.0) || !std::isfinite(v)) return ParamError{key, "must be finite and >= 0"};
   }
-  if (!(gate_sigma > 0.0)) return fail("gate_sigma must be > 0");
-  if (reset_after_frames < 1) return fail("reset_after_frames must be >= 1");
-  if (!(reset_agreement_m > 0.0)) return fail("reset_agreement_m must be > 0");
-  if (iterations < 1) return fail("iterations must be >= 1");
-  return true;
+  if (!(gate_sigma > 0.0)) return ParamError{"gate_sigma", "must be > 0"};
+  if (reset_after_frames < 1) return ParamError{"reset_after_frames", "must be >= 1"};
+  if (!(reset_agreement_m > 0.0)) return ParamError{"reset_agreement_m", "must be > 0"};
+  if (iterations < 1) return ParamError{"iterations", "must be >= 1"};
+  return std::nullopt;
 }
 
 PoseFilter::PoseFilter(FieldMap map, PoseFilterOptions options)
     : options_(options), frame_(std::move(map), options.frame) {
-  std::string error;
-  if (!options_.IsValid(&error)) throw std::invalid_argument("PoseFilterOptions: " + error);
+  if (const auto error = options_.Validate()) {
+    throw std::invalid_argument("PoseFilterOptions: " + error->Message());
+  }
 }
 
 void PoseFilter::Initialise(const Pose2& world_T_robot, const Mat3& covariance, double time) {

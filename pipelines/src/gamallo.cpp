@@ -3,6 +3,7 @@
 #include <cmath>
 #include <deque>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -11,6 +12,7 @@
 
 #include "omnisim/config/input_error.h"
 #include "omnisim/config/yaml_reader.h"
+#include "omnisim/core/param_error.h"
 #include "omnisim/localization/gamallo_mcl.h"
 #include "omnisim/localization/gamallo_search.h"
 #include "omnisim/pipelines/world_maps.h"
@@ -29,6 +31,7 @@ namespace loc = localization;
 using internal::Clock;
 using internal::InRange;
 using internal::IntInRange;
+using internal::OptionsError;
 using internal::Ms;
 using internal::ToLoc;
 using internal::ToSim;
@@ -309,9 +312,9 @@ Maker<runner::Estimator> GamalloFactory(config::MapReader& p, const StageSetup& 
   c.camera = p.OptionalString("camera").value_or("");
   const double clearance = InRange(p, "clearance", 0.35, 0.0, 5.0);
   c.area = GamalloFreeSpace(internal::WorldOf(setup), clearance);
-  std::string error;
-  if (!c.area.IsValid(&error)) {
-    throw p.Error("clearance", "the world '" + setup.world_file + "' leaves no free space: " + error);
+  if (const std::optional<core::ParamError> error = c.area.Validate()) {
+    throw p.Error("clearance",
+                  "the world '" + setup.world_file + "' leaves no free space: " + error->Message());
   }
   c.max_zenith = InRange(p, "max_zenith_deg", 72.0, 1.0, 89.0) * kDeg;
   c.merit.threshold_px = InRange(p, "threshold_px", c.merit.threshold_px, 0.1, 1000.0);
@@ -327,7 +330,18 @@ Maker<runner::Estimator> GamalloFactory(config::MapReader& p, const StageSetup& 
   s.tilt_prior_deg = InRange(p, "tilt_prior_deg", s.tilt_prior_deg, 0.01, 10.0);
   s.seed_detections = IntInRange(p, "seed_detections", s.seed_detections, 0, 100);
   c.paper_baseline = p.OptionalBool("paper_baseline").value_or(false);
-  if (!s.IsValid(&error)) throw p.Error("type", "search options: " + error);
+  if (const std::optional<core::ParamError> error = s.Validate()) {
+    // Each option the stage reads has the option's name as its key.
+    static const std::map<std::string, std::string> read = [] {
+      std::map<std::string, std::string> keys;
+      for (const char* k : {"grid_step", "grid_heading_step_deg", "particles", "iterations", "position_noise",
+                            "heading_noise_deg", "tilt_prior_deg", "seed_detections"}) {
+        keys[k] = k;
+      }
+      return keys;
+    }();
+    throw OptionsError(p, *error, read, "search options");
+  }
   if (use_mcl) {
     loc::MclOptions& m = c.mcl;
     m.particles = IntInRange(p, "mcl_particles", m.particles, 10, 1000000);
@@ -335,7 +349,12 @@ Maker<runner::Estimator> GamalloFactory(config::MapReader& p, const StageSetup& 
     m.outlier_share = InRange(p, "outlier_share", m.outlier_share, 1e-6, 0.999);
     m.likelihood_exponent = InRange(p, "likelihood_exponent", m.likelihood_exponent, 1e-3, 1.0);
     m.reset_share = InRange(p, "reset_share", m.reset_share, 0.0, 0.99);
-    if (!m.IsValid(&error)) throw p.Error("type", "mcl options: " + error);
+    if (const std::optional<core::ParamError> error = m.Validate()) {
+      static const std::map<std::string, std::string> read = {
+          {"particles", "mcl_particles"}, {"sigma_px", "sigma_px"}, {"outlier_share", "outlier_share"},
+          {"likelihood_exponent", "likelihood_exponent"}, {"reset_share", "reset_share"}};
+      throw OptionsError(p, *error, read, "mcl options");
+    }
   }
   return [c](const RobotContext& robot) { return std::make_unique<GamalloEstimator>(c, robot); };
 }

@@ -6,12 +6,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "omnisim/config/input_error.h"
 #include "omnisim/config/yaml_reader.h"
+#include "omnisim/core/param_error.h"
 #include "omnisim/localization/pose.h"
 #include "omnisim/runner/interfaces.h"
 #include "omnisim/runner/registry.h"
@@ -53,6 +55,17 @@ inline int IntInRange(config::MapReader& r, const std::string& key, int fallback
   const double v = InRange(r, key, fallback, lo, hi);
   if (v != std::floor(v)) throw r.Error(key, "must be a whole number, but it is " + Fmt(v));
   return static_cast<int>(v);
+}
+
+// An options rule a stage's parameters break, as an InputError of the stage's mapping `p`: at
+// the stage's own key when it read that option (`keys`: the option's name -> the stage's key),
+// else at `type`, the message naming the options (`what`: "search options") and the option.
+inline config::InputError OptionsError(const config::MapReader& p, const core::ParamError& error,
+                                       const std::map<std::string, std::string>& keys,
+                                       const std::string& what) {
+  const auto it = keys.find(error.key);
+  if (it != keys.end()) return p.Error(it->second, error.rule);
+  return p.Error("type", what + ": " + error.Message());
 }
 
 // The robot's camera a stage works on: `name`, or the robot's only camera. `what` names it in

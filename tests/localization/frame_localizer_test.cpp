@@ -134,8 +134,16 @@ TEST(FrameLocalizer, CaseIVDeadReckonsFromTheLastFix) {
 
 TEST(FrameLocalizer, RejectsAnInvalidMap) {
   FieldMap map = MslField();
+  EXPECT_FALSE(map.Validate().has_value());
   map.goals.pop_back();
+  EXPECT_EQ(map.Validate()->key, "goals");
   EXPECT_THROW(FrameLocalizer{map}, std::invalid_argument);
+  map = MslField();
+  map.posts[1].radius = 0.0;
+  EXPECT_EQ(map.Validate()->Message(), "posts[1].radius: must be > 0 (post '" + map.posts[1].name + "')");
+  map = MslField();
+  map.goals[1].name = map.goals[0].name;
+  EXPECT_EQ(map.Validate()->key, "goals[1].name");
 }
 
 }  // namespace

@@ -18,23 +18,25 @@ using testing::GamalloSetup;
 
 TEST(GamalloBeacons, MapRules) {
   BeaconMap map = DomusBeacons();
-  std::string error;
-  EXPECT_TRUE(map.IsValid(&error)) << error;
+  EXPECT_FALSE(map.Validate().has_value());
   map.beacons.push_back(map.beacons.front());
-  EXPECT_FALSE(map.IsValid(&error));
-  EXPECT_NE(error.find("given twice"), std::string::npos) << error;
+  const std::string last = "beacons[" + std::to_string(map.beacons.size() - 1) + "]";
+  ASSERT_TRUE(map.Validate().has_value());
+  EXPECT_EQ(map.Validate()->key, last + ".name");
+  EXPECT_NE(map.Validate()->rule.find("given twice"), std::string::npos);
   map.beacons.pop_back();
   map.beacons.back().world_p.z() = std::nan("");
-  EXPECT_FALSE(map.IsValid(&error));
-  EXPECT_NE(error.find("non-finite"), std::string::npos) << error;
-  EXPECT_FALSE(BeaconMap{}.IsValid(&error));
-  EXPECT_NE(error.find("at least one"), std::string::npos) << error;
+  ASSERT_TRUE(map.Validate().has_value());
+  EXPECT_EQ(map.Validate()->key, "beacons[" + std::to_string(map.beacons.size() - 1) + "].world_p");
+  EXPECT_NE(map.Validate()->rule.find("non-finite"), std::string::npos);
+  ASSERT_TRUE(BeaconMap{}.Validate().has_value());
+  EXPECT_EQ(BeaconMap{}.Validate()->key, "beacons");
+  EXPECT_NE(BeaconMap{}.Validate()->rule.find("at least one"), std::string::npos);
 }
 
 TEST(GamalloFreeSpace, ObstaclesAndHallBounds) {
   const FreeSpace area = DomusFreeSpace();
-  std::string error;
-  ASSERT_TRUE(area.IsValid(&error)) << error;
+  ASSERT_FALSE(area.Validate().has_value()) << area.Validate()->Message();
   EXPECT_TRUE(area.Contains(Vec2(5.0, -5.0)));
   EXPECT_FALSE(area.Contains(Vec2(13.8, -1.5)));   // a column
   EXPECT_FALSE(area.Contains(Vec2(10.0, -12.3)));  // an exhibit
@@ -46,8 +48,12 @@ TEST(GamalloFreeSpace, ObstaclesAndHallBounds) {
   EXPECT_NEAR(area.Area(), expected, 0.5);
   FreeSpace bad = area;
   bad.max.x() = bad.min.x();
-  EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_NE(error.find("min must be < max"), std::string::npos);
+  ASSERT_TRUE(bad.Validate().has_value());
+  EXPECT_EQ(bad.Validate()->Message(), "min: must be < max");
+  bad = area;
+  bad.discs.at(1).radius = -0.5;
+  ASSERT_TRUE(bad.Validate().has_value());
+  EXPECT_EQ(bad.Validate()->key, "discs[1].radius");
 }
 
 TEST(GamalloMapProjection, TableProjectorAgreesWithTheLensModel) {
@@ -96,14 +102,14 @@ TEST(GamalloMapProjection, LimitsAndRejectedSetups) {
 
   CeilingCameraSetup tilted = setup;
   tilted.robot_T_sensor.linear() = Eigen::AngleAxisd(0.1, Vec3::UnitX()).toRotationMatrix();
-  std::string error;
-  EXPECT_FALSE(tilted.IsValid(&error));
-  EXPECT_NE(error.find("straight up"), std::string::npos);
+  ASSERT_TRUE(tilted.Validate().has_value());
+  EXPECT_EQ(tilted.Validate()->key, "robot_T_sensor");
+  EXPECT_NE(tilted.Validate()->rule.find("straight up"), std::string::npos);
   EXPECT_THROW(CeilingProjector{tilted}, std::invalid_argument);
   CeilingCameraSetup wide = setup;
   wide.max_zenith = M_PI / 2;
-  EXPECT_FALSE(wide.IsValid(&error));
-  EXPECT_NE(error.find("max_zenith"), std::string::npos);
+  ASSERT_TRUE(wide.Validate().has_value());
+  EXPECT_EQ(wide.Validate()->key, "max_zenith");
   // A camera whose v axis is not a scaled copy of u (a skewed principal point swap) is not
   // radially symmetric about its axis.
   optics::FisheyeCamera::Params p = std::get<optics::FisheyeCamera>(setup.camera->model()).params();

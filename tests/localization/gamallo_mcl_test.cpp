@@ -46,9 +46,8 @@ TEST(GamalloMcl, ConvergesAlongAPathWithNoisyOdometry) {
   EXPECT_GT(mcl.estimate().mode_share, 0.5);
   MclOptions bad;
   bad.outlier_share = 1.0;
-  std::string error;
-  EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_NE(error.find("outlier_share"), std::string::npos);
+  ASSERT_TRUE(bad.Validate().has_value());
+  EXPECT_EQ(bad.Validate()->Message(), "outlier_share: must lie in (0, 1)");
 }
 
 // A view that is symmetric where the robot starts (every high beacon has a twin under a half

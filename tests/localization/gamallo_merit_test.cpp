@@ -49,9 +49,8 @@ TEST(GamalloMerit, EachDetectionCountsOnceAgainstItsNearestBeacon) {
   EXPECT_FALSE(MeritBetter(std::nullopt, std::nullopt));
   MeritOptions bad;
   bad.threshold_px = 0.0;
-  std::string error;
-  EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_NE(error.find("threshold_px"), std::string::npos);
+  ASSERT_TRUE(bad.Validate().has_value());
+  EXPECT_EQ(bad.Validate()->key, "threshold_px");
 }
 
 TEST(GamalloMerit, FastEvaluatorAgreesWithAlgorithmTwo) {

@@ -109,9 +109,8 @@ TEST(GamalloSearch, GridFollowsTheFreeSpace) {
   EXPECT_GT(search.grid().size(), 36u * 180);
   EXPECT_LE(search.grid().size(), 36u * 200);
   options.grid_heading_step_deg = 7.0;
-  std::string error;
-  EXPECT_FALSE(options.IsValid(&error));
-  EXPECT_NE(error.find("divide 360"), std::string::npos);
+  ASSERT_TRUE(options.Validate().has_value());
+  EXPECT_EQ(options.Validate()->Message(), "grid_heading_step_deg: must divide 360");
 }
 
 TEST(GamalloSearch, SymmetricCeilingIsReportedAsTwoGroups) {

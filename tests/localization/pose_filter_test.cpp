@@ -47,11 +47,11 @@ Drive MakeDrive(const Pose2& start, const Vec3& twist, int frames, double noise,
 
 TEST(PoseFilterOptions, RejectsOptionsOutOfRange) {
   PoseFilterOptions options;
-  std::string error;
-  EXPECT_TRUE(options.IsValid(&error));
+  EXPECT_FALSE(options.Validate().has_value());
   options.gate_sigma = 0.0;
-  EXPECT_FALSE(options.IsValid(&error));
-  EXPECT_EQ(error, "gate_sigma must be > 0");
+  ASSERT_TRUE(options.Validate().has_value());
+  EXPECT_EQ(options.Validate()->key, "gate_sigma");
+  EXPECT_EQ(options.Validate()->Message(), "gate_sigma: must be > 0");
   EXPECT_THROW(PoseFilter(MslField(), options), std::invalid_argument);
 }
 

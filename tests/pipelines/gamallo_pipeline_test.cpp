@@ -29,8 +29,7 @@ using testing::Source;
 TEST(GamalloStages, FreeSpaceOfTheDomusHall) {
   const localization::FreeSpace area =
       GamalloFreeSpace(scene::LoadWorldFile(Source("worlds/museum_domus.yaml")), 0.35);
-  std::string error;
-  ASSERT_TRUE(area.IsValid(&error)) << error;
+  ASSERT_FALSE(area.Validate().has_value()) << area.Validate()->Message();
   // The floor x -9.0..30.5, y -13.5..6.0 less the clearance.
   EXPECT_NEAR(area.min.x(), -8.65, 1e-9);
   EXPECT_NEAR(area.max.y(), 5.65, 1e-9);
@@ -70,7 +69,8 @@ TEST(GamalloStages, BadParametersNameTheKey) {
       {"{type: gamallo_global, beacons: worlds/museum_domus_beacons.csv}", "beacons", "the world's lights"},
       {"{type: gamallo_global, threshold_px: -1}", "threshold_px", "must lie in"},
       {"{type: gamallo_global, particles: 2.5}", "particles", "whole number"},
-      {"{type: gamallo_global, grid_heading_step_deg: 7}", "type", "divide 360"},
+      // A rule of the search's options, at the stage's key for the option.
+      {"{type: gamallo_global, grid_heading_step_deg: 7}", "localization.grid_heading_step_deg", "must divide 360"},
       {"{type: gamallo_global, sigma_px: 2}", "sigma_px", "unknown key"},
       {"{type: gamallo_mcl, outlier_share: 1.5}", "outlier_share", "must lie in"},
       // The draws follow the scenario's seed (RobotContext::seed): no key of their own.

@@ -71,6 +71,11 @@ TEST(FieldMapFromWorld, RulesNameTheWorldFilesLineAndKey) {
                           "  - corner_post: {name: post_1, position: [6.5, 4.5], radius: 0.1, height: 1.0, "
                           "bands: [red]}\n"),
             ":5: objects[2].corner_post.bands: the bottom band must be goal_yellow, yellow, goal_blue or blue");
+  // A map rule about one landmark (FieldMap::Validate's "posts[1].name") at that element's key.
+  const std::string post =
+      "  - corner_post: {name: post_1, position: [6.5, 4.5], radius: 0.1, height: 1.0, bands: [yellow, blue, yellow]}\n";
+  EXPECT_EQ(FieldMapError("name: w\nobjects:\n" + yellow + blue + post + post),
+            ":6: objects[3].corner_post.name: a field map for localization: landmark name given twice: post_1");
 }
 
 TEST(BeaconMapFromWorld, TheMuseumsLightsAreTableOneInOrder) {

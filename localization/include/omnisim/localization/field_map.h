@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "omnisim/core/param_error.h"
 #include "omnisim/localization/pose.h"
 
 namespace omnisim::localization {
@@ -59,9 +60,10 @@ struct FieldMap {
   std::vector<FieldGoal> goals;    // one per colour
   std::vector<CornerPost> posts;   // any number per side
 
-  // True when the map can be used: exactly one goal of each colour, goals with positive sizes
-  // and a unit `into`, posts with positive sizes, distinct names. Otherwise the broken rule.
-  bool IsValid(std::string* error) const;
+  // Nothing when the map can be used: exactly one goal of each colour, goals with positive
+  // sizes and a unit `into`, posts with positive sizes, distinct names. Otherwise the broken
+  // rule, keyed by the field ("goals[1].width", "posts[0].name"; "goals" for the colours).
+  std::optional<core::ParamError> Validate() const;
 
   const FieldGoal* Goal(GoalColour colour) const;  // nullptr when absent
   std::vector<const CornerPost*> PostsOnSide(GoalColour side) const;

@@ -30,7 +30,7 @@ struct FrameLocalizerOptions {
 
 class FrameLocalizer {
  public:
-  // Throws std::invalid_argument when the map is not valid (FieldMap::IsValid).
+  // Throws std::invalid_argument when the map is not valid (FieldMap::Validate).
   explicit FrameLocalizer(FieldMap map, FrameLocalizerOptions options = {});
 
   // One frame: the case estimate from the observations, or Case IV from the last estimate and

@@ -34,6 +34,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "omnisim/core/param_error.h"
 #include "omnisim/localization/pose.h"
 #include "omnisim/optics/camera.h"
 
@@ -47,8 +48,9 @@ struct Beacon {
 struct BeaconMap {
   std::vector<Beacon> beacons;
 
-  // At least one beacon, names unique and not empty, positions finite.
-  bool IsValid(std::string* error) const;
+  // At least one beacon, names unique and not empty, positions finite: nothing, or the broken
+  // rule ("beacons" when there are none, else "beacons[i].name" or "beacons[i].world_p").
+  std::optional<core::ParamError> Validate() const;
 };
 
 // Where the robot may stand: a rectangle of floor minus obstacles' footprints (already grown by
@@ -70,8 +72,9 @@ struct FreeSpace {
 
   bool Contains(const Vec2& p_world) const;
   double Area(double cell = 0.05) const;  // m^2, counted on a grid of `cell`
-  // min < max, everything finite, radii and half sizes > 0.
-  bool IsValid(std::string* error) const;
+  // min < max, everything finite, radii and half sizes > 0: nothing, or the broken rule ("min",
+  // "discs[i].radius", "boxes[i].half_size", ...).
+  std::optional<core::ParamError> Validate() const;
 };
 
 // A pixel of Map(P): which beacon, and where it is imaged.
@@ -89,7 +92,8 @@ struct CeilingCameraSetup {
   // region) and left out of Map(P).
   double max_zenith = 70.0 * M_PI / 180.0;  // rad, (0, pi/2)
 
-  bool IsValid(std::string* error) const;
+  // Nothing, or the broken rule (key "camera", "robot_T_sensor" or "max_zenith").
+  std::optional<core::ParamError> Validate() const;
   // The camera's pose in the plane: x, y of the lens, yaw of the sensor's x axis.
   Pose2 WorldTSensor(const Pose2& world_T_robot) const;
   // The robot's pose for a camera pose in the plane (the inverse of WorldTSensor).

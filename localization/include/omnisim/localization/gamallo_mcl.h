@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "omnisim/core/param_error.h"
 #include "omnisim/localization/gamallo_merit.h"
 #include "omnisim/localization/gamallo_search.h"
 
@@ -58,7 +59,8 @@ struct MclOptions {
   double estimate_radius_m = 1.0;
   double estimate_radius_deg = 30.0;
 
-  bool IsValid(std::string* error) const;
+  // Nothing, or the first broken rule, keyed by the field ("outlier_share").
+  std::optional<core::ParamError> Validate() const;
 };
 
 struct Particle {

@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "omnisim/core/param_error.h"
 #include "omnisim/localization/gamallo_map.h"
 
 namespace omnisim::localization {
@@ -43,7 +44,8 @@ namespace omnisim::localization {
 struct MeritOptions {
   double threshold_px = 20.0;  // THRESHOLD, px: the paper gives no value (docs/gamallo_method.md)
 
-  bool IsValid(std::string* error) const;
+  // Nothing, or the broken rule (key "threshold_px").
+  std::optional<core::ParamError> Validate() const;
 };
 
 struct MeritTerms {

@@ -46,6 +46,7 @@
 #include <string>
 #include <vector>
 
+#include "omnisim/core/param_error.h"
 #include "omnisim/localization/gamallo_merit.h"
 
 namespace omnisim::localization {
@@ -70,7 +71,8 @@ struct SearchOptions {
   bool refine_tilt = false;     // beyond the paper, with refine
   double tilt_prior_deg = 1.0;  // deg, standard deviation of the tilt's prior
 
-  bool IsValid(std::string* error) const;
+  // Nothing, or the first broken rule, keyed by the field ("grid_heading_step_deg").
+  std::optional<core::ParamError> Validate() const;
 };
 
 struct ScoredPose {

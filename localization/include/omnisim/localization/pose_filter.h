@@ -18,6 +18,7 @@
 #include <deque>
 #include <optional>
 
+#include "omnisim/core/param_error.h"
 #include "omnisim/localization/cases.h"
 #include "omnisim/localization/frame_localizer.h"
 #include "omnisim/localization/measurement.h"
@@ -46,8 +47,9 @@ struct PoseFilterOptions {
   // The case estimates that (re)initialise the filter: refined by least squares.
   FrameLocalizerOptions frame = RefiningFrameOptions();
 
-  // True when every option is in range; otherwise false with the broken rule in *error.
-  bool IsValid(std::string* error) const;
+  // Nothing when every option is in range; otherwise the first broken rule, keyed by the field
+  // ("gate_sigma").
+  std::optional<core::ParamError> Validate() const;
 };
 
 struct FilterEstimate {
