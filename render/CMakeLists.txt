@@ -11,5 +11,5 @@ omnisim_library(render
     src/pieces.cpp
     src/renderer.cpp
     src/shaders.cpp
-  DEPS optics scene opencv_core opencv_imgproc
-  PRIVATE_DEPS core PkgConfig::OSMESA)
+  DEPS core optics scene opencv_core opencv_imgproc
+  PRIVATE_DEPS PkgConfig::OSMESA)

@@ -15,5 +15,5 @@ omnisim_library(vision
     src/ball_tracker.cpp
     src/synthetic_field.cpp
     src/ceiling_lights.cpp
-  DEPS optics localization scene opencv_core opencv_imgproc
-  PRIVATE_DEPS core config)
+  DEPS core optics localization scene opencv_core opencv_imgproc
+  PRIVATE_DEPS config)

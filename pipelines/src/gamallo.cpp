@@ -109,8 +109,11 @@ Maker<runner::Perception> LightsFactory(config::MapReader& p, const StageSetup& 
   o.min_area = IntInRange(p, "min_area", o.min_area, 1, 1000000);
   o.max_area = IntInRange(p, "max_area", o.max_area, 1, 1000000);
   o.max_zenith_deg = InRange(p, "max_zenith_deg", o.max_zenith_deg, 1.0, 179.0);
-  std::string error;
-  if (!o.IsValid(&error)) throw p.Error("type", "gamallo_lights options: " + error);
+  if (const auto error = o.Validate()) {
+    throw OptionsError(p, *error, {{"threshold", "threshold"}, {"min_area", "min_area"}, {"max_area", "max_area"},
+                                   {"max_zenith_deg", "max_zenith_deg"}},
+                       "gamallo_lights options");
+  }
   return [c](const RobotContext& robot) { return std::make_unique<GamalloLightsStage>(c, robot); };
 }
 

@@ -35,6 +35,7 @@ namespace fs = std::filesystem;
 using internal::Clock;
 using internal::InRange;
 using internal::Ms;
+using internal::OptionsError;
 using runner::Estimate;
 using runner::EstimatorInput;
 using runner::Maker;
@@ -190,8 +191,11 @@ Maker<runner::Perception> PerceptionFactory(config::MapReader& p, const StageSet
   o.radius_sigma_px = InRange(p, "radius_sigma_px", o.radius_sigma_px, 1e-3, 100.0);
   o.blobs.merge_seam = p.OptionalBool("merge_seam").value_or(o.blobs.merge_seam);
   c.compare_original = p.OptionalBool("compare_original").value_or(false);
-  std::string error;
-  if (!o.IsValid(&error)) throw p.Error("type", "perception options: " + error);
+  if (const auto error = o.Validate()) {
+    throw OptionsError(p, *error, {{"min_goal_e", "min_goal_e"}, {"bottom_offset_rows", "bottom_offset_rows"},
+                                   {"radius_sigma_px", "radius_sigma_px"}},
+                       "perception options");
+  }
   return [c](const RobotContext& robot) { return std::make_unique<Sun2004PerceptionStage>(c, robot); };
 }
 

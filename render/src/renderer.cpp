@@ -24,20 +24,17 @@ using detail::CameraRays;
 using detail::DrawKind;
 using detail::Piece;
 
-bool RenderOptions::IsValid(std::string* error) const {
-  const auto fail = [error](const std::string& rule) {
-    if (error) *error = rule;
-    return false;
-  };
-  if (supersampling < 1 || supersampling > 4) return fail("supersampling must lie in [1, 4]");
+std::optional<core::ParamError> RenderOptions::Validate() const {
+  using core::ParamError;
+  if (supersampling < 1 || supersampling > 4) return ParamError{"supersampling", "must lie in [1, 4]"};
   if (!(texels_per_pixel >= 0.25 && texels_per_pixel <= 8.0)) {
-    return fail("texels_per_pixel must lie in [0.25, 8]");
+    return ParamError{"texels_per_pixel", "must lie in [0.25, 8]"};
   }
-  if (face_bands < 1 || face_bands > 8) return fail("face_bands must lie in [1, 8]");
+  if (face_bands < 1 || face_bands > 8) return ParamError{"face_bands", "must lie in [1, 8]"};
   if (face_size != 0 && (face_size < 16 || face_size > 4096)) {
-    return fail("face_size must be 0 (automatic) or lie in [16, 4096]");
+    return ParamError{"face_size", "must be 0 (automatic) or lie in [16, 4096]"};
   }
-  return true;
+  return std::nullopt;
 }
 
 namespace {
@@ -193,8 +190,9 @@ struct Renderer::Impl {
 };
 
 Renderer::Impl::Impl(const scene::Scene& scene, const RenderOptions& opts) : options(opts) {
-  std::string error;
-  if (!options.IsValid(&error)) throw std::invalid_argument("render options: " + error);
+  if (const auto error = options.Validate()) {
+    throw std::invalid_argument("render options: " + error->Message());
+  }
   illumination = scene.world.illumination;
 
   const auto add = [this](const scene::Primitive& p, int body, const std::string& fallback) {

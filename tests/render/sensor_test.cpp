@@ -317,16 +317,15 @@ TEST(RenderLegend, BodyPartsTakeTheirNamesAndMountedCamerasHideTheirOwnMirror) {
 
 TEST(RenderOptionsRules, InvalidOptionsAreRejectedWithTheRule) {
   RenderOptions o;
-  std::string error;
-  EXPECT_TRUE(o.IsValid(&error));
+  EXPECT_FALSE(o.Validate().has_value());
   o.supersampling = 0;
-  EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_NE(error.find("supersampling"), std::string::npos);
+  ASSERT_TRUE(o.Validate().has_value());
+  EXPECT_EQ(o.Validate()->key, "supersampling");
   EXPECT_THROW(Renderer(TestScene({}), o), std::invalid_argument);
   o = RenderOptions{};
   o.face_bands = 9;
-  EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_NE(error.find("face_bands"), std::string::npos);
+  ASSERT_TRUE(o.Validate().has_value());
+  EXPECT_EQ(o.Validate()->key, "face_bands");
 }
 
 TEST(RenderContext, ReportsTheGlRenderer) {

@@ -93,9 +93,8 @@ TEST(BallTracker, IgnoresAnOutlierAndRestartsAfterAKick) {
 TEST(BallTrackerOptions, RejectsOptionsOutOfRange) {
   BallTrackerOptions options;
   options.max_gap = 0.0;
-  std::string error;
-  EXPECT_FALSE(options.IsValid(&error));
-  EXPECT_EQ(error, "max_gap must be > 0");
+  ASSERT_TRUE(options.Validate().has_value());
+  EXPECT_EQ(options.Validate()->Message(), "max_gap: must be > 0");
   EXPECT_THROW(BallTracker{options}, std::invalid_argument);
 }
 

@@ -102,18 +102,18 @@ TEST(CeilingLights, SubPixelCentroidsAndTheHorizonRule) {
 
 TEST(CeilingLights, OptionsAndInputsAreChecked) {
   CeilingLightOptions options;
-  std::string error;
   options.threshold = 255;
-  EXPECT_FALSE(options.IsValid(&error));
-  EXPECT_NE(error.find("threshold"), std::string::npos);
+  ASSERT_TRUE(options.Validate().has_value());
+  EXPECT_EQ(options.Validate()->key, "threshold");
   options = {};
   options.max_area = 1;
   options.min_area = 2;
-  EXPECT_FALSE(options.IsValid(&error));
-  EXPECT_NE(error.find("max_area"), std::string::npos);
+  ASSERT_TRUE(options.Validate().has_value());
+  EXPECT_EQ(options.Validate()->key, "max_area");
   options = {};
   options.max_zenith_deg = 0;
-  EXPECT_FALSE(options.IsValid(&error));
+  ASSERT_TRUE(options.Validate().has_value());
+  EXPECT_EQ(options.Validate()->key, "max_zenith_deg");
   EXPECT_THROW(CeilingLightDetector(Fisheye(), options), std::invalid_argument);
   EXPECT_THROW(CeilingLightDetector(nullptr, CeilingLightOptions{}), std::invalid_argument);
   const CeilingLightDetector detector(Fisheye(), CeilingLightOptions{});

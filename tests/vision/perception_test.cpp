@@ -196,11 +196,14 @@ TEST(Sun2004Perception, FramesLocalizeTheRobot) {
 
 TEST(PerceptionOptions, RejectsOptionsOutOfRange) {
   PerceptionOptions options;
-  std::string error;
-  EXPECT_TRUE(options.IsValid(&error));
+  EXPECT_FALSE(options.Validate().has_value());
   options.ball_min_k = 1.5;
-  EXPECT_FALSE(options.IsValid(&error));
-  EXPECT_EQ(error, "ball_min_k must lie in [0, 1]");
+  ASSERT_TRUE(options.Validate().has_value());
+  EXPECT_EQ(options.Validate()->Message(), "ball_min_k: must lie in [0, 1]");
+  options = {};
+  options.min_post_band_area = 0;
+  ASSERT_TRUE(options.Validate().has_value());
+  EXPECT_EQ(options.Validate()->key, "min_post_band_area");
 }
 
 TEST(Sun2004Perception, RejectsAnImageOfTheWrongSize) {

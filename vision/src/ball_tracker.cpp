@@ -53,21 +53,19 @@ std::optional<BallState> FitBallHistory(const std::deque<TimedPosition>& history
   return s;
 }
 
-bool BallTrackerOptions::IsValid(std::string* error) const {
-  auto fail = [&](const char* rule) {
-    if (error) *error = rule;
-    return false;
-  };
-  if (!(acceleration_sigma > 0.0)) return fail("acceleration_sigma must be > 0");
-  if (!(gate_sigma > 0.0)) return fail("gate_sigma must be > 0");
-  if (max_rejections < 1) return fail("max_rejections must be >= 1");
-  if (!(max_gap > 0.0)) return fail("max_gap must be > 0");
-  return true;
+std::optional<core::ParamError> BallTrackerOptions::Validate() const {
+  using core::ParamError;
+  if (!(acceleration_sigma > 0.0)) return ParamError{"acceleration_sigma", "must be > 0"};
+  if (!(gate_sigma > 0.0)) return ParamError{"gate_sigma", "must be > 0"};
+  if (max_rejections < 1) return ParamError{"max_rejections", "must be >= 1"};
+  if (!(max_gap > 0.0)) return ParamError{"max_gap", "must be > 0"};
+  return std::nullopt;
 }
 
 BallTracker::BallTracker(BallTrackerOptions options) : options_(options) {
-  std::string error;
-  if (!options_.IsValid(&error)) throw std::invalid_argument("BallTrackerOptions: " + error);
+  if (const auto error = options_.Validate()) {
+    throw std::invalid_argument("BallTrackerOptions: " + error->Message());
+  }
 }
 
 bool BallTracker::Update(double time, const Vec2& position, double sigma) {

@@ -10,25 +10,23 @@
 
 namespace omnisim::vision {
 
-bool CeilingLightOptions::IsValid(std::string* error) const {
-  auto fail = [&](const char* rule) {
-    if (error) *error = rule;
-    return false;
-  };
-  if (!(threshold >= 0.0 && threshold < 255.0)) return fail("threshold must lie in [0, 255)");
-  if (min_area < 1) return fail("min_area must be >= 1 pixel");
-  if (max_area < min_area) return fail("max_area must be >= min_area");
+std::optional<core::ParamError> CeilingLightOptions::Validate() const {
+  using core::ParamError;
+  if (!(threshold >= 0.0 && threshold < 255.0)) return ParamError{"threshold", "must lie in [0, 255)"};
+  if (min_area < 1) return ParamError{"min_area", "must be >= 1 pixel"};
+  if (max_area < min_area) return ParamError{"max_area", "must be >= min_area"};
   if (!(max_zenith_deg > 0.0 && max_zenith_deg < 180.0)) {
-    return fail("max_zenith_deg must lie strictly between 0 and 180 degrees");
+    return ParamError{"max_zenith_deg", "must lie strictly between 0 and 180 degrees"};
   }
-  return true;
+  return std::nullopt;
 }
 
 CeilingLightDetector::CeilingLightDetector(std::shared_ptr<const optics::Camera> camera,
                                            CeilingLightOptions options)
     : camera_(std::move(camera)), options_(options) {
-  std::string error;
-  if (!options_.IsValid(&error)) throw std::invalid_argument("CeilingLightOptions: " + error);
+  if (const auto error = options_.Validate()) {
+    throw std::invalid_argument("CeilingLightOptions: " + error->Message());
+  }
   if (!camera_) throw std::invalid_argument("CeilingLightDetector: no camera model");
   const double zenith = options_.max_zenith_deg * core::kPi / 180.0;
   cos_max_zenith_ = std::cos(zenith);

@@ -133,31 +133,28 @@ double HlsBox::Score(const HlsColour& c) const {
   return score;
 }
 
-bool ColourThresholds::IsValid(std::string* error) const {
-  auto fail = [&](const std::string& rule) {
-    if (error) *error = rule;
-    return false;
-  };
+std::optional<core::ParamError> ColourThresholds::Validate() const {
+  using core::ParamError;
   std::vector<bool> seen(kColourClassCount, false);
   for (const auto& [c, box] : classes) {
     const std::string name = ColourClassName(c);
-    if (c == ColourClass::kNone) return fail("'none' is not a class to threshold");
-    if (seen[static_cast<std::size_t>(c)]) return fail("class " + name + " given twice");
+    if (c == ColourClass::kNone) return ParamError{name, "'none' is not a class to threshold"};
+    if (seen[static_cast<std::size_t>(c)]) return ParamError{name, "class " + name + " given twice"};
     seen[static_cast<std::size_t>(c)] = true;
     auto unit = [](double v) { return v >= 0.0 && v <= 1.0; };
     if (!(box.hue_min_deg >= 0.0 && box.hue_min_deg <= 360.0 && box.hue_max_deg >= 0.0 &&
           box.hue_max_deg <= 360.0)) {
-      return fail(name + ": hue_deg values must lie in [0, 360]");
+      return ParamError{name + ".hue_deg", "values must lie in [0, 360]"};
     }
     if (!unit(box.lightness_min) || !unit(box.lightness_max) || box.lightness_min > box.lightness_max) {
-      return fail(name + ": lightness must be [min, max] with 0 <= min <= max <= 1");
+      return ParamError{name + ".lightness", "must be [min, max] with 0 <= min <= max <= 1"};
     }
     if (!unit(box.saturation_min) || !unit(box.saturation_max) ||
         box.saturation_min > box.saturation_max) {
-      return fail(name + ": saturation must be [min, max] with 0 <= min <= max <= 1");
+      return ParamError{name + ".saturation", "must be [min, max] with 0 <= min <= max <= 1"};
     }
   }
-  return true;
+  return std::nullopt;
 }
 
 const HlsBox* ColourThresholds::Find(ColourClass c) const {
@@ -254,8 +251,7 @@ ColourThresholds ParseColourThresholds(const std::string& text, const std::strin
 
 ColourLut::ColourLut(const ColourThresholds& thresholds)
     : thresholds_(thresholds), table_(64 * 64 * 64, 0) {
-  std::string error;
-  if (!thresholds_.IsValid(&error)) throw std::invalid_argument("ColourLut: " + error);
+  if (const auto error = thresholds_.Validate()) throw std::invalid_argument("ColourLut: " + error->Message());
   // Every cell's centre colour, converted to HLS in one call.
   cv::Mat centres(64, 64 * 64, CV_8UC3), hls;
   for (int b = 0; b < 64; ++b) {

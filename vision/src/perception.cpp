@@ -410,28 +410,28 @@ std::vector<localization::ObstacleObservation> FindObstacles(const LabelledPanor
 
 }  // namespace
 
-bool PerceptionOptions::IsValid(std::string* error) const {
-  auto fail = [&](const char* rule) {
-    if (error) *error = rule;
-    return false;
-  };
-  if (blobs.min_area < 1 || min_goal_area < 1 || min_post_band_area < 1 || min_ball_area < 1 ||
-      min_robot_area < 1) {
-    return fail("every minimum area must be >= 1 pixel");
+std::optional<core::ParamError> PerceptionOptions::Validate() const {
+  using core::ParamError;
+  for (const auto& [key, area] : {std::pair<const char*, int>{"blobs.min_area", blobs.min_area},
+                                  {"min_goal_area", min_goal_area},
+                                  {"min_post_band_area", min_post_band_area},
+                                  {"min_ball_area", min_ball_area},
+                                  {"min_robot_area", min_robot_area}}) {
+    if (area < 1) return ParamError{key, "must be >= 1 pixel"};
   }
-  if (!(min_goal_e >= 0.0)) return fail("min_goal_e must be >= 0");
-  if (!(ball_min_k >= 0.0 && ball_min_k <= 1.0)) return fail("ball_min_k must lie in [0, 1]");
+  if (!(min_goal_e >= 0.0)) return ParamError{"min_goal_e", "must be >= 0"};
+  if (!(ball_min_k >= 0.0 && ball_min_k <= 1.0)) return ParamError{"ball_min_k", "must lie in [0, 1]"};
   if (!(own_body_columns > 0.0 && own_body_columns <= 1.0)) {
-    return fail("own_body_columns must lie in (0, 1]");
+    return ParamError{"own_body_columns", "must lie in (0, 1]"};
   }
   if (!(max_goal_gap_deg >= 0.0 && max_goal_gap_deg < 180.0)) {
-    return fail("max_goal_gap_deg must lie in [0, 180)");
+    return ParamError{"max_goal_gap_deg", "must lie in [0, 180)"};
   }
-  if (!(occluder_share > 0.0 && occluder_share <= 1.0)) return fail("occluder_share must lie in (0, 1]");
-  if (!(radius_sigma_px > 0.0)) return fail("radius_sigma_px must be > 0");
-  if (!(std::abs(bottom_offset_rows) <= 2.0)) return fail("bottom_offset_rows must lie in [-2, 2]");
-  if (!std::isfinite(sensor_yaw)) return fail("sensor_yaw must be finite");
-  return true;
+  if (!(occluder_share > 0.0 && occluder_share <= 1.0)) return ParamError{"occluder_share", "must lie in (0, 1]"};
+  if (!(radius_sigma_px > 0.0)) return ParamError{"radius_sigma_px", "must be > 0"};
+  if (!(std::abs(bottom_offset_rows) <= 2.0)) return ParamError{"bottom_offset_rows", "must lie in [-2, 2]"};
+  if (!std::isfinite(sensor_yaw)) return ParamError{"sensor_yaw", "must be finite"};
+  return std::nullopt;
 }
 
 Sun2004Perception::Sun2004Perception(CylindricalProjection projection, ColourLut colours,
@@ -442,8 +442,9 @@ Sun2004Perception::Sun2004Perception(CylindricalProjection projection, ColourLut
       floor_range_(std::move(floor_range)),
       ball_range_(std::move(ball_range)),
       options_(options) {
-  std::string error;
-  if (!options_.IsValid(&error)) throw std::invalid_argument("PerceptionOptions: " + error);
+  if (const auto error = options_.Validate()) {
+    throw std::invalid_argument("PerceptionOptions: " + error->Message());
+  }
 }
 
 localization::Observations Sun2004Perception::Process(const cv::Mat& image, double time,

@@ -21,12 +21,14 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "omnisim/core/param_error.h"
 #include "omnisim/render/id_legend.h"
 #include "omnisim/scene/scene.h"
 
@@ -48,8 +50,8 @@ struct RenderOptions {
   std::uint64_t noise_seed = 1;   // with the frame number, fixes the sensor noise
   bool profile = false;           // wait for the GL after each stage to time it (slower)
 
-  // True when every option is in range; otherwise false with the broken rule in *error.
-  bool IsValid(std::string* error) const;
+  // The first option out of range (its key and the rule), or nothing.
+  std::optional<core::ParamError> Validate() const;
 };
 
 struct RenderOutputs {

@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 
+#include "omnisim/core/param_error.h"
 #include "omnisim/localization/observation.h"
 #include "omnisim/localization/pose.h"
 
@@ -56,8 +57,8 @@ struct BallTrackerOptions {
   int max_rejections = 3;           // ... unless this many in a row: then restart there
   double max_gap = 1.0;             // s without a measurement before the track is dropped
 
-  // True when every option is in range; otherwise false with the broken rule in *error.
-  bool IsValid(std::string* error) const;
+  // The first option out of range (its key and the rule), or nothing.
+  std::optional<core::ParamError> Validate() const;
 };
 
 class BallTracker {

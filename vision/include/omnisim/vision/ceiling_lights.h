@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "omnisim/core/param_error.h"
 #include "omnisim/optics/camera.h"
 
 namespace omnisim::vision {
@@ -35,8 +36,8 @@ struct CeilingLightOptions {
   int max_area = 4000;           // px: larger components are not one lamp
   double max_zenith_deg = 70.0;  // (0, 180): lights further from the optical axis are dropped
 
-  // True when every option is in range; otherwise false with the broken rule in *error.
-  bool IsValid(std::string* error) const;
+  // The first option out of range (its key and the rule), or nothing.
+  std::optional<core::ParamError> Validate() const;
 };
 
 struct CeilingLight {

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include "omnisim/core/param_error.h"
 
 namespace omnisim::vision {
 
@@ -72,9 +73,10 @@ struct ColourThresholds {
   std::vector<std::pair<ColourClass, HlsBox>> classes;
   std::string description;
 
-  // True when every class is a real one (not kNone), given once, with ranges in [0, 1]
-  // (hue in [0, 360]) and min <= max for lightness and saturation.
-  bool IsValid(std::string* error) const;
+  // Nothing when every class is a real one (not kNone), given once, with ranges in [0, 1]
+  // (hue in [0, 360]) and min <= max for lightness and saturation; else the first broken rule,
+  // its key the class name (and the range: "ball.lightness").
+  std::optional<core::ParamError> Validate() const;
   const HlsBox* Find(ColourClass c) const;
 };
 

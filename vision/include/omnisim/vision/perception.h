@@ -29,6 +29,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "omnisim/core/param_error.h"
 #include "omnisim/localization/observation.h"
 #include "omnisim/vision/blobs.h"
 #include "omnisim/vision/colour.h"
@@ -56,8 +57,8 @@ struct PerceptionOptions {
   double bottom_offset_rows = 0.5;
   double sensor_yaw = 0.0;       // rad: the camera's yaw in the robot frame
 
-  // True when every option is in range; otherwise false with the broken rule in *error.
-  bool IsValid(std::string* error) const;
+  // The first option out of range (its key and the rule), or nothing.
+  std::optional<core::ParamError> Validate() const;
 };
 
 // Everything a frame produced, for pictures and tests.
