@@ -1,8 +1,6 @@
 #include "omnisim/pipelines/gamallo.h"
 
 #include <cmath>
-#include <deque>
-#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -27,7 +25,6 @@ namespace omnisim::pipelines {
 
 namespace {
 
-namespace fs = std::filesystem;
 namespace loc = localization;
 using internal::Clock;
 using internal::InRange;

@@ -1,6 +1,6 @@
-// Small helpers the pipelines' stages share (internal to pipelines/src): timing, pose
-// conversion between sim and localization, bounded parameters read strictly, and the camera a
-// stage works on.
+// Small helpers the pipelines' stages share (internal to pipelines/src): timing, the loaded
+// world, bounded parameters read strictly, options errors at their keys, and the camera a stage
+// works on.
 #pragma once
 
 #include <chrono>
@@ -14,7 +14,6 @@
 #include "omnisim/config/input_error.h"
 #include "omnisim/config/yaml_reader.h"
 #include "omnisim/core/param_error.h"
-#include "omnisim/localization/pose.h"
 #include "omnisim/runner/interfaces.h"
 #include "omnisim/runner/registry.h"
 #include "omnisim/scene/world.h"
