@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdint>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -49,33 +50,35 @@ TEST(Rng, SameSeedSameNumbers) {
   EXPECT_TRUE(differs);
 }
 
-TEST(Rng, Uniform01InRangeWithTheRightMoments) {
-  Rng rng(9);
+// The mean and the mean square of 200,000 draws, each of which must satisfy `valid`.
+template <typename Draw, typename Valid>
+std::pair<double, double> Moments(Draw draw, Valid valid) {
   double sum = 0.0, sum2 = 0.0;
   constexpr int kN = 200000;
   for (int i = 0; i < kN; ++i) {
-    const double u = rng.Uniform01();
-    ASSERT_GE(u, 0.0);
-    ASSERT_LT(u, 1.0);
-    sum += u;
-    sum2 += u * u;
+    const double x = draw();
+    EXPECT_TRUE(valid(x)) << "draw " << i << ": " << x;
+    if (!valid(x)) break;
+    sum += x;
+    sum2 += x * x;
   }
-  EXPECT_NEAR(sum / kN, 0.5, 0.005);
-  EXPECT_NEAR(sum2 / kN - 0.25, 1.0 / 12.0, 0.002);
+  return {sum / kN, sum2 / kN};
+}
+
+TEST(Rng, Uniform01InRangeWithTheRightMoments) {
+  Rng rng(9);
+  const auto [mean, mean_square] =
+      Moments([&] { return rng.Uniform01(); }, [](double u) { return u >= 0.0 && u < 1.0; });
+  EXPECT_NEAR(mean, 0.5, 0.005);
+  EXPECT_NEAR(mean_square - 0.25, 1.0 / 12.0, 0.002);
 }
 
 TEST(Rng, NormalHasZeroMeanAndUnitVariance) {
   Rng rng(11);
-  double sum = 0.0, sum2 = 0.0;
-  constexpr int kN = 200000;
-  for (int i = 0; i < kN; ++i) {
-    const double x = rng.Normal();
-    ASSERT_TRUE(std::isfinite(x));
-    sum += x;
-    sum2 += x * x;
-  }
-  EXPECT_NEAR(sum / kN, 0.0, 0.01);
-  EXPECT_NEAR(sum2 / kN, 1.0, 0.015);
+  const auto [mean, mean_square] =
+      Moments([&] { return rng.Normal(); }, [](double x) { return std::isfinite(x); });
+  EXPECT_NEAR(mean, 0.0, 0.01);
+  EXPECT_NEAR(mean_square, 1.0, 0.015);
 }
 
 TEST(Rng, UniformIndexCoversEveryValueEvenly) {
