@@ -6,6 +6,7 @@ omnisim_library(pipelines
     src/pipelines.cpp
     src/sun2004.cpp
     src/gamallo.cpp
+    src/stuttgart.cpp
     src/world_maps.cpp
   DEPS runner
   PRIVATE_DEPS vision localization config scene opencv_core opencv_imgproc)

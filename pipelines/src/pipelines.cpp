@@ -1,6 +1,7 @@
 #include "omnisim/pipelines/pipelines.h"
 
 #include "omnisim/pipelines/gamallo.h"
+#include "omnisim/pipelines/stuttgart.h"
 #include "omnisim/pipelines/sun2004.h"
 
 namespace omnisim::pipelines {
@@ -8,6 +9,7 @@ namespace omnisim::pipelines {
 void AddPipelines(runner::Registry* registry) {
   AddSun2004(registry);
   AddGamallo(registry);
+  AddStuttgart(registry);
 }
 
 }  // namespace omnisim::pipelines

@@ -8,6 +8,10 @@
 //                            Gamallo et al.: ceiling lights in an upward fisheye, the merit
 //                            function's particle search, and a Monte Carlo filter
 //                            (pipelines/gamallo.h)
+//   perception "stuttgart_ball", localization "stuttgart", controllers "stuttgart_keeper",
+//   "ball_intercept"         RFC Stuttgart: the ball in an omni and a front perspective camera,
+//                            the paper's four stereo methods and a ballistic tracker, and the
+//                            controllers that act on the ball's estimate (pipelines/stuttgart.h)
 #pragma once
 
 #include "omnisim/runner/registry.h"

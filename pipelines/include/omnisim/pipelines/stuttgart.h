@@ -1,0 +1,73 @@
+// RFC Stuttgart (seed 001) as runner stages: an omnidirectional and a perspective camera in
+// stereo for a flying ball (docs/stuttgart_method.md has the method, docs/results/stuttgart.md
+// the measured results):
+//
+//   perception:   {type: stuttgart_ball, colours: colours/stuttgart.yaml}
+//   localization: {type: stuttgart, use: tracker}
+//   controller:   {type: stuttgart_keeper, goal: goal_blue}
+//   controller:   {type: ball_intercept}
+//
+// perception "stuttgart_ball": vision::BallDetector on every frame of the robot's two cameras
+// (`omni`, default "omni", a mirror camera; `front`, default "front", a perspective camera),
+// from pixels only, with the colour classes of the `colours` thresholds file (learned by
+// `omnisim learn-colours` from scenarios/stuttgart_training.yaml). Its PerceptionOutput
+// carries the best vision::BallCandidate (or none) in `observations` and one Detection "ball" at the fitted
+// circle's centre (its unit ray in `sensor_direction`).
+//   Keys (all optional but `colours`): omni, front, seed_step_px, min_arc_fraction,
+//   max_rms_px, min_boundary_points (vision/ball_detector.h).
+//   Metrics: stuttgart.vision.frames.{omni,front}, stuttgart.vision.seen_share.{omni,front},
+//   stuttgart.vision.time_ms.mean (detection per frame, wall clock).
+//
+// localization "stuttgart": the robot's pose by dead reckoning from the scenario's start pose
+// (the paper's robot localizes itself by other means), and the ball from each camera frame's
+// detection as a localization::BallRay at the frame's stamp (the nominal mounts; the front
+// camera's as recalibrated, with `recalibrate`), five estimates side by side, each scored in
+// 3D at its frame's stamp (runner: NAME.position_error_3d_m.*, NAME.abs_error.*,
+// NAME.rel_error_pct.*):
+//   PREFIX.omni           every omni frame: the ball assumed on the floor;
+//   PREFIX.perspective    every front frame: range from the ball's size;
+//   PREFIX.triangulation  every frame, paired with the other camera's latest frame (no older
+//                         than pair_max_age): the closest point of the two rays;
+//   PREFIX.combination    the same pairs: bearing from the omni camera, distance from the
+//                         front camera's size range, height from the omni ray;
+//   PREFIX.tracker        every frame: the ballistic filter (localization::BallTracker) that
+//                         fuses both cameras at their own stamps.
+// PREFIX is `name_prefix` (default "stuttgart"; "stuttgart.kick", "stuttgart.keeper" in those
+// scenarios). The controller gets the `use` estimate (tracker by default; or omni,
+// perspective, triangulation, combination, with the velocity from that method's last
+// estimates over velocity_window seconds) in Estimate::world_p_ball / world_v_ball.
+//   Keys: name_prefix, use, omni, front, pair_max_age (s, 0.05), velocity_window (s, 0.15),
+//   pixel_sigma (px, 0.5), recalibrate (false: beyond the paper, the online recalibration of
+//   the front camera's pan and tilt from the omni camera while the ball lies still on the
+//   floor, localization::PerspectiveRecalibrator), still_speed (m/s under which the tracked
+//   ball counts as still, 0.1).
+//   Metrics: stuttgart.frames.{omni,front}, stuttgart.tracker.starts,
+//   stuttgart.calibration.{recalibrations,pan_deg,tilt_deg,first_knock_s},
+//   timing.localization_ms.mean, plus the scored ones above.
+//
+// controller "stuttgart_keeper": a goalkeeper on the line `line_offset` (m, 0.4) in front of
+// the world's goal `goal`. While the estimated ball moves towards the goal it drives to where
+// the predicted path (localization::PredictPlaneCrossing: drag, bounces) crosses its line;
+// otherwise it stands between the ball and the goal's centre. Keys: goal, line_offset,
+// gain (1/s, 6), reach (m beyond each post it may go, 0.2), min_approach_speed (m/s, 0.5).
+//
+// controller "ball_intercept": drives to where the estimated ball will land (PredictLanding),
+// or, when it rolls or lies, to `standoff` (m, 0.45) short of it, facing it. Keys: standoff,
+// gain (1/s, 3), heading_gain (1/s, 4).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "omnisim/runner/registry.h"
+
+namespace omnisim::pipelines {
+
+void AddStuttgart(runner::Registry* registry);
+
+// The metric names of the stages (for the registry and docs). The localization's depend on
+// its name prefix.
+const std::vector<std::string>& StuttgartPerceptionMetrics();
+std::vector<std::string> StuttgartLocalizationMetrics(const std::string& prefix);
+
+}  // namespace omnisim::pipelines
