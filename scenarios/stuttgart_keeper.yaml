@@ -1,0 +1,43 @@
+# RFC Stuttgart (seed 001) in closed loop, beyond the paper: a goalkeeper with the paper's rig
+# (the omni camera and the front camera, unsynchronized) defends the blue goal against 50
+# seeded shots, chips and flat kicks from random points 3 to 8 m from the goal. It drives on
+# the ball's estimate to where the predicted path crosses its line (controller
+# stuttgart_keeper). The runner classifies every shot (`defends:`): saved, goal or off target,
+# and writes stuttgart.keeper.tracker.save_rate = saved / on target.
+#
+#   omnisim run stuttgart_keeper --out out/stuttgart_keeper
+#
+# The keeper driven by each of the paper's methods instead: scripts/stuttgart_keeper.sh runs
+# this file with `use:` and `score_as:` set to each method (stuttgart.keeper.<method>.*).
+name: stuttgart_keeper
+description: "RFC Stuttgart: a goalkeeper with the omni + front rig against 50 chips and flat shots"
+world: robocup_msl_2004
+duration: 202
+seed: 1
+metrics: [ball, timing]
+# The keeper's frames at 1x supersampling: 24,000 frames in a run.
+render: {supersampling: 1}
+
+robots:
+  - name: keeper
+    team: magenta
+    start: {position: [-5.6, 0.0], yaw_deg: 0}
+    height: 0.60
+    mast_height: 0.785
+    mirror_radius: 0.037
+    mirror_height: 0.0165
+    cameras:
+      - {name: omni, file: cameras/stuttgart_omni.yaml, pose: {position: [0, 0, 0.80]},
+         rate_hz: 30, sensor: {noise_sigma: 2.5, blur_sigma: 0.5}}
+      - {name: front, file: cameras/stuttgart_front.yaml,
+         pose: {position: [0.25, 0, 0.50], rpy_deg: [-90, 0, -90]}, rate_hz: 30, phase_s: 0.0167,
+         sensor: {noise_sigma: 2.5, blur_sigma: 0.5}}
+    processing_time: 0.02
+    perception: {type: stuttgart_ball, colours: colours/stuttgart.yaml}
+    localization: {type: stuttgart, name_prefix: stuttgart.keeper, use: tracker}
+    controller: {type: stuttgart_keeper, goal: goal_blue}
+    defends: {goal: goal_blue, score_as: stuttgart.keeper.tracker}
+
+ball:
+  position: [-2.0, 0.0]
+  shots: {count: 50, every_s: 4.0, first_s: 1.0, goal: goal_blue, distance: [3, 8]}
