@@ -297,29 +297,53 @@ std::vector<double> MapReader::NumberList(const std::string& key, std::size_t si
   return NumberList(key, size, size);
 }
 
-std::vector<double> MapReader::NumberList(const std::string& key, std::size_t min_size,
-                                          std::size_t max_size) {
+namespace {
+
+// The numbers of the list `value` at key path `path` (min_size..max_size of them).
+std::vector<double> NumbersOf(const YAML::Node& value, const std::string& file, const std::string& path,
+                              int line, std::size_t min_size, std::size_t max_size) {
   const std::string wanted =
       min_size == max_size
           ? "a list of " + std::to_string(min_size) + " numbers"
           : "a list of " + std::to_string(min_size) + " to " + std::to_string(max_size) +
                 " numbers";
-  const YAML::Node value = Require(key).value;
   if (!value.IsSequence()) {
-    throw Error(key, "must be " + wanted + ", but it is " + KindName(value));
+    throw InputError(file, line, path, "must be " + wanted + ", but it is " + KindName(value));
   }
   if (value.size() < min_size || value.size() > max_size) {
-    throw Error(key, "must be " + wanted + ", but it has " + std::to_string(value.size()));
+    throw InputError(file, line, path, "must be " + wanted + ", but it has " + std::to_string(value.size()));
   }
   std::vector<double> numbers(value.size());
   for (std::size_t i = 0; i < value.size(); ++i) {
     const std::string problem = NumberProblem(value[i], &numbers[i]);
     if (!problem.empty()) {
-      throw InputError(source_->file, LineOf(value[i]),
-                       PathOf(key) + "[" + std::to_string(i) + "]", problem);
+      throw InputError(file, LineOf(value[i]), path + "[" + std::to_string(i) + "]", problem);
     }
   }
   return numbers;
+}
+
+}  // namespace
+
+std::vector<double> MapReader::NumberList(const std::string& key, std::size_t min_size,
+                                          std::size_t max_size) {
+  const YAML::Node value = Require(key).value;
+  return NumbersOf(value, source_->file, PathOf(key), Error(key, "").line(), min_size, max_size);
+}
+
+std::vector<std::vector<double>> MapReader::NumberLists(const std::string& key, std::size_t min_size,
+                                                        std::size_t max_size) {
+  const YAML::Node value = Require(key).value;
+  if (!value.IsSequence()) {
+    throw Error(key, std::string("must be a list of lists of numbers, but it is ") + KindName(value));
+  }
+  std::vector<std::vector<double>> lists;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const std::string path = PathOf(key) + "[" + std::to_string(i) + "]";
+    source_->key_lines[path] = LineOf(value[i]);
+    lists.push_back(NumbersOf(value[i], source_->file, path, LineOf(value[i]), min_size, max_size));
+  }
+  return lists;
 }
 
 std::vector<std::string> MapReader::StringList(const std::string& key) {

@@ -163,6 +163,10 @@ std::string ScoredCsv(const Scenario& scenario, const RunResult& result) {
       out += ',';
       out += Fixed(v);
     }
+    for (const std::optional<double>& v : {r.z, r.truth_z}) {
+      out += ',';
+      if (v) out += Fixed(*v);
+    }
     out += '\n';
   }
   return out;

@@ -49,6 +49,25 @@ const RegistryEntry<Controller>* Registry::FindController(const std::string& nam
   return Find(controllers_, name);
 }
 
+std::vector<std::string> ScoredMetricNames(const std::string& name, ScoredKind kind) {
+  std::vector<std::string> out = {name + ".count"};
+  const auto stats = [&](const std::string& quantity) {
+    for (const char* stat : {"mean", "p95", "max"}) out.push_back(name + "." + quantity + "." + stat);
+  };
+  stats("position_error_m");
+  if (kind == ScoredKind::kPose) stats("heading_error_deg");
+  if (kind == ScoredKind::kBall3d) {
+    stats("position_error_3d_m");
+    out.push_back(name + ".rms_3d_m");
+    for (const char* q : kRobotFrameQuantities) {
+      out.push_back(name + ".abs_error." + q);
+      out.push_back(name + ".rel_error_pct." + q);
+    }
+    out.push_back(name + ".rel_error_pct.avg");
+  }
+  return out;
+}
+
 std::vector<std::string> Registry::PerceptionNames() const { return NamesOf(perception_); }
 std::vector<std::string> Registry::EstimatorNames() const { return NamesOf(estimators_); }
 std::vector<std::string> Registry::ControllerNames() const { return NamesOf(controllers_); }

@@ -5,6 +5,8 @@
 #include "omnisim/runner/run.h"
 
 #include <algorithm>
+#include <array>
+#include <iterator>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
@@ -31,6 +33,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+
+constexpr std::size_t kRobotFrame = std::size(kRobotFrameQuantities);
 
 constexpr double kBallParkDepth = 100.0;  // m below the floor, where a scenario without a ball keeps it
 
@@ -302,9 +306,24 @@ struct RobotRuntime {
 
 // The errors of an estimator's scored estimates (interfaces.h: ScoredEstimate) of one name.
 struct ScoredStats {
-  bool pose = false;  // pose entries (else ball entries)
+  ScoredKind kind = ScoredKind::kPose;
   metrics::Stats position_error, heading_error_deg;
+  // 3D ball entries: the 3D error and, per robot-frame quantity (kRobotFrameQuantities), the
+  // absolute errors and the relative ones of the samples whose truth is large enough.
+  metrics::Stats position_error_3d;
+  metrics::Stats abs_error[kRobotFrame], rel_error_pct[kRobotFrame];
 };
+
+// A ball's centre in a robot's frame as RFC Stuttgart's tables give it (interfaces.h): lateral
+// x (left), forward z, height h (m), horizontal distance d (m) and bearing phi (deg).
+std::array<double, kRobotFrame> RobotFrameQuantities(const sim::Pose2& world_T_robot,
+                                                      const Eigen::Vector3d& world_p_ball) {
+  const sim::Vec2 p = world_T_robot.Inverse() * sim::Vec2(world_p_ball.head<2>());
+  return {p.y(), p.x(), world_p_ball.z(), p.norm(), std::atan2(p.y(), p.x()) * core::kRadToDeg};
+}
+
+// Below these true magnitudes a sample does not count towards a relative error (m; deg).
+constexpr double kRelativeFloor = 0.05, kRelativeFloorDeg = 2.0;
 
 // The ball's flight so far.
 struct BallTrack {
@@ -431,8 +450,19 @@ class ScenarioRun {
 
   // --- The phases of step n (run.h gives the order) -----------------------------------------
 
-  // Placements due now move their robots (without their encoders noticing).
+  // Placements due now move their robots (without their encoders noticing) and the ball (put
+  // at rest; a kick due now acts after it).
   void Place(std::int64_t n) {
+    const ScenarioBall& b = s_.ball;
+    if (next_ball_placement_ < b.placements.size() &&
+        StepOf(static_cast<double>(next_ball_placement_) * b.placement_period, d_.dt) <= n) {
+      sim::BallState ball;
+      ball.world_p_ball = b.placements[next_ball_placement_++];
+      simulation_.SetBallState(ball);
+      ball_.last = ball.world_p_ball;
+      ball_.max_z = std::max(ball_.max_z, ball.world_p_ball.z());
+      ball_.falling = false;
+    }
     for (RobotRuntime& rt : robots_) {
       const ScenarioRobot& r = *rt.robot;
       if (rt.next_placement < r.placements.size() &&
@@ -457,7 +487,7 @@ class ScenarioRun {
       }
     }
     for (RobotRuntime& rt : robots_) rt.history.push_back(state.robots[rt.sim_index].world_T_robot);
-    ball_history_.push_back(state.ball.world_p_ball.head<2>());
+    ball_history_.push_back(state.ball.world_p_ball);
   }
 
   // 2. The camera frames due now: rendered, perceived, queued for their processing time.
@@ -581,20 +611,25 @@ class ScenarioRun {
 
   // A scored estimate (interfaces.h) against the truth at its stamp: scored.csv and NAME.*.
   void ScoreAtStamp(const RobotRuntime& rt, const ScoredEstimate& e, std::int64_t now) {
-    if (e.world_T_robot.has_value() == e.world_p_ball.has_value()) {
+    const int fields = int{e.world_T_robot.has_value()} + int{e.world_p_ball.has_value()} +
+                       int{e.world_p_ball_3d.has_value()};
+    if (fields != 1) {
       throw std::logic_error("scored estimate '" + e.name + "' of robot '" + rt.robot->name +
-                             "' must hold either a pose or a ball position");
+                             "' must hold exactly one of a pose, a ball position and a 3D ball position");
     }
     if (!(std::isfinite(e.stamp) && e.stamp <= static_cast<double>(now) * d_.dt + 1e-9)) {
       throw std::logic_error("scored estimate '" + e.name + "' of robot '" + rt.robot->name +
                              "' has a stamp in the future");
     }
+    const ScoredKind kind = e.world_T_robot  ? ScoredKind::kPose
+                            : e.world_p_ball ? ScoredKind::kBall
+                                             : ScoredKind::kBall3d;
     const std::size_t k = static_cast<std::size_t>(std::max<std::int64_t>(0, StepOf(e.stamp, d_.dt)));
     auto [it, added] = scored_.try_emplace(e.name);
     ScoredStats& st = it->second;
-    if (added) st.pose = e.world_T_robot.has_value();
-    if (st.pose != e.world_T_robot.has_value()) {
-      throw std::logic_error("scored estimate '" + e.name + "' mixes poses and ball positions");
+    if (added) st.kind = kind;
+    if (st.kind != kind) {
+      throw std::logic_error("scored estimate '" + e.name + "' mixes poses, ball positions and 3D ball positions");
     }
     ScoredRow row;
     row.t = e.stamp;
@@ -612,16 +647,41 @@ class ScenarioRun {
       row.heading_error = std::abs(sim::WrapAngle(e.world_T_robot->yaw - truth.yaw)) * core::kRadToDeg;
       st.heading_error_deg.Add(row.heading_error);
     } else if (s_.ball.present) {
-      row.x = e.world_p_ball->x();
-      row.y = e.world_p_ball->y();
-      row.truth_x = ball_history_[k].x();
-      row.truth_y = ball_history_[k].y();
-      row.position_error = (*e.world_p_ball - ball_history_[k]).norm();
+      const sim::Vec3& truth = ball_history_[k];
+      const Eigen::Vector2d xy = e.world_p_ball ? *e.world_p_ball : Eigen::Vector2d(e.world_p_ball_3d->head<2>());
+      row.x = xy.x();
+      row.y = xy.y();
+      row.truth_x = truth.x();
+      row.truth_y = truth.y();
+      row.position_error = (xy - truth.head<2>()).norm();
+      if (e.world_p_ball_3d) {
+        row.z = e.world_p_ball_3d->z();
+        row.truth_z = truth.z();
+        ScoreRobotFrame(rt.history[k], *e.world_p_ball_3d, truth, &st);
+      }
     } else {
       return;
     }
     st.position_error.Add(row.position_error);
     result_.scored.push_back(std::move(row));
+  }
+
+  // A 3D ball estimate's 3D error and robot-frame errors (interfaces.h), seen from the
+  // estimating robot's true pose `robot`.
+  static void ScoreRobotFrame(const sim::Pose2& robot, const Eigen::Vector3d& estimate,
+                              const Eigen::Vector3d& truth, ScoredStats* st) {
+    st->position_error_3d.Add((estimate - truth).norm());
+    const std::array<double, kRobotFrame> e = RobotFrameQuantities(robot, estimate);
+    const std::array<double, kRobotFrame> t = RobotFrameQuantities(robot, truth);
+    for (std::size_t q = 0; q < kRobotFrame; ++q) {
+      const bool angle = q + 1 == kRobotFrame;
+      const double error = angle ? std::abs(sim::WrapAngle((e[q] - t[q]) * core::kDegToRad)) * core::kRadToDeg
+                                 : std::abs(e[q] - t[q]);
+      st->abs_error[q].Add(error);
+      if (std::abs(t[q]) >= (angle ? kRelativeFloorDeg : kRelativeFloor)) {
+        st->rel_error_pct[q].Add(100.0 * error / std::abs(t[q]));
+      }
+    }
   }
 
   // Occluders get their scripted commands every 10 ms, from their true poses.
@@ -752,10 +812,12 @@ class ScenarioRun {
       m[name + ".position_error_m.mean"] = st.position_error.Mean();
       m[name + ".position_error_m.p95"] = st.position_error.P95();
       m[name + ".position_error_m.max"] = st.position_error.Max();
-      if (!st.pose) continue;
-      m[name + ".heading_error_deg.mean"] = st.heading_error_deg.Mean();
-      m[name + ".heading_error_deg.p95"] = st.heading_error_deg.P95();
-      m[name + ".heading_error_deg.max"] = st.heading_error_deg.Max();
+      if (st.kind == ScoredKind::kPose) {
+        m[name + ".heading_error_deg.mean"] = st.heading_error_deg.Mean();
+        m[name + ".heading_error_deg.p95"] = st.heading_error_deg.P95();
+        m[name + ".heading_error_deg.max"] = st.heading_error_deg.Max();
+      }
+      if (st.kind == ScoredKind::kBall3d) AddBall3dMetrics(name, st);
     }
     for (const RobotRuntime& r : robots_) {
       r.perception->AddMetrics(&m);
@@ -765,6 +827,29 @@ class ScenarioRun {
     result_.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start_).count();
     totals_.wall_s = result_.wall_seconds;
     AddRunMetrics(false);
+  }
+
+  void AddBall3dMetrics(const std::string& name, const ScoredStats& st) {
+    std::map<std::string, double>& m = result_.metrics;
+    m[name + ".position_error_3d_m.mean"] = st.position_error_3d.Mean();
+    m[name + ".position_error_3d_m.p95"] = st.position_error_3d.P95();
+    m[name + ".position_error_3d_m.max"] = st.position_error_3d.Max();
+    double squares = 0.0;
+    for (const double v : st.position_error_3d.values) squares += v * v;
+    m[name + ".rms_3d_m"] = std::sqrt(squares / static_cast<double>(st.position_error_3d.values.size()));
+    double relative_sum = 0.0;
+    bool all_relative = true;
+    for (std::size_t q = 0; q < kRobotFrame; ++q) {
+      const std::string quantity = kRobotFrameQuantities[q];
+      m[name + ".abs_error." + quantity] = st.abs_error[q].Mean();
+      if (st.rel_error_pct[q].values.empty()) {
+        all_relative = false;
+        continue;
+      }
+      m[name + ".rel_error_pct." + quantity] = st.rel_error_pct[q].Mean();
+      relative_sum += st.rel_error_pct[q].Mean();
+    }
+    if (all_relative) m[name + ".rel_error_pct.avg"] = relative_sum / static_cast<double>(kRobotFrame);
   }
 
   void JudgeExpectations() {
@@ -791,8 +876,9 @@ class ScenarioRun {
   std::unique_ptr<FrameSource> frames_;       // none without cameras
   std::vector<Eigen::Isometry3d> poses_;      // the bodies' render poses, scene order
   std::vector<sim::Vec2> before_;             // robot positions before the physics step
-  std::vector<sim::Vec2> ball_history_;       // the ball's (x, y) at every step so far
+  std::vector<sim::Vec3> ball_history_;       // the ball's centre at every step so far
   BallTrack ball_;
+  std::size_t next_ball_placement_ = 1;  // placements[0] is the ball's start
   std::map<std::string, ScoredStats> scored_;
   metrics::RunTotals totals_;
   double next_progress_ = 0.1;  // s, simulated time of the next progress call

@@ -277,6 +277,61 @@ sim::Kick ReadKick(MapReader& k, double duration, const std::set<std::string>& r
   return kick;
 }
 
+// Whether (x, y) lies over one of the world's ground colliders (the carpet, the hall floor).
+bool OverGround(const sim::WorldDescription& world, const sim::Vec2& p) {
+  for (const sim::StaticCollider& c : world.colliders) {
+    if (c.role != sim::ColliderRole::kGround) continue;
+    const Eigen::Vector3d local = c.world_T_body.inverse() * Eigen::Vector3d(p.x(), p.y(), c.world_T_body.translation().z());
+    if (const auto* box = std::get_if<sim::BoxShape>(&c.shape)) {
+      if (std::abs(local.x()) <= 0.5 * box->size.x() && std::abs(local.y()) <= 0.5 * box->size.y()) return true;
+    } else if (const auto* cylinder = std::get_if<sim::CylinderShape>(&c.shape)) {
+      if (local.head<2>().norm() <= cylinder->radius) return true;
+    } else if (std::holds_alternative<sim::HalfSpaceShape>(c.shape)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// A ball centre `[x, y]` (resting on the floor: z = radius) or `[x, y, z]` (z >= radius) at
+// list item `key` (a key or a path such as "positions[2]"), over the world's ground.
+Eigen::Vector3d CheckBallPoint(MapReader& r, const std::string& key, const std::vector<double>& p,
+                               double radius, const sim::WorldDescription* world) {
+  if (p.size() == 3 && p[2] < radius) {
+    throw r.Error(key, "the ball's centre must be at least its radius (" + Fmt(radius) +
+                           " m) above the floor");
+  }
+  if (world && !OverGround(*world, sim::Vec2(p[0], p[1]))) {
+    throw r.Error(key, "(" + Fmt(p[0]) + ", " + Fmt(p[1]) + ") is not over the world's ground");
+  }
+  return Eigen::Vector3d(p[0], p[1], p.size() == 3 ? p[2] : radius);
+}
+
+Eigen::Vector3d ReadBallPoint(MapReader& r, const std::string& key, double radius) {
+  return CheckBallPoint(r, key, r.NumberList(key, 2, 3), radius, nullptr);
+}
+
+// `placements: {every_s: T, positions: [[x, y], [x, y, z], ...]}` (docs/scenarios.md).
+void ReadBallPlacements(MapReader& r, Scenario* s) {
+  ScenarioBall& ball = s->ball;
+  MapReader p = r.Map("placements");
+  ball.placement_period = Required(p, "every_s", 0.0, kMaxDuration, true);
+  const std::vector<std::vector<double>> list = p.NumberLists("positions", 2, 3);
+  if (list.empty()) throw p.Error("positions", "must list at least one position");
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    ball.placements.push_back(CheckBallPoint(p, "positions[" + std::to_string(k) + "]", list[k],
+                                             ball.radius, &s->physics_world));
+  }
+  const double needed = static_cast<double>(list.size()) * ball.placement_period;
+  if (needed > s->duration + ball.placement_period + 1e-9) {
+    throw p.Error("positions", std::to_string(list.size()) + " positions every " +
+                                   Fmt(ball.placement_period) + " s need a duration of at least " +
+                                   Fmt(needed - ball.placement_period) + " s, but it is " + Fmt(s->duration));
+  }
+  p.Finish();
+  ball.position = ball.placements.front();
+}
+
 void ReadBall(MapReader& root, Scenario* s, const std::set<std::string>& robots) {
   ScenarioBall& ball = s->ball;
   // The world's ball, if it has one.
@@ -297,13 +352,12 @@ void ReadBall(MapReader& root, Scenario* s, const std::set<std::string>& robots)
     ball.position = Eigen::Vector3d(0.0, 0.0, ball.radius);
   }
   if (r.Has("position")) {
-    const std::vector<double> p = r.NumberList("position", 2, 3);
-    ball.position = Eigen::Vector3d(p[0], p[1], p.size() == 3 ? p[2] : ball.radius);
-    if (p.size() == 3 && p[2] < ball.radius) {
-      throw r.Error("position", "the ball's centre must be at least its radius (" +
-                                    Fmt(ball.radius) + " m) above the floor");
+    if (r.Has("placements")) {
+      throw r.Error("position", "a ball with placements starts at its first placement: drop 'position'");
     }
+    ball.position = ReadBallPoint(r, "position", ball.radius);
   }
+  if (r.Has("placements")) ReadBallPlacements(r, s);
   if (r.Has("velocity")) {
     const std::vector<double> v = r.NumberList("velocity", 3);
     ball.velocity = Eigen::Vector3d(v[0], v[1], v[2]);
@@ -683,6 +737,7 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
   }
   s.world_file = *world_file;
   s.world = scene::LoadWorldFile(*world_file);
+  scene::ReadProps(root, "props", &s.world);
 
   s.duration = Required(root, "duration", 0.0, kMaxDuration, true);
   if (root.Has("seed")) {
@@ -721,6 +776,7 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
       s.occluders.push_back(std::move(o));
     }
   }
+  s.physics_world = PhysicsWorld(s.world, s.material_overrides);
   ReadBall(root, &s, names);
 
   if (root.Has("metrics")) {
@@ -747,8 +803,6 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
     s.frames.ids = frames->OptionalBool("ids").value_or(false);
     frames->Finish();
   }
-
-  s.physics_world = PhysicsWorld(s.world, s.material_overrides);
 
   if (std::optional<MapReader> expect = root.OptionalMap("expect")) {
     const std::vector<std::string> known = MetricNames(s);

@@ -164,6 +164,10 @@ std::string ResolveDataFile(config::MapReader& c, const std::string& key, const 
   throw c.Error(key, what + " '" + file + "' does not exist (looked for " + Join(looked) + ")");
 }
 
+void ReadProps(config::MapReader& reader, const std::string& key, World* world) {
+  detail::ReadElements(reader, key, world->palette, &world->primitives, &world->landmarks);
+}
+
 Scene LoadSceneFile(const std::string& path) {
   MapReader root = MapReader::FromFile(path);
   const fs::path folder = fs::path(path).parent_path();
@@ -178,7 +182,7 @@ Scene LoadSceneFile(const std::string& path) {
   Scene scene;
   scene.world = LoadWorldFile(*world_file);
   const Palette palette = scene.world.palette;
-  detail::ReadElements(root, "props", palette, &scene.world.primitives, &scene.world.landmarks);
+  ReadProps(root, "props", &scene.world);
   scene.bodies = std::move(scene.world.bodies);
   scene.world.bodies.clear();
 

@@ -51,6 +51,10 @@ class MapReader {
   // A list of min_size..max_size finite numbers (`position: [x, y]` or `[x, y, z]`).
   std::vector<double> NumberList(const std::string& key, std::size_t min_size,
                                  std::size_t max_size);
+  // A list of such lists (`positions: [[x, y], [x, y, z]]`); may be empty. Element i has the
+  // key path "key[i]" (and its own line) in errors.
+  std::vector<std::vector<double>> NumberLists(const std::string& key, std::size_t min_size,
+                                               std::size_t max_size);
   // A list of strings (`bands: [yellow, blue, yellow]`); may be empty.
   std::vector<std::string> StringList(const std::string& key);
   // The keys of this mapping, in file order (reading nothing: Finish still checks them).

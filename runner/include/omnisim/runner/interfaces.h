@@ -90,17 +90,37 @@ struct EstimatorInput {
 
 // An extra estimate an estimator reports to be scored, besides the one the controller uses:
 // the paper's frame-by-frame pose next to a filter's, an estimate binned by the case that made
-// it, the ball's ground position. The runner scores each entry once, against the truth at
-// `stamp` (not at the tick it arrives: processing latency does not count as error), and
-// writes NAME.position_error_m.{mean,p95,max}, NAME.heading_error_deg.{mean,p95,max} (pose
-// entries) and NAME.count into metrics.json. A ball entry (world_p_ball, no pose) scores the
-// horizontal distance to the true ball as NAME.position_error_m.*. Emit each entry on one tick
-// only (the tick its frame's result arrives). Declare the names in the registry entry.
+// it, the ball's ground position, the ball's 3D position. The runner scores each entry once,
+// against the truth at `stamp` (not at the tick it arrives: processing latency does not count
+// as error), into scored.csv and metrics.json. An entry holds exactly one of world_T_robot,
+// world_p_ball, world_p_ball_3d (std::logic_error otherwise), and one name always the same one.
+//   pose (world_T_robot):  NAME.position_error_m.{mean,p95,max}, NAME.heading_error_deg.{mean,
+//                          p95,max}, NAME.count;
+//   ball (world_p_ball):   the horizontal distance to the true ball as NAME.position_error_m.*,
+//                          NAME.count;
+//   3D ball (world_p_ball_3d): NAME.position_error_m.* (horizontal), NAME.position_error_3d_m.
+//                          {mean,p95,max}, NAME.rms_3d_m, NAME.count, and the robot-frame errors
+//                          of RFC Stuttgart's Tables I and II, against the estimating robot's
+//                          TRUE pose at the stamp. With the ball in that robot frame (x forward,
+//                          y left): z = the forward coordinate, x = the lateral one (left > 0),
+//                          h = the centre's height above the floor (world z), d = the
+//                          horizontal distance from the robot's centre, phi = atan2(y, x) in
+//                          degrees. NAME.abs_error.{x,z,h,d,phi}: mean |estimate - truth| (m,
+//                          deg; phi's difference wrapped to [-180, 180)).
+//                          NAME.rel_error_pct.{x,z,h,d,phi}: mean of 100 |error| / |true value|
+//                          over the samples whose true |value| is at least 0.05 m (2 deg for
+//                          phi), so that a value near zero does not blow the ratio up; not
+//                          written while no sample qualifies. NAME.rel_error_pct.avg: the mean
+//                          of the five, written when all five are.
+// Metrics without samples are not written (never NaN). Emit each entry on one tick only (the
+// tick its frame's result arrives). Declare the names in the registry entry: ScoredMetricNames
+// (registry.h) lists them per kind.
 struct ScoredEstimate {
   std::string name;    // metric prefix, e.g. "sun2004.case_I"
   double stamp = 0.0;  // s, the instant it refers to; no later than the tick's time
   std::optional<sim::Pose2> world_T_robot;
   std::optional<Eigen::Vector2d> world_p_ball;  // m, ground position (x, y)
+  std::optional<Eigen::Vector3d> world_p_ball_3d = std::nullopt;  // m, the ball's centre, world
 };
 
 struct Estimate {

@@ -12,7 +12,7 @@ namespace omnisim::runner {
 inline constexpr const char* kTruthHeader = "t,entity,x,y,z,roll,pitch,yaw";
 inline constexpr const char* kEstimatesHeader = "t,robot,quantity,estimate,truth,error,age";
 inline constexpr const char* kScoredHeader =
-    "t,robot,name,x,y,yaw,truth_x,truth_y,truth_yaw,position_error,heading_error_deg";
+    "t,robot,name,x,y,yaw,truth_x,truth_y,truth_yaw,position_error,heading_error_deg,z,truth_z";
 
 std::string TruthCsv(const RunResult& result);
 std::string EstimatesCsv(const Scenario& scenario, const RunResult& result);

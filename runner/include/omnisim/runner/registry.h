@@ -85,6 +85,18 @@ class Registry {
   std::map<std::string, RegistryEntry<Controller>> controllers_;
 };
 
+// The kinds of scored estimate (interfaces.h: ScoredEstimate) by the field they fill.
+enum class ScoredKind {
+  kPose,    // world_T_robot
+  kBall,    // world_p_ball
+  kBall3d,  // world_p_ball_3d
+};
+// The robot-frame quantities of a 3D ball entry, in the order of the paper's Tables I and II.
+inline constexpr const char* kRobotFrameQuantities[] = {"x", "z", "h", "d", "phi"};
+// Every metric name the runner may write for the scored estimates named `name` of `kind`
+// (interfaces.h lists them), for a registry entry's metric_names.
+std::vector<std::string> ScoredMetricNames(const std::string& name, ScoredKind kind);
+
 // The built-in implementations, for tests and for programs that compose their own registry.
 void AddBuiltins(Registry* registry);
 

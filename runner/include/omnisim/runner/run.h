@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,7 +41,8 @@ struct EstimateRow {
 };
 
 // One scored estimate (interfaces.h: ScoredEstimate) with the truth at its stamp: a row of
-// scored.csv. Ball entries: x, y are the ball's, yaw and heading_error are 0.
+// scored.csv. Ball entries: x, y are the ball's, yaw and heading_error are 0; 3D ball entries
+// also have z and truth_z (position_error stays horizontal).
 struct ScoredRow {
   double t = 0.0;  // s, the estimate's stamp
   int robot = 0;   // index into Scenario::robots
@@ -49,6 +51,7 @@ struct ScoredRow {
   double truth_x = 0.0, truth_y = 0.0, truth_yaw = 0.0;
   double position_error = 0.0;  // m
   double heading_error = 0.0;   // deg, absolute
+  std::optional<double> z, truth_z;  // m, 3D ball entries only
 };
 
 // The quantities of estimates.csv: x, y (m), yaw (rad), ball_x, ball_y, ball_z (m).

@@ -106,6 +106,10 @@ struct ScenarioBall {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();                          // m/s at t = 0
   double radius = sim::kFifaSize5Radius;                                       // m (the world's ball)
   std::vector<sim::Kick> kicks;
+  // `placements:` the ball is put at rest (no velocity, no spin) at placements[k] at
+  // t = k * placement_period (placements[0] is `position`); kicks act on top. Empty: none.
+  std::vector<Eigen::Vector3d> placements;  // m, centres
+  double placement_period = 0.0;            // s
 };
 
 struct Threshold {

@@ -37,6 +37,12 @@ namespace omnisim::scene {
 // move into Scene::bodies; props join Scene::world.primitives.
 Scene LoadSceneFile(const std::string& path);
 
+// Reads the list `key` of scene elements (the syntax of a scene file's `props:`, docs/scenes.md:
+// `- box: {...}`, `- cylinder: {...}`, goals, corner posts, lights) from `reader` and appends
+// their primitives and landmarks to `world`, with the world's palette. A scenario's `props:`
+// use it too. Throws an InputError at the broken element's key.
+void ReadProps(config::MapReader& reader, const std::string& key, World* world);
+
 // The camera file a scene or scenario names with `file:` in `reader`: the path itself when
 // absolute, else relative to `folder` (the naming file's folder), else to DataRoot(). Throws
 // an InputError at `file` that lists every place it looked when none exists.
