@@ -9,4 +9,5 @@ omnisim_test(runner_test
     determinism_test.cpp
     outputs_test.cpp
     placements_scored_test.cpp
+    ball_scenario_test.cpp
   DEPS runner pipelines test_support opencv_imgcodecs)
