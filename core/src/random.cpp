@@ -30,6 +30,7 @@ std::uint64_t StreamId(Stream stream, std::uint64_t index) {
     case Stream::kPlacements: return (1u << 24) + index;
     case Stream::kLightsOff: return 1u << 25;
     case Stream::kStage: return (1u << 26) + index;
+    case Stream::kShots: return 1u << 27;
   }
   return 0;  // not reached: every stream is listed
 }

@@ -38,7 +38,7 @@ void WriteFile(const fs::path& path, const std::string& text) {
 // The files a run writes; a folder holding only these is a previous run's output.
 const std::set<std::string>& RunFileNames() {
   static const std::set<std::string> names = {"truth.csv", "estimates.csv", "scored.csv", "metrics.json",
-                                              "trajectory.png", "frames"};
+                                              "trajectory.png", "shots.csv", "frames"};
   return names;
 }
 
@@ -55,6 +55,21 @@ std::string TruthCsv(const RunResult& result) {
       out += ',';
       out += Fixed(v);
     }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string ShotsCsv(const RunResult& result) {
+  std::string out = std::string(kShotsHeader) + "\n";
+  for (const ShotRow& r : result.shots) {
+    out += Num("%.9g", r.t);
+    for (double v : {r.from_x, r.from_y, r.aim_y, r.speed, r.elevation_deg}) {
+      out += ',';
+      out += Fixed(v);
+    }
+    out += r.on_target ? ",1," : ",0,";
+    out += r.outcome;
     out += '\n';
   }
   return out;
@@ -178,6 +193,7 @@ void WriteRunFiles(const Scenario& scenario, const RunResult& result, const std:
   WriteFile(dir / "truth.csv", TruthCsv(result));
   WriteFile(dir / "estimates.csv", EstimatesCsv(scenario, result));
   WriteFile(dir / "metrics.json", MetricsJson(result));
+  if (scenario.ball.shots) WriteFile(dir / "shots.csv", ShotsCsv(result));
   WriteTrajectoryPng(scenario, result, (dir / "trajectory.png").string());
 }
 

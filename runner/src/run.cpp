@@ -189,6 +189,52 @@ Eigen::Isometry3d RenderPose(const sim::RobotState& r) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Shots at a goal (scenario.h: ShotSchedule).
+
+// Whether the ball's centre, moving from `a` to `b`, crosses goal `g`'s line into the goal
+// between the posts and below the crossbar.
+bool EntersGoal(const scene::GoalLandmark& g, const sim::Vec3& a, const sim::Vec3& b) {
+  const Eigen::Rotation2Dd goal_R_world(-g.yaw);
+  const Eigen::Vector2d la = goal_R_world * (a.head<2>() - g.mouth_centre);
+  const Eigen::Vector2d lb = goal_R_world * (b.head<2>() - g.mouth_centre);
+  if (!(la.x() < 0.0 && lb.x() >= 0.0)) return false;
+  const double f = -la.x() / (lb.x() - la.x());
+  const double y = la.y() + f * (lb.y() - la.y()), z = a.z() + f * (b.z() - a.z());
+  return std::abs(y) < 0.5 * g.geometry.width && z < g.geometry.height;
+}
+
+sim::Kick KickOf(const Shot& shot, double time) {
+  sim::Kick kick;
+  kick.time = time;
+  kick.speed = shot.speed;
+  kick.azimuth = shot.azimuth;
+  kick.elevation = shot.elevation;
+  kick.world_p_ball = shot.from;
+  return kick;
+}
+
+// Whether `shot` enters the goal within `window` seconds in the scenario's world without its
+// robots (the same colliders, ball and step).
+bool OnTarget(const Scenario& s, const scene::GoalLandmark& goal, const Shot& shot, double window) {
+  sim::SimModel model;
+  model.world = s.physics_world;
+  model.ball.radius = s.ball.radius;
+  model.time_step = s.time_step;
+  model.ball_initial_position = shot.from;
+  sim::Simulation ball_only(model, s.seed);
+  std::string error;
+  if (!ball_only.ScheduleKick(KickOf(shot, 0.0), &error)) throw std::runtime_error("shot: " + error);
+  sim::Vec3 before = shot.from;
+  for (std::int64_t n = 0, steps = StepOf(window, s.time_step); n < steps; ++n) {
+    ball_only.Step();
+    const sim::Vec3& after = ball_only.state().ball.world_p_ball;
+    if (EntersGoal(goal, before, after)) return true;
+    before = after;
+  }
+  return false;
+}
+
+// ---------------------------------------------------------------------------------------------
 // The description of a run (MuJoCo's mjModel): fixed once built, read by every phase.
 
 struct RunDescription {
@@ -363,6 +409,7 @@ class ScenarioRun {
       Control(n, t);
       DriveOccluders(n);
       Physics();
+      JudgeShots(n);
     }
     WriteIdLegend();
     Metrics();
@@ -725,7 +772,55 @@ class ScenarioRun {
     }
   }
 
+  // 5. Shots: the one kicked at step n starts its window; a ball entering the goal scores for
+  // the shot whose window it is.
+  void JudgeShots(std::int64_t n) {
+    if (!s_.ball.shots) return;
+    const std::vector<Shot>& shots = s_.ball.shots->shots;
+    const sim::Vec3& ball = simulation_.state().ball.world_p_ball;
+    if (shot_scored_.size() < shots.size() && StepOf(shots[shot_scored_.size()].t, d_.dt) == n) {
+      shot_scored_.push_back(false);
+    } else if (!shot_scored_.empty() && !shot_scored_.back() &&
+               EntersGoal(s_.world.landmarks.goals[s_.ball.shots->goal], shot_ball_, ball)) {
+      shot_scored_.back() = true;
+    }
+    shot_ball_ = ball;
+  }
+
   // --- The end -------------------------------------------------------------------------------
+
+  // shots.csv's rows and each defender's SCORE_AS.* (interfaces of scenario.h: Defence).
+  void ShotMetrics() {
+    if (!s_.ball.shots) return;
+    const ShotSchedule& schedule = *s_.ball.shots;
+    const scene::GoalLandmark& goal = s_.world.landmarks.goals[schedule.goal];
+    double on_target = 0.0, saved = 0.0, goals = 0.0;
+    for (std::size_t k = 0; k < shot_scored_.size(); ++k) {
+      const Shot& shot = schedule.shots[k];
+      ShotRow row;
+      row.t = shot.t;
+      row.from_x = shot.from.x();
+      row.from_y = shot.from.y();
+      row.aim_y = shot.aim_y;
+      row.speed = shot.speed;
+      row.elevation_deg = shot.elevation * core::kRadToDeg;
+      row.on_target = OnTarget(s_, goal, shot, schedule.every_s);
+      row.outcome = shot_scored_[k] ? "goal" : row.on_target ? "saved" : "off_target";
+      on_target += row.on_target ? 1.0 : 0.0;
+      saved += row.outcome == "saved" ? 1.0 : 0.0;
+      goals += shot_scored_[k] ? 1.0 : 0.0;
+      result_.shots.push_back(std::move(row));
+    }
+    for (const RobotRuntime& r : robots_) {
+      if (!r.robot->defends) continue;
+      const std::string& p = r.robot->defends->score_as;
+      result_.metrics[p + ".shots"] = static_cast<double>(shot_scored_.size());
+      result_.metrics[p + ".on_target"] = on_target;
+      result_.metrics[p + ".saved"] = saved;
+      result_.metrics[p + ".goals"] = goals;
+      if (on_target > 0.0) result_.metrics[p + ".save_rate"] = saved / on_target;
+    }
+  }
 
   void WriteIdLegend() const {
     if (!(d_.write_frames && s_.frames.ids && frames_)) return;
@@ -819,6 +914,7 @@ class ScenarioRun {
       }
       if (st.kind == ScoredKind::kBall3d) AddBall3dMetrics(name, st);
     }
+    ShotMetrics();
     for (const RobotRuntime& r : robots_) {
       r.perception->AddMetrics(&m);
       r.estimator->AddMetrics(&m);
@@ -879,6 +975,8 @@ class ScenarioRun {
   std::vector<sim::Vec3> ball_history_;       // the ball's centre at every step so far
   BallTrack ball_;
   std::size_t next_ball_placement_ = 1;  // placements[0] is the ball's start
+  std::vector<bool> shot_scored_;        // per shot taken so far: whether it went in
+  sim::Vec3 shot_ball_ = sim::Vec3::Zero();  // the ball after the previous step
   std::map<std::string, ScoredStats> scored_;
   metrics::RunTotals totals_;
   double next_progress_ = 0.1;  // s, simulated time of the next progress call

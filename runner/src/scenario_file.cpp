@@ -1,6 +1,7 @@
 // Reading scenario files (docs/scenarios.md). Every rule below throws config::InputError with
 // the file, line, key and rule.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -28,6 +29,7 @@ namespace fs = std::filesystem;
 using config::MapReader;
 
 constexpr double kMaxDuration = 3600.0;  // s
+constexpr double kShotClearance = 0.3;   // m, a shot's start from the world's obstacles
 
 std::string Fmt(double v) {
   char buf[64];
@@ -49,6 +51,17 @@ bool IsName(const std::string& name) {
     if (!ok) return false;
   }
   return true;
+}
+
+// Names joined by single dots: "stuttgart.keeper.tracker".
+bool IsMetricPrefix(const std::string& prefix) {
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t dot = prefix.find('.', start);
+    if (!IsName(prefix.substr(start, dot == std::string::npos ? std::string::npos : dot - start))) return false;
+    if (dot == std::string::npos) return true;
+    start = dot + 1;
+  }
 }
 
 std::string ReadName(MapReader& r, const std::string& key = "name") {
@@ -277,6 +290,31 @@ sim::Kick ReadKick(MapReader& k, double duration, const std::set<std::string>& r
   return kick;
 }
 
+// Horizontal distance (m) from `p` to an obstacle collider's footprint, for a body `height`
+// tall standing on the floor; +inf for a collider the body passes under or over, and for ground.
+double ObstacleDistance(const sim::StaticCollider& c, const sim::Vec2& p, double height) {
+  constexpr double kFar = std::numeric_limits<double>::infinity();
+  if (c.role != sim::ColliderRole::kObstacle) return kFar;
+  const Eigen::Vector3d centre = c.world_T_body.translation();
+  const auto overlaps = [&](double half_z) { return centre.z() - half_z < height && centre.z() + half_z > 0.0; };
+  if (const auto* box = std::get_if<sim::BoxShape>(&c.shape)) {
+    if (!overlaps(0.5 * box->size.z())) return kFar;
+    const Eigen::Vector3d local = c.world_T_body.inverse() * Eigen::Vector3d(p.x(), p.y(), centre.z());
+    const double dx = std::max(0.0, std::abs(local.x()) - 0.5 * box->size.x());
+    const double dy = std::max(0.0, std::abs(local.y()) - 0.5 * box->size.y());
+    return std::hypot(dx, dy);
+  }
+  if (const auto* cylinder = std::get_if<sim::CylinderShape>(&c.shape)) {
+    if (!overlaps(0.5 * cylinder->height)) return kFar;
+    return std::max(0.0, (p - centre.head<2>()).norm() - cylinder->radius);
+  }
+  if (const auto* sphere = std::get_if<sim::SphereShape>(&c.shape)) {
+    if (!overlaps(sphere->radius)) return kFar;
+    return std::max(0.0, (p - centre.head<2>()).norm() - sphere->radius);
+  }
+  return kFar;
+}
+
 // Whether (x, y) lies over one of the world's ground colliders (the carpet, the hall floor).
 bool OverGround(const sim::WorldDescription& world, const sim::Vec2& p) {
   for (const sim::StaticCollider& c : world.colliders) {
@@ -332,6 +370,104 @@ void ReadBallPlacements(MapReader& r, Scenario* s) {
   ball.position = ball.placements.front();
 }
 
+// `key: [lo, hi]` with bound <= lo <= hi <= top (lo > bound when open_lo), else `fallback`.
+std::array<double, 2> ReadRange(MapReader& r, const std::string& key, std::array<double, 2> fallback,
+                                double bound, double top, bool open_lo) {
+  if (!r.Has(key)) return fallback;
+  const std::vector<double> v = r.NumberList(key, 2);
+  Check(r, key, v[0], bound, top, open_lo);
+  Check(r, key, v[1], bound, top, open_lo);
+  if (v[0] > v[1]) throw r.Error(key, "must be [low, high] with low <= high, but it is [" + Fmt(v[0]) + ", " + Fmt(v[1]) + "]");
+  return {v[0], v[1]};
+}
+
+// The index of goal `name` among the world's goal landmarks.
+std::size_t FindGoal(MapReader& r, const std::string& key, const scene::World& world) {
+  const std::string name = r.String(key);
+  std::vector<std::string> known;
+  for (std::size_t i = 0; i < world.landmarks.goals.size(); ++i) {
+    if (world.landmarks.goals[i].name == name) return i;
+    known.push_back(world.landmarks.goals[i].name);
+  }
+  throw r.Error(key, "'" + name + "' is not a goal of world '" + world.name + "' (goals: " + Join(known) + ")");
+}
+
+// `shots: {count: N, goal: NAME, ...}` (docs/scenarios.md): drawn here from the seed's
+// Stream::kShots, each also a kick.
+void ReadShots(MapReader& r, Scenario* s) {
+  ScenarioBall& ball = s->ball;
+  MapReader m = r.Map("shots");
+  ShotSchedule schedule;
+  const int count = m.Integer("count");
+  if (count < 1 || count > 100000) throw m.Error("count", "must lie in [1, 100000], but it is " + std::to_string(count));
+  schedule.goal = FindGoal(m, "goal", s->world);
+  schedule.every_s = Optional(m, "every_s", 4.0, 0.0, kMaxDuration, true);
+  const double first = Optional(m, "first_s", 0.5, 0.0, kMaxDuration, false);
+  const double last = first + static_cast<double>(count - 1) * schedule.every_s;
+  if (!(last < s->duration)) {
+    throw m.Error("count", std::to_string(count) + " shots from " + Fmt(first) + " s every " + Fmt(schedule.every_s) +
+                               " s end at " + Fmt(last) + " s, not inside the duration (" + Fmt(s->duration) + " s)");
+  }
+  const std::array<double, 2> distance = ReadRange(m, "distance", {3.0, 8.0}, 0.0, 100.0, true);
+  const std::array<double, 2> speed = ReadRange(m, "speed", {6.0, 11.0}, 0.0, 50.0, true);
+  const double chip_share = Optional(m, "chip_share", 0.5, 0.0, 1.0, false);
+  const std::array<double, 2> chip = ReadRange(m, "chip_elevation_deg", {20.0, 40.0}, -90.0, 90.0, false);
+  const std::array<double, 2> flat = ReadRange(m, "flat_elevation_deg", {0.0, 4.0}, -90.0, 90.0, false);
+  const double margin = Optional(m, "aim_margin", 0.3, 0.0, 10.0, false);
+  const double spread = Optional(m, "spread_deg", 60.0, 0.0, 89.0, false) * core::kDegToRad;
+  m.Finish();
+
+  const scene::GoalLandmark& goal = s->world.landmarks.goals[schedule.goal];
+  const Eigen::Vector2d out_of_goal(-std::cos(goal.yaw), -std::sin(goal.yaw));
+  const Eigen::Vector2d to_left_post(-std::sin(goal.yaw), std::cos(goal.yaw));
+  const auto clear = [&](const sim::Vec2& p) {
+    if (!OverGround(s->physics_world, p)) return false;
+    for (const sim::StaticCollider& c : s->physics_world.colliders) {
+      if (ObstacleDistance(c, p, 2.0 * ball.radius) < kShotClearance) return false;
+    }
+    return true;
+  };
+  sim::Rng rng(sim::DeriveSeed(s->seed, sim::Stream::kShots));
+  const auto between = [&rng](const std::array<double, 2>& range) {
+    return range[0] + (range[1] - range[0]) * rng.Uniform01();
+  };
+  for (int k = 0; k < count; ++k) {
+    Shot shot;
+    shot.t = first + static_cast<double>(k) * schedule.every_s;
+    bool placed = false;
+    for (int draw = 0; draw < 1000 && !placed; ++draw) {
+      const double r_from = between(distance);
+      const double angle = spread * (2.0 * rng.Uniform01() - 1.0);
+      const Eigen::Vector2d dir = Eigen::Rotation2Dd(angle) * out_of_goal;
+      const sim::Vec2 p = goal.mouth_centre + r_from * dir;
+      if (clear(p)) {
+        shot.from = Eigen::Vector3d(p.x(), p.y(), ball.radius);
+        placed = true;
+      }
+    }
+    if (!placed) {
+      throw m.Error("distance", "no point at this distance from '" + goal.name + "' within " +
+                                    Fmt(spread * core::kRadToDeg) + " deg of its axis lies over the field, " +
+                                    Fmt(kShotClearance) + " m from obstacles, in 1000 draws");
+    }
+    shot.aim_y = (0.5 * goal.geometry.width + margin) * (2.0 * rng.Uniform01() - 1.0);
+    const Eigen::Vector2d aim = goal.mouth_centre + shot.aim_y * to_left_post;
+    shot.azimuth = std::atan2(aim.y() - shot.from.y(), aim.x() - shot.from.x());
+    shot.speed = between(speed);
+    shot.chip = rng.Uniform01() < chip_share;
+    shot.elevation = between(shot.chip ? chip : flat) * core::kDegToRad;
+    sim::Kick kick;
+    kick.time = shot.t;
+    kick.speed = shot.speed;
+    kick.azimuth = shot.azimuth;
+    kick.elevation = shot.elevation;
+    kick.world_p_ball = shot.from;
+    ball.kicks.push_back(kick);
+    schedule.shots.push_back(shot);
+  }
+  ball.shots = std::move(schedule);
+}
+
 void ReadBall(MapReader& root, Scenario* s, const std::set<std::string>& robots) {
   ScenarioBall& ball = s->ball;
   // The world's ball, if it has one.
@@ -358,6 +494,10 @@ void ReadBall(MapReader& root, Scenario* s, const std::set<std::string>& robots)
     ball.position = ReadBallPoint(r, "position", ball.radius);
   }
   if (r.Has("placements")) ReadBallPlacements(r, s);
+  if (r.Has("shots")) {
+    if (r.Has("placements")) throw r.Error("shots", "give placements or shots, not both");
+    ReadShots(r, s);
+  }
   if (r.Has("velocity")) {
     const std::vector<double> v = r.NumberList("velocity", 3);
     ball.velocity = Eigen::Vector3d(v[0], v[1], v[2]);
@@ -492,31 +632,6 @@ void ReadRender(MapReader& root, Scenario* s) {
     s->render.face_bands = bands;
   }
   r.Finish();
-}
-
-// Horizontal distance (m) from `p` to an obstacle collider's footprint, for a body `height`
-// tall standing on the floor; +inf for a collider the body passes under or over, and for ground.
-double ObstacleDistance(const sim::StaticCollider& c, const sim::Vec2& p, double height) {
-  constexpr double kFar = std::numeric_limits<double>::infinity();
-  if (c.role != sim::ColliderRole::kObstacle) return kFar;
-  const Eigen::Vector3d centre = c.world_T_body.translation();
-  const auto overlaps = [&](double half_z) { return centre.z() - half_z < height && centre.z() + half_z > 0.0; };
-  if (const auto* box = std::get_if<sim::BoxShape>(&c.shape)) {
-    if (!overlaps(0.5 * box->size.z())) return kFar;
-    const Eigen::Vector3d local = c.world_T_body.inverse() * Eigen::Vector3d(p.x(), p.y(), centre.z());
-    const double dx = std::max(0.0, std::abs(local.x()) - 0.5 * box->size.x());
-    const double dy = std::max(0.0, std::abs(local.y()) - 0.5 * box->size.y());
-    return std::hypot(dx, dy);
-  }
-  if (const auto* cylinder = std::get_if<sim::CylinderShape>(&c.shape)) {
-    if (!overlaps(0.5 * cylinder->height)) return kFar;
-    return std::max(0.0, (p - centre.head<2>()).norm() - cylinder->radius);
-  }
-  if (const auto* sphere = std::get_if<sim::SphereShape>(&c.shape)) {
-    if (!overlaps(sphere->radius)) return kFar;
-    return std::max(0.0, (p - centre.head<2>()).norm() - sphere->radius);
-  }
-  return kFar;
 }
 
 // `placements: {every_s: T, poses: [...] | grid: {...} | random: {...}}` (docs/scenarios.md).
@@ -657,6 +772,17 @@ ScenarioRobot ReadRobot(MapReader& r, const Scenario& s, const fs::path& folder,
       robot.cameras.push_back(std::move(mount));
     }
   }
+  if (std::optional<MapReader> d = r.OptionalMap("defends")) {
+    Defence defence;
+    defence.goal = FindGoal(*d, "goal", s.world);
+    defence.score_as = d->String("score_as");
+    if (!IsMetricPrefix(defence.score_as)) {
+      throw d->Error("score_as", "must be a dotted name of letters, digits, '_' and '-' (stuttgart.keeper.tracker), but it is '" +
+                                     defence.score_as + "'");
+    }
+    d->Finish();
+    robot.defends = defence;
+  }
   robot.perception = ReadStage<Perception>(r, "perception", "none", &Registry::FindPerception,
                                            &Registry::PerceptionNames, registry, s,
                                            &robot.perception_metrics, nullptr);
@@ -722,6 +848,24 @@ void CheckNoOverlap(MapReader& r, const std::string& name, const sim::RobotSpec&
   placed->push_back(p);
 }
 
+// A robot's `defends:` needs shots at its goal, and a name of its own for its metrics.
+void CheckDefences(MapReader& root, const Scenario& s) {
+  std::set<std::string> prefixes;
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const std::optional<Defence>& d = s.robots[i].defends;
+    if (!d) continue;
+    const std::string at = "robots[" + std::to_string(i) + "].defends";
+    if (!s.ball.shots) throw root.ErrorAtPath(at, "needs shots at its goal (ball: {shots: ...})");
+    if (s.ball.shots->goal != d->goal) {
+      throw root.ErrorAtPath(at + ".goal", "the shots go at '" + s.world.landmarks.goals[s.ball.shots->goal].name +
+                                               "', not at '" + s.world.landmarks.goals[d->goal].name + "'");
+    }
+    if (!prefixes.insert(d->score_as).second) {
+      throw root.ErrorAtPath(at + ".score_as", "'" + d->score_as + "' is used by another robot");
+    }
+  }
+}
+
 Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registry& registry) {
   Scenario s;
   s.file = root.file();
@@ -778,6 +922,7 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
   }
   s.physics_world = PhysicsWorld(s.world, s.material_overrides);
   ReadBall(root, &s, names);
+  CheckDefences(root, s);
 
   if (root.Has("metrics")) {
     const std::vector<std::string> groups = root.StringList("metrics");
@@ -863,6 +1008,9 @@ std::vector<std::string> MetricNames(const Scenario& s) {
   for (const ScenarioRobot& r : s.robots) {
     for (const auto* list : {&r.perception_metrics, &r.localization_metrics, &r.controller_metrics}) {
       for (const std::string& m : *list) names.push_back(m);
+    }
+    if (r.defends) {
+      for (const char* q : kDefenceMetrics) names.push_back(r.defends->score_as + "." + q);
     }
   }
   std::sort(names.begin(), names.end());

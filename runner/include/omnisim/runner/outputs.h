@@ -1,5 +1,6 @@
 // The files of a run (docs/scenarios.md): truth.csv, estimates.csv, metrics.json,
-// scored.csv, trajectory.png and optionally frames/, written atomically.
+// scored.csv, trajectory.png, shots.csv for a scenario with shots and optionally frames/,
+// written atomically.
 #pragma once
 
 #include <string>
@@ -14,7 +15,11 @@ inline constexpr const char* kEstimatesHeader = "t,robot,quantity,estimate,truth
 inline constexpr const char* kScoredHeader =
     "t,robot,name,x,y,yaw,truth_x,truth_y,truth_yaw,position_error,heading_error_deg,z,truth_z";
 
+inline constexpr const char* kShotsHeader = "t,from_x,from_y,aim_y,speed,elevation_deg,on_target,outcome";
+
 std::string TruthCsv(const RunResult& result);
+// The shots taken (run.h: ShotRow), in order; on_target is 0 or 1.
+std::string ShotsCsv(const RunResult& result);
 std::string EstimatesCsv(const Scenario& scenario, const RunResult& result);
 // The scored estimates (interfaces.h: ScoredEstimate), in the order they were scored.
 std::string ScoredCsv(const Scenario& scenario, const RunResult& result);
@@ -46,7 +51,8 @@ class OutputFolder {
   bool committed_ = false;
 };
 
-// Writes truth.csv, estimates.csv, scored.csv, metrics.json and trajectory.png into `folder`.
+// Writes truth.csv, estimates.csv, scored.csv, metrics.json, trajectory.png and (when the
+// scenario has shots) shots.csv into `folder`.
 void WriteRunFiles(const Scenario& scenario, const RunResult& result, const std::string& folder);
 
 }  // namespace omnisim::runner

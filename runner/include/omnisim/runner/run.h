@@ -54,6 +54,17 @@ struct ScoredRow {
   std::optional<double> z, truth_z;  // m, 3D ball entries only
 };
 
+// One shot of `ball: {shots: ...}` (scenario.h: Shot) and what became of it: a row of shots.csv.
+struct ShotRow {
+  double t = 0.0;                    // s, the kick
+  double from_x = 0.0, from_y = 0.0;  // m, where the ball was kicked from
+  double aim_y = 0.0;                 // m, the aim point on the goal line, goal frame
+  double speed = 0.0;                 // m/s
+  double elevation_deg = 0.0;
+  bool on_target = false;  // the same kick in the world without robots enters the goal within every_s
+  std::string outcome;     // "goal", "saved" (on target, no goal) or "off_target"
+};
+
 // The quantities of estimates.csv: x, y (m), yaw (rad), ball_x, ball_y, ball_z (m).
 extern const std::vector<std::string> kEstimateQuantities;
 
@@ -70,6 +81,7 @@ struct RunResult {
   std::vector<TruthRow> truth;
   std::vector<EstimateRow> estimates;
   std::vector<ScoredRow> scored;
+  std::vector<ShotRow> shots;  // the shots taken before the end, in order
   std::map<std::string, double> metrics;
   std::vector<ThresholdResult> expectations;
   bool passed = true;  // every expectation met

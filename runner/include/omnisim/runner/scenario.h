@@ -60,6 +60,14 @@ struct StageChoice {
   Maker<T> make;
 };
 
+// A robot's `defends: {goal: NAME, score_as: PREFIX}`: the runner classifies every shot at that
+// goal (goal, saved, off_target) and writes PREFIX.{shots,on_target,saved,goals,save_rate}.
+inline constexpr const char* kDefenceMetrics[] = {"shots", "on_target", "saved", "goals", "save_rate"};
+struct Defence {
+  std::size_t goal = 0;  // index into scene::World::landmarks.goals
+  std::string score_as;
+};
+
 struct ScenarioRobot {
   std::string name;
   RobotBody body;
@@ -77,6 +85,7 @@ struct ScenarioRobot {
   // not see the jumps, so to the robot's software each one is a kidnapping. Empty: none.
   std::vector<sim::Pose2> placements;
   double placement_period = 0.0;  // s
+  std::optional<Defence> defends;  // a goalkeeper: its shots are scored (needs ball.shots)
 };
 
 // How an occluder robot moves. Occluders are scenery: they drive on their true pose.
@@ -100,6 +109,27 @@ struct Occluder {
   OccluderMotion motion;
 };
 
+// One shot of `ball: {shots: ...}`: at t the ball is put at rest at `from` and kicked at once
+// towards the aim point on the goal line.
+struct Shot {
+  double t = 0.0;                                    // s
+  Eigen::Vector3d from = Eigen::Vector3d::Zero();    // m, the ball's centre before the kick
+  double aim_y = 0.0;  // m, the aim point on the goal line, goal frame (y towards the left post)
+  double speed = 0.0;      // m/s
+  double azimuth = 0.0;    // rad, world frame
+  double elevation = 0.0;  // rad
+  bool chip = false;       // drawn from chip_elevation_deg (else flat_elevation_deg)
+};
+
+// `ball: {shots: {...}}` (docs/scenarios.md): seeded shots at one of the world's goals, drawn
+// when the scenario is loaded (core::Stream::kShots of the seed). Each shot is also a kick of
+// ScenarioBall::kicks.
+struct ShotSchedule {
+  std::size_t goal = 0;  // index into scene::World::landmarks.goals
+  double every_s = 4.0;  // s between shots; a shot's outcome is judged until the next one
+  std::vector<Shot> shots;
+};
+
 struct ScenarioBall {
   bool present = true;  // false: no ball in the world file nor the scenario
   Eigen::Vector3d position = Eigen::Vector3d(0.0, 0.0, sim::kFifaSize5Radius);  // m, centre
@@ -110,6 +140,7 @@ struct ScenarioBall {
   // t = k * placement_period (placements[0] is `position`); kicks act on top. Empty: none.
   std::vector<Eigen::Vector3d> placements;  // m, centres
   double placement_period = 0.0;            // s
+  std::optional<ShotSchedule> shots;
 };
 
 struct Threshold {
