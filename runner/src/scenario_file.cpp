@@ -315,18 +315,21 @@ double ObstacleDistance(const sim::StaticCollider& c, const sim::Vec2& p, double
   return kFar;
 }
 
+// Whether (x, y) lies over collider `c` (a box or a cylinder, seen from above; any point over a
+// half space), at least `margin` inside its edge.
+bool Over(const sim::StaticCollider& c, const sim::Vec2& p, double margin) {
+  const Eigen::Vector3d local = c.world_T_body.inverse() * Eigen::Vector3d(p.x(), p.y(), c.world_T_body.translation().z());
+  if (const auto* box = std::get_if<sim::BoxShape>(&c.shape)) {
+    return std::abs(local.x()) <= 0.5 * box->size.x() - margin && std::abs(local.y()) <= 0.5 * box->size.y() - margin;
+  }
+  if (const auto* cylinder = std::get_if<sim::CylinderShape>(&c.shape)) return local.head<2>().norm() <= cylinder->radius - margin;
+  return std::holds_alternative<sim::HalfSpaceShape>(c.shape);
+}
+
 // Whether (x, y) lies over one of the world's ground colliders (the carpet, the hall floor).
 bool OverGround(const sim::WorldDescription& world, const sim::Vec2& p) {
   for (const sim::StaticCollider& c : world.colliders) {
-    if (c.role != sim::ColliderRole::kGround) continue;
-    const Eigen::Vector3d local = c.world_T_body.inverse() * Eigen::Vector3d(p.x(), p.y(), c.world_T_body.translation().z());
-    if (const auto* box = std::get_if<sim::BoxShape>(&c.shape)) {
-      if (std::abs(local.x()) <= 0.5 * box->size.x() && std::abs(local.y()) <= 0.5 * box->size.y()) return true;
-    } else if (const auto* cylinder = std::get_if<sim::CylinderShape>(&c.shape)) {
-      if (local.head<2>().norm() <= cylinder->radius) return true;
-    } else if (std::holds_alternative<sim::HalfSpaceShape>(c.shape)) {
-      return true;
-    }
+    if (c.role == sim::ColliderRole::kGround && Over(c, p, 0.0)) return true;
   }
   return false;
 }
@@ -420,8 +423,14 @@ void ReadShots(MapReader& r, Scenario* s) {
   const scene::GoalLandmark& goal = s->world.landmarks.goals[schedule.goal];
   const Eigen::Vector2d out_of_goal(-std::cos(goal.yaw), -std::sin(goal.yaw));
   const Eigen::Vector2d to_left_post(-std::sin(goal.yaw), std::cos(goal.yaw));
+  // The field: the ground collider just in front of the goal's mouth (the carpet).
+  const sim::StaticCollider* field = nullptr;
+  for (const sim::StaticCollider& c : s->physics_world.colliders) {
+    if (!field && c.role == sim::ColliderRole::kGround && Over(c, goal.mouth_centre + 0.1 * out_of_goal, 0.0)) field = &c;
+  }
+  if (!field) throw m.Error("goal", "no ground lies in front of goal '" + goal.name + "' to shoot from");
   const auto clear = [&](const sim::Vec2& p) {
-    if (!OverGround(s->physics_world, p)) return false;
+    if (!Over(*field, p, ball.radius)) return false;
     for (const sim::StaticCollider& c : s->physics_world.colliders) {
       if (ObstacleDistance(c, p, 2.0 * ball.radius) < kShotClearance) return false;
     }
@@ -447,7 +456,7 @@ void ReadShots(MapReader& r, Scenario* s) {
     }
     if (!placed) {
       throw m.Error("distance", "no point at this distance from '" + goal.name + "' within " +
-                                    Fmt(spread * core::kRadToDeg) + " deg of its axis lies over the field, " +
+                                    Fmt(spread * core::kRadToDeg) + " deg of its axis lies on the field in front of it, " +
                                     Fmt(kShotClearance) + " m from obstacles, in 1000 draws");
     }
     shot.aim_y = (0.5 * goal.geometry.width + margin) * (2.0 * rng.Uniform01() - 1.0);

@@ -10,4 +10,5 @@ omnisim_test(runner_test
     outputs_test.cpp
     placements_scored_test.cpp
     ball_scenario_test.cpp
+    shots_test.cpp
   DEPS runner pipelines test_support opencv_imgcodecs)
