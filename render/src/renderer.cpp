@@ -747,15 +747,28 @@ void Renderer::Impl::ReadBack(const ImageTargets& image, int w, int h, bool blur
   gl::CheckErrors("render");
 }
 
+namespace {
+
+void CheckCameraIndex(std::size_t camera_index, std::size_t cameras) {
+  if (camera_index >= cameras) {
+    throw std::invalid_argument("camera index " + std::to_string(camera_index) +
+                                " out of range (the scene has " + std::to_string(cameras) + ")");
+  }
+}
+
+}  // namespace
+
+void Renderer::SetCameraMount(std::size_t camera_index, const Eigen::Isometry3d& parent_T_sensor) {
+  Impl& m = *impl_;
+  CheckCameraIndex(camera_index, m.cameras.size());
+  m.cameras[camera_index].parent_T_sensor = parent_T_sensor;
+}
+
 void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometry3d>& world_T_bodies,
                       RenderOutputs* outputs, const OutputSelection& selection,
                       std::uint64_t frame) {
   Impl& m = *impl_;
-  if (camera_index >= m.cameras.size()) {
-    throw std::invalid_argument("camera index " + std::to_string(camera_index) +
-                                " out of range (the scene has " +
-                                std::to_string(m.cameras.size()) + ")");
-  }
+  CheckCameraIndex(camera_index, m.cameras.size());
   if (!world_T_bodies.empty() && world_T_bodies.size() != m.body_poses.size()) {
     throw std::invalid_argument("expected " + std::to_string(m.body_poses.size()) +
                                 " body poses, got " + std::to_string(world_T_bodies.size()));

@@ -97,6 +97,13 @@ class Renderer {
               RenderOutputs* outputs, const OutputSelection& selection = {},
               std::uint64_t frame = 0);
 
+  // Moves scene camera `camera` on its mount: from now on it is rendered at `parent_T_sensor`
+  // (body_T_sensor for a mounted camera, world_T_sensor for a static one) instead of the
+  // scene's. The ray tables are in the sensor frame and stay as they are, so this costs
+  // nothing: a knocked camera mount, a camera on a pan-tilt unit. Throws std::invalid_argument
+  // for a bad index.
+  void SetCameraMount(std::size_t camera, const Eigen::Isometry3d& parent_T_sensor);
+
   const IdLegend& legend() const;
   const RenderOptions& options() const;
   const RenderTimings& last_timings() const;
