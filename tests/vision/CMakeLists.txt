@@ -12,4 +12,5 @@ omnisim_test(vision_test
     ball_tracker_test.cpp
     perception_test.cpp
     ceiling_lights_test.cpp
+    ball_detector_test.cpp
   DEPS vision localization config scene pipelines opencv_core opencv_imgproc)

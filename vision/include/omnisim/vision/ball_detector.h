@@ -21,7 +21,8 @@
 //      residual, so a partly occluded ball, or one cut by the border or the rim, is fitted
 //      from its visible arc;
 //   5. accepted when the fit has enough points (`min_boundary_points`), covers enough of the
-//      circle (`min_arc_fraction`), fits (`max_rms_px`) and has a radius in range; otherwise
+//      circle (`min_arc_fraction`), fits (`max_rms_px`), has few points outside it (a square or
+//      a line is no ball: `max_outside_share`) and has a radius in range; otherwise
 //      the candidate is not seen (counted in BallDetections). Never NaN.
 // Pixels follow the camera convention (optics/types.h): pixel (row i, column j) is centred at
 // (u, v) = (j, i).
@@ -54,6 +55,9 @@ struct BallDetectorOptions {
   double min_arc_fraction = 0.3;    // (0, 1]: share of the circle's boundary the kept points cover
   double max_rms_px = 0.6;          // rms residual of the kept points
   double inlier_px = 0.6;           // |residual| under which an edge point supports a circle
+  // (0, 1]: at most this share of the edge points may lie outside the circle (residual above
+  // inlier_px): a ball's colour never reaches beyond its outline (an occluder's edge lies inside).
+  double max_outside_share = 0.1;
   double profile_half_width_px = 2.5;  // [1, 8]: edge profile from -w to +w around the boundary
   double min_contrast = 40.0;       // BGR distance (0-255 units) between ball and background
   int max_candidates = 8;           // >= 1: the blobs examined, largest seed group first
@@ -82,7 +86,8 @@ struct BallDetections {
   int too_small = 0;       // fewer than min_pixels, thinner than min_thickness_px
   int too_few_points = 0;  // fewer than min_boundary_points edge points (before or after the fit)
   int short_arc = 0;       // kept points cover less than min_arc_fraction of the circle
-  int bad_fit = 0;         // no consensus circle, rms above max_rms_px, radius out of range
+  int bad_fit = 0;  // no consensus circle, rms above max_rms_px, radius out of range, too many
+                    // points outside (max_outside_share)
 };
 
 // Where an image shows something and which point of the ball is its base.

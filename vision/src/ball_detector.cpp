@@ -1,0 +1,530 @@
+#include "omnisim/vision/ball_detector.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <utility>
+
+#include <Eigen/Dense>
+#include <opencv2/imgproc.hpp>
+
+#include "camera_util.h"
+#include "omnisim/core/math.h"
+#include "omnisim/vision/blobs.h"
+
+namespace omnisim::vision {
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+using Vec3 = Eigen::Vector3d;
+
+struct Circle {
+  Vec2 centre = Vec2::Zero();
+  double radius = 0.0;
+};
+
+bool Finite(const Circle& c) {
+  return std::isfinite(c.centre.x()) && std::isfinite(c.centre.y()) && std::isfinite(c.radius);
+}
+
+double Residual(const Circle& c, const Vec2& p) { return (p - c.centre).norm() - c.radius; }
+
+// Where the image shows something: inside the image and not masked out.
+class Validity {
+ public:
+  Validity(const cv::Mat& bgr, const cv::Mat& mask) : cols_(bgr.cols), rows_(bgr.rows), mask_(mask) {}
+  bool operator()(int i, int j) const {
+    return i >= 0 && j >= 0 && i < rows_ && j < cols_ && (mask_.empty() || mask_.at<std::uint8_t>(i, j));
+  }
+
+ private:
+  int cols_, rows_;
+  const cv::Mat& mask_;
+};
+
+// Bilinear colour at (u, v); nothing when one of the four pixels is not valid.
+std::optional<Vec3> SampleBgr(const cv::Mat& bgr, const Validity& valid, const Vec2& p) {
+  const int j = static_cast<int>(std::floor(p.x())), i = static_cast<int>(std::floor(p.y()));
+  if (!valid(i, j) || !valid(i, j + 1) || !valid(i + 1, j) || !valid(i + 1, j + 1)) return std::nullopt;
+  const double fu = p.x() - j, fv = p.y() - i;
+  const auto* r0 = bgr.ptr<cv::Vec3b>(i) + j;
+  const auto* r1 = bgr.ptr<cv::Vec3b>(i + 1) + j;
+  Vec3 out;
+  for (int k = 0; k < 3; ++k) {
+    out[k] = (1.0 - fv) * ((1.0 - fu) * r0[0][k] + fu * r0[1][k]) + fv * ((1.0 - fu) * r1[0][k] + fu * r1[1][k]);
+  }
+  return out;
+}
+
+// --- Circle fits --------------------------------------------------------------------------------
+
+// Kasa's algebraic fit, x^2 + y^2 + D x + E y + F = 0 in least squares, in coordinates centred
+// on the points' mean (conditioning); nothing for fewer than 3 points or collinear ones.
+std::optional<Circle> FitKasa(const std::vector<Vec2>& points, const std::vector<int>& use) {
+  if (use.size() < 3) return std::nullopt;
+  Vec2 mean = Vec2::Zero();
+  for (int k : use) mean += points[static_cast<std::size_t>(k)];
+  mean /= static_cast<double>(use.size());
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  Vec3 b = Vec3::Zero();
+  for (int k : use) {
+    const Vec2 q = points[static_cast<std::size_t>(k)] - mean;
+    const Vec3 row(q.x(), q.y(), 1.0);
+    a += row * row.transpose();
+    b -= row * q.squaredNorm();
+  }
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(a);
+  if (!lu.isInvertible()) return std::nullopt;
+  const Vec3 x = lu.solve(b);
+  const Vec2 centre(-0.5 * x[0], -0.5 * x[1]);
+  const double r2 = centre.squaredNorm() - x[2];
+  if (!(r2 > 0.0)) return std::nullopt;
+  Circle c{centre + mean, std::sqrt(r2)};
+  return Finite(c) ? std::optional<Circle>(c) : std::nullopt;
+}
+
+// The circle through three points; nothing when they are (nearly) collinear.
+std::optional<Circle> CircleThrough(const Vec2& a, const Vec2& b, const Vec2& c) {
+  const Vec2 ab = b - a, ac = c - a;
+  const double d = 2.0 * (ab.x() * ac.y() - ab.y() * ac.x());
+  if (std::abs(d) < 1e-9 * (ab.squaredNorm() + ac.squaredNorm()) || std::abs(d) < 1e-12) return std::nullopt;
+  const double ab2 = ab.squaredNorm(), ac2 = ac.squaredNorm();
+  const Vec2 offset((ac.y() * ab2 - ab.y() * ac2) / d, (ab.x() * ac2 - ac.x() * ab2) / d);
+  Circle circle{a + offset, offset.norm()};
+  return Finite(circle) ? std::optional<Circle>(circle) : std::nullopt;
+}
+
+// Geometric fit: Gauss-Newton on sum (|p - c| - r)^2 from `start`, with step halving so the
+// cost never grows; `start` when no step helps.
+Circle RefineGeometric(const std::vector<Vec2>& points, const std::vector<int>& use, Circle start) {
+  auto cost = [&](const Circle& c) {
+    double s = 0.0;
+    for (int k : use) s += std::pow(Residual(c, points[static_cast<std::size_t>(k)]), 2);
+    return s;
+  };
+  Circle c = start;
+  double current = cost(c);
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
+    Vec3 jte = Vec3::Zero();
+    for (int k : use) {
+      const Vec2 d = points[static_cast<std::size_t>(k)] - c.centre;
+      const double n = d.norm();
+      if (n < 1e-12) continue;
+      const Vec3 j(-d.x() / n, -d.y() / n, -1.0);
+      jtj += j * j.transpose();
+      jte += j * (n - c.radius);
+    }
+    const Eigen::FullPivLU<Eigen::Matrix3d> lu(jtj);
+    if (!lu.isInvertible()) break;
+    Vec3 step = -lu.solve(jte);
+    bool improved = false;
+    for (int halving = 0; halving < 8 && !improved; ++halving, step *= 0.5) {
+      const Circle next{c.centre + step.head<2>(), c.radius + step[2]};
+      const double next_cost = cost(next);
+      if (Finite(next) && next.radius > 0.0 && next_cost <= current) {
+        improved = true;
+        c = next;
+        current = next_cost;
+      }
+    }
+    if (!improved || step.norm() < 1e-9) break;
+  }
+  return c;
+}
+
+std::vector<int> Inliers(const std::vector<Vec2>& points, const Circle& c, double threshold) {
+  std::vector<int> in;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (std::abs(Residual(c, points[k])) < threshold) in.push_back(static_cast<int>(k));
+  }
+  return in;
+}
+
+// The best-supported circle through triplets of points spread along the outline (the points
+// are in contour order): spans of a third down to an eighth of the outline, so that some
+// triplets lie wholly on the visible arc of an occluded ball. Deterministic.
+std::optional<Circle> Consensus(const std::vector<Vec2>& points, double threshold, double min_radius,
+                                double max_radius) {
+  const int n = static_cast<int>(points.size());
+  std::optional<Circle> best;
+  std::size_t best_count = 0;
+  double best_spread = 0.0;
+  for (int divisor : {3, 4, 6, 8}) {
+    const int span = n / divisor;
+    if (span < 2) continue;
+    const int stride = std::max(1, n / 24);
+    for (int i = 0; i < n; i += stride) {
+      const auto c = CircleThrough(points[static_cast<std::size_t>(i)],
+                                   points[static_cast<std::size_t>((i + span) % n)],
+                                   points[static_cast<std::size_t>((i + 2 * span) % n)]);
+      if (!c || c->radius < 0.5 * min_radius || c->radius > 2.0 * max_radius) continue;
+      std::size_t count = 0;
+      double spread = 0.0;
+      for (const Vec2& p : points) {
+        const double r = std::abs(Residual(*c, p));
+        if (r < threshold) {
+          ++count;
+          spread += r;
+        }
+      }
+      if (count > best_count || (count == best_count && spread < best_spread)) {
+        best = c;
+        best_count = count;
+        best_spread = spread;
+      }
+    }
+  }
+  return best;
+}
+
+// Share of the circle's boundary covered by the points: 2 pi less every angular gap between
+// neighbouring points wider than the outline's pixel spacing allows (4 px of arc).
+double ArcFraction(const std::vector<Vec2>& points, const std::vector<int>& use, const Circle& c) {
+  if (use.empty()) return 0.0;
+  std::vector<double> angles;
+  angles.reserve(use.size());
+  for (int k : use) {
+    const Vec2 d = points[static_cast<std::size_t>(k)] - c.centre;
+    angles.push_back(std::atan2(d.y(), d.x()));
+  }
+  std::sort(angles.begin(), angles.end());
+  const double allowed = 4.0 / std::max(c.radius, 1.0);
+  double missing = 0.0;
+  for (std::size_t k = 0; k < angles.size(); ++k) {
+    const double next = k + 1 < angles.size() ? angles[k + 1] : angles.front() + 2.0 * core::kPi;
+    const double gap = next - angles[k];
+    if (gap > allowed) missing += gap;
+  }
+  return std::clamp(1.0 - missing / (2.0 * core::kPi), 0.0, 1.0);
+}
+
+// --- One blob -----------------------------------------------------------------------------------
+
+enum class Outcome { kSeen, kTooSmall, kTooFewPoints, kShortArc, kBadFit };
+
+class BlobFitter {
+ public:
+  BlobFitter(const cv::Mat& bgr, const Validity& valid, const BallDetectorOptions& o)
+      : bgr_(bgr), valid_(valid), o_(o) {}
+
+  // The outline's boundary pixels (image coordinates, in contour order) of one component
+  // mask (CV_8UC1 of the window at `origin`), less those next to an invalid pixel.
+  void Outline(const cv::Mat& mask, const cv::Point& origin) {
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    outline_.clear();
+    cut_pixels_ = 0;
+    std::set<std::pair<int, int>> seen;
+    for (const auto& contour : contours) {
+      for (const cv::Point& q : contour) {
+        const int i = q.y + origin.y, j = q.x + origin.x;
+        if (!seen.insert({i, j}).second) continue;  // a one-pixel-wide part is walked twice
+        bool cut = false;
+        for (int di = -1; di <= 1 && !cut; ++di) {
+          for (int dj = -1; dj <= 1 && !cut; ++dj) cut = !valid_(i + di, j + dj);
+        }
+        if (cut) {
+          ++cut_pixels_;
+        } else {
+          outline_.emplace_back(j, i);
+        }
+      }
+    }
+  }
+
+  // Sub-pixel edge points on the lines from `centre` through the outline pixels.
+  std::vector<Vec2> EdgePoints(const Vec2& centre, int* cut) const {
+    std::vector<Vec2> edges;
+    edges.reserve(outline_.size());
+    constexpr double kStep = 0.25;
+    for (const Vec2& p : outline_) {
+      const Vec2 d = p - centre;
+      const double s0 = d.norm();
+      if (s0 < 1e-6) continue;
+      const Vec2 n = d / s0;
+      // The edge lies about half a pixel beyond the boundary pixel's centre.
+      const double w = std::min(o_.profile_half_width_px, std::max(1.0, 0.5 * (s0 + 0.5)));
+      const double start = s0 + 0.5 - w;
+      const auto inside = SampleBgr(bgr_, valid_, centre + start * n);
+      const auto outside = SampleBgr(bgr_, valid_, centre + (start + 2.0 * w) * n);
+      if (!inside || !outside) {
+        ++*cut;
+        continue;
+      }
+      const Vec3 span = *inside - *outside;
+      const double span2 = span.squaredNorm();
+      if (span2 < o_.min_contrast * o_.min_contrast) continue;
+      const int samples = static_cast<int>(std::lround(2.0 * w / kStep));
+      const double step = 2.0 * w / samples;
+      double integral = 0.0;
+      bool ok = true;
+      for (int k = 0; k < samples && ok; ++k) {
+        const auto c = SampleBgr(bgr_, valid_, centre + (start + (k + 0.5) * step) * n);
+        if (!c) {
+          ok = false;
+          break;
+        }
+        integral += std::clamp((*c - *outside).dot(span) / span2, 0.0, 1.0) * step;
+      }
+      if (!ok) {
+        ++*cut;
+        continue;
+      }
+      edges.push_back(centre + (start + integral) * n);
+    }
+    return edges;
+  }
+
+  Outcome Fit(const cv::Mat& mask, const cv::Point& origin, const Blob& blob, BallCandidate* out) {
+    if (blob.area < o_.min_pixels || blob.width() < o_.min_thickness_px || blob.height() < o_.min_thickness_px) {
+      return Outcome::kTooSmall;
+    }
+    Outline(mask, origin);
+    if (static_cast<int>(outline_.size()) < o_.min_boundary_points) return Outcome::kTooFewPoints;
+    // A rough centre for the profiles' directions: Kasa through the pixel centres, or the
+    // blob's centroid (image coordinates: the blob's are the window's + 0.5).
+    std::vector<int> all(outline_.size());
+    for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+    Vec2 rough(blob.centroid_x - 0.5 + origin.x, blob.centroid_y - 0.5 + origin.y);
+    if (const auto kasa = FitKasa(outline_, all); kasa && kasa->radius < 2.0 * o_.max_radius_px) {
+      rough = kasa->centre;
+    }
+    std::optional<Circle> circle;
+    std::vector<Vec2> edges;
+    std::vector<int> in;
+    int cut_profiles = 0;
+    // Twice: the second pass draws the profiles from the first pass's circle.
+    for (int pass = 0; pass < 2; ++pass) {
+      cut_profiles = 0;
+      edges = EdgePoints(circle ? circle->centre : rough, &cut_profiles);
+      if (static_cast<int>(edges.size()) < o_.min_boundary_points) return Outcome::kTooFewPoints;
+      circle = Consensus(edges, o_.inlier_px, o_.min_radius_px, o_.max_radius_px);
+      if (!circle) return Outcome::kBadFit;
+      in = Inliers(edges, *circle, o_.inlier_px);
+      for (int iteration = 0; iteration < 10; ++iteration) {
+        const auto kasa = FitKasa(edges, in);
+        if (!kasa) return Outcome::kBadFit;
+        const Circle refined = RefineGeometric(edges, in, *kasa);
+        std::vector<int> next = Inliers(edges, refined, o_.inlier_px);
+        if (static_cast<int>(next.size()) < o_.min_boundary_points) return Outcome::kTooFewPoints;
+        circle = refined;
+        if (next == in) break;
+        in = std::move(next);
+      }
+    }
+    if (!Finite(*circle)) return Outcome::kBadFit;
+    double sum2 = 0.0;
+    for (int k : in) sum2 += std::pow(Residual(*circle, edges[static_cast<std::size_t>(k)]), 2);
+    const double rms = std::sqrt(sum2 / static_cast<double>(in.size()));
+    if (!(rms <= o_.max_rms_px) || circle->radius < o_.min_radius_px || circle->radius > o_.max_radius_px) {
+      return Outcome::kBadFit;
+    }
+    std::size_t outside = 0;
+    for (const Vec2& p : edges) outside += Residual(*circle, p) >= o_.inlier_px ? 1 : 0;
+    if (static_cast<double>(outside) > o_.max_outside_share * static_cast<double>(edges.size())) {
+      return Outcome::kBadFit;
+    }
+    const double arc = ArcFraction(edges, in, *circle);
+    if (arc < o_.min_arc_fraction) return Outcome::kShortArc;
+
+    out->centre = circle->centre;
+    out->radius_px = circle->radius;
+    out->boundary_points = static_cast<int>(in.size());
+    out->dropped_points = static_cast<int>(edges.size() - in.size());
+    out->cut_points = cut_pixels_ + cut_profiles;
+    out->arc_fraction = arc;
+    out->rms_px = rms;
+    out->pixel_count = blob.area;
+    out->occluded = out->dropped_points >= std::max(3, static_cast<int>(0.05 * static_cast<double>(edges.size())));
+    out->cut = out->cut_points > 0 || CircleLeavesImage(*circle);
+    return Outcome::kSeen;
+  }
+
+ private:
+  bool CircleLeavesImage(const Circle& c) const {
+    constexpr int kSamples = 90;
+    for (int k = 0; k < kSamples; ++k) {
+      const double a = 2.0 * core::kPi * k / kSamples;
+      const Vec2 p = c.centre + c.radius * Vec2(std::cos(a), std::sin(a));
+      if (!valid_(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x())))) return true;
+    }
+    return false;
+  }
+
+  const cv::Mat& bgr_;
+  const Validity& valid_;
+  const BallDetectorOptions& o_;
+  std::vector<Vec2> outline_;
+  int cut_pixels_ = 0;
+};
+
+Vec2 BasePoint(const BallImageGeometry& g, const Vec2& centre, double radius) {
+  if (g.base == BallImageGeometry::Base::kLowestPoint) return centre + Vec2(0.0, radius);
+  const Vec2 towards = g.image_centre - centre;
+  const double n = towards.norm();
+  return n > 1e-9 ? Vec2(centre + radius * towards / n) : centre;
+}
+
+}  // namespace
+
+std::optional<core::ParamError> BallDetectorOptions::Validate() const {
+  using core::ParamError;
+  if (seed_step_px < 1 || seed_step_px > 16) return ParamError{"seed_step_px", "must lie in [1, 16]"};
+  if (min_pixels < 1) return ParamError{"min_pixels", "must be >= 1 pixel"};
+  if (min_thickness_px < 1) return ParamError{"min_thickness_px", "must be >= 1 pixel"};
+  if (!(min_radius_px > 0.0)) return ParamError{"min_radius_px", "must be > 0"};
+  if (!(max_radius_px > min_radius_px && std::isfinite(max_radius_px))) {
+    return ParamError{"max_radius_px", "must be finite and > min_radius_px"};
+  }
+  if (min_boundary_points < 5) return ParamError{"min_boundary_points", "must be >= 5"};
+  if (!(min_arc_fraction > 0.0 && min_arc_fraction <= 1.0)) {
+    return ParamError{"min_arc_fraction", "must lie in (0, 1]"};
+  }
+  if (!(max_rms_px > 0.0 && std::isfinite(max_rms_px))) return ParamError{"max_rms_px", "must be finite and > 0"};
+  if (!(inlier_px > 0.0 && std::isfinite(inlier_px))) return ParamError{"inlier_px", "must be finite and > 0"};
+  if (!(max_outside_share > 0.0 && max_outside_share <= 1.0)) {
+    return ParamError{"max_outside_share", "must lie in (0, 1]"};
+  }
+  if (!(profile_half_width_px >= 1.0 && profile_half_width_px <= 8.0)) {
+    return ParamError{"profile_half_width_px", "must lie in [1, 8]"};
+  }
+  if (!(min_contrast >= 0.0 && min_contrast < 442.0)) return ParamError{"min_contrast", "must lie in [0, 442)"};
+  if (max_candidates < 1) return ParamError{"max_candidates", "must be >= 1"};
+  return std::nullopt;
+}
+
+BallImageGeometry BallImageGeometry::FromCamera(const optics::Camera& camera) {
+  BallImageGeometry g;
+  const optics::ImageSize& size = camera.image();
+  g.valid = cv::Mat::zeros(size.height, size.width, CV_8UC1);
+  for (int i = 0; i < size.height; ++i) {
+    auto* row = g.valid.ptr<std::uint8_t>(i);
+    for (int j = 0; j < size.width; ++j) row[j] = camera.Unproject(Vec2(j, i)) ? 255 : 0;
+  }
+  if (const auto* p = std::get_if<optics::PerspectiveCamera>(&camera.model())) {
+    g.base = Base::kLowestPoint;
+    g.image_centre = Vec2(p->params().pinhole.cx, p->params().pinhole.cy);
+  } else if (const auto* f = std::get_if<optics::FisheyeCamera>(&camera.model())) {
+    g.base = Base::kTowardsImageCentre;
+    g.image_centre = Vec2(f->params().u0, f->params().v0);
+  } else {
+    const optics::Pinhole* pinhole = internal::PinholeOf(camera);
+    g.base = Base::kTowardsImageCentre;
+    g.image_centre = Vec2(pinhole->cx, pinhole->cy);
+  }
+  return g;
+}
+
+BallDetector::BallDetector(BallImageGeometry geometry, BallDetectorOptions options)
+    : geometry_(std::move(geometry)), options_(options) {
+  if (const auto error = options_.Validate()) throw std::invalid_argument("BallDetectorOptions: " + error->Message());
+  if (!geometry_.valid.empty() && geometry_.valid.type() != CV_8UC1) {
+    throw std::invalid_argument("BallDetector: the valid mask must be CV_8UC1");
+  }
+}
+
+BallDetections BallDetector::Detect(const cv::Mat& bgr, const ColourLut& colours) const {
+  if (bgr.type() != CV_8UC3) throw std::invalid_argument("BallDetector::Detect: the image must be CV_8UC3");
+  const cv::Mat& mask = geometry_.valid;
+  if (!mask.empty() && mask.size() != bgr.size()) {
+    throw std::invalid_argument("BallDetector::Detect: the image is " + std::to_string(bgr.cols) + "x" +
+                                std::to_string(bgr.rows) + ", the valid mask " + std::to_string(mask.cols) +
+                                "x" + std::to_string(mask.rows));
+  }
+  const BallDetectorOptions& o = options_;
+  const Validity valid(bgr, mask);
+  const auto ball = static_cast<std::uint8_t>(ColourClass::kBall);
+
+  // 1. Seeds on the coarse grid: grid point (r, c) is pixel (offset + r step, offset + c step).
+  const int step = o.seed_step_px, offset = step / 2;
+  const int grid_rows = (bgr.rows - offset + step - 1) / step, grid_cols = (bgr.cols - offset + step - 1) / step;
+  cv::Mat grid = cv::Mat::zeros(std::max(grid_rows, 1), std::max(grid_cols, 1), CV_8UC1);
+  for (int r = 0; r < grid_rows; ++r) {
+    const int i = offset + r * step;
+    const auto* in = bgr.ptr<cv::Vec3b>(i);
+    auto* out = grid.ptr<std::uint8_t>(r);
+    for (int c = 0; c < grid_cols; ++c) {
+      const int j = offset + c * step;
+      if (valid(i, j) && colours.Classify(in[j]) == ColourClass::kBall) out[c] = ball;
+    }
+  }
+  BlobOptions grid_options;
+  grid_options.min_area = 1;
+  grid_options.merge_seam = false;
+  cv::Mat grid_components;
+  const std::vector<Blob> seeds = ExtractPanoramaBlobs(grid, ColourClass::kBall, grid_options, &grid_components);
+
+  BallDetections result;
+  BlobFitter fitter(bgr, valid, o);
+  std::set<std::tuple<double, double, int>> done;  // (top, left, area) of blobs fitted already
+  const int margin = static_cast<int>(std::ceil(o.profile_half_width_px)) + 3;
+  for (std::size_t s = 0; s < seeds.size() && static_cast<int>(s) < o.max_candidates; ++s) {
+    const Blob& seed = seeds[s];
+    // 2. The window: the seed group's cells, grown until no ball component touches its inner
+    // edges (a blob that runs on between grid points).
+    int grow = step + margin;
+    cv::Rect window;
+    cv::Mat labels, components;
+    std::vector<Blob> blobs;
+    for (int attempt = 0; attempt < 4; ++attempt, grow *= 2) {
+      const int x0 = std::max(0, offset + static_cast<int>(seed.left) * step - grow);
+      const int y0 = std::max(0, offset + static_cast<int>(seed.top) * step - grow);
+      const int x1 = std::min(bgr.cols, offset + (static_cast<int>(seed.right) - 1) * step + grow + 1);
+      const int y1 = std::min(bgr.rows, offset + (static_cast<int>(seed.bottom) - 1) * step + grow + 1);
+      window = cv::Rect(x0, y0, x1 - x0, y1 - y0);
+      colours.Classify(bgr(window), &labels);
+      for (int i = 0; i < labels.rows; ++i) {
+        auto* row = labels.ptr<std::uint8_t>(i);
+        for (int j = 0; j < labels.cols; ++j) {
+          row[j] = row[j] == ball && valid(i + y0, j + x0) ? ball : 0;
+        }
+      }
+      blobs = ExtractPanoramaBlobs(labels, ColourClass::kBall, grid_options, &components);
+      bool touches = false;
+      for (const Blob& b : blobs) {
+        touches = touches || (b.left <= 0 && x0 > 0) || (b.top <= 0 && y0 > 0) ||
+                  (b.right >= window.width && x1 < bgr.cols) || (b.bottom >= window.height && y1 < bgr.rows);
+      }
+      if (!touches) break;
+    }
+    // The window's components that hold a seed of this group.
+    std::set<int> held;
+    for (int r = static_cast<int>(seed.top); r < static_cast<int>(seed.bottom); ++r) {
+      for (int c = static_cast<int>(seed.left); c < static_cast<int>(seed.right); ++c) {
+        const int label = grid_components.at<int>(r, c);
+        if (!label || std::find(seed.components.begin(), seed.components.end(), label) == seed.components.end()) {
+          continue;
+        }
+        const int i = offset + r * step - window.y, j = offset + c * step - window.x;
+        if (const int w = components.at<int>(i, j)) held.insert(w);
+      }
+    }
+    for (const Blob& b : blobs) {
+      const int label = b.components.front();
+      if (!held.count(label)) continue;
+      if (!done.insert({b.top + window.y, b.left + window.x, b.area}).second) continue;
+      cv::Mat component_mask = components == label;
+      BallCandidate candidate;
+      switch (fitter.Fit(component_mask, window.tl(), b, &candidate)) {
+        case Outcome::kSeen:
+          candidate.base = BasePoint(geometry_, candidate.centre, candidate.radius_px);
+          result.balls.push_back(candidate);
+          break;
+        case Outcome::kTooSmall: ++result.too_small; break;
+        case Outcome::kTooFewPoints: ++result.too_few_points; break;
+        case Outcome::kShortArc: ++result.short_arc; break;
+        case Outcome::kBadFit: ++result.bad_fit; break;
+      }
+    }
+  }
+  std::stable_sort(result.balls.begin(), result.balls.end(),
+                   [](const BallCandidate& a, const BallCandidate& b) { return a.pixel_count > b.pixel_count; });
+  return result;
+}
+
+}  // namespace omnisim::vision
