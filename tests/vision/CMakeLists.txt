@@ -14,3 +14,9 @@ omnisim_test(vision_test
     ceiling_lights_test.cpp
     ball_detector_test.cpp
   DEPS vision localization config scene pipelines opencv_core opencv_imgproc)
+
+# BallDetector on rendered frames of RFC Stuttgart's two cameras (the renderer, the scene file
+# and the learned colours/stuttgart.yaml).
+omnisim_test(ball_detector_render_test
+  SOURCES ball_detector_render_test.cpp
+  DEPS vision render scene config)

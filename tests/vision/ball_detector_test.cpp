@@ -64,8 +64,15 @@ void AddNoise(cv::Mat* image, double sigma, std::uint64_t seed) {
   }
 }
 
+// cv::circle mixes the 8-bit values, not linear light.
+BallDetectorOptions Options() {
+  BallDetectorOptions o;
+  o.srgb = false;
+  return o;
+}
+
 BallDetections Detect(const cv::Mat& image, BallImageGeometry geometry = {}) {
-  return BallDetector(std::move(geometry), BallDetectorOptions{}).Detect(image, Lut());
+  return BallDetector(std::move(geometry), Options()).Detect(image, Lut());
 }
 
 void ExpectFinite(const BallCandidate& b) {
@@ -203,7 +210,9 @@ TEST(BallDetector, OccludedBallIsFittedFromItsVisibleArc) {
     EXPECT_TRUE(b.occluded);
     EXPECT_FALSE(b.cut);
     EXPECT_GT(b.dropped_points, 15);
-    EXPECT_NEAR(b.arc_fraction, 0.59, 0.08);  // 211 of 360 degrees
+    // 211 of 360 degrees show; the points next to the occluder are not used either.
+    EXPECT_GT(b.arc_fraction, 0.45);
+    EXPECT_LT(b.arc_fraction, 0.6);
   }
   EXPECT_LT(worst, 0.2) << "px, 15 px ball, 30 % occluded";
 }

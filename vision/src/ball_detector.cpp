@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -46,8 +47,28 @@ class Validity {
   const cv::Mat& mask_;
 };
 
-// Bilinear colour at (u, v); nothing when one of the four pixels is not valid.
-std::optional<Vec3> SampleBgr(const cv::Mat& bgr, const Validity& valid, const Vec2& p) {
+// 8-bit value -> value: the identity, or the sRGB curve's inverse (linear light, 0..255).
+using ToLinear = std::array<double, 256>;
+
+ToLinear MakeToLinear(bool srgb) {
+  ToLinear t{};
+  for (int v = 0; v < 256; ++v) {
+    const double c = v / 255.0;
+    t[static_cast<std::size_t>(v)] =
+        srgb ? 255.0 * (c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4)) : static_cast<double>(v);
+  }
+  return t;
+}
+
+// The sRGB curve, linear light (0..255) -> 8-bit value.
+double Encode(double linear) {
+  const double c = std::clamp(linear / 255.0, 0.0, 1.0);
+  return 255.0 * (c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055);
+}
+
+// Bilinear colour at (u, v) of the image's values through `to_linear`; nothing when one of the
+// four pixels is not valid.
+std::optional<Vec3> SampleBgr(const cv::Mat& bgr, const Validity& valid, const ToLinear& to_linear, const Vec2& p) {
   const int j = static_cast<int>(std::floor(p.x())), i = static_cast<int>(std::floor(p.y()));
   if (!valid(i, j) || !valid(i, j + 1) || !valid(i + 1, j) || !valid(i + 1, j + 1)) return std::nullopt;
   const double fu = p.x() - j, fv = p.y() - i;
@@ -55,10 +76,39 @@ std::optional<Vec3> SampleBgr(const cv::Mat& bgr, const Validity& valid, const V
   const auto* r1 = bgr.ptr<cv::Vec3b>(i + 1) + j;
   Vec3 out;
   for (int k = 0; k < 3; ++k) {
-    out[k] = (1.0 - fv) * ((1.0 - fu) * r0[0][k] + fu * r0[1][k]) + fv * ((1.0 - fu) * r1[0][k] + fu * r1[1][k]);
+    out[k] = (1.0 - fv) * ((1.0 - fu) * to_linear[r0[0][k]] + fu * to_linear[r0[1][k]]) +
+             fv * ((1.0 - fu) * to_linear[r1[0][k]] + fu * to_linear[r1[1][k]]);
   }
   return out;
 }
+
+// The ball's share a of a colour c on the edge between the local ball colour `inside` and the
+// local background `outside` (linear light): c = alpha inside + (1 - a) outside, with alpha >= 0
+// the ball's own brightness there (a shaded sphere darkens towards its limb), solved in least
+// squares over the three channels. Against a background whose colour is (nearly) parallel to
+// the ball's, or black, brightness and share cannot be told apart: a is then the projection
+// onto the segment outside -> inside.
+class BallShare {
+ public:
+  BallShare(const Vec3& inside, const Vec3& outside) : inside_(inside), outside_(outside) {
+    bb_ = inside.squaredNorm();
+    gg_ = outside.squaredNorm();
+    bg_ = inside.dot(outside);
+    det_ = bb_ * gg_ - bg_ * bg_;
+    decompose_ = det_ > 0.1 * bb_ * gg_ && det_ > 0.0;
+    span_ = inside - outside;
+    span2_ = span_.squaredNorm();
+  }
+  double operator()(const Vec3& c) const {
+    if (decompose_) return 1.0 - (bb_ * outside_.dot(c) - bg_ * inside_.dot(c)) / det_;
+    return span2_ > 0.0 ? (c - outside_).dot(span_) / span2_ : 0.0;
+  }
+
+ private:
+  Vec3 inside_, outside_, span_;
+  double bb_ = 0.0, gg_ = 0.0, bg_ = 0.0, det_ = 0.0, span2_ = 0.0;
+  bool decompose_ = false;
+};
 
 // --- Circle fits --------------------------------------------------------------------------------
 
@@ -203,14 +253,31 @@ double ArcFraction(const std::vector<Vec2>& points, const std::vector<int>& use,
   return std::clamp(1.0 - missing / (2.0 * core::kPi), 0.0, 1.0);
 }
 
+// A plane tangent to the viewing sphere (gnomonic projection): a sphere's outline, a cone of
+// rays, is a circle in the plane tangent at the cone's axis. Coordinates in `scale` units per
+// unit of tangent (the image's pixels near the axis).
+struct TangentPlane {
+  TangentPlane(const Vec3& a, double s) : axis(a), e1(a.unitOrthogonal()), e2(a.cross(e1)), scale(s) {}
+  std::optional<Vec2> ToPlane(const Vec3& r) const {
+    const double z = r.dot(axis);
+    if (!(z > 1e-6)) return std::nullopt;
+    return Vec2(scale * r.dot(e1) / z, scale * r.dot(e2) / z);
+  }
+  Vec3 ToRay(const Vec2& q) const { return (axis + (q.x() * e1 + q.y() * e2) / scale).normalized(); }
+
+  Vec3 axis, e1, e2;
+  double scale;
+};
+
 // --- One blob -----------------------------------------------------------------------------------
 
 enum class Outcome { kSeen, kTooSmall, kTooFewPoints, kShortArc, kBadFit };
 
 class BlobFitter {
  public:
-  BlobFitter(const cv::Mat& bgr, const Validity& valid, const BallDetectorOptions& o)
-      : bgr_(bgr), valid_(valid), o_(o) {}
+  // `camera`: a central camera model of the image, or null (the circle is fitted in the image).
+  BlobFitter(const cv::Mat& bgr, const Validity& valid, const BallDetectorOptions& o, const optics::Camera* camera)
+      : bgr_(bgr), valid_(valid), o_(o), camera_(camera), to_linear_(MakeToLinear(o.srgb)) {}
 
   // The outline's boundary pixels (image coordinates, in contour order) of one component
   // mask (CV_8UC1 of the window at `origin`), less those next to an invalid pixel.
@@ -242,6 +309,8 @@ class BlobFitter {
     std::vector<Vec2> edges;
     edges.reserve(outline_.size());
     constexpr double kStep = 0.25;
+    const int samples_max = static_cast<int>(std::lround(2.0 * o_.profile_half_width_px / kStep));
+    std::vector<Vec3> profile(static_cast<std::size_t>(samples_max));
     for (const Vec2& p : outline_) {
       const Vec2 d = p - centre;
       const double s0 = d.norm();
@@ -250,32 +319,32 @@ class BlobFitter {
       // The edge lies about half a pixel beyond the boundary pixel's centre.
       const double w = std::min(o_.profile_half_width_px, std::max(1.0, 0.5 * (s0 + 0.5)));
       const double start = s0 + 0.5 - w;
-      const auto inside = SampleBgr(bgr_, valid_, centre + start * n);
-      const auto outside = SampleBgr(bgr_, valid_, centre + (start + 2.0 * w) * n);
+      const auto inside = Sample(centre + start * n);
+      const auto outside = Sample(centre + (start + 2.0 * w) * n);
       if (!inside || !outside) {
         ++*cut;
         continue;
       }
-      const Vec3 span = *inside - *outside;
-      const double span2 = span.squaredNorm();
-      if (span2 < o_.min_contrast * o_.min_contrast) continue;
       const int samples = static_cast<int>(std::lround(2.0 * w / kStep));
       const double step = 2.0 * w / samples;
-      double integral = 0.0;
       bool ok = true;
       for (int k = 0; k < samples && ok; ++k) {
-        const auto c = SampleBgr(bgr_, valid_, centre + (start + (k + 0.5) * step) * n);
-        if (!c) {
-          ok = false;
-          break;
-        }
-        integral += std::clamp((*c - *outside).dot(span) / span2, 0.0, 1.0) * step;
+        const auto c = Sample(centre + (start + (k + 0.5) * step) * n);
+        if (c) profile[static_cast<std::size_t>(k)] = *c;
+        ok = c.has_value();
       }
       if (!ok) {
         ++*cut;
         continue;
       }
-      edges.push_back(centre + (start + integral) * n);
+      // The contrast in the image's own 8-bit values.
+      double contrast2 = 0.0;
+      for (int k = 0; k < 3; ++k) contrast2 += std::pow(Encode_((*inside)[k]) - Encode_((*outside)[k]), 2);
+      if (contrast2 < o_.min_contrast * o_.min_contrast) continue;
+      const BallShare share(*inside, *outside);
+      double integral = 0.0;
+      for (int k = 0; k < samples; ++k) integral += std::clamp(share(profile[static_cast<std::size_t>(k)]), 0.0, 1.0);
+      edges.push_back(centre + (start + integral * step) * n);
     }
     return edges;
   }
@@ -294,58 +363,160 @@ class BlobFitter {
     if (const auto kasa = FitKasa(outline_, all); kasa && kasa->radius < 2.0 * o_.max_radius_px) {
       rough = kasa->centre;
     }
-    std::optional<Circle> circle;
-    std::vector<Vec2> edges;
+    // Two passes: the second draws the profiles from the first pass's circle (and, with a
+    // camera, looks at the outline from the first pass's ball direction).
+    std::vector<Vec2> edges, points;
     std::vector<int> in;
+    Circle circle;
+    std::optional<TangentPlane> plane;
     int cut_profiles = 0;
-    // Twice: the second pass draws the profiles from the first pass's circle.
+    Vec2 profile_centre = rough;
     for (int pass = 0; pass < 2; ++pass) {
       cut_profiles = 0;
-      edges = EdgePoints(circle ? circle->centre : rough, &cut_profiles);
-      if (static_cast<int>(edges.size()) < o_.min_boundary_points) return Outcome::kTooFewPoints;
-      circle = Consensus(edges, o_.inlier_px, o_.min_radius_px, o_.max_radius_px);
-      if (!circle) return Outcome::kBadFit;
-      in = Inliers(edges, *circle, o_.inlier_px);
-      for (int iteration = 0; iteration < 10; ++iteration) {
-        const auto kasa = FitKasa(edges, in);
-        if (!kasa) return Outcome::kBadFit;
-        const Circle refined = RefineGeometric(edges, in, *kasa);
-        std::vector<int> next = Inliers(edges, refined, o_.inlier_px);
-        if (static_cast<int>(next.size()) < o_.min_boundary_points) return Outcome::kTooFewPoints;
-        circle = refined;
-        if (next == in) break;
-        in = std::move(next);
+      edges = EdgePoints(profile_centre, &cut_profiles);
+      if (camera_) {
+        const std::optional<Vec3> axis =
+            pass == 0 || !plane ? Ray(profile_centre) : std::optional<Vec3>(plane->ToRay(circle.centre));
+        plane = axis ? MakeTangentPlane(*axis, profile_centre) : std::nullopt;
       }
+      points = plane ? ToPlane(*plane, &edges, &cut_profiles) : edges;
+      if (static_cast<int>(points.size()) < o_.min_boundary_points) return Outcome::kTooFewPoints;
+      const Outcome robust = FitRobust(points, &circle, &in);
+      if (robust != Outcome::kSeen) return robust;
+      // The image circle through the kept points draws the next pass's profiles.
+      const auto image_circle = ImageCircle(edges, in);
+      if (!image_circle) return Outcome::kBadFit;
+      profile_centre = image_circle->centre;
     }
-    if (!Finite(*circle)) return Outcome::kBadFit;
     double sum2 = 0.0;
-    for (int k : in) sum2 += std::pow(Residual(*circle, edges[static_cast<std::size_t>(k)]), 2);
+    for (int k : in) sum2 += std::pow(Residual(circle, points[static_cast<std::size_t>(k)]), 2);
     const double rms = std::sqrt(sum2 / static_cast<double>(in.size()));
-    if (!(rms <= o_.max_rms_px) || circle->radius < o_.min_radius_px || circle->radius > o_.max_radius_px) {
+    const double scale = plane ? plane->scale : 1.0;  // px per unit of the fit's plane
+    if (!(rms <= o_.max_rms_px) || circle.radius < o_.min_radius_px * 0.5 || circle.radius > o_.max_radius_px * 2.0) {
       return Outcome::kBadFit;
     }
     std::size_t outside = 0;
-    for (const Vec2& p : edges) outside += Residual(*circle, p) >= o_.inlier_px ? 1 : 0;
-    if (static_cast<double>(outside) > o_.max_outside_share * static_cast<double>(edges.size())) {
+    for (const Vec2& p : points) outside += Residual(circle, p) >= o_.inlier_px ? 1 : 0;
+    if (static_cast<double>(outside) > o_.max_outside_share * static_cast<double>(points.size())) {
       return Outcome::kBadFit;
     }
-    const double arc = ArcFraction(edges, in, *circle);
+    const double arc = ArcFraction(points, in, circle);
     if (arc < o_.min_arc_fraction) return Outcome::kShortArc;
+    const auto image_circle = ImageCircle(edges, in);
+    if (!image_circle || image_circle->radius < o_.min_radius_px || image_circle->radius > o_.max_radius_px) {
+      return Outcome::kBadFit;
+    }
+    if (plane) {
+      // The cone of rays to the sphere's outline: its axis and half-angle.
+      const Vec3 axis = plane->ToRay(circle.centre);
+      double angle = 0.0;
+      int rays = 0;
+      for (int k : in) {
+        const Vec3 r = plane->ToRay(points[static_cast<std::size_t>(k)]);
+        angle += std::acos(std::clamp(r.dot(axis), -1.0, 1.0));
+        ++rays;
+      }
+      angle /= rays;
+      if (!(std::isfinite(angle) && angle > 0.0 && axis.allFinite())) return Outcome::kBadFit;
+      out->centre_ray = axis;
+      out->angular_radius_rad = angle;
+    }
+    (void)scale;
 
-    out->centre = circle->centre;
-    out->radius_px = circle->radius;
+    out->centre = image_circle->centre;
+    out->radius_px = image_circle->radius;
     out->boundary_points = static_cast<int>(in.size());
-    out->dropped_points = static_cast<int>(edges.size() - in.size());
+    out->dropped_points = static_cast<int>(points.size() - in.size());
     out->cut_points = cut_pixels_ + cut_profiles;
     out->arc_fraction = arc;
     out->rms_px = rms;
     out->pixel_count = blob.area;
-    out->occluded = out->dropped_points >= std::max(3, static_cast<int>(0.05 * static_cast<double>(edges.size())));
-    out->cut = out->cut_points > 0 || CircleLeavesImage(*circle);
+    out->occluded = out->dropped_points >= std::max(3, static_cast<int>(0.05 * static_cast<double>(points.size())));
+    out->cut = out->cut_points > 0 || CircleLeavesImage(*image_circle);
     return Outcome::kSeen;
   }
 
  private:
+  // Consensus, then Kasa and Gauss-Newton on the inliers while the inliers change.
+  Outcome FitRobust(const std::vector<Vec2>& points, Circle* circle, std::vector<int>* in) const {
+    const auto start = Consensus(points, o_.inlier_px, o_.min_radius_px * 0.5, o_.max_radius_px * 2.0);
+    if (!start) return Outcome::kBadFit;
+    *circle = *start;
+    *in = Inliers(points, *circle, o_.inlier_px);
+    for (int iteration = 0; iteration < 10; ++iteration) {
+      const auto kasa = FitKasa(points, *in);
+      if (!kasa) return Outcome::kBadFit;
+      const Circle refined = RefineGeometric(points, *in, *kasa);
+      std::vector<int> next = Inliers(points, refined, o_.inlier_px);
+      if (static_cast<int>(next.size()) < o_.min_boundary_points) return Outcome::kTooFewPoints;
+      *circle = refined;
+      if (next == *in) break;
+      *in = std::move(next);
+    }
+    // Where the outline meets an occluder, pixels mix three colours and the profiles lean
+    // outwards: the two kept points on either side of a dropped one (in outline order) go too.
+    const int n = static_cast<int>(points.size());
+    std::vector<bool> kept(static_cast<std::size_t>(n), false);
+    for (int k : *in) kept[static_cast<std::size_t>(k)] = true;
+    std::vector<int> trimmed;
+    for (int k : *in) {
+      bool near_dropped = false;
+      for (int d = -2; d <= 2 && !near_dropped; ++d) near_dropped = !kept[static_cast<std::size_t>((k + d + n) % n)];
+      if (!near_dropped) trimmed.push_back(k);
+    }
+    if (trimmed.size() != in->size() && static_cast<int>(trimmed.size()) >= o_.min_boundary_points) {
+      if (const auto kasa = FitKasa(points, trimmed)) {
+        *circle = RefineGeometric(points, trimmed, *kasa);
+        *in = std::move(trimmed);
+      }
+    }
+    return Finite(*circle) ? Outcome::kSeen : Outcome::kBadFit;
+  }
+
+  // The least-squares circle through the kept edge points in the image.
+  static std::optional<Circle> ImageCircle(const std::vector<Vec2>& edges, const std::vector<int>& in) {
+    const auto kasa = FitKasa(edges, in);
+    if (!kasa) return std::nullopt;
+    const Circle c = RefineGeometric(edges, in, *kasa);
+    return Finite(c) ? std::optional<Circle>(c) : std::nullopt;
+  }
+
+  std::optional<Vec3> Ray(const Vec2& px) const {
+    const auto ray = camera_->Unproject(px);
+    return ray ? std::optional<Vec3>(ray->direction) : std::nullopt;
+  }
+
+  // The plane tangent to the viewing sphere at `axis`, scaled to the image's pixels there.
+  std::optional<TangentPlane> MakeTangentPlane(const Vec3& axis, const Vec2& px) const {
+    for (const Vec2& step : {Vec2(1, 0), Vec2(-1, 0), Vec2(0, 1), Vec2(0, -1)}) {
+      const auto next = Ray(px + step);
+      if (!next) continue;
+      const double angle = std::acos(std::clamp(next->dot(axis), -1.0, 1.0));
+      if (angle > 1e-9) return TangentPlane(axis, 1.0 / std::tan(angle));
+    }
+    return std::nullopt;
+  }
+
+  // The edge points' rays in the plane; edge points without a ray are dropped (cut).
+  std::vector<Vec2> ToPlane(const TangentPlane& plane, std::vector<Vec2>* edges, int* cut) const {
+    std::vector<Vec2> points, kept;
+    for (const Vec2& e : *edges) {
+      const auto r = Ray(e);
+      const auto q = r ? plane.ToPlane(*r) : std::nullopt;
+      if (!q) {
+        ++*cut;
+        continue;
+      }
+      points.push_back(*q);
+      kept.push_back(e);
+    }
+    *edges = std::move(kept);
+    return points;
+  }
+
+  std::optional<Vec3> Sample(const Vec2& p) const { return SampleBgr(bgr_, valid_, to_linear_, p); }
+  double Encode_(double value) const { return o_.srgb ? Encode(value) : value; }
+
   bool CircleLeavesImage(const Circle& c) const {
     constexpr int kSamples = 90;
     for (int k = 0; k < kSamples; ++k) {
@@ -359,6 +530,8 @@ class BlobFitter {
   const cv::Mat& bgr_;
   const Validity& valid_;
   const BallDetectorOptions& o_;
+  const optics::Camera* camera_;
+  const ToLinear to_linear_;
   std::vector<Vec2> outline_;
   int cut_pixels_ = 0;
 };
@@ -400,6 +573,7 @@ std::optional<core::ParamError> BallDetectorOptions::Validate() const {
 
 BallImageGeometry BallImageGeometry::FromCamera(const optics::Camera& camera) {
   BallImageGeometry g;
+  g.camera = camera;
   const optics::ImageSize& size = camera.image();
   g.valid = cv::Mat::zeros(size.height, size.width, CV_8UC1);
   for (int i = 0; i < size.height; ++i) {
@@ -460,7 +634,9 @@ BallDetections BallDetector::Detect(const cv::Mat& bgr, const ColourLut& colours
   const std::vector<Blob> seeds = ExtractPanoramaBlobs(grid, ColourClass::kBall, grid_options, &grid_components);
 
   BallDetections result;
-  BlobFitter fitter(bgr, valid, o);
+  const optics::Camera* camera =
+      geometry_.camera && geometry_.camera->is_central() ? &*geometry_.camera : nullptr;
+  BlobFitter fitter(bgr, valid, o, camera);
   std::set<std::tuple<double, double, int>> done;  // (top, left, area) of blobs fitted already
   const int margin = static_cast<int>(std::ceil(o.profile_half_width_px)) + 3;
   for (std::size_t s = 0; s < seeds.size() && static_cast<int>(s) < o.max_candidates; ++s) {

@@ -8,15 +8,17 @@
 //   2. around each candidate, at full resolution in a window: the ball-class component(s),
 //      their boundary pixels (ball pixels with a 4-neighbour of another class);
 //   3. each boundary pixel gives a sub-pixel edge point on the line from a rough centre through
-//      it: along that line every colour is projected onto the segment from the local
-//      background colour (outside) to the local ball colour (inside), which gives the ball's
-//      share a in [0, 1] of each sample (an anti-aliased edge pixel is a mix of the two); the
-//      edge lies where the integral of a says (exact for a linear ramp, unbiased for a blurred
-//      edge). Points whose profile touches an invalid pixel (outside the image, outside the
+//      it: along that line (in linear light, `srgb`) every colour is split into the local ball
+//      colour (inside), at any brightness (the sphere is shaded), and the local background
+//      colour (outside), which gives the ball's share a in [0, 1] of each sample (an
+//      anti-aliased edge pixel is a mix of the two); the edge lies where the integral of a
+//      says (exact for a linear ramp, unbiased for a blurred edge). Points whose profile touches an invalid pixel (outside the image, outside the
 //      valid mask: the mirror's rim, its blind centre) are never used: the ball is cut there;
 //   4. a robust circle: the best-supported circle through triplets of edge points spread along
 //      the outline (deterministic consensus), then an algebraic (Kasa) fit and a geometric
-//      Gauss-Newton refinement on the inliers, repeated while points leave: points on an
+//      Gauss-Newton refinement on the inliers, repeated while points leave; with a camera model
+//      this runs on the edge points' rays (BallImageGeometry::camera), else in the image. The
+//      reported image circle is the least-squares circle through the kept points. Points on an
 //      occlusion boundary (a robot in front) lie inside the true circle and drop out by
 //      residual, so a partly occluded ball, or one cut by the border or the rim, is fitted
 //      from its visible arc;
@@ -59,7 +61,11 @@ struct BallDetectorOptions {
   // inlier_px): a ball's colour never reaches beyond its outline (an occluder's edge lies inside).
   double max_outside_share = 0.1;
   double profile_half_width_px = 2.5;  // [1, 8]: edge profile from -w to +w around the boundary
-  double min_contrast = 40.0;       // BGR distance (0-255 units) between ball and background
+  double min_contrast = 40.0;       // BGR distance (8-bit units) between ball and background
+  // The image is sRGB-encoded and its edges mix ball and background in linear light, as the
+  // renderer and a camera do (the profiles are decoded first); false: the 8-bit values mix
+  // linearly (cv::circle's anti-aliasing).
+  bool srgb = true;
   int max_candidates = 8;           // >= 1: the blobs examined, largest seed group first
 
   // The first option out of range (its key and the rule), or nothing.
@@ -78,6 +84,13 @@ struct BallCandidate {
   int pixel_count = 0;        // ball-class pixels of the blob
   bool cut = false;       // the circle reaches outside the valid image (border, rim, centre)
   bool occluded = false;  // points were dropped by residual: a part of the outline is hidden
+  // With a central camera model (BallImageGeometry::camera): the cone of rays to the ball's
+  // outline, fitted on the viewing sphere, where a sphere's outline is exactly a circle (its
+  // image is not: off-axis a perspective camera stretches it into an ellipse, a mirror bends
+  // it). The unit ray (sensor frame) to the ball's centre and the cone's half-angle: the ball
+  // of radius R is at R / sin(angular_radius_rad) along the ray.
+  std::optional<Eigen::Vector3d> centre_ray;
+  double angular_radius_rad = 0.0;  // 0 without a camera
 };
 
 struct BallDetections {
@@ -97,10 +110,15 @@ struct BallImageGeometry {
   cv::Mat valid;  // CV_8UC1, 0 where the image shows nothing; empty: every pixel is valid
   Base base = Base::kLowestPoint;
   Eigen::Vector2d image_centre = Eigen::Vector2d::Zero();  // px: for kTowardsImageCentre
+  // The camera model, when known: with a central one (every model but the conical mirror) the
+  // robust fit runs on the viewing sphere (in the plane tangent at the ball's direction, in
+  // pixel units there), which is exact for a sphere's outline, and gives the centre ray.
+  std::optional<optics::Camera> camera;
 
   // From a camera model: valid where Unproject gives a ray (a mirror camera: inside the rim,
   // outside the blind centre); a perspective camera's base is the lowest point, the mirror
-  // and fisheye cameras' the point towards the principal point (the image of the axis).
+  // and fisheye cameras' the point towards the principal point (the image of the axis); the
+  // camera is kept.
   static BallImageGeometry FromCamera(const optics::Camera& camera);
 };
 
