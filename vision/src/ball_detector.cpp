@@ -375,9 +375,9 @@ class BlobFitter {
       cut_profiles = 0;
       edges = EdgePoints(profile_centre, &cut_profiles);
       if (camera_) {
-        const std::optional<Vec3> axis =
-            pass == 0 || !plane ? Ray(profile_centre) : std::optional<Vec3>(plane->ToRay(circle.centre));
-        plane = axis ? MakeTangentPlane(*axis, profile_centre) : std::nullopt;
+        // Tangent at the mean of the edge rays first (the centre of a ball cut by the border
+        // has no ray), then at the first pass's cone axis.
+        plane = plane ? MakeTangentPlane(plane->ToRay(circle.centre), edges) : MakeTangentPlane(std::nullopt, edges);
       }
       points = plane ? ToPlane(*plane, &edges, &cut_profiles) : edges;
       if (static_cast<int>(points.size()) < o_.min_boundary_points) return Outcome::kTooFewPoints;
@@ -391,7 +391,6 @@ class BlobFitter {
     double sum2 = 0.0;
     for (int k : in) sum2 += std::pow(Residual(circle, points[static_cast<std::size_t>(k)]), 2);
     const double rms = std::sqrt(sum2 / static_cast<double>(in.size()));
-    const double scale = plane ? plane->scale : 1.0;  // px per unit of the fit's plane
     if (!(rms <= o_.max_rms_px) || circle.radius < o_.min_radius_px * 0.5 || circle.radius > o_.max_radius_px * 2.0) {
       return Outcome::kBadFit;
     }
@@ -421,7 +420,6 @@ class BlobFitter {
       out->centre_ray = axis;
       out->angular_radius_rad = angle;
     }
-    (void)scale;
 
     out->centre = image_circle->centre;
     out->radius_px = image_circle->radius;
@@ -486,15 +484,24 @@ class BlobFitter {
     return ray ? std::optional<Vec3>(ray->direction) : std::nullopt;
   }
 
-  // The plane tangent to the viewing sphere at `axis`, scaled to the image's pixels there.
-  std::optional<TangentPlane> MakeTangentPlane(const Vec3& axis, const Vec2& px) const {
-    for (const Vec2& step : {Vec2(1, 0), Vec2(-1, 0), Vec2(0, 1), Vec2(0, -1)}) {
-      const auto next = Ray(px + step);
-      if (!next) continue;
-      const double angle = std::acos(std::clamp(next->dot(axis), -1.0, 1.0));
-      if (angle > 1e-9) return TangentPlane(axis, 1.0 / std::tan(angle));
+  // The plane tangent to the viewing sphere at `axis` (none: the mean of the edge points'
+  // rays), scaled to the image's pixels at the edge points.
+  std::optional<TangentPlane> MakeTangentPlane(std::optional<Vec3> axis, const std::vector<Vec2>& edges) const {
+    Vec3 sum = Vec3::Zero();
+    std::optional<double> scale;
+    for (const Vec2& e : edges) {
+      const auto r = Ray(e);
+      if (!r) continue;
+      sum += *r;
+      for (const Vec2& step : {Vec2(1, 0), Vec2(-1, 0)}) {
+        const auto next = scale ? std::nullopt : Ray(e + step);
+        const double angle = next ? std::acos(std::clamp(next->dot(*r), -1.0, 1.0)) : 0.0;
+        if (angle > 1e-9) scale = 1.0 / std::tan(angle);
+      }
     }
-    return std::nullopt;
+    if (!axis && sum.norm() > 1e-9) axis = sum.normalized();
+    if (!axis || !scale || !axis->allFinite()) return std::nullopt;
+    return TangentPlane(*axis, *scale);
   }
 
   // The edge points' rays in the plane; edge points without a ray are dropped (cut).
