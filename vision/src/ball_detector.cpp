@@ -37,14 +37,25 @@ double Residual(const Circle& c, const Vec2& p) { return (p - c.centre).norm() -
 // Where the image shows something: inside the image and not masked out.
 class Validity {
  public:
-  Validity(const cv::Mat& bgr, const cv::Mat& mask) : cols_(bgr.cols), rows_(bgr.rows), mask_(mask) {}
+  Validity(const cv::Mat& bgr, const cv::Mat& mask)
+      : cols_(bgr.cols), rows_(bgr.rows), mask_(mask.empty() ? nullptr : mask.data),
+        step_(mask.empty() ? 0 : mask.step[0]) {}
   bool operator()(int i, int j) const {
-    return i >= 0 && j >= 0 && i < rows_ && j < cols_ && (mask_.empty() || mask_.at<std::uint8_t>(i, j));
+    return i >= 0 && j >= 0 && i < rows_ && j < cols_ &&
+           (!mask_ || mask_[static_cast<std::size_t>(i) * step_ + static_cast<std::size_t>(j)]);
+  }
+  // Pixels (i, j), (i, j + 1), (i + 1, j), (i + 1, j + 1) all valid.
+  bool Block(int i, int j) const {
+    if (i < 0 || j < 0 || i + 1 >= rows_ || j + 1 >= cols_) return false;
+    if (!mask_) return true;
+    const std::uint8_t* a = mask_ + static_cast<std::size_t>(i) * step_ + static_cast<std::size_t>(j);
+    return a[0] && a[1] && a[step_] && a[step_ + 1];
   }
 
  private:
   int cols_, rows_;
-  const cv::Mat& mask_;
+  const std::uint8_t* mask_;
+  std::size_t step_;
 };
 
 // 8-bit value -> value: the identity, or the sRGB curve's inverse (linear light, 0..255).
@@ -60,17 +71,11 @@ ToLinear MakeToLinear(bool srgb) {
   return t;
 }
 
-// The sRGB curve, linear light (0..255) -> 8-bit value.
-double Encode(double linear) {
-  const double c = std::clamp(linear / 255.0, 0.0, 1.0);
-  return 255.0 * (c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055);
-}
-
 // Bilinear colour at (u, v) of the image's values through `to_linear`; nothing when one of the
 // four pixels is not valid.
 std::optional<Vec3> SampleBgr(const cv::Mat& bgr, const Validity& valid, const ToLinear& to_linear, const Vec2& p) {
   const int j = static_cast<int>(std::floor(p.x())), i = static_cast<int>(std::floor(p.y()));
-  if (!valid(i, j) || !valid(i, j + 1) || !valid(i + 1, j) || !valid(i + 1, j + 1)) return std::nullopt;
+  if (!valid.Block(i, j)) return std::nullopt;
   const double fu = p.x() - j, fv = p.y() - i;
   const auto* r0 = bgr.ptr<cv::Vec3b>(i) + j;
   const auto* r1 = bgr.ptr<cv::Vec3b>(i + 1) + j;
@@ -182,7 +187,7 @@ Circle RefineGeometric(const std::vector<Vec2>& points, const std::vector<int>& 
         current = next_cost;
       }
     }
-    if (!improved || step.norm() < 1e-9) break;
+    if (!improved || step.norm() < 1e-6) break;
   }
   return c;
 }
@@ -204,10 +209,11 @@ std::optional<Circle> Consensus(const std::vector<Vec2>& points, double threshol
   std::optional<Circle> best;
   std::size_t best_count = 0;
   double best_spread = 0.0;
+  const int check_stride = std::max(1, n / 64);  // support counted on at most ~64 points
   for (int divisor : {3, 4, 6, 8}) {
     const int span = n / divisor;
     if (span < 2) continue;
-    const int stride = std::max(1, n / 24);
+    const int stride = std::max(1, n / 16);
     for (int i = 0; i < n; i += stride) {
       const auto c = CircleThrough(points[static_cast<std::size_t>(i)],
                                    points[static_cast<std::size_t>((i + span) % n)],
@@ -215,8 +221,8 @@ std::optional<Circle> Consensus(const std::vector<Vec2>& points, double threshol
       if (!c || c->radius < 0.5 * min_radius || c->radius > 2.0 * max_radius) continue;
       std::size_t count = 0;
       double spread = 0.0;
-      for (const Vec2& p : points) {
-        const double r = std::abs(Residual(*c, p));
+      for (int k = 0; k < n; k += check_stride) {
+        const double r = std::abs(Residual(*c, points[static_cast<std::size_t>(k)]));
         if (r < threshold) {
           ++count;
           spread += r;
@@ -233,8 +239,9 @@ std::optional<Circle> Consensus(const std::vector<Vec2>& points, double threshol
 }
 
 // Share of the circle's boundary covered by the points: 2 pi less every angular gap between
-// neighbouring points wider than the outline's pixel spacing allows (4 px of arc).
-double ArcFraction(const std::vector<Vec2>& points, const std::vector<int>& use, const Circle& c) {
+// neighbouring points wider than the outline's spacing allows (4 px of arc per `spacing`
+// outline pixels between points).
+double ArcFraction(const std::vector<Vec2>& points, const std::vector<int>& use, const Circle& c, double spacing) {
   if (use.empty()) return 0.0;
   std::vector<double> angles;
   angles.reserve(use.size());
@@ -243,7 +250,7 @@ double ArcFraction(const std::vector<Vec2>& points, const std::vector<int>& use,
     angles.push_back(std::atan2(d.y(), d.x()));
   }
   std::sort(angles.begin(), angles.end());
-  const double allowed = 4.0 / std::max(c.radius, 1.0);
+  const double allowed = 4.0 * spacing / std::max(c.radius, 1.0);
   double missing = 0.0;
   for (std::size_t k = 0; k < angles.size(); ++k) {
     const double next = k + 1 < angles.size() ? angles[k + 1] : angles.front() + 2.0 * core::kPi;
@@ -286,11 +293,13 @@ class BlobFitter {
     cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
     outline_.clear();
     cut_pixels_ = 0;
-    std::set<std::pair<int, int>> seen;
+    cv::Mat seen = cv::Mat::zeros(mask.size(), CV_8UC1);
     for (const auto& contour : contours) {
       for (const cv::Point& q : contour) {
         const int i = q.y + origin.y, j = q.x + origin.x;
-        if (!seen.insert({i, j}).second) continue;  // a one-pixel-wide part is walked twice
+        auto& visited = seen.at<std::uint8_t>(q.y, q.x);
+        if (visited) continue;  // a one-pixel-wide part is walked twice
+        visited = 1;
         bool cut = false;
         for (int di = -1; di <= 1 && !cut; ++di) {
           for (int dj = -1; dj <= 1 && !cut; ++dj) cut = !valid_(i + di, j + dj);
@@ -301,6 +310,16 @@ class BlobFitter {
           outline_.emplace_back(j, i);
         }
       }
+    }
+    // Evenly spread along the outline, at most max_edge_points.
+    const std::size_t n = outline_.size(), most = static_cast<std::size_t>(o_.max_edge_points);
+    spacing_ = 1.0;
+    if (n > most) {
+      spacing_ = static_cast<double>(n) / static_cast<double>(most);
+      std::vector<Vec2> spread;
+      spread.reserve(most);
+      for (std::size_t k = 0; k < most; ++k) spread.push_back(outline_[k * n / most]);
+      outline_ = std::move(spread);
     }
   }
 
@@ -337,10 +356,8 @@ class BlobFitter {
         ++*cut;
         continue;
       }
-      // The contrast in the image's own 8-bit values.
-      double contrast2 = 0.0;
-      for (int k = 0; k < 3; ++k) contrast2 += std::pow(Encode_((*inside)[k]) - Encode_((*outside)[k]), 2);
-      if (contrast2 < o_.min_contrast * o_.min_contrast) continue;
+      // The contrast in the image's own 8-bit values (at the nearest pixels).
+      if (Contrast2(centre + start * n, centre + (start + 2.0 * w) * n) < o_.min_contrast * o_.min_contrast) continue;
       const BallShare share(*inside, *outside);
       double integral = 0.0;
       for (int k = 0; k < samples; ++k) integral += std::clamp(share(profile[static_cast<std::size_t>(k)]), 0.0, 1.0);
@@ -399,7 +416,7 @@ class BlobFitter {
     if (static_cast<double>(outside) > o_.max_outside_share * static_cast<double>(points.size())) {
       return Outcome::kBadFit;
     }
-    const double arc = ArcFraction(points, in, circle);
+    const double arc = ArcFraction(points, in, circle, spacing_);
     if (arc < o_.min_arc_fraction) return Outcome::kShortArc;
     const auto image_circle = ImageCircle(edges, in);
     if (!image_circle || image_circle->radius < o_.min_radius_px || image_circle->radius > o_.max_radius_px) {
@@ -522,7 +539,13 @@ class BlobFitter {
   }
 
   std::optional<Vec3> Sample(const Vec2& p) const { return SampleBgr(bgr_, valid_, to_linear_, p); }
-  double Encode_(double value) const { return o_.srgb ? Encode(value) : value; }
+  double Contrast2(const Vec2& a, const Vec2& b) const {
+    const cv::Vec3b& ca = bgr_.at<cv::Vec3b>(static_cast<int>(std::lround(a.y())), static_cast<int>(std::lround(a.x())));
+    const cv::Vec3b& cb = bgr_.at<cv::Vec3b>(static_cast<int>(std::lround(b.y())), static_cast<int>(std::lround(b.x())));
+    double sum = 0.0;
+    for (int k = 0; k < 3; ++k) sum += std::pow(static_cast<double>(ca[k]) - cb[k], 2);
+    return sum;
+  }
 
   bool CircleLeavesImage(const Circle& c) const {
     constexpr int kSamples = 90;
@@ -540,6 +563,7 @@ class BlobFitter {
   const optics::Camera* camera_;
   const ToLinear to_linear_;
   std::vector<Vec2> outline_;
+  double spacing_ = 1.0;  // outline pixels per kept outline point
   int cut_pixels_ = 0;
 };
 
@@ -574,6 +598,7 @@ std::optional<core::ParamError> BallDetectorOptions::Validate() const {
     return ParamError{"profile_half_width_px", "must lie in [1, 8]"};
   }
   if (!(min_contrast >= 0.0 && min_contrast < 442.0)) return ParamError{"min_contrast", "must lie in [0, 442)"};
+  if (max_edge_points < min_boundary_points) return ParamError{"max_edge_points", "must be >= min_boundary_points"};
   if (max_candidates < 1) return ParamError{"max_candidates", "must be >= 1"};
   return std::nullopt;
 }

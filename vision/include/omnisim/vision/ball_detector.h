@@ -61,6 +61,7 @@ struct BallDetectorOptions {
   // inlier_px): a ball's colour never reaches beyond its outline (an occluder's edge lies inside).
   double max_outside_share = 0.1;
   double profile_half_width_px = 2.5;  // [1, 8]: edge profile from -w to +w around the boundary
+  int max_edge_points = 120;        // >= min_boundary_points: a longer outline is subsampled evenly
   double min_contrast = 40.0;       // BGR distance (8-bit units) between ball and background
   // The image is sRGB-encoded and its edges mix ball and background in linear light, as the
   // renderer and a camera do (the profiles are decoded first); false: the 8-bit values mix
