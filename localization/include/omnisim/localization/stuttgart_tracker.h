@@ -1,0 +1,117 @@
+// Beyond the paper: one extended Kalman filter over the ball's position and velocity in the
+// world frame that fuses every camera's BallRay at its own stamp (no pairing by arrival), with
+// the ballistic model of stuttgart_ball_flight.h. The paper's Figs. 6 and 7 show the zig-zag
+// that pairing unsynchronized frames makes; predicting to each frame's stamp removes it.
+//
+//   predict   PropagateBall to the stamp, covariance F P F^T + Q, Q white acceleration noise
+//             (accel_sigma^2 per second, each axis) plus bounce_velocity_sigma^2 on the
+//             velocity when a bounce happened on the way;
+//   update    the direction from the viewpoint to the predicted centre, expressed in two
+//             angles about the measured direction (noise: the ray's direction_covariance), plus
+//             the size range |p - o| when the ray carries range_rel_sigma;
+//   gate      innovations with Mahalanobis distance^2 above gate_chi2 are rejected; after
+//             reset_after consecutive rejections the track restarts (a new kick);
+//   start     from the combination (or triangulation) of the latest omni and perspective rays
+//             less than pair_max_dt apart, else from the omni ground estimate; velocity zero with
+//             init_velocity_sigma.
+//
+// Out-of-order stamps: the filter keeps the last replay_window seconds of measurements and the
+// state before each; a late one is inserted and the window replayed. Older ones are rejected.
+#pragma once
+
+#include <deque>
+#include <optional>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "omnisim/core/param_error.h"
+#include "omnisim/localization/stuttgart.h"
+#include "omnisim/localization/stuttgart_ball_flight.h"
+
+namespace omnisim::localization {
+
+using BallCovariance = Eigen::Matrix<double, 6, 6>;
+
+struct BallTrackerOptions {
+  BallFlightModel model;
+  StereoOptions stereo;            // for the start estimates (ball radius, ray angles)
+  double accel_sigma = 1.0;        // m/s^2/sqrt(s): white acceleration noise
+  double bounce_velocity_sigma = 0.5;  // m/s, added at a bounce
+  double init_position_sigma = 0.3;    // m, each axis, for a stereo start
+  double init_ground_sigma = 0.5;      // m, each axis, for an omni-ground start
+  double init_velocity_sigma = 6.0;    // m/s, each axis
+  double pair_max_dt = 0.05;       // s: rays this close in time make a stereo start
+  double gate_chi2 = 16.0;         // Mahalanobis distance^2 above which an update is rejected
+  int warmup_updates = 4;          // updates after a start that are never gated
+  int reset_after = 4;             // consecutive rejections that restart the track
+  double replay_window = 0.2;      // s kept for late measurements
+  double lost_after = 1.0;         // s without an accepted update: the track is dropped
+
+  std::optional<core::ParamError> Validate() const;
+};
+
+struct BallEstimate {
+  double stamp = 0.0;                                 // s
+  BallState state = BallState::Zero();                // world (p, v)
+  BallCovariance covariance = BallCovariance::Zero();
+  Eigen::Vector3d position() const { return state.head<3>(); }
+  Eigen::Vector3d velocity() const { return state.tail<3>(); }
+};
+
+enum class TrackerUpdate {
+  kAccepted,    // fused
+  kStarted,     // the track (re)started from this measurement
+  kRejected,    // gated out, or no start possible yet
+  kTooOld,      // older than the replay window, or before the track started
+};
+
+class BallTracker {
+ public:
+  // Throws std::invalid_argument for invalid options.
+  explicit BallTracker(BallTrackerOptions options = {});
+
+  // One camera frame's ray (robot frame at its stamp) with the robot's pose at that stamp.
+  TrackerUpdate Add(const BallRay& robot_ray, const Eigen::Isometry3d& world_T_robot);
+
+  bool tracking() const { return track_.has_value(); }
+  // The latest posterior (at the newest fused stamp), or nullopt before a start.
+  std::optional<BallEstimate> latest() const;
+  // The state predicted to time t (>= the latest stamp; covariance grown by Q), or nullopt
+  // before a start or for t earlier than the latest stamp.
+  std::optional<BallEstimate> StateAt(double t) const;
+  // Where and when (BallEvent::dt: seconds after latest()->stamp) the ball next touches the
+  // floor, or nullopt (no track, on the floor).
+  std::optional<BallEvent> PredictLanding(double horizon = 5.0) const;
+  // Where and when the predicted path crosses the plane x = plane_x (world), or nullopt.
+  std::optional<BallEvent> PredictPlaneCrossing(double plane_x, double horizon = 5.0) const;
+
+  void Reset();
+  const BallTrackerOptions& options() const { return options_; }
+  int rejected_in_a_row() const { return rejected_in_a_row_; }
+  int starts() const { return starts_; }
+
+ private:
+  struct Entry {
+    BallRay world_ray;
+    std::optional<BallEstimate> before;  // the track before this entry (nullopt: none)
+    int updates_before = 0;
+    int rejected_before = 0;
+    double last_accepted_before = 0.0;
+  };
+  TrackerUpdate Process(const BallRay& world_ray);
+  bool TryStart(const BallRay& world_ray);
+  bool Update(const BallRay& world_ray, bool gate);
+  void Predict(double t, BallEstimate* estimate) const;
+
+  BallTrackerOptions options_;
+  std::optional<BallEstimate> track_;
+  int updates_since_start_ = 0;
+  int rejected_in_a_row_ = 0;
+  int starts_ = 0;
+  double last_accepted_ = 0.0;
+  std::optional<BallRay> latest_omni_, latest_perspective_;  // world frame
+  std::deque<Entry> history_;
+};
+
+}  // namespace omnisim::localization

@@ -1,0 +1,238 @@
+#include "omnisim/localization/stuttgart_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+
+namespace omnisim::localization {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+constexpr double kStampEpsilon = 1e-9;  // s
+
+// Two unit vectors perpendicular to the unit d and to each other.
+void TangentBasis(const Vec3& d, Vec3* e1, Vec3* e2) {
+  const Vec3 other = std::abs(d.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  *e1 = d.cross(other).normalized();
+  *e2 = d.cross(*e1);
+}
+
+}  // namespace
+
+std::optional<core::ParamError> BallTrackerOptions::Validate() const {
+  using core::ParamError;
+  if (std::optional<ParamError> e = model.Validate()) return ParamError{"model." + e->key, e->rule};
+  if (std::optional<ParamError> e = stereo.Validate()) return ParamError{"stereo." + e->key, e->rule};
+  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (!positive(accel_sigma)) return ParamError{"accel_sigma", "must be > 0 (m/s^2/sqrt(s))"};
+  if (!(bounce_velocity_sigma >= 0.0) || !std::isfinite(bounce_velocity_sigma)) {
+    return ParamError{"bounce_velocity_sigma", "must be >= 0 (m/s)"};
+  }
+  if (!positive(init_position_sigma)) return ParamError{"init_position_sigma", "must be > 0 (m)"};
+  if (!positive(init_ground_sigma)) return ParamError{"init_ground_sigma", "must be > 0 (m)"};
+  if (!positive(init_velocity_sigma)) return ParamError{"init_velocity_sigma", "must be > 0 (m/s)"};
+  if (!(pair_max_dt >= 0.0) || !std::isfinite(pair_max_dt)) return ParamError{"pair_max_dt", "must be >= 0 (s)"};
+  if (!positive(gate_chi2)) return ParamError{"gate_chi2", "must be > 0"};
+  if (warmup_updates < 0) return ParamError{"warmup_updates", "must be >= 0"};
+  if (reset_after < 1) return ParamError{"reset_after", "must be >= 1"};
+  if (!(replay_window >= 0.0) || !std::isfinite(replay_window)) return ParamError{"replay_window", "must be >= 0 (s)"};
+  if (!positive(lost_after)) return ParamError{"lost_after", "must be > 0 (s)"};
+  return std::nullopt;
+}
+
+BallTracker::BallTracker(BallTrackerOptions options) : options_(std::move(options)) {
+  if (std::optional<core::ParamError> e = options_.Validate()) throw std::invalid_argument(e->Message());
+}
+
+void BallTracker::Reset() {
+  track_.reset();
+  updates_since_start_ = 0;
+  rejected_in_a_row_ = 0;
+  latest_omni_.reset();
+  latest_perspective_.reset();
+  history_.clear();
+}
+
+std::optional<BallEstimate> BallTracker::latest() const { return track_; }
+
+void BallTracker::Predict(double t, BallEstimate* estimate) const {
+  const double dt = t - estimate->stamp;
+  if (!(dt > 0.0)) return;
+  BallJacobian f;
+  bool bounced = false;
+  estimate->state = PropagateBall(options_.model, estimate->state, dt, &f, &bounced);
+  BallCovariance q = BallCovariance::Zero();
+  const double a2 = options_.accel_sigma * options_.accel_sigma;
+  for (int i = 0; i < 3; ++i) {
+    q(i, i) = a2 * dt * dt * dt / 3.0;
+    q(i, i + 3) = q(i + 3, i) = a2 * dt * dt / 2.0;
+    q(i + 3, i + 3) = a2 * dt;
+  }
+  if (bounced) q.bottomRightCorner<3, 3>().diagonal().array() += std::pow(options_.bounce_velocity_sigma, 2);
+  if (options_.model.OnFloor(estimate->state)) {  // the floor holds z and v_z
+    for (const int i : {2, 5}) {
+      q.row(i).setZero();
+      q.col(i).setZero();
+    }
+  }
+  estimate->covariance = f * estimate->covariance * f.transpose() + q;
+  estimate->stamp = t;
+}
+
+std::optional<BallEstimate> BallTracker::StateAt(double t) const {
+  if (!track_ || !std::isfinite(t) || t < track_->stamp - kStampEpsilon) return std::nullopt;
+  BallEstimate estimate = *track_;
+  Predict(t, &estimate);
+  return estimate;
+}
+
+std::optional<BallEvent> BallTracker::PredictLanding(double horizon) const {
+  if (!track_) return std::nullopt;
+  return localization::PredictLanding(options_.model, track_->state, horizon);
+}
+
+std::optional<BallEvent> BallTracker::PredictPlaneCrossing(double plane_x, double horizon) const {
+  if (!track_) return std::nullopt;
+  return localization::PredictPlaneCrossing(options_.model, track_->state, plane_x, horizon);
+}
+
+bool BallTracker::Update(const BallRay& ray, bool gate) {
+  BallEstimate& est = *track_;
+  const Vec3 r = est.state.head<3>() - ray.origin;
+  const double n = r.norm();
+  if (!(n > 1e-6)) return false;
+  const Vec3 u = r / n;
+  if (!(u.dot(ray.direction) > 0.0)) return false;  // predicted behind the camera
+  Vec3 e1, e2;
+  TangentBasis(ray.direction, &e1, &e2);
+
+  const std::optional<double> sized = ray.SizeRange(options_.stereo.ball_radius);
+  const bool use_range = sized.has_value() && ray.range_rel_sigma.has_value();
+  const double range = use_range ? *sized : 0.0;
+  const double range_sigma = use_range ? range * *ray.range_rel_sigma : 0.0;
+  const int m = use_range ? 3 : 2;
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(m, 6);
+  Eigen::VectorXd y(m);
+  Eigen::MatrixXd noise = Eigen::MatrixXd::Zero(m, m);
+  const Eigen::Matrix3d project = (Eigen::Matrix3d::Identity() - u * u.transpose()) / n;
+  h.block<1, 3>(0, 0) = e1.transpose() * project;
+  h.block<1, 3>(1, 0) = e2.transpose() * project;
+  y(0) = -e1.dot(u);
+  y(1) = -e2.dot(u);
+  Eigen::Matrix<double, 3, 2> basis;
+  basis << e1, e2;
+  noise.topLeftCorner<2, 2>() = basis.transpose() * ray.direction_covariance * basis;
+  noise.topLeftCorner<2, 2>().diagonal().array() += 1e-12;  // a floor: never singular
+  if (use_range) {
+    h.block<1, 3>(2, 0) = u.transpose();
+    y(2) = range - n;
+    noise(2, 2) = range_sigma * range_sigma + 1e-12;
+  }
+  const Eigen::MatrixXd s = h * est.covariance * h.transpose() + noise;
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(s);
+  if (ldlt.info() != Eigen::Success) return false;
+  const double d2 = y.dot(ldlt.solve(y));
+  if (!std::isfinite(d2) || (gate && d2 > options_.gate_chi2)) return false;
+  const Eigen::MatrixXd k = est.covariance * h.transpose() * ldlt.solve(Eigen::MatrixXd::Identity(m, m));
+  est.state += k * y;
+  const BallCovariance ikh = BallCovariance::Identity() - k * h;
+  est.covariance = ikh * est.covariance * ikh.transpose() + k * noise * k.transpose();
+  return true;
+}
+
+bool BallTracker::TryStart(const BallRay& ray) {
+  const std::optional<BallRay>& other = ray.camera == StereoCamera::kOmni ? latest_perspective_ : latest_omni_;
+  std::optional<Vec3> p;
+  double sigma = options_.init_position_sigma;
+  if (other && std::abs(other->stamp - ray.stamp) <= options_.pair_max_dt) {
+    const BallRay& omni = ray.camera == StereoCamera::kOmni ? ray : *other;
+    const BallRay& perspective = ray.camera == StereoCamera::kOmni ? *other : ray;
+    p = EstimateCombination(omni, perspective, options_.stereo);
+    if (!p) p = EstimateTriangulation(omni, perspective, options_.stereo);
+  }
+  if (!p) {
+    sigma = options_.init_ground_sigma;
+    p = ray.camera == StereoCamera::kOmni ? EstimateOmni(ray, options_.stereo)
+                                          : EstimatePerspective(ray, options_.stereo);
+  }
+  if (!p) return false;
+  BallEstimate est;
+  est.stamp = ray.stamp;
+  est.state.head<3>() = *p;
+  est.state.tail<3>().setZero();
+  est.covariance.topLeftCorner<3, 3>().diagonal().setConstant(sigma * sigma);
+  est.covariance.bottomRightCorner<3, 3>().diagonal().setConstant(std::pow(options_.init_velocity_sigma, 2));
+  track_ = est;
+  updates_since_start_ = 0;
+  rejected_in_a_row_ = 0;
+  last_accepted_ = ray.stamp;
+  ++starts_;
+  return true;
+}
+
+TrackerUpdate BallTracker::Process(const BallRay& ray) {
+  TrackerUpdate result = TrackerUpdate::kRejected;
+  if (track_ && ray.stamp - last_accepted_ > options_.lost_after) track_.reset();
+  if (!track_) {
+    result = TryStart(ray) ? TrackerUpdate::kStarted : TrackerUpdate::kRejected;
+  } else {
+    Predict(ray.stamp, &*track_);
+    if (Update(ray, updates_since_start_ >= options_.warmup_updates)) {
+      ++updates_since_start_;
+      rejected_in_a_row_ = 0;
+      last_accepted_ = ray.stamp;
+      result = TrackerUpdate::kAccepted;
+    } else if (++rejected_in_a_row_ >= options_.reset_after) {
+      track_.reset();
+      if (TryStart(ray)) result = TrackerUpdate::kStarted;
+    }
+  }
+  (ray.camera == StereoCamera::kOmni ? latest_omni_ : latest_perspective_) = ray;
+  return result;
+}
+
+TrackerUpdate BallTracker::Add(const BallRay& robot_ray, const Eigen::Isometry3d& world_T_robot) {
+  if (!std::isfinite(robot_ray.stamp) || !robot_ray.direction.allFinite() || !robot_ray.origin.allFinite()) {
+    return TrackerUpdate::kRejected;
+  }
+  const BallRay ray = robot_ray.Transformed(world_T_robot);
+  const double newest = history_.empty() ? -std::numeric_limits<double>::infinity() : history_.back().world_ray.stamp;
+  auto snapshot = [this](const BallRay& r) {
+    return Entry{r, track_, updates_since_start_, rejected_in_a_row_, last_accepted_};
+  };
+  if (ray.stamp >= newest - kStampEpsilon) {
+    history_.push_back(snapshot(ray));
+    const TrackerUpdate result = Process(ray);
+    while (!history_.empty() && history_.front().world_ray.stamp < ray.stamp - options_.replay_window) {
+      history_.pop_front();
+    }
+    return result;
+  }
+  // Late: insert it where its stamp belongs and replay what came after it.
+  const auto at = std::upper_bound(history_.begin(), history_.end(), ray.stamp,
+                                   [](double t, const Entry& e) { return t < e.world_ray.stamp; });
+  // Too old for the window, or before the track started (that track is kept as it is).
+  if (at == history_.begin() || !at->before) return TrackerUpdate::kTooOld;
+  track_ = at->before;
+  updates_since_start_ = at->updates_before;
+  rejected_in_a_row_ = at->rejected_before;
+  last_accepted_ = at->last_accepted_before;
+  const std::size_t first = static_cast<std::size_t>(at - history_.begin());
+  history_.insert(at, snapshot(ray));
+  TrackerUpdate result = Process(ray);
+  for (std::size_t i = first + 1; i < history_.size(); ++i) {
+    Entry& e = history_[i];
+    e.before = track_;
+    e.updates_before = updates_since_start_;
+    e.rejected_before = rejected_in_a_row_;
+    e.last_accepted_before = last_accepted_;
+    Process(e.world_ray);
+  }
+  return result;
+}
+
+}  // namespace omnisim::localization
