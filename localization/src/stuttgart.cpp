@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/Dense>
+
 #include "omnisim/core/math.h"
 
 namespace omnisim::localization {
@@ -90,26 +92,37 @@ std::optional<BallRay> MakeBallRay(const BallDetection& detection, const Mounted
   const double var = options.pixel_sigma * options.pixel_sigma;
   ray.direction_covariance = var * (*du * du->transpose() + *dv * dv->transpose());
 
-  // The angular radius: half the angle between the rays to opposite points of the fitted circle.
+  // The ball's silhouette is a circular cone about the centre's direction: the rays to the
+  // fitted circle's points are fitted as one (their unit tips on a plane n . r = 1, the axis
+  // n / |n|, the half-angle acos(1 / |n|)). Its axis replaces the centre pixel's ray, which a
+  // circle fitted to an oblique (elliptic) image misplaces by up to ~0.2 degrees.
   if (std::isfinite(detection.radius_px) && detection.radius_px > 0.0) {
-    const int half = options.rim_samples / 2;
-    double sum = 0.0;
-    int pairs = 0;
-    for (int k = 0; k < half; ++k) {
-      const double a = core::kPi * k / half;
+    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+    Vec3 atb = Vec3::Zero();
+    int rays = 0;
+    for (int k = 0; k < options.rim_samples; ++k) {
+      const double a = core::kTwoPi * k / options.rim_samples;
       const StuttgartVec2 offset = detection.radius_px * StuttgartVec2(std::cos(a), std::sin(a));
-      const std::optional<Vec3> r0 = RobotDirection(camera, detection.centre_px + offset);
-      const std::optional<Vec3> r1 = RobotDirection(camera, detection.centre_px - offset);
-      if (!r0 || !r1) continue;
-      sum += 0.5 * AngleBetween(*r0, *r1);
-      ++pairs;
+      const std::optional<Vec3> r = RobotDirection(camera, detection.centre_px + offset);
+      if (!r) continue;
+      ata += *r * r->transpose();
+      atb += *r;
+      ++rays;
     }
-    if (pairs > 0 && sum > 0.0) {
-      const double alpha = sum / pairs;
-      ray.angular_radius = alpha;
-      if (options.size_range && alpha < core::kHalfPi) {
-        const double rad_per_px = 0.5 * (du->norm() + dv->norm());
-        ray.range_rel_sigma = options.radius_sigma_px * rad_per_px / std::tan(alpha);
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
+    const Vec3 n = rays >= 3 && ldlt.info() == Eigen::Success ? Vec3(ldlt.solve(atb)) : Vec3::Zero();
+    const double n_norm = n.norm();
+    if (n.allFinite() && n_norm > 1.0) {
+      const Vec3 axis = n / n_norm;
+      const double alpha = std::acos(1.0 / n_norm);
+      // Only a cone near the centre ray is the ball's (a few rim rays on one side fit anything).
+      if (alpha > 0.0 && alpha < core::kHalfPi && AngleBetween(axis, ray.direction) < alpha) {
+        ray.direction = axis;
+        ray.angular_radius = alpha;
+        if (options.size_range) {
+          const double rad_per_px = 0.5 * (du->norm() + dv->norm());
+          ray.range_rel_sigma = options.radius_sigma_px * rad_per_px / std::tan(alpha);
+        }
       }
     }
   }

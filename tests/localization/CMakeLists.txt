@@ -19,3 +19,11 @@ omnisim_test(gamallo_localization_test
     gamallo_search_test.cpp
     gamallo_mcl_test.cpp
   DEPS localization config test_support)
+# tests for RFC Stuttgart's omni + perspective stereo (localization/stuttgart*.h): the four
+# methods, the ball model and tracker, the pan/tilt calibration; config only to read the shipped
+# camera files.
+omnisim_test(stuttgart_localization_test
+  SOURCES
+    stuttgart_fixtures.cpp
+    stuttgart_test.cpp
+  DEPS localization config)

@@ -59,7 +59,7 @@ struct MountedCamera {
 struct BallRayOptions {
   double pixel_sigma = 0.5;     // px, standard deviation of the detected centre (each axis)
   double radius_sigma_px = 0.5; // px, standard deviation of the detected radius
-  int rim_samples = 8;          // even, >= 4: points on the fitted circle for the angular radius
+  int rim_samples = 16;         // even, >= 4: points on the fitted circle for the silhouette cone
   // Give the tracker the size range (range_rel_sigma). Off for the omni camera, whose few pixels
   // of ball make the size range poor (Sec. I, Fig. 1); the angular radius is kept either way.
   bool size_range = true;
@@ -77,8 +77,11 @@ struct BallRay {
   // (J J^T sigma^2, J the unit ray's derivative by the pixel), so the omni camera's poor
   // elevation resolution and good azimuth show.
   Eigen::Matrix3d direction_covariance = Eigen::Matrix3d::Zero();
-  // rad, half the angle the ball subtends: the mean over opposite pairs of rim points of half the
-  // angle between their rays; nullopt when no pair unprojects.
+  // rad, half the angle the ball subtends. The rays to rim_samples points of the fitted circle
+  // are fitted with a circular cone (the ball's silhouette); its axis becomes `direction` (the
+  // centre pixel's ray stays where the cone is undefined) and its half-angle is this. nullopt
+  // when fewer than 3 rim points unproject or the cone's axis is not within the half-angle of
+  // the centre pixel's ray.
   std::optional<double> angular_radius;
   // Relative standard deviation of the size range R / sin(angular_radius) (cot(alpha) times the
   // angular radius's sigma from radius_sigma_px); only with size_range and an angular radius.
