@@ -11,7 +11,6 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
-constexpr double kFloorTolerance = 0.02;   // m: a slow ball this close to the floor is on it
 constexpr double kJacobianMinSpeed = 0.05;  // m/s
 
 // dx/dt and, with `a`, its Jacobian, in the air or rolling on the floor.
@@ -65,11 +64,30 @@ BallState MidpointStep(const BallFlightModel& m, const BallState& x, double h, b
   if (rolling) {
     out(2) = m.radius;
     out(5) = 0.0;
+    if (jacobian) {
+      jacobian->row(2).setZero();
+      jacobian->row(5).setZero();
+    }
     // Rolling resistance stops the ball; it never turns it back.
     if (out.segment<2>(3).dot(x.segment<2>(3)) <= 0.0) {
       out.segment<2>(3).setZero();
       if (jacobian) jacobian->block<2, 6>(3, 0).setZero();
     }
+  }
+  return out;
+}
+
+// A step on the floor; a ball slower than the step's loss of speed stops within it.
+BallState RollStep(const BallFlightModel& m, const BallState& x, double h, BallJacobian* jacobian) {
+  const double speed = x.segment<2>(3).norm();
+  const double decel = m.rolling_resistance * m.gravity / (1.0 + m.inertia_factor) + m.DragFactor() * speed * speed;
+  if (speed > decel * h) return MidpointStep(m, x, h, true, jacobian);
+  BallState out = x;
+  if (speed > 0.0) out.head<2>() += 0.5 * speed / decel * x.segment<2>(3);  // v^2 / (2 a) along v
+  out.segment<2>(3).setZero();
+  if (jacobian) {
+    jacobian->row(2).setZero();
+    jacobian->bottomRows<3>().setZero();
   }
   return out;
 }
@@ -134,13 +152,13 @@ bool Bounce(const BallFlightModel& m, BallState* x, BallJacobian* jacobian) {
 // set). Returns the time advanced.
 double StepOnce(const BallFlightModel& m, BallState* x, double h, BallJacobian* jacobian, bool* impact) {
   *impact = false;
-  if (m.OnFloor(*x)) {
-    (*x)(2) = m.radius;
-    (*x)(5) = 0.0;
-    *x = MidpointStep(m, *x, h, true, jacobian);
+  if ((*x)(2) == m.radius && (*x)(5) == 0.0) {  // rolling or resting, as a bounce left it
+    *x = RollStep(m, *x, h, jacobian);
     return h;
   }
-  if ((*x)(2) <= m.radius && (*x)(5) < 0.0) {  // at or below the floor, falling: bounce now
+  // Falling at the floor, or slowly just above it (a state from a filter update):
+  // the impact is now.
+  if ((*x)(5) <= 0.0 && ((*x)(2) <= m.radius || m.OnFloor(*x))) {
     *impact = true;
     return 0.0;
   }
@@ -183,7 +201,9 @@ double BallFlightModel::DragFactor() const {
 }
 
 bool BallFlightModel::OnFloor(const BallState& x) const {
-  return x(2) <= radius + kFloorTolerance && std::abs(x(5)) < bounce_min_speed;
+  // The height a bounce_min_speed hop reaches: a slow ball this close to the floor is on it.
+  const double tolerance = bounce_min_speed * bounce_min_speed / (2.0 * gravity);
+  return x(2) <= radius + tolerance && std::abs(x(5)) < bounce_min_speed;
 }
 
 BallState PropagateBall(const BallFlightModel& model, const BallState& x, double dt,

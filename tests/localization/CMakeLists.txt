@@ -25,5 +25,7 @@ omnisim_test(gamallo_localization_test
 omnisim_test(stuttgart_localization_test
   SOURCES
     stuttgart_fixtures.cpp
+    stuttgart_flight_truth.cpp
     stuttgart_test.cpp
+    stuttgart_ball_flight_test.cpp
   DEPS localization config)

@@ -7,7 +7,8 @@
 //                   loses min(mu (1 + e) |v_z|, k_I / (1 + k_I) |v_t|) (a friction impulse, at
 //                   most what makes a spinless ball roll; k_I = I / (m r^2))
 //   on the floor    when |v_z| after a bounce is below bounce_min_speed the ball rolls: z = r,
-//                   v_z = 0, a = -c_rr g / (1 + k_I) unit(v_t) - k |v| v, and it stops at 0
+//                   v_z = 0, a = -c_rr g / (1 + k_I) unit(v_t) - k |v| v, and it stops at 0.
+//                   A state slowly falling just above the floor (OnFloor; a filter's) bounces now.
 //
 // State: world frame, z up, the floor z = 0, x = (p, v) in metres and m/s. Integration by the
 // midpoint rule with steps of at most max_step; the Jacobian is propagated with it (the bounce
@@ -42,7 +43,8 @@ struct BallFlightModel {
 
   // k in a_drag = -k |v| v, 1/m.
   double DragFactor() const;
-  // True when the state is on the floor and not moving up (rolling or resting).
+  // True when |v_z| < bounce_min_speed and the centre is less than the height such a hop reaches
+  // (v^2 / 2g, 2 mm) above the radius height: rolling, resting, or about to stop bouncing.
   bool OnFloor(const BallState& x) const;
 };
 
