@@ -35,6 +35,8 @@ std::optional<core::ParamError> BallTrackerOptions::Validate() const {
   if (!positive(init_position_sigma)) return ParamError{"init_position_sigma", "must be > 0 (m)"};
   if (!positive(init_ground_sigma)) return ParamError{"init_ground_sigma", "must be > 0 (m)"};
   if (!positive(init_velocity_sigma)) return ParamError{"init_velocity_sigma", "must be > 0 (m/s)"};
+  if (!positive(init_fit_velocity_sigma)) return ParamError{"init_fit_velocity_sigma", "must be > 0 (m/s)"};
+  if (!(fit_window >= 0.0) || !std::isfinite(fit_window)) return ParamError{"fit_window", "must be >= 0 (s)"};
   if (!(pair_max_dt >= 0.0) || !std::isfinite(pair_max_dt)) return ParamError{"pair_max_dt", "must be >= 0 (s)"};
   if (!positive(gate_chi2)) return ParamError{"gate_chi2", "must be > 0"};
   if (warmup_updates < 0) return ParamError{"warmup_updates", "must be >= 0"};
@@ -54,6 +56,7 @@ void BallTracker::Reset() {
   rejected_in_a_row_ = 0;
   latest_omni_.reset();
   latest_perspective_.reset();
+  fixes_.clear();
   history_.clear();
 }
 
@@ -144,28 +147,59 @@ bool BallTracker::Update(const BallRay& ray, bool gate) {
   return true;
 }
 
-bool BallTracker::TryStart(const BallRay& ray) {
-  const std::optional<BallRay>& other = ray.camera == StereoCamera::kOmni ? latest_perspective_ : latest_omni_;
-  std::optional<Vec3> p;
-  double sigma = options_.init_position_sigma;
+std::optional<Vec3> BallTracker::Fix(const BallRay& ray) const {
+  const bool is_omni = ray.camera == StereoCamera::kOmni;
+  const std::optional<BallRay>& other = is_omni ? latest_perspective_ : latest_omni_;
   if (other && std::abs(other->stamp - ray.stamp) <= options_.pair_max_dt) {
-    const BallRay& omni = ray.camera == StereoCamera::kOmni ? ray : *other;
-    const BallRay& perspective = ray.camera == StereoCamera::kOmni ? *other : ray;
-    p = EstimateCombination(omni, perspective, options_.stereo);
-    if (!p) p = EstimateTriangulation(omni, perspective, options_.stereo);
+    const BallRay& omni = is_omni ? ray : *other;
+    const BallRay& perspective = is_omni ? *other : ray;
+    if (const std::optional<Vec3> p = EstimateCombination(omni, perspective, options_.stereo)) return p;
+    if (const std::optional<Vec3> p = EstimateTriangulation(omni, perspective, options_.stereo)) return p;
   }
-  if (!p) {
-    sigma = options_.init_ground_sigma;
-    p = ray.camera == StereoCamera::kOmni ? EstimateOmni(ray, options_.stereo)
-                                          : EstimatePerspective(ray, options_.stereo);
-  }
-  if (!p) return false;
+  if (!is_omni) return EstimatePerspective(ray, options_.stereo);
+  return std::nullopt;
+}
+
+bool BallTracker::TryStart(const BallRay& ray, const std::optional<Vec3>& fix) {
   BallEstimate est;
   est.stamp = ray.stamp;
-  est.state.head<3>() = *p;
-  est.state.tail<3>().setZero();
-  est.covariance.topLeftCorner<3, 3>().diagonal().setConstant(sigma * sigma);
-  est.covariance.bottomRightCorner<3, 3>().diagonal().setConstant(std::pow(options_.init_velocity_sigma, 2));
+  double position_sigma = options_.init_position_sigma;
+  double velocity_sigma = options_.init_velocity_sigma;
+  if (fix) {
+    est.state.head<3>() = *fix;
+    // The velocity from the recent fixes: p_i = p + v (t_i - t) (- g (t_i - t)^2 / 2 in the air),
+    // least squares per axis.
+    const double radius = options_.model.radius;
+    double mean_height = 0.0;
+    for (const TimedFix& f : fixes_) mean_height += f.world_p.z() / static_cast<double>(fixes_.size());
+    const bool flying = mean_height > radius + 0.05;
+    if (fixes_.size() >= 3 && fixes_.back().stamp - fixes_.front().stamp >= 0.5 * options_.fit_window) {
+      Eigen::Matrix2d ata = Eigen::Matrix2d::Zero();
+      Eigen::Matrix<double, 2, 3> atb = Eigen::Matrix<double, 2, 3>::Zero();
+      for (const TimedFix& f : fixes_) {
+        const double dt = f.stamp - ray.stamp;
+        Vec3 p = f.world_p;
+        if (flying) p.z() += 0.5 * options_.model.gravity * dt * dt;
+        const Eigen::Vector2d row(1.0, dt);
+        ata += row * row.transpose();
+        atb += row * p.transpose();
+      }
+      const Eigen::Matrix<double, 2, 3> solution = ata.ldlt().solve(atb);
+      if (solution.allFinite()) {
+        est.state.head<3>() = solution.row(0).transpose();
+        est.state.tail<3>() = solution.row(1).transpose();
+        velocity_sigma = options_.init_fit_velocity_sigma;
+      }
+    }
+  } else {
+    if (ray.camera != StereoCamera::kOmni) return false;
+    const std::optional<Vec3> ground = EstimateOmni(ray, options_.stereo);
+    if (!ground) return false;
+    est.state.head<3>() = *ground;
+    position_sigma = options_.init_ground_sigma;
+  }
+  est.covariance.topLeftCorner<3, 3>().diagonal().setConstant(position_sigma * position_sigma);
+  est.covariance.bottomRightCorner<3, 3>().diagonal().setConstant(velocity_sigma * velocity_sigma);
   track_ = est;
   updates_since_start_ = 0;
   rejected_in_a_row_ = 0;
@@ -175,10 +209,14 @@ bool BallTracker::TryStart(const BallRay& ray) {
 }
 
 TrackerUpdate BallTracker::Process(const BallRay& ray) {
+  const std::optional<Vec3> fix = Fix(ray);
+  if (fix) fixes_.push_back({ray.stamp, *fix});
+  while (!fixes_.empty() && fixes_.front().stamp < ray.stamp - options_.fit_window) fixes_.pop_front();
+
   TrackerUpdate result = TrackerUpdate::kRejected;
   if (track_ && ray.stamp - last_accepted_ > options_.lost_after) track_.reset();
   if (!track_) {
-    result = TryStart(ray) ? TrackerUpdate::kStarted : TrackerUpdate::kRejected;
+    result = TryStart(ray, fix) ? TrackerUpdate::kStarted : TrackerUpdate::kRejected;
   } else {
     Predict(ray.stamp, &*track_);
     if (Update(ray, updates_since_start_ >= options_.warmup_updates)) {
@@ -188,7 +226,7 @@ TrackerUpdate BallTracker::Process(const BallRay& ray) {
       result = TrackerUpdate::kAccepted;
     } else if (++rejected_in_a_row_ >= options_.reset_after) {
       track_.reset();
-      if (TryStart(ray)) result = TrackerUpdate::kStarted;
+      if (TryStart(ray, fix)) result = TrackerUpdate::kStarted;
     }
   }
   (ray.camera == StereoCamera::kOmni ? latest_omni_ : latest_perspective_) = ray;

@@ -28,4 +28,5 @@ omnisim_test(stuttgart_localization_test
     stuttgart_flight_truth.cpp
     stuttgart_test.cpp
     stuttgart_ball_flight_test.cpp
+    stuttgart_tracker_test.cpp
   DEPS localization config)

@@ -11,9 +11,12 @@
 //             the size range |p - o| when the ray carries range_rel_sigma;
 //   gate      innovations with Mahalanobis distance^2 above gate_chi2 are rejected; after
 //             reset_after consecutive rejections the track restarts (a new kick);
-//   start     from the combination (or triangulation) of the latest omni and perspective rays
-//             less than pair_max_dt apart, else from the omni ground estimate; velocity zero with
-//             init_velocity_sigma.
+//   start     every ray gives a fix: the combination (or triangulation) with the other camera's
+//             latest ray when they are less than pair_max_dt apart, else the perspective size
+//             estimate. A track starts at the latest fix, its velocity fitted (ballistically,
+//             or on the floor linearly) to the fixes of the last fit_window seconds when there
+//             are at least 3 spanning half of it (init_fit_velocity_sigma), else zero
+//             (init_velocity_sigma); without a fix, at the omni ground estimate.
 //
 // Out-of-order stamps: the filter keeps the last replay_window seconds of measurements and the
 // state before each; a late one is inserted and the window replayed. Older ones are rejected.
@@ -40,11 +43,13 @@ struct BallTrackerOptions {
   double bounce_velocity_sigma = 0.5;  // m/s, added at a bounce
   double init_position_sigma = 0.3;    // m, each axis, for a stereo start
   double init_ground_sigma = 0.5;      // m, each axis, for an omni-ground start
-  double init_velocity_sigma = 6.0;    // m/s, each axis
+  double init_velocity_sigma = 6.0;    // m/s, each axis, for a start without a fitted velocity
+  double init_fit_velocity_sigma = 1.5;  // m/s, each axis, for a fitted velocity
+  double fit_window = 0.15;        // s of fixes for the start's velocity
   double pair_max_dt = 0.05;       // s: rays this close in time make a stereo start
   double gate_chi2 = 16.0;         // Mahalanobis distance^2 above which an update is rejected
   int warmup_updates = 4;          // updates after a start that are never gated
-  int reset_after = 4;             // consecutive rejections that restart the track
+  int reset_after = 3;             // consecutive rejections that restart the track
   double replay_window = 0.2;      // s kept for late measurements
   double lost_after = 1.0;         // s without an accepted update: the track is dropped
 
@@ -100,7 +105,8 @@ class BallTracker {
     double last_accepted_before = 0.0;
   };
   TrackerUpdate Process(const BallRay& world_ray);
-  bool TryStart(const BallRay& world_ray);
+  bool TryStart(const BallRay& world_ray, const std::optional<Eigen::Vector3d>& fix);
+  std::optional<Eigen::Vector3d> Fix(const BallRay& world_ray) const;
   bool Update(const BallRay& world_ray, bool gate);
   void Predict(double t, BallEstimate* estimate) const;
 
@@ -111,6 +117,11 @@ class BallTracker {
   int starts_ = 0;
   double last_accepted_ = 0.0;
   std::optional<BallRay> latest_omni_, latest_perspective_;  // world frame
+  struct TimedFix {
+    double stamp;
+    Eigen::Vector3d world_p;
+  };
+  std::deque<TimedFix> fixes_;  // the last fit_window seconds
   std::deque<Entry> history_;
 };
 
