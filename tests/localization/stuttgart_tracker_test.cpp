@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <vector>
 
+#include <stdexcept>
+
 #include <gtest/gtest.h>
 
 #include "omnisim/core/math.h"
@@ -135,6 +137,110 @@ TEST(StuttgartTracker, BeatsEverySingleFrameMethodOnAnUnsynchronizedChip) {
               (landing->position - true_landing).norm(), landing_asked + landing->dt - true_time);
   EXPECT_LT((landing->position - true_landing).norm(), 0.15);
   EXPECT_NEAR(landing_asked + landing->dt, true_time, 0.03);
+}
+
+// The frames of the chip (seed 1), as the first test sees them.
+struct Chip {
+  Eigen::Isometry3d world_T_robot = WorldTRobot();
+  FlightTruth truth{BallFlightModel{}, KickTowardsRobot(WorldTRobot()), 2.0};
+  std::vector<Frame> frames = Frames(truth, world_T_robot, 0.0, 2.0, 1);
+};
+
+TEST(StuttgartTracker, LateFramesAreReplayedInStampOrder) {
+  const Chip chip;
+  BallTracker in_order(Options()), shuffled(Options());
+  std::vector<Frame> late = chip.frames;
+  // After 0.3 s every front frame arrives after the omni frame half a period later.
+  for (std::size_t i = 0; i + 1 < late.size(); ++i) {
+    if (late[i].ray.stamp > 0.3 && late[i].ray.camera == StereoCamera::kPerspective &&
+        late[i + 1].ray.camera == StereoCamera::kOmni && late[i + 1].ray.stamp - late[i].ray.stamp < 0.6 / kRate) {
+      std::swap(late[i], late[i + 1]);
+      ++i;
+    }
+  }
+  for (const Frame& f : chip.frames) in_order.Add(f.ray, chip.world_T_robot);
+  int replayed = 0;
+  for (const Frame& f : late) {
+    const double newest = shuffled.latest() ? shuffled.latest()->stamp : -1.0;
+    const TrackerUpdate r = shuffled.Add(f.ray, chip.world_T_robot);
+    if (f.ray.stamp < newest) {
+      ++replayed;
+      EXPECT_EQ(r, TrackerUpdate::kAccepted) << f.ray.stamp << " newest " << newest;
+    }
+  }
+  EXPECT_GT(replayed, 10);
+  ASSERT_TRUE(in_order.latest() && shuffled.latest());
+  EXPECT_EQ(in_order.latest()->stamp, shuffled.latest()->stamp);
+  EXPECT_LT((in_order.latest()->state - shuffled.latest()->state).norm(), 1e-9);
+  EXPECT_LT((in_order.latest()->covariance - shuffled.latest()->covariance).norm(), 1e-9);
+  // Older than the replay window: refused, nothing changes.
+  BallRay old = chip.frames.front().ray;
+  const BallEstimate before = *shuffled.latest();
+  EXPECT_EQ(shuffled.Add(old, chip.world_T_robot), TrackerUpdate::kTooOld);
+  EXPECT_EQ((shuffled.latest()->state - before.state).norm(), 0.0);
+}
+
+TEST(StuttgartTracker, GatesAnOutlierAndPredictsAhead) {
+  const Chip chip;
+  BallTracker tracker(Options());
+  bool injected = false;
+  for (const Frame& f : chip.frames) {
+    if (!injected && f.ray.stamp > 0.5 && f.ray.camera == StereoCamera::kPerspective) {
+      BallRay wrong = f.ray;  // a false detection 10 degrees off
+      wrong.direction = Eigen::AngleAxisd(10.0 * core::kDegToRad, Vec3::UnitZ()) * wrong.direction;
+      const Vec3 before = tracker.latest()->position();
+      EXPECT_EQ(tracker.Add(wrong, chip.world_T_robot), TrackerUpdate::kRejected);
+      EXPECT_LT((tracker.latest()->position() - before).norm(), 0.2);  // predicted, not pulled
+      EXPECT_EQ(tracker.rejected_in_a_row(), 1);
+      injected = true;
+    }
+    tracker.Add(f.ray, chip.world_T_robot);
+    if (injected) {
+      EXPECT_EQ(tracker.rejected_in_a_row(), 0);
+    }
+    if (f.ray.stamp > 0.6) break;
+  }
+  ASSERT_TRUE(injected);
+  EXPECT_EQ(tracker.starts(), 2);
+  // The state 0.1 s ahead, and never for the past.
+  const double now = tracker.latest()->stamp;
+  const std::optional<BallEstimate> ahead = tracker.StateAt(now + 0.1);
+  ASSERT_TRUE(ahead);
+  EXPECT_LT((ahead->position() - chip.truth.At(now + 0.1).head<3>()).norm(), 0.05);
+  EXPECT_GT(ahead->covariance.trace(), tracker.latest()->covariance.trace());
+  EXPECT_FALSE(tracker.StateAt(now - 0.01));
+}
+
+// A goalkeeper's question: where and when does the ball cross the goal line's plane?
+TEST(StuttgartTracker, PredictsWhereThePathCrossesAPlane) {
+  const Chip chip;
+  BallTracker tracker(Options());
+  EXPECT_FALSE(tracker.PredictPlaneCrossing(0.0));
+  for (const Frame& f : chip.frames) {
+    if (f.ray.stamp > 0.5) break;
+    tracker.Add(f.ray, chip.world_T_robot);
+  }
+  const double now = tracker.latest()->stamp;
+  const double t_cross = 1.0;  // s, after the first bounce
+  const Vec3 truth = chip.truth.At(t_cross).head<3>();
+  const std::optional<BallEvent> crossing = tracker.PredictPlaneCrossing(truth.x());
+  ASSERT_TRUE(crossing);
+  std::printf("plane crossing predicted at %.2f s: %.3f m and %.3f s off\n", now,
+              (crossing->position - truth).norm(), now + crossing->dt - t_cross);
+  EXPECT_LT((crossing->position - truth).norm(), 0.2);
+  EXPECT_NEAR(now + crossing->dt, t_cross, 0.08);
+}
+
+TEST(StuttgartTracker, OptionsAreValidated) {
+  EXPECT_FALSE(BallTrackerOptions{}.Validate());
+  BallTrackerOptions o;
+  o.model.restitution = -0.1;
+  ASSERT_TRUE(o.Validate());
+  EXPECT_EQ(o.Validate()->key, "model.restitution");
+  o = {};
+  o.reset_after = 0;
+  EXPECT_EQ(o.Validate()->key, "reset_after");
+  EXPECT_THROW(BallTracker{o}, std::invalid_argument);
 }
 
 }  // namespace
