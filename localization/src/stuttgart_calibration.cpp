@@ -52,6 +52,11 @@ double RmsAngle(const Eigen::Isometry3d& mount, const std::vector<Vec3>& targets
 
 }  // namespace
 
+PanTiltSample MakePanTiltSample(const Eigen::Vector3d& robot_p_ball, const Eigen::Vector3d& robot_direction,
+                                const Eigen::Isometry3d& robot_T_sensor) {
+  return {robot_p_ball, robot_T_sensor.linear().transpose() * robot_direction};
+}
+
 std::optional<core::ParamError> PanTiltOptions::Validate() const {
   using core::ParamError;
   if (iterations < 1) return ParamError{"iterations", "must be >= 1"};

@@ -29,4 +29,5 @@ omnisim_test(stuttgart_localization_test
     stuttgart_test.cpp
     stuttgart_ball_flight_test.cpp
     stuttgart_tracker_test.cpp
+    stuttgart_calibration_test.cpp
   DEPS localization config)

@@ -35,6 +35,11 @@ struct PanTiltSample {
                                                                  // sensor frame (unit)
 };
 
+// A sample from the omni ground estimate and the perspective BallRay (robot frame) that was made
+// with the mount robot_T_sensor: the ray turned back into the sensor frame.
+PanTiltSample MakePanTiltSample(const Eigen::Vector3d& robot_p_ball, const Eigen::Vector3d& robot_direction,
+                                const Eigen::Isometry3d& robot_T_sensor);
+
 struct PanTiltOptions {
   bool estimate_tilt = true;  // false: pan only
   int iterations = 10;
