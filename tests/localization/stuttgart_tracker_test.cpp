@@ -1,0 +1,247 @@
+// The ball tracker (localization/stuttgart_tracker.h) on a simulated chip towards the robot,
+// seen by the two unsynchronized 30 Hz cameras of the shipped rig with pixel noise: against the
+// paper's single-frame methods, each frame paired with the other camera's latest.
+#include "omnisim/localization/stuttgart_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "omnisim/core/math.h"
+#include "stuttgart_fixtures.h"
+#include "stuttgart_flight_truth.h"
+
+namespace omnisim::localization {
+namespace {
+
+using testing::FlightTruth;
+using testing::ObserveBall;
+using Vec3 = Eigen::Vector3d;
+
+constexpr double kRate = 30.0;  // Hz, both cameras; the front camera half a frame later
+
+Eigen::Isometry3d WorldTRobot() {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translate(Vec3(1.0, 2.0, 0.0));
+  t.rotate(Eigen::AngleAxisd(30.0 * core::kDegToRad, Vec3::UnitZ()));
+  return t;
+}
+
+// A chip from 6 m ahead towards the robot: 7 m/s at 35 degrees, landing some 2 m ahead.
+BallState KickTowardsRobot(const Eigen::Isometry3d& world_T_robot, Vec3 robot_p = Vec3(6.0, 0.8, 0.11),
+                           double speed = 7.0) {
+  const Vec3 heading = Vec3(-1.0, -0.12, 0.0).normalized();
+  const double elevation = 35.0 * core::kDegToRad;
+  const Vec3 robot_v = speed * (std::cos(elevation) * heading + std::sin(elevation) * Vec3::UnitZ());
+  BallState x;
+  x << world_T_robot * robot_p, world_T_robot.linear() * robot_v;
+  return x;
+}
+
+struct Frame {
+  BallRay ray;   // robot frame
+  Vec3 truth;    // world, at the stamp
+};
+
+// Every frame of both cameras in [t0, t1) in which the ball is imaged, in stamp order.
+std::vector<Frame> Frames(const FlightTruth& truth, const Eigen::Isometry3d& world_T_robot, double t0, double t1,
+                          std::uint64_t seed) {
+  core::Rng rng(seed);
+  const testing::DetectionNoise noise{0.5, 0.3};
+  BallRayOptions omni_options;
+  omni_options.pixel_sigma = 0.5;
+  omni_options.radius_sigma_px = 0.3;
+  omni_options.size_range = false;
+  BallRayOptions front_options = omni_options;
+  front_options.size_range = true;
+  const MountedCamera omni = testing::StuttgartOmni();
+  const MountedCamera front = testing::StuttgartFront();
+  std::vector<Frame> frames;
+  for (int k = 0;; ++k) {
+    const double t_omni = t0 + k / kRate;
+    if (t_omni >= t1) break;
+    for (const double t : {t_omni, t_omni + 0.5 / kRate}) {
+      const bool is_omni = t == t_omni;
+      const Vec3 world_p = truth.At(t - t0).head<3>();
+      const Vec3 robot_p = world_T_robot.inverse() * world_p;
+      if (robot_p.head<2>().norm() < 1.0) continue;  // at the robot
+      const std::optional<BallRay> ray = ObserveBall(is_omni ? omni : front, robot_p, t, noise, &rng,
+                                                     is_omni ? omni_options : front_options);
+      if (ray) frames.push_back({*ray, world_p});
+    }
+  }
+  return frames;
+}
+
+BallTrackerOptions Options() { return {}; }
+
+double Rms(const std::vector<double>& errors) {
+  double sum = 0.0;
+  for (const double e : errors) sum += e * e;
+  return errors.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(errors.size()));
+}
+
+TEST(StuttgartTracker, BeatsEverySingleFrameMethodOnAnUnsynchronizedChip) {
+  const Eigen::Isometry3d world_T_robot = WorldTRobot();
+  const BallFlightModel model;
+  const FlightTruth truth(model, KickTowardsRobot(world_T_robot), 2.0);
+  const std::vector<Frame> frames = Frames(truth, world_T_robot, 0.0, 2.0, 1);
+  ASSERT_GT(frames.size(), 40u);
+
+  BallTracker tracker(Options());
+  std::optional<BallRay> last_omni, last_front;
+  std::vector<double> omni_e, persp_e, tri_e, comb_e, track_e;
+  std::optional<BallEvent> landing;
+  double landing_asked = 0.0;
+  for (const Frame& f : frames) {
+    const Vec3 robot_truth = world_T_robot.inverse() * f.truth;
+    (f.ray.camera == StereoCamera::kOmni ? last_omni : last_front) = f.ray;
+    if (f.ray.camera == StereoCamera::kOmni) {
+      if (const auto e = EstimateOmni(f.ray)) omni_e.push_back((*e - robot_truth).norm());
+    } else if (const auto e = EstimatePerspective(f.ray)) {
+      persp_e.push_back((*e - robot_truth).norm());
+    }
+    if (last_omni && last_front) {
+      if (const auto e = EstimateTriangulation(*last_omni, *last_front)) tri_e.push_back((*e - robot_truth).norm());
+      if (const auto e = EstimateCombination(*last_omni, *last_front)) comb_e.push_back((*e - robot_truth).norm());
+    }
+    const TrackerUpdate result = tracker.Add(f.ray, world_T_robot);
+    EXPECT_NE(result, TrackerUpdate::kTooOld);
+    ASSERT_TRUE(tracker.latest());
+    EXPECT_NEAR(tracker.latest()->stamp, f.ray.stamp, 1e-12);
+    EXPECT_TRUE(tracker.latest()->state.allFinite());
+    if (f.ray.stamp >= 0.2) track_e.push_back((tracker.latest()->position() - f.truth).norm());
+    if (!landing && f.ray.stamp >= 0.4) {
+      landing = tracker.PredictLanding();
+      landing_asked = tracker.latest()->stamp;
+    }
+  }
+  std::printf("RMS 3D error: omni %.3f, perspective %.3f, triangulation %.3f, combination %.3f, tracker %.3f m "
+              "(%zu tracker frames)\n",
+              Rms(omni_e), Rms(persp_e), Rms(tri_e), Rms(comb_e), Rms(track_e), track_e.size());
+  // The track starts on the ball lying still (the omni ground estimate); the kick leaves the
+  // floor model behind, the gate rejects reset_after frames and the track restarts in 3D.
+  EXPECT_EQ(tracker.starts(), 2);
+  // The target: at most half the best single-frame method's RMS.
+  EXPECT_LT(Rms(track_e), 0.5 * std::min({Rms(persp_e), Rms(tri_e), Rms(comb_e)}));
+  // Where and when the chip first lands, asked 0.4 s into the flight.
+  ASSERT_TRUE(landing);
+  const Vec3 true_landing = truth.bounces().front().head<3>();
+  const double true_time = truth.bounce_times().front();
+  std::printf("landing predicted at %.2f s: %.3f m and %.3f s off\n", landing_asked,
+              (landing->position - true_landing).norm(), landing_asked + landing->dt - true_time);
+  EXPECT_LT((landing->position - true_landing).norm(), 0.15);
+  EXPECT_NEAR(landing_asked + landing->dt, true_time, 0.03);
+}
+
+// The frames of the chip (seed 1), as the first test sees them.
+struct Chip {
+  Eigen::Isometry3d world_T_robot = WorldTRobot();
+  FlightTruth truth{BallFlightModel{}, KickTowardsRobot(WorldTRobot()), 2.0};
+  std::vector<Frame> frames = Frames(truth, world_T_robot, 0.0, 2.0, 1);
+};
+
+TEST(StuttgartTracker, LateFramesAreReplayedInStampOrder) {
+  const Chip chip;
+  BallTracker in_order(Options()), shuffled(Options());
+  std::vector<Frame> late = chip.frames;
+  // After 0.3 s every front frame arrives after the omni frame half a period later.
+  for (std::size_t i = 0; i + 1 < late.size(); ++i) {
+    if (late[i].ray.stamp > 0.3 && late[i].ray.camera == StereoCamera::kPerspective &&
+        late[i + 1].ray.camera == StereoCamera::kOmni && late[i + 1].ray.stamp - late[i].ray.stamp < 0.6 / kRate) {
+      std::swap(late[i], late[i + 1]);
+      ++i;
+    }
+  }
+  for (const Frame& f : chip.frames) in_order.Add(f.ray, chip.world_T_robot);
+  int replayed = 0;
+  for (const Frame& f : late) {
+    const double newest = shuffled.latest() ? shuffled.latest()->stamp : -1.0;
+    const TrackerUpdate r = shuffled.Add(f.ray, chip.world_T_robot);
+    if (f.ray.stamp < newest) {
+      ++replayed;
+      EXPECT_EQ(r, TrackerUpdate::kAccepted) << f.ray.stamp << " newest " << newest;
+    }
+  }
+  EXPECT_GT(replayed, 10);
+  ASSERT_TRUE(in_order.latest() && shuffled.latest());
+  EXPECT_EQ(in_order.latest()->stamp, shuffled.latest()->stamp);
+  EXPECT_LT((in_order.latest()->state - shuffled.latest()->state).norm(), 1e-9);
+  EXPECT_LT((in_order.latest()->covariance - shuffled.latest()->covariance).norm(), 1e-9);
+  // Older than the replay window: refused, nothing changes.
+  BallRay old = chip.frames.front().ray;
+  const BallEstimate before = *shuffled.latest();
+  EXPECT_EQ(shuffled.Add(old, chip.world_T_robot), TrackerUpdate::kTooOld);
+  EXPECT_EQ((shuffled.latest()->state - before.state).norm(), 0.0);
+}
+
+TEST(StuttgartTracker, GatesAnOutlierAndPredictsAhead) {
+  const Chip chip;
+  BallTracker tracker(Options());
+  bool injected = false;
+  for (const Frame& f : chip.frames) {
+    if (!injected && f.ray.stamp > 0.5 && f.ray.camera == StereoCamera::kPerspective) {
+      BallRay wrong = f.ray;  // a false detection 10 degrees off
+      wrong.direction = Eigen::AngleAxisd(10.0 * core::kDegToRad, Vec3::UnitZ()) * wrong.direction;
+      const Vec3 before = tracker.latest()->position();
+      EXPECT_EQ(tracker.Add(wrong, chip.world_T_robot), TrackerUpdate::kRejected);
+      EXPECT_LT((tracker.latest()->position() - before).norm(), 0.2);  // predicted, not pulled
+      EXPECT_EQ(tracker.rejected_in_a_row(), 1);
+      injected = true;
+    }
+    tracker.Add(f.ray, chip.world_T_robot);
+    if (injected) {
+      EXPECT_EQ(tracker.rejected_in_a_row(), 0);
+    }
+    if (f.ray.stamp > 0.6) break;
+  }
+  ASSERT_TRUE(injected);
+  EXPECT_EQ(tracker.starts(), 2);
+  // The state 0.1 s ahead, and never for the past.
+  const double now = tracker.latest()->stamp;
+  const std::optional<BallEstimate> ahead = tracker.StateAt(now + 0.1);
+  ASSERT_TRUE(ahead);
+  EXPECT_LT((ahead->position() - chip.truth.At(now + 0.1).head<3>()).norm(), 0.05);
+  EXPECT_GT(ahead->covariance.trace(), tracker.latest()->covariance.trace());
+  EXPECT_FALSE(tracker.StateAt(now - 0.01));
+}
+
+// A goalkeeper's question: where and when does the ball cross the goal line's plane?
+TEST(StuttgartTracker, PredictsWhereThePathCrossesAPlane) {
+  const Chip chip;
+  BallTracker tracker(Options());
+  EXPECT_FALSE(tracker.PredictPlaneCrossing(0.0));
+  for (const Frame& f : chip.frames) {
+    if (f.ray.stamp > 0.5) break;
+    tracker.Add(f.ray, chip.world_T_robot);
+  }
+  const double now = tracker.latest()->stamp;
+  const double t_cross = 1.0;  // s, after the first bounce
+  const Vec3 truth = chip.truth.At(t_cross).head<3>();
+  const std::optional<BallEvent> crossing = tracker.PredictPlaneCrossing(truth.x());
+  ASSERT_TRUE(crossing);
+  std::printf("plane crossing predicted at %.2f s: %.3f m and %.3f s off\n", now,
+              (crossing->position - truth).norm(), now + crossing->dt - t_cross);
+  EXPECT_LT((crossing->position - truth).norm(), 0.2);
+  EXPECT_NEAR(now + crossing->dt, t_cross, 0.08);
+}
+
+TEST(StuttgartTracker, OptionsAreValidated) {
+  EXPECT_FALSE(BallTrackerOptions{}.Validate());
+  BallTrackerOptions o;
+  o.model.restitution = -0.1;
+  ASSERT_TRUE(o.Validate());
+  EXPECT_EQ(o.Validate()->key, "model.restitution");
+  o = {};
+  o.reset_after = 0;
+  EXPECT_EQ(o.Validate()->key, "reset_after");
+  EXPECT_THROW(BallTracker{o}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace omnisim::localization
