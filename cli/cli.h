@@ -26,6 +26,7 @@ int RunList(const Args& args);
 int RunLearnColours(const Args& args);  // learn_command.cpp
 int RunSun2004View(const Args& args);   // sun2004_view_command.cpp
 int RunSun2004Calibrate(const Args& args);  // sun2004_view_command.cpp
+int RunStuttgartCalibrate(const Args& args);  // stuttgart_command.cpp
 
 // Thrown for a malformed command line; main prints it with the subcommand's usage, exit 2.
 struct UsageError {

@@ -105,6 +105,18 @@ const std::map<std::string, Command>& Commands() {
         "frames at each) by the paper's Lagrange polynomial, a monotone cubic and the camera\n"
         "model (the mirror height fitted), and prints each fit's error at the other distances.\n"
         "Exit 2 for bad arguments or files, 3 when the nodes cannot be fitted.\n"}},
+      {"stuttgart-calibrate",
+       {omnisim::cli::RunStuttgartCalibrate, "RFC Stuttgart: the front camera's pan and tilt from the omni camera",
+        "usage: omnisim stuttgart-calibrate SCENARIO.yaml|NAME --out POSE.yaml [--robot NAME]\n"
+        "\n"
+        "The paper's Sec. III.B (docs/stuttgart_method.md): runs the scenario (e.g.\n"
+        "stuttgart_calibration: the ball lying still on the ground at a few places near the\n"
+        "robot) with the robot's (default rfc_1) stuttgart_ball perception, pairs every omni\n"
+        "frame's ground position of the still ball with the front camera's ray to it, and\n"
+        "solves for the front camera's pan (about the robot's z axis) and tilt (about its own x\n"
+        "axis). Prints them and the rays' disagreement before and after, and writes POSE.yaml\n"
+        "(format omnisim_camera_pose), which a scenario's camera uses as `pose_file:`.\n"
+        "Exit 2 for bad arguments or files, 3 when no still ball was seen by both cameras.\n"}},
       {"sun2004-view",
        {omnisim::cli::RunSun2004View, "draw what Sun et al.'s vision sees in omni frames",
         "usage: omnisim sun2004-view FRAME.png [FRAME.png...] --camera CAMERA.yaml\n"

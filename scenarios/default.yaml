@@ -1,11 +1,14 @@
-# The default closed-loop scenario (./run.sh runs it): an RFC Stuttgart-like MSL robot with
-# the hyperbolic omni camera at 30 Hz drives a waypoint course on its wheel odometry, while a
-# chip kick sends the ball flying across its half and two opponents move about as occluders.
-# Every frame is rendered (640 x 480); perception is "none" until the vision pipelines land, so
-# the estimate is dead reckoning and its error is the odometry's drift. docs/scenarios.md
-# describes every key.
+# The default closed-loop scenario (./run.sh runs it): an RFC Stuttgart robot (seed 001: the
+# hyperbolic omni camera and the front perspective camera, unsynchronized, 30 Hz each, with
+# sensor noise) watches a ball 4.5 m away, which a chip kick sends flying towards it at t = 3 s.
+# It tracks the ball from its rendered frames alone with the ballistic tracker
+# (stuttgart.tracker: both cameras fused at their own stamps), drives to where the ball will
+# land and meets it, while two opponents move about as occluders. Its own pose is dead
+# reckoning from the wheel encoders. The printed metrics score the ball's estimate against the
+# truth (stuttgart.*); trajectory.png draws both. docs/scenarios.md describes every key,
+# docs/results/stuttgart.md the method.
 name: default
-description: MSL robot, omni camera at 30 Hz, waypoint course on odometry, chip kick, 2 occluders
+description: "RFC Stuttgart robot, omni + front camera, tracks a chipped ball from its frames and meets it where it lands"
 world: robocup_msl_2004
 duration: 15
 seed: 1
@@ -23,19 +26,16 @@ robots:
     mirror_height: 0.0165
     cameras:
       - {name: omni, file: cameras/stuttgart_omni.yaml, pose: {position: [0, 0, 0.80]},
-         rate_hz: 30, phase_s: 0}
-    perception: {type: none}
-    localization: {type: odometry}
+         rate_hz: 30, phase_s: 0, sensor: {noise_sigma: 2.5, blur_sigma: 0.5}}
+      # OpenCV frame (x right, y down, z forward): looking along the robot's +x, 0.50 m up;
+      # half a frame after the omni camera.
+      - {name: front, file: cameras/stuttgart_front.yaml,
+         pose: {position: [0.25, 0, 0.50], rpy_deg: [-90, 0, -90]}, rate_hz: 30, phase_s: 0.0167,
+         sensor: {noise_sigma: 2.5, blur_sigma: 0.5}}
+    perception: {type: stuttgart_ball, colours: colours/stuttgart.yaml}
+    localization: {type: stuttgart, use: tracker}
     processing_time: 0.03
-    controller:
-      type: waypoint
-      speed: 1.5
-      waypoints:
-        - {position: [-1.5, -2.0]}
-        - {position: [-1.5, 1.5], yaw_deg: 90}
-        - {position: [-4.0, 1.5], yaw_deg: 180}
-        - {position: [-4.0, -0.5], yaw_deg: 270}
-        - {position: [-2.5, 0.0], yaw_deg: 0}
+    controller: {type: ball_intercept}
 
 occluders:
   - name: opponent_1
@@ -53,11 +53,12 @@ occluders:
 
 ball:
   position: [0.0, 1.0]
-  # RFC Stuttgart's experiment: a chip that lifts off, flies several metres and bounces.
+  # RFC Stuttgart's experiment: a chip towards the robot that lifts off, flies about 4 m and
+  # bounces.
   kicks:
-    - {t: 3.0, speed: 7.5, azimuth_deg: 195, elevation_deg: 35}
+    - {t: 3.0, speed: 7.0, azimuth_deg: 212, elevation_deg: 35}
 
 frames: {every: 30}
 expect:
-  control.courses_done: {min: 1}
+  stuttgart.tracker.position_error_3d_m.mean: {max: 0.3}
   localization.position_error_m.max: {max: 0.5}

@@ -542,7 +542,114 @@ Maker<runner::Controller> InterceptFactory(config::MapReader& p, const StageSetu
   return [c](const RobotContext& robot) { return std::make_unique<InterceptController>(c, robot); };
 }
 
+// The collector of CalibrateFrontCamera: pairs of a still ball's omni ground position and the
+// front camera's centre ray (sensor frame).
+class CalibrationCollector : public runner::Estimator {
+ public:
+  CalibrationCollector(const RobotContext& robot, const std::string& file,
+                       std::shared_ptr<std::vector<localization::PanTiltSample>> samples)
+      : samples_(std::move(samples)) {
+    const runner::CameraInfo omni = RigCamera(file, "localization", "omni", "omni", robot, true);
+    const runner::CameraInfo front = RigCamera(file, "localization", "front", "front", robot, false);
+    omni_ = {omni.model, omni.robot_T_sensor, localization::StereoCamera::kOmni};
+    front_ = {front.model, front.robot_T_sensor, localization::StereoCamera::kPerspective};
+  }
+
+  Estimate Update(const EstimatorInput& in) override {
+    for (const PerceptionOutput& p : in.perceptions) {
+      const auto* seen = std::any_cast<StuttgartBallSeen>(&p.observations);
+      if (seen == nullptr) continue;
+      if (!seen->ball) {
+        (seen->omni ? last_ground_ : last_front_).reset();
+        continue;
+      }
+      if (seen->omni) {
+        Omni(*seen->ball, p.stamp);
+      } else {
+        Front(*seen->ball, p.stamp);
+      }
+    }
+    Estimate e;
+    e.stamp = in.t;
+    return e;
+  }
+
+ private:
+  void Front(const vision::BallCandidate& ball, double stamp) {
+    const auto ray = front_.camera->Unproject(ball.centre);
+    if (!ray) return;
+    front_still_ = last_front_ && std::acos(std::clamp(last_front_->dot(ray->direction), -1.0, 1.0)) <
+                                      0.3 * core::kDegToRad;
+    last_front_ = ray->direction;
+    front_stamp_ = stamp;
+  }
+
+  void Omni(const vision::BallCandidate& ball, double stamp) {
+    localization::BallDetection d;
+    d.centre_px = ball.centre;
+    d.radius_px = ball.radius_px;
+    const auto ray = localization::MakeBallRay(d, omni_, stamp);
+    const std::optional<Eigen::Vector3d> ground = ray ? localization::EstimateOmni(*ray) : std::nullopt;
+    const bool still = ground && last_ground_ && (*ground - *last_ground_).norm() < 0.02;
+    last_ground_ = ground;
+    if (still && front_still_ && last_front_ && stamp - front_stamp_ <= 0.05) {
+      samples_->push_back(localization::PanTiltSample{*ground, *last_front_});
+    }
+  }
+
+  std::shared_ptr<std::vector<localization::PanTiltSample>> samples_;
+  localization::MountedCamera omni_, front_;
+  std::optional<Eigen::Vector3d> last_ground_, last_front_;
+  bool front_still_ = false;
+  double front_stamp_ = 0.0;
+};
+
 }  // namespace
+
+FrontCameraCalibration CalibrateFrontCamera(const runner::Scenario& scenario, const std::string& robot,
+                                            const runner::RunOptions& options) {
+  runner::Scenario s = scenario;
+  runner::ScenarioRobot* r = nullptr;
+  for (runner::ScenarioRobot& candidate : s.robots) {
+    if (candidate.name == robot) r = &candidate;
+  }
+  if (!r) throw config::InputError(s.file, 0, "robots", "no robot '" + robot + "' to calibrate");
+  if (r->perception.type != "stuttgart_ball") {
+    throw config::InputError(s.file, 0, "robots." + robot + ".perception",
+                             "must be stuttgart_ball (the ball in both cameras), but it is '" + r->perception.type + "'");
+  }
+  FrontCameraCalibration out;
+  out.robot = robot;
+  out.camera = "front";
+  const runner::CameraMount* front = nullptr;
+  for (const runner::CameraMount& m : r->cameras) {
+    if (m.name == out.camera) front = &m;
+  }
+  if (!front) throw config::InputError(s.file, 0, "robots." + robot + ".cameras", "no camera 'front'");
+  out.nominal = front->robot_T_sensor;
+  auto samples = std::make_shared<std::vector<localization::PanTiltSample>>();
+  const std::string file = s.file;
+  r->localization.type = "stuttgart_calibration";
+  r->localization.make = [samples, file](const RobotContext& context) {
+    return std::make_unique<CalibrationCollector>(context, file, samples);
+  };
+  r->localization_metrics.clear();
+  s.expect.clear();
+  runner::RunScenario(s, options);
+  out.samples = static_cast<int>(samples->size());
+  if (samples->empty()) {
+    throw std::runtime_error(s.file + ": no still ball was seen by both cameras of '" + robot +
+                             "' (the ball must lie still on the ground in the front camera's view)");
+  }
+  const std::optional<localization::PanTiltCalibration> c = localization::CalibratePanTilt(out.nominal, *samples);
+  if (!c) throw std::runtime_error(s.file + ": the pan/tilt solution was refused (beyond 20 degrees)");
+  out.calibrated = c->robot_T_sensor;
+  out.pan_deg = c->pan * core::kRadToDeg;
+  out.tilt_deg = c->tilt * core::kRadToDeg;
+  out.rms_before_deg = c->rms_before * core::kRadToDeg;
+  out.rms_after_deg = c->rms_residual * core::kRadToDeg;
+  return out;
+}
 
 const std::vector<std::string>& StuttgartPerceptionMetrics() {
   static const std::vector<std::string> names = {

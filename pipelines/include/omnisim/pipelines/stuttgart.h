@@ -59,11 +59,35 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "omnisim/runner/registry.h"
+#include "omnisim/runner/run.h"
+#include "omnisim/runner/scenario.h"
 
 namespace omnisim::pipelines {
 
 void AddStuttgart(runner::Registry* registry);
+
+// `omnisim stuttgart-calibrate` (the paper's Sec. III.B): the front camera's pan and tilt from
+// the omni camera while the ball lies still on the ground near the robot. Runs `scenario` with
+// robot `robot`'s localization replaced by a collector: every omni frame whose ball, and the
+// front camera's latest ball (no older than 0.05 s), have not moved since their previous
+// frames (2 cm, 0.3 degrees) gives a sample, the omni camera's ground position (EstimateOmni)
+// against the front camera's centre ray; localization::CalibratePanTilt solves for the
+// corrected mount. The robot's perception must be "stuttgart_ball". Throws
+// config::InputError (file: the scenario) for a robot that is missing or lacks the rig, and
+// std::runtime_error when no sample was collected or the solution was refused.
+struct FrontCameraCalibration {
+  std::string robot, camera;
+  Eigen::Isometry3d nominal = Eigen::Isometry3d::Identity();     // robot_T_sensor, as mounted
+  Eigen::Isometry3d calibrated = Eigen::Isometry3d::Identity();  // robot_T_sensor, corrected
+  double pan_deg = 0.0, tilt_deg = 0.0;
+  double rms_before_deg = 0.0, rms_after_deg = 0.0;  // the rays' disagreement with the omni's
+  int samples = 0;
+};
+FrontCameraCalibration CalibrateFrontCamera(const runner::Scenario& scenario, const std::string& robot,
+                                            const runner::RunOptions& options = {});
 
 // The metric names of the stages (for the registry and docs). The localization's depend on
 // its name prefix.
