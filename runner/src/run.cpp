@@ -22,6 +22,7 @@
 #include "omnisim/core/math.h"
 #include "omnisim/render/renderer.h"
 #include "omnisim/runner/world_physics.h"
+#include "omnisim/scene/pose.h"
 #include "omnisim/scene/scene.h"
 #include "omnisim/sim/random.h"
 
@@ -58,6 +59,8 @@ class FrameSource {
                          std::uint64_t frame, GroundTruthImages* truth) = 0;
   // The id legend of the id images (render::IdLegend::ToJson); "" without a renderer.
   virtual std::string LegendJson() const { return ""; }
+  // Renders scene camera `camera` at body_T_sensor from now on (a knocked mount).
+  virtual void SetCameraMount(std::size_t /*camera*/, const Eigen::Isometry3d& /*body_T_sensor*/) {}
 };
 
 class RendererFrameSource : public FrameSource {
@@ -65,6 +68,9 @@ class RendererFrameSource : public FrameSource {
   RendererFrameSource(const scene::Scene& scene, const render::RenderOptions& options)
       : renderer_(scene, options) {}
   std::string LegendJson() const override { return renderer_.legend().ToJson(); }
+  void SetCameraMount(std::size_t camera, const Eigen::Isometry3d& body_T_sensor) override {
+    renderer_.SetCameraMount(camera, body_T_sensor);
+  }
   cv::Mat Render(std::size_t camera, const std::vector<Eigen::Isometry3d>& poses,
                  std::uint64_t frame, GroundTruthImages* truth) override {
     render::OutputSelection selection;
@@ -320,7 +326,16 @@ struct CameraRuntime {
   std::shared_ptr<const optics::Camera> model;
   std::uint64_t next_index = 0;
   std::int64_t next_step = 0;
+  Eigen::Isometry3d true_robot_T_sensor = Eigen::Isometry3d::Identity();  // with the knocks so far
 };
+
+// A mount rotated by `rotate_deg` (roll, pitch, yaw about the robot frame's axes) around the
+// camera's position.
+Eigen::Isometry3d Knocked(const Eigen::Isometry3d& robot_T_sensor, const Eigen::Vector3d& rotate_deg) {
+  Eigen::Isometry3d out = robot_T_sensor;
+  out.linear() = scene::PoseFromRpyDeg(Eigen::Vector3d::Zero(), rotate_deg).linear() * robot_T_sensor.linear();
+  return out;
+}
 
 struct Pending {
   std::int64_t available_step = 0;
@@ -403,6 +418,7 @@ class ScenarioRun {
     for (std::int64_t n = 0;; ++n) {
       const double t = static_cast<double>(n) * d_.dt;
       Place(n);
+      KnockMounts(n);
       RecordTruth(n, t);
       if (n == d_.steps) break;
       Cameras(n, t);
@@ -455,8 +471,9 @@ class ScenarioRun {
         CameraRuntime cam;
         cam.scene_index = scene_camera++;
         cam.mount = &m;
-        cam.model = std::make_shared<const optics::Camera>(m.camera->camera);
+        cam.model = m.calibration;  // the software's model (the renderer keeps the file's)
         cam.next_step = StepOf(m.phase_s, d_.dt);
+        cam.true_robot_T_sensor = m.robot_T_sensor;
         rt.cameras.push_back(cam);
         rt.context.cameras.push_back(CameraInfo{m.name, cam.model, m.robot_T_sensor, m.rate_hz});
       }
@@ -516,6 +533,17 @@ class ScenarioRun {
           StepOf(static_cast<double>(rt.next_placement) * r.placement_period, d_.dt) <= n) {
         simulation_.PlaceRobot(rt.sim_index, r.placements[rt.next_placement++]);
       }
+    }
+  }
+
+  // Mount events due now turn their cameras' true mounts (the renderer's; CameraFrame keeps
+  // the nominal one).
+  void KnockMounts(std::int64_t n) {
+    while (next_event_ < s_.events.size() && StepOf(s_.events[next_event_].t, d_.dt) <= n) {
+      const MountEvent& e = s_.events[next_event_++];
+      CameraRuntime& cam = robots_[e.robot].cameras[e.camera];
+      cam.true_robot_T_sensor = Knocked(cam.true_robot_T_sensor, e.rotate_deg);
+      if (frames_) frames_->SetCameraMount(cam.scene_index, cam.true_robot_T_sensor);
     }
   }
 
@@ -975,6 +1003,7 @@ class ScenarioRun {
   std::vector<sim::Vec3> ball_history_;       // the ball's centre at every step so far
   BallTrack ball_;
   std::size_t next_ball_placement_ = 1;  // placements[0] is the ball's start
+  std::size_t next_event_ = 0;           // into s_.events, sorted by time
   std::vector<bool> shot_scored_;        // per shot taken so far: whether it went in
   sim::Vec3 shot_ball_ = sim::Vec3::Zero();  // the ball after the previous step
   std::map<std::string, ScoredStats> scored_;

@@ -173,6 +173,23 @@ CameraMount ReadCameraMount(MapReader& c, const fs::path& folder, double time_st
   }
   config::CameraFile camera = config::ReadCameraFile(mount.file);
   camera.sensor = scene::ReadSensorOverrides(c, camera.sensor);
+  mount.calibration_file = mount.file;
+  mount.calibration = std::make_shared<const optics::Camera>(camera.camera);
+  if (c.Has("calibration")) {
+    mount.calibration_file = scene::ResolveDataFile(c, "calibration", c.String("calibration"), folder.string(), "camera file");
+    const optics::Camera software = config::LoadCameraFile(mount.calibration_file);
+    if (software.model_name() != camera.camera.model_name()) {
+      throw c.Error("calibration", "must be a " + std::string(camera.camera.model_name()) + " camera like '" + mount.file +
+                                       "', but it is " + std::string(software.model_name()));
+    }
+    const optics::ImageSize &a = software.image(), &b = camera.camera.image();
+    if (a.width != b.width || a.height != b.height) {
+      throw c.Error("calibration", "must have the image size of '" + mount.file + "' (" + std::to_string(b.width) + " x " +
+                                       std::to_string(b.height) + "), but it has " + std::to_string(a.width) + " x " +
+                                       std::to_string(a.height));
+    }
+    mount.calibration = std::make_shared<const optics::Camera>(software);
+  }
   c.Finish();
   mount.camera = std::make_shared<const config::CameraFile>(std::move(camera));
   return mount;
@@ -857,6 +874,39 @@ void CheckNoOverlap(MapReader& r, const std::string& name, const sim::RobotSpec&
   placed->push_back(p);
 }
 
+// `events: [{t: T, robot: NAME, camera: NAME, rotate_deg: [r, p, y]}, ...]`.
+void ReadEvents(MapReader& root, Scenario* s) {
+  if (!root.Has("events")) return;
+  for (MapReader& e : root.MapList("events")) {
+    MountEvent event;
+    event.t = e.Number("t");
+    if (!(event.t >= 0.0 && event.t < s->duration)) {
+      throw e.Error("t", "must lie in [0, duration) = [0, " + Fmt(s->duration) + "), but it is " + Fmt(event.t));
+    }
+    const std::string robot = e.String("robot");
+    std::vector<std::string> robots;
+    for (const ScenarioRobot& r : s->robots) robots.push_back(r.name);
+    const auto r = std::find(robots.begin(), robots.end(), robot);
+    if (r == robots.end()) throw e.Error("robot", "unknown robot '" + robot + "' (robots: " + Join(robots) + ")");
+    event.robot = static_cast<std::size_t>(r - robots.begin());
+    const std::string camera = e.String("camera");
+    std::vector<std::string> cameras;
+    for (const CameraMount& m : s->robots[event.robot].cameras) cameras.push_back(m.name);
+    const auto c = std::find(cameras.begin(), cameras.end(), camera);
+    if (c == cameras.end()) {
+      throw e.Error("camera", "robot '" + robot + "' has no camera '" + camera + "' (cameras: " + Join(cameras) + ")");
+    }
+    event.camera = static_cast<std::size_t>(c - cameras.begin());
+    const std::vector<double> rpy = e.NumberList("rotate_deg", 3);
+    for (const double a : rpy) Check(e, "rotate_deg", a, -180.0, 180.0, false);
+    event.rotate_deg = Eigen::Vector3d(rpy[0], rpy[1], rpy[2]);
+    e.Finish();
+    s->events.push_back(event);
+  }
+  std::stable_sort(s->events.begin(), s->events.end(),
+                   [](const MountEvent& a, const MountEvent& b) { return a.t < b.t; });
+}
+
 // A robot's `defends:` needs shots at its goal, and a name of its own for its metrics.
 void CheckDefences(MapReader& root, const Scenario& s) {
   std::set<std::string> prefixes;
@@ -932,6 +982,7 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
   s.physics_world = PhysicsWorld(s.world, s.material_overrides);
   ReadBall(root, &s, names);
   CheckDefences(root, s);
+  ReadEvents(root, &s);
 
   if (root.Has("metrics")) {
     const std::vector<std::string> groups = root.StringList("metrics");

@@ -11,4 +11,5 @@ omnisim_test(runner_test
     placements_scored_test.cpp
     ball_scenario_test.cpp
     shots_test.cpp
+    mount_events_test.cpp
   DEPS runner pipelines test_support opencv_imgcodecs)

@@ -1,6 +1,8 @@
 // Running a scenario: the closed loop over the physics, the renderer and each robot's stages.
 //
 // Per physics step n (time t = n dt), in this order:
+//   0. placements due at t move their robot or the ball; mount events due at t turn their
+//      camera's true mount (scenario.h: MountEvent);
 //   1. truth.csv rows, every output interval;
 //   2. camera frames due at t (frame k of a camera is due at phase + k / rate, on the step grid):
 //      the bodies' poses from the physics (robots tilted by their camera-mount swing) are
@@ -9,7 +11,9 @@
 //   3. control ticks due at t: the robot's Estimator gets the odometry reading now and the
 //      perception outputs that have become available; the Controller gets the estimate and its
 //      command goes to the physics; occluders get their scripted commands;
-//   4. one physics step.
+//   4. one physics step;
+//   5. the shot at a goal kicked in this step starts its window; a ball entering the goal
+//      scores for the shot whose window it is (scenario.h: ShotSchedule).
 // Nothing but CameraFrame and OdometryReading reaches a stage (interfaces.h).
 #pragma once
 

@@ -43,8 +43,13 @@ namespace omnisim::runner {
 
 struct CameraMount {
   std::string name;  // unique within its robot; the scene camera is "ROBOT.NAME"
-  std::string file;  // the resolved camera file
+  std::string file;  // the resolved camera file: what the renderer uses
   std::shared_ptr<const config::CameraFile> camera;
+  // `calibration:` the camera file whose model the robot's software is given (CameraInfo::
+  // model, CameraFrame::model): a decalibrated camera (a mirror centre a few pixels off). The
+  // same model kind and image size as `file`; by default `file` itself.
+  std::string calibration_file;
+  std::shared_ptr<const optics::Camera> calibration;
   Eigen::Isometry3d robot_T_sensor = Eigen::Isometry3d::Identity();
   double rate_hz = 30.0;  // frames per second, > 0
   double phase_s = 0.0;   // s, time of the first frame, in [0, 1 / rate_hz)
@@ -143,6 +148,16 @@ struct ScenarioBall {
   std::optional<ShotSchedule> shots;
 };
 
+// `events:` a camera's true mount knocked at time t: from then on the renderer sees it rotated
+// by R = Rz(yaw) Ry(pitch) Rx(roll) (about the robot frame's axes, around the camera's
+// position) on top of what it was; the nominal robot_T_sensor the software gets stays.
+struct MountEvent {
+  double t = 0.0;          // s, in [0, duration)
+  std::size_t robot = 0;   // index into Scenario::robots
+  std::size_t camera = 0;  // index into its cameras
+  Eigen::Vector3d rotate_deg = Eigen::Vector3d::Zero();  // roll, pitch, yaw (deg)
+};
+
 struct Threshold {
   std::string metric;
   std::optional<double> min, max;  // the value must be >= min and <= max
@@ -186,6 +201,7 @@ struct Scenario {
   FramesOutput frames;
   RenderSettings render;
   LightsOff lights_off;
+  std::vector<MountEvent> events;  // by time (file order among equal times)
 };
 
 // What the command line sets over the file (`omnisim run --seed`). Applied while loading, before

@@ -1,0 +1,174 @@
+// Camera mount events (`events: [{t, robot, camera, rotate_deg}]`: the true mount the renderer
+// uses turns, the nominal one the software gets stays) and a camera's `calibration:` file (the
+// model the software gets while the renderer keeps `file`).
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cli_runner.h"
+#include "omnisim/config/input_error.h"
+#include "omnisim/runner/run.h"
+#include "runner_test_util.h"
+
+namespace omnisim::runner {
+namespace {
+
+// What the test perception saw of each frame.
+struct SeenFrame {
+  std::uint64_t index = 0;
+  cv::Mat image;
+  Eigen::Isometry3d robot_T_sensor;
+  std::shared_ptr<const optics::Camera> model;
+};
+
+class FrameProbe : public Perception {
+ public:
+  explicit FrameProbe(std::shared_ptr<std::vector<SeenFrame>> seen) : seen_(std::move(seen)) {}
+  PerceptionOutput Process(const CameraFrame& frame) override {
+    seen_->push_back({frame.index, frame.image.clone(), frame.robot_T_sensor, frame.model});
+    PerceptionOutput out;
+    out.stamp = frame.stamp;
+    out.camera = frame.camera;
+    return out;
+  }
+
+ private:
+  std::shared_ptr<std::vector<SeenFrame>> seen_;
+};
+
+Registry ProbeRegistry(std::shared_ptr<std::vector<SeenFrame>> seen) {
+  Registry registry = Registry::WithBuiltins();
+  registry.AddPerception("frame_probe", {"test only",
+                                         [seen](config::MapReader&, const StageSetup&) -> Maker<Perception> {
+                                           return [seen](const RobotContext&) {
+                                             return std::make_unique<FrameProbe>(seen);
+                                           };
+                                         },
+                                         {}});
+  return registry;
+}
+
+// A robot with a 160 x 120 hyperbolic camera (`camera_keys` appended to its mount) looking at
+// the field, three frames at 0, 0.1 and 0.2 s.
+std::string Scenario3Frames(const std::string& rpy, const std::string& camera_keys, const std::string& events) {
+  return R"(
+world: robocup_msl_2004
+duration: 0.25
+seed: 7
+robots:
+  - name: r1
+    team: cyan
+    start: {position: [-2, 0.5], yaw_deg: 20}
+    cameras:
+      - {name: omni, file: )" + testing::LowResCameraFile() + R"(, pose: {position: [0, 0, 0.8], rpy_deg: )" + rpy +
+         R"(}, rate_hz: 10)" + camera_keys + R"(}
+    perception: {type: frame_probe}
+    controller: {type: scripted, commands: [{t: 0}]}
+ball: {position: [-1, 0]}
+)" + events;
+}
+
+std::vector<SeenFrame> Frames(const std::string& text, const std::string& name) {
+  auto seen = std::make_shared<std::vector<SeenFrame>>();
+  const Registry registry = ProbeRegistry(seen);
+  const Scenario s = testing::LoadText(text, name, registry);
+  RunOptions options;
+  options.frame_mode = FrameMode::kRender;
+  RunScenario(s, options);
+  return *seen;
+}
+
+bool SameBytes(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
+}
+
+TEST(MountEvents, FromTheEventOnTheCameraSeesFromTheKnockedMountAndTheSoftwareKeepsTheNominal) {
+  const std::vector<SeenFrame> knocked =
+      Frames(Scenario3Frames("[0, 0, 0]", "", "events: [{t: 0.15, robot: r1, camera: omni, rotate_deg: [0, 0, 3]}]\n"),
+          "events_knocked");
+  const std::vector<SeenFrame> nominal = Frames(Scenario3Frames("[0, 0, 0]", "", ""), "events_nominal");
+  const std::vector<SeenFrame> turned = Frames(Scenario3Frames("[0, 0, 3]", "", ""), "events_turned");
+  ASSERT_EQ(knocked.size(), 3u);
+  ASSERT_EQ(nominal.size(), 3u);
+  ASSERT_EQ(turned.size(), 3u);
+  // Before the event: the nominal images; from it on: those of a camera mounted 3 deg turned.
+  EXPECT_TRUE(SameBytes(knocked[0].image, nominal[0].image));
+  EXPECT_TRUE(SameBytes(knocked[1].image, nominal[1].image));
+  EXPECT_TRUE(SameBytes(knocked[2].image, turned[2].image));
+  EXPECT_FALSE(SameBytes(knocked[2].image, nominal[2].image));
+  // The software is told the nominal mount throughout.
+  for (const SeenFrame& f : knocked) {
+    EXPECT_TRUE(f.robot_T_sensor.isApprox(nominal[f.index].robot_T_sensor, 0.0)) << f.index;
+  }
+}
+
+TEST(MountEvents, ACalibrationFileIsTheSoftwaresModelAndTheRendererKeepsTheFile) {
+  // The mirror centre 3 px off in the software's model.
+  const std::string decalibrated = omnisim::testing::WriteTempFile(
+      "runner_lowres_decalibrated.yaml",
+      "model: hyperbolic\nimage: {width: 160, height: 120}\npinhole: {fx: 157.5, fy: 157.5, cx: 82.5, cy: 59.5}\n"
+      "mirror: {a: 0.028, b: 0.023, rim_radius: 0.030, blind_radius: 0.0018}\n");
+  const std::vector<SeenFrame> with = Frames(Scenario3Frames("[0, 0, 0]", ", calibration: " + decalibrated, ""), "calibrated");
+  const std::vector<SeenFrame> without = Frames(Scenario3Frames("[0, 0, 0]", "", ""), "uncalibrated");
+  ASSERT_EQ(with.size(), 3u);
+  EXPECT_TRUE(SameBytes(with[0].image, without[0].image));  // rendered from `file`
+  const Eigen::Vector3d p(0.6, 0.3, -0.7);  // a point below the mirror, sensor frame
+  const auto a = with[0].model->Project(p), b = without[0].model->Project(p);
+  ASSERT_TRUE(a && b);
+  EXPECT_NEAR(a->x() - b->x(), 3.0, 1e-9);
+  EXPECT_NEAR(a->y() - b->y(), 0.0, 1e-9);
+}
+
+struct Bad {
+  std::string name, text, key, rule;
+};
+
+TEST(MountEvents, BadInputNamesFileLineKeyAndRule) {
+  const std::string perspective = omnisim::testing::WriteTempFile(
+      "runner_lowres_perspective.yaml", "model: perspective\nimage: {width: 160, height: 120}\n"
+                                        "pinhole: {fx: 150, fy: 150, cx: 79.5, cy: 59.5}\n");
+  const std::string bigger = omnisim::testing::WriteTempFile(
+      "runner_bigger_hyperbolic.yaml",
+      "model: hyperbolic\nimage: {width: 320, height: 240}\npinhole: {fx: 315, fy: 315, cx: 159.5, cy: 119.5}\n"
+      "mirror: {a: 0.028, b: 0.023, rim_radius: 0.030, blind_radius: 0.0018}\n");
+  const auto event = [](const std::string& e) { return Scenario3Frames("[0, 0, 0]", "", "events: [" + e + "]\n"); };
+  const std::vector<Bad> cases = {
+      {"late", event("{t: 0.25, robot: r1, camera: omni, rotate_deg: [0, 0, 3]}"), "events[0].t",
+       "must lie in [0, duration)"},
+      {"robot", event("{t: 0.1, robot: r2, camera: omni, rotate_deg: [0, 0, 3]}"), "events[0].robot", "unknown robot 'r2'"},
+      {"camera", event("{t: 0.1, robot: r1, camera: front, rotate_deg: [0, 0, 3]}"), "events[0].camera",
+       "has no camera 'front'"},
+      {"angle", event("{t: 0.1, robot: r1, camera: omni, rotate_deg: [0, 0, 400]}"), "events[0].rotate_deg",
+       "must lie in [-180, 180]"},
+      {"angle_nan", event("{t: 0.1, robot: r1, camera: omni, rotate_deg: [0, .nan, 0]}"), "events[0].rotate_deg[1]", ""},
+      {"unknown", event("{t: 0.1, robot: r1, camera: omni, rotate_deg: [0, 0, 1], shift: 2}"), "events[0].shift",
+       "unknown key"},
+      {"calibration_missing", Scenario3Frames("[0, 0, 0]", ", calibration: cameras/nope.yaml", ""),
+       "robots[0].cameras[0].calibration", "does not exist"},
+      {"calibration_model", Scenario3Frames("[0, 0, 0]", ", calibration: " + perspective, ""),
+       "robots[0].cameras[0].calibration", "must be a hyperbolic camera"},
+      {"calibration_size", Scenario3Frames("[0, 0, 0]", ", calibration: " + bigger, ""),
+       "robots[0].cameras[0].calibration", "image size"},
+  };
+  auto seen = std::make_shared<std::vector<SeenFrame>>();
+  const Registry registry = ProbeRegistry(seen);
+  for (const Bad& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string file = omnisim::testing::WriteTempFile("bad_events_" + c.name + ".yaml", c.text);
+    try {
+      LoadScenarioFile(file, registry);
+      ADD_FAILURE() << "loaded without an error";
+    } catch (const config::InputError& e) {
+      EXPECT_EQ(e.file(), file);
+      EXPECT_EQ(e.key(), c.key) << e.what();
+      EXPECT_NE(e.rule().find(c.rule), std::string::npos) << e.what();
+      EXPECT_GT(e.line(), 0) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace omnisim::runner
