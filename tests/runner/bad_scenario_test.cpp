@@ -49,12 +49,7 @@ std::string Replace(const std::string& from, const std::string& to) {
   return s;
 }
 
-struct BadCase {
-  std::string name;
-  std::string text;
-  std::string key;   // InputError::key()
-  std::string rule;  // a piece of InputError::rule()
-};
+using testing::BadCase;
 
 std::vector<BadCase> Cases() {
   return {
@@ -144,21 +139,7 @@ TEST(BadScenario, TheGoodOneLoads) {
   EXPECT_GE(Cases().size(), 15u);
 }
 
-TEST(BadScenario, EachCaseNamesFileLineKeyAndRule) {
-  for (const BadCase& c : Cases()) {
-    SCOPED_TRACE(c.name);
-    const std::string file = omnisim::testing::WriteTempFile("bad_" + c.name + ".yaml", c.text);
-    try {
-      LoadScenarioFile(file);
-      ADD_FAILURE() << "loaded without an error";
-    } catch (const config::InputError& e) {
-      EXPECT_EQ(e.file(), file);
-      EXPECT_EQ(e.key(), c.key) << e.what();
-      EXPECT_NE(e.rule().find(c.rule), std::string::npos) << e.what();
-      EXPECT_GT(e.line(), 0) << e.what();
-    }
-  }
-}
+TEST(BadScenario, EachCaseNamesFileLineKeyAndRule) { testing::ExpectLoadErrors("bad", Cases()); }
 
 TEST(BadScenario, TheProgramExitsTwoAndWritesNothing) {
   for (const BadCase& c : Cases()) {

@@ -262,13 +262,9 @@ ball:
   }
 }
 
-struct Bad {
-  std::string name, text, key, rule;
-};
-
 TEST(BallPlacements, BadInputNamesFileLineKeyAndRule) {
   const std::string head = "world: robocup_msl_2004\nduration: 2\n";
-  const std::vector<Bad> cases = {
+  const std::vector<testing::BadCase> cases = {
       {"both", head + "ball:\n  position: [0, 0]\n  placements: {every_s: 1, positions: [[0, 0]]}\n", "ball.position",
        "drop 'position'"},
       {"period", head + "ball:\n  placements: {every_s: 0, positions: [[0, 0]]}\n", "ball.placements.every_s",
@@ -288,19 +284,7 @@ TEST(BallPlacements, BadInputNamesFileLineKeyAndRule) {
       {"bad_prop", head + "props:\n  - cylinder: {name: s, position: [0, 0, 0.1], radius: -1, height: 0.2}\n",
        "props[0].cylinder.radius", ""},
   };
-  for (const Bad& c : cases) {
-    SCOPED_TRACE(c.name);
-    const std::string file = omnisim::testing::WriteTempFile("bad_ball_" + c.name + ".yaml", c.text);
-    try {
-      LoadScenarioFile(file);
-      ADD_FAILURE() << "loaded without an error";
-    } catch (const config::InputError& e) {
-      EXPECT_EQ(e.file(), file);
-      EXPECT_EQ(e.key(), c.key) << e.what();
-      EXPECT_NE(e.rule().find(c.rule), std::string::npos) << e.what();
-      EXPECT_GT(e.line(), 0) << e.what();
-    }
-  }
+  testing::ExpectLoadErrors("bad_ball", cases);
   // The line of the broken list item is its own.
   try {
     LoadScenarioString(cases[3].text, "outside.yaml");

@@ -122,10 +122,6 @@ TEST(MountEvents, ACalibrationFileIsTheSoftwaresModelAndTheRendererKeepsTheFile)
   EXPECT_NEAR(a->y() - b->y(), 0.0, 1e-9);
 }
 
-struct Bad {
-  std::string name, text, key, rule;
-};
-
 TEST(MountEvents, BadInputNamesFileLineKeyAndRule) {
   const std::string perspective = omnisim::testing::WriteTempFile(
       "runner_lowres_perspective.yaml", "model: perspective\nimage: {width: 160, height: 120}\n"
@@ -135,7 +131,7 @@ TEST(MountEvents, BadInputNamesFileLineKeyAndRule) {
       "model: hyperbolic\nimage: {width: 320, height: 240}\npinhole: {fx: 315, fy: 315, cx: 159.5, cy: 119.5}\n"
       "mirror: {a: 0.028, b: 0.023, rim_radius: 0.030, blind_radius: 0.0018}\n");
   const auto event = [](const std::string& e) { return Scenario3Frames("[0, 0, 0]", "", "events: [" + e + "]\n"); };
-  const std::vector<Bad> cases = {
+  const std::vector<testing::BadCase> cases = {
       {"late", event("{t: 0.25, robot: r1, camera: omni, rotate_deg: [0, 0, 3]}"), "events[0].t",
        "must lie in [0, duration)"},
       {"robot", event("{t: 0.1, robot: r2, camera: omni, rotate_deg: [0, 0, 3]}"), "events[0].robot", "unknown robot 'r2'"},
@@ -155,19 +151,7 @@ TEST(MountEvents, BadInputNamesFileLineKeyAndRule) {
   };
   auto seen = std::make_shared<std::vector<SeenFrame>>();
   const Registry registry = ProbeRegistry(seen);
-  for (const Bad& c : cases) {
-    SCOPED_TRACE(c.name);
-    const std::string file = omnisim::testing::WriteTempFile("bad_events_" + c.name + ".yaml", c.text);
-    try {
-      LoadScenarioFile(file, registry);
-      ADD_FAILURE() << "loaded without an error";
-    } catch (const config::InputError& e) {
-      EXPECT_EQ(e.file(), file);
-      EXPECT_EQ(e.key(), c.key) << e.what();
-      EXPECT_NE(e.rule().find(c.rule), std::string::npos) << e.what();
-      EXPECT_GT(e.line(), 0) << e.what();
-    }
-  }
+  testing::ExpectLoadErrors("bad_events", cases, registry);
 }
 
 }  // namespace

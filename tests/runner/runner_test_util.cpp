@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_runner.h"
+#include "omnisim/config/input_error.h"
 #include "omnisim/pipelines/pipelines.h"
 #include "omnisim/runner/builtins.h"
 #include "omnisim/sim/random.h"
@@ -312,6 +313,22 @@ std::string ShippedWithoutExpect(const std::string& name) {
   }
   // One file per process: ctest runs tests in parallel processes.
   return omnisim::testing::WriteTempFile(name + "_no_expect_" + std::to_string(::getpid()) + ".yaml", text);
+}
+
+void ExpectLoadErrors(const std::string& prefix, const std::vector<BadCase>& cases, const Registry& registry) {
+  for (const BadCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string file = omnisim::testing::WriteTempFile(prefix + "_" + c.name + ".yaml", c.text);
+    try {
+      LoadScenarioFile(file, registry);
+      ADD_FAILURE() << "loaded without an error";
+    } catch (const config::InputError& e) {
+      EXPECT_EQ(e.file(), file);
+      EXPECT_EQ(e.key(), c.key) << e.what();
+      EXPECT_NE(e.rule().find(c.rule), std::string::npos) << e.what();
+      EXPECT_GT(e.line(), 0) << e.what();
+    }
+  }
 }
 
 std::string LowResCameraFile() {

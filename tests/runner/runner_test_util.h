@@ -73,6 +73,18 @@ std::string WithoutTiming(const std::string& metrics_json);
 // judged by the full run's thresholds), written to the temp folder. Returns its path.
 std::string ShippedWithoutExpect(const std::string& name);
 
+// A malformed scenario and the error it must raise.
+struct BadCase {
+  std::string name;  // the file is <temp>/PREFIX_NAME.yaml
+  std::string text;
+  std::string key;   // InputError::key()
+  std::string rule;  // a piece of InputError::rule()
+};
+// Writes each case's text to its file and expects LoadScenarioFile to throw an InputError that
+// names that file, a line > 0, the key and the rule (a failure of the current test otherwise).
+void ExpectLoadErrors(const std::string& prefix, const std::vector<BadCase>& cases,
+                      const Registry& registry = Registry::Default());
+
 // A 160 x 120 hyperbolic camera file (cameras/default_hyperbolic.yaml scaled down), for fast
 // rendered tests. Returns its path.
 std::string LowResCameraFile();

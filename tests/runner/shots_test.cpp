@@ -135,10 +135,6 @@ TEST(Shots, NoShotOnTargetWritesNoSaveRate) {
   EXPECT_EQ(r.metrics.count("test.keeper.save_rate"), 0u);
 }
 
-struct Bad {
-  std::string name, text, key, rule;
-};
-
 TEST(Shots, BadInputNamesFileLineKeyAndRule) {
   const auto replace = [](std::string text, const std::string& from, const std::string& to) {
     const std::size_t at = text.find(from);
@@ -147,7 +143,7 @@ TEST(Shots, BadInputNamesFileLineKeyAndRule) {
     return text;
   };
   const std::string good = Keeper("[5, 3]", 1, 3);
-  const std::vector<Bad> cases = {
+  const std::vector<testing::BadCase> cases = {
       {"goal", replace(good, "goal: goal_blue}\n", "goal: goal_red}\n"), "ball.shots.goal", "not a goal of world"},
       {"count", replace(good, "count: 3", "count: 4"), "ball.shots.count", "not inside the duration"},
       {"count_zero", replace(good, "count: 3", "count: 0"), "ball.shots.count", "must lie in [1, 100000]"},
@@ -165,19 +161,7 @@ TEST(Shots, BadInputNamesFileLineKeyAndRule) {
       {"score_as", replace(good, "score_as: test.keeper", "score_as: 'test..keeper'"), "robots[0].defends.score_as",
        "dotted name"},
   };
-  for (const Bad& c : cases) {
-    SCOPED_TRACE(c.name);
-    const std::string file = omnisim::testing::WriteTempFile("bad_shots_" + c.name + ".yaml", c.text);
-    try {
-      LoadScenarioFile(file);
-      ADD_FAILURE() << "loaded without an error";
-    } catch (const config::InputError& e) {
-      EXPECT_EQ(e.file(), file);
-      EXPECT_EQ(e.key(), c.key) << e.what();
-      EXPECT_NE(e.rule().find(c.rule), std::string::npos) << e.what();
-      EXPECT_GT(e.line(), 0) << e.what();
-    }
-  }
+  testing::ExpectLoadErrors("bad_shots", cases);
 }
 
 }  // namespace
