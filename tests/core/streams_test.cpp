@@ -17,6 +17,7 @@ TEST(RandomStreams, NumbersAreTheTablesOnes) {
   EXPECT_EQ(StreamId(Stream::kPlacements, 1), (1u << 24) + 1u);
   EXPECT_EQ(StreamId(Stream::kLightsOff), 1u << 25);
   EXPECT_EQ(StreamId(Stream::kStage, 4), (1u << 26) + 4u);
+  EXPECT_EQ(StreamId(Stream::kShots), 1u << 27);
   EXPECT_EQ(DeriveSeed(5, Stream::kPlacements, 1), DeriveSeed(5, (1u << 24) + 1u));
 }
 
@@ -31,7 +32,7 @@ TEST(RandomStreams, EveryStreamOfEveryEntityIsItsOwn) {
       ++count;
     }
   }
-  for (Stream s : {Stream::kSensorNoise, Stream::kLightsOff}) {
+  for (Stream s : {Stream::kSensorNoise, Stream::kLightsOff, Stream::kShots}) {
     numbers.insert(StreamId(s));
     seeds.insert(DeriveSeed(1, s));
     ++count;

@@ -93,7 +93,8 @@ struct EstimatorInput {
 // it, the ball's ground position, the ball's 3D position. The runner scores each entry once,
 // against the truth at `stamp` (not at the tick it arrives: processing latency does not count
 // as error), into scored.csv and metrics.json. An entry holds exactly one of world_T_robot,
-// world_p_ball, world_p_ball_3d (std::logic_error otherwise), and one name always the same one.
+// world_p_ball, world_p_ball_3d, and all entries of one name the same one (std::logic_error
+// otherwise).
 //   pose (world_T_robot):  NAME.position_error_m.{mean,p95,max}, NAME.heading_error_deg.{mean,
 //                          p95,max}, NAME.count;
 //   ball (world_p_ball):   the horizontal distance to the true ball as NAME.position_error_m.*,
@@ -106,7 +107,7 @@ struct EstimatorInput {
 //                          h = the centre's height above the floor (world z), d = the
 //                          horizontal distance from the robot's centre, phi = atan2(y, x) in
 //                          degrees. NAME.abs_error.{x,z,h,d,phi}: mean |estimate - truth| (m,
-//                          deg; phi's difference wrapped to [-180, 180)).
+//                          deg; phi's difference wrapped to at most 180 deg).
 //                          NAME.rel_error_pct.{x,z,h,d,phi}: mean of 100 |error| / |true value|
 //                          over the samples whose true |value| is at least 0.05 m (2 deg for
 //                          phi), so that a value near zero does not blow the ratio up; not
