@@ -276,7 +276,7 @@ TEST(BallDetector, GeometryFromTheStuttgartCameras) {
   const optics::Camera front = config::LoadCameraFile(OMNISIM_SOURCE_DIR "/cameras/stuttgart_front.yaml");
   const BallImageGeometry f = BallImageGeometry::FromCamera(front);
   EXPECT_EQ(f.base, BallImageGeometry::Base::kLowestPoint);
-  EXPECT_EQ(cv::countNonZero(f.valid), 640 * 480);
+  EXPECT_TRUE(f.valid.empty());  // every pixel has a ray
 }
 
 TEST(BallDetector, OptionsAndInputsAreChecked) {

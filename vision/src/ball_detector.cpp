@@ -380,30 +380,22 @@ class BlobFitter {
     if (const auto kasa = FitKasa(outline_, all); kasa && kasa->radius < 2.0 * o_.max_radius_px) {
       rough = kasa->centre;
     }
-    // Two passes: the second draws the profiles from the first pass's circle (and, with a
-    // camera, looks at the outline from the first pass's ball direction).
-    std::vector<Vec2> edges, points;
+    // The edge points, once: a profile found off the normal still crosses the edge where it is.
+    int cut_profiles = 0;
+    std::vector<Vec2> edges = EdgePoints(rough, &cut_profiles), points;
     std::vector<int> in;
     Circle circle;
     std::optional<TangentPlane> plane;
-    int cut_profiles = 0;
-    Vec2 profile_centre = rough;
-    for (int pass = 0; pass < 2; ++pass) {
-      cut_profiles = 0;
-      edges = EdgePoints(profile_centre, &cut_profiles);
+    // With a camera, twice: tangent at the mean of the edge rays first (the centre of a ball cut
+    // by the border has no ray), then at the first fit's cone axis, where the outline is round.
+    for (int pass = 0; pass < (camera_ ? 2 : 1); ++pass) {
       if (camera_) {
-        // Tangent at the mean of the edge rays first (the centre of a ball cut by the border
-        // has no ray), then at the first pass's cone axis.
         plane = plane ? MakeTangentPlane(plane->ToRay(circle.centre), edges) : MakeTangentPlane(std::nullopt, edges);
       }
       points = plane ? ToPlane(*plane, &edges, &cut_profiles) : edges;
       if (static_cast<int>(points.size()) < o_.min_boundary_points) return Outcome::kTooFewPoints;
       const Outcome robust = FitRobust(points, &circle, &in);
       if (robust != Outcome::kSeen) return robust;
-      // The image circle through the kept points draws the next pass's profiles.
-      const auto image_circle = ImageCircle(edges, in);
-      if (!image_circle) return Outcome::kBadFit;
-      profile_centre = image_circle->centre;
     }
     double sum2 = 0.0;
     for (int k : in) sum2 += std::pow(Residual(circle, points[static_cast<std::size_t>(k)]), 2);
@@ -567,6 +559,9 @@ class BlobFitter {
   int cut_pixels_ = 0;
 };
 
+// Points of the seed grid along an image side of `size` pixels: offset + k step < size.
+int GridSize(int size, int step) { return (size - step / 2 + step - 1) / step; }
+
 Vec2 BasePoint(const BallImageGeometry& g, const Vec2& centre, double radius) {
   if (g.base == BallImageGeometry::Base::kLowestPoint) return centre + Vec2(0.0, radius);
   const Vec2 towards = g.image_centre - centre;
@@ -612,6 +607,7 @@ BallImageGeometry BallImageGeometry::FromCamera(const optics::Camera& camera) {
     auto* row = g.valid.ptr<std::uint8_t>(i);
     for (int j = 0; j < size.width; ++j) row[j] = camera.Unproject(Vec2(j, i)) ? 255 : 0;
   }
+  if (cv::countNonZero(g.valid) == size.width * size.height) g.valid = cv::Mat();  // all valid
   if (const auto* p = std::get_if<optics::PerspectiveCamera>(&camera.model())) {
     g.base = Base::kLowestPoint;
     g.image_centre = Vec2(p->params().pinhole.cx, p->params().pinhole.cy);
@@ -632,6 +628,16 @@ BallDetector::BallDetector(BallImageGeometry geometry, BallDetectorOptions optio
   if (!geometry_.valid.empty() && geometry_.valid.type() != CV_8UC1) {
     throw std::invalid_argument("BallDetector: the valid mask must be CV_8UC1");
   }
+  if (!geometry_.valid.empty()) {
+    const int step = options_.seed_step_px, offset = step / 2;
+    const cv::Mat& v = geometry_.valid;
+    grid_valid_ = cv::Mat::zeros(GridSize(v.rows, step), GridSize(v.cols, step), CV_8UC1);
+    for (int r = 0; r < grid_valid_.rows; ++r) {
+      for (int c = 0; c < grid_valid_.cols; ++c) {
+        grid_valid_.at<std::uint8_t>(r, c) = v.at<std::uint8_t>(offset + r * step, offset + c * step);
+      }
+    }
+  }
 }
 
 BallDetections BallDetector::Detect(const cv::Mat& bgr, const ColourLut& colours) const {
@@ -648,15 +654,17 @@ BallDetections BallDetector::Detect(const cv::Mat& bgr, const ColourLut& colours
 
   // 1. Seeds on the coarse grid: grid point (r, c) is pixel (offset + r step, offset + c step).
   const int step = o.seed_step_px, offset = step / 2;
-  const int grid_rows = (bgr.rows - offset + step - 1) / step, grid_cols = (bgr.cols - offset + step - 1) / step;
+  const int grid_rows = GridSize(bgr.rows, step), grid_cols = GridSize(bgr.cols, step);
   cv::Mat grid = cv::Mat::zeros(std::max(grid_rows, 1), std::max(grid_cols, 1), CV_8UC1);
   for (int r = 0; r < grid_rows; ++r) {
     const int i = offset + r * step;
     const auto* in = bgr.ptr<cv::Vec3b>(i);
+    const auto* grid_valid = grid_valid_.empty() ? nullptr : grid_valid_.ptr<std::uint8_t>(r);
     auto* out = grid.ptr<std::uint8_t>(r);
     for (int c = 0; c < grid_cols; ++c) {
-      const int j = offset + c * step;
-      if (valid(i, j) && colours.Classify(in[j]) == ColourClass::kBall) out[c] = ball;
+      if ((!grid_valid || grid_valid[c]) && colours.Classify(in[offset + c * step]) == ColourClass::kBall) {
+        out[c] = ball;
+      }
     }
   }
   BlobOptions grid_options;
@@ -669,16 +677,28 @@ BallDetections BallDetector::Detect(const cv::Mat& bgr, const ColourLut& colours
   const optics::Camera* camera =
       geometry_.camera && geometry_.camera->is_central() ? &*geometry_.camera : nullptr;
   BlobFitter fitter(bgr, valid, o, camera);
-  std::set<std::tuple<double, double, int>> done;  // (top, left, area) of blobs fitted already
+  std::set<std::pair<int, int>> done;  // a pixel of every blob fitted already (row, column)
   const int margin = static_cast<int>(std::ceil(o.profile_half_width_px)) + 3;
+  constexpr std::uint8_t kFree = 255, kTaken = 128, kDone = 64;  // window marks
   for (std::size_t s = 0; s < seeds.size() && static_cast<int>(s) < o.max_candidates; ++s) {
     const Blob& seed = seeds[s];
-    // 2. The window: the seed group's cells, grown until no ball component touches its inner
-    // edges (a blob that runs on between grid points).
+    // The seed group's grid points (image pixels).
+    std::vector<cv::Point> points;
+    for (int r = static_cast<int>(seed.top); r < static_cast<int>(seed.bottom); ++r) {
+      for (int c = static_cast<int>(seed.left); c < static_cast<int>(seed.right); ++c) {
+        const int label = grid_components.at<int>(r, c);
+        if (label && std::find(seed.components.begin(), seed.components.end(), label) != seed.components.end()) {
+          points.emplace_back(offset + c * step, offset + r * step);
+        }
+      }
+    }
+    // 2. The window: the group's cells, grown until none of the ball components through its
+    // seeds touches its inner edges (a blob that runs on between grid points). Each component
+    // is flood-filled (8-connected) from a seed.
     int grow = step + margin;
     cv::Rect window;
-    cv::Mat labels, components;
-    std::vector<Blob> blobs;
+    cv::Mat labels;
+    std::vector<cv::Rect> parts;
     for (int attempt = 0; attempt < 4; ++attempt, grow *= 2) {
       const int x0 = std::max(0, offset + static_cast<int>(seed.left) * step - grow);
       const int y0 = std::max(0, offset + static_cast<int>(seed.top) * step - grow);
@@ -688,37 +708,44 @@ BallDetections BallDetector::Detect(const cv::Mat& bgr, const ColourLut& colours
       colours.Classify(bgr(window), &labels);
       for (int i = 0; i < labels.rows; ++i) {
         auto* row = labels.ptr<std::uint8_t>(i);
-        for (int j = 0; j < labels.cols; ++j) {
-          row[j] = row[j] == ball && valid(i + y0, j + x0) ? ball : 0;
-        }
+        for (int j = 0; j < labels.cols; ++j) row[j] = row[j] == ball && valid(i + y0, j + x0) ? kFree : 0;
       }
-      blobs = ExtractPanoramaBlobs(labels, ColourClass::kBall, grid_options, &components);
+      parts.clear();
       bool touches = false;
-      for (const Blob& b : blobs) {
-        touches = touches || (b.left <= 0 && x0 > 0) || (b.top <= 0 && y0 > 0) ||
-                  (b.right >= window.width && x1 < bgr.cols) || (b.bottom >= window.height && y1 < bgr.rows);
+      for (const cv::Point& p : points) {
+        const cv::Point q = p - window.tl();
+        if (labels.at<std::uint8_t>(q) != kFree) continue;
+        cv::Rect part;
+        cv::floodFill(labels, q, kTaken, &part, 0, 0, 8);
+        parts.push_back(part);
+        touches = touches || (part.x == 0 && x0 > 0) || (part.y == 0 && y0 > 0) ||
+                  (part.br().x == window.width && x1 < bgr.cols) || (part.br().y == window.height && y1 < bgr.rows);
       }
       if (!touches) break;
     }
-    // The window's components that hold a seed of this group.
-    std::set<int> held;
-    for (int r = static_cast<int>(seed.top); r < static_cast<int>(seed.bottom); ++r) {
-      for (int c = static_cast<int>(seed.left); c < static_cast<int>(seed.right); ++c) {
-        const int label = grid_components.at<int>(r, c);
-        if (!label || std::find(seed.components.begin(), seed.components.end(), label) == seed.components.end()) {
-          continue;
+    for (const cv::Rect& part : parts) {
+      cv::Mat region = labels(part);
+      cv::Mat component_mask = region == kTaken;
+      const int area = cv::countNonZero(component_mask);
+      region.setTo(kDone, component_mask);  // another seed of the group will not find it again
+      // Its first pixel (row by row), to know it again from another seed group.
+      std::optional<std::pair<int, int>> first;
+      for (int i = 0; i < component_mask.rows && !first; ++i) {
+        const auto* row = component_mask.ptr<std::uint8_t>(i);
+        for (int j = 0; j < component_mask.cols && !first; ++j) {
+          if (row[j]) first = std::make_pair(i + part.y + window.y, j + part.x + window.x);
         }
-        const int i = offset + r * step - window.y, j = offset + c * step - window.x;
-        if (const int w = components.at<int>(i, j)) held.insert(w);
       }
-    }
-    for (const Blob& b : blobs) {
-      const int label = b.components.front();
-      if (!held.count(label)) continue;
-      if (!done.insert({b.top + window.y, b.left + window.x, b.area}).second) continue;
-      cv::Mat component_mask = components == label;
+      if (!first || !done.insert(*first).second) continue;
+      Blob blob;  // in the mask's coordinates
+      blob.colour = ColourClass::kBall;
+      blob.area = area;
+      blob.right = part.width;
+      blob.bottom = part.height;
+      blob.centroid_x = 0.5 * part.width;  // the box's centre: only a fallback
+      blob.centroid_y = 0.5 * part.height;
       BallCandidate candidate;
-      switch (fitter.Fit(component_mask, window.tl(), b, &candidate)) {
+      switch (fitter.Fit(component_mask, window.tl() + part.tl(), blob, &candidate)) {
         case Outcome::kSeen:
           candidate.base = BasePoint(geometry_, candidate.centre, candidate.radius_px);
           result.balls.push_back(candidate);

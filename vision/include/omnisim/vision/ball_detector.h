@@ -117,7 +117,7 @@ struct BallImageGeometry {
   std::optional<optics::Camera> camera;
 
   // From a camera model: valid where Unproject gives a ray (a mirror camera: inside the rim,
-  // outside the blind centre); a perspective camera's base is the lowest point, the mirror
+  // outside the blind centre; no mask where every pixel has one); a perspective camera's base is the lowest point, the mirror
   // and fisheye cameras' the point towards the principal point (the image of the axis); the
   // camera is kept.
   static BallImageGeometry FromCamera(const optics::Camera& camera);
@@ -137,6 +137,7 @@ class BallDetector {
  private:
   BallImageGeometry geometry_;
   BallDetectorOptions options_;
+  cv::Mat grid_valid_;  // CV_8UC1: the valid mask at the seed grid's points (empty: no mask)
 };
 
 }  // namespace omnisim::vision
