@@ -656,6 +656,8 @@ BallDetections BallDetector::Detect(const cv::Mat& bgr, const ColourLut& colours
   const int step = o.seed_step_px, offset = step / 2;
   const int grid_rows = GridSize(bgr.rows, step), grid_cols = GridSize(bgr.cols, step);
   cv::Mat grid = cv::Mat::zeros(std::max(grid_rows, 1), std::max(grid_cols, 1), CV_8UC1);
+  constexpr std::uint8_t kSeed = 255;  // then 1, 2, ...: the seed groups
+  std::vector<cv::Point> seed_points;
   for (int r = 0; r < grid_rows; ++r) {
     const int i = offset + r * step;
     const auto* in = bgr.ptr<cv::Vec3b>(i);
@@ -663,15 +665,27 @@ BallDetections BallDetector::Detect(const cv::Mat& bgr, const ColourLut& colours
     auto* out = grid.ptr<std::uint8_t>(r);
     for (int c = 0; c < grid_cols; ++c) {
       if ((!grid_valid || grid_valid[c]) && colours.Classify(in[offset + c * step]) == ColourClass::kBall) {
-        out[c] = ball;
+        out[c] = kSeed;
+        seed_points.emplace_back(c, r);
       }
     }
   }
-  BlobOptions grid_options;
-  grid_options.min_area = 1;
-  grid_options.merge_seam = false;
-  cv::Mat grid_components;
-  const std::vector<Blob> seeds = ExtractPanoramaBlobs(grid, ColourClass::kBall, grid_options, &grid_components);
+  // The seed groups: 8-connected on the grid (flood-filled: the cost goes with the seeds),
+  // largest first.
+  struct SeedGroup {
+    std::uint8_t mark = 0;
+    int area = 0;
+    cv::Rect cells;  // on the grid
+  };
+  std::vector<SeedGroup> groups;
+  for (const cv::Point& p : seed_points) {
+    if (grid.at<std::uint8_t>(p) != kSeed || groups.size() + 1 >= kSeed) continue;
+    SeedGroup g;
+    g.mark = static_cast<std::uint8_t>(groups.size() + 1);
+    g.area = cv::floodFill(grid, p, g.mark, &g.cells, 0, 0, 8);
+    groups.push_back(g);
+  }
+  std::stable_sort(groups.begin(), groups.end(), [](const SeedGroup& a, const SeedGroup& b) { return a.area > b.area; });
 
   BallDetections result;
   const optics::Camera* camera =
@@ -680,16 +694,13 @@ BallDetections BallDetector::Detect(const cv::Mat& bgr, const ColourLut& colours
   std::set<std::pair<int, int>> done;  // a pixel of every blob fitted already (row, column)
   const int margin = static_cast<int>(std::ceil(o.profile_half_width_px)) + 3;
   constexpr std::uint8_t kFree = 255, kTaken = 128, kDone = 64;  // window marks
-  for (std::size_t s = 0; s < seeds.size() && static_cast<int>(s) < o.max_candidates; ++s) {
-    const Blob& seed = seeds[s];
+  for (std::size_t s = 0; s < groups.size() && static_cast<int>(s) < o.max_candidates; ++s) {
+    const cv::Rect& cells = groups[s].cells;
     // The seed group's grid points (image pixels).
     std::vector<cv::Point> points;
-    for (int r = static_cast<int>(seed.top); r < static_cast<int>(seed.bottom); ++r) {
-      for (int c = static_cast<int>(seed.left); c < static_cast<int>(seed.right); ++c) {
-        const int label = grid_components.at<int>(r, c);
-        if (label && std::find(seed.components.begin(), seed.components.end(), label) != seed.components.end()) {
-          points.emplace_back(offset + c * step, offset + r * step);
-        }
+    for (int r = cells.y; r < cells.y + cells.height; ++r) {
+      for (int c = cells.x; c < cells.x + cells.width; ++c) {
+        if (grid.at<std::uint8_t>(r, c) == groups[s].mark) points.emplace_back(offset + c * step, offset + r * step);
       }
     }
     // 2. The window: the group's cells, grown until none of the ball components through its
@@ -700,10 +711,10 @@ BallDetections BallDetector::Detect(const cv::Mat& bgr, const ColourLut& colours
     cv::Mat labels;
     std::vector<cv::Rect> parts;
     for (int attempt = 0; attempt < 4; ++attempt, grow *= 2) {
-      const int x0 = std::max(0, offset + static_cast<int>(seed.left) * step - grow);
-      const int y0 = std::max(0, offset + static_cast<int>(seed.top) * step - grow);
-      const int x1 = std::min(bgr.cols, offset + (static_cast<int>(seed.right) - 1) * step + grow + 1);
-      const int y1 = std::min(bgr.rows, offset + (static_cast<int>(seed.bottom) - 1) * step + grow + 1);
+      const int x0 = std::max(0, offset + cells.x * step - grow);
+      const int y0 = std::max(0, offset + cells.y * step - grow);
+      const int x1 = std::min(bgr.cols, offset + (cells.x + cells.width - 1) * step + grow + 1);
+      const int y1 = std::min(bgr.rows, offset + (cells.y + cells.height - 1) * step + grow + 1);
       window = cv::Rect(x0, y0, x1 - x0, y1 - y0);
       colours.Classify(bgr(window), &labels);
       for (int i = 0; i < labels.rows; ++i) {
