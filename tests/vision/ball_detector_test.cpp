@@ -4,6 +4,10 @@
 #include "omnisim/vision/ball_detector.h"
 
 #include <cmath>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -134,6 +138,20 @@ TEST(BallDetector, NoisyBallsOfSeveralSizes) {
   }
 }
 
+// One ball, cut, fitted from its arc: centre and radius within `tolerance` px of the drawn disc.
+const BallCandidate& ExpectCutBall(const BallDetections& d, const Eigen::Vector2d& centre, double radius,
+                                   double tolerance) {
+  EXPECT_EQ(d.balls.size(), 1u);
+  static const BallCandidate none;
+  if (d.balls.empty()) return none;
+  const BallCandidate& b = d.balls.front();
+  EXPECT_LT((b.centre - centre).norm(), tolerance);
+  EXPECT_NEAR(b.radius_px, DrawnRadius(radius), tolerance);
+  EXPECT_TRUE(b.cut);
+  EXPECT_GT(b.cut_points, 0);
+  return b;
+}
+
 TEST(BallDetector, BallCutByTheImageBorderIsFittedFromItsArc) {
   // Centres 6 px inside the left border and 8 px above the bottom one: about 63 % and 67 % of
   // the outline is visible.
@@ -141,12 +159,7 @@ TEST(BallDetector, BallCutByTheImageBorderIsFittedFromItsArc) {
     cv::Mat image = Field();
     DrawBall(&image, c.x(), c.y(), 15.0);
     const BallDetections d = Detect(image);
-    ASSERT_EQ(d.balls.size(), 1u);
-    const BallCandidate& b = d.balls.front();
-    EXPECT_LT((b.centre - c).norm(), 0.2);
-    EXPECT_NEAR(b.radius_px, DrawnRadius(15.0), 0.2);
-    EXPECT_TRUE(b.cut);
-    EXPECT_GT(b.cut_points, 0);
+    const BallCandidate& b = ExpectCutBall(d, c, 15.0, 0.2);
     EXPECT_GT(b.arc_fraction, 0.5);
     EXPECT_LT(b.arc_fraction, 0.75);
   }
@@ -179,11 +192,7 @@ TEST(BallDetector, BallCutByTheRimMaskIsFittedFromItsArc) {
   // On the rim at 35 degrees: about half the ball is inside.
   const Eigen::Vector2d on_rim = image_centre + 158.0 * Eigen::Vector2d(std::cos(0.61), std::sin(0.61));
   const BallDetections d = Detect(rim_image(on_rim), geometry);
-  ASSERT_EQ(d.balls.size(), 1u);
-  const BallCandidate& b = d.balls.front();
-  EXPECT_LT((b.centre - on_rim).norm(), 0.3);
-  EXPECT_NEAR(b.radius_px, DrawnRadius(12.0), 0.3);
-  EXPECT_TRUE(b.cut);
+  const BallCandidate& b = ExpectCutBall(d, on_rim, 12.0, 0.3);
   EXPECT_LT(b.arc_fraction, 0.6);
   // The base point: on the circle, towards the image centre.
   const Eigen::Vector2d towards = (image_centre - b.centre).normalized();
@@ -280,24 +289,25 @@ TEST(BallDetector, GeometryFromTheStuttgartCameras) {
 }
 
 TEST(BallDetector, OptionsAndInputsAreChecked) {
-  const auto key = [](BallDetectorOptions o) { return o.Validate() ? o.Validate()->key : std::string(); };
-  EXPECT_EQ(key({}), "");
-  BallDetectorOptions o;
-  o.seed_step_px = 0;
-  EXPECT_EQ(key(o), "seed_step_px");
-  o = {};
-  o.max_radius_px = 2.0;
-  EXPECT_EQ(key(o), "max_radius_px");
-  o = {};
-  o.min_arc_fraction = 0.0;
-  EXPECT_EQ(key(o), "min_arc_fraction");
-  o = {};
-  o.profile_half_width_px = 0.5;
-  EXPECT_EQ(key(o), "profile_half_width_px");
-  o = {};
-  o.min_boundary_points = 2;
-  EXPECT_EQ(key(o), "min_boundary_points");
-  EXPECT_THROW(BallDetector({}, o), std::invalid_argument);
+  EXPECT_FALSE(BallDetectorOptions{}.Validate().has_value());
+  // Each broken rule is named by its key.
+  const std::vector<std::pair<std::string, std::function<void(BallDetectorOptions*)>>> broken = {
+      {"seed_step_px", [](BallDetectorOptions* o) { o->seed_step_px = 0; }},
+      {"max_radius_px", [](BallDetectorOptions* o) { o->max_radius_px = 2.0; }},
+      {"min_arc_fraction", [](BallDetectorOptions* o) { o->min_arc_fraction = 0.0; }},
+      {"profile_half_width_px", [](BallDetectorOptions* o) { o->profile_half_width_px = 0.5; }},
+      {"min_boundary_points", [](BallDetectorOptions* o) { o->min_boundary_points = 2; }},
+      {"max_outside_share", [](BallDetectorOptions* o) { o->max_outside_share = 0.0; }},
+      {"max_edge_points", [](BallDetectorOptions* o) { o->max_edge_points = 5; }},
+  };
+  for (const auto& [key, change] : broken) {
+    BallDetectorOptions o;
+    change(&o);
+    const auto error = o.Validate();
+    ASSERT_TRUE(error.has_value()) << key;
+    EXPECT_EQ(error->key, key);
+    EXPECT_THROW(BallDetector({}, o), std::invalid_argument) << key;
+  }
 
   BallImageGeometry g;
   g.valid = cv::Mat::ones(240, 320, CV_8UC1);
