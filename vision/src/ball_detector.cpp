@@ -91,8 +91,9 @@ std::optional<Vec3> SampleBgr(const cv::Mat& bgr, const Validity& valid, const T
 // local background `outside` (linear light): c = alpha inside + (1 - a) outside, with alpha >= 0
 // the ball's own brightness there (a shaded sphere darkens towards its limb), solved in least
 // squares over the three channels. Against a background whose colour is (nearly) parallel to
-// the ball's, or black, brightness and share cannot be told apart: a is then the projection
-// onto the segment outside -> inside.
+// the ball's (within 18 degrees), or dark (under a quarter of the ball's brightness: a robot,
+// where the split would amplify the noise), brightness and share cannot be told apart: a is
+// then the projection onto the segment outside -> inside.
 class BallShare {
  public:
   BallShare(const Vec3& inside, const Vec3& outside) : inside_(inside), outside_(outside) {
@@ -100,7 +101,7 @@ class BallShare {
     gg_ = outside.squaredNorm();
     bg_ = inside.dot(outside);
     det_ = bb_ * gg_ - bg_ * bg_;
-    decompose_ = det_ > 0.1 * bb_ * gg_ && det_ > 0.0;
+    decompose_ = det_ > 0.1 * bb_ * gg_ && det_ > 0.0 && gg_ > 0.0625 * bb_;
     span_ = inside - outside;
     span2_ = span_.squaredNorm();
   }
@@ -494,7 +495,8 @@ class BlobFitter {
   }
 
   // The plane tangent to the viewing sphere at `axis` (none: the mean of the edge points'
-  // rays), scaled to the image's pixels at the edge points.
+  // rays), scaled to the image's pixels at the edge points (the geometric mean of the angular
+  // pitches along u and v: a mirror's pixels are not square on the sphere).
   std::optional<TangentPlane> MakeTangentPlane(std::optional<Vec3> axis, const std::vector<Vec2>& edges) const {
     Vec3 sum = Vec3::Zero();
     std::optional<double> scale;
@@ -502,11 +504,12 @@ class BlobFitter {
       const auto r = Ray(e);
       if (!r) continue;
       sum += *r;
-      for (const Vec2& step : {Vec2(1, 0), Vec2(-1, 0)}) {
-        const auto next = scale ? std::nullopt : Ray(e + step);
-        const double angle = next ? std::acos(std::clamp(next->dot(*r), -1.0, 1.0)) : 0.0;
-        if (angle > 1e-9) scale = 1.0 / std::tan(angle);
-      }
+      if (scale) continue;
+      const auto along_u = Ray(e + Vec2(1, 0)), along_v = Ray(e + Vec2(0, 1));
+      if (!along_u || !along_v) continue;
+      const double pitch = std::sqrt(std::tan(std::acos(std::clamp(along_u->dot(*r), -1.0, 1.0))) *
+                                     std::tan(std::acos(std::clamp(along_v->dot(*r), -1.0, 1.0))));
+      if (pitch > 1e-9 && std::isfinite(pitch)) scale = 1.0 / pitch;
     }
     if (!axis && sum.norm() > 1e-9) axis = sum.normalized();
     if (!axis || !scale || !axis->allFinite()) return std::nullopt;

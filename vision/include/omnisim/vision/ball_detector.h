@@ -55,6 +55,8 @@ struct BallDetectorOptions {
   double max_radius_px = 200.0;
   int min_boundary_points = 10;     // edge points the final fit keeps
   double min_arc_fraction = 0.3;    // (0, 1]: share of the circle's boundary the kept points cover
+  // Residuals are in pixels: of the image, or with a camera model of the plane the fit runs in
+  // (scaled to the image's pixels there, the geometric mean of the pitches along u and v).
   double max_rms_px = 0.6;          // rms residual of the kept points
   double inlier_px = 0.6;           // |residual| under which an edge point supports a circle
   // (0, 1]: at most this share of the edge points may lie outside the circle (residual above
@@ -81,7 +83,7 @@ struct BallCandidate {
   int dropped_points = 0;    // edge points rejected by residual (occlusion boundary, clutter)
   int cut_points = 0;        // boundary pixels not used: next to the image border or the mask
   double arc_fraction = 0.0;  // [0, 1]: share of the circle covered by the used points
-  double rms_px = 0.0;        // rms geometric residual of the used points
+  double rms_px = 0.0;        // rms geometric residual of the used points (in the fit's plane)
   int pixel_count = 0;        // ball-class pixels of the blob
   bool cut = false;       // the circle reaches outside the valid image (border, rim, centre)
   bool occluded = false;  // points were dropped by residual: a part of the outline is hidden
