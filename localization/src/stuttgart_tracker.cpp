@@ -149,6 +149,10 @@ bool BallTracker::Update(const BallRay& ray, bool gate) {
 
 std::optional<Vec3> BallTracker::Fix(const BallRay& ray) const {
   const bool is_omni = ray.camera == StereoCamera::kOmni;
+  // The perspective camera's size estimate needs no partner, so no time skew.
+  if (!is_omni) {
+    if (const std::optional<Vec3> p = EstimatePerspective(ray, options_.stereo)) return p;
+  }
   const std::optional<BallRay>& other = is_omni ? latest_perspective_ : latest_omni_;
   if (other && std::abs(other->stamp - ray.stamp) <= options_.pair_max_dt) {
     const BallRay& omni = is_omni ? ray : *other;
@@ -156,7 +160,6 @@ std::optional<Vec3> BallTracker::Fix(const BallRay& ray) const {
     if (const std::optional<Vec3> p = EstimateCombination(omni, perspective, options_.stereo)) return p;
     if (const std::optional<Vec3> p = EstimateTriangulation(omni, perspective, options_.stereo)) return p;
   }
-  if (!is_omni) return EstimatePerspective(ray, options_.stereo);
   return std::nullopt;
 }
 
@@ -165,6 +168,7 @@ bool BallTracker::TryStart(const BallRay& ray, const std::optional<Vec3>& fix) {
   est.stamp = ray.stamp;
   double position_sigma = options_.init_position_sigma;
   double velocity_sigma = options_.init_velocity_sigma;
+  std::optional<double> replay_from;
   if (fix) {
     est.state.head<3>() = *fix;
     // The velocity from the recent fixes: p_i = p + v (t_i - t) (- g (t_i - t)^2 / 2 in the air),
@@ -173,7 +177,7 @@ bool BallTracker::TryStart(const BallRay& ray, const std::optional<Vec3>& fix) {
     double mean_height = 0.0;
     for (const TimedFix& f : fixes_) mean_height += f.world_p.z() / static_cast<double>(fixes_.size());
     const bool flying = mean_height > radius + 0.05;
-    if (fixes_.size() >= 3 && fixes_.back().stamp - fixes_.front().stamp >= 0.5 * options_.fit_window) {
+    if (fixes_.size() >= 3 && fixes_.back().stamp - fixes_.front().stamp >= options_.fit_window / 3.0) {
       Eigen::Matrix2d ata = Eigen::Matrix2d::Zero();
       Eigen::Matrix<double, 2, 3> atb = Eigen::Matrix<double, 2, 3>::Zero();
       for (const TimedFix& f : fixes_) {
@@ -186,9 +190,17 @@ bool BallTracker::TryStart(const BallRay& ray, const std::optional<Vec3>& fix) {
       }
       const Eigen::Matrix<double, 2, 3> solution = ata.ldlt().solve(atb);
       if (solution.allFinite()) {
-        est.state.head<3>() = solution.row(0).transpose();
+        // The fit evaluated at the oldest fix; the rays since are then fused from there.
+        const double dt = fixes_.front().stamp - ray.stamp;
+        est.stamp = fixes_.front().stamp;
+        est.state.head<3>() = solution.row(0).transpose() + dt * solution.row(1).transpose();
         est.state.tail<3>() = solution.row(1).transpose();
+        if (flying) {
+          est.state(2) -= 0.5 * options_.model.gravity * dt * dt;
+          est.state(5) -= options_.model.gravity * dt;
+        }
         velocity_sigma = options_.init_fit_velocity_sigma;
+        replay_from = est.stamp;
       }
     }
   } else {
@@ -205,6 +217,15 @@ bool BallTracker::TryStart(const BallRay& ray, const std::optional<Vec3>& fix) {
   rejected_in_a_row_ = 0;
   last_accepted_ = ray.stamp;
   ++starts_;
+  if (replay_from) {
+    // The kept rays from the fit's start to this one (the last in the history), ungated.
+    for (const Entry& e : history_) {
+      if (e.world_ray.stamp <= *replay_from || e.world_ray.stamp > ray.stamp) continue;
+      Predict(e.world_ray.stamp, &*track_);
+      if (Update(e.world_ray, false)) ++updates_since_start_;
+    }
+    Predict(ray.stamp, &*track_);
+  }
   return true;
 }
 

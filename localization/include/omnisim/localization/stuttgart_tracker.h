@@ -10,12 +10,15 @@
 //             angles about the measured direction (noise: the ray's direction_covariance), plus
 //             the size range |p - o| when the ray carries range_rel_sigma;
 //   gate      innovations with Mahalanobis distance^2 above gate_chi2 are rejected; after
-//             reset_after consecutive rejections the track restarts (a new kick);
-//   start     every ray gives a fix: the combination (or triangulation) with the other camera's
-//             latest ray when they are less than pair_max_dt apart, else the perspective size
-//             estimate. A track starts at the latest fix, its velocity fitted (ballistically,
-//             or on the floor linearly) to the fixes of the last fit_window seconds when there
-//             are at least 3 spanning half of it (init_fit_velocity_sigma), else zero
+//             reset_after consecutive rejections the track restarts (a new kick); the first
+//             warmup_updates after a start are not gated;
+//   start     every ray gives a fix where it can: the perspective size estimate, else the
+//             combination (or triangulation) with the other camera's latest ray when they are
+//             at most pair_max_dt apart (nearly synchronized: a skew of half a 30 Hz frame puts
+//             a fast ball's pair tens of centimetres off). With at least 3 fixes in the last fit_window seconds spanning a third of
+//             it, a track starts from their fit (ballistic, or linear on the floor) at the
+//             oldest of them (init_position_sigma, init_fit_velocity_sigma) and fuses the rays
+//             kept since, ungated; else at the latest fix with velocity zero
 //             (init_velocity_sigma); without a fix, at the omni ground estimate.
 //
 // Out-of-order stamps: the filter keeps the last replay_window seconds of measurements and the
@@ -44,11 +47,11 @@ struct BallTrackerOptions {
   double init_position_sigma = 0.3;    // m, each axis, for a stereo start
   double init_ground_sigma = 0.5;      // m, each axis, for an omni-ground start
   double init_velocity_sigma = 6.0;    // m/s, each axis, for a start without a fitted velocity
-  double init_fit_velocity_sigma = 1.5;  // m/s, each axis, for a fitted velocity
+  double init_fit_velocity_sigma = 5.0;  // m/s, each axis, for a fitted velocity
   double fit_window = 0.15;        // s of fixes for the start's velocity
-  double pair_max_dt = 0.05;       // s: rays this close in time make a stereo start
+  double pair_max_dt = 0.005;      // s: rays this close in time make a stereo fix
   double gate_chi2 = 16.0;         // Mahalanobis distance^2 above which an update is rejected
-  int warmup_updates = 4;          // updates after a start that are never gated
+  int warmup_updates = 0;          // updates after a start that are never gated
   int reset_after = 3;             // consecutive rejections that restart the track
   double replay_window = 0.2;      // s kept for late measurements
   double lost_after = 1.0;         // s without an accepted update: the track is dropped
