@@ -47,7 +47,8 @@ struct BallTrackerOptions {
   double init_position_sigma = 0.3;    // m, each axis, for a stereo start
   double init_ground_sigma = 0.5;      // m, each axis, for an omni-ground start
   double init_velocity_sigma = 6.0;    // m/s, each axis, for a start without a fitted velocity
-  double init_fit_velocity_sigma = 5.0;  // m/s, each axis, for a fitted velocity
+  // m/s, each axis, for a fitted velocity: a few size ranges say little along the line of sight.
+  double init_fit_velocity_sigma = 5.0;
   double fit_window = 0.15;        // s of fixes for the start's velocity
   double pair_max_dt = 0.005;      // s: rays this close in time make a stereo fix
   double gate_chi2 = 16.0;         // Mahalanobis distance^2 above which an update is rejected
