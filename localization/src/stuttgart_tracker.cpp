@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -173,14 +175,17 @@ bool BallTracker::TryStart(const BallRay& ray, const std::optional<Vec3>& fix) {
     est.state.head<3>() = *fix;
     // The velocity from the recent fixes: p_i = p + v (t_i - t) (- g (t_i - t)^2 / 2 in the air),
     // least squares per axis.
-    const double radius = options_.model.radius;
+    std::vector<TimedFix> recent;  // up to this ray (a replay may hold newer ones)
+    for (const TimedFix& f : fixes_) {
+      if (f.stamp <= ray.stamp && f.stamp >= ray.stamp - options_.fit_window) recent.push_back(f);
+    }
     double mean_height = 0.0;
-    for (const TimedFix& f : fixes_) mean_height += f.world_p.z() / static_cast<double>(fixes_.size());
-    const bool flying = mean_height > radius + 0.05;
-    if (fixes_.size() >= 3 && fixes_.back().stamp - fixes_.front().stamp >= options_.fit_window / 3.0) {
+    for (const TimedFix& f : recent) mean_height += f.world_p.z() / static_cast<double>(recent.size());
+    const bool flying = mean_height > options_.model.radius + 0.05;
+    if (recent.size() >= 3 && recent.back().stamp - recent.front().stamp >= options_.fit_window / 3.0) {
       Eigen::Matrix2d ata = Eigen::Matrix2d::Zero();
       Eigen::Matrix<double, 2, 3> atb = Eigen::Matrix<double, 2, 3>::Zero();
-      for (const TimedFix& f : fixes_) {
+      for (const TimedFix& f : recent) {
         const double dt = f.stamp - ray.stamp;
         Vec3 p = f.world_p;
         if (flying) p.z() += 0.5 * options_.model.gravity * dt * dt;
@@ -191,8 +196,8 @@ bool BallTracker::TryStart(const BallRay& ray, const std::optional<Vec3>& fix) {
       const Eigen::Matrix<double, 2, 3> solution = ata.ldlt().solve(atb);
       if (solution.allFinite()) {
         // The fit evaluated at the oldest fix; the rays since are then fused from there.
-        const double dt = fixes_.front().stamp - ray.stamp;
-        est.stamp = fixes_.front().stamp;
+        const double dt = recent.front().stamp - ray.stamp;
+        est.stamp = recent.front().stamp;
         est.state.head<3>() = solution.row(0).transpose() + dt * solution.row(1).transpose();
         est.state.tail<3>() = solution.row(1).transpose();
         if (flying) {
@@ -231,8 +236,12 @@ bool BallTracker::TryStart(const BallRay& ray, const std::optional<Vec3>& fix) {
 
 TrackerUpdate BallTracker::Process(const BallRay& ray) {
   const std::optional<Vec3> fix = Fix(ray);
-  if (fix) fixes_.push_back({ray.stamp, *fix});
-  while (!fixes_.empty() && fixes_.front().stamp < ray.stamp - options_.fit_window) fixes_.pop_front();
+  if (fix) {  // in stamp order, once per stamp (a replay meets its frames again)
+    const auto at = std::upper_bound(fixes_.begin(), fixes_.end(), ray.stamp,
+                                     [](double t, const TimedFix& f) { return t < f.stamp; });
+    if (at == fixes_.begin() || std::prev(at)->stamp != ray.stamp) fixes_.insert(at, {ray.stamp, *fix});
+  }
+  while (!fixes_.empty() && fixes_.front().stamp < fixes_.back().stamp - options_.fit_window) fixes_.pop_front();
 
   TrackerUpdate result = TrackerUpdate::kRejected;
   if (track_ && ray.stamp - last_accepted_ > options_.lost_after) track_.reset();
@@ -255,10 +264,13 @@ TrackerUpdate BallTracker::Process(const BallRay& ray) {
 }
 
 TrackerUpdate BallTracker::Add(const BallRay& robot_ray, const Eigen::Isometry3d& world_T_robot) {
-  if (!std::isfinite(robot_ray.stamp) || !robot_ray.direction.allFinite() || !robot_ray.origin.allFinite()) {
+  if (!std::isfinite(robot_ray.stamp) || !robot_ray.direction.allFinite() || !robot_ray.origin.allFinite() ||
+      !(robot_ray.direction.norm() > 1e-9) || !robot_ray.direction_covariance.allFinite() ||
+      !world_T_robot.matrix().allFinite()) {
     return TrackerUpdate::kRejected;
   }
-  const BallRay ray = robot_ray.Transformed(world_T_robot);
+  BallRay ray = robot_ray.Transformed(world_T_robot);
+  ray.direction.normalize();
   const double newest = history_.empty() ? -std::numeric_limits<double>::infinity() : history_.back().world_ray.stamp;
   auto snapshot = [this](const BallRay& r) {
     return Entry{r, track_, updates_since_start_, rejected_in_a_row_, last_accepted_};
