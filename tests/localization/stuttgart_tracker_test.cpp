@@ -254,6 +254,41 @@ TEST(StuttgartTracker, PredictsWhereThePathCrossesAPlane) {
   EXPECT_NEAR(now + crossing->dt, t_cross, 0.08);
 }
 
+// A flat shot: rolling along the floor towards the robot at 6 m/s. The floor model holds the
+// height; the tracker follows the ball and says where it crosses a plane, and that it will not
+// land.
+TEST(StuttgartTracker, FollowsAFlatShotOnTheFloor) {
+  const Eigen::Isometry3d world_T_robot = WorldTRobot();
+  BallState start;
+  start << world_T_robot * Vec3(6.0, 0.5, 0.11), world_T_robot.linear() * Vec3(-6.0, -0.3, 0.0);
+  const FlightTruth truth(BallFlightModel{}, start, 1.2);
+  const std::vector<Frame> frames = Frames(truth, world_T_robot, 0.0, 1.2, 3);
+  BallTracker tracker(Options());
+  std::vector<double> errors;
+  std::optional<BallEvent> crossing;
+  double asked = 0.0;
+  const double t_cross = 0.7;
+  const Vec3 at_cross = truth.At(t_cross).head<3>();
+  for (const Frame& f : frames) {
+    tracker.Add(f.ray, world_T_robot);
+    if (f.ray.stamp >= 0.2) errors.push_back((tracker.latest()->position() - f.truth).norm());
+    if (!crossing && f.ray.stamp >= 0.3) {
+      EXPECT_FALSE(tracker.PredictLanding());
+      crossing = tracker.PredictPlaneCrossing(at_cross.x());
+      asked = tracker.latest()->stamp;
+    }
+  }
+  ASSERT_TRUE(crossing);
+  std::printf("flat shot: RMS %.3f m over %zu frames; crossing asked at %.2f s: %.3f m, %.3f s off\n", Rms(errors),
+              errors.size(), asked, (crossing->position - at_cross).norm(), asked + crossing->dt - t_cross);
+  // The first start (the omni ground estimate, at rest) is rejected by the moving ball; the
+  // restart fits the fixes' velocity.
+  EXPECT_LE(tracker.starts(), 2);
+  EXPECT_LT(Rms(errors), 0.05);
+  EXPECT_LT((crossing->position - at_cross).norm(), 0.1);
+  EXPECT_NEAR(asked + crossing->dt, t_cross, 0.05);
+}
+
 TEST(StuttgartTracker, OptionsAreValidated) {
   EXPECT_FALSE(BallTrackerOptions{}.Validate());
   BallTrackerOptions o;
