@@ -43,7 +43,7 @@ std::optional<core::ParamError> BallRayOptions::Validate() const {
   if (!(radius_sigma_px > 0.0) || !std::isfinite(radius_sigma_px)) {
     return ParamError{"radius_sigma_px", "must be > 0 (px)"};
   }
-  if (rim_samples < 4 || rim_samples % 2 != 0) return ParamError{"rim_samples", "must be even and >= 4"};
+  if (rim_samples < 4) return ParamError{"rim_samples", "must be >= 4"};
   return std::nullopt;
 }
 

@@ -273,7 +273,7 @@ TEST(StuttgartOptions, ValidateNamesTheBrokenRule) {
   EXPECT_FALSE(BallRayOptions{}.Validate());
   EXPECT_FALSE(StereoOptions{}.Validate());
   BallRayOptions ray;
-  ray.rim_samples = 5;
+  ray.rim_samples = 3;
   ASSERT_TRUE(ray.Validate());
   EXPECT_EQ(ray.Validate()->key, "rim_samples");
   ray = {};

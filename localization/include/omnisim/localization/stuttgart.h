@@ -59,7 +59,7 @@ struct MountedCamera {
 struct BallRayOptions {
   double pixel_sigma = 0.5;     // px, standard deviation of the detected centre (each axis)
   double radius_sigma_px = 0.5; // px, standard deviation of the detected radius
-  int rim_samples = 16;         // even, >= 4: points on the fitted circle for the silhouette cone
+  int rim_samples = 16;         // >= 4: points on the fitted circle for the silhouette cone
   // Give the tracker the size range (range_rel_sigma). Off for the omni camera, whose few pixels
   // of ball make the size range poor (Sec. I, Fig. 1); the angular radius is kept either way.
   bool size_range = true;
