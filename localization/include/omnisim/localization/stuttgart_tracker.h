@@ -15,11 +15,18 @@
 //   start     every ray gives a fix where it can: the perspective size estimate, else the
 //             combination (or triangulation) with the other camera's latest ray when they are
 //             at most pair_max_dt apart (nearly synchronized: a skew of half a 30 Hz frame puts
-//             a fast ball's pair tens of centimetres off). With at least 3 fixes in the last fit_window seconds spanning a third of
-//             it, a track starts from their fit (ballistic, or linear on the floor) at the
-//             oldest of them (init_position_sigma, init_fit_velocity_sigma) and fuses the rays
-//             kept since, ungated; else at the latest fix with velocity zero
-//             (init_velocity_sigma); without a fix, at the omni ground estimate.
+//             a fast ball's pair tens of centimetres off). With at least 3 fixes in the last
+//             fit_window seconds spanning a third of it, a track starts from their fit
+//             (ballistic, or linear on the floor) at the oldest of them (init_position_sigma,
+//             init_fit_velocity_sigma) and fuses the rays kept since, ungated; else at the
+//             latest fix with velocity zero (init_velocity_sigma); without a fix, at the omni
+//             ground estimate (init_ground_sigma). A new track's large covariance widens the
+//             gate by itself, so warmup_updates is 0 by default.
+//
+// The rays: BallRayOptions::size_range off for the omni camera (its size range is poor), on
+// for the perspective camera. Query the track at any later time (StateAt), where it lands
+// (PredictLanding) and where it crosses a vertical plane (PredictPlaneCrossing, a goalkeeper's
+// question).
 //
 // Out-of-order stamps: the filter keeps the last replay_window seconds of measurements and the
 // state before each; a late one is inserted and the window replayed. Older ones are rejected.
@@ -41,7 +48,7 @@ using BallCovariance = Eigen::Matrix<double, 6, 6>;
 
 struct BallTrackerOptions {
   BallFlightModel model;
-  StereoOptions stereo;            // for the start estimates (ball radius, ray angles)
+  StereoOptions stereo;            // for the fixes (ball radius, ray angles) and the size range
   double accel_sigma = 1.0;        // m/s^2/sqrt(s): white acceleration noise
   double bounce_velocity_sigma = 0.5;  // m/s, added at a bounce
   double init_position_sigma = 0.3;    // m, each axis, for a stereo start
