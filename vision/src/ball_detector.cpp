@@ -91,8 +91,9 @@ std::optional<Vec3> SampleBgr(const cv::Mat& bgr, const Validity& valid, const T
 // local background `outside` (linear light): c = alpha inside + (1 - a) outside, with alpha >= 0
 // the ball's own brightness there (a shaded sphere darkens towards its limb), solved in least
 // squares over the three channels. Against a background whose colour is (nearly) parallel to
-// the ball's, or black, brightness and share cannot be told apart: a is then the projection
-// onto the segment outside -> inside.
+// the ball's (within 18 degrees), or dark (under a quarter of the ball's brightness: a robot,
+// where the split would amplify the noise), brightness and share cannot be told apart: a is
+// then the projection onto the segment outside -> inside.
 class BallShare {
  public:
   BallShare(const Vec3& inside, const Vec3& outside) : inside_(inside), outside_(outside) {
@@ -100,7 +101,7 @@ class BallShare {
     gg_ = outside.squaredNorm();
     bg_ = inside.dot(outside);
     det_ = bb_ * gg_ - bg_ * bg_;
-    decompose_ = det_ > 0.1 * bb_ * gg_ && det_ > 0.0;
+    decompose_ = det_ > 0.1 * bb_ * gg_ && det_ > 0.0 && gg_ > 0.0625 * bb_;
     span_ = inside - outside;
     span2_ = span_.squaredNorm();
   }
@@ -380,30 +381,22 @@ class BlobFitter {
     if (const auto kasa = FitKasa(outline_, all); kasa && kasa->radius < 2.0 * o_.max_radius_px) {
       rough = kasa->centre;
     }
-    // Two passes: the second draws the profiles from the first pass's circle (and, with a
-    // camera, looks at the outline from the first pass's ball direction).
-    std::vector<Vec2> edges, points;
+    // The edge points, once: a profile found off the normal still crosses the edge where it is.
+    int cut_profiles = 0;
+    std::vector<Vec2> edges = EdgePoints(rough, &cut_profiles), points;
     std::vector<int> in;
     Circle circle;
     std::optional<TangentPlane> plane;
-    int cut_profiles = 0;
-    Vec2 profile_centre = rough;
-    for (int pass = 0; pass < 2; ++pass) {
-      cut_profiles = 0;
-      edges = EdgePoints(profile_centre, &cut_profiles);
+    // With a camera, twice: tangent at the mean of the edge rays first (the centre of a ball cut
+    // by the border has no ray), then at the first fit's cone axis, where the outline is round.
+    for (int pass = 0; pass < (camera_ ? 2 : 1); ++pass) {
       if (camera_) {
-        // Tangent at the mean of the edge rays first (the centre of a ball cut by the border
-        // has no ray), then at the first pass's cone axis.
         plane = plane ? MakeTangentPlane(plane->ToRay(circle.centre), edges) : MakeTangentPlane(std::nullopt, edges);
       }
       points = plane ? ToPlane(*plane, &edges, &cut_profiles) : edges;
       if (static_cast<int>(points.size()) < o_.min_boundary_points) return Outcome::kTooFewPoints;
       const Outcome robust = FitRobust(points, &circle, &in);
       if (robust != Outcome::kSeen) return robust;
-      // The image circle through the kept points draws the next pass's profiles.
-      const auto image_circle = ImageCircle(edges, in);
-      if (!image_circle) return Outcome::kBadFit;
-      profile_centre = image_circle->centre;
     }
     double sum2 = 0.0;
     for (int k : in) sum2 += std::pow(Residual(circle, points[static_cast<std::size_t>(k)]), 2);
@@ -502,7 +495,8 @@ class BlobFitter {
   }
 
   // The plane tangent to the viewing sphere at `axis` (none: the mean of the edge points'
-  // rays), scaled to the image's pixels at the edge points.
+  // rays), scaled to the image's pixels at the edge points (the geometric mean of the angular
+  // pitches along u and v: a mirror's pixels are not square on the sphere).
   std::optional<TangentPlane> MakeTangentPlane(std::optional<Vec3> axis, const std::vector<Vec2>& edges) const {
     Vec3 sum = Vec3::Zero();
     std::optional<double> scale;
@@ -510,11 +504,12 @@ class BlobFitter {
       const auto r = Ray(e);
       if (!r) continue;
       sum += *r;
-      for (const Vec2& step : {Vec2(1, 0), Vec2(-1, 0)}) {
-        const auto next = scale ? std::nullopt : Ray(e + step);
-        const double angle = next ? std::acos(std::clamp(next->dot(*r), -1.0, 1.0)) : 0.0;
-        if (angle > 1e-9) scale = 1.0 / std::tan(angle);
-      }
+      if (scale) continue;
+      const auto along_u = Ray(e + Vec2(1, 0)), along_v = Ray(e + Vec2(0, 1));
+      if (!along_u || !along_v) continue;
+      const double pitch = std::sqrt(std::tan(std::acos(std::clamp(along_u->dot(*r), -1.0, 1.0))) *
+                                     std::tan(std::acos(std::clamp(along_v->dot(*r), -1.0, 1.0))));
+      if (pitch > 1e-9 && std::isfinite(pitch)) scale = 1.0 / pitch;
     }
     if (!axis && sum.norm() > 1e-9) axis = sum.normalized();
     if (!axis || !scale || !axis->allFinite()) return std::nullopt;
@@ -567,6 +562,9 @@ class BlobFitter {
   int cut_pixels_ = 0;
 };
 
+// Points of the seed grid along an image side of `size` pixels: offset + k step < size.
+int GridSize(int size, int step) { return (size - step / 2 + step - 1) / step; }
+
 Vec2 BasePoint(const BallImageGeometry& g, const Vec2& centre, double radius) {
   if (g.base == BallImageGeometry::Base::kLowestPoint) return centre + Vec2(0.0, radius);
   const Vec2 towards = g.image_centre - centre;
@@ -612,6 +610,7 @@ BallImageGeometry BallImageGeometry::FromCamera(const optics::Camera& camera) {
     auto* row = g.valid.ptr<std::uint8_t>(i);
     for (int j = 0; j < size.width; ++j) row[j] = camera.Unproject(Vec2(j, i)) ? 255 : 0;
   }
+  if (cv::countNonZero(g.valid) == size.width * size.height) g.valid = cv::Mat();  // all valid
   if (const auto* p = std::get_if<optics::PerspectiveCamera>(&camera.model())) {
     g.base = Base::kLowestPoint;
     g.image_centre = Vec2(p->params().pinhole.cx, p->params().pinhole.cy);
@@ -632,6 +631,16 @@ BallDetector::BallDetector(BallImageGeometry geometry, BallDetectorOptions optio
   if (!geometry_.valid.empty() && geometry_.valid.type() != CV_8UC1) {
     throw std::invalid_argument("BallDetector: the valid mask must be CV_8UC1");
   }
+  if (!geometry_.valid.empty()) {
+    const int step = options_.seed_step_px, offset = step / 2;
+    const cv::Mat& v = geometry_.valid;
+    grid_valid_ = cv::Mat::zeros(GridSize(v.rows, step), GridSize(v.cols, step), CV_8UC1);
+    for (int r = 0; r < grid_valid_.rows; ++r) {
+      for (int c = 0; c < grid_valid_.cols; ++c) {
+        grid_valid_.at<std::uint8_t>(r, c) = v.at<std::uint8_t>(offset + r * step, offset + c * step);
+      }
+    }
+  }
 }
 
 BallDetections BallDetector::Detect(const cv::Mat& bgr, const ColourLut& colours) const {
@@ -648,77 +657,109 @@ BallDetections BallDetector::Detect(const cv::Mat& bgr, const ColourLut& colours
 
   // 1. Seeds on the coarse grid: grid point (r, c) is pixel (offset + r step, offset + c step).
   const int step = o.seed_step_px, offset = step / 2;
-  const int grid_rows = (bgr.rows - offset + step - 1) / step, grid_cols = (bgr.cols - offset + step - 1) / step;
+  const int grid_rows = GridSize(bgr.rows, step), grid_cols = GridSize(bgr.cols, step);
   cv::Mat grid = cv::Mat::zeros(std::max(grid_rows, 1), std::max(grid_cols, 1), CV_8UC1);
+  constexpr std::uint8_t kSeed = 255;  // then 1, 2, ...: the seed groups
+  std::vector<cv::Point> seed_points;
   for (int r = 0; r < grid_rows; ++r) {
     const int i = offset + r * step;
     const auto* in = bgr.ptr<cv::Vec3b>(i);
+    const auto* grid_valid = grid_valid_.empty() ? nullptr : grid_valid_.ptr<std::uint8_t>(r);
     auto* out = grid.ptr<std::uint8_t>(r);
     for (int c = 0; c < grid_cols; ++c) {
-      const int j = offset + c * step;
-      if (valid(i, j) && colours.Classify(in[j]) == ColourClass::kBall) out[c] = ball;
+      if ((!grid_valid || grid_valid[c]) && colours.Classify(in[offset + c * step]) == ColourClass::kBall) {
+        out[c] = kSeed;
+        seed_points.emplace_back(c, r);
+      }
     }
   }
-  BlobOptions grid_options;
-  grid_options.min_area = 1;
-  grid_options.merge_seam = false;
-  cv::Mat grid_components;
-  const std::vector<Blob> seeds = ExtractPanoramaBlobs(grid, ColourClass::kBall, grid_options, &grid_components);
+  // The seed groups: 8-connected on the grid (flood-filled: the cost goes with the seeds),
+  // largest first.
+  struct SeedGroup {
+    std::uint8_t mark = 0;
+    int area = 0;
+    cv::Rect cells;  // on the grid
+  };
+  std::vector<SeedGroup> groups;
+  for (const cv::Point& p : seed_points) {
+    if (grid.at<std::uint8_t>(p) != kSeed || groups.size() + 1 >= kSeed) continue;
+    SeedGroup g;
+    g.mark = static_cast<std::uint8_t>(groups.size() + 1);
+    g.area = cv::floodFill(grid, p, g.mark, &g.cells, 0, 0, 8);
+    groups.push_back(g);
+  }
+  std::stable_sort(groups.begin(), groups.end(), [](const SeedGroup& a, const SeedGroup& b) { return a.area > b.area; });
 
   BallDetections result;
   const optics::Camera* camera =
       geometry_.camera && geometry_.camera->is_central() ? &*geometry_.camera : nullptr;
   BlobFitter fitter(bgr, valid, o, camera);
-  std::set<std::tuple<double, double, int>> done;  // (top, left, area) of blobs fitted already
+  std::set<std::pair<int, int>> done;  // a pixel of every blob fitted already (row, column)
   const int margin = static_cast<int>(std::ceil(o.profile_half_width_px)) + 3;
-  for (std::size_t s = 0; s < seeds.size() && static_cast<int>(s) < o.max_candidates; ++s) {
-    const Blob& seed = seeds[s];
-    // 2. The window: the seed group's cells, grown until no ball component touches its inner
-    // edges (a blob that runs on between grid points).
+  constexpr std::uint8_t kFree = 255, kTaken = 128, kDone = 64;  // window marks
+  for (std::size_t s = 0; s < groups.size() && static_cast<int>(s) < o.max_candidates; ++s) {
+    const cv::Rect& cells = groups[s].cells;
+    // The seed group's grid points (image pixels).
+    std::vector<cv::Point> points;
+    for (int r = cells.y; r < cells.y + cells.height; ++r) {
+      for (int c = cells.x; c < cells.x + cells.width; ++c) {
+        if (grid.at<std::uint8_t>(r, c) == groups[s].mark) points.emplace_back(offset + c * step, offset + r * step);
+      }
+    }
+    // 2. The window: the group's cells, grown until none of the ball components through its
+    // seeds touches its inner edges (a blob that runs on between grid points). Each component
+    // is flood-filled (8-connected) from a seed.
     int grow = step + margin;
     cv::Rect window;
-    cv::Mat labels, components;
-    std::vector<Blob> blobs;
+    cv::Mat labels;
+    std::vector<cv::Rect> parts;
     for (int attempt = 0; attempt < 4; ++attempt, grow *= 2) {
-      const int x0 = std::max(0, offset + static_cast<int>(seed.left) * step - grow);
-      const int y0 = std::max(0, offset + static_cast<int>(seed.top) * step - grow);
-      const int x1 = std::min(bgr.cols, offset + (static_cast<int>(seed.right) - 1) * step + grow + 1);
-      const int y1 = std::min(bgr.rows, offset + (static_cast<int>(seed.bottom) - 1) * step + grow + 1);
+      const int x0 = std::max(0, offset + cells.x * step - grow);
+      const int y0 = std::max(0, offset + cells.y * step - grow);
+      const int x1 = std::min(bgr.cols, offset + (cells.x + cells.width - 1) * step + grow + 1);
+      const int y1 = std::min(bgr.rows, offset + (cells.y + cells.height - 1) * step + grow + 1);
       window = cv::Rect(x0, y0, x1 - x0, y1 - y0);
       colours.Classify(bgr(window), &labels);
       for (int i = 0; i < labels.rows; ++i) {
         auto* row = labels.ptr<std::uint8_t>(i);
-        for (int j = 0; j < labels.cols; ++j) {
-          row[j] = row[j] == ball && valid(i + y0, j + x0) ? ball : 0;
-        }
+        for (int j = 0; j < labels.cols; ++j) row[j] = row[j] == ball && valid(i + y0, j + x0) ? kFree : 0;
       }
-      blobs = ExtractPanoramaBlobs(labels, ColourClass::kBall, grid_options, &components);
+      parts.clear();
       bool touches = false;
-      for (const Blob& b : blobs) {
-        touches = touches || (b.left <= 0 && x0 > 0) || (b.top <= 0 && y0 > 0) ||
-                  (b.right >= window.width && x1 < bgr.cols) || (b.bottom >= window.height && y1 < bgr.rows);
+      for (const cv::Point& p : points) {
+        const cv::Point q = p - window.tl();
+        if (labels.at<std::uint8_t>(q) != kFree) continue;
+        cv::Rect part;
+        cv::floodFill(labels, q, kTaken, &part, 0, 0, 8);
+        parts.push_back(part);
+        touches = touches || (part.x == 0 && x0 > 0) || (part.y == 0 && y0 > 0) ||
+                  (part.br().x == window.width && x1 < bgr.cols) || (part.br().y == window.height && y1 < bgr.rows);
       }
       if (!touches) break;
     }
-    // The window's components that hold a seed of this group.
-    std::set<int> held;
-    for (int r = static_cast<int>(seed.top); r < static_cast<int>(seed.bottom); ++r) {
-      for (int c = static_cast<int>(seed.left); c < static_cast<int>(seed.right); ++c) {
-        const int label = grid_components.at<int>(r, c);
-        if (!label || std::find(seed.components.begin(), seed.components.end(), label) == seed.components.end()) {
-          continue;
+    for (const cv::Rect& part : parts) {
+      cv::Mat region = labels(part);
+      cv::Mat component_mask = region == kTaken;
+      const int area = cv::countNonZero(component_mask);
+      region.setTo(kDone, component_mask);  // another seed of the group will not find it again
+      // Its first pixel (row by row), to know it again from another seed group.
+      std::optional<std::pair<int, int>> first;
+      for (int i = 0; i < component_mask.rows && !first; ++i) {
+        const auto* row = component_mask.ptr<std::uint8_t>(i);
+        for (int j = 0; j < component_mask.cols && !first; ++j) {
+          if (row[j]) first = std::make_pair(i + part.y + window.y, j + part.x + window.x);
         }
-        const int i = offset + r * step - window.y, j = offset + c * step - window.x;
-        if (const int w = components.at<int>(i, j)) held.insert(w);
       }
-    }
-    for (const Blob& b : blobs) {
-      const int label = b.components.front();
-      if (!held.count(label)) continue;
-      if (!done.insert({b.top + window.y, b.left + window.x, b.area}).second) continue;
-      cv::Mat component_mask = components == label;
+      if (!first || !done.insert(*first).second) continue;
+      Blob blob;  // in the mask's coordinates
+      blob.colour = ColourClass::kBall;
+      blob.area = area;
+      blob.right = part.width;
+      blob.bottom = part.height;
+      blob.centroid_x = 0.5 * part.width;  // the box's centre: only a fallback
+      blob.centroid_y = 0.5 * part.height;
       BallCandidate candidate;
-      switch (fitter.Fit(component_mask, window.tl(), b, &candidate)) {
+      switch (fitter.Fit(component_mask, window.tl() + part.tl(), blob, &candidate)) {
         case Outcome::kSeen:
           candidate.base = BasePoint(geometry_, candidate.centre, candidate.radius_px);
           result.balls.push_back(candidate);
