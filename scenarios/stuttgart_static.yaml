@@ -41,6 +41,9 @@ ball:
   # One position a second, the ball at rest (its centre; [x, y]: on the ground).
   placements:
     every_s: 1.0
+    # Estimates of the first 0.2 s after each placement are not scored (the paper measured a
+    # ball lying still, not the jump).
+    settle_s: 0.2
     positions:
       - [-1.176, -0.797, 0.450]  #  0: 1.99 m at -23.6 deg, on a 0.34 m stand
       - [-1.852, -0.351, 0.550]  #  1: 1.20 m at -17.0 deg, on a 0.44 m stand

@@ -96,7 +96,16 @@ std::optional<BallRay> MakeBallRay(const BallDetection& detection, const Mounted
   // fitted circle's points are fitted as one (their unit tips on a plane n . r = 1, the axis
   // n / |n|, the half-angle acos(1 / |n|)). Its axis replaces the centre pixel's ray, which a
   // circle fitted to an oblique (elliptic) image misplaces by up to ~0.2 degrees.
-  if (std::isfinite(detection.radius_px) && detection.radius_px > 0.0) {
+  const double rad_per_px = 0.5 * (du->norm() + dv->norm());
+  if (detection.sensor_cone_axis && detection.sensor_cone_axis->allFinite() &&
+      std::abs(detection.sensor_cone_axis->norm() - 1.0) < 1e-6 && detection.cone_half_angle > 0.0 &&
+      detection.cone_half_angle < core::kHalfPi) {
+    ray.direction = camera.robot_T_sensor.linear() * *detection.sensor_cone_axis;
+    ray.angular_radius = detection.cone_half_angle;
+    if (options.size_range) {
+      ray.range_rel_sigma = options.radius_sigma_px * rad_per_px / std::tan(detection.cone_half_angle);
+    }
+  } else if (std::isfinite(detection.radius_px) && detection.radius_px > 0.0) {
     Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
     Vec3 atb = Vec3::Zero();
     int rays = 0;
@@ -120,7 +129,6 @@ std::optional<BallRay> MakeBallRay(const BallDetection& detection, const Mounted
         ray.direction = axis;
         ray.angular_radius = alpha;
         if (options.size_range) {
-          const double rad_per_px = 0.5 * (du->norm() + dv->norm());
           ray.range_rel_sigma = options.radius_sigma_px * rad_per_px / std::tan(alpha);
         }
       }

@@ -290,6 +290,8 @@ class StuttgartEstimator : public runner::Estimator {
     detection.centre_px = seen.ball->centre;
     detection.radius_px = seen.ball->radius_px;
     detection.base_px = seen.ball->base;
+    detection.sensor_cone_axis = seen.ball->centre_ray;
+    detection.cone_half_angle = seen.ball->angular_radius_rad;
     const std::optional<localization::BallRay> ray = localization::MakeBallRay(detection, cameras_[k], stamp, c_.ray);
     if (!ray) return;
     const Eigen::Isometry3d world_T_robot = PoseAt(odometry_.At(stamp)).ToIsometry3();
@@ -314,15 +316,16 @@ class StuttgartEstimator : public runner::Estimator {
       if (recalibrator_ && seen.omni) Recalibrate(omni, stamp);
     }
     latest_world_[k] = ray->Transformed(world_T_robot);
-    latest_sensor_direction_[k] = SensorDirection(k, seen.ball->centre);
+    latest_sensor_direction_[k] = SensorDirection(k, *seen.ball);
     tracker_.Add(*ray, world_T_robot);
     if (tracker_.tracking()) {
       if (const auto b = tracker_.latest()) Score(kTracker, b->stamp, b->position(), e);
     }
   }
 
-  std::optional<Eigen::Vector3d> SensorDirection(int k, const Eigen::Vector2d& px) const {
-    if (const auto ray = cameras_[k].camera->Unproject(px)) return ray->direction;
+  std::optional<Eigen::Vector3d> SensorDirection(int k, const vision::BallCandidate& ball) const {
+    if (ball.centre_ray) return ball.centre_ray;
+    if (const auto ray = cameras_[k].camera->Unproject(ball.centre)) return ray->direction;
     return std::nullopt;
   }
 
@@ -576,11 +579,14 @@ class CalibrationCollector : public runner::Estimator {
 
  private:
   void Front(const vision::BallCandidate& ball, double stamp) {
-    const auto ray = front_.camera->Unproject(ball.centre);
-    if (!ray) return;
-    front_still_ = last_front_ && std::acos(std::clamp(last_front_->dot(ray->direction), -1.0, 1.0)) <
+    std::optional<Eigen::Vector3d> direction = ball.centre_ray;
+    if (!direction) {
+      if (const auto ray = front_.camera->Unproject(ball.centre)) direction = ray->direction;
+    }
+    if (!direction) return;
+    front_still_ = last_front_ && std::acos(std::clamp(last_front_->dot(*direction), -1.0, 1.0)) <
                                       0.3 * core::kDegToRad;
-    last_front_ = ray->direction;
+    last_front_ = direction;
     front_stamp_ = stamp;
   }
 
@@ -588,6 +594,8 @@ class CalibrationCollector : public runner::Estimator {
     localization::BallDetection d;
     d.centre_px = ball.centre;
     d.radius_px = ball.radius_px;
+    d.sensor_cone_axis = ball.centre_ray;
+    d.cone_half_angle = ball.angular_radius_rad;
     const auto ray = localization::MakeBallRay(d, omni_, stamp);
     const std::optional<Eigen::Vector3d> ground = ray ? localization::EstimateOmni(*ray) : std::nullopt;
     const bool still = ground && last_ground_ && (*ground - *last_ground_).norm() < 0.02;

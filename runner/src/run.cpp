@@ -722,6 +722,7 @@ class ScenarioRun {
       row.heading_error = std::abs(sim::WrapAngle(e.world_T_robot->yaw - truth.yaw)) * core::kRadToDeg;
       st.heading_error_deg.Add(row.heading_error);
     } else if (s_.ball.present) {
+      if (InBallSettling(e.stamp)) return;
       const sim::Vec3& truth = ball_history_[k];
       const Eigen::Vector2d xy = e.world_p_ball ? *e.world_p_ball : Eigen::Vector2d(e.world_p_ball_3d->head<2>());
       row.x = xy.x();
@@ -739,6 +740,16 @@ class ScenarioRun {
     }
     st.position_error.Add(row.position_error);
     result_.scored.push_back(std::move(row));
+  }
+
+  // Whether `stamp` lies in the first placement_settle seconds after a ball placement (after
+  // the first: the ball starts there).
+  bool InBallSettling(double stamp) const {
+    const ScenarioBall& b = s_.ball;
+    if (b.placements.size() < 2 || b.placement_settle <= 0.0) return false;
+    const double k = std::floor(stamp / b.placement_period + 1e-9);
+    if (k < 1.0 || k >= static_cast<double>(b.placements.size())) return false;
+    return stamp - k * b.placement_period < b.placement_settle;
   }
 
   // A 3D ball estimate's 3D error and robot-frame errors (interfaces.h), seen from the

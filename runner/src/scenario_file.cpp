@@ -151,11 +151,8 @@ void ReadMountSwing(MapReader& r, sim::MountSwingSpec* swing) {
   m->Finish();
 }
 
-CameraMount ReadCameraMount(MapReader& c, const fs::path& folder, double time_step) {
-  CameraMount mount;
-  mount.name = ReadName(c);
-  mount.file = scene::ResolveCameraFile(c, c.String("file"), folder.string());
-  MapReader pose = c.Map("pose");
+// A mount's `pose: {position: [x, y, z], rpy_deg: [r, p, y]}` (scene/pose.h's convention).
+Eigen::Isometry3d ReadMountPose(MapReader& pose) {
   const std::vector<double> position = pose.NumberList("position", 3);
   Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
   if (pose.Has("rpy_deg")) {
@@ -163,8 +160,36 @@ CameraMount ReadCameraMount(MapReader& c, const fs::path& folder, double time_st
     rpy = Eigen::Vector3d(v[0], v[1], v[2]);
   }
   pose.Finish();
-  mount.robot_T_sensor =
-      scene::PoseFromRpyDeg(Eigen::Vector3d(position[0], position[1], position[2]), rpy);
+  return scene::PoseFromRpyDeg(Eigen::Vector3d(position[0], position[1], position[2]), rpy);
+}
+
+CameraMount ReadCameraMount(MapReader& c, const fs::path& folder, double time_step) {
+  CameraMount mount;
+  mount.name = ReadName(c);
+  mount.file = scene::ResolveCameraFile(c, c.String("file"), folder.string());
+  if (c.Has("pose") == c.Has("pose_file")) {
+    throw c.Error(c.Has("pose") ? "pose_file" : "pose", "give the camera's `pose` or a `pose_file`, exactly one");
+  }
+  if (c.Has("pose")) {
+    MapReader pose = c.Map("pose");
+    mount.robot_T_sensor = ReadMountPose(pose);
+  } else {
+    // A camera-pose file (omnisim stuttgart-calibrate writes them): format, camera, pose.
+    const std::string pose_file =
+        scene::ResolveDataFile(c, "pose_file", c.String("pose_file"), folder.string(), "camera-pose file");
+    MapReader f = MapReader::FromFile(pose_file);
+    if (f.String("format") != "omnisim_camera_pose") {
+      throw f.Error("format", "must be omnisim_camera_pose");
+    }
+    f.OptionalString("robot");
+    const std::string camera = f.String("camera");
+    if (camera != mount.name) {
+      throw f.Error("camera", "the file is for camera '" + camera + "', not '" + mount.name + "'");
+    }
+    MapReader pose = f.Map("pose");
+    mount.robot_T_sensor = ReadMountPose(pose);
+    f.Finish();
+  }
   mount.rate_hz = Optional(c, "rate_hz", 30.0, 0.0, 1.0 / time_step, true);
   mount.phase_s = c.OptionalNumber("phase_s").value_or(0.0);
   if (!(mount.phase_s >= 0.0 && mount.phase_s < 1.0 / mount.rate_hz)) {
@@ -374,6 +399,11 @@ void ReadBallPlacements(MapReader& r, Scenario* s) {
   ScenarioBall& ball = s->ball;
   MapReader p = r.Map("placements");
   ball.placement_period = Required(p, "every_s", 0.0, kMaxDuration, true);
+  ball.placement_settle = p.OptionalNumber("settle_s").value_or(0.0);
+  if (!(ball.placement_settle >= 0.0 && ball.placement_settle < ball.placement_period)) {
+    throw p.Error("settle_s", "must lie in [0, every_s) = [0, " + Fmt(ball.placement_period) + "), but it is " +
+                                  Fmt(ball.placement_settle));
+  }
   const std::vector<std::vector<double>> list = p.NumberLists("positions", 2, 3);
   if (list.empty()) throw p.Error("positions", "must list at least one position");
   for (std::size_t k = 0; k < list.size(); ++k) {

@@ -47,6 +47,12 @@ struct BallDetection {
   StuttgartVec2 centre_px = StuttgartVec2::Zero();  // the fitted circle's centre
   double radius_px = 0.0;                           // the fitted circle's radius
   std::optional<StuttgartVec2> base_px;             // ground contact point, where vision found it
+  // The silhouette cone when vision fitted it on the viewing sphere (vision::BallCandidate::
+  // centre_ray, angular_radius_rad): its axis, unit, sensor frame, and half-angle (rad). When
+  // given, MakeBallRay takes the ray and the angular radius from it instead of fitting a cone
+  // to rays through points of the image circle.
+  std::optional<StuttgartVec3> sensor_cone_axis;
+  double cone_half_angle = 0.0;
 };
 
 // A camera and where it sits on the robot.
