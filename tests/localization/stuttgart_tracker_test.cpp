@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <vector>
 
 #include <stdexcept>
@@ -46,11 +47,15 @@ BallState KickTowardsRobot(const Eigen::Isometry3d& world_T_robot, Vec3 robot_p 
 struct Frame {
   BallRay ray;   // robot frame
   Vec3 truth;    // world, at the stamp
+  Eigen::Isometry3d world_T_robot = Eigen::Isometry3d::Identity();  // at the stamp
 };
 
-// Every frame of both cameras in [t0, t1) in which the ball is imaged, in stamp order.
-std::vector<Frame> Frames(const FlightTruth& truth, const Eigen::Isometry3d& world_T_robot, double t0, double t1,
-                          std::uint64_t seed) {
+// The robot's pose at time t.
+using RobotPath = std::function<Eigen::Isometry3d(double)>;
+
+// Every frame of both cameras in [t0, t1) in which the ball is imaged, in stamp order, the robot
+// on `path`.
+std::vector<Frame> Frames(const FlightTruth& truth, const RobotPath& path, double t0, double t1, std::uint64_t seed) {
   core::Rng rng(seed);
   const testing::DetectionNoise noise{0.5, 0.3};
   BallRayOptions omni_options;
@@ -68,14 +73,20 @@ std::vector<Frame> Frames(const FlightTruth& truth, const Eigen::Isometry3d& wor
     for (const double t : {t_omni, t_omni + 0.5 / kRate}) {
       const bool is_omni = t == t_omni;
       const Vec3 world_p = truth.At(t - t0).head<3>();
+      const Eigen::Isometry3d world_T_robot = path(t);
       const Vec3 robot_p = world_T_robot.inverse() * world_p;
       if (robot_p.head<2>().norm() < 1.0) continue;  // at the robot
       const std::optional<BallRay> ray = ObserveBall(is_omni ? omni : front, robot_p, t, noise, &rng,
                                                      is_omni ? omni_options : front_options);
-      if (ray) frames.push_back({*ray, world_p});
+      if (ray) frames.push_back({*ray, world_p, world_T_robot});
     }
   }
   return frames;
+}
+
+std::vector<Frame> Frames(const FlightTruth& truth, const Eigen::Isometry3d& world_T_robot, double t0, double t1,
+                          std::uint64_t seed) {
+  return Frames(truth, [world_T_robot](double) { return world_T_robot; }, t0, t1, seed);
 }
 
 BallTrackerOptions Options() { return {}; }
@@ -287,6 +298,28 @@ TEST(StuttgartTracker, FollowsAFlatShotOnTheFloor) {
   EXPECT_LT(Rms(errors), 0.05);
   EXPECT_LT((crossing->position - at_cross).norm(), 0.1);
   EXPECT_NEAR(asked + crossing->dt, t_cross, 0.05);
+}
+
+// The robot drives (1 m/s sideways) and turns (20 degrees/s) while the chip flies: every frame
+// comes with the pose at its own stamp, and the world track is as good as from a robot at rest.
+TEST(StuttgartTracker, FusesFramesFromAMovingRobot) {
+  const RobotPath path = [](double t) {
+    Eigen::Isometry3d pose = WorldTRobot();
+    pose.translate(Vec3(0.0, 1.0 * t, 0.0));
+    pose.rotate(Eigen::AngleAxisd(20.0 * core::kDegToRad * t, Vec3::UnitZ()));
+    return pose;
+  };
+  const FlightTruth truth(BallFlightModel{}, KickTowardsRobot(WorldTRobot()), 1.0);
+  const std::vector<Frame> frames = Frames(truth, path, 0.0, 1.0, 2);
+  BallTracker tracker(Options());
+  std::vector<double> errors;
+  for (const Frame& f : frames) {
+    tracker.Add(f.ray, f.world_T_robot);
+    if (f.ray.stamp >= 0.2) errors.push_back((tracker.latest()->position() - f.truth).norm());
+  }
+  std::printf("moving robot: tracker RMS %.3f m over %zu frames\n", Rms(errors), errors.size());
+  EXPECT_GT(errors.size(), 20u);
+  EXPECT_LT(Rms(errors), 0.06);
 }
 
 TEST(StuttgartTracker, OptionsAreValidated) {
