@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -48,6 +49,25 @@ RayPair Observe(const Vec3& robot_p_ball) {
   const std::optional<BallRay> front = ObserveBall(StuttgartFront(), robot_p_ball, 1.0);
   EXPECT_TRUE(omni && front) << robot_p_ball.transpose();
   return {omni.value_or(BallRay{}), front.value_or(BallRay{})};
+}
+
+// The largest error of a method over the static balls on the floor and at 0.4 m, each divided by
+// scale(ball, rays) (1 for metres); infinity (and a failure) where the method gives nothing.
+double WorstError(const std::function<std::optional<Vec3>(const RayPair&)>& method,
+                  const std::function<double(const Vec3&, const RayPair&)>& scale) {
+  double worst = 0.0;
+  for (const double h : {kR, 0.4}) {
+    for (const Vec3& p : StaticBalls(h)) {
+      const RayPair rays = Observe(p);
+      const std::optional<Vec3> est = method(rays);
+      if (!est) {
+        ADD_FAILURE() << "no estimate for " << p.transpose();
+        return std::numeric_limits<double>::infinity();
+      }
+      worst = std::max(worst, (*est - p).norm() / scale(p, rays));
+    }
+  }
+  return worst;
 }
 
 TEST(StuttgartBallRay, PointsAtTheCentreWithTheSubtendedAngle) {
@@ -138,15 +158,8 @@ TEST(StuttgartMethods, PerspectiveIsExactFromSize) {
   const std::optional<Vec3> on_axis = EstimatePerspective(Observe(ahead).front);
   ASSERT_TRUE(on_axis);
   EXPECT_LT((*on_axis - ahead).norm(), 1e-6);
-  double worst = 0.0;
-  for (const double h : {kR, 0.4}) {
-    for (const Vec3& p : StaticBalls(h)) {
-      const RayPair rays = Observe(p);
-      const std::optional<Vec3> est = EstimatePerspective(rays.front);
-      ASSERT_TRUE(est);
-      worst = std::max(worst, (*est - p).norm() / (p - rays.front.origin).norm());
-    }
-  }
+  const double worst = WorstError([](const RayPair& r) { return EstimatePerspective(r.front); },
+                                  [](const Vec3& p, const RayPair& r) { return (p - r.front.origin).norm(); });
   // Off the axis the image is an ellipse (up to 30 degrees off axis here) and a fitted circle
   // lies inside it radially and outside it across: the cone through it is 0.4 % off in size.
   std::printf("perspective: error <= %.3f %% of the range\n", 100.0 * worst);
@@ -154,15 +167,8 @@ TEST(StuttgartMethods, PerspectiveIsExactFromSize) {
 }
 
 TEST(StuttgartMethods, TriangulationIsExactForSynchronizedRays) {
-  double worst = 0.0;
-  for (const double h : {kR, 0.4}) {
-    for (const Vec3& p : StaticBalls(h)) {
-      const RayPair rays = Observe(p);
-      const std::optional<Vec3> est = EstimateTriangulation(rays.omni, rays.front);
-      ASSERT_TRUE(est);
-      worst = std::max(worst, (*est - p).norm());
-    }
-  }
+  const double worst = WorstError([](const RayPair& r) { return EstimateTriangulation(r.omni, r.front); },
+                                  [](const Vec3&, const RayPair&) { return 1.0; });
   std::printf("triangulation, synchronized: error <= %.2f mm\n", 1e3 * worst);
   EXPECT_LT(worst, 0.002);
 }
@@ -184,17 +190,15 @@ TEST(StuttgartMethods, TriangulationIsBiasedForUnsynchronizedRays) {
 }
 
 TEST(StuttgartMethods, CombinationIsExact) {
-  double worst = 0.0;
-  for (const double h : {kR, 0.4}) {
-    for (const Vec3& p : StaticBalls(h)) {
-      const RayPair rays = Observe(p);
-      const std::optional<Vec3> est = EstimateCombination(rays.omni, rays.front);
-      ASSERT_TRUE(est);
-      worst = std::max(worst, (*est - p).norm() / p.head<2>().norm());
-      // Bearing from the omni camera alone.
-      EXPECT_NEAR(std::atan2(est->y(), est->x()), std::atan2(p.y(), p.x()), 2e-4);
-    }
-  }
+  const double worst = WorstError(
+      [](const RayPair& r) {
+        const std::optional<Vec3> est = EstimateCombination(r.omni, r.front);
+        if (est) {  // the bearing is the omni camera's alone
+          EXPECT_NEAR(std::atan2(est->y(), est->x()), std::atan2(r.omni.direction.y(), r.omni.direction.x()), 1e-12);
+        }
+        return est;
+      },
+      [](const Vec3& p, const RayPair&) { return p.head<2>().norm(); });
   // d is the perspective camera's size range: its 0.4 % off the axis (above).
   std::printf("combination: error <= %.3f %% of d\n", 100.0 * worst);
   EXPECT_LT(worst, 0.005);
