@@ -3,9 +3,11 @@
 # believes it (cameras/stuttgart_omni_centre_off.yaml is the belief, the render uses the true
 # camera), and at t = 6 s the front camera's mount is knocked 3 degrees (a pan) by a ball.
 # The ball lies still on the ground at 8 positions 1.4 to 2.8 m away, 2 s each. Beyond the
-# paper, the online recalibration (`recalibrate: true`) watches the front camera's bearing
-# against the omni camera's while the ball lies still, detects the knock and re-estimates the
-# pan and tilt.
+# paper: the omni camera's centre is re-estimated from its own images (the mirror's rim,
+# `mirror_centre_frames`), and the online recalibration (`recalibrate: true`) watches the front
+# camera's bearing against the omni camera's while the ball lies still, detects the knock and
+# re-estimates the pan and tilt. stuttgart_decalibrated_paper (scripts/stuttgart_decalibrated.sh)
+# is the same run without either: the paper's methods as they would suffer.
 #
 #   omnisim run stuttgart_decalibrated --out out/stuttgart_decalibrated
 #   /usr/bin/python3 scripts/stuttgart_figures.py decalibrated out/stuttgart_decalibrated docs/images 6
@@ -32,7 +34,9 @@ robots:
       - {name: front, file: cameras/stuttgart_front.yaml,
          pose: {position: [0.25, 0, 0.50], rpy_deg: [-90, 0, -90]}, rate_hz: 30, phase_s: 0.0167,
          sensor: {noise_sigma: 2.5, blur_sigma: 0.5}}
-    perception: {type: stuttgart_ball, colours: colours/stuttgart.yaml}
+    # Beyond the paper: the mirror's centre re-estimated from the rim in the first 5 omni
+    # frames, and the front camera recalibrated online against the omni camera.
+    perception: {type: stuttgart_ball, colours: colours/stuttgart.yaml, mirror_centre_frames: 5}
     localization: {type: stuttgart, name_prefix: stuttgart.decalibrated, recalibrate: true}
     controller: {type: scripted, commands: [{t: 0}]}
 

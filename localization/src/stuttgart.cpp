@@ -183,14 +183,5 @@ std::optional<StuttgartVec3> EstimateCombination(const BallRay& omni, const Ball
   return Vec3(ground.x(), ground.y(), height);
 }
 
-PaperCoordinates ToPaperCoordinates(const StuttgartVec3& robot_p_ball) {
-  PaperCoordinates c;
-  c.x = robot_p_ball.x();
-  c.z = robot_p_ball.y();
-  c.h = robot_p_ball.z();
-  c.d = robot_p_ball.head<2>().norm();
-  c.phi = std::atan2(robot_p_ball.y(), robot_p_ball.x());
-  return c;
-}
 
 }  // namespace omnisim::localization

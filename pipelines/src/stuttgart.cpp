@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "omnisim/config/input_error.h"
@@ -24,6 +25,7 @@
 #include "omnisim/localization/stuttgart_tracker.h"
 #include "omnisim/scene/scene_file.h"
 #include "omnisim/vision/ball_detector.h"
+#include "omnisim/vision/calibration.h"
 #include "omnisim/vision/colour.h"
 #include "odometry_history.h"
 #include "stage_util.h"
@@ -97,15 +99,41 @@ struct PerceptionConfig {
   RigNames names;
   vision::ColourThresholds colours;
   vision::BallDetectorOptions options;
+  int mirror_centre_frames = 0;  // 0: the camera file's principal point
 };
+
+// A hyperbolic camera's principal point (its rim's centre in the image); nullopt for other models.
+std::optional<Eigen::Vector2d> PrincipalPoint(const optics::Camera& camera) {
+  const auto* hyperbolic = std::get_if<optics::HyperbolicCamera>(&camera.model());
+  if (!hyperbolic) return std::nullopt;
+  return Eigen::Vector2d(hyperbolic->params().pinhole.cx, hyperbolic->params().pinhole.cy);
+}
+
+// The mirror camera with its principal point (the image of the mirror axis, the rim's centre)
+// moved to `centre`.
+optics::Camera WithPrincipalPoint(const optics::Camera& camera, const Eigen::Vector2d& centre) {
+  const auto* hyperbolic = std::get_if<optics::HyperbolicCamera>(&camera.model());
+  if (!hyperbolic) throw std::invalid_argument("the mirror centre is estimated for hyperbolic cameras only");
+  optics::HyperbolicCamera::Params p = hyperbolic->params();
+  p.pinhole.cx = centre.x();
+  p.pinhole.cy = centre.y();
+  return optics::Camera(optics::HyperbolicCamera(p));
+}
 
 class BallPerceptionStage : public runner::Perception {
  public:
   BallPerceptionStage(const PerceptionConfig& c, const RobotContext& robot)
-      : names_(c.names), lut_(c.colours) {
+      : names_(c.names), lut_(c.colours), options_(c.options), mirror_centre_frames_(c.mirror_centre_frames) {
     const runner::CameraInfo omni = RigCamera(c.file, "perception", "omni", c.names.omni, robot, true);
     const runner::CameraInfo front = RigCamera(c.file, "perception", "front", c.names.front, robot, false);
-    detectors_[0] = std::make_unique<vision::BallDetector>(vision::BallImageGeometry::FromCamera(*omni.model),
+    if (mirror_centre_frames_ > 0 && omni.model->model_name() != "hyperbolic") {
+      throw config::InputError(c.file, 0, "robots." + robot.robot + ".perception.mirror_centre_frames",
+                               "the mirror centre is estimated for a hyperbolic omni camera, but '" + omni.name +
+                                   "' is " + std::string(omni.model->model_name()));
+    }
+    omni_model_ = *omni.model;
+    believed_centre_ = PrincipalPoint(*omni_model_).value_or(Eigen::Vector2d::Zero());
+    detectors_[0] = std::make_unique<vision::BallDetector>(vision::BallImageGeometry::FromCamera(*omni_model_),
                                                            c.options);
     detectors_[1] = std::make_unique<vision::BallDetector>(vision::BallImageGeometry::FromCamera(*front.model),
                                                            c.options);
@@ -117,6 +145,7 @@ class BallPerceptionStage : public runner::Perception {
     out.camera = frame.camera;
     const int which = frame.camera == names_.omni ? 0 : frame.camera == names_.front ? 1 : -1;
     if (which < 0 || frame.image.empty()) return out;  // another camera, or blank
+    if (which == 0 && static_cast<int>(centres_.size()) < mirror_centre_frames_) EstimateMirrorCentre(frame.image);
     const auto t0 = Clock::now();
     const vision::BallDetections found = detectors_[which]->Detect(frame.image, lut_);
     total_ms_ += Ms(Clock::now() - t0);
@@ -145,11 +174,49 @@ class BallPerceptionStage : public runner::Perception {
     }
     const int frames = frames_[0] + frames_[1];
     (*m)["stuttgart.vision.time_ms.mean"] = frames > 0 ? total_ms_ / frames : 0.0;
+    if (mirror_centre_frames_ > 0) {
+      (*m)["stuttgart.vision.mirror_centre_frames"] = static_cast<double>(centres_.size());
+      if (!centres_.empty()) {
+        const Eigen::Vector2d shift = PrincipalPoint(*omni_model_).value_or(believed_centre_) - believed_centre_;
+        (*m)["stuttgart.vision.mirror_centre_shift_px.x"] = shift.x();
+        (*m)["stuttgart.vision.mirror_centre_shift_px.y"] = shift.y();
+      }
+    }
   }
 
  private:
+  // Beyond the paper: the mirror's centre in the image from the rim (the bright mirror against
+  // the dark housing, vision::EstimateImageCircle) of the first frames; the median of the
+  // estimates so far replaces the camera file's principal point for the omni detector.
+  void EstimateMirrorCentre(const cv::Mat& image) {
+    const std::optional<vision::CircleEstimate> c = vision::EstimateImageCircle(image);
+    if (!c || c->inliers < 100) {
+      centres_.push_back(std::nullopt);
+      return;
+    }
+    centres_.push_back(Eigen::Vector2d(c->circle.cx, c->circle.cy));
+    std::vector<double> xs, ys;
+    for (const auto& e : centres_) {
+      if (!e) continue;
+      xs.push_back(e->x());
+      ys.push_back(e->y());
+    }
+    auto median = [](std::vector<double> v) {
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+      return v[v.size() / 2];
+    };
+    omni_model_ = WithPrincipalPoint(*omni_model_, Eigen::Vector2d(median(xs), median(ys)));
+    detectors_[0] = std::make_unique<vision::BallDetector>(vision::BallImageGeometry::FromCamera(*omni_model_),
+                                                           options_);
+  }
+
   RigNames names_;
   vision::ColourLut lut_;
+  vision::BallDetectorOptions options_;
+  int mirror_centre_frames_;
+  std::optional<optics::Camera> omni_model_;  // the omni camera as the detector uses it
+  Eigen::Vector2d believed_centre_ = Eigen::Vector2d::Zero();
+  std::vector<std::optional<Eigen::Vector2d>> centres_;
   std::array<std::unique_ptr<vision::BallDetector>, 2> detectors_;
   std::array<int, 2> frames_{0, 0}, seen_{0, 0};
   double total_ms_ = 0.0;
@@ -171,6 +238,7 @@ Maker<runner::Perception> PerceptionFactory(config::MapReader& p, const StageSet
   o.min_arc_fraction = InRange(p, "min_arc_fraction", o.min_arc_fraction, 0.0, 1.0);
   o.max_rms_px = InRange(p, "max_rms_px", o.max_rms_px, 0.0, 100.0);
   o.min_boundary_points = IntInRange(p, "min_boundary_points", o.min_boundary_points, 3, 10000);
+  c.mirror_centre_frames = IntInRange(p, "mirror_centre_frames", 0, 0, 100);
   if (const auto error = o.Validate()) {
     throw OptionsError(p, *error,
                        {{"seed_step_px", "seed_step_px"}, {"min_arc_fraction", "min_arc_fraction"},
@@ -292,7 +360,10 @@ class StuttgartEstimator : public runner::Estimator {
     detection.base_px = seen.ball->base;
     detection.sensor_cone_axis = seen.ball->centre_ray;
     detection.cone_half_angle = seen.ball->angular_radius_rad;
-    const std::optional<localization::BallRay> ray = localization::MakeBallRay(detection, cameras_[k], stamp, c_.ray);
+    // The omni camera's few pixels of ball give the tracker no size range (Sec. I, Fig. 1).
+    localization::BallRayOptions ray_options = c_.ray;
+    ray_options.size_range = !seen.omni;
+    const std::optional<localization::BallRay> ray = localization::MakeBallRay(detection, cameras_[k], stamp, ray_options);
     if (!ray) return;
     const Eigen::Isometry3d world_T_robot = PoseAt(odometry_.At(stamp)).ToIsometry3();
     const Eigen::Isometry3d robot_T_world = world_T_robot.inverse();

@@ -264,14 +264,6 @@ TEST(StuttgartMethods, UndefinedGeometryIsNulloptNeverNan) {
   }
 }
 
-TEST(StuttgartMethods, PaperCoordinates) {
-  const PaperCoordinates c = ToPaperCoordinates(Vec3(2.0, -1.0, 0.4));
-  EXPECT_DOUBLE_EQ(c.x, 2.0);
-  EXPECT_DOUBLE_EQ(c.z, -1.0);
-  EXPECT_DOUBLE_EQ(c.h, 0.4);
-  EXPECT_DOUBLE_EQ(c.d, std::sqrt(5.0));
-  EXPECT_DOUBLE_EQ(c.phi, std::atan2(-1.0, 2.0));
-}
 
 TEST(StuttgartOptions, ValidateNamesTheBrokenRule) {
   EXPECT_FALSE(BallRayOptions{}.Validate());

@@ -125,12 +125,5 @@ std::optional<StuttgartVec3> EstimateTriangulation(const BallRay& omni, const Ba
 std::optional<StuttgartVec3> EstimateCombination(const BallRay& omni, const BallRay& perspective,
                                                  const StereoOptions& options = {});
 
-// The paper's coordinates of a centre in the robot frame (Fig. 5): x (ahead), z (to the left;
-// the paper's second ground coordinate), h (height), d (horizontal distance from the axis),
-// phi (bearing, rad, counter-clockwise from ahead).
-struct PaperCoordinates {
-  double x = 0.0, z = 0.0, h = 0.0, d = 0.0, phi = 0.0;
-};
-PaperCoordinates ToPaperCoordinates(const StuttgartVec3& robot_p_ball);
 
 }  // namespace omnisim::localization
