@@ -817,7 +817,7 @@ class ScenarioRun {
 
   // --- The end -------------------------------------------------------------------------------
 
-  // shots.csv's rows and each defender's SCORE_AS.* (interfaces of scenario.h: Defence).
+  // shots.csv's rows and each defender's SCORE_AS.* (scenario.h: Defence).
   void ShotMetrics() {
     if (!s_.ball.shots) return;
     const ShotSchedule& schedule = *s_.ball.shots;
