@@ -10,7 +10,7 @@
 # is the same run without either: the paper's methods as they would suffer.
 #
 #   omnisim run stuttgart_decalibrated --out out/stuttgart_decalibrated
-#   /usr/bin/python3 scripts/stuttgart_figures.py decalibrated out/stuttgart_decalibrated docs/images 6
+#   scripts/stuttgart_decalibrated.sh   # this run, the paper's robot's, and the plot
 #
 # Every method's error before and after the knock: docs/results/stuttgart.md.
 name: stuttgart_decalibrated

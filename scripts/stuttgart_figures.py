@@ -4,8 +4,9 @@ python3-matplotlib; scripts/setup.sh installs it).
 
     stuttgart_figures.py tables RUN_DIR              Tables I and II beside the paper's (markdown)
     stuttgart_figures.py kick RUN_DIR IMAGE_DIR      side and top views per method (Figs. 6, 7)
-    stuttgart_figures.py decalibrated RUN_DIR IMAGE_DIR [KNOCK_T]
-                                                     bearing and 3D error over time, knock marked
+    stuttgart_figures.py decalibrated IMAGE_DIR KNOCK_T TITLE RUN_DIR [TITLE RUN_DIR...]
+                                                     bearing and 3D error over time, knock marked,
+                                                     one column per run
     stuttgart_figures.py keeper IMAGE_DIR RUN_DIR... save rates of the keeper runs (one per method)
 
 RUN_DIR is an `omnisim run --out` folder (metrics.json, scored.csv, truth.csv).
@@ -127,42 +128,60 @@ def kick(run, images, prefix="stuttgart.kick", t0=0.4, t1=4.0):
         print(out)
 
 
-def decalibrated(run, images, knock_t, prefix="stuttgart.decalibrated", robot=(-3.0, 0.0, 0.0)):
+def bearing_errors(run, prefix, method, robot):
+    """(t, bearing error deg, 3D error m) of every scored row of PREFIX.METHOD."""
+    out = []
+    for e in scored(run).get(f"{prefix}.{method}", []):
+        b = math.degrees(math.remainder(math.atan2(e["y"] - robot[1], e["x"] - robot[0]) -
+                                        math.atan2(e["truth_y"] - robot[1], e["truth_x"] - robot[0]), 2 * math.pi))
+        out.append((e["t"], b, math.dist((e["x"], e["y"], e["z"]), (e["truth_x"], e["truth_y"], e["truth_z"]))))
+    return out
+
+
+def decalibrated(images, knock_t, runs, prefix="stuttgart.decalibrated", robot=(-3.0, 0.0)):
+    """runs: [(title, run_dir), ...], one column each."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    rows = scored(run)
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    summary = {}
-    for method in METHODS:
-        r = rows.get(f"{prefix}.{method}", [])
-        if not r:
-            continue
-        t = [e["t"] for e in r]
-        bearing = [math.degrees(math.remainder(math.atan2(e["y"] - robot[1], e["x"] - robot[0]) -
-                                               math.atan2(e["truth_y"] - robot[1], e["truth_x"] - robot[0]),
-                                               2 * math.pi)) for e in r]
-        err3 = [math.dist((e["x"], e["y"], e["z"]), (e["truth_x"], e["truth_y"], e["truth_z"])) for e in r]
-        axes[0].plot(t, bearing, ".", ms=2, color=COLOURS[method], label=LABELS[method])
-        axes[1].plot(t, err3, ".", ms=2, color=COLOURS[method])
-        before = [abs(b) for b, tt in zip(bearing, t) if tt < knock_t]
-        after = [abs(b) for b, tt in zip(bearing, t) if tt >= knock_t]
-        summary[method] = (sum(before) / max(1, len(before)), sum(after) / max(1, len(after)))
-    for ax in axes:
-        ax.axvline(knock_t, color="grey", ls="--", lw=1)
-        ax.grid(alpha=0.3)
-    axes[0].set_ylabel("bearing error (deg)")
-    axes[0].set_ylim(-5, 5)
-    axes[1].set_ylabel("3D error (m)")
-    axes[1].set_ylim(0, 1.0)
-    axes[1].set_xlabel("time (s); the front camera is knocked at the dashed line")
-    axes[0].legend(fontsize=7, loc="upper left", ncol=2)
+    fig, axes = plt.subplots(2, len(runs), figsize=(6 * len(runs), 6), sharex=True, squeeze=False)
+    for col, (title, run) in enumerate(runs):
+        print(f"== {title} ({run})")
+        for method in METHODS:
+            rows = bearing_errors(run, prefix, method, robot)
+            if not rows:
+                continue
+            t = [r[0] for r in rows]
+            axes[0][col].plot(t, [r[1] for r in rows], ".", ms=2, color=COLOURS[method], label=LABELS[method])
+            axes[1][col].plot(t, [r[2] for r in rows], ".", ms=2, color=COLOURS[method])
+            before = [abs(r[1]) for r in rows if r[0] < knock_t]
+            after = [abs(r[1]) for r in rows if r[0] >= knock_t]
+            err_b = [r[2] for r in rows if r[0] < knock_t]
+            err_a = [r[2] for r in rows if r[0] >= knock_t]
+            line = (f"{method:13s} |bearing error| before the knock {sum(before) / max(1, len(before)):.2f} deg, "
+                    f"after {sum(after) / max(1, len(after)):.2f} deg; 3D error before "
+                    f"{sum(err_b) / max(1, len(err_b)):.3f} m, after {sum(err_a) / max(1, len(err_a)):.3f} m")
+            if method == "perspective":
+                # The first time after the knock from which every bearing error stays under 0.3 deg.
+                later = [r for r in rows if r[0] >= knock_t]
+                bad = [r[0] for r in later if abs(r[1]) >= 0.3]
+                recovered = max(bad) if bad else knock_t
+                line += (f"; under 0.3 deg from t = {recovered:.2f} s on ({recovered - knock_t:.2f} s after the knock)"
+                         if bad != [r[0] for r in later] else "; never back under 0.3 deg")
+            print(line)
+        for ax in axes[:, col]:
+            ax.axvline(knock_t, color="grey", ls="--", lw=1)
+            ax.grid(alpha=0.3)
+        axes[0][col].set_title(title, fontsize=10)
+        axes[0][col].set_ylim(-4, 4)
+        axes[1][col].set_ylim(0, 1.0)
+        axes[1][col].set_xlabel("time (s); the front camera is knocked 3 deg at the dashed line")
+    axes[0][0].set_ylabel("bearing error (deg)")
+    axes[1][0].set_ylabel("3D error (m)")
+    axes[0][0].legend(fontsize=7, loc="upper left", ncol=2)
     fig.tight_layout()
     out = os.path.join(images, "stuttgart_decalibrated.png")
-    fig.savefig(out, dpi=110)
+    fig.savefig(out, dpi=100)
     print(out)
-    for method, (b, a) in summary.items():
-        print(f"{method}: mean |bearing error| before the knock {b:.2f} deg, after {a:.2f} deg")
 
 
 def keeper(images, runs):
@@ -197,8 +216,8 @@ def main(argv):
         tables(argv[1], argv[2] if len(argv) > 2 else "stuttgart")
     elif len(argv) == 3 and argv[0] == "kick":
         kick(argv[1], argv[2])
-    elif len(argv) in (3, 4) and argv[0] == "decalibrated":
-        decalibrated(argv[1], argv[2], float(argv[3]) if len(argv) == 4 else 6.0)
+    elif len(argv) >= 4 and argv[0] == "decalibrated" and len(argv) % 2 == 1:
+        decalibrated(argv[1], float(argv[2]), [(argv[k], argv[k + 1]) for k in range(3, len(argv), 2)])
     elif len(argv) >= 3 and argv[0] == "keeper":
         keeper(argv[1], argv[2:])
     else:
