@@ -242,6 +242,11 @@ TEST(BallDetector, TinyThinOrEmptyIsNotSeen) {
   EXPECT_TRUE(l.balls.empty());
   EXPECT_GE(l.too_small + l.too_few_points + l.short_arc + l.bad_fit, 1);
 
+  // The whole image in ball colour: every outline pixel is on the border.
+  const BallDetections all = Detect(cv::Mat(480, 640, CV_8UC3, kOrange));
+  EXPECT_TRUE(all.balls.empty());
+  EXPECT_EQ(all.too_few_points, 1);
+
   // A square of ball colour is no circle.
   cv::Mat square = Field();
   cv::rectangle(square, {200, 200}, {240, 240}, kOrange, cv::FILLED);
