@@ -81,7 +81,7 @@ struct BallCandidate {
   Eigen::Vector2d base = Eigen::Vector2d::Zero();    // px (u, v): the base point (see above)
   int boundary_points = 0;   // edge points the final fit used
   int dropped_points = 0;    // edge points rejected by residual (occlusion boundary, clutter)
-  int cut_points = 0;        // boundary pixels not used: next to the image border or the mask
+  int cut_points = 0;        // boundary pixels not used: their profiles reach the border or the mask
   double arc_fraction = 0.0;  // [0, 1]: share of the circle covered by the used points
   double rms_px = 0.0;        // rms geometric residual of the used points (in the fit's plane)
   int pixel_count = 0;        // ball-class pixels of the blob
@@ -119,9 +119,9 @@ struct BallImageGeometry {
   std::optional<optics::Camera> camera;
 
   // From a camera model: valid where Unproject gives a ray (a mirror camera: inside the rim,
-  // outside the blind centre; no mask where every pixel has one); a perspective camera's base is the lowest point, the mirror
-  // and fisheye cameras' the point towards the principal point (the image of the axis); the
-  // camera is kept.
+  // outside the blind centre; no mask where every pixel has one); a perspective camera's base
+  // is the lowest point, the mirror and fisheye cameras' the point towards the principal point
+  // (the image of the axis); the camera is kept.
   static BallImageGeometry FromCamera(const optics::Camera& camera);
 };
 
