@@ -35,7 +35,7 @@ omnisim_warnings(omnisim-bench-gamallo)
 # build/omnisim-bench-stuttgart-vision: RFC Stuttgart's ball detection in both 640x480 cameras
 # of a rendered frame pair (docs/results/stuttgart.md).
 add_executable(omnisim-bench-stuttgart-vision stuttgart_vision_bench.cpp)
-target_link_libraries(omnisim-bench-stuttgart-vision PRIVATE vision render scene config benchmark::benchmark)
+target_link_libraries(omnisim-bench-stuttgart-vision PRIVATE vision localization render scene config benchmark::benchmark)
 target_compile_definitions(omnisim-bench-stuttgart-vision PRIVATE OMNISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(omnisim-bench-stuttgart-vision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 omnisim_warnings(omnisim-bench-stuttgart-vision)
