@@ -12,10 +12,13 @@
 name: stuttgart_keeper
 description: "RFC Stuttgart: a goalkeeper with the omni + front rig against 50 chips and flat shots"
 world: robocup_msl_2004
-duration: 202
+duration: 152
 seed: 1
 metrics: [ball, timing]
-# The keeper's frames at 1x supersampling: 24,000 frames in a run.
+# 18,000 frames a run: rendered at 1x supersampling and without the sensor model's noise and
+# blur (which cost more than the rendering on llvmpipe), so that the five runs of
+# scripts/stuttgart_keeper.sh fit in half an hour on two cores. The static and kick scenarios
+# measure the methods with the noise on.
 render: {supersampling: 1}
 
 robots:
@@ -27,11 +30,9 @@ robots:
     mirror_radius: 0.037
     mirror_height: 0.0165
     cameras:
-      - {name: omni, file: cameras/stuttgart_omni.yaml, pose: {position: [0, 0, 0.80]},
-         rate_hz: 30, sensor: {noise_sigma: 2.5, blur_sigma: 0.5}}
+      - {name: omni, file: cameras/stuttgart_omni.yaml, pose: {position: [0, 0, 0.80]}, rate_hz: 30}
       - {name: front, file: cameras/stuttgart_front.yaml,
-         pose: {position: [0.25, 0, 0.50], rpy_deg: [-90, 0, -90]}, rate_hz: 30, phase_s: 0.0167,
-         sensor: {noise_sigma: 2.5, blur_sigma: 0.5}}
+         pose: {position: [0.25, 0, 0.50], rpy_deg: [-90, 0, -90]}, rate_hz: 30, phase_s: 0.0167}
     processing_time: 0.02
     perception: {type: stuttgart_ball, colours: colours/stuttgart.yaml}
     localization: {type: stuttgart, name_prefix: stuttgart.keeper, use: tracker}
@@ -40,4 +41,7 @@ robots:
 
 ball:
   position: [-2.0, 0.0]
-  shots: {count: 50, every_s: 4.0, first_s: 1.0, goal: goal_blue, distance: [3, 8]}
+  # Chips low enough to dip under the 1 m crossbar more often than not (the keeper's body is
+  # 0.6 m tall: a chip that passes above it cannot be saved).
+  shots: {count: 50, every_s: 3.0, first_s: 1.0, goal: goal_blue, distance: [3, 8], speed: [6, 10],
+          chip_share: 0.4, chip_elevation_deg: [10, 22]}

@@ -37,6 +37,9 @@ ball:
   placements:
     every_s: 4.0
     positions: [[-1.8, 0.1], [-1.8, -0.3], [-1.8, 0.3]]
+    # The first 0.2 s after each placement are not scored: a frame paired with one from before
+    # the jump measures the teleport, not the ball.
+    settle_s: 0.2
   kicks:
     - {t: 0.5, speed: 7.0, azimuth_deg: 0, elevation_deg: 40}
     - {t: 4.5, speed: 6.0, azimuth_deg: -6, elevation_deg: 30}

@@ -45,6 +45,10 @@ std::optional<core::ParamError> BallTrackerOptions::Validate() const {
   if (reset_after < 1) return ParamError{"reset_after", "must be >= 1"};
   if (!(replay_window >= 0.0) || !std::isfinite(replay_window)) return ParamError{"replay_window", "must be >= 0 (s)"};
   if (!positive(lost_after)) return ParamError{"lost_after", "must be > 0 (s)"};
+  if (!(std::isfinite(kick_velocity_sigma) && kick_velocity_sigma >= 0.0)) {
+    return ParamError{"kick_velocity_sigma", "must be >= 0 (m/s; 0: off)"};
+  }
+  if (!positive(kick_max_speed)) return ParamError{"kick_max_speed", "must be > 0 (m/s)"};
   return std::nullopt;
 }
 
@@ -249,7 +253,20 @@ TrackerUpdate BallTracker::Process(const BallRay& ray) {
     result = TryStart(ray, fix) ? TrackerUpdate::kStarted : TrackerUpdate::kRejected;
   } else {
     Predict(ray.stamp, &*track_);
-    if (Update(ray, updates_since_start_ >= options_.warmup_updates)) {
+    const bool gate = updates_since_start_ >= options_.warmup_updates;
+    bool accepted = Update(ray, gate);
+    if (!accepted && options_.kick_velocity_sigma > 0.0 && options_.model.OnFloor(track_->state) &&
+        track_->velocity().norm() < options_.kick_max_speed) {
+      // A ball lying or rolling slowly that the camera no longer sees there was most likely
+      // kicked: its velocity is unknown again (and its position less sure), and this ray is
+      // fused ungated instead of waiting for reset_after rejections and a restart.
+      BallCovariance& P = track_->covariance;
+      P.bottomRightCorner<3, 3>() += Eigen::Matrix3d::Identity() * options_.kick_velocity_sigma * options_.kick_velocity_sigma;
+      P.topLeftCorner<3, 3>() += Eigen::Matrix3d::Identity() * options_.init_position_sigma * options_.init_position_sigma;
+      accepted = Update(ray, false);
+      if (accepted) ++kicks_;
+    }
+    if (accepted) {
       ++updates_since_start_;
       rejected_in_a_row_ = 0;
       last_accepted_ = ray.stamp;

@@ -322,6 +322,7 @@ class StuttgartEstimator : public runner::Estimator {
     (*m)["stuttgart.frames.omni"] = frames_[0];
     (*m)["stuttgart.frames.front"] = frames_[1];
     (*m)["stuttgart.tracker.starts"] = tracker_.starts();
+    (*m)["stuttgart.tracker.kicks"] = tracker_.kicks();
     const int frames = frames_[0] + frames_[1];
     (*m)["timing.localization_ms.mean"] = frames > 0 ? total_ms_ / frames : 0.0;
     if (recalibrator_) {
@@ -753,6 +754,7 @@ std::vector<std::string> AllLocalizationMetrics() {
   std::vector<std::string> n = {"stuttgart.frames.omni",
                                 "stuttgart.frames.front",
                                 "stuttgart.tracker.starts",
+                                "stuttgart.tracker.kicks",
                                 "stuttgart.calibration.recalibrations",
                                 "stuttgart.calibration.pan_deg",
                                 "stuttgart.calibration.tilt_deg",

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -83,6 +84,9 @@ void Polyline(cv::Mat& img, const Map& map, const std::vector<sim::Vec2>& pts, c
 const cv::Scalar kRobotColours[] = {{40, 40, 230}, {230, 90, 30}, {30, 170, 30}, {200, 40, 200}};
 const cv::Scalar kBallRolling(0, 90, 230);
 const cv::Scalar kBallFlying(140, 170, 255);
+const cv::Scalar kBallEstimate(190, 70, 20);  // the first robot's estimate of the ball
+// m between two truth rows (one output interval) beyond which the ball was placed, not moved.
+constexpr double kBallJump = 0.5;
 const cv::Scalar kEstimateColours[] = {{0, 230, 255}, {255, 230, 0}, {150, 255, 150}, {255, 170, 255}};
 
 // The world rectangle (x, y) that the map shows.
@@ -215,6 +219,7 @@ void DrawOccluders(cv::Mat& img, const Map& map, const std::vector<std::vector<s
 void DrawBall(cv::Mat& img, const Map& map, const Scenario& scenario, const std::vector<sim::Vec2>& bp,
               const std::vector<double>& bz) {
   for (std::size_t k = 1; k < bp.size(); ++k) {
+    if ((bp[k] - bp[k - 1]).norm() > kBallJump) continue;  // a placement: no path between
     const bool flying = bz[k] > scenario.ball.radius + 0.03;
     cv::line(img, map.P(bp[k - 1].x(), bp[k - 1].y()), map.P(bp[k].x(), bp[k].y()),
              flying ? kBallFlying : kBallRolling, flying ? 3 : 2,
@@ -229,6 +234,50 @@ void DrawBall(cv::Mat& img, const Map& map, const Scenario& scenario, const std:
                                     static_cast<int>(map.Px(bp[k].x(), bp[k].y()).y)),
                      cv::Scalar(0, 0, 0), cv::MARKER_STAR, 14, 1, cv::LINE_AA);
     }
+  }
+}
+
+// The first robot's estimate of the ball (estimates.csv's ball_x, ball_y, ball_z at every
+// control tick that had one), as runs of samples no more than 0.1 s apart.
+struct BallEstimateTrack {
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> p;
+};
+
+BallEstimateTrack BallEstimateOf(const RunResult& result) {
+  int qx = -1, qy = -1, qz = -1;
+  for (std::size_t q = 0; q < kEstimateQuantities.size(); ++q) {
+    if (kEstimateQuantities[q] == "ball_x") qx = static_cast<int>(q);
+    if (kEstimateQuantities[q] == "ball_y") qy = static_cast<int>(q);
+    if (kEstimateQuantities[q] == "ball_z") qz = static_cast<int>(q);
+  }
+  std::map<double, Eigen::Vector3d> by_t;
+  std::map<double, int> seen;
+  for (const EstimateRow& r : result.estimates) {
+    if (r.robot != 0 || (r.quantity != qx && r.quantity != qy && r.quantity != qz)) continue;
+    Eigen::Vector3d& p = by_t[r.t];
+    p[r.quantity == qx ? 0 : r.quantity == qy ? 1 : 2] = r.estimate;
+    ++seen[r.t];
+  }
+  BallEstimateTrack track;
+  for (const auto& [t, p] : by_t) {
+    if (seen[t] != 3) continue;
+    track.t.push_back(t);
+    track.p.push_back(p);
+  }
+  return track;
+}
+
+// Consecutive samples of a track closer than 0.1 s in time (and not a placement apart).
+bool Joined(const BallEstimateTrack& e, std::size_t k) {
+  return e.t[k] - e.t[k - 1] <= 0.1 + 1e-9 && (e.p[k] - e.p[k - 1]).head<2>().norm() <= kBallJump;
+}
+
+void DrawBallEstimate(cv::Mat& img, const Map& map, const BallEstimateTrack& e) {
+  for (std::size_t k = 1; k < e.t.size(); ++k) {
+    if (!Joined(e, k)) continue;
+    cv::line(img, map.P(e.p[k - 1].x(), e.p[k - 1].y()), map.P(e.p[k].x(), e.p[k].y()), kBallEstimate, 1,
+             cv::LINE_AA, 4);
   }
 }
 
@@ -262,7 +311,7 @@ void DrawRobots(cv::Mat& img, const Map& map, const Scenario& scenario, const Ru
 
 // The panel below the map: axes, the ball centre's height over time (0 to ball_top), a label.
 void DrawHeightPanel(cv::Mat& img, const Layout& layout, const Scenario& scenario,
-                     const std::vector<double>& bz, double ball_top) {
+                     const std::vector<double>& bz, double ball_top, const BallEstimateTrack& estimate) {
   const int map_height = layout.map_height, width = layout.width;
   const int top = map_height + 10, bottom = map_height + layout.panel - 22, left = 60, right = width - 20;
   cv::rectangle(img, cv::Point(0, map_height), cv::Point(width, map_height + layout.panel),
@@ -277,6 +326,16 @@ void DrawHeightPanel(cv::Mat& img, const Layout& layout, const Scenario& scenari
     pts.emplace_back(static_cast<int>(std::lround(u * 16.0)), static_cast<int>(std::lround(v * 16.0)));
   }
   cv::polylines(img, pts, false, kBallRolling, 2, cv::LINE_AA, 4);
+  auto at = [&](double t, double z) {
+    const double u = left + (right - left) * t / std::max(scenario.duration, 1e-9);
+    const double v = bottom - (bottom - top) * std::clamp(z / ball_top, 0.0, 1.0);
+    return cv::Point(static_cast<int>(std::lround(u * 16.0)), static_cast<int>(std::lround(v * 16.0)));
+  };
+  for (std::size_t k = 1; k < estimate.t.size(); ++k) {
+    if (!Joined(estimate, k)) continue;
+    cv::line(img, at(estimate.t[k - 1], estimate.p[k - 1].z()), at(estimate.t[k], estimate.p[k].z()), kBallEstimate,
+             1, cv::LINE_AA, 4);
+  }
   char label[160];
   std::snprintf(label, sizeof label, "ball centre height (0 - %.2f m) over time (0 - %.1f s)", ball_top,
                 scenario.duration);
@@ -287,7 +346,7 @@ void DrawHeightPanel(cv::Mat& img, const Layout& layout, const Scenario& scenari
 }
 
 // The strip at the bottom: the scenario's name, seed and duration, and a key per line style.
-void DrawLegend(cv::Mat& img, const Layout& layout, const Scenario& scenario) {
+void DrawLegend(cv::Mat& img, const Layout& layout, const Scenario& scenario, bool ball_estimate) {
   const int y0 = layout.height - 52;
   cv::rectangle(img, cv::Point(0, y0 - 6), cv::Point(layout.width, layout.height), cv::Scalar(255, 255, 255), -1);
   char title[256];
@@ -310,6 +369,7 @@ void DrawLegend(cv::Mat& img, const Layout& layout, const Scenario& scenario) {
   if (scenario.ball.present) {
     key(kBallRolling, 2, "ball on the floor");
     key(kBallFlying, 3, "ball in the air");
+    if (ball_estimate) key(kBallEstimate, 1, scenario.robots.front().name + "'s ball estimate");
   }
   if (!scenario.occluders.empty()) key(cv::Scalar(90, 90, 90), 1, "occluders");
 }
@@ -340,11 +400,14 @@ void WriteTrajectoryPng(const Scenario& scenario, const RunResult& result, const
     DrawBall(img, layout.map, scenario, tracks.paths[static_cast<std::size_t>(ball_row)],
              tracks.heights[static_cast<std::size_t>(ball_row)]);
   }
+  const BallEstimateTrack ball_estimate = ball ? BallEstimateOf(result) : BallEstimateTrack{};
+  DrawBallEstimate(img, layout.map, ball_estimate);
   DrawRobots(img, layout.map, scenario, result, tracks.paths);
   if (height_panel) {
-    DrawHeightPanel(img, layout, scenario, tracks.heights[static_cast<std::size_t>(ball_row)], ball_top);
+    DrawHeightPanel(img, layout, scenario, tracks.heights[static_cast<std::size_t>(ball_row)], ball_top,
+                    ball_estimate);
   }
-  DrawLegend(img, layout, scenario);
+  DrawLegend(img, layout, scenario, !ball_estimate.t.empty());
   if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write " + path);
 }
 

@@ -12,3 +12,9 @@ target_include_directories(pipelines_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/lo
 omnisim_test(gamallo_pipeline_test
   SOURCES gamallo_pipeline_test.cpp
   DEPS pipelines runner localization scene config test_support)
+
+# RFC Stuttgart's pipeline (pipelines/stuttgart.h): stages, metric names, the CI subset of its
+# scenarios and `omnisim stuttgart-calibrate`'s arguments.
+omnisim_test(stuttgart_pipeline_test
+  SOURCES stuttgart_pipeline_test.cpp
+  DEPS pipelines runner localization scene config test_support)

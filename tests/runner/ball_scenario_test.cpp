@@ -1,6 +1,7 @@
 // What the RFC Stuttgart scenarios need of the runner: 3D ball scored estimates with the paper's
 // robot-frame errors, `props:` (a stand that holds the ball), and the ball's `placements:`.
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -262,6 +263,22 @@ ball:
   }
 }
 
+TEST(BallPlacements, SettleLeavesTheFramesJustAfterAJumpUnscored) {
+  auto log = std::make_shared<BallLog>();
+  const Registry registry = ProbeRegistry(log, Eigen::Vector3d::Zero());
+  std::string text = kBallSweep;
+  text.replace(text.find("positions: [[1, 3], [0, 3]]}"), std::strlen("positions: [[1, 3], [0, 3]]}"),
+               "positions: [[1, 3], [0, 3]], settle_s: 0.2}");
+  const Scenario s = testing::LoadText(text, "settle", registry);
+  EXPECT_EQ(s.ball.placement_settle, 0.2);
+  const RunResult r = RunScenario(s, RecordingBall(s, log));
+  // Frames at 0.05, 0.15, ..., 0.95 s; the ball is placed again at 0.5 s: the frames at 0.55
+  // and 0.65 s are not scored, 3D or 2D. The first placement (the start) has no settling.
+  EXPECT_EQ(r.metrics.at("probe.ball3d.count"), 8.0);
+  EXPECT_EQ(r.metrics.at("probe.ball2d.count"), 8.0);
+  for (const ScoredRow& row : r.scored) EXPECT_FALSE(row.t > 0.5 && row.t < 0.7) << row.t;
+}
+
 TEST(BallPlacements, BadInputNamesFileLineKeyAndRule) {
   const std::string head = "world: robocup_msl_2004\nduration: 2\n";
   const std::vector<testing::BadCase> cases = {
@@ -275,6 +292,8 @@ TEST(BallPlacements, BadInputNamesFileLineKeyAndRule) {
        "ball.placements.positions[1]", "not over the world's ground"},
       {"sunk", head + "ball:\n  placements: {every_s: 1, positions: [[0, 0, 0.05]]}\n",
        "ball.placements.positions[0]", "at least its radius"},
+      {"settle", head + "ball:\n  placements: {every_s: 1, positions: [[0, 0]], settle_s: 1}\n",
+       "ball.placements.settle_s", "must lie in [0, every_s)"},
       {"not_a_point", head + "ball:\n  placements: {every_s: 1, positions: [[0]]}\n",
        "ball.placements.positions[0]", "a list of 2 to 3 numbers"},
       {"too_many", head + "ball:\n  placements: {every_s: 1, positions: [[0, 0], [1, 0], [2, 0], [3, 0]]}\n",

@@ -154,5 +154,49 @@ TEST(MountEvents, BadInputNamesFileLineKeyAndRule) {
   testing::ExpectLoadErrors("bad_events", cases, registry);
 }
 
+// A camera-pose file (`pose_file:`, as omnisim stuttgart-calibrate writes it) mounts the camera
+// exactly as the same `pose:` would.
+TEST(CameraPoseFile, MountsTheCameraAsItsPoseWould) {
+  const std::string file = omnisim::testing::WriteTempFile(
+      "runner_omni_pose.yaml",
+      "# written by a test\nformat: omnisim_camera_pose\nrobot: r1\ncamera: omni\n"
+      "pose: {position: [0.01, 0, 0.8], rpy_deg: [1.5, 0, 2]}\n");
+  std::string text = Scenario3Frames("[1.5, 0, 2]", "", "");
+  const std::vector<SeenFrame> posed = Frames(text, "posed");
+  text.replace(text.find("pose: {position: [0, 0, 0.8], rpy_deg: [1.5, 0, 2]}"),
+               std::strlen("pose: {position: [0, 0, 0.8], rpy_deg: [1.5, 0, 2]}"), "pose_file: " + file);
+  const std::vector<SeenFrame> filed = Frames(text, "pose_filed");
+  ASSERT_EQ(filed.size(), 3u);
+  // The file's position is 1 cm off the `pose:` one: the mounts differ by exactly that.
+  EXPECT_NEAR((filed[0].robot_T_sensor.translation() - posed[0].robot_T_sensor.translation()).norm(), 0.01, 1e-12);
+  EXPECT_TRUE(filed[0].robot_T_sensor.linear().isApprox(posed[0].robot_T_sensor.linear(), 1e-12));
+  EXPECT_FALSE(SameBytes(filed[0].image, posed[0].image));
+}
+
+TEST(CameraPoseFile, BadInputNamesFileLineKeyAndRule) {
+  const auto with_file = [](const std::string& name, const std::string& contents) {
+    std::string text = Scenario3Frames("[0, 0, 0]", "", "");
+    const std::string path = omnisim::testing::WriteTempFile(name, contents);
+    text.replace(text.find("pose: {position: [0, 0, 0.8], rpy_deg: [0, 0, 0]}"),
+                 std::strlen("pose: {position: [0, 0, 0.8], rpy_deg: [0, 0, 0]}"), "pose_file: " + path);
+    return text;
+  };
+  std::string both = Scenario3Frames("[0, 0, 0]", ", pose_file: x.yaml", "");
+  const std::vector<testing::BadCase> cases = {
+      {"both", both, "robots[0].cameras[0].pose_file", "exactly one"},
+      {"missing", with_file("pose_missing.yaml", "x: 1\n"), "format", "missing required key"},
+      {"format", with_file("pose_format.yaml", "format: omnisim_camera\ncamera: omni\npose: {position: [0, 0, 1]}\n"),
+       "format", "must be omnisim_camera_pose"},
+      {"camera", with_file("pose_camera.yaml", "format: omnisim_camera_pose\ncamera: front\npose: {position: [0, 0, 1]}\n"),
+       "camera", "not 'omni'"},
+      {"extra", with_file("pose_extra.yaml",
+                          "format: omnisim_camera_pose\ncamera: omni\npose: {position: [0, 0, 1]}\nscale: 2\n"),
+       "scale", "unknown key"},
+  };
+  auto seen = std::make_shared<std::vector<SeenFrame>>();
+  const Registry registry = ProbeRegistry(seen);
+  testing::ExpectLoadErrors("bad_pose_file", cases, registry);
+}
+
 }  // namespace
 }  // namespace omnisim::runner

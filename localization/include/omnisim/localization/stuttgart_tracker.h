@@ -63,6 +63,11 @@ struct BallTrackerOptions {
   int reset_after = 3;             // consecutive rejections that restart the track
   double replay_window = 0.2;      // s kept for late measurements
   double lost_after = 1.0;         // s without an accepted update: the track is dropped
+  // A kick: a ray the gate rejects while the track lies or rolls on the floor slower than
+  // kick_max_speed re-opens the velocity (kick_velocity_sigma, m/s, each axis; 0: off) and the
+  // position (init_position_sigma) and is fused ungated, at once (no reset_after wait).
+  double kick_velocity_sigma = 6.0;
+  double kick_max_speed = 1.5;     // m/s
 
   std::optional<core::ParamError> Validate() const;
 };
@@ -106,6 +111,7 @@ class BallTracker {
   const BallTrackerOptions& options() const { return options_; }
   int rejected_in_a_row() const { return rejected_in_a_row_; }
   int starts() const { return starts_; }
+  int kicks() const { return kicks_; }  // kicks taken up without a restart
 
  private:
   struct Entry {
@@ -126,6 +132,7 @@ class BallTracker {
   int updates_since_start_ = 0;
   int rejected_in_a_row_ = 0;
   int starts_ = 0;
+  int kicks_ = 0;
   double last_accepted_ = 0.0;
   std::optional<BallRay> latest_omni_, latest_perspective_;  // world frame
   struct TimedFix {
