@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""The tables and figures of docs/results/stuttgart.md from omnisim runs (Debian's
-python3-matplotlib; scripts/setup.sh installs it).
+"""The tables and figures of docs/results/stuttgart.md from omnisim runs. Needs Debian's
+python3-matplotlib (`apt-get install python3-matplotlib`; run with /usr/bin/python3).
 
     stuttgart_figures.py tables RUN_DIR              Tables I and II beside the paper's (markdown)
     stuttgart_figures.py kick RUN_DIR IMAGE_DIR      side and top views per method (Figs. 6, 7)

@@ -49,6 +49,7 @@ std::optional<core::ParamError> BallTrackerOptions::Validate() const {
     return ParamError{"kick_velocity_sigma", "must be >= 0 (m/s; 0: off)"};
   }
   if (!positive(kick_max_speed)) return ParamError{"kick_max_speed", "must be > 0 (m/s)"};
+  if (!positive(kick_max_jump)) return ParamError{"kick_max_jump", "must be > 0 (m)"};
   return std::nullopt;
 }
 
@@ -59,7 +60,7 @@ BallTracker::BallTracker(BallTrackerOptions options) : options_(std::move(option
 void BallTracker::Reset() {
   track_.reset();
   updates_since_start_ = 0;
-  rejected_in_a_row_ = 0;
+  rejected_in_a_row_ = {0, 0};
   latest_omni_.reset();
   latest_perspective_.reset();
   fixes_.clear();
@@ -223,7 +224,7 @@ bool BallTracker::TryStart(const BallRay& ray, const std::optional<Vec3>& fix) {
   est.covariance.bottomRightCorner<3, 3>().diagonal().setConstant(velocity_sigma * velocity_sigma);
   track_ = est;
   updates_since_start_ = 0;
-  rejected_in_a_row_ = 0;
+  rejected_in_a_row_ = {0, 0};
   last_accepted_ = ray.stamp;
   ++starts_;
   if (replay_from) {
@@ -237,6 +238,8 @@ bool BallTracker::TryStart(const BallRay& ray, const std::optional<Vec3>& fix) {
   }
   return true;
 }
+
+int BallTracker::CameraIndex(const BallRay& ray) { return ray.camera == StereoCamera::kOmni ? 0 : 1; }
 
 TrackerUpdate BallTracker::Process(const BallRay& ray) {
   const std::optional<Vec3> fix = Fix(ray);
@@ -255,7 +258,10 @@ TrackerUpdate BallTracker::Process(const BallRay& ray) {
     Predict(ray.stamp, &*track_);
     const bool gate = updates_since_start_ >= options_.warmup_updates;
     bool accepted = Update(ray, gate);
-    if (!accepted && options_.kick_velocity_sigma > 0.0 && options_.model.OnFloor(track_->state) &&
+    // Only a fix near the lying ball can be a kick (a frame's worth of flight); one far from it
+    // is another ball, or the ball put elsewhere, and goes the way of rejections and a restart.
+    const bool near = fix && (*fix - track_->position()).norm() < options_.kick_max_jump;
+    if (!accepted && near && options_.kick_velocity_sigma > 0.0 && options_.model.OnFloor(track_->state) &&
         track_->velocity().norm() < options_.kick_max_speed) {
       // A ball lying or rolling slowly that the camera no longer sees there was most likely
       // kicked: its velocity is unknown again (and its position less sure), and this ray is
@@ -268,10 +274,13 @@ TrackerUpdate BallTracker::Process(const BallRay& ray) {
     }
     if (accepted) {
       ++updates_since_start_;
-      rejected_in_a_row_ = 0;
+      // Each camera's run of rejections counts alone: the omni camera agreeing with a track it
+      // started on a raised ball (assumed on the floor) must not hide the front camera's
+      // rejections of it.
+      rejected_in_a_row_[CameraIndex(ray)] = 0;
       last_accepted_ = ray.stamp;
       result = TrackerUpdate::kAccepted;
-    } else if (++rejected_in_a_row_ >= options_.reset_after) {
+    } else if (++rejected_in_a_row_[CameraIndex(ray)] >= options_.reset_after) {
       track_.reset();
       if (TryStart(ray, fix)) result = TrackerUpdate::kStarted;
     }

@@ -580,6 +580,7 @@ Maker<runner::Controller> KeeperFactory(config::MapReader& p, const StageSetup& 
 
 struct InterceptConfig {
   double standoff = 0.45;
+  double still_speed = 0.3;  // m/s: a ball slower than this on the floor is waited for
   double gain = 3.0;
   double heading_gain = 4.0;
   localization::BallFlightModel model;
@@ -595,11 +596,14 @@ class InterceptController : public runner::Controller {
     const localization::BallState x = StateOf(e);
     const Eigen::Vector2d me = e.world_T_robot.translation();
     Eigen::Vector2d ball = x.head<2>();
-    if (const auto landing = localization::PredictLanding(c_.model, x, 5.0)) ball = landing->position.head<2>();
+    const std::optional<localization::BallEvent> landing = localization::PredictLanding(c_.model, x, 5.0);
+    if (landing) ball = landing->position.head<2>();
     const Eigen::Vector2d to_ball = ball - me;
     const double yaw = to_ball.norm() > 1e-3 ? std::atan2(to_ball.y(), to_ball.x()) : e.world_T_robot.yaw;
+    // A ball lying still is watched, not approached: the robot waits for the kick.
+    const bool still = !landing && x.tail<3>().norm() < c_.still_speed;
     const Eigen::Vector2d target =
-        to_ball.norm() > c_.standoff ? ball - c_.standoff * to_ball.normalized() : me;
+        !still && to_ball.norm() > c_.standoff ? ball - c_.standoff * to_ball.normalized() : me;
     return DriveTo(e.world_T_robot, target, yaw, c_.gain, c_.heading_gain, limits_);
   }
 
@@ -614,6 +618,7 @@ Maker<runner::Controller> InterceptFactory(config::MapReader& p, const StageSetu
   c.standoff = InRange(p, "standoff", c.standoff, 0.0, 5.0);
   c.gain = InRange(p, "gain", c.gain, 0.1, 50.0);
   c.heading_gain = InRange(p, "heading_gain", c.heading_gain, 0.0, 50.0);
+  c.still_speed = InRange(p, "still_speed", c.still_speed, 0.0, 10.0);
   return [c](const RobotContext& robot) { return std::make_unique<InterceptController>(c, robot); };
 }
 

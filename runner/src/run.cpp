@@ -742,13 +742,13 @@ class ScenarioRun {
     result_.scored.push_back(std::move(row));
   }
 
-  // Whether `stamp` lies in the first placement_settle seconds after a ball placement (after
-  // the first: the ball starts there).
+  // Whether `stamp` lies in the first placement_settle seconds after a ball placement (the
+  // first is the run's start: the estimators start there).
   bool InBallSettling(double stamp) const {
     const ScenarioBall& b = s_.ball;
-    if (b.placements.size() < 2 || b.placement_settle <= 0.0) return false;
+    if (b.placements.empty() || b.placement_settle <= 0.0) return false;
     const double k = std::floor(stamp / b.placement_period + 1e-9);
-    if (k < 1.0 || k >= static_cast<double>(b.placements.size())) return false;
+    if (k < 0.0 || k >= static_cast<double>(b.placements.size())) return false;
     return stamp - k * b.placement_period < b.placement_settle;
   }
 

@@ -154,9 +154,10 @@ TEST(StuttgartTracker, BeatsEverySingleFrameMethodOnAnUnsynchronizedChip) {
                 "tracker %.3f m; NEES %.2f; landing (asked at %.2f s) %.3f m, %.3f s off\n",
                 static_cast<int>(seed), Rms(omni_e), Rms(persp_e), Rms(tri_e), Rms(comb_e), Rms(track_e),
                 nees / nees_frames, landing_asked, landing_error, landing_asked + landing->dt - true_time);
-    // The track starts on the ball lying still (the omni ground estimate); the kick leaves the
-    // floor model behind, the gate rejects reset_after frames and the track restarts in 3D.
-    EXPECT_EQ(tracker.starts(), 2);
+    // The track starts on the ball lying still (the omni ground estimate); the kick is taken up
+    // without a restart: the first rejected fix near the lying ball re-opens the velocity.
+    EXPECT_EQ(tracker.starts(), 1);
+    EXPECT_EQ(tracker.kicks(), 1);
     EXPECT_LT(Rms(track_e), 0.25 * Rms(tri_e));
     EXPECT_LT(Rms(track_e), 0.7 * Rms(comb_e));
     EXPECT_GT(nees / nees_frames, 1.0);
@@ -235,7 +236,8 @@ TEST(StuttgartTracker, GatesAnOutlierAndPredictsAhead) {
     if (f.ray.stamp > 0.6) break;
   }
   ASSERT_TRUE(injected);
-  EXPECT_EQ(tracker.starts(), 2);
+  EXPECT_EQ(tracker.starts(), 1);  // the kick is taken up without a restart
+  EXPECT_EQ(tracker.kicks(), 1);
   // The state 0.1 s ahead, and never for the past.
   const double now = tracker.latest()->stamp;
   const std::optional<BallEstimate> ahead = tracker.StateAt(now + 0.1);

@@ -124,7 +124,7 @@ TEST(StuttgartRendered, TheStaticTableItsFirstThreePositions) {
   // Nothing scored within settle_s of a placement.
   for (const runner::ScoredRow& row : r.scored) {
     const double since = row.t - std::floor(row.t);
-    EXPECT_FALSE(row.t > 1.0 && since < 0.2 - 1e-9) << row.name << " at " << row.t;
+    EXPECT_FALSE(since < 0.2 - 1e-9) << row.name << " at " << row.t;
   }
 }
 

@@ -272,11 +272,11 @@ TEST(BallPlacements, SettleLeavesTheFramesJustAfterAJumpUnscored) {
   const Scenario s = testing::LoadText(text, "settle", registry);
   EXPECT_EQ(s.ball.placement_settle, 0.2);
   const RunResult r = RunScenario(s, RecordingBall(s, log));
-  // Frames at 0.05, 0.15, ..., 0.95 s; the ball is placed again at 0.5 s: the frames at 0.55
-  // and 0.65 s are not scored, 3D or 2D. The first placement (the start) has no settling.
-  EXPECT_EQ(r.metrics.at("probe.ball3d.count"), 8.0);
-  EXPECT_EQ(r.metrics.at("probe.ball2d.count"), 8.0);
-  for (const ScoredRow& row : r.scored) EXPECT_FALSE(row.t > 0.5 && row.t < 0.7) << row.t;
+  // Frames at 0.05, 0.15, ..., 0.95 s; the ball is placed at 0 (the start) and again at
+  // 0.5 s: the frames at 0.05, 0.15, 0.55 and 0.65 s are not scored, 3D or 2D.
+  EXPECT_EQ(r.metrics.at("probe.ball3d.count"), 6.0);
+  EXPECT_EQ(r.metrics.at("probe.ball2d.count"), 6.0);
+  for (const ScoredRow& row : r.scored) EXPECT_FALSE(row.t < 0.2 || (row.t > 0.5 && row.t < 0.7)) << row.t;
 }
 
 TEST(BallPlacements, BadInputNamesFileLineKeyAndRule) {

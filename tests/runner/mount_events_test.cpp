@@ -181,21 +181,39 @@ TEST(CameraPoseFile, BadInputNamesFileLineKeyAndRule) {
                  std::strlen("pose: {position: [0, 0, 0.8], rpy_deg: [0, 0, 0]}"), "pose_file: " + path);
     return text;
   };
-  std::string both = Scenario3Frames("[0, 0, 0]", ", pose_file: x.yaml", "");
-  const std::vector<testing::BadCase> cases = {
-      {"both", both, "robots[0].cameras[0].pose_file", "exactly one"},
-      {"missing", with_file("pose_missing.yaml", "x: 1\n"), "format", "missing required key"},
-      {"format", with_file("pose_format.yaml", "format: omnisim_camera\ncamera: omni\npose: {position: [0, 0, 1]}\n"),
-       "format", "must be omnisim_camera_pose"},
-      {"camera", with_file("pose_camera.yaml", "format: omnisim_camera_pose\ncamera: front\npose: {position: [0, 0, 1]}\n"),
-       "camera", "not 'omni'"},
-      {"extra", with_file("pose_extra.yaml",
-                          "format: omnisim_camera_pose\ncamera: omni\npose: {position: [0, 0, 1]}\nscale: 2\n"),
-       "scale", "unknown key"},
-  };
   auto seen = std::make_shared<std::vector<SeenFrame>>();
   const Registry registry = ProbeRegistry(seen);
-  testing::ExpectLoadErrors("bad_pose_file", cases, registry);
+  // In the scenario: both keys at once.
+  testing::ExpectLoadErrors("bad_pose_file",
+                            {{"both", Scenario3Frames("[0, 0, 0]", ", pose_file: x.yaml", ""),
+                              "robots[0].cameras[0].pose_file", "exactly one"}},
+                            registry);
+  // In the pose file: the error names that file, its line and key.
+  struct FileCase {
+    std::string name, contents, key, rule;
+    int line;
+  };
+  const FileCase cases[] = {
+      {"pose_missing.yaml", "x: 1\n", "format", "missing required key", 1},
+      {"pose_format.yaml", "format: omnisim_camera\ncamera: omni\npose: {position: [0, 0, 1]}\n", "format",
+       "must be omnisim_camera_pose", 1},
+      {"pose_camera.yaml", "format: omnisim_camera_pose\ncamera: front\npose: {position: [0, 0, 1]}\n", "camera",
+       "not 'omni'", 2},
+      {"pose_extra.yaml", "format: omnisim_camera_pose\ncamera: omni\npose: {position: [0, 0, 1]}\nscale: 2\n",
+       "scale", "unknown key", 4},
+  };
+  for (const FileCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    try {
+      testing::LoadText(with_file(c.name, c.contents), "pose_file_user", registry);
+      ADD_FAILURE() << "loaded";
+    } catch (const config::InputError& e) {
+      EXPECT_NE(e.file().find(c.name), std::string::npos) << e.what();
+      EXPECT_EQ(e.key(), c.key) << e.what();
+      EXPECT_EQ(e.line(), c.line) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.rule), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -41,13 +41,19 @@ TEST(Scenario, DefaultScenarioIsTheIssuesClosedLoop) {
   const Scenario s = LoadScenarioFile(testing::SourceDir() + "/scenarios/default.yaml");
   ASSERT_EQ(s.robots.size(), 1u);
   const ScenarioRobot& r = s.robots[0];
-  ASSERT_EQ(r.cameras.size(), 1u);
+  // RFC Stuttgart's rig: the omni and the front camera, unsynchronized, on vision.
+  ASSERT_EQ(r.cameras.size(), 2u);
   EXPECT_EQ(r.cameras[0].camera->camera.model_name(), "hyperbolic");
-  EXPECT_EQ(r.cameras[0].camera->camera.image().width, 640);
-  EXPECT_EQ(r.cameras[0].camera->camera.image().height, 480);
-  EXPECT_DOUBLE_EQ(r.cameras[0].rate_hz, 30.0);
-  EXPECT_EQ(r.localization.type, "odometry");
-  EXPECT_EQ(r.controller.type, "waypoint");
+  EXPECT_EQ(r.cameras[1].camera->camera.model_name(), "perspective");
+  for (const CameraMount& m : r.cameras) {
+    EXPECT_EQ(m.camera->camera.image().width, 640);
+    EXPECT_EQ(m.camera->camera.image().height, 480);
+    EXPECT_DOUBLE_EQ(m.rate_hz, 30.0);
+  }
+  EXPECT_NE(r.cameras[0].phase_s, r.cameras[1].phase_s);
+  EXPECT_EQ(r.perception.type, "stuttgart_ball");
+  EXPECT_EQ(r.localization.type, "stuttgart");
+  EXPECT_EQ(r.controller.type, "ball_intercept");
   EXPECT_GE(s.occluders.size(), 2u);
   ASSERT_EQ(s.ball.kicks.size(), 1u);
   EXPECT_GT(s.ball.kicks[0].elevation, 0.2) << "a chip kick";
@@ -161,7 +167,7 @@ TEST(Scenario, MetricNamesFollowTheScenario) {
   const std::vector<std::string> names = MetricNames(s);
   for (const char* m : {"localization.position_error_m.mean", "localization.position_error_m.p95",
                         "localization.position_error_m.max", "localization.heading_error_deg.mean",
-                        "timing.render_ms.mean", "timing.realtime_factor", "control.goal_error_m",
+                        "timing.render_ms.mean", "timing.realtime_factor", "stuttgart.tracker.rms_3d_m",
                         "ball.max_height_m", "odometry.position_error_m.final"}) {
     EXPECT_TRUE(Contains(names, m)) << m;
   }

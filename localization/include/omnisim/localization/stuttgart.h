@@ -51,7 +51,7 @@ struct BallDetection {
   // centre_ray, angular_radius_rad): its axis, unit, sensor frame, and half-angle (rad). When
   // given, MakeBallRay takes the ray and the angular radius from it instead of fitting a cone
   // to rays through points of the image circle.
-  std::optional<StuttgartVec3> sensor_cone_axis;
+  std::optional<StuttgartVec3> sensor_cone_axis = std::nullopt;
   double cone_half_angle = 0.0;
 };
 

@@ -32,6 +32,8 @@
 // state before each; a late one is inserted and the window replayed. Older ones are rejected.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <deque>
 #include <optional>
 
@@ -64,10 +66,12 @@ struct BallTrackerOptions {
   double replay_window = 0.2;      // s kept for late measurements
   double lost_after = 1.0;         // s without an accepted update: the track is dropped
   // A kick: a ray the gate rejects while the track lies or rolls on the floor slower than
-  // kick_max_speed re-opens the velocity (kick_velocity_sigma, m/s, each axis; 0: off) and the
+  // kick_max_speed, whose fix (perspective size, or a stereo pair) lies within kick_max_jump of
+  // the track, re-opens the velocity (kick_velocity_sigma, m/s, each axis; 0: off) and the
   // position (init_position_sigma) and is fused ungated, at once (no reset_after wait).
   double kick_velocity_sigma = 6.0;
   double kick_max_speed = 1.5;     // m/s
+  double kick_max_jump = 0.8;      // m
 
   std::optional<core::ParamError> Validate() const;
 };
@@ -109,7 +113,8 @@ class BallTracker {
 
   void Reset();
   const BallTrackerOptions& options() const { return options_; }
-  int rejected_in_a_row() const { return rejected_in_a_row_; }
+  // The longer of the two cameras' current runs of rejected rays.
+  int rejected_in_a_row() const { return std::max(rejected_in_a_row_[0], rejected_in_a_row_[1]); }
   int starts() const { return starts_; }
   int kicks() const { return kicks_; }  // kicks taken up without a restart
 
@@ -118,7 +123,7 @@ class BallTracker {
     BallRay world_ray;
     std::optional<BallEstimate> before;  // the track before this entry (nullopt: none)
     int updates_before = 0;
-    int rejected_before = 0;
+    std::array<int, 2> rejected_before{0, 0};
     double last_accepted_before = 0.0;
   };
   TrackerUpdate Process(const BallRay& world_ray);
@@ -130,7 +135,8 @@ class BallTracker {
   BallTrackerOptions options_;
   std::optional<BallEstimate> track_;
   int updates_since_start_ = 0;
-  int rejected_in_a_row_ = 0;
+  std::array<int, 2> rejected_in_a_row_{0, 0};  // per camera (omni, perspective)
+  static int CameraIndex(const BallRay& ray);
   int starts_ = 0;
   int kicks_ = 0;
   double last_accepted_ = 0.0;

@@ -52,7 +52,8 @@
 // gain (1/s, 6), reach (m beyond each post it may go, 0.2), min_approach_speed (m/s, 0.5).
 //
 // controller "ball_intercept": drives to where the estimated ball will land (PredictLanding),
-// or, when it rolls or lies, to `standoff` (m, 0.45) short of it, facing it. Keys: standoff,
+// or, while it rolls, to `standoff` (m, 0.45) short of it; a ball lying still (slower than
+// `still_speed`, 0.3 m/s) is waited for. Always facing it. Keys: standoff, still_speed,
 // gain (1/s, 3), heading_gain (1/s, 4).
 #pragma once
 

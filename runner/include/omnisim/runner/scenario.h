@@ -146,7 +146,7 @@ struct ScenarioBall {
   std::vector<Eigen::Vector3d> placements;  // m, centres
   double placement_period = 0.0;            // s
   // `settle_s`: ball estimates (2D and 3D scored entries) stamped less than this after a
-  // placement are not scored: a frame paired with the other camera's from before the jump, or
+  // placement (the first at the run's start included) are not scored: a frame paired with the other camera's from before the jump, or
   // a filter still converging, measures the teleport, not a ball lying still. 0: all scored.
   double placement_settle = 0.0;            // s
   std::optional<ShotSchedule> shots;
