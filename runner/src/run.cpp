@@ -5,6 +5,8 @@
 #include "omnisim/runner/run.h"
 
 #include <algorithm>
+#include <array>
+#include <iterator>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
@@ -20,6 +22,7 @@
 #include "omnisim/core/math.h"
 #include "omnisim/render/renderer.h"
 #include "omnisim/runner/world_physics.h"
+#include "omnisim/scene/pose.h"
 #include "omnisim/scene/scene.h"
 #include "omnisim/sim/random.h"
 
@@ -31,6 +34,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+
+constexpr std::size_t kRobotFrame = std::size(kRobotFrameQuantities);
 
 constexpr double kBallParkDepth = 100.0;  // m below the floor, where a scenario without a ball keeps it
 
@@ -54,6 +59,8 @@ class FrameSource {
                          std::uint64_t frame, GroundTruthImages* truth) = 0;
   // The id legend of the id images (render::IdLegend::ToJson); "" without a renderer.
   virtual std::string LegendJson() const { return ""; }
+  // Renders scene camera `camera` at body_T_sensor from now on (a knocked mount).
+  virtual void SetCameraMount(std::size_t /*camera*/, const Eigen::Isometry3d& /*body_T_sensor*/) {}
 };
 
 class RendererFrameSource : public FrameSource {
@@ -61,6 +68,9 @@ class RendererFrameSource : public FrameSource {
   RendererFrameSource(const scene::Scene& scene, const render::RenderOptions& options)
       : renderer_(scene, options) {}
   std::string LegendJson() const override { return renderer_.legend().ToJson(); }
+  void SetCameraMount(std::size_t camera, const Eigen::Isometry3d& body_T_sensor) override {
+    renderer_.SetCameraMount(camera, body_T_sensor);
+  }
   cv::Mat Render(std::size_t camera, const std::vector<Eigen::Isometry3d>& poses,
                  std::uint64_t frame, GroundTruthImages* truth) override {
     render::OutputSelection selection;
@@ -185,6 +195,52 @@ Eigen::Isometry3d RenderPose(const sim::RobotState& r) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Shots at a goal (scenario.h: ShotSchedule).
+
+// Whether the ball's centre, moving from `a` to `b`, crosses goal `g`'s line into the goal
+// between the posts and below the crossbar.
+bool EntersGoal(const scene::GoalLandmark& g, const sim::Vec3& a, const sim::Vec3& b) {
+  const Eigen::Rotation2Dd goal_R_world(-g.yaw);
+  const Eigen::Vector2d la = goal_R_world * (a.head<2>() - g.mouth_centre);
+  const Eigen::Vector2d lb = goal_R_world * (b.head<2>() - g.mouth_centre);
+  if (!(la.x() < 0.0 && lb.x() >= 0.0)) return false;
+  const double f = -la.x() / (lb.x() - la.x());
+  const double y = la.y() + f * (lb.y() - la.y()), z = a.z() + f * (b.z() - a.z());
+  return std::abs(y) < 0.5 * g.geometry.width && z < g.geometry.height;
+}
+
+sim::Kick KickOf(const Shot& shot, double time) {
+  sim::Kick kick;
+  kick.time = time;
+  kick.speed = shot.speed;
+  kick.azimuth = shot.azimuth;
+  kick.elevation = shot.elevation;
+  kick.world_p_ball = shot.from;
+  return kick;
+}
+
+// Whether `shot` enters the goal within `window` seconds in the scenario's world without its
+// robots (the same colliders, ball and step).
+bool OnTarget(const Scenario& s, const scene::GoalLandmark& goal, const Shot& shot, double window) {
+  sim::SimModel model;
+  model.world = s.physics_world;
+  model.ball.radius = s.ball.radius;
+  model.time_step = s.time_step;
+  model.ball_initial_position = shot.from;
+  sim::Simulation ball_only(model, s.seed);
+  std::string error;
+  if (!ball_only.ScheduleKick(KickOf(shot, 0.0), &error)) throw std::runtime_error("shot: " + error);
+  sim::Vec3 before = shot.from;
+  for (std::int64_t n = 0, steps = StepOf(window, s.time_step); n < steps; ++n) {
+    ball_only.Step();
+    const sim::Vec3& after = ball_only.state().ball.world_p_ball;
+    if (EntersGoal(goal, before, after)) return true;
+    before = after;
+  }
+  return false;
+}
+
+// ---------------------------------------------------------------------------------------------
 // The description of a run (MuJoCo's mjModel): fixed once built, read by every phase.
 
 struct RunDescription {
@@ -270,7 +326,16 @@ struct CameraRuntime {
   std::shared_ptr<const optics::Camera> model;
   std::uint64_t next_index = 0;
   std::int64_t next_step = 0;
+  Eigen::Isometry3d true_robot_T_sensor = Eigen::Isometry3d::Identity();  // with the knocks so far
 };
+
+// A mount rotated by `rotate_deg` (roll, pitch, yaw about the robot frame's axes) around the
+// camera's position.
+Eigen::Isometry3d Knocked(const Eigen::Isometry3d& robot_T_sensor, const Eigen::Vector3d& rotate_deg) {
+  Eigen::Isometry3d out = robot_T_sensor;
+  out.linear() = scene::PoseFromRpyDeg(Eigen::Vector3d::Zero(), rotate_deg).linear() * robot_T_sensor.linear();
+  return out;
+}
 
 struct Pending {
   std::int64_t available_step = 0;
@@ -302,9 +367,24 @@ struct RobotRuntime {
 
 // The errors of an estimator's scored estimates (interfaces.h: ScoredEstimate) of one name.
 struct ScoredStats {
-  bool pose = false;  // pose entries (else ball entries)
+  ScoredKind kind = ScoredKind::kPose;
   metrics::Stats position_error, heading_error_deg;
+  // 3D ball entries: the 3D error and, per robot-frame quantity (kRobotFrameQuantities), the
+  // absolute errors and the relative ones of the samples whose truth is large enough.
+  metrics::Stats position_error_3d;
+  metrics::Stats abs_error[kRobotFrame], rel_error_pct[kRobotFrame];
 };
+
+// A ball's centre in a robot's frame as RFC Stuttgart's tables give it (interfaces.h): lateral
+// x (left), forward z, height h (m), horizontal distance d (m) and bearing phi (deg).
+std::array<double, kRobotFrame> RobotFrameQuantities(const sim::Pose2& world_T_robot,
+                                                      const Eigen::Vector3d& world_p_ball) {
+  const sim::Vec2 p = world_T_robot.Inverse() * sim::Vec2(world_p_ball.head<2>());
+  return {p.y(), p.x(), world_p_ball.z(), p.norm(), std::atan2(p.y(), p.x()) * core::kRadToDeg};
+}
+
+// Below these true magnitudes a sample does not count towards a relative error (m; deg).
+constexpr double kRelativeFloor = 0.05, kRelativeFloorDeg = 2.0;
 
 // The ball's flight so far.
 struct BallTrack {
@@ -338,12 +418,14 @@ class ScenarioRun {
     for (std::int64_t n = 0;; ++n) {
       const double t = static_cast<double>(n) * d_.dt;
       Place(n);
+      KnockMounts(n);
       RecordTruth(n, t);
       if (n == d_.steps) break;
       Cameras(n, t);
       Control(n, t);
       DriveOccluders(n);
       Physics();
+      JudgeShots(n);
     }
     WriteIdLegend();
     Metrics();
@@ -389,8 +471,9 @@ class ScenarioRun {
         CameraRuntime cam;
         cam.scene_index = scene_camera++;
         cam.mount = &m;
-        cam.model = std::make_shared<const optics::Camera>(m.camera->camera);
+        cam.model = m.calibration;  // the software's model (the renderer keeps the file's)
         cam.next_step = StepOf(m.phase_s, d_.dt);
+        cam.true_robot_T_sensor = m.robot_T_sensor;
         rt.cameras.push_back(cam);
         rt.context.cameras.push_back(CameraInfo{m.name, cam.model, m.robot_T_sensor, m.rate_hz});
       }
@@ -431,14 +514,36 @@ class ScenarioRun {
 
   // --- The phases of step n (run.h gives the order) -----------------------------------------
 
-  // Placements due now move their robots (without their encoders noticing).
+  // Placements due now move their robots (without their encoders noticing) and the ball (put
+  // at rest; a kick due now acts after it).
   void Place(std::int64_t n) {
+    const ScenarioBall& b = s_.ball;
+    if (next_ball_placement_ < b.placements.size() &&
+        StepOf(static_cast<double>(next_ball_placement_) * b.placement_period, d_.dt) <= n) {
+      sim::BallState ball;
+      ball.world_p_ball = b.placements[next_ball_placement_++];
+      simulation_.SetBallState(ball);
+      ball_.last = ball.world_p_ball;
+      ball_.max_z = std::max(ball_.max_z, ball.world_p_ball.z());
+      ball_.falling = false;
+    }
     for (RobotRuntime& rt : robots_) {
       const ScenarioRobot& r = *rt.robot;
       if (rt.next_placement < r.placements.size() &&
           StepOf(static_cast<double>(rt.next_placement) * r.placement_period, d_.dt) <= n) {
         simulation_.PlaceRobot(rt.sim_index, r.placements[rt.next_placement++]);
       }
+    }
+  }
+
+  // Mount events due now turn their cameras' true mounts (the renderer's; CameraFrame keeps
+  // the nominal one).
+  void KnockMounts(std::int64_t n) {
+    while (next_event_ < s_.events.size() && StepOf(s_.events[next_event_].t, d_.dt) <= n) {
+      const MountEvent& e = s_.events[next_event_++];
+      CameraRuntime& cam = robots_[e.robot].cameras[e.camera];
+      cam.true_robot_T_sensor = Knocked(cam.true_robot_T_sensor, e.rotate_deg);
+      if (frames_) frames_->SetCameraMount(cam.scene_index, cam.true_robot_T_sensor);
     }
   }
 
@@ -457,7 +562,7 @@ class ScenarioRun {
       }
     }
     for (RobotRuntime& rt : robots_) rt.history.push_back(state.robots[rt.sim_index].world_T_robot);
-    ball_history_.push_back(state.ball.world_p_ball.head<2>());
+    ball_history_.push_back(state.ball.world_p_ball);
   }
 
   // 2. The camera frames due now: rendered, perceived, queued for their processing time.
@@ -581,20 +686,25 @@ class ScenarioRun {
 
   // A scored estimate (interfaces.h) against the truth at its stamp: scored.csv and NAME.*.
   void ScoreAtStamp(const RobotRuntime& rt, const ScoredEstimate& e, std::int64_t now) {
-    if (e.world_T_robot.has_value() == e.world_p_ball.has_value()) {
+    const int fields = int{e.world_T_robot.has_value()} + int{e.world_p_ball.has_value()} +
+                       int{e.world_p_ball_3d.has_value()};
+    if (fields != 1) {
       throw std::logic_error("scored estimate '" + e.name + "' of robot '" + rt.robot->name +
-                             "' must hold either a pose or a ball position");
+                             "' must hold exactly one of a pose, a ball position and a 3D ball position");
     }
     if (!(std::isfinite(e.stamp) && e.stamp <= static_cast<double>(now) * d_.dt + 1e-9)) {
       throw std::logic_error("scored estimate '" + e.name + "' of robot '" + rt.robot->name +
                              "' has a stamp in the future");
     }
+    const ScoredKind kind = e.world_T_robot  ? ScoredKind::kPose
+                            : e.world_p_ball ? ScoredKind::kBall
+                                             : ScoredKind::kBall3d;
     const std::size_t k = static_cast<std::size_t>(std::max<std::int64_t>(0, StepOf(e.stamp, d_.dt)));
     auto [it, added] = scored_.try_emplace(e.name);
     ScoredStats& st = it->second;
-    if (added) st.pose = e.world_T_robot.has_value();
-    if (st.pose != e.world_T_robot.has_value()) {
-      throw std::logic_error("scored estimate '" + e.name + "' mixes poses and ball positions");
+    if (added) st.kind = kind;
+    if (st.kind != kind) {
+      throw std::logic_error("scored estimate '" + e.name + "' mixes poses, ball positions and 3D ball positions");
     }
     ScoredRow row;
     row.t = e.stamp;
@@ -612,16 +722,52 @@ class ScenarioRun {
       row.heading_error = std::abs(sim::WrapAngle(e.world_T_robot->yaw - truth.yaw)) * core::kRadToDeg;
       st.heading_error_deg.Add(row.heading_error);
     } else if (s_.ball.present) {
-      row.x = e.world_p_ball->x();
-      row.y = e.world_p_ball->y();
-      row.truth_x = ball_history_[k].x();
-      row.truth_y = ball_history_[k].y();
-      row.position_error = (*e.world_p_ball - ball_history_[k]).norm();
+      if (InBallSettling(e.stamp)) return;
+      const sim::Vec3& truth = ball_history_[k];
+      const Eigen::Vector2d xy = e.world_p_ball ? *e.world_p_ball : Eigen::Vector2d(e.world_p_ball_3d->head<2>());
+      row.x = xy.x();
+      row.y = xy.y();
+      row.truth_x = truth.x();
+      row.truth_y = truth.y();
+      row.position_error = (xy - truth.head<2>()).norm();
+      if (e.world_p_ball_3d) {
+        row.z = e.world_p_ball_3d->z();
+        row.truth_z = truth.z();
+        ScoreRobotFrame(rt.history[k], *e.world_p_ball_3d, truth, &st);
+      }
     } else {
       return;
     }
     st.position_error.Add(row.position_error);
     result_.scored.push_back(std::move(row));
+  }
+
+  // Whether `stamp` lies in the first placement_settle seconds after a ball placement (the
+  // first is the run's start: the estimators start there).
+  bool InBallSettling(double stamp) const {
+    const ScenarioBall& b = s_.ball;
+    if (b.placements.empty() || b.placement_settle <= 0.0) return false;
+    const double k = std::floor(stamp / b.placement_period + 1e-9);
+    if (k < 0.0 || k >= static_cast<double>(b.placements.size())) return false;
+    return stamp - k * b.placement_period < b.placement_settle;
+  }
+
+  // A 3D ball estimate's 3D error and robot-frame errors (interfaces.h), seen from the
+  // estimating robot's true pose `robot`.
+  static void ScoreRobotFrame(const sim::Pose2& robot, const Eigen::Vector3d& estimate,
+                              const Eigen::Vector3d& truth, ScoredStats* st) {
+    st->position_error_3d.Add((estimate - truth).norm());
+    const std::array<double, kRobotFrame> e = RobotFrameQuantities(robot, estimate);
+    const std::array<double, kRobotFrame> t = RobotFrameQuantities(robot, truth);
+    for (std::size_t q = 0; q < kRobotFrame; ++q) {
+      const bool angle = q + 1 == kRobotFrame;
+      const double error = angle ? std::abs(sim::WrapAngle((e[q] - t[q]) * core::kDegToRad)) * core::kRadToDeg
+                                 : std::abs(e[q] - t[q]);
+      st->abs_error[q].Add(error);
+      if (std::abs(t[q]) >= (angle ? kRelativeFloorDeg : kRelativeFloor)) {
+        st->rel_error_pct[q].Add(100.0 * error / std::abs(t[q]));
+      }
+    }
   }
 
   // Occluders get their scripted commands every 10 ms, from their true poses.
@@ -665,7 +811,55 @@ class ScenarioRun {
     }
   }
 
+  // 5. Shots: the one kicked at step n starts its window; a ball entering the goal scores for
+  // the shot whose window it is.
+  void JudgeShots(std::int64_t n) {
+    if (!s_.ball.shots) return;
+    const std::vector<Shot>& shots = s_.ball.shots->shots;
+    const sim::Vec3& ball = simulation_.state().ball.world_p_ball;
+    if (shot_scored_.size() < shots.size() && StepOf(shots[shot_scored_.size()].t, d_.dt) == n) {
+      shot_scored_.push_back(false);
+    } else if (!shot_scored_.empty() && !shot_scored_.back() &&
+               EntersGoal(s_.world.landmarks.goals[s_.ball.shots->goal], shot_ball_, ball)) {
+      shot_scored_.back() = true;
+    }
+    shot_ball_ = ball;
+  }
+
   // --- The end -------------------------------------------------------------------------------
+
+  // shots.csv's rows and each defender's SCORE_AS.* (scenario.h: Defence).
+  void ShotMetrics() {
+    if (!s_.ball.shots) return;
+    const ShotSchedule& schedule = *s_.ball.shots;
+    const scene::GoalLandmark& goal = s_.world.landmarks.goals[schedule.goal];
+    double on_target = 0.0, saved = 0.0, goals = 0.0;
+    for (std::size_t k = 0; k < shot_scored_.size(); ++k) {
+      const Shot& shot = schedule.shots[k];
+      ShotRow row;
+      row.t = shot.t;
+      row.from_x = shot.from.x();
+      row.from_y = shot.from.y();
+      row.aim_y = shot.aim_y;
+      row.speed = shot.speed;
+      row.elevation_deg = shot.elevation * core::kRadToDeg;
+      row.on_target = OnTarget(s_, goal, shot, schedule.every_s);
+      row.outcome = shot_scored_[k] ? "goal" : row.on_target ? "saved" : "off_target";
+      on_target += row.on_target ? 1.0 : 0.0;
+      saved += row.outcome == "saved" ? 1.0 : 0.0;
+      goals += shot_scored_[k] ? 1.0 : 0.0;
+      result_.shots.push_back(std::move(row));
+    }
+    for (const RobotRuntime& r : robots_) {
+      if (!r.robot->defends) continue;
+      const std::string& p = r.robot->defends->score_as;
+      result_.metrics[p + ".shots"] = static_cast<double>(shot_scored_.size());
+      result_.metrics[p + ".on_target"] = on_target;
+      result_.metrics[p + ".saved"] = saved;
+      result_.metrics[p + ".goals"] = goals;
+      if (on_target > 0.0) result_.metrics[p + ".save_rate"] = saved / on_target;
+    }
+  }
 
   void WriteIdLegend() const {
     if (!(d_.write_frames && s_.frames.ids && frames_)) return;
@@ -752,11 +946,14 @@ class ScenarioRun {
       m[name + ".position_error_m.mean"] = st.position_error.Mean();
       m[name + ".position_error_m.p95"] = st.position_error.P95();
       m[name + ".position_error_m.max"] = st.position_error.Max();
-      if (!st.pose) continue;
-      m[name + ".heading_error_deg.mean"] = st.heading_error_deg.Mean();
-      m[name + ".heading_error_deg.p95"] = st.heading_error_deg.P95();
-      m[name + ".heading_error_deg.max"] = st.heading_error_deg.Max();
+      if (st.kind == ScoredKind::kPose) {
+        m[name + ".heading_error_deg.mean"] = st.heading_error_deg.Mean();
+        m[name + ".heading_error_deg.p95"] = st.heading_error_deg.P95();
+        m[name + ".heading_error_deg.max"] = st.heading_error_deg.Max();
+      }
+      if (st.kind == ScoredKind::kBall3d) AddBall3dMetrics(name, st);
     }
+    ShotMetrics();
     for (const RobotRuntime& r : robots_) {
       r.perception->AddMetrics(&m);
       r.estimator->AddMetrics(&m);
@@ -765,6 +962,29 @@ class ScenarioRun {
     result_.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start_).count();
     totals_.wall_s = result_.wall_seconds;
     AddRunMetrics(false);
+  }
+
+  void AddBall3dMetrics(const std::string& name, const ScoredStats& st) {
+    std::map<std::string, double>& m = result_.metrics;
+    m[name + ".position_error_3d_m.mean"] = st.position_error_3d.Mean();
+    m[name + ".position_error_3d_m.p95"] = st.position_error_3d.P95();
+    m[name + ".position_error_3d_m.max"] = st.position_error_3d.Max();
+    double squares = 0.0;
+    for (const double v : st.position_error_3d.values) squares += v * v;
+    m[name + ".rms_3d_m"] = std::sqrt(squares / static_cast<double>(st.position_error_3d.values.size()));
+    double relative_sum = 0.0;
+    bool all_relative = true;
+    for (std::size_t q = 0; q < kRobotFrame; ++q) {
+      const std::string quantity = kRobotFrameQuantities[q];
+      m[name + ".abs_error." + quantity] = st.abs_error[q].Mean();
+      if (st.rel_error_pct[q].values.empty()) {
+        all_relative = false;
+        continue;
+      }
+      m[name + ".rel_error_pct." + quantity] = st.rel_error_pct[q].Mean();
+      relative_sum += st.rel_error_pct[q].Mean();
+    }
+    if (all_relative) m[name + ".rel_error_pct.avg"] = relative_sum / static_cast<double>(kRobotFrame);
   }
 
   void JudgeExpectations() {
@@ -791,8 +1011,12 @@ class ScenarioRun {
   std::unique_ptr<FrameSource> frames_;       // none without cameras
   std::vector<Eigen::Isometry3d> poses_;      // the bodies' render poses, scene order
   std::vector<sim::Vec2> before_;             // robot positions before the physics step
-  std::vector<sim::Vec2> ball_history_;       // the ball's (x, y) at every step so far
+  std::vector<sim::Vec3> ball_history_;       // the ball's centre at every step so far
   BallTrack ball_;
+  std::size_t next_ball_placement_ = 1;  // placements[0] is the ball's start
+  std::size_t next_event_ = 0;           // into s_.events, sorted by time
+  std::vector<bool> shot_scored_;        // per shot taken so far: whether it went in
+  sim::Vec3 shot_ball_ = sim::Vec3::Zero();  // the ball after the previous step
   std::map<std::string, ScoredStats> scored_;
   metrics::RunTotals totals_;
   double next_progress_ = 0.1;  // s, simulated time of the next progress call

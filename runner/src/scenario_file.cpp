@@ -1,6 +1,7 @@
 // Reading scenario files (docs/scenarios.md). Every rule below throws config::InputError with
 // the file, line, key and rule.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -28,6 +29,7 @@ namespace fs = std::filesystem;
 using config::MapReader;
 
 constexpr double kMaxDuration = 3600.0;  // s
+constexpr double kShotClearance = 0.3;   // m, a shot's start from the world's obstacles
 
 std::string Fmt(double v) {
   char buf[64];
@@ -49,6 +51,17 @@ bool IsName(const std::string& name) {
     if (!ok) return false;
   }
   return true;
+}
+
+// Names joined by single dots: "stuttgart.keeper.tracker".
+bool IsMetricPrefix(const std::string& prefix) {
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t dot = prefix.find('.', start);
+    if (!IsName(prefix.substr(start, dot == std::string::npos ? std::string::npos : dot - start))) return false;
+    if (dot == std::string::npos) return true;
+    start = dot + 1;
+  }
 }
 
 std::string ReadName(MapReader& r, const std::string& key = "name") {
@@ -138,11 +151,8 @@ void ReadMountSwing(MapReader& r, sim::MountSwingSpec* swing) {
   m->Finish();
 }
 
-CameraMount ReadCameraMount(MapReader& c, const fs::path& folder, double time_step) {
-  CameraMount mount;
-  mount.name = ReadName(c);
-  mount.file = scene::ResolveCameraFile(c, c.String("file"), folder.string());
-  MapReader pose = c.Map("pose");
+// A mount's `pose: {position: [x, y, z], rpy_deg: [r, p, y]}` (scene/pose.h's convention).
+Eigen::Isometry3d ReadMountPose(MapReader& pose) {
   const std::vector<double> position = pose.NumberList("position", 3);
   Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
   if (pose.Has("rpy_deg")) {
@@ -150,8 +160,36 @@ CameraMount ReadCameraMount(MapReader& c, const fs::path& folder, double time_st
     rpy = Eigen::Vector3d(v[0], v[1], v[2]);
   }
   pose.Finish();
-  mount.robot_T_sensor =
-      scene::PoseFromRpyDeg(Eigen::Vector3d(position[0], position[1], position[2]), rpy);
+  return scene::PoseFromRpyDeg(Eigen::Vector3d(position[0], position[1], position[2]), rpy);
+}
+
+CameraMount ReadCameraMount(MapReader& c, const fs::path& folder, double time_step) {
+  CameraMount mount;
+  mount.name = ReadName(c);
+  mount.file = scene::ResolveCameraFile(c, c.String("file"), folder.string());
+  if (c.Has("pose") == c.Has("pose_file")) {
+    throw c.Error(c.Has("pose") ? "pose_file" : "pose", "give the camera's `pose` or a `pose_file`, exactly one");
+  }
+  if (c.Has("pose")) {
+    MapReader pose = c.Map("pose");
+    mount.robot_T_sensor = ReadMountPose(pose);
+  } else {
+    // A camera-pose file (omnisim stuttgart-calibrate writes them): format, camera, pose.
+    const std::string pose_file =
+        scene::ResolveDataFile(c, "pose_file", c.String("pose_file"), folder.string(), "camera-pose file");
+    MapReader f = MapReader::FromFile(pose_file);
+    if (f.String("format") != "omnisim_camera_pose") {
+      throw f.Error("format", "must be omnisim_camera_pose");
+    }
+    f.OptionalString("robot");
+    const std::string camera = f.String("camera");
+    if (camera != mount.name) {
+      throw f.Error("camera", "the file is for camera '" + camera + "', not '" + mount.name + "'");
+    }
+    MapReader pose = f.Map("pose");
+    mount.robot_T_sensor = ReadMountPose(pose);
+    f.Finish();
+  }
   mount.rate_hz = Optional(c, "rate_hz", 30.0, 0.0, 1.0 / time_step, true);
   mount.phase_s = c.OptionalNumber("phase_s").value_or(0.0);
   if (!(mount.phase_s >= 0.0 && mount.phase_s < 1.0 / mount.rate_hz)) {
@@ -160,6 +198,23 @@ CameraMount ReadCameraMount(MapReader& c, const fs::path& folder, double time_st
   }
   config::CameraFile camera = config::ReadCameraFile(mount.file);
   camera.sensor = scene::ReadSensorOverrides(c, camera.sensor);
+  mount.calibration_file = mount.file;
+  mount.calibration = std::make_shared<const optics::Camera>(camera.camera);
+  if (c.Has("calibration")) {
+    mount.calibration_file = scene::ResolveDataFile(c, "calibration", c.String("calibration"), folder.string(), "camera file");
+    const optics::Camera software = config::LoadCameraFile(mount.calibration_file);
+    if (software.model_name() != camera.camera.model_name()) {
+      throw c.Error("calibration", "must be a " + std::string(camera.camera.model_name()) + " camera like '" + mount.file +
+                                       "', but it is " + std::string(software.model_name()));
+    }
+    const optics::ImageSize &a = software.image(), &b = camera.camera.image();
+    if (a.width != b.width || a.height != b.height) {
+      throw c.Error("calibration", "must have the image size of '" + mount.file + "' (" + std::to_string(b.width) + " x " +
+                                       std::to_string(b.height) + "), but it has " + std::to_string(a.width) + " x " +
+                                       std::to_string(a.height));
+    }
+    mount.calibration = std::make_shared<const optics::Camera>(software);
+  }
   c.Finish();
   mount.camera = std::make_shared<const config::CameraFile>(std::move(camera));
   return mount;
@@ -277,6 +332,198 @@ sim::Kick ReadKick(MapReader& k, double duration, const std::set<std::string>& r
   return kick;
 }
 
+// Horizontal distance (m) from `p` to an obstacle collider's footprint, for a body `height`
+// tall standing on the floor; +inf for a collider the body passes under or over, and for ground.
+double ObstacleDistance(const sim::StaticCollider& c, const sim::Vec2& p, double height) {
+  constexpr double kFar = std::numeric_limits<double>::infinity();
+  if (c.role != sim::ColliderRole::kObstacle) return kFar;
+  const Eigen::Vector3d centre = c.world_T_body.translation();
+  const auto overlaps = [&](double half_z) { return centre.z() - half_z < height && centre.z() + half_z > 0.0; };
+  if (const auto* box = std::get_if<sim::BoxShape>(&c.shape)) {
+    if (!overlaps(0.5 * box->size.z())) return kFar;
+    const Eigen::Vector3d local = c.world_T_body.inverse() * Eigen::Vector3d(p.x(), p.y(), centre.z());
+    const double dx = std::max(0.0, std::abs(local.x()) - 0.5 * box->size.x());
+    const double dy = std::max(0.0, std::abs(local.y()) - 0.5 * box->size.y());
+    return std::hypot(dx, dy);
+  }
+  if (const auto* cylinder = std::get_if<sim::CylinderShape>(&c.shape)) {
+    if (!overlaps(0.5 * cylinder->height)) return kFar;
+    return std::max(0.0, (p - centre.head<2>()).norm() - cylinder->radius);
+  }
+  if (const auto* sphere = std::get_if<sim::SphereShape>(&c.shape)) {
+    if (!overlaps(sphere->radius)) return kFar;
+    return std::max(0.0, (p - centre.head<2>()).norm() - sphere->radius);
+  }
+  return kFar;
+}
+
+// Whether (x, y) lies over collider `c` (a box or a cylinder, seen from above; any point over a
+// half space), at least `margin` inside its edge.
+bool Over(const sim::StaticCollider& c, const sim::Vec2& p, double margin) {
+  const Eigen::Vector3d local = c.world_T_body.inverse() * Eigen::Vector3d(p.x(), p.y(), c.world_T_body.translation().z());
+  if (const auto* box = std::get_if<sim::BoxShape>(&c.shape)) {
+    return std::abs(local.x()) <= 0.5 * box->size.x() - margin && std::abs(local.y()) <= 0.5 * box->size.y() - margin;
+  }
+  if (const auto* cylinder = std::get_if<sim::CylinderShape>(&c.shape)) return local.head<2>().norm() <= cylinder->radius - margin;
+  return std::holds_alternative<sim::HalfSpaceShape>(c.shape);
+}
+
+// Whether (x, y) lies over one of the world's ground colliders (the carpet, the hall floor).
+bool OverGround(const sim::WorldDescription& world, const sim::Vec2& p) {
+  for (const sim::StaticCollider& c : world.colliders) {
+    if (c.role == sim::ColliderRole::kGround && Over(c, p, 0.0)) return true;
+  }
+  return false;
+}
+
+// A ball centre `[x, y]` (resting on the floor: z = radius) or `[x, y, z]` (z >= radius) at
+// list item `key` (a key or a path such as "positions[2]"), over the world's ground.
+Eigen::Vector3d CheckBallPoint(MapReader& r, const std::string& key, const std::vector<double>& p,
+                               double radius, const sim::WorldDescription* world) {
+  if (p.size() == 3 && p[2] < radius) {
+    throw r.Error(key, "the ball's centre must be at least its radius (" + Fmt(radius) +
+                           " m) above the floor");
+  }
+  if (world && !OverGround(*world, sim::Vec2(p[0], p[1]))) {
+    throw r.Error(key, "(" + Fmt(p[0]) + ", " + Fmt(p[1]) + ") is not over the world's ground");
+  }
+  return Eigen::Vector3d(p[0], p[1], p.size() == 3 ? p[2] : radius);
+}
+
+Eigen::Vector3d ReadBallPoint(MapReader& r, const std::string& key, double radius) {
+  return CheckBallPoint(r, key, r.NumberList(key, 2, 3), radius, nullptr);
+}
+
+// `placements: {every_s: T, positions: [[x, y], [x, y, z], ...]}` (docs/scenarios.md).
+void ReadBallPlacements(MapReader& r, Scenario* s) {
+  ScenarioBall& ball = s->ball;
+  MapReader p = r.Map("placements");
+  ball.placement_period = Required(p, "every_s", 0.0, kMaxDuration, true);
+  ball.placement_settle = p.OptionalNumber("settle_s").value_or(0.0);
+  if (!(ball.placement_settle >= 0.0 && ball.placement_settle < ball.placement_period)) {
+    throw p.Error("settle_s", "must lie in [0, every_s) = [0, " + Fmt(ball.placement_period) + "), but it is " +
+                                  Fmt(ball.placement_settle));
+  }
+  const std::vector<std::vector<double>> list = p.NumberLists("positions", 2, 3);
+  if (list.empty()) throw p.Error("positions", "must list at least one position");
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    ball.placements.push_back(CheckBallPoint(p, "positions[" + std::to_string(k) + "]", list[k],
+                                             ball.radius, &s->physics_world));
+  }
+  const double needed = static_cast<double>(list.size()) * ball.placement_period;
+  if (needed > s->duration + ball.placement_period + 1e-9) {
+    throw p.Error("positions", std::to_string(list.size()) + " positions every " +
+                                   Fmt(ball.placement_period) + " s need a duration of at least " +
+                                   Fmt(needed - ball.placement_period) + " s, but it is " + Fmt(s->duration));
+  }
+  p.Finish();
+  ball.position = ball.placements.front();
+}
+
+// `key: [lo, hi]` with bound <= lo <= hi <= top (lo > bound when open_lo), else `fallback`.
+std::array<double, 2> ReadRange(MapReader& r, const std::string& key, std::array<double, 2> fallback,
+                                double bound, double top, bool open_lo) {
+  if (!r.Has(key)) return fallback;
+  const std::vector<double> v = r.NumberList(key, 2);
+  Check(r, key, v[0], bound, top, open_lo);
+  Check(r, key, v[1], bound, top, open_lo);
+  if (v[0] > v[1]) throw r.Error(key, "must be [low, high] with low <= high, but it is [" + Fmt(v[0]) + ", " + Fmt(v[1]) + "]");
+  return {v[0], v[1]};
+}
+
+// The index of goal `name` among the world's goal landmarks.
+std::size_t FindGoal(MapReader& r, const std::string& key, const scene::World& world) {
+  const std::string name = r.String(key);
+  std::vector<std::string> known;
+  for (std::size_t i = 0; i < world.landmarks.goals.size(); ++i) {
+    if (world.landmarks.goals[i].name == name) return i;
+    known.push_back(world.landmarks.goals[i].name);
+  }
+  throw r.Error(key, "'" + name + "' is not a goal of world '" + world.name + "' (goals: " + Join(known) + ")");
+}
+
+// `shots: {count: N, goal: NAME, ...}` (docs/scenarios.md): drawn here from the seed's
+// Stream::kShots, each also a kick.
+void ReadShots(MapReader& r, Scenario* s) {
+  ScenarioBall& ball = s->ball;
+  MapReader m = r.Map("shots");
+  ShotSchedule schedule;
+  const int count = m.Integer("count");
+  if (count < 1 || count > 100000) throw m.Error("count", "must lie in [1, 100000], but it is " + std::to_string(count));
+  schedule.goal = FindGoal(m, "goal", s->world);
+  schedule.every_s = Optional(m, "every_s", 4.0, 0.0, kMaxDuration, true);
+  const double first = Optional(m, "first_s", 0.5, 0.0, kMaxDuration, false);
+  const double last = first + static_cast<double>(count - 1) * schedule.every_s;
+  if (!(last < s->duration)) {
+    throw m.Error("count", std::to_string(count) + " shots from " + Fmt(first) + " s every " + Fmt(schedule.every_s) +
+                               " s end at " + Fmt(last) + " s, not inside the duration (" + Fmt(s->duration) + " s)");
+  }
+  const std::array<double, 2> distance = ReadRange(m, "distance", {3.0, 8.0}, 0.0, 100.0, true);
+  const std::array<double, 2> speed = ReadRange(m, "speed", {6.0, 11.0}, 0.0, 50.0, true);
+  const double chip_share = Optional(m, "chip_share", 0.5, 0.0, 1.0, false);
+  const std::array<double, 2> chip = ReadRange(m, "chip_elevation_deg", {20.0, 40.0}, -90.0, 90.0, false);
+  const std::array<double, 2> flat = ReadRange(m, "flat_elevation_deg", {0.0, 4.0}, -90.0, 90.0, false);
+  const double margin = Optional(m, "aim_margin", 0.3, 0.0, 10.0, false);
+  const double spread = Optional(m, "spread_deg", 60.0, 0.0, 89.0, false) * core::kDegToRad;
+  m.Finish();
+
+  const scene::GoalLandmark& goal = s->world.landmarks.goals[schedule.goal];
+  const Eigen::Vector2d out_of_goal(-std::cos(goal.yaw), -std::sin(goal.yaw));
+  const Eigen::Vector2d to_left_post(-std::sin(goal.yaw), std::cos(goal.yaw));
+  // The field: the ground collider just in front of the goal's mouth (the carpet).
+  const sim::StaticCollider* field = nullptr;
+  for (const sim::StaticCollider& c : s->physics_world.colliders) {
+    if (!field && c.role == sim::ColliderRole::kGround && Over(c, goal.mouth_centre + 0.1 * out_of_goal, 0.0)) field = &c;
+  }
+  if (!field) throw m.Error("goal", "no ground lies in front of goal '" + goal.name + "' to shoot from");
+  const auto clear = [&](const sim::Vec2& p) {
+    if (!Over(*field, p, ball.radius)) return false;
+    for (const sim::StaticCollider& c : s->physics_world.colliders) {
+      if (ObstacleDistance(c, p, 2.0 * ball.radius) < kShotClearance) return false;
+    }
+    return true;
+  };
+  sim::Rng rng(sim::DeriveSeed(s->seed, sim::Stream::kShots));
+  const auto between = [&rng](const std::array<double, 2>& range) {
+    return range[0] + (range[1] - range[0]) * rng.Uniform01();
+  };
+  for (int k = 0; k < count; ++k) {
+    Shot shot;
+    shot.t = first + static_cast<double>(k) * schedule.every_s;
+    bool placed = false;
+    for (int draw = 0; draw < 1000 && !placed; ++draw) {
+      const double r_from = between(distance);
+      const double angle = spread * (2.0 * rng.Uniform01() - 1.0);
+      const Eigen::Vector2d dir = Eigen::Rotation2Dd(angle) * out_of_goal;
+      const sim::Vec2 p = goal.mouth_centre + r_from * dir;
+      if (clear(p)) {
+        shot.from = Eigen::Vector3d(p.x(), p.y(), ball.radius);
+        placed = true;
+      }
+    }
+    if (!placed) {
+      throw m.Error("distance", "no point at this distance from '" + goal.name + "' within " +
+                                    Fmt(spread * core::kRadToDeg) + " deg of its axis lies on the field in front of it, " +
+                                    Fmt(kShotClearance) + " m from obstacles, in 1000 draws");
+    }
+    shot.aim_y = (0.5 * goal.geometry.width + margin) * (2.0 * rng.Uniform01() - 1.0);
+    const Eigen::Vector2d aim = goal.mouth_centre + shot.aim_y * to_left_post;
+    shot.azimuth = std::atan2(aim.y() - shot.from.y(), aim.x() - shot.from.x());
+    shot.speed = between(speed);
+    shot.chip = rng.Uniform01() < chip_share;
+    shot.elevation = between(shot.chip ? chip : flat) * core::kDegToRad;
+    sim::Kick kick;
+    kick.time = shot.t;
+    kick.speed = shot.speed;
+    kick.azimuth = shot.azimuth;
+    kick.elevation = shot.elevation;
+    kick.world_p_ball = shot.from;
+    ball.kicks.push_back(kick);
+    schedule.shots.push_back(shot);
+  }
+  ball.shots = std::move(schedule);
+}
+
 void ReadBall(MapReader& root, Scenario* s, const std::set<std::string>& robots) {
   ScenarioBall& ball = s->ball;
   // The world's ball, if it has one.
@@ -297,12 +544,15 @@ void ReadBall(MapReader& root, Scenario* s, const std::set<std::string>& robots)
     ball.position = Eigen::Vector3d(0.0, 0.0, ball.radius);
   }
   if (r.Has("position")) {
-    const std::vector<double> p = r.NumberList("position", 2, 3);
-    ball.position = Eigen::Vector3d(p[0], p[1], p.size() == 3 ? p[2] : ball.radius);
-    if (p.size() == 3 && p[2] < ball.radius) {
-      throw r.Error("position", "the ball's centre must be at least its radius (" +
-                                    Fmt(ball.radius) + " m) above the floor");
+    if (r.Has("placements")) {
+      throw r.Error("position", "a ball with placements starts at its first placement: drop 'position'");
     }
+    ball.position = ReadBallPoint(r, "position", ball.radius);
+  }
+  if (r.Has("placements")) ReadBallPlacements(r, s);
+  if (r.Has("shots")) {
+    if (r.Has("placements")) throw r.Error("shots", "give placements or shots, not both");
+    ReadShots(r, s);
   }
   if (r.Has("velocity")) {
     const std::vector<double> v = r.NumberList("velocity", 3);
@@ -438,31 +688,6 @@ void ReadRender(MapReader& root, Scenario* s) {
     s->render.face_bands = bands;
   }
   r.Finish();
-}
-
-// Horizontal distance (m) from `p` to an obstacle collider's footprint, for a body `height`
-// tall standing on the floor; +inf for a collider the body passes under or over, and for ground.
-double ObstacleDistance(const sim::StaticCollider& c, const sim::Vec2& p, double height) {
-  constexpr double kFar = std::numeric_limits<double>::infinity();
-  if (c.role != sim::ColliderRole::kObstacle) return kFar;
-  const Eigen::Vector3d centre = c.world_T_body.translation();
-  const auto overlaps = [&](double half_z) { return centre.z() - half_z < height && centre.z() + half_z > 0.0; };
-  if (const auto* box = std::get_if<sim::BoxShape>(&c.shape)) {
-    if (!overlaps(0.5 * box->size.z())) return kFar;
-    const Eigen::Vector3d local = c.world_T_body.inverse() * Eigen::Vector3d(p.x(), p.y(), centre.z());
-    const double dx = std::max(0.0, std::abs(local.x()) - 0.5 * box->size.x());
-    const double dy = std::max(0.0, std::abs(local.y()) - 0.5 * box->size.y());
-    return std::hypot(dx, dy);
-  }
-  if (const auto* cylinder = std::get_if<sim::CylinderShape>(&c.shape)) {
-    if (!overlaps(0.5 * cylinder->height)) return kFar;
-    return std::max(0.0, (p - centre.head<2>()).norm() - cylinder->radius);
-  }
-  if (const auto* sphere = std::get_if<sim::SphereShape>(&c.shape)) {
-    if (!overlaps(sphere->radius)) return kFar;
-    return std::max(0.0, (p - centre.head<2>()).norm() - sphere->radius);
-  }
-  return kFar;
 }
 
 // `placements: {every_s: T, poses: [...] | grid: {...} | random: {...}}` (docs/scenarios.md).
@@ -603,6 +828,17 @@ ScenarioRobot ReadRobot(MapReader& r, const Scenario& s, const fs::path& folder,
       robot.cameras.push_back(std::move(mount));
     }
   }
+  if (std::optional<MapReader> d = r.OptionalMap("defends")) {
+    Defence defence;
+    defence.goal = FindGoal(*d, "goal", s.world);
+    defence.score_as = d->String("score_as");
+    if (!IsMetricPrefix(defence.score_as)) {
+      throw d->Error("score_as", "must be a dotted name of letters, digits, '_' and '-' (stuttgart.keeper.tracker), but it is '" +
+                                     defence.score_as + "'");
+    }
+    d->Finish();
+    robot.defends = defence;
+  }
   robot.perception = ReadStage<Perception>(r, "perception", "none", &Registry::FindPerception,
                                            &Registry::PerceptionNames, registry, s,
                                            &robot.perception_metrics, nullptr);
@@ -668,6 +904,57 @@ void CheckNoOverlap(MapReader& r, const std::string& name, const sim::RobotSpec&
   placed->push_back(p);
 }
 
+// `events: [{t: T, robot: NAME, camera: NAME, rotate_deg: [r, p, y]}, ...]`.
+void ReadEvents(MapReader& root, Scenario* s) {
+  if (!root.Has("events")) return;
+  for (MapReader& e : root.MapList("events")) {
+    MountEvent event;
+    event.t = e.Number("t");
+    if (!(event.t >= 0.0 && event.t < s->duration)) {
+      throw e.Error("t", "must lie in [0, duration) = [0, " + Fmt(s->duration) + "), but it is " + Fmt(event.t));
+    }
+    const std::string robot = e.String("robot");
+    std::vector<std::string> robots;
+    for (const ScenarioRobot& r : s->robots) robots.push_back(r.name);
+    const auto r = std::find(robots.begin(), robots.end(), robot);
+    if (r == robots.end()) throw e.Error("robot", "unknown robot '" + robot + "' (robots: " + Join(robots) + ")");
+    event.robot = static_cast<std::size_t>(r - robots.begin());
+    const std::string camera = e.String("camera");
+    std::vector<std::string> cameras;
+    for (const CameraMount& m : s->robots[event.robot].cameras) cameras.push_back(m.name);
+    const auto c = std::find(cameras.begin(), cameras.end(), camera);
+    if (c == cameras.end()) {
+      throw e.Error("camera", "robot '" + robot + "' has no camera '" + camera + "' (cameras: " + Join(cameras) + ")");
+    }
+    event.camera = static_cast<std::size_t>(c - cameras.begin());
+    const std::vector<double> rpy = e.NumberList("rotate_deg", 3);
+    for (const double a : rpy) Check(e, "rotate_deg", a, -180.0, 180.0, false);
+    event.rotate_deg = Eigen::Vector3d(rpy[0], rpy[1], rpy[2]);
+    e.Finish();
+    s->events.push_back(event);
+  }
+  std::stable_sort(s->events.begin(), s->events.end(),
+                   [](const MountEvent& a, const MountEvent& b) { return a.t < b.t; });
+}
+
+// A robot's `defends:` needs shots at its goal, and a name of its own for its metrics.
+void CheckDefences(MapReader& root, const Scenario& s) {
+  std::set<std::string> prefixes;
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const std::optional<Defence>& d = s.robots[i].defends;
+    if (!d) continue;
+    const std::string at = "robots[" + std::to_string(i) + "].defends";
+    if (!s.ball.shots) throw root.ErrorAtPath(at, "needs shots at its goal (ball: {shots: ...})");
+    if (s.ball.shots->goal != d->goal) {
+      throw root.ErrorAtPath(at + ".goal", "the shots go at '" + s.world.landmarks.goals[s.ball.shots->goal].name +
+                                               "', not at '" + s.world.landmarks.goals[d->goal].name + "'");
+    }
+    if (!prefixes.insert(d->score_as).second) {
+      throw root.ErrorAtPath(at + ".score_as", "'" + d->score_as + "' is used by another robot");
+    }
+  }
+}
+
 Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registry& registry) {
   Scenario s;
   s.file = root.file();
@@ -683,6 +970,7 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
   }
   s.world_file = *world_file;
   s.world = scene::LoadWorldFile(*world_file);
+  scene::ReadProps(root, "props", &s.world);
 
   s.duration = Required(root, "duration", 0.0, kMaxDuration, true);
   if (root.Has("seed")) {
@@ -721,7 +1009,10 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
       s.occluders.push_back(std::move(o));
     }
   }
+  s.physics_world = PhysicsWorld(s.world, s.material_overrides);
   ReadBall(root, &s, names);
+  CheckDefences(root, s);
+  ReadEvents(root, &s);
 
   if (root.Has("metrics")) {
     const std::vector<std::string> groups = root.StringList("metrics");
@@ -747,8 +1038,6 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
     s.frames.ids = frames->OptionalBool("ids").value_or(false);
     frames->Finish();
   }
-
-  s.physics_world = PhysicsWorld(s.world, s.material_overrides);
 
   if (std::optional<MapReader> expect = root.OptionalMap("expect")) {
     const std::vector<std::string> known = MetricNames(s);
@@ -809,6 +1098,9 @@ std::vector<std::string> MetricNames(const Scenario& s) {
   for (const ScenarioRobot& r : s.robots) {
     for (const auto* list : {&r.perception_metrics, &r.localization_metrics, &r.controller_metrics}) {
       for (const std::string& m : *list) names.push_back(m);
+    }
+    if (r.defends) {
+      for (const char* q : kDefenceMetrics) names.push_back(r.defends->score_as + "." + q);
     }
   }
   std::sort(names.begin(), names.end());

@@ -9,4 +9,7 @@ omnisim_test(runner_test
     determinism_test.cpp
     outputs_test.cpp
     placements_scored_test.cpp
+    ball_scenario_test.cpp
+    shots_test.cpp
+    mount_events_test.cpp
   DEPS runner pipelines test_support opencv_imgcodecs)

@@ -1,6 +1,8 @@
 // Running a scenario: the closed loop over the physics, the renderer and each robot's stages.
 //
 // Per physics step n (time t = n dt), in this order:
+//   0. placements due at t move their robot or the ball; mount events due at t turn their
+//      camera's true mount (scenario.h: MountEvent);
 //   1. truth.csv rows, every output interval;
 //   2. camera frames due at t (frame k of a camera is due at phase + k / rate, on the step grid):
 //      the bodies' poses from the physics (robots tilted by their camera-mount swing) are
@@ -9,13 +11,16 @@
 //   3. control ticks due at t: the robot's Estimator gets the odometry reading now and the
 //      perception outputs that have become available; the Controller gets the estimate and its
 //      command goes to the physics; occluders get their scripted commands;
-//   4. one physics step.
+//   4. one physics step;
+//   5. the shot at a goal kicked in this step starts its window; a ball entering the goal
+//      scores for the shot whose window it is (scenario.h: ShotSchedule).
 // Nothing but CameraFrame and OdometryReading reaches a stage (interfaces.h).
 #pragma once
 
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,7 +45,8 @@ struct EstimateRow {
 };
 
 // One scored estimate (interfaces.h: ScoredEstimate) with the truth at its stamp: a row of
-// scored.csv. Ball entries: x, y are the ball's, yaw and heading_error are 0.
+// scored.csv. Ball entries: x, y are the ball's, yaw and heading_error are 0; 3D ball entries
+// also have z and truth_z (position_error stays horizontal).
 struct ScoredRow {
   double t = 0.0;  // s, the estimate's stamp
   int robot = 0;   // index into Scenario::robots
@@ -49,6 +55,18 @@ struct ScoredRow {
   double truth_x = 0.0, truth_y = 0.0, truth_yaw = 0.0;
   double position_error = 0.0;  // m
   double heading_error = 0.0;   // deg, absolute
+  std::optional<double> z, truth_z;  // m, 3D ball entries only
+};
+
+// One shot of `ball: {shots: ...}` (scenario.h: Shot) and what became of it: a row of shots.csv.
+struct ShotRow {
+  double t = 0.0;                    // s, the kick
+  double from_x = 0.0, from_y = 0.0;  // m, where the ball was kicked from
+  double aim_y = 0.0;                 // m, the aim point on the goal line, goal frame
+  double speed = 0.0;                 // m/s
+  double elevation_deg = 0.0;
+  bool on_target = false;  // the same kick in the world without robots enters the goal within every_s
+  std::string outcome;     // "goal", "saved" (on target, no goal) or "off_target"
 };
 
 // The quantities of estimates.csv: x, y (m), yaw (rad), ball_x, ball_y, ball_z (m).
@@ -67,6 +85,7 @@ struct RunResult {
   std::vector<TruthRow> truth;
   std::vector<EstimateRow> estimates;
   std::vector<ScoredRow> scored;
+  std::vector<ShotRow> shots;  // the shots taken before the end, in order
   std::map<std::string, double> metrics;
   std::vector<ThresholdResult> expectations;
   bool passed = true;  // every expectation met

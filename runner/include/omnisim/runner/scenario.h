@@ -43,8 +43,13 @@ namespace omnisim::runner {
 
 struct CameraMount {
   std::string name;  // unique within its robot; the scene camera is "ROBOT.NAME"
-  std::string file;  // the resolved camera file
+  std::string file;  // the resolved camera file: what the renderer uses
   std::shared_ptr<const config::CameraFile> camera;
+  // `calibration:` the camera file whose model the robot's software is given (CameraInfo::
+  // model, CameraFrame::model): a decalibrated camera (a mirror centre a few pixels off). The
+  // same model kind and image size as `file`; by default `file` itself.
+  std::string calibration_file;
+  std::shared_ptr<const optics::Camera> calibration;
   Eigen::Isometry3d robot_T_sensor = Eigen::Isometry3d::Identity();
   double rate_hz = 30.0;  // frames per second, > 0
   double phase_s = 0.0;   // s, time of the first frame, in [0, 1 / rate_hz)
@@ -58,6 +63,14 @@ template <typename T>
 struct StageChoice {
   std::string type;  // the registry name
   Maker<T> make;
+};
+
+// A robot's `defends: {goal: NAME, score_as: PREFIX}`: the runner classifies every shot at that
+// goal (goal, saved, off_target) and writes PREFIX.{shots,on_target,saved,goals,save_rate}.
+inline constexpr const char* kDefenceMetrics[] = {"shots", "on_target", "saved", "goals", "save_rate"};
+struct Defence {
+  std::size_t goal = 0;  // index into scene::World::landmarks.goals
+  std::string score_as;
 };
 
 struct ScenarioRobot {
@@ -77,6 +90,7 @@ struct ScenarioRobot {
   // not see the jumps, so to the robot's software each one is a kidnapping. Empty: none.
   std::vector<sim::Pose2> placements;
   double placement_period = 0.0;  // s
+  std::optional<Defence> defends;  // a goalkeeper: its shots are scored (needs ball.shots)
 };
 
 // How an occluder robot moves. Occluders are scenery: they drive on their true pose.
@@ -100,12 +114,52 @@ struct Occluder {
   OccluderMotion motion;
 };
 
+// One shot of `ball: {shots: ...}`: at t the ball is put at rest at `from` and kicked at once
+// towards the aim point on the goal line.
+struct Shot {
+  double t = 0.0;                                    // s
+  Eigen::Vector3d from = Eigen::Vector3d::Zero();    // m, the ball's centre before the kick
+  double aim_y = 0.0;  // m, the aim point on the goal line, goal frame (y towards the left post)
+  double speed = 0.0;      // m/s
+  double azimuth = 0.0;    // rad, world frame
+  double elevation = 0.0;  // rad
+  bool chip = false;       // drawn from chip_elevation_deg (else flat_elevation_deg)
+};
+
+// `ball: {shots: {...}}` (docs/scenarios.md): seeded shots at one of the world's goals, drawn
+// when the scenario is loaded (core::Stream::kShots of the seed). Each shot is also a kick of
+// ScenarioBall::kicks.
+struct ShotSchedule {
+  std::size_t goal = 0;  // index into scene::World::landmarks.goals
+  double every_s = 4.0;  // s between shots; a shot's outcome is judged until the next one
+  std::vector<Shot> shots;
+};
+
 struct ScenarioBall {
   bool present = true;  // false: no ball in the world file nor the scenario
   Eigen::Vector3d position = Eigen::Vector3d(0.0, 0.0, sim::kFifaSize5Radius);  // m, centre
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();                          // m/s at t = 0
   double radius = sim::kFifaSize5Radius;                                       // m (the world's ball)
   std::vector<sim::Kick> kicks;
+  // `placements:` the ball is put at rest (no velocity, no spin) at placements[k] at
+  // t = k * placement_period (placements[0] is `position`); kicks act on top. Empty: none.
+  std::vector<Eigen::Vector3d> placements;  // m, centres
+  double placement_period = 0.0;            // s
+  // `settle_s`: ball estimates (2D and 3D scored entries) stamped less than this after a
+  // placement (the first at the run's start included) are not scored: a frame paired with the other camera's from before the jump, or
+  // a filter still converging, measures the teleport, not a ball lying still. 0: all scored.
+  double placement_settle = 0.0;            // s
+  std::optional<ShotSchedule> shots;
+};
+
+// `events:` a camera's true mount knocked at time t: from then on the renderer sees it rotated
+// by R = Rz(yaw) Ry(pitch) Rx(roll) (about the robot frame's axes, around the camera's
+// position) on top of what it was; the nominal robot_T_sensor the software gets stays.
+struct MountEvent {
+  double t = 0.0;          // s, in [0, duration)
+  std::size_t robot = 0;   // index into Scenario::robots
+  std::size_t camera = 0;  // index into its cameras
+  Eigen::Vector3d rotate_deg = Eigen::Vector3d::Zero();  // roll, pitch, yaw (deg)
 };
 
 struct Threshold {
@@ -151,6 +205,7 @@ struct Scenario {
   FramesOutput frames;
   RenderSettings render;
   LightsOff lights_off;
+  std::vector<MountEvent> events;  // by time (file order among equal times)
 };
 
 // What the command line sets over the file (`omnisim run --seed`). Applied while loading, before
