@@ -93,7 +93,7 @@ def tables(run, prefix="stuttgart"):
         f"{method} {int(m.get(prefix + '.' + method + '.count', 0))}" for method in METHODS))
 
 
-def kick(run, images, prefix="stuttgart.kick", t0=0.4, t1=4.0):
+def kick(run, images, prefix="stuttgart.kick", t0=0.4, t1=3.95):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
