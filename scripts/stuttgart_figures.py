@@ -203,6 +203,7 @@ def keeper(images, runs):
     ax.set_ylabel("on-target shots saved (%)")
     ax.set_ylim(0, 100)
     ax.axhline(80, color="grey", ls="--", lw=1)
+    ax.text(len(names) - 0.5, 81, "target with the tracker: 80 %", ha="right", va="bottom", fontsize=8, color="grey")
     ax.grid(axis="y", alpha=0.3)
     ax.set_title("stuttgart_keeper: the keeper driven by each estimate, 50 shots", fontsize=10)
     fig.tight_layout()
