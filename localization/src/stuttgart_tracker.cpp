@@ -272,6 +272,22 @@ TrackerUpdate BallTracker::Process(const BallRay& ray) {
       accepted = Update(ray, false);
       if (accepted) ++kicks_;
     }
+    // A fix far from a track that lies or rolls slowly: the ball was put elsewhere (a new shot,
+    // a placement) or it is another ball. Waiting for reset_after rejections would serve two
+    // frames of the old place; the track restarts at once from this fix alone (the older fixes
+    // are of the old place and would spoil the velocity fit).
+    const bool moved = fix && !near && options_.model.OnFloor(track_->state) &&
+                       track_->velocity().norm() < options_.kick_max_speed;
+    if (!accepted && moved && options_.restart_when_moved) {
+      fixes_.erase(std::remove_if(fixes_.begin(), fixes_.end(),
+                                  [&](const TimedFix& f) { return f.stamp != ray.stamp; }),
+                   fixes_.end());
+      track_.reset();
+      if (TryStart(ray, fix)) {
+        (ray.camera == StereoCamera::kOmni ? latest_omni_ : latest_perspective_) = ray;
+        return TrackerUpdate::kStarted;
+      }
+    }
     if (accepted) {
       ++updates_since_start_;
       // Each camera's run of rejections counts alone: the omni camera agreeing with a track it

@@ -72,6 +72,10 @@ struct BallTrackerOptions {
   double kick_velocity_sigma = 6.0;
   double kick_max_speed = 1.5;     // m/s
   double kick_max_jump = 0.8;      // m
+  // A fix farther than kick_max_jump from a track lying or rolling slower than kick_max_speed
+  // restarts the track at once from that fix (the ball was put elsewhere: a new shot, a
+  // placement), instead of after reset_after rejections.
+  bool restart_when_moved = true;
 
   std::optional<core::ParamError> Validate() const;
 };
