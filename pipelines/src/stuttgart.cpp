@@ -739,7 +739,9 @@ FrontCameraCalibration CalibrateFrontCamera(const runner::Scenario& scenario, co
 const std::vector<std::string>& StuttgartPerceptionMetrics() {
   static const std::vector<std::string> names = {
       "stuttgart.vision.frames.omni", "stuttgart.vision.frames.front", "stuttgart.vision.seen_share.omni",
-      "stuttgart.vision.seen_share.front", "stuttgart.vision.time_ms.mean"};
+      "stuttgart.vision.seen_share.front", "stuttgart.vision.time_ms.mean",
+      "stuttgart.vision.mirror_centre_frames", "stuttgart.vision.mirror_centre_shift_px.x",
+      "stuttgart.vision.mirror_centre_shift_px.y"};
   return names;
 }
 
