@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include <Eigen/Geometry>
 
 #include "omnisim/core/math.h"
 
@@ -13,8 +16,28 @@ using Mat3 = Eigen::Matrix3d;
 
 constexpr double kJacobianMinSpeed = 0.05;  // m/s
 
-// dx/dt and, with `a`, its Jacobian, in the air or rolling on the floor.
-BallState Derivative(const BallFlightModel& m, const BallState& x, bool rolling, BallJacobian* a) {
+// The Magnus acceleration of a ball spinning at omega (world, rad/s) moving at v, as sim/ball.h
+// applies it: 1/2 rho A C_L |v|^2 unit(omega x v) / m, C_L = min(slope r |omega| / |v|, max).
+Vec3 MagnusAcceleration(const BallFlightModel& m, const Vec3& v, const Vec3& omega) {
+  const double speed = v.norm();
+  const Vec3 side = omega.cross(v);
+  const double side_norm = side.norm();
+  if (!(m.magnus_lift_slope > 0.0) || !(speed > 0.0) || !(side_norm > 0.0)) return Vec3::Zero();
+  const double lift = std::min(m.magnus_lift_slope * m.radius * omega.norm() / speed, m.magnus_max_lift);
+  const double area = core::kPi * m.radius * m.radius;
+  return 0.5 * m.air_density * area * lift * speed * speed / m.mass * (side / side_norm);
+}
+
+// The spin of a ball rolling without slipping at ground velocity v: omega x (-r z) = -v.
+Vec3 RollingSpin(const BallFlightModel& m, const Eigen::Vector2d& v) {
+  return Vec3(-v.y(), v.x(), 0.0) / m.radius;
+}
+
+// dx/dt and, with `a`, its Jacobian, in the air or rolling on the floor. In the air the spin
+// adds the Magnus force; its Jacobian is left out (the spin is a parameter of the model, not
+// part of the state, and the lift's change with v within a step is second order).
+BallState Derivative(const BallFlightModel& m, const BallState& x, bool rolling, BallJacobian* a,
+                     const Vec3& spin) {
   const Vec3 v = x.tail<3>();
   const double k = m.DragFactor();
   const double speed = v.norm();
@@ -25,6 +48,7 @@ BallState Derivative(const BallFlightModel& m, const BallState& x, bool rolling,
   if (speed > 0.0) dadv = -k * (speed * Mat3::Identity() + v * v.transpose() / speed);
   if (!rolling) {
     f(5) -= m.gravity;
+    f.tail<3>() += MagnusAcceleration(m, v, spin);
   } else {
     const double ground_speed = v.head<2>().norm();
     if (ground_speed > 0.0) {
@@ -51,11 +75,11 @@ BallState Derivative(const BallFlightModel& m, const BallState& x, bool rolling,
 
 // One midpoint step of length h; `jacobian` (when given) is left-multiplied by the step's.
 BallState MidpointStep(const BallFlightModel& m, const BallState& x, double h, bool rolling,
-                       BallJacobian* jacobian) {
+                       BallJacobian* jacobian, const Vec3& spin) {
   BallJacobian a0, a1;
-  const BallState f0 = Derivative(m, x, rolling, jacobian ? &a0 : nullptr);
+  const BallState f0 = Derivative(m, x, rolling, jacobian ? &a0 : nullptr, spin);
   const BallState mid = x + 0.5 * h * f0;
-  const BallState f1 = Derivative(m, mid, rolling, jacobian ? &a1 : nullptr);
+  const BallState f1 = Derivative(m, mid, rolling, jacobian ? &a1 : nullptr, spin);
   BallState out = x + h * f1;
   if (jacobian) {
     const BallJacobian eye = BallJacobian::Identity();
@@ -77,11 +101,17 @@ BallState MidpointStep(const BallFlightModel& m, const BallState& x, double h, b
   return out;
 }
 
-// A step on the floor; a ball slower than the step's loss of speed stops within it.
-BallState RollStep(const BallFlightModel& m, const BallState& x, double h, BallJacobian* jacobian) {
+// A step on the floor; a ball slower than the step's loss of speed stops within it. The spin
+// follows the rolling.
+BallState RollStep(const BallFlightModel& m, const BallState& x, double h, BallJacobian* jacobian, Vec3* spin) {
   const double speed = x.segment<2>(3).norm();
   const double decel = m.rolling_resistance * m.gravity / (1.0 + m.inertia_factor) + m.DragFactor() * speed * speed;
-  if (speed > decel * h) return MidpointStep(m, x, h, true, jacobian);
+  if (speed > decel * h) {
+    const BallState out = MidpointStep(m, x, h, true, jacobian, *spin);
+    *spin = RollingSpin(m, out.segment<2>(3));
+    return out;
+  }
+  spin->setZero();
   BallState out = x;
   if (speed > 0.0) out.head<2>() += 0.5 * speed / decel * x.segment<2>(3);  // v^2 / (2 a) along v
   out.segment<2>(3).setZero();
@@ -114,27 +144,41 @@ double ImpactTime(const BallFlightModel& m, const BallState& x, double h) {
   return std::clamp(t, 0.0, h);
 }
 
-// The bounce at the floor: x is at the radius height moving down. Returns whether the ball now
-// rolls; `jacobian` is left-multiplied by the map's.
-bool Bounce(const BallFlightModel& m, BallState* x, BallJacobian* jacobian) {
+// The bounce at the floor: x is at the radius height moving down. The contact point slides at
+// v_c = v_t + omega x (-r z); friction takes min(mu (1 + e) |v_z|, k_I / (1 + k_I) |v_c|) off
+// v_t along -unit(v_c) (at most what stops the sliding) and gives its angular impulse to the
+// spin: d omega = (-z x d v) / (k_I r). A ball that already spins as it rolls (after its first
+// bounce) loses little. Returns whether the ball now rolls; `jacobian` is left-multiplied by
+// the map's (the spin is a parameter).
+bool Bounce(const BallFlightModel& m, BallState* x, BallJacobian* jacobian, Vec3* spin) {
   BallJacobian b = BallJacobian::Identity();
   const double vz = (*x)(5);
   const Eigen::Vector2d vt = x->segment<2>(3);
-  const double vt_norm = vt.norm();
+  const Eigen::Vector2d spin_contact(-m.radius * spin->y(), m.radius * spin->x());  // omega x (-r z)
+  const Eigen::Vector2d vc = vt + spin_contact;
+  const double vc_norm = vc.norm();
+  const double k = m.inertia_factor;
   const double friction_loss = m.friction * (1.0 + m.restitution) * std::abs(vz);
-  const double roll_loss = m.inertia_factor / (1.0 + m.inertia_factor) * vt_norm;
-  if (vt_norm > 0.0) {
-    const Eigen::Vector2d u = vt / vt_norm;
+  const double roll_loss = k / (1.0 + k) * vc_norm;
+  if (vc_norm > 0.0) {
+    const Eigen::Vector2d u = vc / vc_norm;
+    Eigen::Vector2d dv;
     if (friction_loss < roll_loss) {
-      x->segment<2>(3) = vt - friction_loss * u;
+      dv = -friction_loss * u;
       b.block<2, 2>(3, 3) = Eigen::Matrix2d::Identity() -
-                            friction_loss / vt_norm * (Eigen::Matrix2d::Identity() - u * u.transpose());
+                            friction_loss / vc_norm * (Eigen::Matrix2d::Identity() - u * u.transpose());
       b.block<2, 1>(3, 5) = m.friction * (1.0 + m.restitution) * u;
     } else {
-      x->segment<2>(3) = vt / (1.0 + m.inertia_factor);
-      b.block<2, 2>(3, 3) = Eigen::Matrix2d::Identity() / (1.0 + m.inertia_factor);
+      dv = -k / (1.0 + k) * vc;
+      b.block<2, 2>(3, 3) = Eigen::Matrix2d::Identity() / (1.0 + k);
     }
+    x->segment<2>(3) = vt + dv;
+    *spin += Vec3(dv.y(), -dv.x(), 0.0) / (k * m.radius);
   }
+  // What Bullet's contact takes off besides (identified, BallFlightModel::bounce_retention).
+  x->segment<2>(3) *= m.bounce_retention;
+  b.block<2, 6>(3, 0) *= m.bounce_retention;
+  spin->head<2>() *= m.bounce_retention;
   (*x)(2) = m.radius;
   b.row(2).setZero();
   (*x)(5) = -m.restitution * vz;
@@ -143,17 +187,48 @@ bool Bounce(const BallFlightModel& m, BallState* x, BallJacobian* jacobian) {
   if (rolling) {
     (*x)(5) = 0.0;
     b.row(5).setZero();
+    *spin = RollingSpin(m, x->segment<2>(3));
   }
   if (jacobian) *jacobian = b * *jacobian;
   return rolling;
 }
 
+// A contact with an obstacle after a step: a centre closer than the radius to a box, moving
+// into it, is pushed out along the contact normal and its normal velocity reflected. Returns
+// whether one happened; `jacobian` is left-multiplied by the velocity map's.
+bool Collide(const BallFlightModel& m, BallState* x, BallJacobian* jacobian) {
+  bool hit = false;
+  for (const BallObstacle& o : m.obstacles) {
+    const Eigen::Matrix3d world_R_box = Eigen::AngleAxisd(o.yaw, Vec3::UnitZ()).toRotationMatrix();
+    const Vec3 local = world_R_box.transpose() * (x->head<3>() - o.centre);
+    const Vec3 closest = local.cwiseMax(-o.half_size).cwiseMin(o.half_size);
+    const Vec3 gap = local - closest;
+    const double distance = gap.norm();
+    if (!(distance < m.radius) || !(distance > 1e-9)) continue;  // apart, or the centre inside
+    const Vec3 n = world_R_box * (gap / distance);
+    const double vn = x->tail<3>().dot(n);
+    if (!(vn < 0.0)) continue;  // already leaving
+    x->head<3>() += (m.radius - distance) * n;
+    x->tail<3>() -= (1.0 + o.restitution) * vn * n;
+    if (jacobian) {
+      BallJacobian b = BallJacobian::Identity();
+      b.bottomRightCorner<3, 3>() -= (1.0 + o.restitution) * n * n.transpose();
+      *jacobian = b * *jacobian;
+    }
+    hit = true;
+  }
+  // A rolling ball turned back by a wall stays on the floor; one sent up leaves it.
+  if (hit && (*x)(2) <= m.radius && (*x)(5) < 0.0) (*x)(5) = 0.0;
+  return hit;
+}
+
 // One step of at most h from x: in the air it stops at an impact (before the bounce, *impact
 // set). Returns the time advanced.
-double StepOnce(const BallFlightModel& m, BallState* x, double h, BallJacobian* jacobian, bool* impact) {
+double StepOnce(const BallFlightModel& m, BallState* x, double h, BallJacobian* jacobian, bool* impact,
+                Vec3* spin) {
   *impact = false;
   if ((*x)(2) == m.radius && (*x)(5) == 0.0) {  // rolling or resting, as a bounce left it
-    *x = RollStep(m, *x, h, jacobian);
+    *x = RollStep(m, *x, h, jacobian, spin);
     return h;
   }
   // Falling at the floor, or slowly just above it (a state from a filter update):
@@ -162,13 +237,13 @@ double StepOnce(const BallFlightModel& m, BallState* x, double h, BallJacobian* 
     *impact = true;
     return 0.0;
   }
-  BallState trial = MidpointStep(m, *x, h, false, nullptr);
+  BallState trial = MidpointStep(m, *x, h, false, nullptr, *spin);
   if (trial(2) >= m.radius || trial(5) >= 0.0) {
-    *x = MidpointStep(m, *x, h, false, jacobian);
+    *x = MidpointStep(m, *x, h, false, jacobian, *spin);
     return h;
   }
   const double t = ImpactTime(m, *x, h);
-  *x = MidpointStep(m, *x, t, false, jacobian);
+  *x = MidpointStep(m, *x, t, false, jacobian, *spin);
   *impact = true;
   return t;
 }
@@ -193,6 +268,20 @@ std::optional<core::ParamError> BallFlightModel::Validate() const {
   }
   if (!positive(bounce_min_speed)) return ParamError{"bounce_min_speed", "must be > 0 (m/s)"};
   if (!(max_step > 0.0 && max_step <= 0.05)) return ParamError{"max_step", "must lie in (0, 0.05] (s)"};
+  if (!(magnus_lift_slope >= 0.0) || !std::isfinite(magnus_lift_slope)) {
+    return ParamError{"magnus_lift_slope", "must be >= 0 (0: no Magnus force)"};
+  }
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const BallObstacle& o = obstacles[i];
+    const std::string key = "obstacles[" + std::to_string(i) + "]";
+    if (!o.centre.allFinite() || !std::isfinite(o.yaw)) return ParamError{key, "must be finite"};
+    if (!(o.half_size.array() > 0.0).all() || !o.half_size.allFinite()) {
+      return ParamError{key + ".half_size", "must be > 0 (m) each"};
+    }
+    if (!(o.restitution >= 0.0 && o.restitution <= 1.0)) return ParamError{key + ".restitution", "must lie in [0, 1]"};
+  }
+  if (!(bounce_retention > 0.0 && bounce_retention <= 1.0)) return ParamError{"bounce_retention", "must lie in (0, 1]"};
+  if (!(magnus_max_lift >= 0.0) || !std::isfinite(magnus_max_lift)) return ParamError{"magnus_max_lift", "must be >= 0"};
   return std::nullopt;
 }
 
@@ -207,52 +296,60 @@ bool BallFlightModel::OnFloor(const BallState& x) const {
 }
 
 BallState PropagateBall(const BallFlightModel& model, const BallState& x, double dt,
-                        BallJacobian* jacobian, bool* bounced) {
+                        BallJacobian* jacobian, bool* bounced, Eigen::Vector3d* spin) {
   BallState s = x;
+  Vec3 own_spin = Vec3::Zero();
+  Vec3* w = spin ? spin : &own_spin;
   if (jacobian) jacobian->setIdentity();
   if (bounced) *bounced = false;
   if (!(dt > 0.0)) return s;
   double t = 0.0;
   while (t < dt) {
     bool impact = false;
-    t += StepOnce(model, &s, std::min(model.max_step, dt - t), jacobian, &impact);
+    t += StepOnce(model, &s, std::min(model.max_step, dt - t), jacobian, &impact, w);
     if (impact) {
-      Bounce(model, &s, jacobian);
+      Bounce(model, &s, jacobian, w);
       if (bounced) *bounced = true;
     }
+    if (!model.obstacles.empty() && Collide(model, &s, jacobian) && bounced) *bounced = true;
   }
   return s;
 }
 
-std::optional<BallEvent> PredictLanding(const BallFlightModel& model, const BallState& x, double horizon) {
+std::optional<BallEvent> PredictLanding(const BallFlightModel& model, const BallState& x, double horizon,
+                                        const Eigen::Vector3d& spin) {
   if (model.OnFloor(x)) return std::nullopt;
   BallState s = x;
+  Vec3 w = spin;
   double t = 0.0;
   while (t < horizon) {
     bool impact = false;
-    t += StepOnce(model, &s, std::min(model.max_step, horizon - t), nullptr, &impact);
+    t += StepOnce(model, &s, std::min(model.max_step, horizon - t), nullptr, &impact, &w);
     if (impact) return BallEvent{t, s.head<3>(), s.tail<3>()};
+    if (!model.obstacles.empty()) Collide(model, &s, nullptr);
     if (model.OnFloor(s)) return std::nullopt;
   }
   return std::nullopt;
 }
 
 std::optional<BallEvent> PredictPlaneCrossing(const BallFlightModel& model, const BallState& x,
-                                              double plane_x, double horizon) {
+                                              double plane_x, double horizon, const Eigen::Vector3d& spin) {
   if (x(0) == plane_x) return BallEvent{0.0, x.head<3>(), x.tail<3>()};
   BallState s = x;
+  Vec3 w = spin;
   double t = 0.0;
   while (t < horizon) {
     const BallState before = s;
     bool impact = false;
-    const double h = StepOnce(model, &s, std::min(model.max_step, horizon - t), nullptr, &impact);
-    if (impact) Bounce(model, &s, nullptr);
+    const double h = StepOnce(model, &s, std::min(model.max_step, horizon - t), nullptr, &impact, &w);
+    if (impact) Bounce(model, &s, nullptr, &w);
+    if (!model.obstacles.empty()) Collide(model, &s, nullptr);
     const double a = before(0) - plane_x;
     const double b = s(0) - plane_x;
     if ((a < 0.0) != (b < 0.0) || b == 0.0) {
-      const double w = a / (a - b);  // linear within the step
-      const BallState at = before + w * (s - before);
-      return BallEvent{t + w * h, at.head<3>(), at.tail<3>()};
+      const double wt = a / (a - b);  // linear within the step
+      const BallState at = before + wt * (s - before);
+      return BallEvent{t + wt * h, at.head<3>(), at.tail<3>()};
     }
     t += h;
     if (model.OnFloor(s) && s.segment<2>(3).isZero(0.0)) return std::nullopt;  // stopped

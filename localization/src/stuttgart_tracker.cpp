@@ -74,7 +74,7 @@ void BallTracker::Predict(double t, BallEstimate* estimate) const {
   if (!(dt > 0.0)) return;
   BallJacobian f;
   bool bounced = false;
-  estimate->state = PropagateBall(options_.model, estimate->state, dt, &f, &bounced);
+  estimate->state = PropagateBall(options_.model, estimate->state, dt, &f, &bounced, &estimate->spin);
   BallCovariance q = BallCovariance::Zero();
   const double a2 = options_.accel_sigma * options_.accel_sigma;
   for (int i = 0; i < 3; ++i) {
@@ -102,12 +102,12 @@ std::optional<BallEstimate> BallTracker::StateAt(double t) const {
 
 std::optional<BallEvent> BallTracker::PredictLanding(double horizon) const {
   if (!track_) return std::nullopt;
-  return localization::PredictLanding(options_.model, track_->state, horizon);
+  return localization::PredictLanding(options_.model, track_->state, horizon, track_->spin);
 }
 
 std::optional<BallEvent> BallTracker::PredictPlaneCrossing(double plane_x, double horizon) const {
   if (!track_) return std::nullopt;
-  return localization::PredictPlaneCrossing(options_.model, track_->state, plane_x, horizon);
+  return localization::PredictPlaneCrossing(options_.model, track_->state, plane_x, horizon, track_->spin);
 }
 
 bool BallTracker::Update(const BallRay& ray, bool gate) {
@@ -269,6 +269,7 @@ TrackerUpdate BallTracker::Process(const BallRay& ray) {
       BallCovariance& P = track_->covariance;
       P.bottomRightCorner<3, 3>() += Eigen::Matrix3d::Identity() * options_.kick_velocity_sigma * options_.kick_velocity_sigma;
       P.topLeftCorner<3, 3>() += Eigen::Matrix3d::Identity() * options_.init_position_sigma * options_.init_position_sigma;
+      track_->spin.setZero();  // a kick from rest, without spin (the model's assumption)
       accepted = Update(ray, false);
       if (accepted) ++kicks_;
     }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -67,6 +68,81 @@ TEST(StuttgartBallFlight, LandingAndPlaneCrossingMatchTheFineIntegration) {
   BallState rolling;
   rolling << 0.0, 0.0, model.radius, 2.0, 0.0, 0.0;
   EXPECT_FALSE(PredictLanding(model, rolling));
+}
+
+// A ball kicked without spin keeps 1 / (1 + k_I) = 60 % of its ground speed at its first bounce
+// (times bounce_retention); it leaves spinning as it rolls, and the second bounce takes next to
+// nothing but bounce_retention off.
+TEST(StuttgartBallFlight, TheSpinFromTheFirstBounceSparesTheNext) {
+  const BallFlightModel model;
+  const FlightTruth truth(model, Chip(), 4.0);
+  ASSERT_GE(truth.bounces().size(), 3u);
+  Eigen::Vector3d spin = Eigen::Vector3d::Zero();
+  std::vector<double> kept;
+  double t = 0.0;
+  for (int b = 0; b < 2; ++b) {
+    const double t_hit = truth.bounce_times()[static_cast<std::size_t>(b)];
+    const BallState before = PropagateBall(model, Chip(), t_hit - 0.01);
+    const BallState after = PropagateBall(model, Chip(), t_hit + 0.01);
+    kept.push_back(after.segment<2>(3).norm() / before.segment<2>(3).norm());
+    t = t_hit;
+  }
+  PropagateBall(model, Chip(), t + 0.01, nullptr, nullptr, &spin);
+  std::printf("ground speed kept: first bounce %.3f, second %.3f; spin after %.1f rad/s\n", kept[0], kept[1], spin.norm());
+  EXPECT_NEAR(kept[0], model.bounce_retention / (1.0 + model.inertia_factor), 0.01);
+  EXPECT_NEAR(kept[1], model.bounce_retention, 0.02);
+  EXPECT_GT(spin.y(), 0.0);  // top spin about +y for a ball running along +x
+  // The same chip with the spin forgotten at the second bounce (a fresh start just before it)
+  // loses 40 % again.
+  const double t2 = truth.bounce_times()[1];
+  const BallState before = PropagateBall(model, Chip(), t2 - 0.01);
+  const BallState fresh = PropagateBall(model, before, 0.02);
+  EXPECT_LT(fresh.segment<2>(3).norm() / before.segment<2>(3).norm(), 0.62);
+}
+
+// A goal's wall: the ball rolling into it comes back at the wall's restitution, pushed out to
+// one radius; above the wall or beside it, it passes.
+TEST(StuttgartBallFlight, ObstaclesTurnTheBallBack) {
+  BallFlightModel model;
+  BallObstacle wall;
+  wall.centre = Eigen::Vector3d(2.0, 0.0, 0.5);
+  wall.half_size = Eigen::Vector3d(0.01, 1.0, 0.5);
+  wall.restitution = 0.6;
+  model.obstacles = {wall};
+  EXPECT_FALSE(model.Validate());
+  BallState roll;
+  roll << 0.0, 0.0, model.radius, 3.0, 0.0, 0.0;
+  bool bounced = false;
+  BallJacobian jac;
+  const BallState back = PropagateBall(model, roll, 1.5, &jac, &bounced);
+  EXPECT_TRUE(bounced);
+  EXPECT_LT(back(3), 0.0);
+  EXPECT_LT(back(0), 2.0 - 0.01 - model.radius + 1e-9);
+  EXPECT_DOUBLE_EQ(back(2), model.radius);  // still on the floor
+  // Just after the contact: the normal speed reversed and scaled by 0.6.
+  const double contact_x = 2.0 - 0.01 - model.radius;
+  const std::optional<BallEvent> cross = PredictPlaneCrossing(model, roll, contact_x - 0.005);
+  ASSERT_TRUE(cross);
+  const BallState near = PropagateBall(model, roll, cross->dt);
+  const BallState hit = PropagateBall(model, roll, cross->dt + 0.01);
+  EXPECT_NEAR(hit(3) / near(3), -0.6, 0.01);
+  // The Jacobian through the contact, by finite differences (position kept off the contact).
+  const double h = 1e-6;
+  for (int i = 3; i < 6; ++i) {
+    BallState up = roll, down = roll;
+    up(i) += h;
+    down(i) -= h;
+    const BallState column = (PropagateBall(model, up, 1.5) - PropagateBall(model, down, 1.5)) / (2 * h);
+    EXPECT_LT((column.tail<3>() - jac.col(i).tail<3>()).norm(), 0.05) << i;
+  }
+  // Beside the wall it rolls on.
+  BallState beside = roll;
+  beside(1) = 1.5;
+  EXPECT_GT(PropagateBall(model, beside, 1.5)(3), 0.0);
+  // A bad obstacle names its field.
+  model.obstacles[0].half_size.x() = 0.0;
+  ASSERT_TRUE(model.Validate());
+  EXPECT_EQ(model.Validate()->key, "obstacles[0].half_size");
 }
 
 TEST(StuttgartBallFlight, JacobianMatchesFiniteDifferences) {

@@ -1,6 +1,6 @@
 // The truth of a ball's flight for the tracker tests: the physics of stuttgart_ball_flight.h
-// (gravity, quadratic drag, the carpet bounce, rolling) integrated independently, by RK4 with
-// 0.1 ms steps and each impact located within its step.
+// (gravity, quadratic drag, the Magnus lift, the carpet bounce with the spin it gives, rolling)
+// integrated independently, by RK4 with 0.1 ms steps and each impact located within its step.
 #pragma once
 
 #include <vector>

@@ -64,7 +64,11 @@ struct MountedCamera {
 
 struct BallRayOptions {
   double pixel_sigma = 0.5;     // px, standard deviation of the detected centre (each axis)
-  double radius_sigma_px = 0.5; // px, standard deviation of the detected radius
+  // px, standard deviation of the detected radius. 0.1: the perspective camera's radii on
+  // stuttgart_kick's frames (sensor noise 2.5, blur 0.5) scatter by 0.02 px at 1 m to 0.07 px
+  // at 9 m (docs/results/stuttgart.md); a margin over that, not the 0.5 px of a first guess,
+  // which made the tracker trust its model over a far ball's size by a factor of 25.
+  double radius_sigma_px = 0.1;
   int rim_samples = 16;         // >= 4: points on the fitted circle for the silhouette cone
   // Give the tracker the size range (range_rel_sigma). Off for the omni camera, whose few pixels
   // of ball make the size range poor (Sec. I, Fig. 1); the angular radius is kept either way.

@@ -84,6 +84,9 @@ struct BallEstimate {
   double stamp = 0.0;                                 // s
   BallState state = BallState::Zero();                // world (p, v)
   BallCovariance covariance = BallCovariance::Zero();
+  // rad/s, world: the spin the model carries (not estimated: zero at a start or a kick, then
+  // what the bounces and the rolling give it; stuttgart_ball_flight.h).
+  Eigen::Vector3d spin = Eigen::Vector3d::Zero();
   Eigen::Vector3d position() const { return state.head<3>(); }
   Eigen::Vector3d velocity() const { return state.tail<3>(); }
 };
