@@ -8,6 +8,7 @@ omnisim_library(pipelines
     src/gamallo.cpp
     src/stuttgart.cpp
     src/world_maps.cpp
+    src/mirror_landmarks.cpp
   DEPS runner
   PRIVATE_DEPS vision localization config scene opencv_core opencv_imgproc)
 

@@ -4,6 +4,10 @@
 # the ball's estimate to where the predicted path crosses its line (controller
 # stuttgart_keeper). The runner classifies every shot (`defends:`): saved, goal or off target,
 # and writes stuttgart.keeper.tracker.save_rate = saved / on target.
+# The keeper knows where it is from the goals and corner posts in its omni image (Sun et al.'s
+# landmark vision and EKF, `landmarks: true` and `pose: landmarks`; scored as
+# stuttgart.keeper.pose): on dead reckoning alone the saves and the goal posts turn it, and
+# after a minute it guards the wrong line.
 #
 #   omnisim run stuttgart_keeper --out out/stuttgart_keeper
 #
@@ -34,8 +38,8 @@ robots:
       - {name: front, file: cameras/stuttgart_front.yaml,
          pose: {position: [0.25, 0, 0.50], rpy_deg: [-90, 0, -90]}, rate_hz: 30, phase_s: 0.0167}
     processing_time: 0.02
-    perception: {type: stuttgart_ball, colours: colours/stuttgart.yaml}
-    localization: {type: stuttgart, name_prefix: stuttgart.keeper, use: tracker}
+    perception: {type: stuttgart_ball, colours: colours/stuttgart.yaml, landmarks: true}
+    localization: {type: stuttgart, name_prefix: stuttgart.keeper, use: tracker, pose: landmarks}
     controller: {type: stuttgart_keeper, goal: goal_blue}
     defends: {goal: goal_blue, score_as: stuttgart.keeper.tracker}
 

@@ -16,9 +16,9 @@ out=${2:-out/stuttgart_keeper}
 jobs=${3:-2}
 mkdir -p "$out"
 for method in omni perspective triangulation combination tracker; do
-  sed -e "s/use: tracker}/use: ${method}}/" -e "s/score_as: stuttgart.keeper.tracker}/score_as: stuttgart.keeper.${method}}/" \
+  sed -e "s/use: tracker\([,}]\)/use: ${method}\1/" -e "s/score_as: stuttgart.keeper.tracker}/score_as: stuttgart.keeper.${method}}/" \
     scenarios/stuttgart_keeper.yaml > "$out/stuttgart_keeper_${method}.yaml"
-  grep -q "use: ${method}}" "$out/stuttgart_keeper_${method}.yaml"
+  grep -q "use: ${method}[,}]" "$out/stuttgart_keeper_${method}.yaml"
   grep -q "score_as: stuttgart.keeper.${method}}" "$out/stuttgart_keeper_${method}.yaml"
 done
 printf '%s\n' omni perspective triangulation combination tracker |

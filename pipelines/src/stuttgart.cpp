@@ -19,6 +19,8 @@
 #include "omnisim/config/yaml_reader.h"
 #include "omnisim/core/math.h"
 #include "omnisim/core/pose2.h"
+#include "omnisim/localization/observation.h"
+#include "omnisim/localization/pose_filter.h"
 #include "omnisim/localization/stuttgart.h"
 #include "omnisim/localization/stuttgart_ball_flight.h"
 #include "omnisim/localization/stuttgart_calibration.h"
@@ -26,7 +28,14 @@
 #include "omnisim/scene/scene_file.h"
 #include "omnisim/vision/ball_detector.h"
 #include "omnisim/vision/calibration.h"
+#include "omnisim/pipelines/world_maps.h"
+#include "omnisim/scene/goal_geometry.h"
+#include "omnisim/scene/world.h"
+#include "omnisim/sim/ball.h"
+#include "omnisim/sim/world.h"
 #include "omnisim/vision/colour.h"
+#include "omnisim/vision/perception.h"
+#include "mirror_landmarks.h"
 #include "odometry_history.h"
 #include "stage_util.h"
 
@@ -53,6 +62,8 @@ using runner::StageSetup;
 struct StuttgartBallSeen {
   bool omni = false;                          // the omni camera's frame (else the front one's)
   std::optional<vision::BallCandidate> ball;  // the best candidate; nullopt: not seen
+  // With `landmarks: true`, on the omni camera's frames: Sun et al.'s goals and corner posts.
+  std::optional<localization::Observations> landmarks;
 };
 
 // The scored estimates, in the order of the paper's tables, then ours.
@@ -100,6 +111,8 @@ struct PerceptionConfig {
   vision::ColourThresholds colours;
   vision::BallDetectorOptions options;
   int mirror_centre_frames = 0;  // 0: the camera file's principal point
+  bool landmarks = false;        // also Sun et al.'s goals and posts in the omni image
+  double ball_radius = sim::kFifaSize5Radius;  // m, the world's ball
 };
 
 // A hyperbolic camera's principal point (its rim's centre in the image); nullopt for other models.
@@ -137,6 +150,10 @@ class BallPerceptionStage : public runner::Perception {
                                                            c.options);
     detectors_[1] = std::make_unique<vision::BallDetector>(vision::BallImageGeometry::FromCamera(*front.model),
                                                            c.options);
+    if (c.landmarks) {
+      landmarks_ = internal::MakeMirrorLandmarkPerception(c.file, "robots." + robot.robot + ".perception.landmarks",
+                                                          omni, c.ball_radius, c.colours, vision::PerceptionOptions{});
+    }
   }
 
   PerceptionOutput Process(const runner::CameraFrame& frame) override {
@@ -161,6 +178,12 @@ class BallPerceptionStage : public runner::Perception {
       if (const auto ray = frame.model->Unproject(seen.ball->centre)) d.sensor_direction = ray->direction;
       out.detections.push_back(d);
     }
+    if (which == 0 && landmarks_) {
+      const auto t1 = Clock::now();
+      seen.landmarks = landmarks_->Process(frame.image, frame.stamp, nullptr);
+      landmark_ms_ += Ms(Clock::now() - t1);
+      ++landmark_frames_;
+    }
     out.observations = seen;
     return out;
   }
@@ -174,6 +197,9 @@ class BallPerceptionStage : public runner::Perception {
     }
     const int frames = frames_[0] + frames_[1];
     (*m)["stuttgart.vision.time_ms.mean"] = frames > 0 ? total_ms_ / frames : 0.0;
+    if (landmarks_) {
+      (*m)["stuttgart.vision.landmarks_ms.mean"] = landmark_frames_ > 0 ? landmark_ms_ / landmark_frames_ : 0.0;
+    }
     if (mirror_centre_frames_ > 0) {
       (*m)["stuttgart.vision.mirror_centre_frames"] = static_cast<double>(centres_.size());
       if (!centres_.empty()) {
@@ -220,6 +246,9 @@ class BallPerceptionStage : public runner::Perception {
   std::array<std::unique_ptr<vision::BallDetector>, 2> detectors_;
   std::array<int, 2> frames_{0, 0}, seen_{0, 0};
   double total_ms_ = 0.0;
+  std::unique_ptr<vision::Sun2004Perception> landmarks_;
+  int landmark_frames_ = 0;
+  double landmark_ms_ = 0.0;
 };
 
 Maker<runner::Perception> PerceptionFactory(config::MapReader& p, const StageSetup& setup) {
@@ -239,6 +268,16 @@ Maker<runner::Perception> PerceptionFactory(config::MapReader& p, const StageSet
   o.max_rms_px = InRange(p, "max_rms_px", o.max_rms_px, 0.0, 100.0);
   o.min_boundary_points = IntInRange(p, "min_boundary_points", o.min_boundary_points, 3, 10000);
   c.mirror_centre_frames = IntInRange(p, "mirror_centre_frames", 0, 0, 100);
+  c.landmarks = p.OptionalBool("landmarks").value_or(false);
+  c.ball_radius = setup.ball_radius;
+  if (c.landmarks) {
+    for (const vision::ColourClass k : {vision::ColourClass::kGoalBlue, vision::ColourClass::kGoalYellow}) {
+      if (!c.colours.Find(k)) {
+        throw p.Error("landmarks", "needs the goals' colours, but '" + colours_file + "' has no `" +
+                                       std::string(vision::ColourClassName(k)) + "` class");
+      }
+    }
+  }
   if (const auto error = o.Validate()) {
     throw OptionsError(p, *error,
                        {{"seed_step_px", "seed_step_px"}, {"min_arc_fraction", "min_arc_fraction"},
@@ -263,6 +302,9 @@ struct LocalizationConfig {
   double ball_radius = localization::kStuttgartBallRadius;
   localization::BallRayOptions ray;
   localization::BallTrackerOptions tracker;
+  // pose: landmarks: Sun et al.'s EKF on the goals and posts the perception's `landmarks` finds,
+  // from the known start; else (odometry) dead reckoning from it.
+  std::optional<localization::FieldMap> landmark_map;
 };
 
 // One method's recent estimates (world frame), for the velocity the controller gets.
@@ -298,6 +340,12 @@ class StuttgartEstimator : public runner::Estimator {
       recalibrator_ = std::make_unique<localization::PerspectiveRecalibrator>(front.robot_T_sensor);
     }
     stereo_.ball_radius = c.ball_radius;
+    if (c.landmark_map) {
+      filter_.emplace(*c.landmark_map);
+      localization::Mat3 cov = localization::Mat3::Zero();
+      cov.diagonal() << 0.01, 0.01, 0.001;  // the known start, as Sun et al.'s `start: known`
+      filter_->Initialise(start_, cov, 0.0);
+    }
   }
 
   Estimate Update(const EstimatorInput& in) override {
@@ -308,6 +356,7 @@ class StuttgartEstimator : public runner::Estimator {
       const auto* seen = std::any_cast<StuttgartBallSeen>(&p.observations);
       if (seen == nullptr) continue;  // another pipeline's or a blank frame's output
       const auto t0 = Clock::now();
+      if (filter_ && seen->landmarks) Localize(*seen->landmarks, p.stamp, &e);
       Frame(*seen, p.stamp, &e);
       total_ms_ += Ms(Clock::now() - t0);
     }
@@ -336,9 +385,20 @@ class StuttgartEstimator : public runner::Estimator {
   }
 
  private:
-  // The dead-reckoned pose: the known start carried by the odometry since the first tick.
+  // The pose: the latest landmark fix (pose: landmarks) or else the known start, carried by the
+  // odometry since.
   core::Pose2 PoseAt(const core::Pose2& odom_T_robot) const {
+    if (fix_) return fix_->first * core::Between(fix_->second, odom_T_robot);
     return start_ * core::Between(odometry_start_, odom_T_robot);
+  }
+
+  // One omni frame's goals and posts into the pose filter; the fix is scored as PREFIX.pose.
+  void Localize(const localization::Observations& landmarks, double stamp, Estimate* e) {
+    const core::Pose2 odom = odometry_.At(stamp);
+    const localization::FilterEstimate fused = filter_->Step(landmarks, localization::OdometryReading{stamp, odom});
+    if (!fused.initialised) return;
+    fix_ = std::make_pair(fused.world_T_robot, odom);
+    e->scored.push_back({c_.prefix + ".pose", stamp, fused.world_T_robot, std::nullopt});
   }
 
   void Score(Method m, double stamp, const Eigen::Vector3d& world_p, Estimate* e) {
@@ -423,6 +483,7 @@ class StuttgartEstimator : public runner::Estimator {
       if (const auto b = tracker_.StateAt(t)) {
         e->world_p_ball = b->position();
         e->world_v_ball = b->velocity();
+        e->world_omega_ball = b->spin;
       }
       return;
     }
@@ -447,7 +508,29 @@ class StuttgartEstimator : public runner::Estimator {
   std::optional<double> first_knock_;
   std::array<int, 2> frames_{0, 0};
   double total_ms_ = 0.0;
+  std::optional<localization::PoseFilter> filter_;
+  std::optional<std::pair<core::Pose2, core::Pose2>> fix_;  // (world_T_robot, odom_T_robot) at the fix
 };
+
+// The goals of the world as the tracker's obstacles (the field map the robot knows a priori):
+// every post, crossbar and wall box of scene::GoalBoxes, with the restitution the physics gives
+// goal boxes (sim::PostMaterial; a scenario's `materials:` override is not seen here).
+std::vector<localization::BallObstacle> GoalObstacles(const scene::World& world) {
+  std::vector<localization::BallObstacle> out;
+  for (const scene::GoalLandmark& g : world.landmarks.goals) {
+    const Eigen::Rotation2Dd world_R_goal(g.yaw);
+    for (const scene::GoalBox& box : scene::GoalBoxes(g.geometry)) {
+      const Eigen::Vector3d centre = 0.5 * (box.lo + box.hi);
+      localization::BallObstacle o;
+      o.centre << g.mouth_centre + world_R_goal * centre.head<2>(), centre.z();
+      o.half_size = 0.5 * (box.hi - box.lo);
+      o.yaw = g.yaw;
+      o.restitution = sim::kPostBallRestitution;
+      out.push_back(o);
+    }
+  }
+  return out;
+}
 
 std::string Joined(const char* const* names, std::size_t n) {
   std::string s;
@@ -475,11 +558,18 @@ Maker<runner::Estimator> LocalizationFactory(config::MapReader& p, const StageSe
   c.velocity_window = InRange(p, "velocity_window", c.velocity_window, 0.01, 2.0);
   c.still_speed = InRange(p, "still_speed", c.still_speed, 0.0, 5.0);
   c.recalibrate = p.OptionalBool("recalibrate").value_or(false);
+  const std::string pose = p.OptionalString("pose").value_or("odometry");
+  if (pose != "odometry" && pose != "landmarks") {
+    throw p.Error("pose", "must be odometry or landmarks, but it is '" + pose + "'");
+  }
+  if (pose == "landmarks") c.landmark_map = FieldMapFromWorld(internal::WorldOf(setup), setup.world_file);
+  if (p.OptionalBool("goal_obstacles").value_or(true)) c.tracker.model.obstacles = GoalObstacles(internal::WorldOf(setup));
   c.ray.pixel_sigma = InRange(p, "pixel_sigma", c.ray.pixel_sigma, 1e-3, 50.0);
+  c.ray.radius_sigma_px = InRange(p, "radius_sigma_px", c.ray.radius_sigma_px, 1e-3, 50.0);
   c.tracker.model.radius = c.ball_radius;
   c.tracker.stereo.ball_radius = c.ball_radius;
   if (const auto error = c.ray.Validate()) {
-    throw OptionsError(p, *error, {{"pixel_sigma", "pixel_sigma"}}, "ray options");
+    throw OptionsError(p, *error, {{"pixel_sigma", "pixel_sigma"}, {"radius_sigma_px", "radius_sigma_px"}}, "ray options");
   }
   if (const auto error = c.tracker.Validate()) throw OptionsError(p, *error, {}, "tracker options");
   return [c](const RobotContext& robot) { return std::make_unique<StuttgartEstimator>(c, robot); };
@@ -508,6 +598,9 @@ localization::BallState StateOf(const Estimate& e) {
   return x;
 }
 
+// The spin the estimator's model carries (zero when it models none).
+Eigen::Vector3d SpinOf(const Estimate& e) { return e.world_omega_ball.value_or(Eigen::Vector3d::Zero()); }
+
 struct KeeperConfig {
   Eigen::Vector2d mouth = Eigen::Vector2d::Zero();  // m, the goal mouth's centre
   double out_x = 1.0;       // +1: the field lies towards +x from the goal line, -1: towards -x
@@ -532,7 +625,9 @@ class KeeperController : public runner::Controller {
       const localization::BallState x = StateOf(e);
       const double approach = -c_.out_x * x(3);  // m/s towards the goal line
       std::optional<localization::BallEvent> crossing;
-      if (approach > c_.min_approach_speed) crossing = localization::PredictPlaneCrossing(c_.model, x, line_x, 3.0);
+      if (approach > c_.min_approach_speed) {
+        crossing = localization::PredictPlaneCrossing(c_.model, x, line_x, 3.0, SpinOf(e));
+      }
       if (crossing) {
         y = crossing->position.y();
       } else {
@@ -596,7 +691,7 @@ class InterceptController : public runner::Controller {
     const localization::BallState x = StateOf(e);
     const Eigen::Vector2d me = e.world_T_robot.translation();
     Eigen::Vector2d ball = x.head<2>();
-    const std::optional<localization::BallEvent> landing = localization::PredictLanding(c_.model, x, 5.0);
+    const std::optional<localization::BallEvent> landing = localization::PredictLanding(c_.model, x, 5.0, SpinOf(e));
     if (landing) ball = landing->position.head<2>();
     const Eigen::Vector2d to_ball = ball - me;
     const double yaw = to_ball.norm() > 1e-3 ? std::atan2(to_ball.y(), to_ball.x()) : e.world_T_robot.yaw;
@@ -741,7 +836,7 @@ const std::vector<std::string>& StuttgartPerceptionMetrics() {
       "stuttgart.vision.frames.omni", "stuttgart.vision.frames.front", "stuttgart.vision.seen_share.omni",
       "stuttgart.vision.seen_share.front", "stuttgart.vision.time_ms.mean",
       "stuttgart.vision.mirror_centre_frames", "stuttgart.vision.mirror_centre_shift_px.x",
-      "stuttgart.vision.mirror_centre_shift_px.y"};
+      "stuttgart.vision.mirror_centre_shift_px.y", "stuttgart.vision.landmarks_ms.mean"};
   return names;
 }
 
@@ -751,6 +846,9 @@ std::vector<std::string> StuttgartLocalizationMetrics(const std::string& prefix)
     for (std::string& s : runner::ScoredMetricNames(prefix + "." + m, runner::ScoredKind::kBall3d)) {
       n.push_back(std::move(s));
     }
+  }
+  for (std::string& s : runner::ScoredMetricNames(prefix + ".pose", runner::ScoredKind::kPose)) {
+    n.push_back(std::move(s));
   }
   return n;
 }

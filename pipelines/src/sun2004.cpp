@@ -23,6 +23,7 @@
 #include "omnisim/vision/ball_tracker.h"
 #include "omnisim/vision/colour.h"
 #include "omnisim/vision/perception.h"
+#include "mirror_landmarks.h"
 #include "odometry_history.h"
 #include "stage_util.h"
 
@@ -144,26 +145,9 @@ class Sun2004PerceptionStage : public runner::Perception {
   }
 
   static std::unique_ptr<vision::Sun2004Perception> Make(const PerceptionConfig& c,
-                                                         runner::CameraInfo& camera) {
-    auto fail = [&](const std::string& rule) {
-      return config::InputError(c.file, 0, "perception.camera", "'" + camera.name + "': " + rule);
-    };
-    // The paper's geometry: the mirror axis is the robot's vertical axis.
-    const Eigen::Isometry3d& mount = camera.robot_T_sensor;
-    if (mount.translation().head<2>().norm() > 1e-3) {
-      throw fail("must sit on the robot's vertical axis (x, y within 1 mm)");
-    }
-    const Eigen::Vector3d axis = mount.linear() * Eigen::Vector3d::UnitZ();
-    if (axis.z() < std::cos(1.0 * core::kPi / 180.0)) throw fail("must point straight up (within 1 degree)");
-    const Eigen::Vector3d x = mount.linear() * Eigen::Vector3d::UnitX();
-    vision::PerceptionOptions options = c.options;
-    options.sensor_yaw = std::atan2(x.y(), x.x());
-    try {
-      return std::make_unique<vision::Sun2004Perception>(vision::MakeSun2004Perception(
-          *camera.model, mount.translation().z(), c.ball_radius, c.colours, options));
-    } catch (const std::invalid_argument& e) {
-      throw fail(e.what());
-    }
+                                                         const runner::CameraInfo& camera) {
+    return internal::MakeMirrorLandmarkPerception(c.file, "perception.camera", camera, c.ball_radius, c.colours,
+                                                  c.options);
   }
 
   runner::CameraInfo camera_;

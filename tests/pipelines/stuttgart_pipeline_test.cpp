@@ -57,6 +57,10 @@ TEST(StuttgartStages, BadParametersNameTheKey) {
       {ok_p, "{type: stuttgart, pair_max_age: 2}", "pair_max_age", "must lie in [0, 1]"},
       {ok_p, "{type: stuttgart, recalibrate: sometimes}", "recalibrate", ""},
       {ok_p, "{type: stuttgart, seed: 3}", "seed", "unknown key"},
+      {ok_p, "{type: stuttgart, pose: gps}", "pose", "must be odometry or landmarks"},
+      {ok_p, "{type: stuttgart, radius_sigma_px: 0}", "radius_sigma_px", "must lie in"},
+      {ok_p, "{type: stuttgart, goal_obstacles: 2}", "goal_obstacles", ""},
+      {"{type: stuttgart_ball, colours: colours/stuttgart.yaml, landmarks: maybe}", ok_l, "landmarks", ""},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.perception + " / " + c.localization);
@@ -82,6 +86,10 @@ TEST(StuttgartStages, TheRegistryDeclaresThePapersTableMetricsForEveryPrefix) {
                         "stuttgart.calibration.first_knock_s"}) {
     EXPECT_TRUE(std::binary_search(names.begin(), names.end(), n)) << n;
   }
+  for (const char* n : {"stuttgart.keeper.pose.position_error_m.mean", "stuttgart.keeper.pose.heading_error_deg.p95",
+                        "stuttgart.vision.landmarks_ms.mean"}) {
+    EXPECT_TRUE(std::binary_search(names.begin(), names.end(), n)) << n;
+  }
 }
 
 // The front camera must be a perspective camera, the omni one a mirror: checked when the run
@@ -102,6 +110,18 @@ TEST(StuttgartStages, CamerasOfTheWrongKindAreRefusedWhenTheRunStarts) {
 }
 
 // --- Short rendered runs (the CI subset of the shipped scenarios) ------------------------------
+
+TEST(StuttgartRendered, TheKeeperKnowsWhereItIsFromTheGoalsAndPosts) {
+  // stuttgart_keeper's first 4 s: the keeper's pose from Sun et al.'s landmarks in its omni
+  // image (pose: landmarks), the first shot at 1 s saved or not; the pose scored every omni frame.
+  const runner::Scenario s = testing::ShippedShortened("stuttgart_keeper", 4.0);
+  const runner::RunResult r = runner::RunScenario(s);
+  const auto& m = r.metrics;
+  EXPECT_GE(m.at("stuttgart.keeper.pose.count"), 100.0);  // 30 Hz over 4 s, a few frames aside
+  EXPECT_LT(m.at("stuttgart.keeper.pose.position_error_m.mean"), 0.08);
+  EXPECT_LT(m.at("stuttgart.keeper.pose.heading_error_deg.mean"), 1.0);
+  EXPECT_GT(m.at("stuttgart.vision.landmarks_ms.mean"), 0.0);
+}
 
 TEST(StuttgartRendered, TheStaticTableItsFirstThreePositions) {
   // stuttgart_static's first 3 s: a ball on a 0.34 m stand 1.99 m away, one on a 0.44 m stand

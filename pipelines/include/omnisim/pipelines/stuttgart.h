@@ -14,12 +14,16 @@
 // carries the best vision::BallCandidate (or none) in `observations` and one Detection "ball" at the fitted
 // circle's centre (its unit ray in `sensor_direction`).
 //   Keys (all optional but `colours`): omni, front, seed_step_px, min_arc_fraction,
-//   max_rms_px, min_boundary_points (vision/ball_detector.h).
+//   max_rms_px, min_boundary_points (vision/ball_detector.h), landmarks (false; true: also
+//   Sun et al.'s goals and corner posts in every omni frame, vision::Sun2004Perception with the
+//   same colours file, which must have the goal classes; for `pose: landmarks`).
 //   Metrics: stuttgart.vision.frames.{omni,front}, stuttgart.vision.seen_share.{omni,front},
-//   stuttgart.vision.time_ms.mean (detection per frame, wall clock).
+//   stuttgart.vision.time_ms.mean (detection per frame, wall clock),
+//   stuttgart.vision.landmarks_ms.mean (the landmarks per omni frame).
 //
 // localization "stuttgart": the robot's pose by dead reckoning from the scenario's start pose
-// (the paper's robot localizes itself by other means), and the ball from each camera frame's
+// (the paper's robot localizes itself by other means) or, with `pose: landmarks`, from the
+// goals and posts in the omni image, and the ball from each camera frame's
 // detection as a localization::BallRay at the frame's stamp (the nominal mounts; the front
 // camera's as recalibrated, with `recalibrate`), five estimates side by side, each scored in
 // 3D at its frame's stamp (runner: NAME.position_error_3d_m.*, NAME.abs_error.*,
@@ -35,12 +39,18 @@
 // PREFIX is `name_prefix` (default "stuttgart"; "stuttgart.kick", "stuttgart.keeper" in those
 // scenarios). The controller gets the `use` estimate (tracker by default; or omni,
 // perspective, triangulation, combination, with the velocity from that method's last
-// estimates over velocity_window seconds) in Estimate::world_p_ball / world_v_ball.
+// estimates over velocity_window seconds) in Estimate::world_p_ball / world_v_ball (and, for
+// the tracker, the spin its model carries in world_omega_ball).
 //   Keys: name_prefix, use, omni, front, pair_max_age (s, 0.05), velocity_window (s, 0.15),
-//   pixel_sigma (px, 0.5), recalibrate (false: beyond the paper, the online recalibration of
+//   pixel_sigma (px, 0.5), radius_sigma_px (px, 0.1: the detected radius, which weighs the
+//   perspective size range in the tracker), recalibrate (false: beyond the paper, the online recalibration of
 //   the front camera's pan and tilt from the omni camera while the ball lies still on the
 //   floor, localization::PerspectiveRecalibrator), still_speed (m/s under which the tracked
-//   ball counts as still, 0.1).
+//   ball counts as still, 0.1), pose (odometry: dead reckoning from the known start; landmarks:
+//   localization::PoseFilter, Sun et al.'s EKF, on the goals and corner posts that the
+//   perception's `landmarks: true` finds in the omni image, from the known start; each fix
+//   scored as PREFIX.pose), goal_obstacles (true: the tracker's ball model bounces off the
+//   world's goals, their posts, crossbars and walls as boxes from the field map).
 //   Metrics: stuttgart.frames.{omni,front}, stuttgart.tracker.starts,
 //   stuttgart.calibration.{recalibrations,pan_deg,tilt_deg,first_knock_s},
 //   timing.localization_ms.mean, plus the scored ones above.

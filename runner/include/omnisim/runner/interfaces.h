@@ -130,6 +130,7 @@ struct Estimate {
   sim::Pose2 world_T_robot;
   std::optional<Eigen::Vector3d> world_p_ball;  // m, when the pipeline estimates the ball
   std::optional<Eigen::Vector3d> world_v_ball;  // m/s
+  std::optional<Eigen::Vector3d> world_omega_ball;  // rad/s, the ball's spin, when the pipeline models it
   std::vector<ScoredEstimate> scored;           // new since the previous tick
 };
 
