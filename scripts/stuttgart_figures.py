@@ -126,6 +126,26 @@ def kick(run, images, prefix="stuttgart.kick", t0=0.4, t1=3.95):
         out = os.path.join(images, f"stuttgart_kick_{view}.png")
         fig.savefig(out, dpi=110)
         print(out)
+    same_frames(rows, prefix)
+
+
+def same_frames(rows, prefix):
+    """The tracker's 3D RMS on exactly the stamps each other method is scored at."""
+    def error(e):
+        return math.dist((e["x"], e["y"], e["z"]), (e["truth_x"], e["truth_y"], e["truth_z"]))
+    tracker = {e["t"]: error(e) for e in rows.get(f"{prefix}.tracker", [])}
+    print("\n| method | frames | its 3D RMS (m) | the tracker's on those frames (m) |")
+    print("|---|---|---|---|")
+    for method in METHODS:
+        if method == "tracker":
+            continue
+        mine = [(e["t"], error(e)) for e in rows.get(f"{prefix}.{method}", [])]
+        common = [(t, e) for t, e in mine if t in tracker]
+        if not common:
+            continue
+        rms = math.sqrt(sum(e * e for _, e in common) / len(common))
+        rms_tracker = math.sqrt(sum(tracker[t] ** 2 for t, _ in common) / len(common))
+        print(f"| {method} | {len(common)} | {rms:.3f} | {rms_tracker:.3f} |")
 
 
 def bearing_errors(run, prefix, method, robot):

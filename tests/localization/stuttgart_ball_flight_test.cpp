@@ -22,6 +22,15 @@ BallState Chip() {
   return x;
 }
 
+// Column i of d PropagateBall(x, dt) / dx by central differences.
+BallState NumericColumn(const BallFlightModel& model, const BallState& x, double dt, int i) {
+  const double h = 1e-6;
+  BallState up = x, down = x;
+  up(i) += h;
+  down(i) -= h;
+  return (PropagateBall(model, up, dt) - PropagateBall(model, down, dt)) / (2 * h);
+}
+
 TEST(StuttgartBallFlight, PropagationMatchesAFineIntegrationThroughBounces) {
   const BallFlightModel model;
   const FlightTruth truth(model, Chip(), 4.0);
@@ -127,13 +136,8 @@ TEST(StuttgartBallFlight, ObstaclesTurnTheBallBack) {
   const BallState hit = PropagateBall(model, roll, cross->dt + 0.01);
   EXPECT_NEAR(hit(3) / near(3), -0.6, 0.01);
   // The Jacobian through the contact, by finite differences (position kept off the contact).
-  const double h = 1e-6;
   for (int i = 3; i < 6; ++i) {
-    BallState up = roll, down = roll;
-    up(i) += h;
-    down(i) -= h;
-    const BallState column = (PropagateBall(model, up, 1.5) - PropagateBall(model, down, 1.5)) / (2 * h);
-    EXPECT_LT((column.tail<3>() - jac.col(i).tail<3>()).norm(), 0.05) << i;
+    EXPECT_LT((NumericColumn(model, roll, 1.5, i).tail<3>() - jac.col(i).tail<3>()).norm(), 0.05) << i;
   }
   // Beside the wall it rolls on.
   BallState beside = roll;
@@ -151,13 +155,8 @@ TEST(StuttgartBallFlight, JacobianMatchesFiniteDifferences) {
   x << 1.0, 0.5, 1.0, 5.0, -2.0, 3.0;
   BallJacobian jac;
   PropagateBall(model, x, 0.1, &jac);
-  const double h = 1e-6;
   for (int i = 0; i < 6; ++i) {
-    BallState up = x, down = x;
-    up(i) += h;
-    down(i) -= h;
-    const BallState column = (PropagateBall(model, up, 0.1) - PropagateBall(model, down, 0.1)) / (2 * h);
-    EXPECT_LT((column - jac.col(i)).norm(), 1e-6) << i;
+    EXPECT_LT((NumericColumn(model, x, 0.1, i) - jac.col(i)).norm(), 1e-6) << i;
   }
   // Rolling: the floor holds z and v_z.
   BallState roll;
