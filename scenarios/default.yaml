@@ -3,8 +3,9 @@
 # sensor noise) watches a ball 4.5 m away, which a chip kick sends flying towards it at t = 3 s.
 # It tracks the ball from its rendered frames alone with the ballistic tracker
 # (stuttgart.tracker: both cameras fused at their own stamps), drives to where the ball will
-# land and meets it, while two opponents move about as occluders. Its own pose is dead
-# reckoning from the wheel encoders. The printed metrics score the ball's estimate against the
+# land and meets it, while two opponents move about as occluders. Its own pose comes from the
+# goals and corner posts in the omni image (Sun et al.'s landmark vision and EKF, from the known
+# start), scored as stuttgart.pose. The printed metrics score the ball's estimate against the
 # truth (stuttgart.*); trajectory.png draws both. docs/scenarios.md describes every key,
 # docs/results/stuttgart.md the method.
 name: default
@@ -32,10 +33,12 @@ robots:
       - {name: front, file: cameras/stuttgart_front.yaml,
          pose: {position: [0.25, 0, 0.50], rpy_deg: [-90, 0, -90]}, rate_hz: 30, phase_s: 0.0167,
          sensor: {noise_sigma: 2.5, blur_sigma: 0.5}}
-    perception: {type: stuttgart_ball, colours: colours/stuttgart.yaml}
-    localization: {type: stuttgart, use: tracker}
+    perception: {type: stuttgart_ball, colours: colours/stuttgart.yaml, landmarks: true}
+    localization: {type: stuttgart, use: tracker, pose: landmarks}
     processing_time: 0.03
-    controller: {type: ball_intercept}
+    # Standoff 0.9 m: nearer, the robot's own body hides the ball from the omni camera (the floor
+    # within about 0.7 m) and the front camera looks over it.
+    controller: {type: ball_intercept, standoff: 0.9}
 
 occluders:
   - name: opponent_1
