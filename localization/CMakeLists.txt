@@ -16,4 +16,6 @@ omnisim_library(localization
     src/stuttgart_ball_flight.cpp
     src/stuttgart_tracker.cpp
     src/stuttgart_calibration.cpp
+    src/vstereo.cpp
+    src/vstereo_pose.cpp
   DEPS optics core Eigen3::Eigen)
