@@ -51,7 +51,9 @@ void SetCovariance(const Mat3& information, double min_information, BearingPoseF
 // The algebraic start: with q = R(yaw)^T p + t the post in the robot frame and u its bearing's
 // unit vector, q x u = 0 is linear in (cos yaw, sin yaw, t):
 //   cos (p_x u_y - p_y u_x) + sin (p_x u_x + p_y u_y) + t_x u_y - t_y u_x = 0.
-std::optional<Pose2> AlgebraicPose(const std::vector<PostBearing>& bearings) {
+// `column` 3 is the least-squares null vector; 2, the next, is the other start where the
+// null space is two-dimensional (on the danger circle).
+std::optional<Pose2> AlgebraicPose(const std::vector<PostBearing>& bearings, int column) {
   Eigen::MatrixXd A(static_cast<Eigen::Index>(bearings.size()), 4);
   for (std::size_t i = 0; i < bearings.size(); ++i) {
     const Vec2& p = bearings[i].world_p_post;
@@ -60,7 +62,7 @@ std::optional<Pose2> AlgebraicPose(const std::vector<PostBearing>& bearings) {
         -ux;
   }
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
-  Eigen::Vector4d v = svd.matrixV().col(3);
+  Eigen::Vector4d v = svd.matrixV().col(column);
   const double scale = std::hypot(v[0], v[1]);
   if (!(scale > 1e-12)) return std::nullopt;
   v /= scale;
@@ -97,6 +99,11 @@ void BearingResiduals(const std::vector<PostBearing>& bearings, const Pose2& pos
   }
 }
 
+// Levenberg-Marquardt from `start`; the final cost (squared whitened residuals) in final_cost.
+BearingPoseFix Refine(const std::vector<PostBearing>& bearings, const BearingPoseOptions& options,
+                      const std::optional<PosePrior>& prior, const Mat3& prior_sqrt_information,
+                      const Pose2& start, double* final_cost);
+
 }  // namespace
 
 std::optional<ParamError> PostRectangle::Validate() const {
@@ -122,6 +129,9 @@ std::optional<ParamError> PaperEq2Options::Validate() const {
   if (!std::isfinite(max_conditioning) || !(max_conditioning > 0.0)) {
     return ParamError{"max_conditioning", "must be finite and > 0 (m/rad)"};
   }
+  if (!std::isfinite(bearing_sigma) || !(bearing_sigma > 0.0)) {
+    return ParamError{"bearing_sigma", "must be finite and > 0 (rad)"};
+  }
   return std::nullopt;
 }
 
@@ -131,6 +141,7 @@ PaperFix SolvePaperEq2(const PostRectangle& field, const FourPostBearings& beari
   if (auto e = options.Validate()) throw std::invalid_argument("PaperEq2Options: " + e->Message());
   PaperFix fix;
   fix.conditioning = kInfinity;
+  fix.position_sigma = kInfinity;
   if (!AllFinite(bearings)) return fix;
   fix.angles = PostAnglesOf(bearings);
   const double s1 = std::sin(fix.angles.theta1), s3 = std::sin(fix.angles.theta3);
@@ -161,19 +172,31 @@ PaperFix SolvePaperEq2(const PostRectangle& field, const FourPostBearings& beari
   J << Xu * du, Xv * dv, Y2u * du / (2.0 * W), Y2v * dv / (2.0 * W);
   const double conditioning = ScaledSpectralNorm(J);
   fix.conditioning = std::isfinite(conditioning) ? conditioning : kInfinity;
+  // The position's spread at options.bearing_sigma: X to first order; |Y| through the square
+  // root of Y^2 moved by its first-order spread (finite where the circles touch, Y = 0).
+  const double sigma_x = std::sqrt(2.0) * std::hypot(J(0, 0), J(0, 1)) * options.bearing_sigma;
+  const double delta_y2 =
+      std::sqrt(2.0) * 2.0 * W * std::hypot(J(1, 0), J(1, 1)) * options.bearing_sigma;
+  const double y2 = std::max(fix.y_squared, 0.0);
+  const double sigma_y = std::max(std::sqrt(y2 + delta_y2) - abs_y,
+                                  abs_y - std::sqrt(std::max(y2 - delta_y2, 0.0)));
+  fix.position_sigma = std::hypot(sigma_x, sigma_y);
+  if (!std::isfinite(fix.position_sigma)) fix.position_sigma = kInfinity;
   if (!std::isfinite(X) || !(fix.conditioning <= options.max_conditioning)) return fix;
 
-  const bool upper_measured = fix.angles.theta4 >= fix.angles.theta2;
-  bool upper = upper_measured;
+  bool upper = fix.angles.theta4 >= fix.angles.theta2;  // the paper's rule
   if (options.sign_rule == SignRule::kPredicted) {
-    const Pose2 candidate{X, abs_y, 0.0};
+    // The candidate whose own four angles are nearest the measured ones (wrapped differences).
     const auto posts = field.Posts();
-    const PostAngles predicted = PostAnglesOf({BearingTo(candidate, posts[0]),
-                                               BearingTo(candidate, posts[1]),
-                                               BearingTo(candidate, posts[2]),
-                                               BearingTo(candidate, posts[3])});
-    const bool upper_predicted = predicted.theta4 >= predicted.theta2;
-    upper = upper_measured == upper_predicted;
+    const auto misfit = [&](double y) {
+      const Pose2 candidate{X, y, 0.0};
+      const PostAngles p = PostAnglesOf({BearingTo(candidate, posts[0]), BearingTo(candidate, posts[1]),
+                                         BearingTo(candidate, posts[2]), BearingTo(candidate, posts[3])});
+      const PostAngles& m = fix.angles;
+      return std::pow(WrapAngle(p.theta1 - m.theta1), 2) + std::pow(WrapAngle(p.theta2 - m.theta2), 2) +
+             std::pow(WrapAngle(p.theta3 - m.theta3), 2) + std::pow(WrapAngle(p.theta4 - m.theta4), 2);
+    };
+    upper = misfit(abs_y) <= misfit(-abs_y);
   }
   const Vec2 position(X, upper ? abs_y : -abs_y);
   const auto yaw = HeadingFromBearings(position, ToPostBearings(field, bearings));
@@ -246,10 +269,35 @@ std::optional<BearingPoseFix> SolveBearingPose(const std::vector<PostBearing>& b
     }
     prior_sqrt_information = Mat3(llt.matrixU());
   }
-  std::optional<Pose2> start = initial;
-  if (!start && prior) start = prior->world_T_robot;
-  if (!start && bearings.size() >= 3) start = AlgebraicPose(bearings);
-  if (!start || !start->vector().allFinite()) return std::nullopt;
+  std::vector<Pose2> starts;
+  if (initial) {
+    starts.push_back(*initial);
+  } else if (prior) {
+    starts.push_back(prior->world_T_robot);
+  } else {
+    for (const int column : {3, 2}) {
+      if (const auto start = AlgebraicPose(bearings, column)) starts.push_back(*start);
+    }
+  }
+  std::optional<BearingPoseFix> best;
+  double best_cost = kInfinity;
+  for (const Pose2& start : starts) {
+    if (!start.vector().allFinite()) continue;
+    double cost = kInfinity;
+    BearingPoseFix fix = Refine(bearings, options, prior, prior_sqrt_information, start, &cost);
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = fix;
+    }
+  }
+  return best;
+}
+
+namespace {
+
+BearingPoseFix Refine(const std::vector<PostBearing>& bearings, const BearingPoseOptions& options,
+                      const std::optional<PosePrior>& prior, const Mat3& prior_sqrt_information,
+                      const Pose2& start, double* final_cost) {
 
   const auto cost_of = [&](const Pose2& pose, Eigen::VectorXd* r, Eigen::MatrixXd* J) {
     BearingResiduals(bearings, pose, options.bearing_sigma, r, J);
@@ -267,7 +315,7 @@ std::optional<BearingPoseFix> SolveBearingPose(const std::vector<PostBearing>& b
   };
 
   BearingPoseFix fix;
-  Pose2 pose = *start;
+  Pose2 pose = start;
   Eigen::VectorXd r;
   Eigen::MatrixXd J;
   double cost = cost_of(pose, &r, &J);
@@ -309,8 +357,11 @@ std::optional<BearingPoseFix> SolveBearingPose(const std::vector<PostBearing>& b
   fix.rms_residual =
       options.bearing_sigma * std::sqrt(r.head(static_cast<Eigen::Index>(n)).squaredNorm() / n);
   SetCovariance(J.transpose() * J, options.min_information, &fix);
+  *final_cost = cost;
   return fix;
 }
+
+}  // namespace
 
 std::optional<ParamError> BearingFilterOptions::Validate() const {
   const std::pair<const char*, double> variances[] = {

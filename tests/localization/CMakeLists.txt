@@ -31,3 +31,11 @@ omnisim_test(stuttgart_localization_test
     stuttgart_tracker_test.cpp
     stuttgart_calibration_test.cpp
   DEPS localization config)
+# tests for the omni-directional vertical stereo (localization/vstereo*.h): eq. (1), the common
+# view and the radial epipolar range; eq. (2), its singular circle, the least-squares pose and the
+# filter; config only to read the shipped camera files.
+omnisim_test(vstereo_localization_test
+  SOURCES
+    vstereo_test.cpp
+    vstereo_pose_test.cpp
+  DEPS localization config)

@@ -69,8 +69,9 @@ enum class SignRule {
   // sides (|y| > W), wrong beyond its short sides (|x| > L, |y| < W), where the near post of the
   // side x = -+L makes the other side's angle larger.
   kPaper,
-  // Beyond the paper: the candidate whose own theta4 - theta2 has the measured sign. The same
-  // as kPaper wherever kPaper is right, and right everywhere else.
+  // Beyond the paper: the candidate whose own four angles are nearest the measured ones (sum of
+  // squared wrapped differences). Right everywhere for exact bearings; with noise, unsure only
+  // within about a position sigma of the lines y = +-W near the posts.
   kPredicted,
 };
 
@@ -80,6 +81,7 @@ struct PaperEq2Options {
   // marks (about +-0.3 m around the singular circle, thinner near the posts).
   double max_conditioning = 20.0;  // m/rad
   SignRule sign_rule = SignRule::kPaper;
+  double bearing_sigma = 0.005;  // rad, for PaperFix::position_sigma only
 
   std::optional<core::ParamError> Validate() const;
 };
@@ -95,6 +97,12 @@ struct PaperFix {
   // singular circle itself (a3 - a1 = 0), on the lines of the short sides (sin theta = 0) and
   // for non-finite bearings. Never NaN.
   double conditioning = 0.0;
+  // m: the position's spread for bearings of options.bearing_sigma, X to first order and |Y|
+  // through the square root of Y^2 moved by its first-order spread. Unlike `conditioning` it
+  // includes the fold on the x axis, where the two circles touch and |Y| moves as the square
+  // root of the noise (0.27 m at (-1.5, 0) for 0.005 rad): weight or gate eq. (2)'s fixes by it.
+  // +infinity where `conditioning` is.
+  double position_sigma = 0.0;
   PostAngles angles;
   double a1 = 0.0, r1 = 0.0, a3 = 0.0, r3 = 0.0;  // m: the circles (zero when undefined)
   // Y^2 of eq. (2) before its square root; negative when noise keeps the circles from meeting
