@@ -78,7 +78,8 @@ enum class SignRule {
 struct PaperEq2Options {
   // Singular when `conditioning` exceeds this (m/rad): with bearings good to 0.005 rad, a
   // position sigma of about 0.1 m. docs/vstereo_method.md gives the measure and the band it
-  // marks (about +-0.3 m around the singular circle, thinner near the posts).
+  // marks (from about 0.3 m inside to 0.45 m outside the singular circle, thinner near the
+  // posts).
   double max_conditioning = 20.0;  // m/rad
   SignRule sign_rule = SignRule::kPaper;
   double bearing_sigma = 0.005;  // rad, for PaperFix::position_sigma only
