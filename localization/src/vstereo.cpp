@@ -51,8 +51,10 @@ std::optional<ParamError> VerticalRig::Validate() const {
 
 std::optional<ParamError> ElevationBand::Validate() const {
   const auto in_range = [](double e) { return std::isfinite(e) && std::abs(e) <= core::kHalfPi; };
-  if (!in_range(min_elevation)) return ParamError{"min_elevation", "must be in [-pi/2, pi/2] (rad)"};
-  if (!in_range(max_elevation)) return ParamError{"max_elevation", "must be in [-pi/2, pi/2] (rad)"};
+  if (!in_range(min_elevation))
+    return ParamError{"min_elevation", "must be in [-pi/2, pi/2] (rad)"};
+  if (!in_range(max_elevation))
+    return ParamError{"max_elevation", "must be in [-pi/2, pi/2] (rad)"};
   if (!(min_elevation < max_elevation)) {
     return ParamError{"max_elevation", "must be above min_elevation"};
   }
@@ -86,14 +88,22 @@ std::optional<ElevationBand> HyperbolicElevationBand(const optics::HyperbolicCam
 
 const char* ToString(StereoRefusal refusal) {
   switch (refusal) {
-    case StereoRefusal::kNone: return "none";
-    case StereoRefusal::kNotFinite: return "not finite";
-    case StereoRefusal::kOnAxis: return "on the axis";
-    case StereoRefusal::kAzimuthMismatch: return "azimuths disagree";
-    case StereoRefusal::kParallel: return "parallel rays";
-    case StereoRefusal::kDiverging: return "rays meet behind the cameras";
-    case StereoRefusal::kTooFar: return "too far";
-    case StereoRefusal::kOutsideCommonView: return "outside the common view";
+    case StereoRefusal::kNone:
+      return "none";
+    case StereoRefusal::kNotFinite:
+      return "not finite";
+    case StereoRefusal::kOnAxis:
+      return "on the axis";
+    case StereoRefusal::kAzimuthMismatch:
+      return "azimuths disagree";
+    case StereoRefusal::kParallel:
+      return "parallel rays";
+    case StereoRefusal::kDiverging:
+      return "rays meet behind the cameras";
+    case StereoRefusal::kTooFar:
+      return "too far";
+    case StereoRefusal::kOutsideCommonView:
+      return "outside the common view";
   }
   return "unknown";
 }
@@ -198,8 +208,7 @@ std::optional<StereoPoint> TriangulateCoaxial(const VerticalRig& rig, const Vect
     Refuse(StereoRefusal::kTooFar, why);
     return std::nullopt;
   }
-  if (options.common_view &&
-      !options.common_view->Sees(rig, out.p_robot, options.object_radius)) {
+  if (options.common_view && !options.common_view->Sees(rig, out.p_robot, options.object_radius)) {
     Refuse(StereoRefusal::kOutsideCommonView, why);
     return std::nullopt;
   }
@@ -226,10 +235,9 @@ std::optional<StereoPoint> TriangulateCoaxial(const VerticalRig& rig, const Vect
   return out;
 }
 
-std::optional<ElevationInterval> EpipolarElevations(const VerticalRig& rig, RigCamera from,
-                                                    double elevation, double min_distance,
-                                                    double max_distance,
-                                                    const std::optional<ElevationBand>& other_band) {
+std::optional<ElevationInterval> EpipolarElevations(
+    const VerticalRig& rig, RigCamera from, double elevation, double min_distance,
+    double max_distance, const std::optional<ElevationBand>& other_band) {
   if (rig.Validate()) return std::nullopt;
   if (!std::isfinite(elevation) || !(std::abs(elevation) < core::kHalfPi)) return std::nullopt;
   if (!std::isfinite(min_distance) || !std::isfinite(max_distance) || !(min_distance > 0.0) ||

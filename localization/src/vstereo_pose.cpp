@@ -40,8 +40,8 @@ void SetCovariance(const Mat3& information, double min_information, BearingPoseF
   Vec3 values = eigen.eigenvalues();
   fix->observable = values.minCoeff() >= min_information;
   values = values.cwiseMax(min_information);
-  fix->covariance = eigen.eigenvectors() * values.cwiseInverse().asDiagonal() *
-                    eigen.eigenvectors().transpose();
+  fix->covariance =
+      eigen.eigenvectors() * values.cwiseInverse().asDiagonal() * eigen.eigenvectors().transpose();
   fix->conditioning = std::sqrt(values.maxCoeff() / values.minCoeff());
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> position(
       fix->covariance.topLeftCorner<2, 2>());
@@ -102,7 +102,68 @@ void BearingResiduals(const std::vector<PostBearing>& bearings, const Pose2& pos
 // Levenberg-Marquardt from `start`; the final cost (squared whitened residuals) in final_cost.
 BearingPoseFix Refine(const std::vector<PostBearing>& bearings, const BearingPoseOptions& options,
                       const std::optional<PosePrior>& prior, const Mat3& prior_sqrt_information,
-                      const Pose2& start, double* final_cost);
+                      const Pose2& start, double* final_cost) {
+  const auto cost_of = [&](const Pose2& pose, Eigen::VectorXd* r, Eigen::MatrixXd* J) {
+    BearingResiduals(bearings, pose, options.bearing_sigma, r, J);
+    if (prior) {
+      Vec3 delta = pose.vector() - prior->world_T_robot.vector();
+      delta[2] = WrapAngle(delta[2]);
+      const auto n = r->size();
+      r->conservativeResize(n + 3);
+      J->conservativeResize(n + 3, 3);
+      // As for the bearings, measured (the prior's mean) minus predicted, and its derivative.
+      r->tail<3>() = -prior_sqrt_information * delta;
+      J->bottomRows<3>() = -prior_sqrt_information;
+    }
+    return r->squaredNorm();
+  };
+
+  BearingPoseFix fix;
+  Pose2 pose = start;
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  double cost = cost_of(pose, &r, &J);
+  double lambda = 1e-3;
+  for (fix.iterations = 0; fix.iterations < options.max_iterations; ++fix.iterations) {
+    // J = dr/dx, so the damped Gauss-Newton step solves (J^T J + lambda diag) step = -J^T r.
+    const Mat3 H = J.transpose() * J;
+    const Vec3 g = J.transpose() * r;
+    bool improved = false;
+    for (int attempt = 0; attempt < 20 && !improved; ++attempt) {
+      Mat3 damped = H;
+      damped.diagonal() += lambda * (H.diagonal().array() + 1e-9).matrix();
+      const Vec3 step = damped.ldlt().solve(-g);
+      if (!step.allFinite()) break;
+      const Pose2 trial = Pose2::FromVector(pose.vector() + step);
+      Eigen::VectorXd r_trial;
+      Eigen::MatrixXd J_trial;
+      const double trial_cost = cost_of(trial, &r_trial, &J_trial);
+      if (trial_cost <= cost) {
+        improved = true;
+        pose = trial;
+        r = r_trial;
+        J = J_trial;
+        cost = trial_cost;
+        lambda = std::max(lambda * 0.3, 1e-12);
+        if (step.norm() < options.step_tolerance) fix.converged = true;
+      } else {
+        lambda *= 10.0;
+      }
+    }
+    if (!improved) {
+      fix.converged = true;  // no step lowers the cost: a minimum to the arithmetic's precision
+      break;
+    }
+    if (fix.converged) break;
+  }
+  fix.world_T_robot = pose;
+  const auto n = static_cast<double>(bearings.size());
+  fix.rms_residual =
+      options.bearing_sigma * std::sqrt(r.head(static_cast<Eigen::Index>(n)).squaredNorm() / n);
+  SetCovariance(J.transpose() * J, options.min_information, &fix);
+  *final_cost = cost;
+  return fix;
+}
 
 }  // namespace
 
@@ -178,8 +239,8 @@ PaperFix SolvePaperEq2(const PostRectangle& field, const FourPostBearings& beari
   const double delta_y2 =
       std::sqrt(2.0) * 2.0 * W * std::hypot(J(1, 0), J(1, 1)) * options.bearing_sigma;
   const double y2 = std::max(fix.y_squared, 0.0);
-  const double sigma_y = std::max(std::sqrt(y2 + delta_y2) - abs_y,
-                                  abs_y - std::sqrt(std::max(y2 - delta_y2, 0.0)));
+  const double sigma_y =
+      std::max(std::sqrt(y2 + delta_y2) - abs_y, abs_y - std::sqrt(std::max(y2 - delta_y2, 0.0)));
   fix.position_sigma = std::hypot(sigma_x, sigma_y);
   if (!std::isfinite(fix.position_sigma)) fix.position_sigma = kInfinity;
   if (!std::isfinite(X) || !(fix.conditioning <= options.max_conditioning)) return fix;
@@ -190,11 +251,14 @@ PaperFix SolvePaperEq2(const PostRectangle& field, const FourPostBearings& beari
     const auto posts = field.Posts();
     const auto misfit = [&](double y) {
       const Pose2 candidate{X, y, 0.0};
-      const PostAngles p = PostAnglesOf({BearingTo(candidate, posts[0]), BearingTo(candidate, posts[1]),
-                                         BearingTo(candidate, posts[2]), BearingTo(candidate, posts[3])});
+      const PostAngles p =
+          PostAnglesOf({BearingTo(candidate, posts[0]), BearingTo(candidate, posts[1]),
+                        BearingTo(candidate, posts[2]), BearingTo(candidate, posts[3])});
       const PostAngles& m = fix.angles;
-      return std::pow(WrapAngle(p.theta1 - m.theta1), 2) + std::pow(WrapAngle(p.theta2 - m.theta2), 2) +
-             std::pow(WrapAngle(p.theta3 - m.theta3), 2) + std::pow(WrapAngle(p.theta4 - m.theta4), 2);
+      return std::pow(WrapAngle(p.theta1 - m.theta1), 2) +
+             std::pow(WrapAngle(p.theta2 - m.theta2), 2) +
+             std::pow(WrapAngle(p.theta3 - m.theta3), 2) +
+             std::pow(WrapAngle(p.theta4 - m.theta4), 2);
     };
     upper = misfit(abs_y) <= misfit(-abs_y);
   }
@@ -209,7 +273,9 @@ PaperFix SolvePaperEq2(const PostRectangle& field, const FourPostBearings& beari
 std::vector<PostBearing> ToPostBearings(const PostRectangle& field,
                                         const FourPostBearings& bearings) {
   const auto posts = field.Posts();
-  return {{posts[0], bearings.a}, {posts[1], bearings.b}, {posts[2], bearings.c},
+  return {{posts[0], bearings.a},
+          {posts[1], bearings.b},
+          {posts[2], bearings.c},
           {posts[3], bearings.d}};
 }
 
@@ -293,76 +359,6 @@ std::optional<BearingPoseFix> SolveBearingPose(const std::vector<PostBearing>& b
   return best;
 }
 
-namespace {
-
-BearingPoseFix Refine(const std::vector<PostBearing>& bearings, const BearingPoseOptions& options,
-                      const std::optional<PosePrior>& prior, const Mat3& prior_sqrt_information,
-                      const Pose2& start, double* final_cost) {
-
-  const auto cost_of = [&](const Pose2& pose, Eigen::VectorXd* r, Eigen::MatrixXd* J) {
-    BearingResiduals(bearings, pose, options.bearing_sigma, r, J);
-    if (prior) {
-      Vec3 delta = pose.vector() - prior->world_T_robot.vector();
-      delta[2] = WrapAngle(delta[2]);
-      const auto n = r->size();
-      r->conservativeResize(n + 3);
-      J->conservativeResize(n + 3, 3);
-      // As for the bearings, measured (the prior's mean) minus predicted, and its derivative.
-      r->tail<3>() = -prior_sqrt_information * delta;
-      J->bottomRows<3>() = -prior_sqrt_information;
-    }
-    return r->squaredNorm();
-  };
-
-  BearingPoseFix fix;
-  Pose2 pose = start;
-  Eigen::VectorXd r;
-  Eigen::MatrixXd J;
-  double cost = cost_of(pose, &r, &J);
-  double lambda = 1e-3;
-  for (fix.iterations = 0; fix.iterations < options.max_iterations; ++fix.iterations) {
-    // J = dr/dx, so the damped Gauss-Newton step solves (J^T J + lambda diag) step = -J^T r.
-    const Mat3 H = J.transpose() * J;
-    const Vec3 g = J.transpose() * r;
-    bool improved = false;
-    for (int attempt = 0; attempt < 20 && !improved; ++attempt) {
-      Mat3 damped = H;
-      damped.diagonal() += lambda * (H.diagonal().array() + 1e-9).matrix();
-      const Vec3 step = damped.ldlt().solve(-g);
-      if (!step.allFinite()) break;
-      const Pose2 trial = Pose2::FromVector(pose.vector() + step);
-      Eigen::VectorXd r_trial;
-      Eigen::MatrixXd J_trial;
-      const double trial_cost = cost_of(trial, &r_trial, &J_trial);
-      if (trial_cost <= cost) {
-        improved = true;
-        pose = trial;
-        r = r_trial;
-        J = J_trial;
-        cost = trial_cost;
-        lambda = std::max(lambda * 0.3, 1e-12);
-        if (step.norm() < options.step_tolerance) fix.converged = true;
-      } else {
-        lambda *= 10.0;
-      }
-    }
-    if (!improved) {
-      fix.converged = true;  // no step lowers the cost: a minimum to the arithmetic's precision
-      break;
-    }
-    if (fix.converged) break;
-  }
-  fix.world_T_robot = pose;
-  const auto n = static_cast<double>(bearings.size());
-  fix.rms_residual =
-      options.bearing_sigma * std::sqrt(r.head(static_cast<Eigen::Index>(n)).squaredNorm() / n);
-  SetCovariance(J.transpose() * J, options.min_information, &fix);
-  *final_cost = cost;
-  return fix;
-}
-
-}  // namespace
-
 std::optional<ParamError> BearingFilterOptions::Validate() const {
   const std::pair<const char*, double> variances[] = {
       {"translation_variance_per_metre", translation_variance_per_metre},
@@ -410,9 +406,9 @@ void BearingPoseFilter::Predict(const Pose2& robot_increment) {
   G.topLeftCorner<2, 2>() << c, -s, s, c;
   const double d = std::hypot(robot_increment.x, robot_increment.y);
   const double turn = std::abs(robot_increment.yaw);
-  const Vec3 q(options_.translation_variance_per_metre * d,
-               options_.translation_variance_per_metre * d,
-               options_.rotation_variance_per_radian * turn + options_.rotation_variance_per_metre * d);
+  const Vec3 q(
+      options_.translation_variance_per_metre * d, options_.translation_variance_per_metre * d,
+      options_.rotation_variance_per_radian * turn + options_.rotation_variance_per_metre * d);
   world_T_robot_ = world_T_robot_ * robot_increment;
   covariance_ = F * covariance_ * F.transpose() + G * q.asDiagonal() * G.transpose();
 }

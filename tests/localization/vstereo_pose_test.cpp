@@ -24,7 +24,8 @@ FourPostBearings Bearings(const Pose2& pose, core::Rng* rng = nullptr, double si
   const auto posts = kField.Posts();
   double b[4];
   for (int i = 0; i < 4; ++i) {
-    b[i] = BearingTo(pose, posts[static_cast<std::size_t>(i)]) + (rng ? sigma * rng->Normal() : 0.0);
+    b[i] =
+        BearingTo(pose, posts[static_cast<std::size_t>(i)]) + (rng ? sigma * rng->Normal() : 0.0);
   }
   return {b[0], b[1], b[2], b[3]};
 }
@@ -39,7 +40,8 @@ std::vector<Pose2> CarpetGrid() {
     for (int j = -14; j <= 14; ++j) {
       const Pose2 pose{0.1 * i + 0.013, 0.1 * j + 0.007, WrapAngle(0.7 * k++)};
       bool near_post = false;
-      for (const Vec2& post : kField.Posts()) near_post |= (post - pose.translation()).norm() < 0.05;
+      for (const Vec2& post : kField.Posts())
+        near_post |= (post - pose.translation()).norm() < 0.05;
       if (!near_post) poses.push_back(pose);
     }
   }
@@ -86,7 +88,8 @@ TEST(PaperEq2, ExactOverTheCarpetAwayFromTheSingularCircle) {
     EXPECT_LT(HeadingDistance(*fix.world_T_robot, truth), 1e-9);
     const PaperFix paper = SolvePaperEq2(kField, bearings);
     ASSERT_TRUE(paper.world_T_robot);
-    const double mirrored = std::hypot(paper.world_T_robot->x - truth.x, paper.world_T_robot->y + truth.y);
+    const double mirrored =
+        std::hypot(paper.world_T_robot->x - truth.x, paper.world_T_robot->y + truth.y);
     if (BeyondShortSide(truth)) {
       EXPECT_LT(mirrored, 1e-6) << truth.x << " " << truth.y;
     } else {
@@ -163,14 +166,17 @@ TEST(PaperEq2, NoWildJumpsWithNoisyBearings) {
   EXPECT_LT(worst, 0.75);
   EXPECT_LT(beyond, fixes / 100);
   EXPECT_LT(sum / inside, 0.1);
-  std::printf("eq. (2), sigma %.3f rad: worst %.3f m, %d of %d fixes beyond 4 position_sigma, "
-              "mean inside the posts %.3f m\n", kSigma, worst, beyond, fixes, sum / inside);
+  std::printf(
+      "eq. (2), sigma %.3f rad: worst %.3f m, %d of %d fixes beyond 4 position_sigma, "
+      "mean inside the posts %.3f m\n",
+      kSigma, worst, beyond, fixes, sum / inside);
 }
 
 // Exact bearings: the least-squares pose within 1e-6 m from all four posts and from every
 // subset of three, everywhere off the singular circle by more than 5 cm.
 TEST(BearingPose, ExactFromAnySubsetOfThreeOrMorePosts) {
-  const std::vector<std::vector<int>> subsets = {{0, 1, 2, 3}, {0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
+  const std::vector<std::vector<int>> subsets = {
+      {0, 1, 2, 3}, {0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
   for (const Pose2& truth : CarpetGrid()) {
     if (std::abs(RadiusFromCentre(truth) - kField.SingularRadius()) < 0.05) continue;
     const std::vector<PostBearing> all = ToPostBearings(kField, Bearings(truth));
@@ -213,7 +219,8 @@ TEST(BearingPose, OnTheSingularCircleTheCovarianceShowsTheUnobservableDirection)
     // With a prior of 5 cm and 2 degrees around a pose 4 cm off the truth.
     PosePrior prior;
     prior.world_T_robot = Pose2{truth.x + 0.03, truth.y - 0.03, truth.yaw + 0.01};
-    prior.covariance = Vec3(0.05 * 0.05, 0.05 * 0.05, std::pow(2.0 * core::kDegToRad, 2)).asDiagonal();
+    prior.covariance =
+        Vec3(0.05 * 0.05, 0.05 * 0.05, std::pow(2.0 * core::kDegToRad, 2)).asDiagonal();
     const auto with_prior = SolveBearingPose(bearings, {}, prior);
     ASSERT_TRUE(with_prior);
     EXPECT_LT(PositionDistance(with_prior->world_T_robot, truth), 0.045);
@@ -286,9 +293,10 @@ TEST(BearingPoseFilter, DriveAcrossTheField) {
 }
 
 // A drive along the singular circle beyond the short side x = -L (from 168 to 192 degrees
-// around the centre; nearer post a or b, at 206.4 and 153.6 degrees, the singularity thins): eq. (2) is singular at every step and the least-squares pose's covariance
-// says it is unknown along the circle, while the filter, whose odometry bridges that direction,
-// stays within 6 cm. A pose fix 1 m off is gated out; the truth's is taken.
+// around the centre; nearer post a or b, at 206.4 and 153.6 degrees, the singularity thins): eq.
+// (2) is singular at every step and the least-squares pose's covariance says it is unknown along
+// the circle, while the filter, whose odometry bridges that direction, stays within 6 cm. A pose
+// fix 1 m off is gated out; the truth's is taken.
 TEST(BearingPoseFilter, DriveAlongTheSingularCircle) {
   core::Rng rng(11);
   const double R = kField.SingularRadius();
@@ -312,7 +320,10 @@ TEST(BearingPoseFilter, DriveAlongTheSingularCircle) {
     const auto lsq = SolveBearingPose(ToPostBearings(kField, bearings));
     ASSERT_TRUE(lsq);
     EXPECT_LT(lsq->rms_residual, 3.0 * kSigma) << k;  // it fits the bearings...
-    EXPECT_GT(lsq->position_sigma_max, 0.3) << k << " at " << lsq->world_T_robot.x << " " << lsq->world_T_robot.y << " r " << RadiusFromCentre(lsq->world_T_robot) << " err " << PositionDistance(lsq->world_T_robot, truth) << " rms " << lsq->rms_residual;
+    EXPECT_GT(lsq->position_sigma_max, 0.3)
+        << k << " at " << lsq->world_T_robot.x << " " << lsq->world_T_robot.y << " r "
+        << RadiusFromCentre(lsq->world_T_robot) << " err "
+        << PositionDistance(lsq->world_T_robot, truth) << " rms " << lsq->rms_residual;
     filter.UpdateBearings(ToPostBearings(kField, bearings));
     EXPECT_LT(PositionDistance(filter.world_T_robot(), truth), 0.06) << k;
   }

@@ -18,8 +18,8 @@
 namespace omnisim::localization {
 namespace {
 
-using Eigen::Vector3d;
 using core::kDegToRad;
+using Eigen::Vector3d;
 
 // scenes/vertical_stereo.yaml mounts the lower camera's focus at 0.40 m, the upper's at 0.70 m.
 const VerticalRig kRig{0.40, 0.70};
@@ -59,7 +59,8 @@ TEST(CoaxialStereo, RadialEquationOneIsExactOnThePapersGrid) {
 // Where ex != 0 the radial form is the paper's printed eq. (1) (ex_i in place of rho_i).
 TEST(CoaxialStereo, AgreesWithThePrintedFormOffTheYAxis) {
   const double bz1 = kRig.bz_lower, bz2 = kRig.bz_upper;
-  for (const Vector3d& p : {Vector3d(1.0, 0.3, 0.2), Vector3d(-0.7, -0.9, 0.6), Vector3d(0.4, 0, 0)}) {
+  for (const Vector3d& p :
+       {Vector3d(1.0, 0.3, 0.2), Vector3d(-0.7, -0.9, 0.6), Vector3d(0.4, 0, 0)}) {
     const Vector3d e1 = RayFrom(bz1, p), e2 = RayFrom(bz2, p);
     const double den = e2.x() * e1.z() - e2.z() * e1.x();
     const Vector3d printed(e1.x() * e2.x() * (bz2 - bz1) / den, e1.y() * e2.x() * (bz2 - bz1) / den,
@@ -114,7 +115,8 @@ TEST(CoaxialStereo, CovarianceMatchesTheSpreadOfPerturbedRays) {
   options.lower = {0.002, 0.003};
   options.upper = {0.0015, 0.003};
   core::Rng rng(20260613);
-  for (const Vector3d& p : {Vector3d(0.6, 0.2, 0.1), Vector3d(-1.2, 1.0, 0.45), Vector3d(0.3, -1.6, 0.7)}) {
+  for (const Vector3d& p :
+       {Vector3d(0.6, 0.2, 0.1), Vector3d(-1.2, 1.0, 0.45), Vector3d(0.3, -1.6, 0.7)}) {
     const auto exact = TriangulateCoaxial(kRig, RayFrom(0.40, p), RayFrom(0.70, p), options);
     ASSERT_TRUE(exact);
     const double az1 = Azimuth(RayFrom(0.40, p)), el1 = Elevation(RayFrom(0.40, p));
@@ -136,7 +138,8 @@ TEST(CoaxialStereo, CovarianceMatchesTheSpreadOfPerturbedRays) {
     }
     scatter /= n;
     for (int i = 0; i < 3; ++i) {
-      EXPECT_NEAR(scatter(i, i) / exact->covariance(i, i), 1.0, 0.1) << p.transpose() << " axis " << i;
+      EXPECT_NEAR(scatter(i, i) / exact->covariance(i, i), 1.0, 0.1)
+          << p.transpose() << " axis " << i;
     }
     EXPECT_NEAR(nees / n, 3.0, 0.25) << p.transpose();
     EXPECT_NEAR(exact->height_sigma * exact->height_sigma, exact->covariance(2, 2), 1e-15);
@@ -162,7 +165,8 @@ TEST(CommonView, HyperbolicBandOfTheShippedCameras) {
     }
   }
   // An image that clips the mirror ring has no one band.
-  optics::HyperbolicCamera::Params clipped = Hyperbolic(LoadCamera("vertical_stereo_lower.yaml")).params();
+  optics::HyperbolicCamera::Params clipped =
+      Hyperbolic(LoadCamera("vertical_stereo_lower.yaml")).params();
   clipped.pinhole.cx = 40.0;
   EXPECT_FALSE(HyperbolicElevationBand(optics::HyperbolicCamera(clipped)));
 }
@@ -184,7 +188,8 @@ TEST(CommonView, PointsAndWholeBalls) {
   EXPECT_EQ(why, StereoRefusal::kOutsideCommonView);
   // A ball whose centre is 2 degrees inside but whose angular radius is 4 degrees.
   const double d = 1.0, alpha = 4.0 * kDegToRad;
-  const Vector3d centre = Vector3d(0.0, 0.0, 0.40) + d * DirectionOf(core::kHalfPi, top - 2.0 * kDegToRad);
+  const Vector3d centre =
+      Vector3d(0.0, 0.0, 0.40) + d * DirectionOf(core::kHalfPi, top - 2.0 * kDegToRad);
   EXPECT_TRUE(view.Sees(kRig, centre, 0.0));
   EXPECT_FALSE(view.Sees(kRig, centre, d * std::sin(alpha)));
   // Under the upper camera's lower limit: seen by the lower camera only.
@@ -257,7 +262,8 @@ TEST(RadialEpipolar, PixelSegmentHoldsTheMatch) {
   const optics::Camera upper = LoadCamera("vertical_stereo_upper.yaml");
   const Vector3d p(0.8, 0.6, 0.25);
   const double az = Azimuth(RayFrom(0.40, p));
-  const auto interval = EpipolarElevations(kRig, RigCamera::kLower, Elevation(RayFrom(0.40, p)), 0.5, 3.0);
+  const auto interval =
+      EpipolarElevations(kRig, RigCamera::kLower, Elevation(RayFrom(0.40, p)), 0.5, 3.0);
   ASSERT_TRUE(interval);
   const auto segment = EpipolarSegmentPx(upper, az, *interval);
   ASSERT_TRUE(segment);

@@ -117,7 +117,7 @@ struct CoaxialStereoOptions {
   // When given, the estimate is refused (kOutsideCommonView) unless a ball of object_radius
   // at the estimated point is wholly in both bands.
   std::optional<CommonView> common_view;
-  double object_radius = 0.0;             // m, >= 0
+  double object_radius = 0.0;  // m, >= 0
 
   std::optional<core::ParamError> Validate() const;
 };
@@ -125,10 +125,10 @@ struct CoaxialStereoOptions {
 // A triangulated point, robot frame.
 struct StereoPoint {
   Eigen::Vector3d p_robot = Eigen::Vector3d::Zero();  // m, (X, Y, Z) of eq. (1)
-  double distance = 0.0;   // m, L: horizontal distance from the axis
-  double azimuth = 0.0;    // rad, (-pi, pi], the lower ray's
-  double height = 0.0;     // m, Z above the floor
-  double parallax = 0.0;   // rad, el_1 - el_2 > 0
+  double distance = 0.0;                              // m, L: horizontal distance from the axis
+  double azimuth = 0.0;                               // rad, (-pi, pi], the lower ray's
+  double height = 0.0;                                // m, Z above the floor
+  double parallax = 0.0;                              // rad, el_1 - el_2 > 0
   double azimuth_difference = 0.0;  // rad, upper ray's azimuth minus the lower's, wrapped
   // 3x3, m^2: first-order covariance of p_robot from options.lower and options.upper (the
   // elevations' and the lower azimuth's sigmas through X = L cos az_1, Y = L sin az_1,
@@ -163,11 +163,9 @@ struct ElevationInterval {
 // monotonic in L; the interval covers L in [min_distance, max_distance] (0 < min <= max, m),
 // intersected with `other_band` when given. nullopt when the elevation is not in (-pi/2, pi/2),
 // the distances are not valid or the interval misses the band.
-std::optional<ElevationInterval> EpipolarElevations(const VerticalRig& rig, RigCamera from,
-                                                    double elevation, double min_distance,
-                                                    double max_distance,
-                                                    const std::optional<ElevationBand>& other_band =
-                                                        std::nullopt);
+std::optional<ElevationInterval> EpipolarElevations(
+    const VerticalRig& rig, RigCamera from, double elevation, double min_distance,
+    double max_distance, const std::optional<ElevationBand>& other_band = std::nullopt);
 
 // The end pixels of the radial epipolar segment in a camera's image: the directions at
 // `azimuth` (rad, in that camera's sensor frame, which shares the rig's axis) and the

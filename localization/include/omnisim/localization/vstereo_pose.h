@@ -39,7 +39,7 @@ struct PostRectangle {
   double half_width = 0.0;   // m
 
   std::optional<core::ParamError> Validate() const;  // both finite and > 0
-  std::array<Vec2, 4> Posts() const;                  // a, b, c, d, world frame, m
+  std::array<Vec2, 4> Posts() const;                 // a, b, c, d, world frame, m
   double SingularRadius() const { return std::hypot(half_length, half_width); }  // m, Fig. 8
 };
 
@@ -184,7 +184,7 @@ struct BearingFilterOptions {
   double rotation_variance_per_radian = 1e-3;    // rad^2 / rad
   double rotation_variance_per_metre = 1e-4;     // rad^2 / m
   double bearing_sigma = 0.005;                  // rad
-  double gate_sigma = 3.5;  // bearing innovations beyond this many sigma are rejected
+  double gate_sigma = 3.5;        // bearing innovations beyond this many sigma are rejected
   double pose_gate_chi2 = 16.27;  // pose fixes beyond this Mahalanobis^2 (3 dof, 99.9 %) too
 
   std::optional<core::ParamError> Validate() const;
