@@ -6,8 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include "omnisim/core/math.h"
@@ -132,6 +135,86 @@ TEST(PaperEq2, SingularOnAndNearTheCircle) {
   EXPECT_TRUE(bad.singular);
   EXPECT_FALSE(bad.world_T_robot);
   EXPECT_TRUE(std::isinf(bad.conditioning));
+}
+
+// The conditioning's closed-form derivatives against central differences of eq. (2) as printed:
+// moving post a's bearing by h moves theta1 by h, post c's moves theta3 by h. Within 1e-5
+// (relative) at poses across the field, and it grows towards the singular circle.
+TEST(PaperEq2, ConditioningIsTheDerivativeOfTheIntersection) {
+  PaperEq2Options options;
+  options.sign_rule = SignRule::kPredicted;
+  options.max_conditioning = 1e6;
+  const double h = 1e-6, W = kField.half_width;
+  for (const Pose2& truth : {Pose2{0.0, 0.0, 0.2}, Pose2{-1.5, 0.3, 1.0}, Pose2{1.1, -0.7, -2.0},
+                             Pose2{0.3, 1.3, 0.5}, Pose2{2.35, 0.2, 3.0}, Pose2{-1.9, 0.5, 0.0}}) {
+    const FourPostBearings b = Bearings(truth);
+    const auto at = [&](double da, double dc) {
+      FourPostBearings moved = b;
+      moved.a += da;
+      moved.c += dc;
+      const PaperFix fix = SolvePaperEq2(kField, moved, options);
+      EXPECT_TRUE(fix.world_T_robot);
+      return Vec2(fix.world_T_robot ? fix.world_T_robot->x : 0.0, fix.y_squared / (2.0 * W));
+    };
+    Eigen::Matrix2d J;
+    J.col(0) = (at(h, 0.0) - at(-h, 0.0)) / (2.0 * h);
+    J.col(1) = (at(0.0, h) - at(0.0, -h)) / (2.0 * h);
+    const double expected =
+        std::sqrt(2.0) * Eigen::JacobiSVD<Eigen::Matrix2d>(J).singularValues()[0];
+    const PaperFix fix = SolvePaperEq2(kField, b, options);
+    EXPECT_NEAR(fix.conditioning / expected, 1.0, 1e-5) << truth.x << " " << truth.y;
+  }
+  double previous = 0.0;
+  for (const double r : {1.0, 1.6, 2.0, 2.15, 2.2, 2.23}) {
+    const double conditioning =
+        SolvePaperEq2(kField, Bearings(Pose2{-r, 0.1, 0.0}), options).conditioning;
+    EXPECT_GT(conditioning, previous) << r;
+    previous = conditioning;
+  }
+}
+
+// Broken options throw, naming the key.
+TEST(VStereoPose, InvalidOptionsNameTheirKey) {
+  const auto message = [](const auto& call) {
+    try {
+      call();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no throw");
+  };
+  PaperEq2Options eq2;
+  eq2.max_conditioning = -1.0;
+  EXPECT_NE(message([&] { SolvePaperEq2(kField, {}, eq2); }).find("max_conditioning"),
+            std::string::npos);
+  EXPECT_NE(message([&] {
+              SolvePaperEq2(PostRectangle{0.0, 1.0}, {});
+            }).find("half_length"),
+            std::string::npos);
+  BearingPoseOptions lsq;
+  lsq.bearing_sigma = 0.0;
+  EXPECT_NE(message([&] { SolveBearingPose({}, lsq); }).find("bearing_sigma"), std::string::npos);
+  BearingFilterOptions filter;
+  filter.gate_sigma = NAN;
+  EXPECT_NE(message([&] { BearingPoseFilter f(filter); }).find("gate_sigma"), std::string::npos);
+}
+
+// The heading from a known position: exact from any post, nothing without posts or from a post.
+TEST(VStereoPose, HeadingFromBearings) {
+  const Pose2 truth{0.4, -0.3, 2.5};
+  const std::vector<PostBearing> all = ToPostBearings(kField, Bearings(truth));
+  for (std::size_t n = 1; n <= all.size(); ++n) {
+    const std::vector<PostBearing> some(all.begin(), all.begin() + static_cast<long>(n));
+    const auto yaw = HeadingFromBearings(truth.translation(), some);
+    ASSERT_TRUE(yaw);
+    EXPECT_NEAR(WrapAngle(*yaw - truth.yaw), 0.0, 1e-12);
+  }
+  EXPECT_FALSE(HeadingFromBearings(truth.translation(), {}));
+  EXPECT_FALSE(HeadingFromBearings(kField.Posts()[0], all));
+  // A start given explicitly is used (and refined to the truth).
+  const auto fix = SolveBearingPose(all, {}, std::nullopt, Pose2{0.0, 0.0, 2.0});
+  ASSERT_TRUE(fix);
+  EXPECT_LT(PositionDistance(fix->world_T_robot, truth), 1e-6);
 }
 
 // Noisy bearings (sigma 0.005 rad, seeded) over the carpet where the robot can stand (its
