@@ -4,6 +4,7 @@ omnisim_library(scene
     src/pose.cpp
     src/elements.cpp
     src/robot.cpp
+    src/pillar.cpp
     src/world_file.cpp
     src/scene_file.cpp
   DEPS optics Eigen3::Eigen

@@ -66,6 +66,11 @@ std::optional<optics::ParamError> MslRobotParams::Validate(const MslRobotParams&
     return optics::ParamError{"mirror_height",
                               "must lie in (0, 0.25] m with the mirror's top at most 1 m high"};
   }
+  if (p.pillar) {
+    if (std::optional<optics::ParamError> e = PillarParams::Validate(*p.pillar, p.footprint_x, p.footprint_y)) {
+      return optics::ParamError{"pillar." + e->key, e->rule};
+    }
+  }
   return std::nullopt;
 }
 
@@ -94,6 +99,11 @@ Body MakeMslRobot(const MslRobotParams& p) {
       Column(p.name, p.mirror_radius, p.mast_height, p.mast_height + p.mirror_height, chrome, 0.9f);
   mirror.self_view = false;
   body.parts.push_back(mirror);
+  if (p.pillar) {
+    const PillarParams& q = *p.pillar;
+    body.parts.push_back(Part(p.name, Shape::kCylinder, {q.offset.x(), q.offset.y(), 0.5 * (q.from_z + q.to_z)},
+                              {q.radius, q.radius, q.to_z - q.from_z}, q.colour, 0.3f));
+  }
   return body;
 }
 

@@ -38,6 +38,21 @@ void ApplyError(const MapReader& r, const std::optional<optics::ParamError>& err
   if (error) throw r.Error(error->key, error->rule);
 }
 
+// `pillar: {offset: [x, y], radius: R, from_z: Z0, to_z: Z1, colour: C}` (pillar.h) of the
+// msl robot `body`; the colour from `palette`, or the built-in colours when there is none (a
+// scenario).
+PillarParams ReadPillar(MapReader& m, const MslRobotParams& body, const Palette* palette) {
+  PillarParams p;
+  p.offset = detail::ReadPoint2(m, "offset");
+  p.radius = m.Number("radius");
+  p.from_z = m.Number("from_z");
+  p.to_z = m.Number("to_z");
+  if (m.Has("colour")) p.colour = detail::ReadColour(m, "colour", palette ? *palette : detail::BuiltinPalette());
+  m.Finish();
+  ApplyError(m, PillarParams::Validate(p, body.footprint_x, body.footprint_y));
+  return p;
+}
+
 Body ReadRobot(MapReader& r, const Palette& palette) {
   const std::string name = detail::ReadName(r);
   const Eigen::Isometry3d world_T_body = ReadRobotPose(r);
@@ -110,9 +125,11 @@ RobotBodyParams ReadRobotBodyParams(config::MapReader& r,
     p.mirror_radius = r.OptionalNumber("mirror_radius").value_or(p.mirror_radius);
     p.mirror_height = r.OptionalNumber("mirror_height").value_or(p.mirror_height);
     ApplyError(r, MslRobotParams::Validate(p));
+    if (std::optional<MapReader> pillar = r.OptionalMap("pillar")) p.pillar = ReadPillar(*pillar, p, palette);
   } else if (kind == "guide") {
     body.kind = RobotKind::kGuide;
     if (r.Has("team")) throw r.Error("team", "a guide robot has no team (only kind: msl has)");
+    if (r.Has("pillar")) throw r.Error("pillar", "a guide robot has no pillar (only kind: msl has)");
     GuideRobotParams& p = body.guide;
     p.radius = r.OptionalNumber("radius").value_or(p.radius);
     p.height = r.OptionalNumber("height").value_or(p.height);

@@ -6,4 +6,5 @@ omnisim_test(scene_test
     malformed_files_test.cpp
     robot_test.cpp
     goal_geometry_test.cpp
+    pillar_test.cpp
   DEPS scene config test_support)

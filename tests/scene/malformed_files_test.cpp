@@ -107,6 +107,26 @@ std::vector<BadFile> BadFiles() {
       {"BadObjectName", Kind::kScene,
        "world: empty\nprops:\n  - sphere: {name: 'my ball', position: [0, 0, 1], radius: 1, colour: red}\n", 3,
        "props[0].sphere.name", "letters, digits"},
+      {"PillarOutsideTheFootprint", Kind::kScene,
+       "world: empty\nrobots:\n  - name: r\n    team: cyan\n    pose: {position: [0, 0]}\n    pillar:\n"
+       "      offset: [0.22, 0]\n      radius: 0.012\n      from_z: 0.4\n      to_z: 0.6\n",
+       7, "robots[0].pillar.offset", "within the body's footprint"},
+      {"PillarOnTheAxis", Kind::kScene,
+       "world: empty\nrobots:\n  - name: r\n    team: cyan\n    pose: {position: [0, 0]}\n    pillar:\n"
+       "      offset: [0.005, 0]\n      radius: 0.012\n      from_z: 0.4\n      to_z: 0.6\n",
+       7, "robots[0].pillar.offset", "clear of the body's axis"},
+      {"PillarTopBelowItsBottom", Kind::kScene,
+       "world: empty\nrobots:\n  - name: r\n    team: cyan\n    pose: {position: [0, 0]}\n    pillar:\n"
+       "      offset: [-0.06, 0]\n      radius: 0.012\n      from_z: 0.4\n      to_z: 0.3\n",
+       10, "robots[0].pillar.to_z", "(from_z, 1]"},
+      {"PillarUnknownKey", Kind::kScene,
+       "world: empty\nrobots:\n  - name: r\n    team: cyan\n    pose: {position: [0, 0]}\n"
+       "    pillar: {offset: [-0.06, 0], radius: 0.012, from_z: 0.4, to_z: 0.6, height: 0.2}\n",
+       6, "robots[0].pillar.height", "unknown key"},
+      {"PillarOnAGuideRobot", Kind::kScene,
+       "world: empty\nrobots:\n  - name: g\n    kind: guide\n    pose: {position: [0, 0]}\n"
+       "    pillar: {offset: [-0.06, 0], radius: 0.012, from_z: 0.4, to_z: 0.6}\n",
+       6, "robots[0].pillar", "a guide robot has no pillar"},
       // --- world files ---
       {"WorldWithoutName", Kind::kWorld, "objects: []\n", 1, "name", "missing required key"},
       {"WorldUnknownKey", Kind::kWorld, "name: w\nobject: []\n", 2, "object", "unknown key"},

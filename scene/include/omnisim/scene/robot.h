@@ -7,6 +7,7 @@
 #include <string>
 
 #include "omnisim/optics/types.h"
+#include "omnisim/scene/pillar.h"
 #include "omnisim/scene/world.h"
 
 namespace omnisim::scene {
@@ -19,7 +20,8 @@ Eigen::Vector3f TeamColour(Team team);
 
 // A MSL robot of the 2004 rules: a black body within 0.5 x 0.5 x 0.8 m, a team-colour band
 // around it, and a camera mast with a mirror on top. The mirror and the top of the mast are
-// self_view = false (a camera mounted on this robot does not see them; other robots do).
+// self_view = false (a camera mounted on this robot does not see them; other robots do). An
+// optional support pillar (pillar.h) stands beside the mast; every camera sees it, its own too.
 struct MslRobotParams {
   std::string name = "robot";
   Team team = Team::kCyan;
@@ -29,6 +31,7 @@ struct MslRobotParams {
   double mast_height = 0.70;    // m, floor to the mast top = the mirror's lowest point; > height
   double mirror_radius = 0.04;  // m, (0, 0.25]
   double mirror_height = 0.03;  // m, vertical extent of the mirror; mirror top <= 1.0 m
+  std::optional<PillarParams> pillar;  // none by default
 
   static std::optional<optics::ParamError> Validate(const MslRobotParams& params);
 };
