@@ -38,7 +38,7 @@ void WriteFile(const fs::path& path, const std::string& text) {
 // The files a run writes; a folder holding only these is a previous run's output.
 const std::set<std::string>& RunFileNames() {
   static const std::set<std::string> names = {"truth.csv", "estimates.csv", "scored.csv", "metrics.json",
-                                              "trajectory.png", "shots.csv", "frames"};
+                                              "trajectory.png", "shots.csv", "grid.csv", "frames"};
   return names;
 }
 
@@ -70,6 +70,19 @@ std::string ShotsCsv(const RunResult& result) {
     }
     out += r.on_target ? ",1," : ",0,";
     out += r.outcome;
+    out += '\n';
+  }
+  return out;
+}
+
+std::string GridCsv(const RunResult& result) {
+  std::string out = std::string(kGridHeader) + "\n";
+  for (const GridCellRow& r : result.grid) {
+    out += r.name + ',' + std::to_string(r.l_mm) + ',' + std::to_string(r.z_mm) + ',' + std::to_string(r.count);
+    for (const std::optional<double>& v : {r.horizontal_error_mm, r.vertical_error_mm}) {
+      out += ',';
+      if (v) out += Fixed(*v);
+    }
     out += '\n';
   }
   return out;
@@ -194,6 +207,7 @@ void WriteRunFiles(const Scenario& scenario, const RunResult& result, const std:
   WriteFile(dir / "estimates.csv", EstimatesCsv(scenario, result));
   WriteFile(dir / "metrics.json", MetricsJson(result));
   if (scenario.ball.shots) WriteFile(dir / "shots.csv", ShotsCsv(result));
+  if (!scenario.grid_metrics.empty()) WriteFile(dir / "grid.csv", GridCsv(result));
   WriteTrajectoryPng(scenario, result, (dir / "trajectory.png").string());
 }
 

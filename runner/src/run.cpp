@@ -18,6 +18,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "grid_scores.h"
 #include "metric_table.h"
 #include "omnisim/core/math.h"
 #include "omnisim/render/renderer.h"
@@ -410,6 +411,9 @@ class ScenarioRun {
     BuildRobots();
     BuildFrameSource();
     BuildOccluders();
+    for (const GridMetric& g : s.grid_metrics) {
+      grids_.emplace_back(g, s.robots[g.robot].cameras[g.camera].robot_T_sensor.translation());
+    }
     poses_.assign(d_.scene.bodies.size(), Eigen::Isometry3d::Identity());
     before_.resize(robots_.size());
   }
@@ -515,13 +519,16 @@ class ScenarioRun {
   // --- The phases of step n (run.h gives the order) -----------------------------------------
 
   // Placements due now move their robots (without their encoders noticing) and the ball (put
-  // at rest; a kick due now acts after it).
+  // at rest; a kick due now acts after it). A held ball is put back at rest at its placement
+  // at every step.
   void Place(std::int64_t n) {
     const ScenarioBall& b = s_.ball;
-    if (next_ball_placement_ < b.placements.size() &&
-        StepOf(static_cast<double>(next_ball_placement_) * b.placement_period, d_.dt) <= n) {
+    const bool due = next_ball_placement_ < b.placements.size() &&
+                     StepOf(static_cast<double>(next_ball_placement_) * b.placement_period, d_.dt) <= n;
+    if (due || (b.placement_hold && !b.placements.empty())) {
+      if (due) ++next_ball_placement_;
       sim::BallState ball;
-      ball.world_p_ball = b.placements[next_ball_placement_++];
+      ball.world_p_ball = b.placements[next_ball_placement_ - 1];
       simulation_.SetBallState(ball);
       ball_.last = ball.world_p_ball;
       ball_.max_z = std::max(ball_.max_z, ball.world_p_ball.z());
@@ -734,6 +741,9 @@ class ScenarioRun {
         row.z = e.world_p_ball_3d->z();
         row.truth_z = truth.z();
         ScoreRobotFrame(rt.history[k], *e.world_p_ball_3d, truth, &st);
+        for (GridScores& g : grids_) {
+          if (g.grid().estimate == e.name && &robots_[g.grid().robot] == &rt) g.Add(rt.history[k], *e.world_p_ball_3d, truth);
+        }
       }
     } else {
       return;
@@ -954,6 +964,10 @@ class ScenarioRun {
       if (st.kind == ScoredKind::kBall3d) AddBall3dMetrics(name, st);
     }
     ShotMetrics();
+    for (const GridScores& g : grids_) {
+      g.AddMetrics(&m);
+      g.AddRows(&result_.grid);
+    }
     for (const RobotRuntime& r : robots_) {
       r.perception->AddMetrics(&m);
       r.estimator->AddMetrics(&m);
@@ -1018,6 +1032,7 @@ class ScenarioRun {
   std::vector<bool> shot_scored_;        // per shot taken so far: whether it went in
   sim::Vec3 shot_ball_ = sim::Vec3::Zero();  // the ball after the previous step
   std::map<std::string, ScoredStats> scored_;
+  std::vector<GridScores> grids_;  // Scenario::grid_metrics, in order
   metrics::RunTotals totals_;
   double next_progress_ = 0.1;  // s, simulated time of the next progress call
   RunResult result_;

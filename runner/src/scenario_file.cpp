@@ -95,6 +95,44 @@ bool IsFile(const fs::path& p) {
   return fs::is_regular_file(p, ec);
 }
 
+// `key: NAME`, a robot of the scenario (read so far): its index.
+std::size_t FindRobot(MapReader& r, const std::string& key, const Scenario& s) {
+  const std::string robot = r.String(key);
+  std::vector<std::string> robots;
+  for (const ScenarioRobot& other : s.robots) robots.push_back(other.name);
+  const auto it = std::find(robots.begin(), robots.end(), robot);
+  if (it == robots.end()) throw r.Error(key, "unknown robot '" + robot + "' (robots: " + Join(robots) + ")");
+  return static_cast<std::size_t>(it - robots.begin());
+}
+
+// `key: NAME`, a camera of robot `robot`: its index among the robot's cameras.
+std::size_t FindCamera(MapReader& r, const std::string& key, const ScenarioRobot& robot) {
+  const std::string camera = r.String(key);
+  std::vector<std::string> cameras;
+  for (const CameraMount& m : robot.cameras) cameras.push_back(m.name);
+  const auto it = std::find(cameras.begin(), cameras.end(), camera);
+  if (it == cameras.end()) {
+    throw r.Error(key, "robot '" + robot.name + "' has no camera '" + camera + "' (cameras: " + Join(cameras) + ")");
+  }
+  return static_cast<std::size_t>(it - cameras.begin());
+}
+
+// `key: [from, to, step]` (m) with lowest <= from <= to, step > 0 and at most kMaxGridNodes nodes.
+constexpr int kMaxGridNodes = 1000;
+GridAxis ReadGridAxis(MapReader& r, const std::string& key, std::optional<double> lowest) {
+  const std::vector<double> v = r.NumberList(key, 3);
+  GridAxis axis{v[0], v[1], v[2]};
+  if (!(axis.step > 0.0)) throw r.Error(key, "the step (third number) must be > 0, but it is " + Fmt(axis.step));
+  if (lowest && !(axis.from >= *lowest)) {
+    throw r.Error(key, "from (first number) must be >= " + Fmt(*lowest) + ", but it is " + Fmt(axis.from));
+  }
+  if (!(axis.to >= axis.from)) throw r.Error(key, "must be [from, to, step] with from <= to, but to is " + Fmt(axis.to));
+  if ((axis.to - axis.from) / axis.step >= kMaxGridNodes) {
+    throw r.Error(key, "more than " + std::to_string(kMaxGridNodes) + " nodes");
+  }
+  return axis;
+}
+
 // `start: {position: [x, y], yaw_deg: Y}`.
 sim::Pose2 ReadStart(MapReader& r) {
   MapReader s = r.Map("start");
@@ -378,14 +416,15 @@ bool OverGround(const sim::WorldDescription& world, const sim::Vec2& p) {
 
 // A ball centre `[x, y]` (resting on the floor: z = radius) or `[x, y, z]` (z >= radius) at
 // list item `key` (a key or a path such as "positions[2]"), over the world's ground.
+// `what`: the point's description, to open the rule with ("" for none).
 Eigen::Vector3d CheckBallPoint(MapReader& r, const std::string& key, const std::vector<double>& p,
-                               double radius, const sim::WorldDescription* world) {
+                               double radius, const sim::WorldDescription* world, const std::string& what = "") {
   if (p.size() == 3 && p[2] < radius) {
-    throw r.Error(key, "the ball's centre must be at least its radius (" + Fmt(radius) +
+    throw r.Error(key, what + "the ball's centre must be at least its radius (" + Fmt(radius) +
                            " m) above the floor");
   }
   if (world && !OverGround(*world, sim::Vec2(p[0], p[1]))) {
-    throw r.Error(key, "(" + Fmt(p[0]) + ", " + Fmt(p[1]) + ") is not over the world's ground");
+    throw r.Error(key, what + "(" + Fmt(p[0]) + ", " + Fmt(p[1]) + ") is not over the world's ground");
   }
   return Eigen::Vector3d(p[0], p[1], p.size() == 3 ? p[2] : radius);
 }
@@ -394,7 +433,38 @@ Eigen::Vector3d ReadBallPoint(MapReader& r, const std::string& key, double radiu
   return CheckBallPoint(r, key, r.NumberList(key, 2, 3), radius, nullptr);
 }
 
-// `placements: {every_s: T, positions: [[x, y], [x, y, z], ...]}` (docs/scenarios.md).
+// `grid: {L: [from, to, step], Z: [...], azimuths_deg: [...], robot: NAME, camera: NAME}`: ball
+// centres around the camera's axis of the robot at its start pose, L outer, then Z, then the
+// azimuths (robot frame).
+void ReadBallGrid(MapReader& p, const Scenario& s, std::vector<Eigen::Vector3d>* out) {
+  MapReader g = p.Map("grid");
+  const GridAxis l = ReadGridAxis(g, "L", 0.0);
+  const GridAxis z = ReadGridAxis(g, "Z", std::nullopt);
+  const std::vector<double> azimuths = g.NumberList("azimuths_deg", 1, 360);
+  const std::size_t robot = FindRobot(g, "robot", s);
+  const ScenarioRobot& r = s.robots[robot];
+  if (!r.placements.empty()) {
+    throw g.Error("robot", "robot '" + r.name + "' has placements: the grid stands around a robot that stays at its start");
+  }
+  const Eigen::Vector3d viewpoint = r.cameras[FindCamera(g, "camera", r)].robot_T_sensor.translation();
+  g.Finish();
+  if (static_cast<double>(l.Count()) * z.Count() * static_cast<double>(azimuths.size()) > 1e6) {
+    throw p.Error("grid", "more than 10^6 positions");
+  }
+  const sim::Pose2& start = r.spec.initial_world_T_robot;
+  for (int i = 0; i < l.Count(); ++i) {
+    for (int j = 0; j < z.Count(); ++j) {
+      for (const double azimuth : azimuths) {
+        const Eigen::Vector3d p_world = FromCameraAxis(start, viewpoint, {l.Node(i), z.Node(j), azimuth * core::kDegToRad});
+        const std::string what = "the point at L " + Fmt(l.Node(i)) + ", Z " + Fmt(z.Node(j)) + ", azimuth " + Fmt(azimuth) + " deg: ";
+        out->push_back(CheckBallPoint(p, "grid", {p_world.x(), p_world.y(), p_world.z()}, s.ball.radius, &s.physics_world, what));
+      }
+    }
+  }
+}
+
+// `placements: {every_s: T, positions: [[x, y], [x, y, z], ...] | grid: {...}, settle_s: S,
+// hold: B}` (docs/scenarios.md).
 void ReadBallPlacements(MapReader& r, Scenario* s) {
   ScenarioBall& ball = s->ball;
   MapReader p = r.Map("placements");
@@ -404,17 +474,26 @@ void ReadBallPlacements(MapReader& r, Scenario* s) {
     throw p.Error("settle_s", "must lie in [0, every_s) = [0, " + Fmt(ball.placement_period) + "), but it is " +
                                   Fmt(ball.placement_settle));
   }
-  const std::vector<std::vector<double>> list = p.NumberLists("positions", 2, 3);
-  if (list.empty()) throw p.Error("positions", "must list at least one position");
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    ball.placements.push_back(CheckBallPoint(p, "positions[" + std::to_string(k) + "]", list[k],
-                                             ball.radius, &s->physics_world));
+  ball.placement_hold = p.OptionalBool("hold").value_or(false);
+  if (p.Has("positions") == p.Has("grid")) {
+    throw r.Error("placements", "give exactly one of 'positions' and 'grid'");
   }
-  const double needed = static_cast<double>(list.size()) * ball.placement_period;
+  const std::string key = p.Has("positions") ? "positions" : "grid";
+  if (p.Has("positions")) {
+    const std::vector<std::vector<double>> list = p.NumberLists("positions", 2, 3);
+    if (list.empty()) throw p.Error("positions", "must list at least one position");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      ball.placements.push_back(CheckBallPoint(p, "positions[" + std::to_string(k) + "]", list[k],
+                                               ball.radius, &s->physics_world));
+    }
+  } else {
+    ReadBallGrid(p, *s, &ball.placements);
+  }
+  const double needed = static_cast<double>(ball.placements.size()) * ball.placement_period;
   if (needed > s->duration + ball.placement_period + 1e-9) {
-    throw p.Error("positions", std::to_string(list.size()) + " positions every " +
-                                   Fmt(ball.placement_period) + " s need a duration of at least " +
-                                   Fmt(needed - ball.placement_period) + " s, but it is " + Fmt(s->duration));
+    throw p.Error(key, std::to_string(ball.placements.size()) + " positions every " +
+                           Fmt(ball.placement_period) + " s need a duration of at least " +
+                           Fmt(needed - ball.placement_period) + " s, but it is " + Fmt(s->duration));
   }
   p.Finish();
   ball.position = ball.placements.front();
@@ -561,6 +640,11 @@ void ReadBall(MapReader& root, Scenario* s, const std::set<std::string>& robots)
   if (r.Has("kicks")) {
     for (MapReader& k : r.MapList("kicks")) {
       ball.kicks.push_back(ReadKick(k, s->duration, robots, ball.radius));
+    }
+  }
+  if (ball.placement_hold) {
+    for (const char* key : {"kicks", "velocity"}) {
+      if (r.Has(key)) throw r.Error(key, "a held ball (placements: {hold: true}) cannot move: drop '" + std::string(key) + "' or the hold");
     }
   }
   r.Finish();
@@ -913,20 +997,8 @@ void ReadEvents(MapReader& root, Scenario* s) {
     if (!(event.t >= 0.0 && event.t < s->duration)) {
       throw e.Error("t", "must lie in [0, duration) = [0, " + Fmt(s->duration) + "), but it is " + Fmt(event.t));
     }
-    const std::string robot = e.String("robot");
-    std::vector<std::string> robots;
-    for (const ScenarioRobot& r : s->robots) robots.push_back(r.name);
-    const auto r = std::find(robots.begin(), robots.end(), robot);
-    if (r == robots.end()) throw e.Error("robot", "unknown robot '" + robot + "' (robots: " + Join(robots) + ")");
-    event.robot = static_cast<std::size_t>(r - robots.begin());
-    const std::string camera = e.String("camera");
-    std::vector<std::string> cameras;
-    for (const CameraMount& m : s->robots[event.robot].cameras) cameras.push_back(m.name);
-    const auto c = std::find(cameras.begin(), cameras.end(), camera);
-    if (c == cameras.end()) {
-      throw e.Error("camera", "robot '" + robot + "' has no camera '" + camera + "' (cameras: " + Join(cameras) + ")");
-    }
-    event.camera = static_cast<std::size_t>(c - cameras.begin());
+    event.robot = FindRobot(e, "robot", *s);
+    event.camera = FindCamera(e, "camera", s->robots[event.robot]);
     const std::vector<double> rpy = e.NumberList("rotate_deg", 3);
     for (const double a : rpy) Check(e, "rotate_deg", a, -180.0, 180.0, false);
     event.rotate_deg = Eigen::Vector3d(rpy[0], rpy[1], rpy[2]);
@@ -935,6 +1007,45 @@ void ReadEvents(MapReader& root, Scenario* s) {
   }
   std::stable_sort(s->events.begin(), s->events.end(),
                    [](const MountEvent& a, const MountEvent& b) { return a.t < b.t; });
+}
+
+// `grid_metrics: [{name: N, estimate: E, robot: R, camera: C, L: [from, to, step], Z: [...]}]`
+// (scenario.h: GridMetric). The estimate must be one of R's stages' 3D ball estimates (their
+// registry entries declare ScoredMetricNames(E, kBall3d)).
+void ReadGridMetrics(MapReader& root, Scenario* s) {
+  if (!root.Has("grid_metrics")) return;
+  std::set<std::string> names;
+  for (MapReader& g : root.MapList("grid_metrics")) {
+    GridMetric grid;
+    grid.name = g.String("name");
+    if (!IsMetricPrefix(grid.name)) {
+      throw g.Error("name", "must be a dotted name of letters, digits, '_' and '-' (vstereo.grid), but it is '" + grid.name + "'");
+    }
+    if (!names.insert(grid.name).second) throw g.Error("name", "'" + grid.name + "' is used by another grid metric");
+    grid.robot = FindRobot(g, "robot", *s);
+    const ScenarioRobot& robot = s->robots[grid.robot];
+    grid.camera = FindCamera(g, "camera", robot);
+    grid.estimate = g.String("estimate");
+    const std::string suffix = ".position_error_3d_m.mean";
+    std::vector<std::string> known;
+    bool found = false;
+    for (const auto* list : {&robot.perception_metrics, &robot.localization_metrics, &robot.controller_metrics}) {
+      for (const std::string& m : *list) {
+        if (m.size() <= suffix.size() || m.compare(m.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+        known.push_back(m.substr(0, m.size() - suffix.size()));
+        found = found || known.back() == grid.estimate;
+      }
+    }
+    if (!found) {
+      throw g.Error("estimate", "robot '" + robot.name + "' reports no 3D ball estimate '" + grid.estimate +
+                                    "' (its stages' 3D ball estimates: " + Join(known) + ")");
+    }
+    grid.l = ReadGridAxis(g, "L", 0.0);
+    grid.z = ReadGridAxis(g, "Z", std::nullopt);
+    if (static_cast<double>(grid.l.Count()) * grid.z.Count() > 10000.0) throw g.Error("Z", "more than 10^4 cells");
+    g.Finish();
+    s->grid_metrics.push_back(std::move(grid));
+  }
 }
 
 // A robot's `defends:` needs shots at its goal, and a name of its own for its metrics.
@@ -1013,6 +1124,7 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
   ReadBall(root, &s, names);
   CheckDefences(root, s);
   ReadEvents(root, &s);
+  ReadGridMetrics(root, &s);
 
   if (root.Has("metrics")) {
     const std::vector<std::string> groups = root.StringList("metrics");
@@ -1102,6 +1214,9 @@ std::vector<std::string> MetricNames(const Scenario& s) {
     if (r.defends) {
       for (const char* q : kDefenceMetrics) names.push_back(r.defends->score_as + "." + q);
     }
+  }
+  for (const GridMetric& g : s.grid_metrics) {
+    for (const std::string& m : GridMetricNames(g)) names.push_back(m);
   }
   std::sort(names.begin(), names.end());
   names.erase(std::unique(names.begin(), names.end()), names.end());

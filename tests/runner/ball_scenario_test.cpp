@@ -13,77 +13,16 @@
 #include "omnisim/core/math.h"
 #include "omnisim/runner/outputs.h"
 #include "omnisim/runner/run.h"
+#include "ball_probe.h"
 #include "runner_test_util.h"
 
 namespace omnisim::runner {
 namespace {
 
-// The ball's true centre at every step, recorded through RunOptions::on_step (test only).
-struct BallLog {
-  double dt = 0.001;
-  std::vector<Eigen::Vector3d> centres;  // [step]
-  Eigen::Vector3d At(double t) const {
-    const auto k = static_cast<std::size_t>(std::llround(t / dt));
-    return centres[std::min(k, centres.size() - 1)];
-  }
-};
-
-// Test-only estimator: for every perception output, the true ball centre at its stamp as
-// "probe.ball3d", the same moved by `offset` (world frame) as "probe.shifted", and a 2D ball
-// entry "probe.ball2d".
-class BallProbe : public Estimator {
- public:
-  BallProbe(std::shared_ptr<const BallLog> log, Eigen::Vector3d offset) : log_(std::move(log)), offset_(offset) {}
-  Estimate Update(const EstimatorInput& input) override {
-    Estimate e;
-    e.stamp = input.t;
-    for (const PerceptionOutput& p : input.perceptions) {
-      const Eigen::Vector3d truth = log_->At(p.stamp);
-      ScoredEstimate exact{"probe.ball3d", p.stamp, std::nullopt, std::nullopt};
-      exact.world_p_ball_3d = truth;
-      ScoredEstimate shifted{"probe.shifted", p.stamp, std::nullopt, std::nullopt};
-      shifted.world_p_ball_3d = truth + offset_;
-      e.scored.push_back(exact);
-      e.scored.push_back(shifted);
-      e.scored.push_back({"probe.ball2d", p.stamp, std::nullopt, Eigen::Vector2d(truth.head<2>())});
-    }
-    return e;
-  }
-
- private:
-  std::shared_ptr<const BallLog> log_;
-  Eigen::Vector3d offset_;
-};
-
-Registry ProbeRegistry(std::shared_ptr<const BallLog> log, const Eigen::Vector3d& offset) {
-  Registry registry = Registry::WithBuiltins();
-  std::vector<std::string> names = ScoredMetricNames("probe.ball3d", ScoredKind::kBall3d);
-  for (const std::string& n : ScoredMetricNames("probe.shifted", ScoredKind::kBall3d)) names.push_back(n);
-  for (const std::string& n : ScoredMetricNames("probe.ball2d", ScoredKind::kBall)) names.push_back(n);
-  registry.AddEstimator("ball_probe", {"test only",
-                                       [log, offset](config::MapReader&, const StageSetup&) -> Maker<Estimator> {
-                                         return [log, offset](const RobotContext&) {
-                                           return std::make_unique<BallProbe>(log, offset);
-                                         };
-                                       },
-                                       names, false});
-  return registry;
-}
-
-RunOptions Blank() {
-  RunOptions options;
-  options.frame_mode = FrameMode::kBlank;
-  return options;
-}
-
-RunOptions RecordingBall(const Scenario& s, std::shared_ptr<BallLog> log) {
-  log->dt = s.time_step;
-  log->centres = {s.ball.position};
-  RunOptions options;
-  options.frame_mode = FrameMode::kBlank;
-  options.on_step = [log](const sim::SimState& state) { log->centres.push_back(state.ball.world_p_ball); };
-  return options;
-}
+using testing::BallLog;
+using testing::Blank;
+using testing::ProbeRegistry;
+using testing::RecordingBall;
 
 // A robot at (1, 1) facing +y and the ball placed at (1, 3) (2 m straight ahead), then at
 // (0, 3) (2 m ahead, 1 m to the robot's left); frames at 0.05, 0.15, ... s.

@@ -1,6 +1,6 @@
 // The files of a run (docs/scenarios.md): truth.csv, estimates.csv, metrics.json,
-// scored.csv, trajectory.png, shots.csv for a scenario with shots and optionally frames/,
-// written atomically.
+// scored.csv, trajectory.png, shots.csv for a scenario with shots, grid.csv for one with grid
+// metrics and optionally frames/, written atomically.
 #pragma once
 
 #include <string>
@@ -16,10 +16,13 @@ inline constexpr const char* kScoredHeader =
     "t,robot,name,x,y,yaw,truth_x,truth_y,truth_yaw,position_error,heading_error_deg,z,truth_z";
 
 inline constexpr const char* kShotsHeader = "t,from_x,from_y,aim_y,speed,elevation_deg,on_target,outcome";
+inline constexpr const char* kGridHeader = "name,L_mm,Z_mm,count,horizontal_error_mm,vertical_error_mm";
 
 std::string TruthCsv(const RunResult& result);
 // The shots taken (run.h: ShotRow), in order; on_target is 0 or 1.
 std::string ShotsCsv(const RunResult& result);
+// Every cell of every grid metric (run.h: GridCellRow); the errors empty where count is 0.
+std::string GridCsv(const RunResult& result);
 std::string EstimatesCsv(const Scenario& scenario, const RunResult& result);
 // The scored estimates (interfaces.h: ScoredEstimate), in the order they were scored.
 std::string ScoredCsv(const Scenario& scenario, const RunResult& result);
@@ -51,8 +54,8 @@ class OutputFolder {
   bool committed_ = false;
 };
 
-// Writes truth.csv, estimates.csv, scored.csv, metrics.json, trajectory.png and (when the
-// scenario has shots) shots.csv into `folder`.
+// Writes truth.csv, estimates.csv, scored.csv, metrics.json, trajectory.png, (when the
+// scenario has shots) shots.csv and (when it has grid metrics) grid.csv into `folder`.
 void WriteRunFiles(const Scenario& scenario, const RunResult& result, const std::string& folder);
 
 }  // namespace omnisim::runner

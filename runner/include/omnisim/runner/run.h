@@ -69,6 +69,16 @@ struct ShotRow {
   std::string outcome;     // "goal", "saved" (on target, no goal) or "off_target"
 };
 
+// One cell of a grid metric (scenario.h: GridMetric) at the end of the run: a row of grid.csv.
+struct GridCellRow {
+  std::string name;          // GridMetric::name
+  long long l_mm = 0, z_mm = 0;  // the node, mm
+  int count = 0;             // estimates binned here
+  // Means over those estimates, mm: |estimate - truth| horizontally, and Z_est - Z_true
+  // (signed); nullopt when count is 0 (not seen).
+  std::optional<double> horizontal_error_mm, vertical_error_mm;
+};
+
 // The quantities of estimates.csv: x, y (m), yaw (rad), ball_x, ball_y, ball_z (m).
 extern const std::vector<std::string> kEstimateQuantities;
 
@@ -86,6 +96,7 @@ struct RunResult {
   std::vector<EstimateRow> estimates;
   std::vector<ScoredRow> scored;
   std::vector<ShotRow> shots;  // the shots taken before the end, in order
+  std::vector<GridCellRow> grid;  // every cell of every grid metric, in file order, L then Z
   std::map<std::string, double> metrics;
   std::vector<ThresholdResult> expectations;
   bool passed = true;  // every expectation met

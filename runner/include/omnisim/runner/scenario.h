@@ -149,8 +149,54 @@ struct ScenarioBall {
   // placement (the first at the run's start included) are not scored: a frame paired with the other camera's from before the jump, or
   // a filter still converging, measures the teleport, not a ball lying still. 0: all scored.
   double placement_settle = 0.0;            // s
+  // `hold: true`: the ball is held still at each placement for its whole dwell (a ball hung in
+  // the air without a stand, Table 1 of the vertical stereo paper): the runner puts it back at
+  // rest at the placement before every physics step, so the truth and every rendered frame see
+  // it exactly there. No kicks then (they would be undone).
+  bool placement_hold = false;
   std::optional<ShotSchedule> shots;
 };
+
+// One axis of a grid, `[from, to, step]` (m): the nodes from, from + step, ..., up to `to`.
+struct GridAxis {
+  double from = 0.0, to = 0.0, step = 1.0;  // m; step > 0, to >= from
+  int Count() const;                         // the nodes, >= 1
+  double Node(int i) const;                  // m, node i in [0, Count())
+  long long Millimetres(int i) const;        // node i rounded to whole millimetres (its name)
+  // The node within half a step of v (m); nullopt beyond the first and last nodes.
+  std::optional<int> Nearest(double v) const;
+};
+
+// A point's place around a camera's axis: the vertical through the camera's viewpoint (its
+// mount position; a mount's tilt is ignored), with the robot at world_T_robot.
+struct AroundCamera {
+  double l = 0.0;        // m, horizontal distance from the axis
+  double z = 0.0;        // m, height above the viewpoint
+  double azimuth = 0.0;  // rad, robot frame, counter-clockwise from the robot's x, (-pi, pi]
+};
+AroundCamera AroundCameraAxis(const sim::Pose2& world_T_robot, const Eigen::Vector3d& robot_p_viewpoint,
+                              const Eigen::Vector3d& world_p);
+// The world point at (l, z, azimuth) around that axis (the inverse of AroundCameraAxis).
+Eigen::Vector3d FromCameraAxis(const sim::Pose2& world_T_robot, const Eigen::Vector3d& robot_p_viewpoint,
+                               const AroundCamera& around);
+
+// `grid_metrics:` a 3D ball estimate's errors binned over a vertical grid around a camera's
+// axis (the vertical stereo paper's Table 1; docs/scenarios.md). Every scored entry named
+// `estimate` of robot `robot` (ScoredEstimate::world_p_ball_3d, after the ball's settle_s) goes
+// to the node nearest the TRUE ball centre's (L, Z) around camera `camera` of the robot at its
+// TRUE pose at the stamp, when one lies within half a step on both axes.
+struct GridMetric {
+  std::string name;        // metric prefix, a dotted name
+  std::string estimate;    // the scored estimate's name
+  std::size_t robot = 0;   // index into Scenario::robots
+  std::size_t camera = 0;  // index into that robot's cameras
+  GridAxis l, z;           // m
+};
+// "NAME.L<L mm>_Z<Z mm>": the metric prefix of cell (i, j) (node i of l, node j of z).
+std::string GridCellPrefix(const GridMetric& grid, int i, int j);
+// Every name the grid may write: per cell .horizontal_error_mm and .vertical_error_mm, and
+// NAME.mean_horizontal_error_mm, NAME.cells_seen.
+std::vector<std::string> GridMetricNames(const GridMetric& grid);
 
 // `events:` a camera's true mount knocked at time t: from then on the renderer sees it rotated
 // by R = Rz(yaw) Ry(pitch) Rx(roll) (about the robot frame's axes, around the camera's
@@ -206,6 +252,7 @@ struct Scenario {
   RenderSettings render;
   LightsOff lights_off;
   std::vector<MountEvent> events;  // by time (file order among equal times)
+  std::vector<GridMetric> grid_metrics;
 };
 
 // What the command line sets over the file (`omnisim run --seed`). Applied while loading, before
