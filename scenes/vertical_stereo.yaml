@@ -12,7 +12,8 @@ props:
 
 robots:
   # The body and the lower camera unit (its mirror, a = 0.030, c = 0.035: vertex 5 mm below
-  # F1, rim 22.6 mm above it). The upper unit is not drawn (cameras/vertical_stereo_*.yaml).
+  # F1, rim 22.6 mm above it). The upper unit is not drawn (cameras/vertical_stereo_*.yaml),
+  # the pillar that holds it is.
   - name: stereo_robot
     team: cyan
     pose: {position: [-1.5, 0.0], yaw_deg: 0}
@@ -21,6 +22,17 @@ robots:
     mast_height: 0.395
     mirror_radius: 0.0295
     mirror_height: 0.028
+    # The support pillar that holds the upper unit (Sec. 3, Fig. 5: "Occlusion occurs by the
+    # support pillar in the image of lower camera"). chosen: the paper gives no dimensions. A
+    # 12 mm radius rod 0.06 m behind the axis (behind: the drive's obstacle ahead stays in
+    # view), from the top of the lower mirror (0.423 m, on the lower unit's top plate) to the
+    # upper unit's camera board (0.60 m: its pinhole F2 lies 2c = 0.07 m below its viewpoint
+    # at 0.70 m, the board camera 3 cm below that). From the lower viewpoint it hides the
+    # azimuths within asin(0.012 / 0.06) = 11.5 deg of 180 deg, at elevations from 17.7 to
+    # 25.6 deg (its bottom edge) up to the field's upper limit, 37.5 deg
+    # (scene::PillarBlockedSector); the upper camera sees its top end near its nadir. Colour:
+    # black anodised aluminium, chosen.
+    pillar: {offset: [-0.06, 0.0], radius: 0.012, from_z: 0.423, to_z: 0.60, colour: [0.12, 0.12, 0.13]}
 
 cameras:
   - name: lower
