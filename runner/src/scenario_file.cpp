@@ -603,6 +603,20 @@ void ReadShots(MapReader& r, Scenario* s) {
   ball.shots = std::move(schedule);
 }
 
+// `ball: {radius: R}`, the size of the ball of a world without one (the vertical stereo paper's
+// 75 mm obstacle ball), read before the robots: their kickers and stages depend on it.
+void ReadBallRadius(MapReader& root, Scenario* s) {
+  std::optional<MapReader> b = root.OptionalMap("ball");
+  if (!b || !b->Has("radius")) return;
+  for (const scene::Body& body : s->world.bodies) {
+    if (body.name == "ball" && !body.parts.empty()) {
+      throw b->Error("radius", "world '" + s->world.name + "' brings its own ball (radius " + Fmt(body.parts.front().size.x()) +
+                                   " m); a scenario sizes only the ball of a world without one");
+    }
+  }
+  s->ball.radius = Required(*b, "radius", 0.0, 0.5, true);
+}
+
 void ReadBall(MapReader& root, Scenario* s, const std::set<std::string>& robots) {
   ScenarioBall& ball = s->ball;
   // The world's ball, if it has one.
@@ -619,7 +633,8 @@ void ReadBall(MapReader& root, Scenario* s, const std::set<std::string>& robots)
   MapReader& r = *section;
   if (!ball.present) {
     ball.present = true;
-    ball.radius = scene::kMslBallRadius;
+    ball.radius = r.Has("radius") ? s->ball.radius : scene::kMslBallRadius;  // ReadBallRadius checked it
+    r.OptionalNumber("radius");
     ball.position = Eigen::Vector3d(0.0, 0.0, ball.radius);
   }
   if (r.Has("position")) {
@@ -1100,6 +1115,7 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
   for (const scene::Body& b : s.world.bodies) {
     if (b.name == "ball" && !b.parts.empty()) s.ball.radius = b.parts.front().size.x();
   }
+  ReadBallRadius(root, &s);
   std::set<std::string> names;
   std::vector<Placed> placed;
   if (root.Has("robots")) {

@@ -163,6 +163,28 @@ ball:
   }
 }
 
+TEST(HeldBall, ASmallBallForAWorldWithoutOne) {
+  const Scenario s = testing::LoadText(R"(
+world: vertical_stereo_field
+duration: 1.0
+robots:
+  - name: r1
+    team: cyan
+    start: {position: [-1.5, 0]}
+    controller: {type: scripted, commands: [{t: 0}]}
+ball:
+  radius: 0.075
+  placements: {every_s: 1.0, hold: true, positions: [[0, 0, 0.7]]}
+)",
+                                       "small_ball");
+  EXPECT_EQ(s.ball.radius, 0.075);
+  EXPECT_TRUE(s.ball.present);
+  // The kicker sits just in front of the body for this ball.
+  EXPECT_NEAR(s.robots[0].spec.robot_p_kicker.x(), 0.5 * s.robots[0].body.msl.footprint_x + 0.075 + 0.01, 1e-12);
+  const RunResult r = RunScenario(s, Blank());
+  EXPECT_NEAR(r.metrics.at("ball.max_height_m"), 0.7, 1e-9);
+}
+
 TEST(BallGrid, PlacesTheBallAroundTheCameraAxisOfTheRobotAtItsStart) {
   auto log = std::make_shared<BallLog>();
   const Scenario s = testing::LoadText(kGridScenario, "grid", GridRegistry(log));
@@ -252,6 +274,8 @@ TEST(GridMetrics, BadInputNamesFileLineKeyAndRule) {
       {"reversed", edit("Z: [0.0, 0.2, 0.1]}", "Z: [0.2, 0.0, 0.1]}"), "grid_metrics[0].Z", "from <= to"},
       {"metric_camera", edit("robot: r1, camera: lower, L", "robot: r1, camera: upper, L"), "grid_metrics[0].camera",
        "has no camera 'upper'"},
+      {"resized", edit("  placements:\n    every_s: 0.2", "  radius: 0.075\n  placements:\n    every_s: 0.2"), "ball.radius",
+       "brings its own ball"},
       {"unknown_cell", edit("probe.grid.L400_Z100.", "probe.grid.L500_Z100."), "expect.probe.grid.L500_Z100.horizontal_error_mm",
        "unknown metric"},
   };
