@@ -433,6 +433,32 @@ Eigen::Vector3d ReadBallPoint(MapReader& r, const std::string& key, double radiu
   return CheckBallPoint(r, key, r.NumberList(key, 2, 3), radius, nullptr);
 }
 
+// A held ball must not overlap a robot's or an occluder's body (its footprint up to its height)
+// at the start: held in place, it would push the body a step at a time.
+void CheckHeldBallClear(MapReader& p, const std::string& key, std::size_t k, const Scenario& s) {
+  const Eigen::Vector3d& c = s.ball.placements[k];
+  const double radius = s.ball.radius;
+  std::vector<std::pair<std::string, const sim::RobotSpec*>> bodies;
+  for (const ScenarioRobot& r : s.robots) bodies.emplace_back(r.name, &r.spec);
+  for (const Occluder& o : s.occluders) bodies.emplace_back(o.name, &o.spec);
+  for (const auto& [name, spec] : bodies) {
+    if (c.z() - radius >= spec->height) continue;
+    const sim::Vec2 local = spec->initial_world_T_robot.Inverse() * sim::Vec2(c.head<2>());
+    double gap = 0.0;
+    if (const auto* circle = std::get_if<sim::CircleFootprint>(&spec->footprint)) {
+      gap = local.norm() - circle->radius;
+    } else {
+      const auto& rectangle = std::get<sim::RectangleFootprint>(spec->footprint);
+      gap = std::hypot(std::max(0.0, std::abs(local.x()) - 0.5 * rectangle.length),
+                       std::max(0.0, std::abs(local.y()) - 0.5 * rectangle.width));
+    }
+    if (gap < radius) {
+      throw p.Error(key, "the held ball's placement " + std::to_string(k) + " (" + Fmt(c.x()) + ", " + Fmt(c.y()) + ", " +
+                             Fmt(c.z()) + ") overlaps '" + name + "' at its start");
+    }
+  }
+}
+
 // `grid: {L: [from, to, step], Z: [...], azimuths_deg: [...], robot: NAME, camera: NAME}`: ball
 // centres around the camera's axis of the robot at its start pose, L outer, then Z, then the
 // azimuths (robot frame).
@@ -488,6 +514,9 @@ void ReadBallPlacements(MapReader& r, Scenario* s) {
     }
   } else {
     ReadBallGrid(p, *s, &ball.placements);
+  }
+  if (ball.placement_hold) {
+    for (std::size_t k = 0; k < ball.placements.size(); ++k) CheckHeldBallClear(p, key, k, *s);
   }
   const double needed = static_cast<double>(ball.placements.size()) * ball.placement_period;
   if (needed > s->duration + ball.placement_period + 1e-9) {

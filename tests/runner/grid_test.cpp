@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -248,11 +249,17 @@ TEST(GridMetrics, BadInputNamesFileLineKeyAndRule) {
   auto log = std::make_shared<BallLog>();
   const Registry registry = GridRegistry(log);
   const std::string base = kGridScenario;
-  const auto edit = [&](const std::string& from, const std::string& to) {
+  // kGridScenario with the first `from` replaced by `to` (and a second pair, when given).
+  const auto edit = [&](const std::string& from, const std::string& to, const std::string& from2 = "",
+                        const std::string& to2 = "") {
     std::string text = base;
-    const std::size_t at = text.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    return text.replace(at, from.size(), to);
+    for (const auto& [f, t] : {std::pair{from, to}, std::pair{from2, to2}}) {
+      if (f.empty()) continue;
+      const std::size_t at = text.find(f);
+      EXPECT_NE(at, std::string::npos) << f;
+      if (at != std::string::npos) text.replace(at, f.size(), t);
+    }
+    return text;
   };
   const std::vector<testing::BadCase> cases = {
       {"kicked", edit("grid_metrics:", "  kicks: [{t: 1, speed: 2}]\ngrid_metrics:"), "ball.kicks", "cannot move"},
@@ -274,6 +281,8 @@ TEST(GridMetrics, BadInputNamesFileLineKeyAndRule) {
       {"reversed", edit("Z: [0.0, 0.2, 0.1]}", "Z: [0.2, 0.0, 0.1]}"), "grid_metrics[0].Z", "from <= to"},
       {"metric_camera", edit("robot: r1, camera: lower, L", "robot: r1, camera: upper, L"), "grid_metrics[0].camera",
        "has no camera 'upper'"},
+      {"touching", edit("L: [0.4, 0.8, 0.4]", "L: [0.2, 0.8, 0.6]", "Z: [0.0, 0.2, 0.1], azimuths", "Z: [-0.2, 0.2, 0.2], azimuths"),
+       "ball.placements.grid", "the held ball's placement 0 (0.5, -0.3, 0.2) overlaps 'r1' at its start"},
       {"resized", edit("  placements:\n    every_s: 0.2", "  radius: 0.075\n  placements:\n    every_s: 0.2"), "ball.radius",
        "brings its own ball"},
       {"unknown_cell", edit("probe.grid.L400_Z100.", "probe.grid.L500_Z100."), "expect.probe.grid.L500_Z100.horizontal_error_mm",
