@@ -24,6 +24,7 @@ struct LearnArgs {
   std::vector<std::string> folders;
   std::string out;
   std::string camera;  // only frames whose file name starts with this ("" = all)
+  std::string objects = "msl";  // which objects teach which classes: msl, vertical_stereo
 };
 
 LearnArgs ParseLearnArgs(const Args& args) {
@@ -35,6 +36,11 @@ LearnArgs ParseLearnArgs(const Args& args) {
       r.out = value("a file");
     } else if (a == "--camera") {
       r.camera = value("a name (ROBOT.CAMERA)");
+    } else if (a == "--objects") {
+      r.objects = value("msl or vertical_stereo");
+      if (r.objects != "msl" && r.objects != "vertical_stereo") {
+        throw UsageError{"--objects must be msl or vertical_stereo, not '" + r.objects + "'"};
+      }
     } else if (!a.empty() && a[0] == '-') {
       throw UsageError{"unknown option '" + a + "'"};
     } else {
@@ -119,7 +125,9 @@ int RunLearnColours(const Args& args) {
   }
   vision::ColourThresholds thresholds;
   try {
-    thresholds = vision::LearnColourThresholds(images, vision::MslLearningOptions());
+    thresholds = vision::LearnColourThresholds(images, a.objects == "msl"
+                                                           ? vision::MslLearningOptions()
+                                                           : vision::VerticalStereoLearningOptions());
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "omnisim learn-colours: %s\n", e.what());
     return kNoResult;

@@ -83,13 +83,15 @@ const std::map<std::string, Command>& Commands() {
       {"learn-colours",
        {omnisim::cli::RunLearnColours, "learn colour classes from rendered frames and their ids",
         "usage: omnisim learn-colours FRAMES_DIR [FRAMES_DIR...] --out COLOURS.yaml\n"
-        "                             [--camera ROBOT.CAMERA]\n"
+        "                             [--camera ROBOT.CAMERA] [--objects msl|vertical_stereo]\n"
         "\n"
         "Learns an HLS box per colour class (goal blue and yellow, ball, robot, carpet, field\n"
         "line, team markers; docs/sun2004_method.md) from the frames a run wrote with\n"
         "`frames: {every: N, ids: true}`: each NAME.png with its NAME_ids.png and the folder's\n"
         "ids.json legend give the labelled pixels. --camera keeps only frames whose file names\n"
-        "start with ROBOT.CAMERA. Writes the thresholds file (whole or not at all) that\n"
+        "start with ROBOT.CAMERA. --objects vertical_stereo learns the vertical stereo field's\n"
+        "posts (red, green, blue, yellow) and balls instead of the RoboCup objects (default\n"
+        "msl). Writes the thresholds file (whole or not at all) that\n"
         "perception `sun2004` reads with `colours:`. Exit 2 for a missing or malformed frames\n"
         "folder, 3 when no class gets a sample.\n"}},
       {"sun2004-calibrate",

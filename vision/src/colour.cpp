@@ -19,7 +19,7 @@ constexpr const char* kFormat = "omnisim_colour_classes";
 
 constexpr std::array<const char*, kColourClassCount> kNames = {
     "none", "goal_blue", "goal_yellow", "ball", "robot",
-    "carpet", "field_line", "marker_cyan", "marker_magenta"};
+    "carpet", "field_line", "marker_cyan", "marker_magenta", "post_red", "post_green"};
 
 // Signed hue difference a - b, in (-180, 180].
 double HueDiff(double a, double b) {
@@ -45,6 +45,8 @@ double PrototypeDistance(ColourClass c, const HlsColour& x) {
     case ColourClass::kCarpet: hue = 125.0; break;
     case ColourClass::kMarkerCyan: hue = 183.0; break;
     case ColourClass::kMarkerMagenta: hue = 309.0; break;
+    case ColourClass::kPostRed: hue = 0.0; break;
+    case ColourClass::kPostGreen: hue = 125.0; break;
     case ColourClass::kNone: return 1e9;
   }
   return std::abs(HueDiff(x.hue_deg, hue)) / 45.0 + std::max(0.0, 0.25 - x.saturation) / 0.1 +
@@ -208,7 +210,7 @@ ColourThresholds ReadThresholds(config::MapReader root) {
     if (!c || *c == ColourClass::kNone) {
       throw entry.Error("name", "unknown colour class '" + name +
                                     "' (goal_blue, goal_yellow, ball, robot, carpet, field_line, "
-                                    "marker_cyan, marker_magenta)");
+                                    "marker_cyan, marker_magenta, post_red, post_green)");
     }
     if (t.Find(*c)) throw entry.Error("name", "class '" + name + "' given twice");
     HlsBox box;
@@ -312,6 +314,26 @@ LearningOptions MslLearningOptions() {
       {"cyan_*", robot},
       {"magenta_*", robot},
       {"jiaolong", robot},
+  };
+  return o;
+}
+
+LearningOptions VerticalStereoLearningOptions() {
+  using C = ColourClass;
+  LearningOptions o;
+  const std::vector<C> robot = {C::kRobot, C::kMarkerCyan, C::kMarkerMagenta};
+  o.object_classes = {
+      {"post_a", {C::kPostRed}},
+      {"post_b", {C::kPostGreen}},
+      {"post_c", {C::kGoalBlue}},
+      {"post_d", {C::kGoalYellow}},
+      {"ball*", {C::kBall}},
+      {"obstacle_ball*", {C::kBall}},
+      {"carpet", {C::kCarpet}},
+      {"stereo_robot*", robot},
+      {"robot_*", robot},
+      {"cyan_*", robot},
+      {"magenta_*", robot},
   };
   return o;
 }

@@ -43,11 +43,13 @@ enum class ColourClass : std::uint8_t {
   kLine,           // white field lines (and the goals' white frames)
   kMarkerCyan,     // robot team markers
   kMarkerMagenta,
+  kPostRed,        // the vertical stereo field's posts a (red) and b (green); its posts c, d
+  kPostGreen,      // are blue and yellow (kGoalBlue, kGoalYellow)
 };
-constexpr int kColourClassCount = 9;
+constexpr int kColourClassCount = 11;
 
 // "none", "goal_blue", "goal_yellow", "ball", "robot", "carpet", "field_line",
-// "marker_cyan", "marker_magenta".
+// "marker_cyan", "marker_magenta", "post_red", "post_green".
 const char* ColourClassName(ColourClass c);
 std::optional<ColourClass> ColourClassFromName(std::string_view name);
 
@@ -139,6 +141,10 @@ struct LearningOptions {
 // post_* (yellow and blue bands), ball, carpet, field_line, and robots named robot_*, cyan_*,
 // magenta_* or jiaolong (black with cyan or magenta markers).
 LearningOptions MslLearningOptions();
+// The vertical stereo field (worlds/vertical_stereo_field.yaml): post_a red, post_b green,
+// post_c blue (goal_blue), post_d yellow (goal_yellow), balls named ball* or obstacle_ball*
+// (orange), the carpet, and robots as in the MSL worlds (stereo_robot and the others).
+LearningOptions VerticalStereoLearningOptions();
 
 // Learns a box per class seen in the images. Throws std::invalid_argument for images whose
 // types or sizes disagree, and when no class gets any sample.
