@@ -16,5 +16,6 @@ omnisim_library(vision
     src/synthetic_field.cpp
     src/ceiling_lights.cpp
     src/ball_detector.cpp
+    src/vstereo_detector.cpp
   DEPS core optics localization scene opencv_core opencv_imgproc
   PRIVATE_DEPS config)

@@ -20,3 +20,9 @@ omnisim_test(vision_test
 omnisim_test(ball_detector_render_test
   SOURCES ball_detector_render_test.cpp
   DEPS vision render scene config)
+
+# VStereoDetector on rendered frames of the vertical stereo pair (scenes/vertical_stereo.yaml,
+# colours/vstereo.yaml): post bearings, ball rays, radial matching, the rim and blocked sectors.
+omnisim_test(vstereo_detector_test
+  SOURCES vstereo_detector_test.cpp
+  DEPS vision render scene config)

@@ -1,0 +1,386 @@
+// VStereoDetector and MatchRadial on rendered frames of the vertical stereo pair
+// (scenes/vertical_stereo.yaml: the lower and upper 256 x 240 hyperbolic cameras 0.40 and 0.70 m
+// up on the robot at (-1.5, 0), the four posts; with 2.5 grey levels of noise and 0.5 px blur
+// as in scenarios/vstereo_training.yaml) and the learned colours/vstereo.yaml. The scene's ball
+// and its stand become one body that the tests move, and a second ball is added.
+//
+// Truth: the ray from each camera's viewpoint to the ball's centre (the axis of the cone of
+// rays to its outline) and the bearing of each post's axis, in the camera's sensor frame.
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "omnisim/core/math.h"
+#include "omnisim/core/pose2.h"
+#include "omnisim/render/renderer.h"
+#include "omnisim/scene/scene_file.h"
+#include "omnisim/vision/vstereo_detector.h"
+
+namespace omnisim::vision {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+constexpr double kBallRadius = 0.075;  // m: the scene's ball obstacle
+constexpr double kDeg = core::kDegToRad;
+
+double AngleBetween(const Vec3& a, const Vec3& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+// The scene with the ball and its stand as body `obstacle` (moved by its translation from where
+// the scene file puts it) and a second ball, body `second_ball`, parked out of sight.
+struct Rig {
+  scene::Scene scene = scene::LoadSceneFile(OMNISIM_SOURCE_DIR "/scenes/vertical_stereo.yaml");
+  ColourThresholds colours = ReadColourThresholds(OMNISIM_SOURCE_DIR "/colours/vstereo.yaml");
+  std::size_t robot = 0, obstacle = 0, second = 0;
+  Vec3 ball_in_file = Vec3::Zero();  // world: the obstacle ball's centre in the scene file
+
+  Rig() {
+    for (auto& c : scene.cameras) {
+      c.sensor.noise_sigma = 2.5;
+      c.sensor.blur_sigma = 0.5;
+    }
+    scene::Body body{"obstacle", {}, Eigen::Isometry3d::Identity()};
+    std::vector<scene::Primitive> kept;
+    scene::Primitive ball_part;
+    for (const scene::Primitive& p : scene.world.primitives) {
+      if (p.name == "obstacle_ball" || p.name == "obstacle_stand") {
+        body.parts.push_back(p);
+        if (p.name == "obstacle_ball") {
+          ball_in_file = p.world_T_body.translation();
+          ball_part = p;
+        }
+      } else {
+        kept.push_back(p);
+      }
+    }
+    scene.world.primitives = kept;
+    scene.bodies.push_back(body);
+    ball_part.name = "second_ball";
+    ball_part.world_T_body = Eigen::Isometry3d::Identity();
+    scene.bodies.push_back(scene::Body{"second_ball", {ball_part}, Eigen::Isometry3d::Identity()});
+    for (std::size_t k = 0; k < scene.bodies.size(); ++k) {
+      if (scene.bodies[k].name == scene.cameras.front().mounted_on) robot = k;
+      if (scene.bodies[k].name == "obstacle") obstacle = k;
+      if (scene.bodies[k].name == "second_ball") second = k;
+    }
+  }
+
+  // Poses with the robot at (x, y, yaw), the ball at `ball` and the second ball at `ball2`
+  // (world centres; far below the floor: out of sight).
+  std::vector<Eigen::Isometry3d> Poses(const core::Pose2& world_T_robot, const Vec3& ball,
+                                       const Vec3& ball2 = Vec3(0, 0, -20)) const {
+    std::vector<Eigen::Isometry3d> poses;
+    for (const auto& b : scene.bodies) poses.push_back(b.world_T_body);
+    Eigen::Isometry3d robot_pose = Eigen::Isometry3d::Identity();
+    robot_pose.translation() = Vec3(world_T_robot.x, world_T_robot.y, 0.0);
+    robot_pose.linear() = Eigen::AngleAxisd(world_T_robot.yaw, Vec3::UnitZ()).toRotationMatrix();
+    poses[robot] = robot_pose;
+    poses[obstacle].translation() = ball - ball_in_file;
+    poses[second].translation() = ball2;
+    return poses;
+  }
+  Eigen::Isometry3d WorldTSensor(const std::vector<Eigen::Isometry3d>& poses, std::size_t camera) const {
+    return poses[robot] * scene.cameras[camera].parent_T_sensor;
+  }
+  // A ball at horizontal distance L from the axis, Z above the lower viewpoint, azimuth a in
+  // the robot frame.
+  Vec3 BallAt(const core::Pose2& world_T_robot, double l, double z, double azimuth) const {
+    const double a = world_T_robot.yaw + azimuth;
+    return {world_T_robot.x + l * std::cos(a), world_T_robot.y + l * std::sin(a),
+            scene.cameras[0].parent_T_sensor.translation().z() + z};
+  }
+};
+
+// The seen ball blob nearest a true ray, or nullptr.
+const VStereoBlob* Nearest(const VStereoDetections& d, const Vec3& truth, bool seen_only = true) {
+  const VStereoBlob* best = nullptr;
+  for (const VStereoBlob& b : d.blobs) {
+    if (seen_only && !b.seen()) continue;
+    if (!best || AngleBetween(b.ray, truth) < AngleBetween(best->ray, truth)) best = &b;
+  }
+  return best;
+}
+
+bool Finite(const VStereoDetections& d) {
+  for (const VStereoBlob& b : d.blobs) {
+    if (!b.ray.allFinite() || !std::isfinite(b.sigma_rad) || !std::isfinite(b.radial_px) ||
+        !b.centre_px.allFinite() || !std::isfinite(b.angular_radius_rad)) {
+      return false;
+    }
+  }
+  for (const VStereoPost& p : d.posts) {
+    if (!p.ray.allFinite() || !std::isfinite(p.azimuth_rad) || !std::isfinite(p.sigma_rad)) return false;
+  }
+  return true;
+}
+
+class VStereoRender : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    rig_ = new Rig();
+    renderer_ = new render::Renderer(rig_->scene);
+  }
+  static void TearDownTestSuite() {
+    delete renderer_;
+    delete rig_;
+  }
+  cv::Mat Render(std::size_t camera, const std::vector<Eigen::Isometry3d>& poses) {
+    render::RenderOutputs out;
+    renderer_->Render(camera, poses, &out, {true, false, false}, ++frame_);
+    return out.colour;
+  }
+  static Rig* rig_;
+  static render::Renderer* renderer_;
+  std::uint64_t frame_ = 0;
+};
+Rig* VStereoRender::rig_ = nullptr;
+render::Renderer* VStereoRender::renderer_ = nullptr;
+
+TEST_F(VStereoRender, BallRaysAreWithinAFractionOfAPixelAndMatchRadially) {
+  const Rig& rig = *rig_;
+  const VStereoDetector lower(rig.scene.cameras[0].camera, rig.colours);
+  const VStereoDetector upper(rig.scene.cameras[1].camera, rig.colours);
+  const core::Pose2 world_T_robot{-1.5, 0.0, 0.0};
+  // (L, Z) cells of Table 1 that both cameras see, at three azimuths each.
+  const double cells[][2] = {{0.6, 0.2}, {0.8, 0.0}, {1.0, 0.4}, {1.4, 0.0}, {1.4, 0.6}, {1.8, 0.3}};
+  const double azimuths[] = {20.0, 135.0, -100.0};
+  double worst[2] = {0.0, 0.0}, worst_pixels[2] = {0.0, 0.0}, worst_sigmas[2] = {0.0, 0.0};
+  for (const auto& cell : cells) {
+    for (double azimuth : azimuths) {
+      const Vec3 ball = rig.BallAt(world_T_robot, cell[0], cell[1], azimuth * kDeg);
+      const auto poses = rig.Poses(world_T_robot, ball);
+      const std::string where = "L " + std::to_string(cell[0]) + " Z " + std::to_string(cell[1]) +
+                                " azimuth " + std::to_string(azimuth);
+      VStereoDetections d[2] = {lower.Detect(Render(0, poses)), upper.Detect(Render(1, poses))};
+      Vec3 truth[2];
+      int index[2] = {-1, -1};
+      for (std::size_t c = 0; c < 2; ++c) {
+        ASSERT_TRUE(Finite(d[c])) << where;
+        truth[c] = (rig.WorldTSensor(poses, c).inverse() * ball).normalized();
+        const VStereoBlob* b = Nearest(d[c], truth[c]);
+        ASSERT_NE(b, nullptr) << rig.scene.cameras[c].name << " " << where << ": rejected " << d[c].ball_fit.too_small
+                              << " too small, " << d[c].ball_fit.too_few_points << " too few points, "
+                              << d[c].ball_fit.short_arc << " short arc, " << d[c].ball_fit.bad_fit << " bad fit; "
+                              << d[c].blobs.size() << " blobs";
+        index[c] = static_cast<int>(b - d[c].blobs.data());
+        const double error = AngleBetween(b->ray, truth[c]);
+        // Under 0.5 degree and 0.45 of the pixel pitch (sub-pixel fit of a 2 to 10 px radius
+        // ball; rendered 2 x 2 rays per pixel, shaded, noisy, blurred; measured: up to 0.45
+        // degree, 0.40 px, at L = 1.8 m). The cone's half-angle comes out small for the small
+        // balls (the shaded underside's edge is weak): within 0.6 px (measured 0.55).
+        EXPECT_LT(error, 0.5 * kDeg) << rig.scene.cameras[c].name << " " << where;
+        EXPECT_LT(error, 0.45 * b->pitch_rad) << rig.scene.cameras[c].name << " " << where;
+        const double truth_radius = std::asin(kBallRadius / (rig.WorldTSensor(poses, c).inverse() * ball).norm());
+        EXPECT_NEAR(b->angular_radius_rad, truth_radius, 0.6 * b->pitch_rad) << where;
+        worst[c] = std::max(worst[c], error);
+        worst_pixels[c] = std::max(worst_pixels[c], error / b->pitch_rad);
+        worst_sigmas[c] = std::max(worst_sigmas[c], error / b->sigma_rad);
+      }
+      const std::vector<RadialMatch> matches = MatchRadial(d[0], d[1]);
+      ASSERT_EQ(matches.size(), 1u) << where;
+      EXPECT_EQ(matches[0].lower, index[0]) << where;
+      EXPECT_EQ(matches[0].upper, index[1]) << where;
+      EXPECT_EQ(matches[0].colour, ColourClass::kBall);
+      EXPECT_GT(matches[0].lower_elevation_rad, matches[0].upper_elevation_rad);
+      EXPECT_LT(std::abs(core::WrapAngle(matches[0].azimuth_rad - std::atan2(truth[0].y(), truth[0].x()))),
+                0.5 * kDeg) << where;
+    }
+  }
+  std::printf("ball ray error, worst: lower %.3f deg (%.2f px, %.1f sigma), upper %.3f deg (%.2f px, %.1f sigma)\n",
+              worst[0] / kDeg, worst_pixels[0], worst_sigmas[0], worst[1] / kDeg, worst_pixels[1], worst_sigmas[1]);
+}
+
+TEST_F(VStereoRender, PostBearingsAreWithinHalfADegree) {
+  const Rig& rig = *rig_;
+  const VStereoDetector detectors[2] = {VStereoDetector(rig.scene.cameras[0].camera, rig.colours),
+                                        VStereoDetector(rig.scene.cameras[1].camera, rig.colours)};
+  // The posts' axes (world xy) from the world file: a red, b green, c blue, d yellow.
+  const std::pair<ColourClass, Eigen::Vector2d> posts[] = {
+      {ColourClass::kPostRed, {-2.010, -1.000}},
+      {ColourClass::kPostGreen, {-2.010, 1.000}},
+      {ColourClass::kGoalBlue, {2.010, 1.000}},
+      {ColourClass::kGoalYellow, {2.010, -1.000}}};
+  const core::Pose2 robots[] = {{-1.5, 0.0, 0.0}, {0.0, 0.0, 0.7}, {1.0, -0.5, -2.0},
+                                {-0.5, 0.8, 2.8}, {0.3, -0.2, -0.3}};
+  double worst = 0.0, worst_sigmas = 0.0;
+  for (const core::Pose2& world_T_robot : robots) {
+    const auto poses = rig.Poses(world_T_robot, Vec3(0, 0, -10));  // no ball
+    for (std::size_t c = 0; c < 2; ++c) {
+      const VStereoDetections d = detectors[c].Detect(Render(c, poses));
+      ASSERT_TRUE(Finite(d));
+      ASSERT_EQ(d.posts.size(), 4u);
+      const Eigen::Isometry3d sensor_T_world = rig.WorldTSensor(poses, c).inverse();
+      for (const auto& [colour, xy] : posts) {
+        const VStereoPost* p = d.Post(colour);
+        ASSERT_NE(p, nullptr);
+        const std::string where = rig.scene.cameras[c].name + " " + ColourClassName(colour) + " robot at (" +
+                                  std::to_string(world_T_robot.x) + ", " + std::to_string(world_T_robot.y) + ")";
+        ASSERT_TRUE(p->seen()) << where << ": " << VisibilityName(p->visibility);
+        const Vec3 axis = sensor_T_world * Vec3(xy.x(), xy.y(), 0.5);
+        const double error = std::abs(core::WrapAngle(p->azimuth_rad - std::atan2(axis.y(), axis.x())));
+        EXPECT_LT(error, 0.5 * kDeg) << where;
+        EXPECT_GT(p->sigma_rad, 0.0) << where;
+        worst = std::max(worst, error);
+        worst_sigmas = std::max(worst_sigmas, error / p->sigma_rad);
+      }
+    }
+  }
+  std::printf("post bearing error, worst: %.3f deg (%.1f sigma)\n", worst / kDeg, worst_sigmas);
+}
+
+TEST_F(VStereoRender, ABallCutByTheRimOrTheBlindCentreIsNotSeen) {
+  const Rig& rig = *rig_;
+  const VStereoDetector lower(rig.scene.cameras[0].camera, rig.colours);
+  const VStereoDetector upper(rig.scene.cameras[1].camera, rig.colours);
+  const core::Pose2 world_T_robot{-1.5, 0.0, 0.0};
+  // On the lower camera's rim (elevation 37.2 degrees, 8.6 degrees in radius; the rim at 37.5):
+  // the upper camera sees it whole.
+  {
+    const Vec3 ball = rig.BallAt(world_T_robot, 0.5, 0.38, 60.0 * kDeg);
+    const auto poses = rig.Poses(world_T_robot, ball);
+    const VStereoDetections dl = lower.Detect(Render(0, poses)), du = upper.Detect(Render(1, poses));
+    ASSERT_TRUE(Finite(dl) && Finite(du));
+    const Vec3 truth_lower = (rig.WorldTSensor(poses, 0).inverse() * ball).normalized();
+    const Vec3 truth_upper = (rig.WorldTSensor(poses, 1).inverse() * ball).normalized();
+    EXPECT_EQ(Nearest(dl, truth_lower), nullptr);  // no seen ball in the lower image
+    const VStereoBlob* cut = Nearest(dl, truth_lower, false);
+    // Too little of its outline is left for the fit (short arc), or it is reported cut.
+    if (cut) {
+      EXPECT_EQ(cut->visibility, Visibility::kCutByRim);
+    } else {
+      EXPECT_GT(dl.ball_fit.short_arc + dl.ball_fit.too_few_points + dl.ball_fit.bad_fit, 0);
+    }
+    const VStereoBlob* seen = Nearest(du, truth_upper);
+    ASSERT_NE(seen, nullptr);
+    EXPECT_LT(AngleBetween(seen->ray, truth_upper), 0.5 * kDeg);
+    EXPECT_TRUE(MatchRadial(dl, du).empty());
+  }
+  // Under the upper camera, beside the axis (63 degrees down, 13 in radius; the blind centre
+  // ends 67 degrees down): cut there, while the lower camera sees it whole.
+  {
+    const Vec3 ball = rig.BallAt(world_T_robot, 0.15, 0.0, -30.0 * kDeg);
+    const auto poses = rig.Poses(world_T_robot, ball);
+    const VStereoDetections dl = lower.Detect(Render(0, poses)), du = upper.Detect(Render(1, poses));
+    ASSERT_TRUE(Finite(dl) && Finite(du));
+    const Vec3 truth_upper = (rig.WorldTSensor(poses, 1).inverse() * ball).normalized();
+    EXPECT_EQ(Nearest(du, truth_upper), nullptr);
+    const VStereoBlob* cut = Nearest(du, truth_upper, false);
+    ASSERT_NE(cut, nullptr);
+    EXPECT_EQ(cut->visibility, Visibility::kCutByBlindCentre);
+    // The lower camera sees it whole, but the pair has no match.
+    const Vec3 truth_lower = (rig.WorldTSensor(poses, 0).inverse() * ball).normalized();
+    EXPECT_NE(Nearest(dl, truth_lower), nullptr);
+    EXPECT_TRUE(MatchRadial(dl, du).empty());
+  }
+}
+
+TEST_F(VStereoRender, BlockedSectorsHideBallsAndPosts) {
+  const Rig& rig = *rig_;
+  const core::Pose2 world_T_robot{-1.5, 0.0, 0.0};
+  const Vec3 ball = rig.BallAt(world_T_robot, 1.0, 0.2, 40.0 * kDeg);
+  const auto poses = rig.Poses(world_T_robot, ball);
+  const cv::Mat image = Render(0, poses);
+  const Vec3 truth = (rig.WorldTSensor(poses, 0).inverse() * ball).normalized();
+  const double ball_azimuth = std::atan2(truth.y(), truth.x());
+  const Vec3 red = rig.WorldTSensor(poses, 0).inverse() * Vec3(-2.010, -1.000, 0.5);
+  const double red_azimuth = std::atan2(red.y(), red.x());
+  // A 10-degree sector just beside the ball (its edge 2 degrees from the ball's outline) and one
+  // over the red post.
+  const double ball_half_width = std::asin(kBallRadius / (rig.WorldTSensor(poses, 0).inverse() * ball).norm()) /
+                                 std::cos(std::asin(truth.z()));
+  VStereoDetectorOptions options;
+  options.blocked_sectors = {{red_azimuth - 3 * kDeg, red_azimuth + 3 * kDeg}};
+  {
+    const VStereoDetections d = VStereoDetector(rig.scene.cameras[0].camera, rig.colours, options).Detect(image);
+    ASSERT_NE(Nearest(d, truth), nullptr);  // the ball is clear of the sector
+    EXPECT_EQ(d.Post(ColourClass::kPostRed)->visibility, Visibility::kBlockedSector);
+    EXPECT_TRUE(d.Post(ColourClass::kPostGreen)->seen());
+    EXPECT_TRUE(d.Post(ColourClass::kGoalBlue)->seen());
+  }
+  options.blocked_sectors.push_back(
+      {ball_azimuth + ball_half_width + 2 * kDeg, ball_azimuth + ball_half_width + 12 * kDeg});
+  {
+    const VStereoDetections d = VStereoDetector(rig.scene.cameras[0].camera, rig.colours, options).Detect(image);
+    ASSERT_NE(Nearest(d, truth), nullptr);  // 2 degrees clear: still seen
+  }
+  options.blocked_sectors.back() = {ball_azimuth + 0.5 * ball_half_width, ball_azimuth + 10 * kDeg};
+  {
+    const VStereoDetections d = VStereoDetector(rig.scene.cameras[0].camera, rig.colours, options).Detect(image);
+    EXPECT_EQ(Nearest(d, truth), nullptr);  // half the ball behind the sector: not seen
+    const VStereoBlob* hidden = Nearest(d, truth, false);
+    ASSERT_NE(hidden, nullptr);
+    EXPECT_EQ(hidden->visibility, Visibility::kBlockedSector);
+  }
+  // A sector that wraps through +-180 degrees, over the ball behind the robot.
+  {
+    const Vec3 behind = rig.BallAt(world_T_robot, 0.8, 0.0, 178.0 * kDeg);
+    const auto p = rig.Poses(world_T_robot, behind);
+    const cv::Mat back = Render(0, p);
+    const Vec3 t = (rig.WorldTSensor(p, 0).inverse() * behind).normalized();
+    VStereoDetectorOptions wrap;
+    wrap.blocked_sectors = {{175.0 * kDeg, -175.0 * kDeg}};
+    const VStereoDetections open = VStereoDetector(rig.scene.cameras[0].camera, rig.colours).Detect(back);
+    const VStereoDetections shut = VStereoDetector(rig.scene.cameras[0].camera, rig.colours, wrap).Detect(back);
+    EXPECT_NE(Nearest(open, t), nullptr);
+    EXPECT_EQ(Nearest(shut, t), nullptr);
+  }
+}
+
+TEST_F(VStereoRender, TwoBallsOnOneRadialLineMatchByTheirSizes) {
+  const Rig& rig = *rig_;
+  const VStereoDetector lower(rig.scene.cameras[0].camera, rig.colours);
+  const VStereoDetector upper(rig.scene.cameras[1].camera, rig.colours);
+  const core::Pose2 world_T_robot{-1.5, 0.0, 0.0};
+  // Near and low, far and high, at the same azimuth: in neither image does one hide the other,
+  // and the azimuth alone cannot tell the pairs apart.
+  const Vec3 near = rig.BallAt(world_T_robot, 0.8, 0.0, 30.0 * kDeg);
+  const Vec3 far = rig.BallAt(world_T_robot, 1.6, 0.5, 30.0 * kDeg);
+  const auto poses = rig.Poses(world_T_robot, near, far);
+  const VStereoDetections dl = lower.Detect(Render(0, poses)), du = upper.Detect(Render(1, poses));
+  const Eigen::Isometry3d lower_T_world = rig.WorldTSensor(poses, 0).inverse();
+  const Eigen::Isometry3d upper_T_world = rig.WorldTSensor(poses, 1).inverse();
+  const std::vector<RadialMatch> matches = MatchRadial(dl, du);
+  ASSERT_EQ(matches.size(), 2u);
+  for (const Vec3& ball : {near, far}) {
+    const Vec3 tl = (lower_T_world * ball).normalized(), tu = (upper_T_world * ball).normalized();
+    int found = 0;
+    for (const RadialMatch& m : matches) {
+      if (AngleBetween(m.lower_ray, tl) < 0.5 * kDeg) {
+        ++found;
+        EXPECT_LT(AngleBetween(m.upper_ray, tu), 0.5 * kDeg);
+      }
+    }
+    EXPECT_EQ(found, 1);
+  }
+  // Without the size check the near ball's lower ray could pair with the far one's upper ray.
+  RadialMatchOptions loose;
+  loose.size_tolerance = 100.0;
+  EXPECT_EQ(MatchRadial(dl, du, loose).size(), 2u);
+}
+
+TEST(VStereoDetector, BadOptionsAndImagesAreRejected) {
+  const Rig rig;
+  VStereoDetectorOptions options;
+  options.post_classes = {ColourClass::kBall};
+  EXPECT_THROW(VStereoDetector(rig.scene.cameras[0].camera, rig.colours, options), std::invalid_argument);
+  options = {};
+  options.edge_sigma_px = 0.0;
+  ASSERT_TRUE(options.Validate().has_value());
+  EXPECT_EQ(options.Validate()->key, "edge_sigma_px");
+  const VStereoDetector detector(rig.scene.cameras[0].camera, rig.colours);
+  EXPECT_THROW(detector.Detect(cv::Mat::zeros(10, 10, CV_8UC3)), std::invalid_argument);
+  RadialMatchOptions match;
+  match.max_azimuth_tolerance_deg = 0.1;
+  EXPECT_THROW(MatchRadial({}, {}, match), std::invalid_argument);
+  // A black image: nothing seen, nothing NaN.
+  const VStereoDetections d = detector.Detect(cv::Mat::zeros(240, 256, CV_8UC3));
+  EXPECT_TRUE(d.blobs.empty());
+  for (const VStereoPost& p : d.posts) EXPECT_EQ(p.visibility, Visibility::kNotFound);
+}
+
+}  // namespace
+}  // namespace omnisim::vision

@@ -1,0 +1,195 @@
+// Omni-directional vertical stereo (seed 002, Secs. 2, 3): what one omni image of the coaxial
+// pair shows, from pixels only, and the radial epipolar matching of the two images.
+//
+// Per image (VStereoDetector::Detect), with the colour classes learned from rendered labelled
+// frames (colours/vstereo.yaml, `omnisim learn-colours --objects vertical_stereo`):
+//   posts  one per post class (red a, green b, blue c, yellow d): the largest blob of that class
+//          above `post_min_elevation_deg` (the green post shares the carpet's hue; the carpet
+//          never shows above the horizon). Its bearing is the azimuth of its centre line: each
+//          pixel near the blob gets the post's share alpha in [0, 1] of its colour (in linear
+//          light, between the blob's mean colour and the mean colour of the ring round it, so
+//          anti-aliased edge pixels count in part), and the bearing is the direction of the sum
+//          of alpha * solid angle * the pixel's unit ray, projected on the horizontal plane: a
+//          vertical post's band is symmetric about its bearing at every elevation, so this is
+//          exact up to the edge model. The rays come from the camera model (Unproject), so
+//          non-square pixels (fx != fy) need no care. A post reaching the rim is still seen
+//          (the rim is a line of constant elevation and cuts the band symmetrically).
+//   blobs  the balls (class `ball`): vision::BallDetector's sub-pixel circle on the viewing
+//          sphere (ball_detector.h), which gives the unit ray to the ball's centre and its
+//          angular radius; a ball cut by the rim or the blind centre is reported, not seen.
+// A blob or post whose azimuth extent meets a blocked sector (the support pillar of Sec. 3,
+// which hides a sector of the lower image) is reported, not seen (the pillar itself has no post
+// or ball colour; a ball it hides in part is fitted from its visible arc, then reported).
+//
+// Sensor frame (optics/types.h, docs/cameras.md): origin at the mirror's outer focus, z up
+// along the common axis; azimuth counter-clockwise about +z from +x, in (-pi, pi]; elevation
+// above the horizontal plane. Nothing here is ever NaN: what cannot be measured is not seen.
+//
+// Radial epipolar matching (MatchRadial): two coaxial cameras with parallel sensor frames (the
+// upper one `baseline` above the lower) see a point at the same azimuth, so a point's epipolar
+// line is the radial line of its azimuth in the other image and matching is 1D. For each seen
+// lower blob, the seen upper blobs of the same class within the azimuth tolerance (from the
+// two rays' sigmas, at least `min_azimuth_tolerance_deg`), below the lower ray in elevation
+// (the upper camera looks down on anything both see), and whose angular sizes agree with the
+// geometry (the ratio of distances from the two viewpoints is cos(e_upper) / cos(e_lower) by
+// the law of sines, needing no baseline), are candidates; pairs are taken one to one, best
+// (smallest normalised azimuth difference) first.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "omnisim/core/param_error.h"
+#include "omnisim/optics/camera.h"
+#include "omnisim/vision/ball_detector.h"
+#include "omnisim/vision/colour.h"
+
+namespace omnisim::vision {
+
+// Azimuths (sensor frame) from `from_rad` counter-clockwise to `to_rad`; wraps through +-pi when
+// from > to.
+struct AzimuthSector {
+  double from_rad = 0.0;
+  double to_rad = 0.0;
+};
+
+struct VStereoDetectorOptions {
+  // The post classes, in the order Detect reports them (one VStereoPost each).
+  std::vector<ColourClass> post_classes = FieldPostClasses();
+  double post_min_elevation_deg = 0.5;  // [-90, 90): post pixels count only above this
+  int min_post_pixels = 3;              // >= 1: class pixels of a post blob
+  // A far post is one or two pixels wide and its pixels mix its colour with the wall's grey:
+  // the post classes' boxes are searched with their minimum saturation scaled by this (0, 1]
+  // and their lightness range widened by post_lightness_margin on each side (hue unchanged).
+  double post_saturation_scale = 0.5;
+  double post_lightness_margin = 0.1;   // [0, 1]
+  // 1-sigma error of one sub-pixel edge, in pixels (angles: the pixel pitch at the blob): the
+  // bearing's sigma is edge_sigma_px * azimuth pitch / sqrt(rows the post spans), the ball
+  // ray's edge_sigma_px * pitch / sqrt(edge points / 2), both at least min_sigma_px * pitch.
+  double edge_sigma_px = 0.5;    // > 0
+  double min_sigma_px = 0.05;    // > 0
+  // The ball: BallDetector's options; the defaults here suit 256 x 240 (balls of 1.6 px radius).
+  BallDetectorOptions ball = SmallBallOptions();
+  // Blocked azimuth sectors (the lower camera's support pillar) and the margin added to a blob's
+  // azimuth extent when testing it against them.
+  std::vector<AzimuthSector> blocked_sectors;
+  double sector_margin_deg = 0.5;  // >= 0
+
+  // The vertical stereo field's posts a, b, c, d: post_red, post_green, goal_blue, goal_yellow.
+  static std::vector<ColourClass> FieldPostClasses();
+  // BallDetectorOptions for balls of 1.6 to 40 px radius in a 256 x 240 omni image.
+  static BallDetectorOptions SmallBallOptions();
+  // The first option out of range (its key and the rule), or nothing.
+  std::optional<core::ParamError> Validate() const;
+};
+
+enum class Visibility {
+  kSeen,
+  kNotFound,        // no blob of the class (posts only)
+  kCutByRim,        // the ball's outline reaches the mirror's rim (or the image border)
+  kCutByBlindCentre,  // ... the blind centre
+  kBlockedSector,   // its azimuth extent meets a blocked sector
+};
+const char* VisibilityName(Visibility v);  // "seen", "not_found", "cut_by_rim", ...
+
+struct VStereoPost {
+  ColourClass colour = ColourClass::kNone;
+  Visibility visibility = Visibility::kNotFound;
+  bool seen() const { return visibility == Visibility::kSeen; }
+  // Valid when seen (zero otherwise):
+  double azimuth_rad = 0.0;   // bearing of the centre line, sensor frame, (-pi, pi]
+  double sigma_rad = 0.0;     // its 1-sigma error
+  Eigen::Vector3d ray = Eigen::Vector3d::Zero();  // unit: the bearing at the blob's mean elevation
+  double elevation_min_rad = 0.0, elevation_max_rad = 0.0;  // radial extent of the blob's pixels
+  double azimuth_half_width_rad = 0.0;  // half its azimuth extent (pixels' centres)
+  int pixel_count = 0;
+};
+
+struct VStereoBlob {
+  ColourClass colour = ColourClass::kNone;
+  Visibility visibility = Visibility::kSeen;
+  bool seen() const { return visibility == Visibility::kSeen; }
+  Eigen::Vector3d ray = Eigen::Vector3d::Zero();  // unit ray to the centre, sensor frame
+  double azimuth_rad = 0.0;     // of the ray, (-pi, pi]
+  double elevation_rad = 0.0;   // of the ray
+  double angular_radius_rad = 0.0;  // the cone's half-angle: a ball of radius R is R / sin() away
+  double sigma_rad = 0.0;       // 1-sigma angular error of the ray (each axis)
+  Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();  // Project(ray): px (u, v)
+  // Sub-pixel radial position of the centre along its azimuth line: px from the principal point.
+  double radial_px = 0.0;
+  double pitch_rad = 0.0;       // the image's angular pixel pitch at the centre
+  int pixel_count = 0;          // class pixels of the blob
+};
+
+struct VStereoDetections {
+  std::vector<VStereoPost> posts;  // one per options.post_classes entry, in that order
+  std::vector<VStereoBlob> blobs;  // seen and not seen, most class pixels first
+  BallDetections ball_fit;         // the ball detector's own counts of what it rejected
+  // The post of a class, or nullptr when the class is not a post class.
+  const VStereoPost* Post(ColourClass colour) const;
+};
+
+class VStereoDetector {
+ public:
+  // Builds the per-pixel ray, solid-angle and validity tables of the camera (a central model:
+  // std::invalid_argument otherwise, and for invalid options or thresholds).
+  VStereoDetector(const optics::Camera& camera, const ColourThresholds& colours,
+                  VStereoDetectorOptions options = {});
+
+  // `bgr`: CV_8UC3 of the camera's image size (std::invalid_argument otherwise).
+  VStereoDetections Detect(const cv::Mat& bgr) const;
+
+  const optics::Camera& camera() const { return camera_; }
+  const VStereoDetectorOptions& options() const { return options_; }
+  const cv::Mat& valid() const { return valid_; }  // CV_8UC1: 255 where a pixel has a ray
+
+ private:
+  VStereoPost MeasurePost(ColourClass colour, const cv::Mat& bgr, const cv::Mat& labels) const;
+  bool Blocked(double azimuth, double half_width) const;
+
+  optics::Camera camera_;
+  VStereoDetectorOptions options_;
+  ColourLut lut_;
+  ColourLut post_lut_;  // the post classes alone, widened (post_saturation_scale, ...)
+  cv::Mat valid_;       // CV_8UC1
+  cv::Mat rays_;        // CV_32FC3: unit ray per pixel (zero where invalid)
+  cv::Mat weight_;      // CV_32FC1: solid angle per pixel (sr)
+  cv::Mat post_zone_;   // CV_8UC1: valid and above post_min_elevation_deg
+  Eigen::Vector2d principal_point_ = Eigen::Vector2d::Zero();  // px: the image of the axis
+  double mid_elevation_ = 0.0;  // rad: between the lowest and highest valid elevation
+  std::optional<BallDetector> ball_;
+};
+
+struct RadialMatchOptions {
+  double azimuth_sigmas = 3.0;            // > 0: tolerance in the two rays' combined sigmas
+  double min_azimuth_tolerance_deg = 1.0;  // > 0: the tolerance's floor (about a pixel)
+  double max_azimuth_tolerance_deg = 5.0;  // >= min
+  // > 0: |measured / predicted - 1| of sin(angular radius lower) / sin(angular radius upper)
+  // must stay under this (0.35: the small balls' radii are good to ~10 % each).
+  double size_tolerance = 0.35;
+
+  std::optional<core::ParamError> Validate() const;
+};
+
+// A matched pair: the same object in the lower and the upper image.
+struct RadialMatch {
+  ColourClass colour = ColourClass::kNone;
+  int lower = -1, upper = -1;   // indices into the two VStereoDetections::blobs
+  Eigen::Vector3d lower_ray = Eigen::Vector3d::Zero();  // unit, lower sensor frame
+  Eigen::Vector3d upper_ray = Eigen::Vector3d::Zero();  // unit, upper sensor frame
+  double lower_sigma_rad = 0.0, upper_sigma_rad = 0.0;
+  double lower_radial_px = 0.0, upper_radial_px = 0.0;  // sub-pixel radial positions
+  double lower_elevation_rad = 0.0, upper_elevation_rad = 0.0;
+  double azimuth_rad = 0.0;             // the pair's azimuth (sigma-weighted mean)
+  double azimuth_difference_rad = 0.0;  // upper - lower, wrapped
+};
+
+// Throws std::invalid_argument for invalid options.
+std::vector<RadialMatch> MatchRadial(const VStereoDetections& lower,
+                                     const VStereoDetections& upper,
+                                     const RadialMatchOptions& options = {});
+
+}  // namespace omnisim::vision

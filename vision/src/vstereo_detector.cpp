@@ -1,0 +1,445 @@
+#include "omnisim/vision/vstereo_detector.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+#include <opencv2/imgproc.hpp>
+
+#include "camera_util.h"
+#include "omnisim/core/math.h"
+#include "omnisim/core/pose2.h"
+
+namespace omnisim::vision {
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+using Vec3 = Eigen::Vector3d;
+
+double Azimuth(const Vec3& d) { return std::atan2(d.y(), d.x()); }
+double Elevation(const Vec3& d) { return std::atan2(d.z(), std::hypot(d.x(), d.y())); }
+
+// 8-bit sRGB value -> linear light (0..1).
+const std::array<float, 256>& SrgbToLinear() {
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> t{};
+    for (int v = 0; v < 256; ++v) {
+      const double c = v / 255.0;
+      t[static_cast<std::size_t>(v)] =
+          static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+    }
+    return t;
+  }();
+  return table;
+}
+
+Eigen::Vector3f Linear(const cv::Vec3b& bgr) {
+  const auto& t = SrgbToLinear();
+  return {t[bgr[0]], t[bgr[1]], t[bgr[2]]};
+}
+
+// The angle between the rays at px - step / 2 and px + step / 2, and their difference vector;
+// nothing when either has no ray.
+std::optional<Vec3> RayDifference(const optics::Camera& camera, const Vec2& px, const Vec2& step) {
+  const auto a = camera.Unproject(px - 0.5 * step), b = camera.Unproject(px + 0.5 * step);
+  if (a && b) return b->direction - a->direction;
+  const auto c = camera.Unproject(px);
+  if (c && b) return 2.0 * (b->direction - c->direction);
+  if (c && a) return 2.0 * (c->direction - a->direction);
+  return std::nullopt;
+}
+
+// Angular pitch (rad per px) of the image at px along the unit image direction `along`.
+double PitchAlong(const optics::Camera& camera, const Vec2& px, const Vec2& along) {
+  const auto d = RayDifference(camera, px, along);
+  return d ? d->norm() : 0.0;
+}
+
+// The post classes of `colours` alone, their boxes widened towards grey (see the options).
+ColourThresholds WidenedPostClasses(const ColourThresholds& colours, const VStereoDetectorOptions& o) {
+  ColourThresholds posts;
+  posts.description = colours.description;
+  for (ColourClass c : o.post_classes) {
+    const HlsBox* box = colours.Find(c);
+    if (!box) continue;
+    HlsBox wide = *box;
+    wide.saturation_min *= o.post_saturation_scale;
+    wide.lightness_min = std::max(0.0, wide.lightness_min - o.post_lightness_margin);
+    wide.lightness_max = std::min(1.0, wide.lightness_max + o.post_lightness_margin);
+    posts.classes.emplace_back(c, wide);
+  }
+  return posts;
+}
+
+}  // namespace
+
+const char* VisibilityName(Visibility v) {
+  switch (v) {
+    case Visibility::kSeen: return "seen";
+    case Visibility::kNotFound: return "not_found";
+    case Visibility::kCutByRim: return "cut_by_rim";
+    case Visibility::kCutByBlindCentre: return "cut_by_blind_centre";
+    case Visibility::kBlockedSector: return "blocked_sector";
+  }
+  return "unknown";
+}
+
+std::vector<ColourClass> VStereoDetectorOptions::FieldPostClasses() {
+  std::vector<ColourClass> classes;
+  for (ColourClass c : {ColourClass::kPostRed, ColourClass::kPostGreen, ColourClass::kGoalBlue,
+                        ColourClass::kGoalYellow}) {
+    classes.push_back(c);
+  }
+  return classes;
+}
+
+BallDetectorOptions VStereoDetectorOptions::SmallBallOptions() {
+  BallDetectorOptions o;
+  o.seed_step_px = 2;
+  o.min_pixels = 6;
+  o.min_thickness_px = 2;
+  o.min_radius_px = 1.2;
+  o.max_radius_px = 60.0;
+  o.min_boundary_points = 6;
+  o.min_contrast = 25.0;
+  o.min_arc_fraction = 0.5;
+  o.profile_half_width_px = 2.0;
+  o.max_rms_px = 0.8;
+  o.inlier_px = 0.8;
+  o.max_outside_share = 0.2;
+  return o;
+}
+
+std::optional<core::ParamError> VStereoDetectorOptions::Validate() const {
+  using core::ParamError;
+  if (post_classes.empty()) return ParamError{"post_classes", "must name at least one class"};
+  for (std::size_t k = 0; k < post_classes.size(); ++k) {
+    if (post_classes[k] == ColourClass::kNone || post_classes[k] == ColourClass::kBall) {
+      return ParamError{"post_classes", "a post class is a real class other than the ball"};
+    }
+    for (std::size_t m = 0; m < k; ++m) {
+      if (post_classes[m] == post_classes[k]) return ParamError{"post_classes", "a class is listed twice"};
+    }
+  }
+  if (!(post_min_elevation_deg >= -90.0 && post_min_elevation_deg < 90.0)) {
+    return ParamError{"post_min_elevation_deg", "must lie in [-90, 90)"};
+  }
+  if (min_post_pixels < 1) return ParamError{"min_post_pixels", "must be at least 1"};
+  if (!(post_saturation_scale > 0.0 && post_saturation_scale <= 1.0)) {
+    return ParamError{"post_saturation_scale", "must lie in (0, 1]"};
+  }
+  if (!(post_lightness_margin >= 0.0 && post_lightness_margin <= 1.0)) {
+    return ParamError{"post_lightness_margin", "must lie in [0, 1]"};
+  }
+  if (!(edge_sigma_px > 0.0)) return ParamError{"edge_sigma_px", "must be positive"};
+  if (!(min_sigma_px > 0.0)) return ParamError{"min_sigma_px", "must be positive"};
+  if (!(sector_margin_deg >= 0.0)) return ParamError{"sector_margin_deg", "must be >= 0"};
+  for (const AzimuthSector& s : blocked_sectors) {
+    if (!std::isfinite(s.from_rad) || !std::isfinite(s.to_rad)) {
+      return ParamError{"blocked_sectors", "azimuths must be finite"};
+    }
+  }
+  if (auto e = ball.Validate()) return ParamError{"ball." + e->key, e->rule};
+  return std::nullopt;
+}
+
+std::optional<core::ParamError> RadialMatchOptions::Validate() const {
+  using core::ParamError;
+  if (!(azimuth_sigmas > 0.0)) return ParamError{"azimuth_sigmas", "must be positive"};
+  if (!(min_azimuth_tolerance_deg > 0.0)) return ParamError{"min_azimuth_tolerance_deg", "must be positive"};
+  if (!(max_azimuth_tolerance_deg >= min_azimuth_tolerance_deg)) {
+    return ParamError{"max_azimuth_tolerance_deg", "must be >= min_azimuth_tolerance_deg"};
+  }
+  if (!(size_tolerance > 0.0)) return ParamError{"size_tolerance", "must be positive"};
+  return std::nullopt;
+}
+
+const VStereoPost* VStereoDetections::Post(ColourClass colour) const {
+  for (const VStereoPost& p : posts) {
+    if (p.colour == colour) return &p;
+  }
+  return nullptr;
+}
+
+VStereoDetector::VStereoDetector(const optics::Camera& camera, const ColourThresholds& colours,
+                                 VStereoDetectorOptions options)
+    : camera_(camera), options_(std::move(options)), lut_(colours),
+      post_lut_(WidenedPostClasses(colours, options_)) {
+  if (const auto error = options_.Validate()) {
+    throw std::invalid_argument("VStereoDetectorOptions: " + error->Message());
+  }
+  const optics::Pinhole* pinhole = internal::PinholeOf(camera_);
+  if (!camera_.is_central() || !pinhole) {
+    throw std::invalid_argument("VStereoDetector: needs a central mirror camera (hyperbolic)");
+  }
+  principal_point_ = Vec2(pinhole->cx, pinhole->cy);
+  const int w = camera_.image().width, h = camera_.image().height;
+  valid_ = cv::Mat::zeros(h, w, CV_8UC1);
+  rays_ = cv::Mat::zeros(h, w, CV_32FC3);
+  weight_ = cv::Mat::zeros(h, w, CV_32FC1);
+  post_zone_ = cv::Mat::zeros(h, w, CV_8UC1);
+  const double min_elevation = options_.post_min_elevation_deg * core::kDegToRad;
+  double lowest = core::kHalfPi, highest = -core::kHalfPi;
+  for (int i = 0; i < h; ++i) {
+    for (int j = 0; j < w; ++j) {
+      const Vec2 px(j, i);
+      const auto ray = camera_.Unproject(px);
+      if (!ray) continue;
+      const Vec3& d = ray->direction;
+      valid_.at<std::uint8_t>(i, j) = 255;
+      rays_.at<cv::Vec3f>(i, j) = cv::Vec3f(static_cast<float>(d.x()), static_cast<float>(d.y()),
+                                            static_cast<float>(d.z()));
+      const auto du = RayDifference(camera_, px, Vec2(1, 0)), dv = RayDifference(camera_, px, Vec2(0, 1));
+      weight_.at<float>(i, j) = du && dv ? static_cast<float>(du->cross(*dv).norm()) : 0.0f;
+      const double elevation = Elevation(d);
+      lowest = std::min(lowest, elevation);
+      highest = std::max(highest, elevation);
+      if (elevation > min_elevation) post_zone_.at<std::uint8_t>(i, j) = 255;
+    }
+  }
+  mid_elevation_ = 0.5 * (lowest + highest);
+  ball_.emplace(BallImageGeometry::FromCamera(camera_), options_.ball);
+}
+
+bool VStereoDetector::Blocked(double azimuth, double half_width) const {
+  const double reach = half_width + options_.sector_margin_deg * core::kDegToRad;
+  for (const AzimuthSector& s : options_.blocked_sectors) {
+    double width = std::fmod(s.to_rad - s.from_rad, core::kTwoPi);
+    if (width < 0.0) width += core::kTwoPi;
+    double offset = std::fmod(azimuth - s.from_rad, core::kTwoPi);
+    if (offset < 0.0) offset += core::kTwoPi;
+    if (offset <= width) return true;
+    if (std::abs(core::WrapAngle(azimuth - s.from_rad)) <= reach ||
+        std::abs(core::WrapAngle(azimuth - s.to_rad)) <= reach) {
+      return true;
+    }
+  }
+  return false;
+}
+
+VStereoPost VStereoDetector::MeasurePost(ColourClass colour, const cv::Mat& bgr,
+                                         const cv::Mat& labels) const {
+  VStereoPost post;
+  post.colour = colour;
+  // The class pixels where a post may be seen, the largest 8-connected component of them.
+  cv::Mat mask = (labels == static_cast<int>(colour)) & post_zone_;
+  cv::Mat components, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, components, stats, centroids, 8, CV_32S);
+  int best = 0, best_area = 0;
+  for (int k = 1; k < n; ++k) {
+    const int area = stats.at<int>(k, cv::CC_STAT_AREA);
+    if (area > best_area) {
+      best = k;
+      best_area = area;
+    }
+  }
+  if (best == 0 || best_area < options_.min_post_pixels) return post;
+
+  // A window round the blob with room for two rings of background.
+  const int pad = 3;
+  const int x0 = std::max(0, stats.at<int>(best, cv::CC_STAT_LEFT) - pad);
+  const int y0 = std::max(0, stats.at<int>(best, cv::CC_STAT_TOP) - pad);
+  const int x1 = std::min(bgr.cols, stats.at<int>(best, cv::CC_STAT_LEFT) + stats.at<int>(best, cv::CC_STAT_WIDTH) + pad);
+  const int y1 = std::min(bgr.rows, stats.at<int>(best, cv::CC_STAT_TOP) + stats.at<int>(best, cv::CC_STAT_HEIGHT) + pad);
+  const cv::Rect roi(x0, y0, x1 - x0, y1 - y0);
+  const cv::Mat blob = components(roi) == best;
+  const cv::Mat zone = post_zone_(roi);
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
+  cv::Mat core_mask, near, far;
+  cv::erode(blob, core_mask, kernel, {-1, -1}, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::dilate(blob, near, kernel);
+  cv::dilate(blob, far, kernel, {-1, -1}, 2);
+  const cv::Mat ring = far & ~near & zone;  // background: one to two pixels off the blob
+  const cv::Mat edge = near & ~core_mask & zone;  // pixels whose share alpha is measured
+
+  auto mean_colour = [&](const cv::Mat& m) -> std::optional<Eigen::Vector3f> {
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    int count = 0;
+    for (int i = 0; i < m.rows; ++i) {
+      for (int j = 0; j < m.cols; ++j) {
+        if (!m.at<std::uint8_t>(i, j)) continue;
+        sum += Linear(bgr.at<cv::Vec3b>(y0 + i, x0 + j));
+        ++count;
+      }
+    }
+    if (count == 0) return std::nullopt;
+    return Eigen::Vector3f(sum / static_cast<float>(count));
+  };
+  const int core_count = cv::countNonZero(core_mask);
+  const auto inside = mean_colour(core_count >= 2 ? core_mask : blob);
+  const auto outside = mean_colour(ring);
+  const Eigen::Vector3f contrast =
+      inside && outside ? Eigen::Vector3f(*inside - *outside) : Eigen::Vector3f::Zero();
+  const bool unmix = contrast.squaredNorm() > 1e-6f;
+
+  Vec3 sum = Vec3::Zero();
+  double elevation_min = core::kHalfPi, elevation_max = -core::kHalfPi;
+  for (int i = 0; i < roi.height; ++i) {
+    for (int j = 0; j < roi.width; ++j) {
+      const bool in_blob = blob.at<std::uint8_t>(i, j) != 0;
+      double alpha = 0.0;
+      if (core_mask.at<std::uint8_t>(i, j)) {
+        alpha = 1.0;
+      } else if (edge.at<std::uint8_t>(i, j)) {
+        if (unmix) {
+          const Eigen::Vector3f x = Linear(bgr.at<cv::Vec3b>(y0 + i, x0 + j)) - *outside;
+          alpha = std::clamp(static_cast<double>(x.dot(contrast) / contrast.squaredNorm()), 0.0, 1.0);
+        } else {
+          alpha = in_blob ? 1.0 : 0.0;
+        }
+      }
+      if (alpha <= 0.0) continue;
+      const cv::Vec3f& r = rays_.at<cv::Vec3f>(y0 + i, x0 + j);
+      const Vec3 d(r[0], r[1], r[2]);
+      sum += alpha * static_cast<double>(weight_.at<float>(y0 + i, x0 + j)) * d;
+      if (in_blob) {
+        const double e = Elevation(d);
+        elevation_min = std::min(elevation_min, e);
+        elevation_max = std::max(elevation_max, e);
+      }
+    }
+  }
+  const double horizontal = std::hypot(sum.x(), sum.y());
+  if (!(horizontal > 0.0) || !std::isfinite(horizontal)) return post;
+  const double azimuth = std::atan2(sum.y(), sum.x());
+  double half_width = 0.0;
+  for (int i = 0; i < roi.height; ++i) {
+    for (int j = 0; j < roi.width; ++j) {
+      if (!blob.at<std::uint8_t>(i, j)) continue;
+      const cv::Vec3f& r = rays_.at<cv::Vec3f>(y0 + i, x0 + j);
+      half_width = std::max(half_width, std::abs(core::WrapAngle(std::atan2(r[1], r[0]) - azimuth)));
+    }
+  }
+  const double elevation = std::atan2(sum.z(), horizontal);
+  const Vec3 ray(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
+                 std::sin(elevation));
+  post.pixel_count = best_area;
+  post.elevation_min_rad = elevation_min;
+  post.elevation_max_rad = elevation_max;
+  post.azimuth_half_width_rad = half_width;
+  if (Blocked(azimuth, half_width)) {
+    post.visibility = Visibility::kBlockedSector;
+    return post;
+  }
+  // Sigma: the edge error over the rows the post spans, in the azimuth pitch at its centre.
+  const auto centre = camera_.Project(ray);
+  double pitch_azimuth = 0.0, pitch_elevation = 0.0;
+  if (centre) {
+    const Vec2 radial = (*centre - principal_point_).normalized();
+    const Vec2 tangential(-radial.y(), radial.x());
+    pitch_azimuth = PitchAlong(camera_, *centre, tangential) / std::max(1e-9, std::cos(elevation));
+    pitch_elevation = PitchAlong(camera_, *centre, radial);
+  }
+  if (!(pitch_azimuth > 0.0) || !(pitch_elevation > 0.0)) return post;
+  const double rows = 1.0 + (elevation_max - elevation_min) / pitch_elevation;
+  post.visibility = Visibility::kSeen;
+  post.azimuth_rad = azimuth;
+  post.ray = ray;
+  post.sigma_rad = pitch_azimuth * std::max(options_.min_sigma_px, options_.edge_sigma_px / std::sqrt(rows));
+  return post;
+}
+
+VStereoDetections VStereoDetector::Detect(const cv::Mat& bgr) const {
+  if (bgr.type() != CV_8UC3 || bgr.cols != camera_.image().width || bgr.rows != camera_.image().height) {
+    throw std::invalid_argument("VStereoDetector::Detect: needs a CV_8UC3 image of the camera's size");
+  }
+  VStereoDetections out;
+  cv::Mat post_labels;
+  post_lut_.Classify(bgr, &post_labels);
+  for (ColourClass c : options_.post_classes) out.posts.push_back(MeasurePost(c, bgr, post_labels));
+
+  out.ball_fit = ball_->Detect(bgr, lut_);
+  for (const BallCandidate& candidate : out.ball_fit.balls) {
+    if (!candidate.centre_ray) continue;  // a central camera always gives one
+    VStereoBlob blob;
+    blob.colour = ColourClass::kBall;
+    blob.ray = candidate.centre_ray->normalized();
+    blob.azimuth_rad = Azimuth(blob.ray);
+    blob.elevation_rad = Elevation(blob.ray);
+    blob.angular_radius_rad = candidate.angular_radius_rad;
+    blob.pixel_count = candidate.pixel_count;
+    const auto centre = camera_.Project(blob.ray);
+    blob.centre_px = centre ? *centre : candidate.centre;
+    blob.radial_px = (blob.centre_px - principal_point_).norm();
+    const double pitch_u = PitchAlong(camera_, blob.centre_px, Vec2(1, 0));
+    const double pitch_v = PitchAlong(camera_, blob.centre_px, Vec2(0, 1));
+    blob.pitch_rad = pitch_u > 0.0 && pitch_v > 0.0 ? std::sqrt(pitch_u * pitch_v) : std::max(pitch_u, pitch_v);
+    if (!(blob.pitch_rad > 0.0)) continue;  // no rays round the centre: nothing to measure
+    blob.sigma_rad = blob.pitch_rad *
+                     std::max(options_.min_sigma_px,
+                              options_.edge_sigma_px * std::sqrt(2.0 / std::max(1, candidate.boundary_points)));
+    // The ball's azimuth extent: the cone's half-angle seen from the axis at its elevation
+    // (all azimuths when the cone holds the axis).
+    const double s = std::sin(blob.angular_radius_rad), c = std::cos(blob.elevation_rad);
+    const double half_width = s < c ? std::asin(s / c) : core::kPi;
+    if (Blocked(blob.azimuth_rad, half_width)) {
+      blob.visibility = Visibility::kBlockedSector;
+    } else if (candidate.cut) {
+      blob.visibility = blob.elevation_rad > mid_elevation_ ? Visibility::kCutByRim : Visibility::kCutByBlindCentre;
+    }
+    out.blobs.push_back(blob);
+  }
+  return out;
+}
+
+std::vector<RadialMatch> MatchRadial(const VStereoDetections& lower, const VStereoDetections& upper,
+                                     const RadialMatchOptions& options) {
+  if (const auto error = options.Validate()) throw std::invalid_argument("RadialMatchOptions: " + error->Message());
+  // Candidate pairs with their cost (the azimuth difference over its tolerance).
+  std::vector<std::tuple<double, int, int>> candidates;
+  for (std::size_t i = 0; i < lower.blobs.size(); ++i) {
+    const VStereoBlob& a = lower.blobs[i];
+    if (!a.seen()) continue;
+    for (std::size_t j = 0; j < upper.blobs.size(); ++j) {
+      const VStereoBlob& b = upper.blobs[j];
+      if (!b.seen() || b.colour != a.colour) continue;
+      const double tolerance =
+          std::clamp(options.azimuth_sigmas * std::hypot(a.sigma_rad, b.sigma_rad),
+                     options.min_azimuth_tolerance_deg * core::kDegToRad,
+                     options.max_azimuth_tolerance_deg * core::kDegToRad);
+      const double difference = std::abs(core::WrapAngle(b.azimuth_rad - a.azimuth_rad));
+      if (difference > tolerance) continue;
+      if (!(b.elevation_rad < a.elevation_rad)) continue;  // the upper camera looks down on it
+      if (a.angular_radius_rad > 0.0 && b.angular_radius_rad > 0.0) {
+        const double measured = std::sin(a.angular_radius_rad) / std::sin(b.angular_radius_rad);
+        const double predicted = std::cos(a.elevation_rad) / std::cos(b.elevation_rad);
+        if (std::abs(measured / predicted - 1.0) > options.size_tolerance) continue;
+      }
+      candidates.emplace_back(difference / tolerance, static_cast<int>(i), static_cast<int>(j));
+    }
+  }
+  std::sort(candidates.begin(), candidates.end());
+  std::vector<bool> lower_used(lower.blobs.size(), false), upper_used(upper.blobs.size(), false);
+  std::vector<RadialMatch> matches;
+  for (const auto& [cost, i, j] : candidates) {
+    const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
+    if (lower_used[ui] || upper_used[uj]) continue;
+    lower_used[ui] = upper_used[uj] = true;
+    const VStereoBlob& a = lower.blobs[ui];
+    const VStereoBlob& b = upper.blobs[uj];
+    RadialMatch m;
+    m.colour = a.colour;
+    m.lower = i;
+    m.upper = j;
+    m.lower_ray = a.ray;
+    m.upper_ray = b.ray;
+    m.lower_sigma_rad = a.sigma_rad;
+    m.upper_sigma_rad = b.sigma_rad;
+    m.lower_radial_px = a.radial_px;
+    m.upper_radial_px = b.radial_px;
+    m.lower_elevation_rad = a.elevation_rad;
+    m.upper_elevation_rad = b.elevation_rad;
+    m.azimuth_difference_rad = core::WrapAngle(b.azimuth_rad - a.azimuth_rad);
+    const double sa = std::max(a.sigma_rad, 1e-9), sb = std::max(b.sigma_rad, 1e-9);
+    const double wa = 1.0 / (sa * sa), wb = 1.0 / (sb * sb);
+    m.azimuth_rad = core::WrapAngle(a.azimuth_rad + wb / (wa + wb) * m.azimuth_difference_rad);
+    matches.push_back(m);
+  }
+  std::sort(matches.begin(), matches.end(), [](const RadialMatch& x, const RadialMatch& y) { return x.lower < y.lower; });
+  return matches;
+}
+
+}  // namespace omnisim::vision
