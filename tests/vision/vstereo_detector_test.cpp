@@ -123,8 +123,12 @@ class VStereoRender : public ::testing::Test {
   static void SetUpTestSuite() {
     rig_ = new Rig();
     renderer_ = new render::Renderer(rig_->scene);
+    lower_ = new VStereoDetector(rig_->scene.cameras[0].camera, rig_->colours);
+    upper_ = new VStereoDetector(rig_->scene.cameras[1].camera, rig_->colours);
   }
   static void TearDownTestSuite() {
+    delete upper_;
+    delete lower_;
     delete renderer_;
     delete rig_;
   }
@@ -135,16 +139,22 @@ class VStereoRender : public ::testing::Test {
   }
   static Rig* rig_;
   static render::Renderer* renderer_;
+  static VStereoDetector* lower_;  // default options, one per camera
+  static VStereoDetector* upper_;
   std::uint64_t frame_ = 0;
 };
 Rig* VStereoRender::rig_ = nullptr;
 render::Renderer* VStereoRender::renderer_ = nullptr;
+VStereoDetector* VStereoRender::lower_ = nullptr;
+VStereoDetector* VStereoRender::upper_ = nullptr;
+
+const core::Pose2 kStart{-1.5, 0.0, 0.0};  // the scene's robot pose, the drive's start
 
 TEST_F(VStereoRender, BallRaysAreWithinAFractionOfAPixelAndMatchRadially) {
   const Rig& rig = *rig_;
-  const VStereoDetector lower(rig.scene.cameras[0].camera, rig.colours);
-  const VStereoDetector upper(rig.scene.cameras[1].camera, rig.colours);
-  const core::Pose2 world_T_robot{-1.5, 0.0, 0.0};
+  const VStereoDetector& lower = *lower_;
+  const VStereoDetector& upper = *upper_;
+  const core::Pose2 world_T_robot = kStart;
   // (L, Z) cells of Table 1 that both cameras see, at three azimuths each.
   const double cells[][2] = {{0.6, 0.2}, {0.8, 0.0}, {1.0, 0.4}, {1.4, 0.0}, {1.4, 0.6}, {1.8, 0.3}};
   const double azimuths[] = {20.0, 135.0, -100.0};
@@ -188,6 +198,16 @@ TEST_F(VStereoRender, BallRaysAreWithinAFractionOfAPixelAndMatchRadially) {
       EXPECT_GT(matches[0].lower_elevation_rad, matches[0].upper_elevation_rad);
       EXPECT_LT(std::abs(core::WrapAngle(matches[0].azimuth_rad - std::atan2(truth[0].y(), truth[0].x()))),
                 0.5 * kDeg) << where;
+      // For the record (the triangulation is not this module's): the paper's eq. (1) in the
+      // vertical plane of the pair's azimuth, from the two rays and the 0.30 m baseline.
+      const Vec3& e1 = matches[0].lower_ray;
+      const Vec3& e2 = matches[0].upper_ray;
+      const double h1 = std::hypot(e1.x(), e1.y()), h2 = std::hypot(e2.x(), e2.y());
+      const double baseline = rig.scene.cameras[1].parent_T_sensor.translation().z() -
+                              rig.scene.cameras[0].parent_T_sensor.translation().z();
+      const double l = h1 * h2 * baseline / (h2 * e1.z() - e2.z() * h1);
+      std::printf("  L %.1f Z %.1f azimuth %6.1f: triangulated L %+6.1f mm, Z %+6.1f mm off\n", cell[0], cell[1],
+                  azimuth, 1000.0 * (l - cell[0]), 1000.0 * (l * e1.z() / h1 - cell[1]));
     }
   }
   std::printf("ball ray error, worst: lower %.3f deg (%.2f px, %.1f sigma), upper %.3f deg (%.2f px, %.1f sigma)\n",
@@ -196,8 +216,7 @@ TEST_F(VStereoRender, BallRaysAreWithinAFractionOfAPixelAndMatchRadially) {
 
 TEST_F(VStereoRender, PostBearingsAreWithinHalfADegree) {
   const Rig& rig = *rig_;
-  const VStereoDetector detectors[2] = {VStereoDetector(rig.scene.cameras[0].camera, rig.colours),
-                                        VStereoDetector(rig.scene.cameras[1].camera, rig.colours)};
+  const VStereoDetector* detectors[2] = {lower_, upper_};
   // The posts' axes (world xy) from the world file: a red, b green, c blue, d yellow.
   const std::pair<ColourClass, Eigen::Vector2d> posts[] = {
       {ColourClass::kPostRed, {-2.010, -1.000}},
@@ -210,7 +229,7 @@ TEST_F(VStereoRender, PostBearingsAreWithinHalfADegree) {
   for (const core::Pose2& world_T_robot : robots) {
     const auto poses = rig.Poses(world_T_robot, Vec3(0, 0, -10));  // no ball
     for (std::size_t c = 0; c < 2; ++c) {
-      const VStereoDetections d = detectors[c].Detect(Render(c, poses));
+      const VStereoDetections d = detectors[c]->Detect(Render(c, poses));
       ASSERT_TRUE(Finite(d));
       ASSERT_EQ(d.posts.size(), 4u);
       const Eigen::Isometry3d sensor_T_world = rig.WorldTSensor(poses, c).inverse();
@@ -234,9 +253,9 @@ TEST_F(VStereoRender, PostBearingsAreWithinHalfADegree) {
 
 TEST_F(VStereoRender, ABallCutByTheRimOrTheBlindCentreIsNotSeen) {
   const Rig& rig = *rig_;
-  const VStereoDetector lower(rig.scene.cameras[0].camera, rig.colours);
-  const VStereoDetector upper(rig.scene.cameras[1].camera, rig.colours);
-  const core::Pose2 world_T_robot{-1.5, 0.0, 0.0};
+  const VStereoDetector& lower = *lower_;
+  const VStereoDetector& upper = *upper_;
+  const core::Pose2 world_T_robot = kStart;
   // On the lower camera's rim (elevation 37.2 degrees, 8.6 degrees in radius; the rim at 37.5):
   // the upper camera sees it whole.
   {
@@ -280,7 +299,7 @@ TEST_F(VStereoRender, ABallCutByTheRimOrTheBlindCentreIsNotSeen) {
 
 TEST_F(VStereoRender, BlockedSectorsHideBallsAndPosts) {
   const Rig& rig = *rig_;
-  const core::Pose2 world_T_robot{-1.5, 0.0, 0.0};
+  const core::Pose2 world_T_robot = kStart;
   const Vec3 ball = rig.BallAt(world_T_robot, 1.0, 0.2, 40.0 * kDeg);
   const auto poses = rig.Poses(world_T_robot, ball);
   const cv::Mat image = Render(0, poses);
@@ -323,7 +342,7 @@ TEST_F(VStereoRender, BlockedSectorsHideBallsAndPosts) {
     const Vec3 t = (rig.WorldTSensor(p, 0).inverse() * behind).normalized();
     VStereoDetectorOptions wrap;
     wrap.blocked_sectors = {{175.0 * kDeg, -175.0 * kDeg}};
-    const VStereoDetections open = VStereoDetector(rig.scene.cameras[0].camera, rig.colours).Detect(back);
+    const VStereoDetections open = lower_->Detect(back);
     const VStereoDetections shut = VStereoDetector(rig.scene.cameras[0].camera, rig.colours, wrap).Detect(back);
     EXPECT_NE(Nearest(open, t), nullptr);
     EXPECT_EQ(Nearest(shut, t), nullptr);
@@ -332,9 +351,9 @@ TEST_F(VStereoRender, BlockedSectorsHideBallsAndPosts) {
 
 TEST_F(VStereoRender, TwoBallsOnOneRadialLineMatchByTheirSizes) {
   const Rig& rig = *rig_;
-  const VStereoDetector lower(rig.scene.cameras[0].camera, rig.colours);
-  const VStereoDetector upper(rig.scene.cameras[1].camera, rig.colours);
-  const core::Pose2 world_T_robot{-1.5, 0.0, 0.0};
+  const VStereoDetector& lower = *lower_;
+  const VStereoDetector& upper = *upper_;
+  const core::Pose2 world_T_robot = kStart;
   // Near and low, far and high, at the same azimuth: in neither image does one hide the other,
   // and the azimuth alone cannot tell the pairs apart.
   const Vec3 near = rig.BallAt(world_T_robot, 0.8, 0.0, 30.0 * kDeg);
