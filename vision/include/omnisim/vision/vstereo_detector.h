@@ -21,6 +21,11 @@
 // which hides a sector of the lower image) is reported, not seen (the pillar itself has no post
 // or ball colour; a ball it hides in part is fitted from its visible arc, then reported).
 //
+// Measured (tests/vision/vstereo_detector_test.cpp, rendered 256 x 240 frames with 2.5 grey
+// levels of noise and 0.5 px blur): ball rays within 0.45 degree (0.40 px, 1.5 sigma) for the
+// 75 mm ball at L = 0.6 to 1.8 m, Z = 0 to 0.6 m; post bearings within 0.26 degree (1.4 sigma)
+// from five robot poses.
+//
 // Sensor frame (optics/types.h, docs/cameras.md): origin at the mirror's outer focus, z up
 // along the common axis; azimuth counter-clockwise about +z from +x, in (-pi, pi]; elevation
 // above the horizontal plane. Nothing here is ever NaN: what cannot be measured is not seen.
@@ -71,7 +76,7 @@ struct VStereoDetectorOptions {
   // ray's edge_sigma_px * pitch / sqrt(edge points / 2), both at least min_sigma_px * pitch.
   double edge_sigma_px = 0.5;    // > 0
   double min_sigma_px = 0.05;    // > 0
-  // The ball: BallDetector's options; the defaults here suit 256 x 240 (balls of 1.6 px radius).
+  // The ball: BallDetector's options; the defaults here suit 256 x 240 (balls from 1.2 px radius).
   BallDetectorOptions ball = SmallBallOptions();
   // Blocked azimuth sectors (the lower camera's support pillar) and the margin added to a blob's
   // azimuth extent when testing it against them.
@@ -80,7 +85,7 @@ struct VStereoDetectorOptions {
 
   // The vertical stereo field's posts a, b, c, d: post_red, post_green, goal_blue, goal_yellow.
   static std::vector<ColourClass> FieldPostClasses();
-  // BallDetectorOptions for balls of 1.6 to 40 px radius in a 256 x 240 omni image.
+  // BallDetectorOptions for balls of 1.2 to 60 px radius in a 256 x 240 omni image.
   static BallDetectorOptions SmallBallOptions();
   // The first option out of range (its key and the rule), or nothing.
   std::optional<core::ParamError> Validate() const;
