@@ -8,6 +8,9 @@
 // rays to its outline) and the bearing of each post's axis, in the camera's sensor frame.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -381,6 +384,87 @@ TEST_F(VStereoRender, TwoBallsOnOneRadialLineMatchByTheirSizes) {
   EXPECT_EQ(MatchRadial(dl, du, loose).size(), 2u);
 }
 
+// The ball rays over Table 1's grid, for the record (run by hand: --gtest_also_run_disabled_tests
+// --gtest_filter='*Sweep*'; SWEEP_AZ azimuths per cell, default 6; SWEEP_MOMENTS set: the moment
+// refinement on; SWEEP_DUMP=<folder>: 16x crops of both cameras round the ball per cell). Per cell
+// and camera: the mean signed elevation and azimuth (times cos elevation) errors in degrees,
+// the largest ray error, the half-angle's mean error in pixels; then eq. (1)'s mean signed and
+// mean absolute horizontal (L) and vertical (Z) errors in mm over the azimuths both cameras see.
+TEST_F(VStereoRender, DISABLED_Sweep) {
+  const Rig& rig = *rig_;
+  const core::Pose2 world_T_robot = kStart;
+  const char* env = std::getenv("SWEEP_AZ");
+  const int n_az = env ? std::atoi(env) : 6;
+  const char* dump = std::getenv("SWEEP_DUMP");
+  VStereoDetectorOptions options;
+  options.ball_moments.enabled = std::getenv("SWEEP_MOMENTS") != nullptr;
+  const VStereoDetector lower(rig.scene.cameras[0].camera, rig.colours, options);
+  const VStereoDetector upper(rig.scene.cameras[1].camera, rig.colours, options);
+  for (double l = 0.2; l < 1.85; l += 0.2) {
+    for (double z = 0.0; z < 0.75; z += 0.1) {
+      double se[2] = {0, 0}, sa[2] = {0, 0}, mx[2] = {0, 0}, sr[2] = {0, 0};
+      int n[2] = {0, 0};
+      double sl = 0, sz = 0, sal = 0, saz = 0;
+      int nt = 0;
+      for (int k = 0; k < n_az; ++k) {
+        const double azimuth = -170.0 + 360.0 * (k + 0.37) / n_az;
+        const Vec3 ball = rig.BallAt(world_T_robot, l, z, azimuth * kDeg);
+        const auto poses = rig.Poses(world_T_robot, ball);
+        cv::Mat img[2] = {Render(0, poses), Render(1, poses)};
+        if (dump && k == 0) {
+          char name[200];
+          cv::Mat crops[2];
+          for (int c = 0; c < 2; ++c) {
+            const Vec3 t = (rig.WorldTSensor(poses, c).inverse() * ball).normalized();
+            const auto px = rig.scene.cameras[c].camera.Project(t);
+            cv::Mat crop = cv::Mat::zeros(20, 20, CV_8UC3);
+            if (px) {
+              const int u0 = static_cast<int>(px->x()) - 10, v0 = static_cast<int>(px->y()) - 10;
+              for (int i = 0; i < 20; ++i) for (int j = 0; j < 20; ++j) {
+                const int v = v0 + i, u = u0 + j;
+                if (v >= 0 && v < img[c].rows && u >= 0 && u < img[c].cols) crop.at<cv::Vec3b>(i, j) = img[c].at<cv::Vec3b>(v, u);
+              }
+            }
+            cv::resize(crop, crops[c], cv::Size(320, 320), 0, 0, cv::INTER_NEAREST);
+          }
+          cv::Mat both;
+          cv::hconcat(crops[0], crops[1], both);
+          std::snprintf(name, sizeof name, "%s/L%.1f_Z%.1f.png", dump, l, z);
+          cv::imwrite(name, both);
+        }
+        VStereoDetections d[2] = {lower.Detect(img[0]), upper.Detect(img[1])};
+        const VStereoBlob* b[2] = {nullptr, nullptr};
+        for (int c = 0; c < 2; ++c) {
+          const Vec3 t = (rig.WorldTSensor(poses, c).inverse() * ball);
+          const Vec3 truth = t.normalized();
+          b[c] = Nearest(d[c], truth);
+          if (!b[c] || AngleBetween(b[c]->ray, truth) > 3 * kDeg) { b[c] = nullptr; continue; }
+          const double te = std::asin(truth.z()), ta = std::atan2(truth.y(), truth.x());
+          se[c] += (b[c]->elevation_rad - te) / kDeg;
+          sa[c] += core::WrapAngle(b[c]->azimuth_rad - ta) * std::cos(te) / kDeg;
+          sr[c] += (b[c]->angular_radius_rad - std::asin(kBallRadius / t.norm())) / b[c]->pitch_rad;
+          mx[c] = std::max(mx[c], AngleBetween(b[c]->ray, truth) / kDeg);
+          ++n[c];
+        }
+        if (b[0] && b[1]) {
+          const Vec3& e1 = b[0]->ray; const Vec3& e2 = b[1]->ray;
+          const double h1 = std::hypot(e1.x(), e1.y()), h2 = std::hypot(e2.x(), e2.y());
+          const double lt = h1 * h2 * 0.30 / (h2 * e1.z() - e2.z() * h1);
+          sl += lt - l; sz += lt * e1.z() / h1 - z; sal += std::abs(lt - l); saz += std::abs(lt * e1.z() / h1 - z);
+          ++nt;
+        }
+      }
+      std::printf("L %.1f Z %.1f |", l, z);
+      for (int c = 0; c < 2; ++c) {
+        if (n[c]) std::printf(" c%d n%d elev %+6.3f az %+6.3f max %5.3f dr %+5.2fpx |", c, n[c], se[c] / n[c], sa[c] / n[c], mx[c], sr[c] / n[c]);
+        else std::printf(" c%d --- |", c);
+      }
+      if (nt) std::printf(" tri n%d L %+6.1f Z %+6.1f |L| %5.1f |Z| %5.1f", nt, 1000 * sl / nt, 1000 * sz / nt, 1000 * sal / nt, 1000 * saz / nt);
+      std::printf("\n");
+    }
+  }
+}
+
 TEST(VStereoDetector, BadOptionsAndImagesAreRejected) {
   const Rig rig;
   VStereoDetectorOptions options;
@@ -390,6 +474,10 @@ TEST(VStereoDetector, BadOptionsAndImagesAreRejected) {
   options.edge_sigma_px = 0.0;
   ASSERT_TRUE(options.Validate().has_value());
   EXPECT_EQ(options.Validate()->key, "edge_sigma_px");
+  options = {};
+  options.ball_moments.vertical_wedge_deg = 60.0;
+  ASSERT_TRUE(options.Validate().has_value());
+  EXPECT_EQ(options.Validate()->key, "ball_moments.vertical_wedge_deg");
   const VStereoDetector detector(rig.scene.cameras[0].camera, rig.colours);
   EXPECT_THROW(detector.Detect(cv::Mat::zeros(10, 10, CV_8UC3)), std::invalid_argument);
   RadialMatchOptions match;

@@ -58,6 +58,34 @@ double PitchAlong(const optics::Camera& camera, const Vec2& px, const Vec2& alon
   return d ? d->norm() : 0.0;
 }
 
+// The ball's share of a colour c between the ball's colour (inside) and the background
+// (outside), in linear light: c = x inside + (1 - a) outside in least squares over the three
+// channels, x >= 0 free (the sphere is shaded), so a shaded limb still counts whole. Against a
+// background (nearly) parallel to the ball's colour or dark, brightness and share cannot be
+// told apart: a is then the projection onto the segment outside -> inside. Not clamped: the
+// noise of the background's pixels averages out in the moments.
+class BallShareModel {
+ public:
+  BallShareModel(const Vec3& inside, const Vec3& outside) : inside_(inside), outside_(outside) {
+    bb_ = inside.squaredNorm();
+    gg_ = outside.squaredNorm();
+    bg_ = inside.dot(outside);
+    det_ = bb_ * gg_ - bg_ * bg_;
+    decompose_ = det_ > 0.1 * bb_ * gg_ && det_ > 0.0 && gg_ > 0.0625 * bb_;
+    span_ = inside - outside;
+    span2_ = span_.squaredNorm();
+  }
+  double operator()(const Vec3& c) const {
+    if (decompose_) return 1.0 - (bb_ * outside_.dot(c) - bg_ * inside_.dot(c)) / det_;
+    return span2_ > 0.0 ? (c - outside_).dot(span_) / span2_ : 0.0;
+  }
+
+ private:
+  Vec3 inside_, outside_, span_;
+  double bb_ = 0.0, gg_ = 0.0, bg_ = 0.0, det_ = 0.0, span2_ = 0.0;
+  bool decompose_ = false;
+};
+
 // The post classes of `colours` alone, their boxes widened towards grey (see the options).
 ColourThresholds WidenedPostClasses(const ColourThresholds& colours, const VStereoDetectorOptions& o) {
   ColourThresholds posts;
@@ -75,6 +103,18 @@ ColourThresholds WidenedPostClasses(const ColourThresholds& colours, const VSter
 }
 
 }  // namespace
+
+std::optional<core::ParamError> BallMomentOptions::Validate() const {
+  using core::ParamError;
+  if (iterations < 1 || iterations > 10) return ParamError{"iterations", "must be in [1, 10]"};
+  if (!(core_px >= 0.0)) return ParamError{"core_px", "must be >= 0"};
+  if (!(band_px > 0.0)) return ParamError{"band_px", "must be positive"};
+  if (!(ring_px > 0.0)) return ParamError{"ring_px", "must be positive"};
+  if (min_sector_pixels < 1) return ParamError{"min_sector_pixels", "must be >= 1"};
+  if (!(vertical_wedge_deg >= 0.0 && vertical_wedge_deg < 60.0)) return ParamError{"vertical_wedge_deg", "must be in [0, 60)"};
+  if (!(max_step_px > 0.0)) return ParamError{"max_step_px", "must be positive"};
+  return std::nullopt;
+}
 
 const char* VisibilityName(Visibility v) {
   switch (v) {
@@ -143,6 +183,7 @@ std::optional<core::ParamError> VStereoDetectorOptions::Validate() const {
     }
   }
   if (auto e = ball.Validate()) return ParamError{"ball." + e->key, e->rule};
+  if (auto e = ball_moments.Validate()) return ParamError{"ball_moments." + e->key, e->rule};
   return std::nullopt;
 }
 
@@ -342,6 +383,130 @@ VStereoPost VStereoDetector::MeasurePost(ColourClass colour, const cv::Mat& bgr,
   return post;
 }
 
+std::optional<std::pair<Eigen::Vector3d, double>> VStereoDetector::RefineBall(const cv::Mat& bgr, Vec3 axis,
+                                                                              double radius, double pitch) const {
+  constexpr int kSectors = 8;
+  const BallMomentOptions& o = options_.ball_moments;
+  if (!o.enabled) return std::nullopt;
+  for (int iteration = 0; iteration < o.iterations; ++iteration) {
+    const double core_angle = radius - o.core_px * pitch, band_angle = radius + o.band_px * pitch;
+    const double ring_angle = band_angle + o.ring_px * pitch;
+    const auto centre = camera_.Project(axis);
+    if (!centre || !(core_angle < band_angle)) return std::nullopt;
+    // A box round the centre holding the ring (a pixel spans at least pitch / 1.25 along u or v).
+    const int half = static_cast<int>(std::ceil(1.25 * ring_angle / pitch)) + 1;
+    const int u0 = static_cast<int>(std::lround(centre->x())) - half, v0 = static_cast<int>(std::lround(centre->y())) - half;
+    if (u0 < 0 || v0 < 0 || u0 + 2 * half >= bgr.cols || v0 + 2 * half >= bgr.rows) return std::nullopt;
+    // The tangent basis at the axis: the ring's sectors by their angle about it.
+    const Vec3 e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+    // The vertical through the axis in the tangent plane: the stand under a ball (and its
+    // opposite, so that what is left stays point-symmetric about the axis) is left out.
+    Vec3 vertical = Vec3::UnitZ() - axis.z() * axis;
+    const bool wedges = o.vertical_wedge_deg > 0.0 && vertical.norm() > 0.1;
+    if (wedges) vertical.normalize();
+    const double wedge_cos = std::cos(o.vertical_wedge_deg * core::kDegToRad);
+    const Vec3 start_axis = axis;
+    const double start_radius = radius;
+    std::array<Eigen::Vector3f, kSectors> ring_sum;
+    std::array<int, kSectors> ring_count{};
+    ring_sum.fill(Eigen::Vector3f::Zero());
+    Eigen::Vector3f core_sum = Eigen::Vector3f::Zero(), nearest = Eigen::Vector3f::Zero();
+    int core_count = 0;
+    double nearest_angle = core::kPi;
+    struct Sample {
+      Vec3 ray;
+      double weight, angle;
+      int sector;
+      Eigen::Vector3f colour;
+    };
+    std::vector<Sample> samples;
+    for (int v = v0; v <= v0 + 2 * half; ++v) {
+      for (int u = u0; u <= u0 + 2 * half; ++u) {
+        const cv::Vec3f& r = rays_.at<cv::Vec3f>(v, u);
+        const Vec3 d(r[0], r[1], r[2]);
+        const double angle = std::acos(std::clamp(d.dot(axis), -1.0, 1.0));
+        if (!valid_.at<std::uint8_t>(v, u)) {
+          if (d.isZero() || angle < ring_angle) return std::nullopt;  // the rim or the centre is near: cut
+          continue;
+        }
+        if (angle >= ring_angle) continue;
+        if (wedges) {
+          const Vec3 t = d - d.dot(axis) * axis;
+          if (t.norm() > 1e-12 && std::abs(t.dot(vertical)) > wedge_cos * t.norm()) continue;
+        }
+        const Eigen::Vector3f colour = Linear(bgr.at<cv::Vec3b>(v, u));
+        const double theta = std::atan2(d.dot(e2), d.dot(e1)) + core::kPi;
+        const int sector = std::min(kSectors - 1, static_cast<int>(theta / core::kTwoPi * kSectors));
+        if (angle >= band_angle) {
+          ring_sum[static_cast<std::size_t>(sector)] += colour;
+          ++ring_count[static_cast<std::size_t>(sector)];
+          continue;
+        }
+        if (angle < core_angle) {
+          core_sum += colour;
+          ++core_count;
+        }
+        if (angle < nearest_angle) {
+          nearest_angle = angle;
+          nearest = colour;
+        }
+        samples.push_back({d, static_cast<double>(weight_.at<float>(v, u)), angle, sector, colour});
+      }
+    }
+    Eigen::Vector3f ring_all = Eigen::Vector3f::Zero();
+    int ring_total = 0;
+    for (int k = 0; k < kSectors; ++k) {
+      ring_all += ring_sum[static_cast<std::size_t>(k)];
+      ring_total += ring_count[static_cast<std::size_t>(k)];
+    }
+    if (ring_total == 0 || samples.empty()) return std::nullopt;
+    // The ball's colour: of the pixels inside the cone, the one whose colour stands furthest
+    // (in direction) from the background's, so that the split is best conditioned (a specular
+    // highlight, nearly the background's grey, is not the ball's colour).
+    const Eigen::Vector3f background_all = ring_all / static_cast<float>(ring_total);
+    Eigen::Vector3d ball = (core_count > 0 ? Eigen::Vector3f(core_sum / static_cast<float>(core_count)) : nearest).cast<double>();
+    double best_sine = -1.0;
+    for (const Sample& q : samples) {
+      if (q.angle >= radius) continue;
+      const double n = static_cast<double>(q.colour.norm() * background_all.norm());
+      if (!(n > 0.0)) continue;
+      const double sine = static_cast<double>(q.colour.cross(background_all).norm()) / n;
+      if (sine > best_sine) {
+        best_sine = sine;
+        ball = q.colour.cast<double>();
+      }
+    }
+    std::array<std::optional<BallShareModel>, kSectors> shares;
+    for (int k = 0; k < kSectors; ++k) {
+      const auto n = ring_count[static_cast<std::size_t>(k)];
+      const Eigen::Vector3d background =
+          (n >= o.min_sector_pixels ? Eigen::Vector3f(ring_sum[static_cast<std::size_t>(k)] / static_cast<float>(n))
+                                    : Eigen::Vector3f(ring_all / static_cast<float>(ring_total))).cast<double>();
+      shares[static_cast<std::size_t>(k)].emplace(ball, background);
+    }
+    Vec3 sum = Vec3::Zero();
+    double area = 0.0;
+    for (const Sample& q : samples) {
+      const double alpha = q.angle < core_angle ? 1.0 : (*shares[static_cast<std::size_t>(q.sector)])(q.colour.cast<double>());
+      sum += alpha * q.weight * q.ray;
+      area += alpha * q.weight;
+    }
+    if (!(sum.norm() > 0.0) || !(area > 0.0) || !sum.allFinite()) return std::nullopt;
+    axis = sum.normalized();
+    // The wedges take the share 2 w / 180 of every ring round the axis.
+    const double kept = wedges ? 1.0 - o.vertical_wedge_deg / 90.0 : 1.0;
+    radius = std::acos(std::clamp(1.0 - area / (kept * core::kTwoPi), -1.0, 1.0));
+    if (!(radius > 0.0)) return std::nullopt;
+    // A step of more than max_step_px from where this pass started: something else in the
+    // window (a post, an occluder), not the ball's silhouette.
+    if (std::acos(std::clamp(axis.dot(start_axis), -1.0, 1.0)) > o.max_step_px * pitch ||
+        std::abs(radius - start_radius) > o.max_step_px * pitch) {
+      return std::nullopt;
+    }
+  }
+  return std::make_pair(axis, radius);
+}
+
 VStereoDetections VStereoDetector::Detect(const cv::Mat& bgr) const {
   if (bgr.type() != CV_8UC3 || bgr.cols != camera_.image().width || bgr.rows != camera_.image().height) {
     throw std::invalid_argument("VStereoDetector::Detect: needs a CV_8UC3 image of the camera's size");
@@ -371,6 +536,16 @@ VStereoDetections VStereoDetector::Detect(const cv::Mat& bgr) const {
     blob.sigma_rad = blob.pitch_rad *
                      std::max(options_.min_sigma_px,
                               options_.edge_sigma_px * std::sqrt(2.0 / std::max(1, candidate.boundary_points)));
+    // The cone from the silhouette's moments on the viewing sphere (RefineBall), where the
+    // ball's whole outline is in view.
+    if (const auto refined = RefineBall(bgr, blob.ray, blob.angular_radius_rad, blob.pitch_rad)) {
+      blob.ray = refined->first;
+      blob.angular_radius_rad = refined->second;
+      blob.azimuth_rad = Azimuth(blob.ray);
+      blob.elevation_rad = Elevation(blob.ray);
+      if (const auto px = camera_.Project(blob.ray)) blob.centre_px = *px;
+      blob.radial_px = (blob.centre_px - principal_point_).norm();
+    }
     // The ball's azimuth extent: the cone's half-angle seen from the axis at its elevation
     // (all azimuths when the cone holds the axis).
     const double s = std::sin(blob.angular_radius_rad), c = std::cos(blob.elevation_rad);

@@ -42,6 +42,7 @@
 #pragma once
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -61,6 +62,35 @@ struct AzimuthSector {
   double to_rad = 0.0;
 };
 
+// The ball's cone from the moments of its silhouette on the viewing sphere (after the ball
+// detector's sub-pixel circle, which starts it): each pixel within `band_px` pitches outside
+// the cone gets the ball's share a of its colour (linear light, against the background of its
+// sector of the ring round the band, with the ball's brightness free: a shaded limb counts
+// whole), pixels `core_px` inside it a = 1; the axis is the direction of sum a * solid angle *
+// ray and the half-angle that of the cap of solid angle sum a * solid angle. Unlike edge points
+// on profiles, the moments are unbiased by the shading (the lit ball's dark underside) and by
+// the noise (a is not clamped). A ball whose ring meets an invalid pixel keeps the circle.
+// Off by default: measured on the sweep of tests/vision/vstereo_detector_test.cpp (Sweep, six
+// azimuths per cell, L 0.2..1.8 m, Z 0..0.7 m) it turns the edge fit's upward bias (+0.05 to
+// +0.58 degree, the upper camera's the larger, the half-angle 0.1 to 0.4 px small) into a
+// smaller downward one (-0.01 to -0.18 degree, the half-angle within 0.12 px), but its scatter
+// is larger (up to 0.7 degree, 1.1 px, where a second ball or a post shares the window).
+struct BallMomentOptions {
+  bool enabled = false;
+  int iterations = 3;        // [1, 10]: window re-centred on the last estimate
+  double core_px = 1.0;      // >= 0: pitches inside the cone counted whole
+  double band_px = 2.0;      // > 0: pitches outside the cone measured (the blur and a pixel)
+  double ring_px = 1.5;      // > 0: the background ring's width beyond the band
+  int min_sector_pixels = 2;  // >= 1: else a sector takes the whole ring's background
+  // [0, 60): the wedges of this half-angle about the vertical through the axis (below: the
+  // stand that holds a ball, dark against the background; above: its mirror image, so that the
+  // rest stays point-symmetric about the axis) are left out.
+  double vertical_wedge_deg = 20.0;
+  double max_step_px = 1.0;  // > 0: a pass moving the axis or the radius further is refused
+
+  std::optional<core::ParamError> Validate() const;
+};
+
 struct VStereoDetectorOptions {
   // The post classes, in the order Detect reports them (one VStereoPost each).
   std::vector<ColourClass> post_classes = FieldPostClasses();
@@ -78,6 +108,7 @@ struct VStereoDetectorOptions {
   double min_sigma_px = 0.05;    // > 0
   // The ball: BallDetector's options; the defaults here suit 256 x 240 (balls from 1.2 px radius).
   BallDetectorOptions ball = SmallBallOptions();
+  BallMomentOptions ball_moments;
   // Blocked azimuth sectors (the lower camera's support pillar) and the margin added to a blob's
   // azimuth extent when testing it against them.
   std::vector<AzimuthSector> blocked_sectors;
@@ -154,6 +185,10 @@ class VStereoDetector {
  private:
   VStereoPost MeasurePost(ColourClass colour, const cv::Mat& bgr, const cv::Mat& labels) const;
   bool Blocked(double azimuth, double half_width) const;
+  // The cone (unit axis, half-angle) from the silhouette's moments, started at (axis, radius);
+  // nothing when the window reaches an invalid pixel or the image's border.
+  std::optional<std::pair<Eigen::Vector3d, double>> RefineBall(const cv::Mat& bgr, Eigen::Vector3d axis,
+                                                               double radius, double pitch) const;
 
   optics::Camera camera_;
   VStereoDetectorOptions options_;
