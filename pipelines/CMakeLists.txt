@@ -7,6 +7,7 @@ omnisim_library(pipelines
     src/sun2004.cpp
     src/gamallo.cpp
     src/stuttgart.cpp
+    src/vstereo.cpp
     src/world_maps.cpp
     src/mirror_landmarks.cpp
   DEPS runner

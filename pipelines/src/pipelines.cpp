@@ -3,6 +3,7 @@
 #include "omnisim/pipelines/gamallo.h"
 #include "omnisim/pipelines/stuttgart.h"
 #include "omnisim/pipelines/sun2004.h"
+#include "omnisim/pipelines/vstereo.h"
 
 namespace omnisim::pipelines {
 
@@ -10,6 +11,7 @@ void AddPipelines(runner::Registry* registry) {
   AddSun2004(registry);
   AddGamallo(registry);
   AddStuttgart(registry);
+  AddVStereo(registry);
 }
 
 }  // namespace omnisim::pipelines

@@ -1,0 +1,689 @@
+#include "omnisim/pipelines/vstereo.h"
+
+#include <algorithm>
+#include <any>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "omnisim/config/input_error.h"
+#include "omnisim/config/yaml_reader.h"
+#include "omnisim/core/math.h"
+#include "omnisim/core/pose2.h"
+#include "omnisim/localization/vstereo.h"
+#include "omnisim/localization/vstereo_pose.h"
+#include "omnisim/scene/scene_file.h"
+#include "omnisim/vision/colour.h"
+#include "omnisim/vision/vstereo_detector.h"
+#include "odometry_history.h"
+#include "stage_util.h"
+
+namespace omnisim::pipelines {
+
+namespace {
+
+namespace fs = std::filesystem;
+using internal::Clock;
+using internal::InRange;
+using internal::Ms;
+using internal::OptionsError;
+using runner::Estimate;
+using runner::EstimatorInput;
+using runner::Maker;
+using runner::MetricValues;
+using runner::PerceptionOutput;
+using runner::RobotContext;
+using runner::ScoredEstimate;
+using runner::StageSetup;
+
+// What perception "vstereo" hands its estimator (PerceptionOutput::observations).
+struct VStereoSeen {
+  bool lower = true;  // the lower camera's frame (else the upper one's)
+  vision::VStereoDetections detections;
+};
+
+// The two cameras' names, `lower` and `upper` keys of either stage.
+struct RigNames {
+  std::string lower = "lower", upper = "upper";
+};
+
+RigNames ReadRigNames(config::MapReader& p) {
+  RigNames n;
+  n.lower = p.OptionalString("lower").value_or(n.lower);
+  n.upper = p.OptionalString("upper").value_or(n.upper);
+  if (n.lower == n.upper) throw p.Error("upper", "must name another camera than `lower` ('" + n.lower + "')");
+  return n;
+}
+
+// The robot's camera `name`, which must be a hyperbolic (central mirror) camera.
+runner::CameraInfo HyperbolicCamera(const std::string& file, const std::string& stage, const std::string& key,
+                                    const std::string& name, const RobotContext& robot) {
+  const runner::CameraInfo info = internal::PickCamera(file, stage, name, robot, "the " + key + " camera");
+  if (!std::get_if<optics::HyperbolicCamera>(&info.model->model())) {
+    throw config::InputError(file, 0, "robots." + robot.robot + "." + stage + "." + key,
+                             "camera '" + name + "' is a " + std::string(info.model->model_name()) +
+                                 " camera; `" + key + "` must name a hyperbolic camera");
+  }
+  return info;
+}
+
+bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+bool Finite(const core::Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
+
+// ---------------------------------------------------------------------------------------------
+// perception "vstereo"
+
+struct PerceptionConfig {
+  std::string file;
+  RigNames names;
+  vision::ColourThresholds colours;
+  vision::VStereoDetectorOptions lower;  // with the blocked sectors
+  vision::VStereoDetectorOptions upper;
+};
+
+class VStereoPerceptionStage : public runner::Perception {
+ public:
+  VStereoPerceptionStage(const PerceptionConfig& c, const RobotContext& robot) : names_(c.names) {
+    const runner::CameraInfo lower = HyperbolicCamera(c.file, "perception", "lower", c.names.lower, robot);
+    const runner::CameraInfo upper = HyperbolicCamera(c.file, "perception", "upper", c.names.upper, robot);
+    detectors_[0] = std::make_unique<vision::VStereoDetector>(*lower.model, c.colours, c.lower);
+    detectors_[1] = std::make_unique<vision::VStereoDetector>(*upper.model, c.colours, c.upper);
+  }
+
+  PerceptionOutput Process(const runner::CameraFrame& frame) override {
+    PerceptionOutput out;
+    out.stamp = frame.stamp;
+    out.camera = frame.camera;
+    const int which = frame.camera == names_.lower ? 0 : frame.camera == names_.upper ? 1 : -1;
+    if (which < 0 || frame.image.empty()) return out;  // another camera, or blank
+    const auto t0 = Clock::now();
+    VStereoSeen seen;
+    seen.lower = which == 0;
+    seen.detections = detectors_[which]->Detect(frame.image);
+    total_ms_ += Ms(Clock::now() - t0);
+    ++frames_[which];
+    for (const vision::VStereoBlob& b : seen.detections.blobs) {
+      if (!b.seen()) continue;
+      ++balls_[which];
+      runner::Detection d;
+      d.label = "ball";
+      d.pixel = b.centre_px;
+      d.sensor_direction = b.ray;
+      out.detections.push_back(d);
+    }
+    for (const vision::VStereoPost& post : seen.detections.posts) {
+      if (!post.seen()) continue;
+      ++posts_[which];
+      runner::Detection d;
+      d.label = vision::ColourClassName(post.colour);
+      d.sensor_direction = post.ray;
+      if (const auto px = frame.model->Project(post.ray)) d.pixel = *px;
+      out.detections.push_back(d);
+    }
+    out.observations = std::move(seen);
+    return out;
+  }
+
+  void AddMetrics(MetricValues* m) const override {
+    const char* const which[2] = {"lower", "upper"};
+    for (int k = 0; k < 2; ++k) {
+      const double n = frames_[k];
+      (*m)[std::string("vstereo.vision.frames.") + which[k]] = n;
+      if (frames_[k] == 0) continue;
+      (*m)[std::string("vstereo.vision.balls_seen.") + which[k]] = balls_[k] / n;
+      (*m)[std::string("vstereo.vision.posts_seen.") + which[k]] = posts_[k] / n;
+    }
+    const int frames = frames_[0] + frames_[1];
+    if (frames > 0) (*m)["vstereo.vision.time_ms.mean"] = total_ms_ / frames;
+  }
+
+ private:
+  RigNames names_;
+  std::array<std::unique_ptr<vision::VStereoDetector>, 2> detectors_;
+  std::array<int, 2> frames_{0, 0}, balls_{0, 0}, posts_{0, 0};
+  double total_ms_ = 0.0;
+};
+
+Maker<runner::Perception> PerceptionFactory(config::MapReader& p, const StageSetup& setup) {
+  PerceptionConfig c;
+  c.file = setup.scenario_file;
+  const std::string folder = fs::path(setup.scenario_file).parent_path().string();
+  const std::string colours_file =
+      scene::ResolveDataFile(p, "colours", p.String("colours"), folder, "colour-thresholds file");
+  c.colours = vision::ReadColourThresholds(colours_file);
+  for (const vision::ColourClass k : vision::VStereoDetectorOptions::FieldPostClasses()) {
+    if (!c.colours.Find(k)) {
+      throw p.Error("colours", "'" + colours_file + "' has no `" + std::string(vision::ColourClassName(k)) +
+                                   "` class (a post of the field)");
+    }
+  }
+  if (!c.colours.Find(vision::ColourClass::kBall)) {
+    throw p.Error("colours", "'" + colours_file + "' has no `ball` class");
+  }
+  c.names = ReadRigNames(p);
+  const bool moments = p.OptionalBool("ball_moments").value_or(false);
+  c.lower.ball_moments.enabled = moments;
+  c.upper.ball_moments.enabled = moments;
+  c.lower.sector_margin_deg = InRange(p, "sector_margin_deg", c.lower.sector_margin_deg, 0.0, 30.0);
+  if (p.Has("pillar_sectors")) {
+    const std::vector<std::vector<double>> sectors = p.NumberLists("pillar_sectors", 2, 2);
+    for (std::size_t i = 0; i < sectors.size(); ++i) {
+      const std::string key = "pillar_sectors[" + std::to_string(i) + "]";
+      for (const double deg : sectors[i]) {
+        if (!(deg >= -180.0 && deg <= 180.0)) {
+          throw p.ErrorAtPath(p.path().empty() ? key : p.path() + "." + key,
+                              "each end must lie in [-180, 180] degrees, but one is " + internal::Fmt(deg));
+        }
+      }
+      if (sectors[i][0] == sectors[i][1]) {
+        throw p.ErrorAtPath(p.path().empty() ? key : p.path() + "." + key,
+                            "a sector's two ends must differ (FROM counter-clockwise to TO, degrees)");
+      }
+      c.lower.blocked_sectors.push_back({sectors[i][0] * core::kDegToRad, sectors[i][1] * core::kDegToRad});
+    }
+  }
+  for (const vision::VStereoDetectorOptions* o : {&c.lower, &c.upper}) {
+    if (const auto error = o->Validate()) {
+      throw OptionsError(p, *error, {{"sector_margin_deg", "sector_margin_deg"}}, "detector options");
+    }
+  }
+  return [c](const RobotContext& robot) { return std::make_unique<VStereoPerceptionStage>(c, robot); };
+}
+
+// ---------------------------------------------------------------------------------------------
+// localization "vstereo"
+
+// Eq. (1)'s refusals, as metric suffixes (localization::StereoRefusal, kNone left out).
+constexpr std::array<std::pair<localization::StereoRefusal, const char*>, 7> kRefusals = {{
+    {localization::StereoRefusal::kNotFinite, "not_finite"},
+    {localization::StereoRefusal::kOnAxis, "on_axis"},
+    {localization::StereoRefusal::kAzimuthMismatch, "azimuth_mismatch"},
+    {localization::StereoRefusal::kParallel, "parallel"},
+    {localization::StereoRefusal::kDiverging, "diverging"},
+    {localization::StereoRefusal::kTooFar, "too_far"},
+    {localization::StereoRefusal::kOutsideCommonView, "outside_common_view"},
+}};
+
+struct LocalizationConfig {
+  std::string file;
+  RigNames names;
+  localization::PostRectangle field{2.010, 1.000};
+  double pair_tolerance = 0.005;  // s
+  bool obstacles_on_fused = true;  // else dead reckoning from the known start
+  localization::PaperEq2Options paper;
+  localization::BearingPoseOptions lsq;
+  localization::BearingFilterOptions filter;
+  double lsq_max_sigma = 0.1;         // m
+  double on_band = 0.1;               // m
+  double near_band = 0.45;            // m
+  double bearing_sigma_floor = 0.002;  // rad
+  double object_radius = 0.075;       // m, the world's ball
+};
+
+// One camera's mount, as the rig sees it: the height of its focus, the xy of its axis, its yaw.
+struct RigMount {
+  Eigen::Vector2d axis_xy = Eigen::Vector2d::Zero();
+  double height = 0.0;
+  Eigen::Matrix3d robot_R_sensor = Eigen::Matrix3d::Identity();
+};
+
+RigMount MountOf(const std::string& file, const std::string& key, const RobotContext& robot,
+                 const runner::CameraInfo& info) {
+  RigMount m;
+  m.axis_xy = info.robot_T_sensor.translation().head<2>();
+  m.height = info.robot_T_sensor.translation().z();
+  m.robot_R_sensor = info.robot_T_sensor.rotation();
+  // The rig's common axis is vertical: each sensor's z axis must be the robot's.
+  if ((m.robot_R_sensor.col(2) - Eigen::Vector3d::UnitZ()).norm() > 1e-6) {
+    throw config::InputError(file, 0, "robots." + robot.robot + ".localization." + key,
+                             "camera '" + info.name + "' must look along the robot's vertical (its mount may turn "
+                             "about z only: the two cameras share one vertical axis)");
+  }
+  return m;
+}
+
+class VStereoEstimator : public runner::Estimator {
+ public:
+  VStereoEstimator(const LocalizationConfig& c, const RobotContext& robot)
+      : c_(c), start_(robot.known_world_T_robot_start), filter_(c.filter) {
+    const runner::CameraInfo lower = HyperbolicCamera(c.file, "localization", "lower", c.names.lower, robot);
+    const runner::CameraInfo upper = HyperbolicCamera(c.file, "localization", "upper", c.names.upper, robot);
+    mounts_[0] = MountOf(c.file, "lower", robot, lower);
+    mounts_[1] = MountOf(c.file, "upper", robot, upper);
+    if ((mounts_[0].axis_xy - mounts_[1].axis_xy).norm() > 1e-3 || !(mounts_[1].height > mounts_[0].height)) {
+      throw config::InputError(c.file, 0, "robots." + robot.robot + ".localization.upper",
+                               "camera '" + upper.name + "' must be mounted on the lower camera's vertical axis "
+                               "(within 1 mm) and above it");
+    }
+    rig_.bz_lower = mounts_[0].height;
+    rig_.bz_upper = mounts_[1].height;
+    const auto lower_band =
+        localization::HyperbolicElevationBand(std::get<optics::HyperbolicCamera>(lower.model->model()));
+    const auto upper_band =
+        localization::HyperbolicElevationBand(std::get<optics::HyperbolicCamera>(upper.model->model()));
+    if (!lower_band || !upper_band) {
+      throw config::InputError(c.file, 0, "robots." + robot.robot + ".localization",
+                               "a camera's image clips its mirror ring: no band of elevations describes its view");
+    }
+    stereo_.common_view = localization::CommonView{*lower_band, *upper_band};
+    stereo_.object_radius = c.object_radius;
+    localization::Mat3 cov = localization::Mat3::Zero();
+    cov.diagonal() << 0.01 * 0.01, 0.01 * 0.01, std::pow(1.0 * core::kDegToRad, 2);  // the known start
+    filter_.Initialise(start_, cov);
+  }
+
+  Estimate Update(const EstimatorInput& in) override {
+    if (odometry_.empty()) odometry_start_ = in.odometry.odom_T_robot;
+    odometry_.Add(in.t, in.odometry.odom_T_robot);
+    Estimate e;
+    for (const PerceptionOutput& p : in.perceptions) {
+      const auto* seen = std::any_cast<VStereoSeen>(&p.observations);
+      if (seen == nullptr) continue;  // another pipeline's or a blank frame's output
+      Frame(*seen, p.stamp, &e);
+    }
+    e.stamp = in.t;
+    const core::Pose2 now = fused_at_ ? fused_at_->first * core::Between(fused_at_->second, in.odometry.odom_T_robot)
+                                      : DeadReckoning(in.odometry.odom_T_robot);
+    e.valid = Finite(now);
+    if (e.valid) {
+      e.world_T_robot = now;
+    } else {
+      ++nan_count_;
+    }
+    e.world_p_ball = obstacle_;
+    return e;
+  }
+
+  void AddMetrics(MetricValues* m) const override {
+    (*m)["vstereo.frame_pairs"] = pairs_;
+    (*m)["vstereo.unpaired_frames"] = unpaired_;
+    (*m)["vstereo.matches"] = matches_;
+    (*m)["vstereo.obstacles"] = obstacles_;
+    for (std::size_t k = 0; k < kRefusals.size(); ++k) {
+      (*m)[std::string("vstereo.refused.") + kRefusals[k].second] = refused_[k];
+    }
+    (*m)["vstereo.paper.four_posts"] = four_posts_;
+    if (four_posts_ > 0) (*m)["vstereo.paper.singular_share"] = static_cast<double>(singular_) / four_posts_;
+    if (lsq_fixes_ > 0) (*m)["vstereo.lsq.prior_share"] = static_cast<double>(lsq_prior_) / lsq_fixes_;
+    (*m)["vstereo.fused.bearings_rejected"] = bearings_rejected_;
+    (*m)["vstereo.nan_count"] = nan_count_;
+    if (pairs_ > 0) (*m)["vstereo.time_ms.mean"] = total_ms_ / pairs_;
+  }
+
+ private:
+  core::Pose2 DeadReckoning(const core::Pose2& odom_T_robot) const {
+    return start_ * core::Between(odometry_start_, odom_T_robot);
+  }
+
+  // Holds a frame until its partner of the same stamp arrives (either may come first).
+  void Frame(const VStereoSeen& seen, double stamp, Estimate* e) {
+    const int k = seen.lower ? 0 : 1;
+    auto& other = pending_[1 - k];
+    if (other && std::abs(other->first - stamp) <= c_.pair_tolerance) {
+      const auto t0 = Clock::now();
+      const vision::VStereoDetections& lower = seen.lower ? seen.detections : other->second;
+      const vision::VStereoDetections& upper = seen.lower ? other->second : seen.detections;
+      Pair(lower, upper, stamp, e);
+      total_ms_ += Ms(Clock::now() - t0);
+      other.reset();
+      return;
+    }
+    if (other) {  // too old to pair with anything from now on
+      ++unpaired_;
+      other.reset();
+    }
+    if (pending_[k]) ++unpaired_;
+    pending_[k] = std::make_pair(stamp, seen.detections);
+  }
+
+  void Score(const std::string& name, double stamp, const core::Pose2& pose, Estimate* e) {
+    if (!Finite(pose)) {
+      ++nan_count_;
+      return;
+    }
+    ScoredEstimate s;
+    s.name = name;
+    s.stamp = stamp;
+    s.world_T_robot = pose;
+    e->scored.push_back(s);
+  }
+
+  void Pair(const vision::VStereoDetections& lower, const vision::VStereoDetections& upper, double stamp,
+            Estimate* e) {
+    ++pairs_;
+    const core::Pose2 odom = odometry_.At(stamp);
+    if (last_pair_odom_) filter_.Predict(core::Between(*last_pair_odom_, odom));
+    last_pair_odom_ = odom;
+    const core::Pose2 predicted = filter_.world_T_robot();
+    const localization::Mat3 predicted_cov = filter_.covariance();
+    Localize(lower, upper, stamp, predicted, predicted_cov, e);
+    const core::Pose2 fused = filter_.world_T_robot();
+    if (Finite(fused)) {
+      fused_at_ = std::make_pair(fused, odom);
+      Score("vstereo.fused", stamp, fused, e);
+    } else {
+      ++nan_count_;
+    }
+    const core::Pose2 frame_pose = c_.obstacles_on_fused && fused_at_ ? fused_at_->first : DeadReckoning(odom);
+    Obstacles(lower, upper, stamp, frame_pose, e);
+  }
+
+  // The four posts' robot-frame bearings, each from the lower camera, the upper one or both.
+  std::vector<std::optional<std::pair<double, double>>> Bearings(const vision::VStereoDetections& lower,
+                                                                const vision::VStereoDetections& upper) const {
+    const std::vector<vision::ColourClass> classes = vision::VStereoDetectorOptions::FieldPostClasses();
+    std::vector<std::optional<std::pair<double, double>>> out(classes.size());
+    for (std::size_t i = 0; i < classes.size(); ++i) {
+      double sum_w = 0.0;
+      Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+      for (int k = 0; k < 2; ++k) {
+        const vision::VStereoPost* post = (k == 0 ? lower : upper).Post(classes[i]);
+        if (!post || !post->seen() || !std::isfinite(post->azimuth_rad) || !std::isfinite(post->sigma_rad)) continue;
+        const Eigen::Vector3d d = mounts_[k].robot_R_sensor * localization::DirectionOf(post->azimuth_rad, 0.0);
+        const double sigma = std::max(post->sigma_rad, c_.bearing_sigma_floor);
+        const double w = 1.0 / (sigma * sigma);
+        sum += w * d.head<2>();
+        sum_w += w;
+      }
+      if (sum_w > 0.0 && sum.norm() > 0.0) {
+        out[i] = std::make_pair(std::atan2(sum.y(), sum.x()), 1.0 / std::sqrt(sum_w));
+      }
+    }
+    return out;
+  }
+
+  void Localize(const vision::VStereoDetections& lower, const vision::VStereoDetections& upper, double stamp,
+                const core::Pose2& predicted, const localization::Mat3& predicted_cov, Estimate* e) {
+    const auto bearings = Bearings(lower, upper);
+    const std::array<localization::Vec2, 4> posts = c_.field.Posts();
+    std::vector<localization::PostBearing> seen;
+    double sigma_sum = 0.0;
+    for (std::size_t i = 0; i < bearings.size() && i < posts.size(); ++i) {
+      if (!bearings[i]) continue;
+      seen.push_back({posts[i], bearings[i]->first});
+      sigma_sum += bearings[i]->second;
+    }
+    if (seen.empty()) return;
+    const double sigma = sigma_sum / static_cast<double>(seen.size());
+    // Eq. (2), with all four.
+    if (seen.size() == 4) {
+      ++four_posts_;
+      const localization::FourPostBearings four{seen[0].bearing, seen[1].bearing, seen[2].bearing, seen[3].bearing};
+      localization::PaperEq2Options options = c_.paper;
+      options.bearing_sigma = sigma;
+      const localization::PaperFix fix = localization::SolvePaperEq2(c_.field, four, options);
+      if (fix.singular || !fix.world_T_robot) {
+        ++singular_;
+      } else {
+        Score("vstereo.paper", stamp, *fix.world_T_robot, e);
+      }
+    }
+    // The least-squares pose, with the prediction as its prior where the bearings alone do not
+    // fix it (the danger circle).
+    localization::BearingPoseOptions options = c_.lsq;
+    options.bearing_sigma = sigma;
+    std::optional<localization::BearingPoseFix> lsq;
+    if (seen.size() >= 3) lsq = localization::SolveBearingPose(seen, options);
+    const bool weak = !lsq || !lsq->converged || !lsq->observable || lsq->position_sigma_max > c_.lsq_max_sigma;
+    if (weak && Finite(predicted) && predicted_cov.allFinite()) {
+      const std::optional<localization::BearingPoseFix> with_prior =
+          localization::SolveBearingPose(seen, options, localization::PosePrior{predicted, predicted_cov});
+      if (with_prior && with_prior->converged) {
+        lsq = with_prior;
+        ++lsq_prior_;
+      }
+    }
+    if (lsq && lsq->converged) {
+      ++lsq_fixes_;
+      Score("vstereo.lsq", stamp, lsq->world_T_robot, e);
+      const double off = std::abs(predicted.translation().norm() - c_.field.SingularRadius());
+      const char* band = off <= c_.on_band ? "vstereo.lsq.on_circle"
+                         : off <= c_.near_band ? "vstereo.lsq.near_circle"
+                                               : "vstereo.lsq.off_circle";
+      Score(band, stamp, lsq->world_T_robot, e);
+    }
+    // The filter takes the bearings themselves (their sigma is the detector's).
+    const localization::FilterUpdateCount count = filter_.UpdateBearings(seen);
+    bearings_rejected_ += count.rejected;
+  }
+
+  void Obstacles(const vision::VStereoDetections& lower, const vision::VStereoDetections& upper, double stamp,
+                 const core::Pose2& world_T_robot, Estimate* e) {
+    const std::vector<vision::RadialMatch> matches = vision::MatchRadial(lower, upper);
+    matches_ += static_cast<int>(matches.size());
+    const Eigen::Isometry3d world_T_robot3 = world_T_robot.ToIsometry3();
+    std::optional<Eigen::Vector3d> nearest;
+    for (const vision::RadialMatch& m : matches) {
+      localization::CoaxialStereoOptions options = stereo_;
+      options.lower.elevation_sigma = options.lower.azimuth_sigma = std::max(m.lower_sigma_rad, 1e-4);
+      options.upper.elevation_sigma = options.upper.azimuth_sigma = std::max(m.upper_sigma_rad, 1e-4);
+      localization::StereoRefusal why = localization::StereoRefusal::kNone;
+      const Eigen::Vector3d e_lower = mounts_[0].robot_R_sensor * m.lower_ray;
+      const Eigen::Vector3d e_upper = mounts_[1].robot_R_sensor * m.upper_ray;
+      const std::optional<localization::StereoPoint> point =
+          localization::TriangulateCoaxial(rig_, e_lower, e_upper, options, &why);
+      if (!point) {
+        for (std::size_t k = 0; k < kRefusals.size(); ++k) {
+          if (kRefusals[k].first == why) ++refused_[k];
+        }
+        continue;
+      }
+      Eigen::Vector3d p_robot = point->p_robot;
+      p_robot.head<2>() += mounts_[0].axis_xy;
+      const Eigen::Vector3d world_p = world_T_robot3 * p_robot;
+      if (!Finite(world_p)) {
+        ++nan_count_;
+        continue;
+      }
+      ++obstacles_;
+      ScoredEstimate s;
+      s.name = "vstereo.obstacle";
+      s.stamp = stamp;
+      s.world_p_ball_3d = world_p;
+      e->scored.push_back(s);
+      if (!nearest || p_robot.head<2>().norm() < (world_T_robot3.inverse() * *nearest).head<2>().norm()) {
+        nearest = world_p;
+      }
+    }
+    if (nearest) obstacle_ = nearest;
+  }
+
+  LocalizationConfig c_;
+  core::Pose2 start_;
+  core::Pose2 odometry_start_;
+  internal::OdometryHistory odometry_{5.0};  // s
+  std::array<RigMount, 2> mounts_;
+  localization::VerticalRig rig_;
+  localization::CoaxialStereoOptions stereo_;
+  localization::BearingPoseFilter filter_;
+  std::optional<core::Pose2> last_pair_odom_;
+  std::optional<std::pair<core::Pose2, core::Pose2>> fused_at_;  // (world_T_robot, odom_T_robot)
+  std::array<std::optional<std::pair<double, vision::VStereoDetections>>, 2> pending_;
+  std::optional<Eigen::Vector3d> obstacle_;
+  int pairs_ = 0, unpaired_ = 0, matches_ = 0, obstacles_ = 0;
+  std::array<int, kRefusals.size()> refused_{};
+  int four_posts_ = 0, singular_ = 0, lsq_fixes_ = 0, lsq_prior_ = 0, bearings_rejected_ = 0;
+  int nan_count_ = 0;
+  double total_ms_ = 0.0;
+};
+
+Maker<runner::Estimator> LocalizationFactory(config::MapReader& p, const StageSetup& setup) {
+  LocalizationConfig c;
+  c.file = setup.scenario_file;
+  c.object_radius = setup.ball_radius;
+  c.names = ReadRigNames(p);
+  c.field.half_length = InRange(p, "half_length", c.field.half_length, 0.1, 50.0);
+  c.field.half_width = InRange(p, "half_width", c.field.half_width, 0.1, 50.0);
+  c.pair_tolerance = InRange(p, "pair_tolerance", c.pair_tolerance, 0.0, 0.05);
+  const std::string pose = p.OptionalString("obstacle_pose").value_or("fused");
+  if (pose != "fused" && pose != "odometry") {
+    throw p.Error("obstacle_pose", "must be fused or odometry, but it is '" + pose + "'");
+  }
+  c.obstacles_on_fused = pose == "fused";
+  const std::string rule = p.OptionalString("sign_rule").value_or("paper");
+  if (rule != "paper" && rule != "predicted") {
+    throw p.Error("sign_rule", "must be paper or predicted, but it is '" + rule + "'");
+  }
+  c.paper.sign_rule = rule == "paper" ? localization::SignRule::kPaper : localization::SignRule::kPredicted;
+  c.paper.max_conditioning = InRange(p, "max_conditioning", c.paper.max_conditioning, 0.1, 1e6);
+  c.lsq_max_sigma = InRange(p, "lsq_max_sigma", c.lsq_max_sigma, 1e-3, 10.0);
+  c.on_band = InRange(p, "on_band", c.on_band, 0.0, 5.0);
+  c.near_band = InRange(p, "near_band", c.near_band, 0.0, 5.0);
+  if (c.near_band < c.on_band) {
+    throw p.Error("near_band", "must be at least on_band (" + internal::Fmt(c.on_band) + " m)");
+  }
+  c.bearing_sigma_floor = InRange(p, "bearing_sigma_floor", c.bearing_sigma_floor, 1e-5, 0.1);
+  c.filter.bearing_sigma = InRange(p, "filter_bearing_sigma", c.filter.bearing_sigma, 1e-5, 0.5);
+  if (const auto error = c.field.Validate()) {
+    throw OptionsError(p, *error, {{"half_length", "half_length"}, {"half_width", "half_width"}}, "post rectangle");
+  }
+  if (const auto error = c.paper.Validate()) {
+    throw OptionsError(p, *error, {{"max_conditioning", "max_conditioning"}}, "eq. (2) options");
+  }
+  if (const auto error = c.filter.Validate()) {
+    throw OptionsError(p, *error, {{"bearing_sigma", "filter_bearing_sigma"}}, "filter options");
+  }
+  return [c](const RobotContext& robot) { return std::make_unique<VStereoEstimator>(c, robot); };
+}
+
+// ---------------------------------------------------------------------------------------------
+// controller "vstereo_avoid"
+
+struct AvoidConfig {
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();
+  double clearance = 0.5;  // m, centre to centre
+  double speed = 0.3;      // m/s
+  double gain = 1.5;       // 1/s
+  double tolerance = 0.02;  // m
+};
+
+// Rotates a 2D vector by `angle` (rad).
+Eigen::Vector2d Rotated(const Eigen::Vector2d& v, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+// The direction to head in from `me` to `goal` keeping `clearance` from `obstacle` (unit).
+Eigen::Vector2d AvoidingDirection(const Eigen::Vector2d& me, const Eigen::Vector2d& goal,
+                                  const std::optional<Eigen::Vector2d>& obstacle, double clearance) {
+  const Eigen::Vector2d to_goal = goal - me;
+  const Eigen::Vector2d straight = to_goal.normalized();
+  if (!obstacle) return straight;
+  const Eigen::Vector2d to_obstacle = *obstacle - me;
+  const double d = to_obstacle.norm();
+  if (d < 1e-6) return straight;
+  const Eigen::Vector2d u = to_obstacle / d;
+  if (d <= clearance) {
+    // Inside the circle: out along the normal, turned towards the goal's side.
+    const Eigen::Vector2d away = -u;
+    const Eigen::Vector2d tangent(-u.y(), u.x());
+    const double side = tangent.dot(straight) >= 0.0 ? 1.0 : -1.0;
+    return (away + side * tangent).normalized();
+  }
+  // The straight way is clear when the obstacle is behind, beyond the goal, or off to the side.
+  const double along = u.dot(straight) * d;
+  const double across = std::abs(u.x() * straight.y() - u.y() * straight.x()) * d;
+  if (along <= 0.0 || along >= to_goal.norm() + clearance || across >= clearance) return straight;
+  const double half = std::asin(std::min(1.0, clearance / d));
+  const Eigen::Vector2d left = Rotated(u, half), right = Rotated(u, -half);
+  return left.dot(straight) >= right.dot(straight) ? left : right;
+}
+
+class AvoidController : public runner::Controller {
+ public:
+  AvoidController(const AvoidConfig& c, const RobotContext& robot)
+      : c_(c), limits_(robot.limits), start_(robot.known_world_T_robot_start) {}
+
+  sim::Twist2 Command(const runner::ControllerInput& in) override {
+    const Estimate& e = in.estimate;
+    if (!e.valid) return {};
+    if (e.world_p_ball) obstacle_ = e.world_p_ball->head<2>();
+    const Eigen::Vector2d me = e.world_T_robot.translation();
+    const double left = (c_.goal - me).norm();
+    if (left < c_.tolerance) done_ = true;
+    if (done_ && left < 2.0 * c_.tolerance) return {};
+    const Eigen::Vector2d dir = AvoidingDirection(me, c_.goal, obstacle_, c_.clearance);
+    const double speed = std::min({c_.speed, c_.gain * left, limits_.max_speed});
+    const Eigen::Vector2d v = speed * dir;
+    const double c = std::cos(e.world_T_robot.yaw), s = std::sin(e.world_T_robot.yaw);
+    sim::Twist2 cmd;
+    cmd.vx = c * v.x() + s * v.y();
+    cmd.vy = -s * v.x() + c * v.y();
+    cmd.omega = std::clamp(3.0 * core::WrapAngle(start_.yaw - e.world_T_robot.yaw), -limits_.max_omega,
+                           limits_.max_omega);
+    return cmd;
+  }
+
+  std::vector<sim::Vec2> Course() const override { return {start_.translation(), c_.goal}; }
+  int WaypointsReached() const override { return done_ ? 1 : 0; }
+  bool Done() const override { return done_; }
+
+ private:
+  AvoidConfig c_;
+  sim::RobotLimits limits_;
+  core::Pose2 start_;
+  std::optional<Eigen::Vector2d> obstacle_;
+  bool done_ = false;
+};
+
+Maker<runner::Controller> AvoidFactory(config::MapReader& p, const StageSetup& /*setup*/) {
+  AvoidConfig c;
+  const std::vector<double> goal = p.NumberList("goal", 2);
+  c.goal = Eigen::Vector2d(goal[0], goal[1]);
+  c.clearance = InRange(p, "clearance", c.clearance, 0.0, 5.0);
+  c.speed = InRange(p, "speed", c.speed, 0.01, 5.0);
+  c.gain = InRange(p, "gain", c.gain, 0.01, 50.0);
+  c.tolerance = InRange(p, "tolerance", c.tolerance, 0.001, 1.0);
+  return [c](const RobotContext& robot) { return std::make_unique<AvoidController>(c, robot); };
+}
+
+}  // namespace
+
+const std::vector<std::string>& VStereoPerceptionMetrics() {
+  static const std::vector<std::string> names = {
+      "vstereo.vision.frames.lower",      "vstereo.vision.frames.upper",      "vstereo.vision.balls_seen.lower",
+      "vstereo.vision.balls_seen.upper",  "vstereo.vision.posts_seen.lower",  "vstereo.vision.posts_seen.upper",
+      "vstereo.vision.time_ms.mean"};
+  return names;
+}
+
+const std::vector<std::string>& VStereoLocalizationMetrics() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n = {"vstereo.frame_pairs",       "vstereo.unpaired_frames",
+                                  "vstereo.matches",           "vstereo.obstacles",
+                                  "vstereo.paper.four_posts",  "vstereo.paper.singular_share",
+                                  "vstereo.lsq.prior_share",   "vstereo.fused.bearings_rejected",
+                                  "vstereo.nan_count",         "vstereo.time_ms.mean"};
+    for (const auto& r : kRefusals) n.push_back(std::string("vstereo.refused.") + r.second);
+    for (const char* pose : {"vstereo.paper", "vstereo.lsq", "vstereo.fused", "vstereo.lsq.on_circle",
+                             "vstereo.lsq.near_circle", "vstereo.lsq.off_circle"}) {
+      for (std::string& s : runner::ScoredMetricNames(pose, runner::ScoredKind::kPose)) n.push_back(std::move(s));
+    }
+    for (std::string& s : runner::ScoredMetricNames("vstereo.obstacle", runner::ScoredKind::kBall3d)) {
+      n.push_back(std::move(s));
+    }
+    return n;
+  }();
+  return names;
+}
+
+void AddVStereo(runner::Registry* registry) {
+  registry->AddPerception(
+      "vstereo", {"vertical omni stereo: posts and balls in the lower and upper hyperbolic images, from pixels",
+                  PerceptionFactory, VStereoPerceptionMetrics(), false});
+  registry->AddEstimator(
+      "vstereo", {"vertical omni stereo: radial matching, eq. (1) obstacles, eq. (2), least-squares and filtered "
+                  "pose from the four posts",
+                  LocalizationFactory, VStereoLocalizationMetrics(), false});
+  registry->AddController(
+      "vstereo_avoid", {"drives to a goal on the estimated pose, around the nearest triangulated obstacle",
+                        AvoidFactory, {}, true});
+}
+
+}  // namespace omnisim::pipelines
