@@ -18,3 +18,9 @@ omnisim_test(gamallo_pipeline_test
 omnisim_test(stuttgart_pipeline_test
   SOURCES stuttgart_pipeline_test.cpp
   DEPS pipelines runner localization scene config test_support)
+
+# Omni-directional vertical stereo's pipeline (pipelines/vstereo.h): stages, metric names, the CI
+# subset of its scenarios.
+omnisim_test(vstereo_pipeline_test
+  SOURCES vstereo_pipeline_test.cpp
+  DEPS pipelines runner localization scene config test_support)

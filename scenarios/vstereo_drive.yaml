@@ -1,0 +1,49 @@
+# Omni-directional vertical stereo (seed 002): the paper's Sec. 4 drive, in closed loop. The
+# robot of scenes/vertical_stereo.yaml starts at (-1.5, 0) facing +x and drives to (1.5, 0) on
+# its own vision estimate (vstereo.fused: the filter of the four posts' bearings and the
+# odometry), around the 75 mm ball on its 0.625 m stand at (0, 0) (the ball's centre 0.70 m up,
+# Z = 0.30 m above the lower viewpoint), which it triangulates by eq. (1) from the radial match
+# of its two 256 x 240, 10 Hz images (both with the sensor model on). Controller vstereo_avoid:
+# 0.3 m/s, heading held, a clearance of 0.55 m centre to centre round the estimated ball (the
+# body's half-diagonal 0.283 m, the ball's 0.075 m and 0.19 m to spare), stops within 2 cm of the
+# goal by its estimate. The runner's control.goal_error_m is the true final distance to (1.5, 0).
+#
+#   omnisim run vstereo_drive --out out/vstereo_drive
+#   /usr/bin/python3 scripts/vstereo_figures.py drive out/vstereo_drive
+name: vstereo_drive
+description: "vertical stereo: (-1.5, 0) -> (1.5, 0) around the ball on its stand at (0, 0), on the fused vision estimate"
+world: vertical_stereo_field
+duration: 20.0
+seed: 2
+metrics: [localization, control, odometry, ball, timing]
+
+robots:
+  - name: stereo_robot
+    team: cyan
+    start: {position: [-1.5, 0.0], yaw_deg: 0}
+    footprint: [0.40, 0.40]
+    height: 0.30
+    mast_height: 0.395
+    mirror_radius: 0.0295
+    mirror_height: 0.028
+    # scenes/vertical_stereo.yaml's support pillar (chosen there): it hides the lower camera's
+    # azimuths within 11.5 degrees of 180 (scene::PillarBlockedSector), given to the perception
+    # as `pillar_sectors` (the software does not read the scene).
+    pillar: {offset: [-0.06, 0.0], radius: 0.012, from_z: 0.423, to_z: 0.60, colour: [0.12, 0.12, 0.13]}
+    cameras:
+      - {name: lower, file: cameras/vertical_stereo_lower.yaml, pose: {position: [0, 0, 0.40]},
+         rate_hz: 10, phase_s: 0.0, sensor: {noise_sigma: 2.5, blur_sigma: 0.5}}
+      - {name: upper, file: cameras/vertical_stereo_upper.yaml, pose: {position: [0, 0, 0.70]},
+         rate_hz: 10, phase_s: 0.0, sensor: {noise_sigma: 2.5, blur_sigma: 0.5}}
+    perception: {type: vstereo, colours: colours/vstereo.yaml, pillar_sectors: [[168.4, -168.4]]}
+    localization: {type: vstereo}
+    controller: {type: vstereo_avoid, goal: [1.5, 0.0], clearance: 0.55, speed: 0.3}
+
+# The obstacle: the scenario's ball (so that vstereo.obstacle is scored against it), held on its
+# stand as in scenes/vertical_stereo.yaml.
+ball:
+  radius: 0.075
+  placements: {every_s: 20.0, hold: true, positions: [[0.0, 0.0, 0.70]]}
+props:
+  - cylinder: {name: obstacle_stand, position: [0, 0, 0.3125], radius: 0.01, height: 0.625, colour: grey}
+  - cylinder: {name: obstacle_stand_foot, position: [0, 0, 0.005], radius: 0.12, height: 0.01, colour: grey}

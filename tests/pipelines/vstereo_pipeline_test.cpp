@@ -1,0 +1,181 @@
+// Omni-directional vertical stereo's pipeline as runner stages (pipelines/vstereo.h): the stages'
+// parameters, the metric names the registry declares, the rig checks at the run's start, and
+// short rendered runs of the shipped scenarios (the CI subset of vstereo_grid, vstereo_drive and
+// vstereo_singular; the full runs are in docs/results/vstereo.md).
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cli_runner.h"
+#include "omnisim/config/input_error.h"
+#include "omnisim/pipelines/vstereo.h"
+#include "omnisim/runner/run.h"
+#include "omnisim/runner/scenario.h"
+#include "pipeline_test_util.h"
+
+namespace omnisim::pipelines {
+namespace {
+
+using testing::FullRegistry;
+
+std::string Rig(const std::string& perception, const std::string& localization, const std::string& controller,
+                const std::string& upper_z = "0.70") {
+  return R"(
+world: vertical_stereo_field
+duration: 0.3
+robots:
+  - name: stereo_robot
+    team: cyan
+    start: {position: [-1.5, 0.0], yaw_deg: 0}
+    cameras:
+      - {name: lower, file: cameras/vertical_stereo_lower.yaml, pose: {position: [0, 0, 0.40]}, rate_hz: 10}
+      - {name: upper, file: cameras/vertical_stereo_upper.yaml, pose: {position: [0, 0, )" +
+         upper_z + R"(]}, rate_hz: 10}
+    perception: )" + perception + R"(
+    localization: )" + localization + R"(
+    controller: )" + controller + R"(
+)";
+}
+
+const char* const kOkPerception = "{type: vstereo, colours: colours/vstereo.yaml}";
+const char* const kOkLocalization = "{type: vstereo}";
+const char* const kOkController = "{type: vstereo_avoid, goal: [1.5, 0]}";
+
+TEST(VStereoStages, BadParametersNameTheKeyAndTheRule) {
+  struct Case {
+    std::string perception, localization, controller, key, rule;
+  };
+  const std::string p = kOkPerception, l = kOkLocalization, c = kOkController;
+  const Case cases[] = {
+      {"{type: vstereo}", l, c, "colours", "missing required key"},
+      {"{type: vstereo, colours: colours/stuttgart.yaml}", l, c, "colours", "has no `post_red` class"},
+      {"{type: vstereo, colours: colours/vstereo.yaml, upper: lower}", l, c, "upper", "another camera"},
+      {"{type: vstereo, colours: colours/vstereo.yaml, pillar_sectors: [[170, 190]]}", l, c, "pillar_sectors[0]",
+       "must lie in [-180, 180]"},
+      {"{type: vstereo, colours: colours/vstereo.yaml, pillar_sectors: [[170, 170]]}", l, c, "pillar_sectors[0]",
+       "must differ"},
+      {"{type: vstereo, colours: colours/vstereo.yaml, pillar_sectors: [170, -170]}", l, c, "pillar_sectors", ""},
+      {"{type: vstereo, colours: colours/vstereo.yaml, sector_margin_deg: -1}", l, c, "sector_margin_deg",
+       "must lie in [0, 30]"},
+      {p, "{type: vstereo, obstacle_pose: truth}", c, "obstacle_pose", "must be fused or odometry"},
+      {p, "{type: vstereo, sign_rule: guess}", c, "sign_rule", "must be paper or predicted"},
+      {p, "{type: vstereo, half_width: 0}", c, "half_width", "must lie in [0.1, 50]"},
+      {p, "{type: vstereo, pair_tolerance: 1}", c, "pair_tolerance", "must lie in [0, 0.05]"},
+      {p, "{type: vstereo, on_band: 0.5, near_band: 0.2}", c, "near_band", "must be at least on_band"},
+      {p, "{type: vstereo, lsq_max_sigma: 0}", c, "lsq_max_sigma", "must lie in"},
+      {p, "{type: vstereo, seed: 3}", c, "seed", "unknown key"},
+      {p, l, "{type: vstereo_avoid}", "goal", "missing required key"},
+      {p, l, "{type: vstereo_avoid, goal: [1, 2, 3]}", "goal", ""},
+      {p, l, "{type: vstereo_avoid, goal: [1.5, 0], clearance: -0.1}", "clearance", "must lie in [0, 5]"},
+      {p, l, "{type: vstereo_avoid, goal: [1.5, 0], speed: 0}", "speed", "must lie in"},
+  };
+  for (const Case& k : cases) {
+    SCOPED_TRACE(k.perception + " / " + k.localization + " / " + k.controller);
+    try {
+      runner::LoadScenarioFile(
+          omnisim::testing::WriteTempFile("vstereo_bad.yaml", Rig(k.perception, k.localization, k.controller)),
+          FullRegistry());
+      ADD_FAILURE() << "loaded";
+    } catch (const config::InputError& e) {
+      EXPECT_NE(e.key().find(k.key), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(k.rule), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("vstereo_bad.yaml"), std::string::npos) << e.what();
+      EXPECT_GT(e.line(), 0) << e.what();
+    }
+  }
+}
+
+TEST(VStereoStages, TheRegistryDeclaresTheScoredAndCountedMetrics) {
+  const runner::Scenario s =
+      runner::LoadScenarioFile(testing::Source("scenarios/vstereo_drive.yaml"), FullRegistry());
+  const std::vector<std::string> names = runner::MetricNames(s);
+  for (const char* n : {"vstereo.paper.position_error_m.mean", "vstereo.lsq.position_error_m.p95",
+                        "vstereo.fused.heading_error_deg.max", "vstereo.lsq.on_circle.position_error_m.mean",
+                        "vstereo.lsq.off_circle.count", "vstereo.obstacle.position_error_3d_m.mean",
+                        "vstereo.obstacle.abs_error.h", "vstereo.paper.singular_share", "vstereo.nan_count",
+                        "vstereo.refused.outside_common_view", "vstereo.vision.posts_seen.lower",
+                        "control.goal_error_m"}) {
+    EXPECT_TRUE(std::binary_search(names.begin(), names.end(), n)) << n;
+  }
+}
+
+// The upper camera must stand above the lower one on its axis: checked when the run starts.
+TEST(VStereoStages, AnUpperCameraBelowTheLowerOneIsRefusedWhenTheRunStarts) {
+  const runner::Scenario s = runner::LoadScenarioFile(
+      omnisim::testing::WriteTempFile("vstereo_low.yaml", Rig(kOkPerception, kOkLocalization, kOkController, "0.30")),
+      FullRegistry());
+  try {
+    runner::RunScenario(s);
+    ADD_FAILURE() << "ran";
+  } catch (const config::InputError& e) {
+    EXPECT_EQ(e.key(), "robots.stereo_robot.localization.upper") << e.what();
+    EXPECT_NE(std::string(e.what()).find("on the lower camera's vertical axis"), std::string::npos) << e.what();
+  }
+}
+
+// --- Short rendered runs (the CI subset of the shipped scenarios) ------------------------------
+
+TEST(VStereoRendered, TableOneItsFirstTwoColumns) {
+  // vstereo_grid's first 13.2 s: the ball at L = 0.2 m, Z = 0 .. 0.7 m, then at L = 0.4 m,
+  // Z = 0, 0.1, 0.2, three azimuths each, two frame pairs per position. At L = 0.2 m the ball
+  // is seen whole by at most one camera (at Z = 0 the upper camera's blind centre cuts it, where
+  // the paper still saw it: docs/results/vstereo.md); at L = 0.4 m both see it up to Z = 0.2 m.
+  const runner::Scenario s = testing::ShippedShortened("vstereo_grid", 13.2);
+  const runner::RunResult r = runner::RunScenario(s);
+  const auto& m = r.metrics;
+  EXPECT_EQ(m.at("vstereo.nan_count"), 0.0);
+  EXPECT_EQ(m.at("vstereo.grid.cells_seen"), 3.0);
+  for (const char* z : {"0", "100", "200", "300", "400", "500", "600", "700"}) {
+    EXPECT_EQ(m.count(std::string("vstereo.grid.L200_Z") + z + ".horizontal_error_mm"), 0u) << z;
+  }
+  // The issue's target: at most half the paper's horizontal error (59.2, 73.6, 115.6 mm); the
+  // vertical error within the paper's (17.2, 16.4, 26.8 mm).
+  const double paper_h[] = {59.2, 73.6, 115.6}, paper_v[] = {17.2, 16.4, 26.8};
+  for (int k = 0; k < 3; ++k) {
+    const std::string cell = "vstereo.grid.L400_Z" + std::to_string(100 * k);
+    EXPECT_LT(m.at(cell + ".horizontal_error_mm"), 0.5 * paper_h[k]) << cell;
+    EXPECT_LT(std::abs(m.at(cell + ".vertical_error_mm")), paper_v[k]) << cell;
+  }
+  // The robot stands still in the middle: all four posts in every pair, eq. (2) not singular.
+  // On the x axis its two circles touch (a fold: |Y| moves as the square root of the bearing
+  // noise), so its position is 0.1 to 0.2 m off there while the least-squares pose is not.
+  EXPECT_EQ(m.at("vstereo.paper.singular_share"), 0.0);
+  EXPECT_EQ(m.at("vstereo.paper.count"), m.at("vstereo.frame_pairs"));
+  EXPECT_LT(m.at("vstereo.paper.position_error_m.mean"), 0.25);
+  EXPECT_LT(m.at("vstereo.lsq.position_error_m.mean"), 0.005);
+}
+
+TEST(VStereoRendered, TheDriveItsFirstSeconds) {
+  // vstereo_drive's first 4 s: from (-1.5, 0) towards the ball on its stand at (0, 0), 1.5 to
+  // 0.5 m ahead, seen by both cameras (Z = 0.3 m: Table 1's common view from L = 0.6 m on).
+  const runner::Scenario s = testing::ShippedShortened("vstereo_drive", 4.0);
+  const runner::RunResult r = runner::RunScenario(s);
+  const auto& m = r.metrics;
+  EXPECT_EQ(m.at("vstereo.nan_count"), 0.0);
+  EXPECT_GE(m.at("vstereo.frame_pairs"), 39.0);
+  EXPECT_EQ(m.at("vstereo.unpaired_frames"), 0.0);
+  EXPECT_GE(m.at("vstereo.obstacle.count"), 30.0);
+  EXPECT_LT(m.at("vstereo.obstacle.position_error_m.mean"), 0.08);
+  EXPECT_LT(m.at("vstereo.fused.position_error_m.mean"), 0.03);
+  EXPECT_LT(m.at("vstereo.lsq.position_error_m.mean"), 0.03);
+  EXPECT_GT(m.at("control.distance_m"), 0.5);
+}
+
+TEST(VStereoRendered, TheSingularDriveItsFarStart) {
+  // vstereo_singular's first 4 s: from the centre towards (-1.0, 0.3), more than 1 m inside the
+  // singular circle: eq. (2) and the least-squares pose both fix it.
+  const runner::Scenario s = testing::ShippedShortened("vstereo_singular", 4.0);
+  const runner::RunResult r = runner::RunScenario(s);
+  const auto& m = r.metrics;
+  EXPECT_EQ(m.at("vstereo.nan_count"), 0.0);
+  EXPECT_LT(m.at("vstereo.paper.singular_share"), 0.05);
+  EXPECT_LT(m.at("vstereo.lsq.off_circle.position_error_m.mean"), 0.03);
+  EXPECT_EQ(m.count("vstereo.lsq.on_circle.count"), 0u);
+  EXPECT_LT(m.at("vstereo.fused.position_error_m.mean"), 0.03);
+}
+
+}  // namespace
+}  // namespace omnisim::pipelines
