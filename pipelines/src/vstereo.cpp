@@ -370,6 +370,7 @@ class VStereoEstimator : public runner::Estimator {
     } else {
       ++nan_count_;
     }
+    Score("vstereo.odometry", stamp, DeadReckoning(odom), e);
     const core::Pose2 frame_pose = c_.obstacles_on_fused && fused_at_ ? fused_at_->first : DeadReckoning(odom);
     Obstacles(lower, upper, stamp, frame_pose, e);
   }
@@ -661,7 +662,7 @@ const std::vector<std::string>& VStereoLocalizationMetrics() {
                                   "vstereo.lsq.prior_share",   "vstereo.fused.bearings_rejected",
                                   "vstereo.nan_count",         "vstereo.time_ms.mean"};
     for (const auto& r : kRefusals) n.push_back(std::string("vstereo.refused.") + r.second);
-    for (const char* pose : {"vstereo.paper", "vstereo.lsq", "vstereo.fused", "vstereo.lsq.on_circle",
+    for (const char* pose : {"vstereo.paper", "vstereo.lsq", "vstereo.fused", "vstereo.odometry", "vstereo.lsq.on_circle",
                              "vstereo.lsq.near_circle", "vstereo.lsq.off_circle"}) {
       for (std::string& s : runner::ScoredMetricNames(pose, runner::ScoredKind::kPose)) n.push_back(std::move(s));
     }

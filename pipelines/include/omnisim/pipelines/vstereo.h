@@ -39,7 +39,8 @@
 //                    it is solved again with the filter's prediction as a PosePrior;
 //     vstereo.fused  localization::BearingPoseFilter from the known start: the odometry's
 //                    increment between frame pairs, then the bearings.
-//   Also scored: vstereo.lsq.on_circle, .near_circle, .off_circle: the same fixes binned by the
+//   Also scored: vstereo.odometry (dead reckoning from the known start, the paper's Fig. 10
+//   baseline) at every pair; vstereo.lsq.on_circle, .near_circle, .off_circle: the same fixes binned by the
 //   filter's predicted distance from the singular circle (within `on_band`, within `near_band`,
 //   beyond), so that the accuracy on and off the circle can be read apart.
 //   The controller gets the fused pose carried by the odometry to now and, in world_p_ball,
