@@ -6,7 +6,8 @@
 # of its two 256 x 240, 10 Hz images (both with the sensor model on). Controller vstereo_avoid:
 # 0.3 m/s, heading held, a clearance of 0.55 m centre to centre round the estimated ball (the
 # body's half-diagonal 0.283 m, the ball's 0.075 m and 0.19 m to spare), stops within 2 cm of the
-# goal by its estimate. The runner's control.goal_error_m is the true final distance to (1.5, 0).
+# goal by its estimate. The runner scores vstereo.drive.final_error_m and .min_clearance_m
+# from the truth (approach_metrics, below); control.goal_error_m is the same final distance.
 #
 #   omnisim run vstereo_drive --out out/vstereo_drive
 #   /usr/bin/python3 scripts/vstereo_figures.py drive out/vstereo_drive
@@ -47,3 +48,9 @@ ball:
 props:
   - cylinder: {name: obstacle_stand, position: [0, 0, 0.3125], radius: 0.01, height: 0.625, colour: grey}
   - cylinder: {name: obstacle_stand_foot, position: [0, 0, 0.005], radius: 0.12, height: 0.01, colour: grey}
+
+# The drive's truth-side scores (docs/scenarios.md, "Approach metrics"): vstereo.drive.final_error_m
+# (the true final distance from (1.5, 0)) and vstereo.drive.min_clearance_m (the closest true
+# approach of the body's circumscribed circle, radius 0.283 m, to the ball's surface).
+approach_metrics:
+  - {name: vstereo.drive, robot: stereo_robot, goal: [1.5, 0.0]}

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <deque>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -414,6 +415,7 @@ class ScenarioRun {
     for (const GridMetric& g : s.grid_metrics) {
       grids_.emplace_back(g, s.robots[g.robot].cameras[g.camera].robot_T_sensor.translation());
     }
+    approach_min_.assign(s.approach_metrics.size(), std::numeric_limits<double>::infinity());
     poses_.assign(d_.scene.bodies.size(), Eigen::Isometry3d::Identity());
     before_.resize(robots_.size());
   }
@@ -570,6 +572,11 @@ class ScenarioRun {
     }
     for (RobotRuntime& rt : robots_) rt.history.push_back(state.robots[rt.sim_index].world_T_robot);
     ball_history_.push_back(state.ball.world_p_ball);
+    for (std::size_t i = 0; i < s_.approach_metrics.size(); ++i) {
+      const sim::Pose2& robot = state.robots[robots_[s_.approach_metrics[i].robot].sim_index].world_T_robot;
+      const double d = (robot.translation() - state.ball.world_p_ball.head<2>()).norm();
+      approach_min_[i] = std::min(approach_min_[i], d);
+    }
   }
 
   // 2. The camera frames due now: rendered, perceived, queued for their processing time.
@@ -968,6 +975,15 @@ class ScenarioRun {
       g.AddMetrics(&m);
       g.AddRows(&result_.grid);
     }
+    for (std::size_t i = 0; i < s_.approach_metrics.size(); ++i) {
+      const ApproachMetric& a = s_.approach_metrics[i];
+      const sim::Pose2& last = simulation_.state().robots[robots_[a.robot].sim_index].world_T_robot;
+      m[a.name + ".final_error_m"] = (last.translation() - a.goal).norm();
+      if (std::isfinite(approach_min_[i])) {
+        m[a.name + ".min_centre_distance_m"] = approach_min_[i];
+        m[a.name + ".min_clearance_m"] = approach_min_[i] - s_.ball.radius - a.reach;
+      }
+    }
     for (const RobotRuntime& r : robots_) {
       r.perception->AddMetrics(&m);
       r.estimator->AddMetrics(&m);
@@ -1033,6 +1049,7 @@ class ScenarioRun {
   sim::Vec3 shot_ball_ = sim::Vec3::Zero();  // the ball after the previous step
   std::map<std::string, ScoredStats> scored_;
   std::vector<GridScores> grids_;  // Scenario::grid_metrics, in order
+  std::vector<double> approach_min_;  // Scenario::approach_metrics: the closest approach so far, m
   metrics::RunTotals totals_;
   double next_progress_ = 0.1;  // s, simulated time of the next progress call
   RunResult result_;

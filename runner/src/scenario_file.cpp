@@ -1092,6 +1092,38 @@ void ReadGridMetrics(MapReader& root, Scenario* s) {
   }
 }
 
+// `approach_metrics: [{name: N, robot: R, goal: [x, y]}]` (scenario.h: ApproachMetric); the
+// scenario must have a ball.
+void ReadApproachMetrics(MapReader& root, Scenario* s) {
+  if (!root.Has("approach_metrics")) return;
+  std::set<std::string> names;
+  for (MapReader& a : root.MapList("approach_metrics")) {
+    ApproachMetric approach;
+    approach.name = a.String("name");
+    if (!IsMetricPrefix(approach.name)) {
+      throw a.Error("name", "must be a dotted name of letters, digits, '_' and '-' (vstereo.drive), but it is '" +
+                                approach.name + "'");
+    }
+    if (!names.insert(approach.name).second) {
+      throw a.Error("name", "'" + approach.name + "' is used by another approach metric");
+    }
+    if (!s->ball.present) throw a.Error("name", "needs a ball (the obstacle whose approach it measures): add `ball:`");
+    approach.robot = FindRobot(a, "robot", *s);
+    const std::vector<double> goal = a.NumberList("goal", 2);
+    approach.goal = Eigen::Vector2d(goal[0], goal[1]);
+    const ScenarioRobot& robot = s->robots[approach.robot];
+    const sim::RobotSpec spec = RobotSpecOf(robot.name, robot.body, sim::Pose2{}, s->ball.radius);
+    if (const auto* circle = std::get_if<sim::CircleFootprint>(&spec.footprint)) {
+      approach.reach = circle->radius;
+    } else {
+      const auto& rectangle = std::get<sim::RectangleFootprint>(spec.footprint);
+      approach.reach = 0.5 * std::hypot(rectangle.length, rectangle.width);
+    }
+    a.Finish();
+    s->approach_metrics.push_back(std::move(approach));
+  }
+}
+
 // A robot's `defends:` needs shots at its goal, and a name of its own for its metrics.
 void CheckDefences(MapReader& root, const Scenario& s) {
   std::set<std::string> prefixes;
@@ -1170,6 +1202,7 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
   CheckDefences(root, s);
   ReadEvents(root, &s);
   ReadGridMetrics(root, &s);
+  ReadApproachMetrics(root, &s);
 
   if (root.Has("metrics")) {
     const std::vector<std::string> groups = root.StringList("metrics");
@@ -1225,6 +1258,12 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
 
 }  // namespace
 
+std::vector<std::string> ApproachMetricNames(const ApproachMetric& approach) {
+  return {approach.name + ".final_error_m", approach.name + ".min_centre_distance_m",
+          approach.name + ".min_clearance_m"};
+}
+
+
 const std::vector<std::string>& MetricGroups() {
   static const std::vector<std::string> groups = {"localization", "control", "odometry", "ball",
                                                   "timing"};
@@ -1262,6 +1301,9 @@ std::vector<std::string> MetricNames(const Scenario& s) {
   }
   for (const GridMetric& g : s.grid_metrics) {
     for (const std::string& m : GridMetricNames(g)) names.push_back(m);
+  }
+  for (const ApproachMetric& a : s.approach_metrics) {
+    for (const std::string& m : ApproachMetricNames(a)) names.push_back(m);
   }
   std::sort(names.begin(), names.end());
   names.erase(std::unique(names.begin(), names.end()), names.end());

@@ -97,8 +97,30 @@ TEST(VStereoStages, TheRegistryDeclaresTheScoredAndCountedMetrics) {
                         "vstereo.lsq.off_circle.count", "vstereo.obstacle.position_error_3d_m.mean",
                         "vstereo.obstacle.abs_error.h", "vstereo.paper.singular_share", "vstereo.nan_count",
                         "vstereo.refused.outside_common_view", "vstereo.vision.posts_seen.lower",
-                        "control.goal_error_m"}) {
+                        "control.goal_error_m", "vstereo.drive.final_error_m", "vstereo.drive.min_clearance_m",
+                        "vstereo.odometry.position_error_m.mean"}) {
     EXPECT_TRUE(std::binary_search(names.begin(), names.end(), n)) << n;
+  }
+}
+
+TEST(VStereoStages, ApproachMetricsNeedABallAndARobot) {
+  const std::string rig = Rig(kOkPerception, kOkLocalization, kOkController);
+  const std::string no_ball = rig + "approach_metrics:\n  - {name: vstereo.drive, robot: stereo_robot, goal: [1.5, 0]}\n";
+  const std::string nobody =
+      rig + "ball: {radius: 0.075}\napproach_metrics:\n  - {name: vstereo.drive, robot: nobody, goal: [1.5, 0]}\n";
+  const std::string bad_name =
+      rig + "ball: {radius: 0.075}\napproach_metrics:\n  - {name: 'vstereo drive', robot: stereo_robot, goal: [1, 0]}\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {no_ball, "needs a ball"}, {nobody, "nobody"}, {bad_name, "must be a dotted name"}};
+  for (const auto& [text, rule] : cases) {
+    try {
+      runner::LoadScenarioFile(omnisim::testing::WriteTempFile("vstereo_approach.yaml", text), FullRegistry());
+      ADD_FAILURE() << "loaded: " << rule;
+    } catch (const config::InputError& e) {
+      EXPECT_NE(e.key().find("approach_metrics[0]"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(rule), std::string::npos) << e.what();
+      EXPECT_GT(e.line(), 0) << e.what();
+    }
   }
 }
 
@@ -162,6 +184,24 @@ TEST(VStereoRendered, TheDriveItsFirstSeconds) {
   EXPECT_LT(m.at("vstereo.fused.position_error_m.mean"), 0.03);
   EXPECT_LT(m.at("vstereo.lsq.position_error_m.mean"), 0.03);
   EXPECT_GT(m.at("control.distance_m"), 0.5);
+  // The runner's approach metrics against the truth rows (every 10 ms; the metrics see every
+  // 1 ms step, so they may only be closer): the robot's centre to the ball's, and the end.
+  double closest = 1e9;
+  Eigen::Vector2d last = Eigen::Vector2d::Zero();
+  Eigen::Vector2d ball = Eigen::Vector2d::Zero();
+  for (const runner::TruthRow& row : r.truth) {
+    if (r.entities[static_cast<std::size_t>(row.entity)] == "ball") ball = Eigen::Vector2d(row.x, row.y);
+  }
+  for (const runner::TruthRow& row : r.truth) {
+    if (r.entities[static_cast<std::size_t>(row.entity)] != "stereo_robot") continue;
+    last = Eigen::Vector2d(row.x, row.y);
+    closest = std::min(closest, (last - ball).norm());
+  }
+  EXPECT_NEAR(m.at("vstereo.drive.final_error_m"), (last - Eigen::Vector2d(1.5, 0.0)).norm(), 0.005);
+  EXPECT_LE(m.at("vstereo.drive.min_centre_distance_m"), closest + 1e-9);
+  EXPECT_GT(m.at("vstereo.drive.min_centre_distance_m"), closest - 0.005);
+  EXPECT_NEAR(m.at("vstereo.drive.min_clearance_m"),
+              m.at("vstereo.drive.min_centre_distance_m") - 0.075 - std::hypot(0.2, 0.2), 1e-9);
 }
 
 TEST(VStereoRendered, TheSingularDriveItsFarStart) {

@@ -192,6 +192,20 @@ struct GridMetric {
   std::size_t camera = 0;  // index into that robot's cameras
   GridAxis l, z;           // m
 };
+// `approach_metrics:` how a robot truly ends up and how close it truly comes to the ball on the
+// way (the vertical stereo paper's obstacle-avoiding drive; docs/scenarios.md): from the truth
+// at every physics step, NAME.final_error_m (the robot's final distance from `goal`),
+// NAME.min_centre_distance_m (the smallest horizontal distance between the robot's centre and
+// the ball's) and NAME.min_clearance_m (that minus the ball's radius and the body's
+// circumscribed radius `reach`: a lower bound of the gap between the body and the ball).
+struct ApproachMetric {
+  std::string name;       // metric prefix, a dotted name
+  std::size_t robot = 0;  // index into Scenario::robots
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();  // m, world frame
+  double reach = 0.0;     // m, the body's circumscribed radius
+};
+std::vector<std::string> ApproachMetricNames(const ApproachMetric& approach);
+
 // "NAME.L<L mm>_Z<Z mm>": the metric prefix of cell (i, j) (node i of l, node j of z).
 std::string GridCellPrefix(const GridMetric& grid, int i, int j);
 // Every name the grid may write: per cell .horizontal_error_mm and .vertical_error_mm, and
@@ -253,6 +267,7 @@ struct Scenario {
   LightsOff lights_off;
   std::vector<MountEvent> events;  // by time (file order among equal times)
   std::vector<GridMetric> grid_metrics;
+  std::vector<ApproachMetric> approach_metrics;
 };
 
 // What the command line sets over the file (`omnisim run --seed`). Applied while loading, before
