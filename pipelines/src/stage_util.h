@@ -10,6 +10,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "omnisim/config/input_error.h"
 #include "omnisim/config/yaml_reader.h"
@@ -52,6 +53,19 @@ inline int IntInRange(config::MapReader& r, const std::string& key, int fallback
   const double v = InRange(r, key, fallback, lo, hi);
   if (v != std::floor(v)) throw r.Error(key, "must be a whole number, but it is " + Fmt(v));
   return static_cast<int>(v);
+}
+
+// The names of a stage's two cameras, keys `first_key` and `second_key` (defaults `first` and
+// `second`), which must differ (the error is at `second_key`).
+inline std::pair<std::string, std::string> ReadCameraPair(config::MapReader& r, const std::string& first_key,
+                                                          const std::string& first, const std::string& second_key,
+                                                          const std::string& second) {
+  std::pair<std::string, std::string> n(r.OptionalString(first_key).value_or(first),
+                                        r.OptionalString(second_key).value_or(second));
+  if (n.first == n.second) {
+    throw r.Error(second_key, "must name another camera than `" + first_key + "` ('" + n.first + "')");
+  }
+  return n;
 }
 
 // An options rule a stage's parameters break, as an InputError of the stage's mapping `p`: at

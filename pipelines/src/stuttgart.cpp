@@ -11,6 +11,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -81,9 +82,7 @@ struct RigNames {
 
 RigNames ReadRigNames(config::MapReader& p) {
   RigNames n;
-  n.omni = p.OptionalString("omni").value_or(n.omni);
-  n.front = p.OptionalString("front").value_or(n.front);
-  if (n.omni == n.front) throw p.Error("front", "must name another camera than `omni` ('" + n.omni + "')");
+  std::tie(n.omni, n.front) = internal::ReadCameraPair(p, "omni", n.omni, "front", n.front);
   return n;
 }
 

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -55,9 +56,7 @@ struct RigNames {
 
 RigNames ReadRigNames(config::MapReader& p) {
   RigNames n;
-  n.lower = p.OptionalString("lower").value_or(n.lower);
-  n.upper = p.OptionalString("upper").value_or(n.upper);
-  if (n.lower == n.upper) throw p.Error("upper", "must name another camera than `lower` ('" + n.lower + "')");
+  std::tie(n.lower, n.upper) = internal::ReadCameraPair(p, "lower", n.lower, "upper", n.upper);
   return n;
 }
 

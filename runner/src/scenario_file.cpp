@@ -818,6 +818,14 @@ void ReadRender(MapReader& root, Scenario* s) {
   r.Finish();
 }
 
+// The radius of a body's circumscribed circle (m): a guide's radius, half an msl footprint's
+// diagonal.
+double CircumscribedRadius(const sim::RobotSpec& spec) {
+  if (const auto* circle = std::get_if<sim::CircleFootprint>(&spec.footprint)) return circle->radius;
+  const auto& rectangle = std::get<sim::RectangleFootprint>(spec.footprint);
+  return 0.5 * std::hypot(rectangle.length, rectangle.width);
+}
+
 // `placements: {every_s: T, poses: [...] | grid: {...} | random: {...}}` (docs/scenarios.md).
 void ReadPlacements(MapReader& r, const Scenario& s, std::size_t robot_index, ScenarioRobot* robot) {
   MapReader p = r.Map("placements");
@@ -880,13 +888,7 @@ void ReadPlacements(MapReader& r, const Scenario& s, std::size_t robot_index, Sc
     if (clearance) {
       obstacles = PhysicsWorld(s.world).colliders;
       const sim::RobotSpec spec = RobotSpecOf(robot->name, robot->body, sim::Pose2{}, s.ball.radius);
-      if (const auto* circle = std::get_if<sim::CircleFootprint>(&spec.footprint)) {
-        reach = circle->radius;
-      } else {
-        const auto& rectangle = std::get<sim::RectangleFootprint>(spec.footprint);
-        reach = 0.5 * std::hypot(rectangle.length, rectangle.width);
-      }
-      reach += *clearance;
+      reach = CircumscribedRadius(spec) + *clearance;
       height = spec.height;
     }
     const auto free = [&](double x, double y) {
@@ -1112,13 +1114,7 @@ void ReadApproachMetrics(MapReader& root, Scenario* s) {
     const std::vector<double> goal = a.NumberList("goal", 2);
     approach.goal = Eigen::Vector2d(goal[0], goal[1]);
     const ScenarioRobot& robot = s->robots[approach.robot];
-    const sim::RobotSpec spec = RobotSpecOf(robot.name, robot.body, sim::Pose2{}, s->ball.radius);
-    if (const auto* circle = std::get_if<sim::CircleFootprint>(&spec.footprint)) {
-      approach.reach = circle->radius;
-    } else {
-      const auto& rectangle = std::get<sim::RectangleFootprint>(spec.footprint);
-      approach.reach = 0.5 * std::hypot(rectangle.length, rectangle.width);
-    }
+    approach.reach = CircumscribedRadius(RobotSpecOf(robot.name, robot.body, sim::Pose2{}, s->ball.radius));
     a.Finish();
     s->approach_metrics.push_back(std::move(approach));
   }
