@@ -39,3 +39,11 @@ target_link_libraries(omnisim-bench-stuttgart-vision PRIVATE vision localization
 target_compile_definitions(omnisim-bench-stuttgart-vision PRIVATE OMNISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(omnisim-bench-stuttgart-vision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 omnisim_warnings(omnisim-bench-stuttgart-vision)
+
+# build/omnisim-bench-vstereo: vertical omni stereo's detection, radial matching, eq. (1), eq. (2),
+# least-squares pose and filter per 256x240 frame pair (docs/results/vstereo.md).
+add_executable(omnisim-bench-vstereo vstereo_bench.cpp)
+target_link_libraries(omnisim-bench-vstereo PRIVATE vision localization render scene config benchmark::benchmark)
+target_compile_definitions(omnisim-bench-vstereo PRIVATE OMNISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(omnisim-bench-vstereo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+omnisim_warnings(omnisim-bench-vstereo)
