@@ -48,7 +48,9 @@
 //   Keys: lower, upper, half_length (2.010), half_width (1.000) (the post rectangle, m),
 //   pair_tolerance (s, 0.005), obstacle_pose (fused), sign_rule (paper), lsq_max_sigma (m,
 //   0.1), on_band (m, 0.1), near_band (m, 0.45), bearing_sigma_floor (rad, 0.002: the bearings'
-//   sigma is the detector's, at least this).
+//   sigma is the detector's, at least this), max_conditioning (m/rad, 20: eq. (2)'s singular
+//   threshold, localization::PaperEq2Options), filter_bearing_sigma (rad, 0.005: the filter's
+//   bearing sigma).
 //   Metrics: vstereo.frame_pairs, vstereo.unpaired_frames, vstereo.matches,
 //   vstereo.obstacles (accepted triangulations), vstereo.refused.<reason> (eq. (1)'s refusals,
 //   localization::StereoRefusal), vstereo.paper.four_posts (pairs with all four posts),
