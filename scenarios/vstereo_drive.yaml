@@ -54,3 +54,9 @@ props:
 # approach of the body's circumscribed circle, radius 0.283 m, to the ball's surface).
 approach_metrics:
   - {name: vstereo.drive, robot: stereo_robot, goal: [1.5, 0.0]}
+
+# The issue's targets: the goal within 50 mm, never within 0.15 m of the obstacle, no NaN.
+expect:
+  vstereo.drive.final_error_m: {max: 0.05}
+  vstereo.drive.min_clearance_m: {min: 0.15}
+  vstereo.nan_count: {max: 0}

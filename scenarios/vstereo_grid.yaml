@@ -54,3 +54,6 @@ ball:
 
 grid_metrics:
   - {name: vstereo.grid, estimate: vstereo.obstacle, robot: stereo_robot, camera: lower, L: [0.2, 1.8, 0.2], Z: [0.0, 0.7, 0.1]}
+
+expect:
+  vstereo.nan_count: {max: 0}

@@ -49,3 +49,9 @@ robots:
         {position: [-2.169, 0.581]}, {position: [-2.211, 0.39]}, {position: [-2.236, 0.196]},
         {position: [-2.245, 0.0]}, {position: [-2.236, -0.196]}, {position: [-2.211, -0.39]},
         {position: [-2.169, -0.581]}, {position: [-1.6, -0.4]}, {position: [-0.8, -0.2]}]
+
+# The issue's targets: lsq within 30 mm mean away from the circle and 60 mm on it, no NaN.
+expect:
+  vstereo.lsq.off_circle.position_error_m.mean: {max: 0.03}
+  vstereo.lsq.on_circle.position_error_m.mean: {max: 0.06}
+  vstereo.nan_count: {max: 0}
