@@ -50,6 +50,7 @@ struct Rig {
     std::vector<scene::Primitive> kept;
     scene::Primitive ball_part;
     for (const scene::Primitive& p : scene.world.primitives) {
+      if (p.name == "obstacle_stand" && std::getenv("SWEEP_NOSTAND")) continue;
       if (p.name == "obstacle_ball" || p.name == "obstacle_stand") {
         body.parts.push_back(p);
         if (p.name == "obstacle_ball") {
@@ -181,12 +182,13 @@ TEST_F(VStereoRender, BallRaysAreWithinAFractionOfAPixelAndMatchRadially) {
                               << d[c].blobs.size() << " blobs";
         index[c] = static_cast<int>(b - d[c].blobs.data());
         const double error = AngleBetween(b->ray, truth[c]);
-        // Under 0.5 degree and 0.45 of the pixel pitch (sub-pixel fit of a 2 to 10 px radius
-        // ball; rendered 2 x 2 rays per pixel, shaded, noisy, blurred; measured: up to 0.45
-        // degree, 0.40 px, at L = 1.8 m). The cone's half-angle comes out small for the small
-        // balls (the shaded underside's edge is weak): within 0.6 px (measured 0.55).
-        EXPECT_LT(error, 0.5 * kDeg) << rig.scene.cameras[c].name << " " << where;
-        EXPECT_LT(error, 0.45 * b->pitch_rad) << rig.scene.cameras[c].name << " " << where;
+        // Under 0.6 degree and 0.65 of the pixel pitch (the cone re-measured from the
+        // silhouette's area per sector, BallMomentOptions, of a 2 to 10 px radius ball;
+        // rendered 2 x 2 rays per pixel, shaded, noisy, blurred; measured: up to 0.50 degree,
+        // 0.57 px (a 7 px ball at L = 0.8 m, where a pixel is 0.7 degree)). The half-angle:
+        // within 0.6 px.
+        EXPECT_LT(error, 0.6 * kDeg) << rig.scene.cameras[c].name << " " << where;
+        EXPECT_LT(error, 0.65 * b->pitch_rad) << rig.scene.cameras[c].name << " " << where;
         const double truth_radius = std::asin(kBallRadius / (rig.WorldTSensor(poses, c).inverse() * ball).norm());
         EXPECT_NEAR(b->angular_radius_rad, truth_radius, 0.6 * b->pitch_rad) << where;
         worst[c] = std::max(worst[c], error);
@@ -398,8 +400,15 @@ TEST_F(VStereoRender, DISABLED_Sweep) {
   const char* dump = std::getenv("SWEEP_DUMP");
   VStereoDetectorOptions options;
   options.ball_moments.enabled = std::getenv("SWEEP_MOMENTS") != nullptr;
+  if (const char* v = std::getenv("SWEEP_SECTORS")) options.ball_moments.sectors = std::atoi(v);
+  if (const char* v = std::getenv("SWEEP_OUTLIER")) options.ball_moments.outlier_px = std::atof(v);
+  if (const char* v = std::getenv("SWEEP_CORE")) options.ball_moments.core_px = std::atof(v);
+  if (const char* v = std::getenv("SWEEP_BAND")) options.ball_moments.band_px = std::atof(v);
+  if (const char* v = std::getenv("SWEEP_MIN_SECTORS")) options.ball_moments.min_sectors = std::atoi(v);
   const VStereoDetector lower(rig.scene.cameras[0].camera, rig.colours, options);
   const VStereoDetector upper(rig.scene.cameras[1].camera, rig.colours, options);
+  double total_bias[2] = {0, 0}, total_max[2] = {0, 0}, total_l = 0;
+  int total_cells[2] = {0, 0}, total_tri = 0;
   for (double l = 0.2; l < 1.85; l += 0.2) {
     for (double z = 0.0; z < 0.75; z += 0.1) {
       double se[2] = {0, 0}, sa[2] = {0, 0}, mx[2] = {0, 0}, sr[2] = {0, 0};
@@ -411,7 +420,7 @@ TEST_F(VStereoRender, DISABLED_Sweep) {
         const Vec3 ball = rig.BallAt(world_T_robot, l, z, azimuth * kDeg);
         const auto poses = rig.Poses(world_T_robot, ball);
         cv::Mat img[2] = {Render(0, poses), Render(1, poses)};
-        if (dump && k == 0) {
+        if (dump && k == (std::getenv("SWEEP_DUMP_K") ? std::atoi(std::getenv("SWEEP_DUMP_K")) : 0)) {
           char name[200];
           cv::Mat crops[2];
           for (int c = 0; c < 2; ++c) {
@@ -444,6 +453,11 @@ TEST_F(VStereoRender, DISABLED_Sweep) {
           sa[c] += core::WrapAngle(b[c]->azimuth_rad - ta) * std::cos(te) / kDeg;
           sr[c] += (b[c]->angular_radius_rad - std::asin(kBallRadius / t.norm())) / b[c]->pitch_rad;
           mx[c] = std::max(mx[c], AngleBetween(b[c]->ray, truth) / kDeg);
+          if (std::getenv("SWEEP_VERBOSE") && AngleBetween(b[c]->ray, truth) > 0.4 * kDeg) {
+            std::printf("  big: L %.1f Z %.1f az %.1f c%d err %.3f deg elev %+.3f radius %.2f px\n", l, z, azimuth, c,
+                        AngleBetween(b[c]->ray, truth) / kDeg, (b[c]->elevation_rad - te) / kDeg,
+                        b[c]->angular_radius_rad / b[c]->pitch_rad);
+          }
           ++n[c];
         }
         if (b[0] && b[1]) {
@@ -454,6 +468,17 @@ TEST_F(VStereoRender, DISABLED_Sweep) {
           ++nt;
         }
       }
+      for (int c = 0; c < 2; ++c) {
+        if (n[c]) {
+          total_bias[c] += std::abs(se[c] / n[c]);
+          ++total_cells[c];
+          total_max[c] = std::max(total_max[c], mx[c]);
+        }
+      }
+      if (nt) {
+        total_l += sal / nt;
+        ++total_tri;
+      }
       std::printf("L %.1f Z %.1f |", l, z);
       for (int c = 0; c < 2; ++c) {
         if (n[c]) std::printf(" c%d n%d elev %+6.3f az %+6.3f max %5.3f dr %+5.2fpx |", c, n[c], se[c] / n[c], sa[c] / n[c], mx[c], sr[c] / n[c]);
@@ -463,6 +488,10 @@ TEST_F(VStereoRender, DISABLED_Sweep) {
       std::printf("\n");
     }
   }
+  std::printf("SUMMARY mean |elevation bias| lower %.3f upper %.3f deg, max error lower %.3f upper %.3f deg; "
+              "mean |L error| %.1f mm over %d cells\n",
+              total_bias[0] / std::max(1, total_cells[0]), total_bias[1] / std::max(1, total_cells[1]), total_max[0],
+              total_max[1], 1000 * total_l / std::max(1, total_tri), total_tri);
 }
 
 TEST(VStereoDetector, BadOptionsAndImagesAreRejected) {
@@ -475,9 +504,9 @@ TEST(VStereoDetector, BadOptionsAndImagesAreRejected) {
   ASSERT_TRUE(options.Validate().has_value());
   EXPECT_EQ(options.Validate()->key, "edge_sigma_px");
   options = {};
-  options.ball_moments.vertical_wedge_deg = 60.0;
+  options.ball_moments.min_sectors = options.ball_moments.sectors + 1;
   ASSERT_TRUE(options.Validate().has_value());
-  EXPECT_EQ(options.Validate()->key, "ball_moments.vertical_wedge_deg");
+  EXPECT_EQ(options.Validate()->key, "ball_moments.min_sectors");
   const VStereoDetector detector(rig.scene.cameras[0].camera, rig.colours);
   EXPECT_THROW(detector.Detect(cv::Mat::zeros(10, 10, CV_8UC3)), std::invalid_argument);
   RadialMatchOptions match;

@@ -111,7 +111,9 @@ std::optional<core::ParamError> BallMomentOptions::Validate() const {
   if (!(band_px > 0.0)) return ParamError{"band_px", "must be positive"};
   if (!(ring_px > 0.0)) return ParamError{"ring_px", "must be positive"};
   if (min_sector_pixels < 1) return ParamError{"min_sector_pixels", "must be >= 1"};
-  if (!(vertical_wedge_deg >= 0.0 && vertical_wedge_deg < 60.0)) return ParamError{"vertical_wedge_deg", "must be in [0, 60)"};
+  if (sectors < 8 || sectors > 64) return ParamError{"sectors", "must be in [8, 64]"};
+  if (min_sectors < 4 || min_sectors > sectors) return ParamError{"min_sectors", "must be in [4, sectors]"};
+  if (!(outlier_px > 0.0)) return ParamError{"outlier_px", "must be positive"};
   if (!(max_step_px > 0.0)) return ParamError{"max_step_px", "must be positive"};
   return std::nullopt;
 }
@@ -385,41 +387,34 @@ VStereoPost VStereoDetector::MeasurePost(ColourClass colour, const cv::Mat& bgr,
 
 std::optional<std::pair<Eigen::Vector3d, double>> VStereoDetector::RefineBall(const cv::Mat& bgr, Vec3 axis,
                                                                               double radius, double pitch) const {
-  constexpr int kSectors = 8;
   const BallMomentOptions& o = options_.ball_moments;
   if (!o.enabled) return std::nullopt;
+  const int sectors = o.sectors;
   for (int iteration = 0; iteration < o.iterations; ++iteration) {
-    const double core_angle = radius - o.core_px * pitch, band_angle = radius + o.band_px * pitch;
+    const double core_angle = std::max(0.0, radius - o.core_px * pitch), band_angle = radius + o.band_px * pitch;
     const double ring_angle = band_angle + o.ring_px * pitch;
     const auto centre = camera_.Project(axis);
-    if (!centre || !(core_angle < band_angle)) return std::nullopt;
+    if (!centre) return std::nullopt;
     // A box round the centre holding the ring (a pixel spans at least pitch / 1.25 along u or v).
     const int half = static_cast<int>(std::ceil(1.25 * ring_angle / pitch)) + 1;
     const int u0 = static_cast<int>(std::lround(centre->x())) - half, v0 = static_cast<int>(std::lround(centre->y())) - half;
     if (u0 < 0 || v0 < 0 || u0 + 2 * half >= bgr.cols || v0 + 2 * half >= bgr.rows) return std::nullopt;
-    // The tangent basis at the axis: the ring's sectors by their angle about it.
+    // The tangent basis at the axis; sector k spans the angles [k, k + 1) 2 pi / sectors about it.
     const Vec3 e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
-    // The vertical through the axis in the tangent plane: the stand under a ball (and its
-    // opposite, so that what is left stays point-symmetric about the axis) is left out.
-    Vec3 vertical = Vec3::UnitZ() - axis.z() * axis;
-    const bool wedges = o.vertical_wedge_deg > 0.0 && vertical.norm() > 0.1;
-    if (wedges) vertical.normalize();
-    const double wedge_cos = std::cos(o.vertical_wedge_deg * core::kDegToRad);
-    const Vec3 start_axis = axis;
-    const double start_radius = radius;
-    std::array<Eigen::Vector3f, kSectors> ring_sum;
-    std::array<int, kSectors> ring_count{};
-    ring_sum.fill(Eigen::Vector3f::Zero());
-    Eigen::Vector3f core_sum = Eigen::Vector3f::Zero(), nearest = Eigen::Vector3f::Zero();
-    int core_count = 0;
-    double nearest_angle = core::kPi;
+    std::vector<Eigen::Vector3f> ring_sum(static_cast<std::size_t>(sectors), Eigen::Vector3f::Zero());
+    std::vector<int> ring_count(static_cast<std::size_t>(sectors), 0);
     struct Sample {
       Vec3 ray;
-      double weight, angle;
+      double weight;
       int sector;
+      bool core;
       Eigen::Vector3f colour;
     };
-    std::vector<Sample> samples;
+    std::vector<Sample> disc;  // the core's pixels
+    std::vector<Sample> band;
+    Eigen::Vector3d ball = Eigen::Vector3d::Zero();
+    double best_sine = -1.0;
+    std::vector<Eigen::Vector3f> inside;
     for (int v = v0; v <= v0 + 2 * half; ++v) {
       for (int u = u0; u <= u0 + 2 * half; ++u) {
         const cv::Vec3f& r = rays_.at<cv::Vec3f>(v, u);
@@ -430,79 +425,127 @@ std::optional<std::pair<Eigen::Vector3d, double>> VStereoDetector::RefineBall(co
           continue;
         }
         if (angle >= ring_angle) continue;
-        if (wedges) {
-          const Vec3 t = d - d.dot(axis) * axis;
-          if (t.norm() > 1e-12 && std::abs(t.dot(vertical)) > wedge_cos * t.norm()) continue;
-        }
         const Eigen::Vector3f colour = Linear(bgr.at<cv::Vec3b>(v, u));
         const double theta = std::atan2(d.dot(e2), d.dot(e1)) + core::kPi;
-        const int sector = std::min(kSectors - 1, static_cast<int>(theta / core::kTwoPi * kSectors));
+        const int sector = std::min(sectors - 1, static_cast<int>(theta / core::kTwoPi * sectors));
+        if (angle < core_angle) {
+          inside.push_back(colour);
+          disc.push_back({d, static_cast<double>(weight_.at<float>(v, u)), sector, true, colour});
+          continue;
+        }
         if (angle >= band_angle) {
           ring_sum[static_cast<std::size_t>(sector)] += colour;
           ++ring_count[static_cast<std::size_t>(sector)];
-          continue;
+        } else {
+          band.push_back({d, static_cast<double>(weight_.at<float>(v, u)), sector, false, colour});
         }
-        if (angle < core_angle) {
-          core_sum += colour;
-          ++core_count;
-        }
-        if (angle < nearest_angle) {
-          nearest_angle = angle;
-          nearest = colour;
-        }
-        samples.push_back({d, static_cast<double>(weight_.at<float>(v, u)), angle, sector, colour});
       }
     }
     Eigen::Vector3f ring_all = Eigen::Vector3f::Zero();
     int ring_total = 0;
-    for (int k = 0; k < kSectors; ++k) {
+    for (int k = 0; k < sectors; ++k) {
       ring_all += ring_sum[static_cast<std::size_t>(k)];
       ring_total += ring_count[static_cast<std::size_t>(k)];
     }
-    if (ring_total == 0 || samples.empty()) return std::nullopt;
-    // The ball's colour: of the pixels inside the cone, the one whose colour stands furthest
-    // (in direction) from the background's, so that the split is best conditioned (a specular
-    // highlight, nearly the background's grey, is not the ball's colour).
+    if (ring_total == 0 || band.empty()) return std::nullopt;
+    // The ball's colour: of the pixels inside (the core, else the band's inner half), the one
+    // whose colour stands furthest in direction from the background's, so that the split is
+    // best conditioned (a specular highlight, near the background's grey, is not the ball's).
     const Eigen::Vector3f background_all = ring_all / static_cast<float>(ring_total);
-    Eigen::Vector3d ball = (core_count > 0 ? Eigen::Vector3f(core_sum / static_cast<float>(core_count)) : nearest).cast<double>();
-    double best_sine = -1.0;
-    for (const Sample& q : samples) {
-      if (q.angle >= radius) continue;
-      const double n = static_cast<double>(q.colour.norm() * background_all.norm());
-      if (!(n > 0.0)) continue;
-      const double sine = static_cast<double>(q.colour.cross(background_all).norm()) / n;
+    if (inside.empty()) {
+      for (const Sample& q : band) inside.push_back(q.colour);
+    }
+    for (const Eigen::Vector3f& c : inside) {
+      const double n = static_cast<double>(c.norm() * background_all.norm());
+      const double sine = n > 0.0 ? static_cast<double>(c.cross(background_all).norm()) / n : -1.0;
       if (sine > best_sine) {
         best_sine = sine;
-        ball = q.colour.cast<double>();
+        ball = c.cast<double>();
       }
     }
-    std::array<std::optional<BallShareModel>, kSectors> shares;
-    for (int k = 0; k < kSectors; ++k) {
-      const auto n = ring_count[static_cast<std::size_t>(k)];
-      const Eigen::Vector3d background =
-          (n >= o.min_sector_pixels ? Eigen::Vector3f(ring_sum[static_cast<std::size_t>(k)] / static_cast<float>(n))
-                                    : Eigen::Vector3f(ring_all / static_cast<float>(ring_total))).cast<double>();
-      shares[static_cast<std::size_t>(k)].emplace(ball, background);
+    // Per sector: the ball's share of the band's solid angle gives the outline's angle there
+    // (the cap's wedge between core_angle and r has the share (cos core - cos r) /
+    // (cos core - cos band) of the band's).
+    std::vector<double> share_sum(static_cast<std::size_t>(sectors), 0.0), weight_sum(static_cast<std::size_t>(sectors), 0.0);
+    std::vector<BallShareModel> models;
+    for (int k = 0; k < sectors; ++k) {
+      const int n = ring_count[static_cast<std::size_t>(k)];
+      const Eigen::Vector3f background =
+          n >= o.min_sector_pixels ? Eigen::Vector3f(ring_sum[static_cast<std::size_t>(k)] / static_cast<float>(n)) : background_all;
+      models.emplace_back(ball, background.cast<double>());
     }
+    for (const Sample& q : band) {
+      const auto k = static_cast<std::size_t>(q.sector);
+      share_sum[k] += q.weight * models[k](q.colour.cast<double>());
+      weight_sum[k] += q.weight;
+    }
+    // The outline's angle r_k per sector, then r_k = radius + dx cos t_k + dy sin t_k in least
+    // squares (the cone's offset in the tangent plane), dropping sectors off by more than
+    // outlier_px (a stand, a post, another ball in the band) while they leave.
+    std::vector<double> outline(static_cast<std::size_t>(sectors), 0.0), bearing(static_cast<std::size_t>(sectors), 0.0);
+    std::vector<bool> use(static_cast<std::size_t>(sectors), false);
+    const double c_core = std::cos(core_angle), c_band = std::cos(band_angle);
+    for (int k = 0; k < sectors; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      bearing[i] = (k + 0.5) * core::kTwoPi / sectors - core::kPi;
+      if (!(weight_sum[i] > 0.0)) continue;
+      const double f = share_sum[i] / weight_sum[i];
+      outline[i] = std::acos(std::clamp(c_core - f * (c_core - c_band), -1.0, 1.0));
+      use[i] = true;
+    }
+    Eigen::Vector3d fit = Eigen::Vector3d::Zero();  // radius, dx, dy
+    for (int pass = 0; pass < 5; ++pass) {
+      Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+      int used = 0;
+      for (int k = 0; k < sectors; ++k) {
+        const auto i = static_cast<std::size_t>(k);
+        if (!use[i]) continue;
+        const Eigen::Vector3d a(1.0, std::cos(bearing[i]), std::sin(bearing[i]));
+        ata += a * a.transpose();
+        atb += a * outline[i];
+        ++used;
+      }
+      if (used < o.min_sectors) return std::nullopt;
+      const Eigen::Vector3d next = ata.ldlt().solve(atb);
+      if (!next.allFinite()) return std::nullopt;
+      fit = next;
+      bool dropped = false;
+      for (int k = 0; k < sectors; ++k) {
+        const auto i = static_cast<std::size_t>(k);
+        if (!use[i]) continue;
+        const double residual = outline[i] - (fit[0] + fit[1] * std::cos(bearing[i]) + fit[2] * std::sin(bearing[i]));
+        if (std::abs(residual) > o.outlier_px * pitch) {
+          use[i] = false;
+          dropped = true;
+        }
+      }
+      if (!dropped) break;
+    }
+    // The axis: the direction of sum a * solid angle * ray over the core and the band of the
+    // kept sectors whose opposite sector is kept too (what is left stays point-symmetric about
+    // the cone's axis, so its centroid is the axis).
     Vec3 sum = Vec3::Zero();
-    double area = 0.0;
-    for (const Sample& q : samples) {
-      const double alpha = q.angle < core_angle ? 1.0 : (*shares[static_cast<std::size_t>(q.sector)])(q.colour.cast<double>());
-      sum += alpha * q.weight * q.ray;
-      area += alpha * q.weight;
+    auto kept = [&](int k) {
+      return use[static_cast<std::size_t>(k)] && use[static_cast<std::size_t>((k + sectors / 2) % sectors)];
+    };
+    for (const std::vector<Sample>* part : {&disc, &band}) {
+      for (const Sample& q : *part) {
+        if (!kept(q.sector)) continue;
+        const double alpha = q.core ? 1.0 : models[static_cast<std::size_t>(q.sector)](q.colour.cast<double>());
+        sum += alpha * q.weight * q.ray;
+      }
     }
-    if (!(sum.norm() > 0.0) || !(area > 0.0) || !sum.allFinite()) return std::nullopt;
-    axis = sum.normalized();
-    // The wedges take the share 2 w / 180 of every ring round the axis.
-    const double kept = wedges ? 1.0 - o.vertical_wedge_deg / 90.0 : 1.0;
-    radius = std::acos(std::clamp(1.0 - area / (kept * core::kTwoPi), -1.0, 1.0));
-    if (!(radius > 0.0)) return std::nullopt;
+    const Vec3 moved = sum.normalized();
+    if (!moved.allFinite() || !(fit[0] > 0.0)) return std::nullopt;
     // A step of more than max_step_px from where this pass started: something else in the
     // window (a post, an occluder), not the ball's silhouette.
-    if (std::acos(std::clamp(axis.dot(start_axis), -1.0, 1.0)) > o.max_step_px * pitch ||
-        std::abs(radius - start_radius) > o.max_step_px * pitch) {
+    if (std::acos(std::clamp(moved.dot(axis), -1.0, 1.0)) > o.max_step_px * pitch ||
+        std::abs(fit[0] - radius) > o.max_step_px * pitch) {
       return std::nullopt;
     }
+    axis = moved;
+    radius = fit[0];
   }
   return std::make_pair(axis, radius);
 }

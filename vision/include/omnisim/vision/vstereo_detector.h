@@ -15,16 +15,17 @@
 //          non-square pixels (fx != fy) need no care. A post reaching the rim is still seen
 //          (the rim is a line of constant elevation and cuts the band symmetrically).
 //   blobs  the balls (class `ball`): vision::BallDetector's sub-pixel circle on the viewing
-//          sphere (ball_detector.h), which gives the unit ray to the ball's centre and its
-//          angular radius; a ball cut by the rim or the blind centre is reported, not seen.
+//          sphere (ball_detector.h), then re-measured from the silhouette's moments
+//          (BallMomentOptions), which gives the unit ray to the ball's centre and its angular
+//          radius; a ball cut by the rim or the blind centre is reported, not seen.
 // A blob or post whose azimuth extent meets a blocked sector (the support pillar of Sec. 3,
 // which hides a sector of the lower image) is reported, not seen (the pillar itself has no post
 // or ball colour; a ball it hides in part is fitted from its visible arc, then reported).
 //
 // Measured (tests/vision/vstereo_detector_test.cpp, rendered 256 x 240 frames with 2.5 grey
-// levels of noise and 0.5 px blur): ball rays within 0.45 degree (0.40 px, 1.5 sigma) for the
-// 75 mm ball at L = 0.6 to 1.8 m, Z = 0 to 0.6 m; post bearings within 0.26 degree (1.4 sigma)
-// from five robot poses.
+// levels of noise and 0.5 px blur): ball rays within 0.50 degree (0.57 px) for the 75 mm ball
+// at L = 0.6 to 1.8 m, Z = 0 to 0.6 m (the cone from BallMomentOptions); post bearings within
+// 0.26 degree (1.4 sigma) from five robot poses.
 //
 // Sensor frame (optics/types.h, docs/cameras.md): origin at the mirror's outer focus, z up
 // along the common axis; azimuth counter-clockwise about +z from +x, in (-pi, pi]; elevation
@@ -62,30 +63,38 @@ struct AzimuthSector {
   double to_rad = 0.0;
 };
 
-// The ball's cone from the moments of its silhouette on the viewing sphere (after the ball
-// detector's sub-pixel circle, which starts it): each pixel within `band_px` pitches outside
-// the cone gets the ball's share a of its colour (linear light, against the background of its
-// sector of the ring round the band, with the ball's brightness free: a shaded limb counts
-// whole), pixels `core_px` inside it a = 1; the axis is the direction of sum a * solid angle *
-// ray and the half-angle that of the cap of solid angle sum a * solid angle. Unlike edge points
-// on profiles, the moments are unbiased by the shading (the lit ball's dark underside) and by
-// the noise (a is not clamped). A ball whose ring meets an invalid pixel keeps the circle.
-// Off by default: measured on the sweep of tests/vision/vstereo_detector_test.cpp (Sweep, six
-// azimuths per cell, L 0.2..1.8 m, Z 0..0.7 m) it turns the edge fit's upward bias (+0.05 to
-// +0.58 degree, the upper camera's the larger, the half-angle 0.1 to 0.4 px small) into a
-// smaller downward one (-0.01 to -0.18 degree, the half-angle within 0.12 px), but its scatter
-// is larger (up to 0.7 degree, 1.1 px, where a second ball or a post shares the window).
+// The ball's cone re-measured on the viewing sphere from its silhouette (after the ball
+// detector's sub-pixel circle, which starts it). Round the current cone, in `sectors` equal
+// sectors of bearing about its axis: the pixels of the band from core_px pitches inside the
+// outline to band_px outside it each get the ball's share a of their colour (linear light,
+// against the mean background of that sector's ring beyond the band, with the ball's
+// brightness free: a shaded limb counts whole; not clamped, so that the noise averages out);
+// the share of the band's solid angle that is ball gives the outline's angle r_k in the
+// sector. r_k = radius + dx cos t_k + dy sin t_k in least squares gives the half-angle; sectors
+// off by more than outlier_px (a post, another ball, an occluder in the band) are dropped
+// while they leave. The axis is the direction of sum a * solid angle * ray over the core and
+// the band of the kept sectors whose opposite sector is kept too (point-symmetric about the
+// axis, so its centroid is the axis). Unlike edge points on profiles through a rough centre,
+// these moments are not pulled in by the lit ball's dark underside. A ball whose ring meets an
+// invalid pixel or the border keeps the circle; so does one a pass would move by more than
+// max_step_px.
+// Measured (the Sweep of tests/vision/vstereo_detector_test.cpp, six azimuths per cell of
+// Table 1's grid, both cameras): the edge fit alone has ray elevations high by +0.05 to +0.58
+// degree (the upper camera's the larger) and half-angles 0.1 to 0.4 px small, eq. (1)'s mean
+// |horizontal error| 16.3 mm over 51 cells, 37 of the 50 paper cells seen within half the
+// paper's; with these moments the elevations are low by 0.1 degree on average in both cameras
+// (a residual left: the specular highlight of a small ball lies in its band), the half-angles
+// within 0.1 px, and the mean |horizontal error| 12.6 mm, 46 of 50 cells within half the paper's.
 struct BallMomentOptions {
-  bool enabled = false;
-  int iterations = 3;        // [1, 10]: window re-centred on the last estimate
-  double core_px = 1.0;      // >= 0: pitches inside the cone counted whole
-  double band_px = 2.0;      // > 0: pitches outside the cone measured (the blur and a pixel)
+  bool enabled = true;
+  int iterations = 3;        // [1, 10]: passes, each round the last estimate
+  double core_px = 1.0;      // >= 0: pitches inside the outline counted whole
+  double band_px = 1.5;      // > 0: pitches outside the outline measured (the blur and a pixel)
   double ring_px = 1.5;      // > 0: the background ring's width beyond the band
   int min_sector_pixels = 2;  // >= 1: else a sector takes the whole ring's background
-  // [0, 60): the wedges of this half-angle about the vertical through the axis (below: the
-  // stand that holds a ball, dark against the background; above: its mirror image, so that the
-  // rest stays point-symmetric about the axis) are left out.
-  double vertical_wedge_deg = 20.0;
+  int sectors = 8;           // [8, 64]
+  int min_sectors = 4;       // [4, sectors]: sectors the fit keeps
+  double outlier_px = 1.0;   // > 0: pitches
   double max_step_px = 1.0;  // > 0: a pass moving the axis or the radius further is refused
 
   std::optional<core::ParamError> Validate() const;
