@@ -387,11 +387,15 @@ TEST_F(VStereoRender, TwoBallsOnOneRadialLineMatchByTheirSizes) {
 }
 
 // The ball rays over Table 1's grid, for the record (run by hand: --gtest_also_run_disabled_tests
-// --gtest_filter='*Sweep*'; SWEEP_AZ azimuths per cell, default 6; SWEEP_MOMENTS set: the moment
-// refinement on; SWEEP_DUMP=<folder>: 16x crops of both cameras round the ball per cell). Per cell
-// and camera: the mean signed elevation and azimuth (times cos elevation) errors in degrees,
-// the largest ray error, the half-angle's mean error in pixels; then eq. (1)'s mean signed and
-// mean absolute horizontal (L) and vertical (Z) errors in mm over the azimuths both cameras see.
+// --gtest_filter='*Sweep*'). Environment: SWEEP_AZ azimuths per cell (default 6); SWEEP_EDGE_ONLY
+// set: the ball detector's circle alone (BallMomentOptions off); SWEEP_SECTORS, SWEEP_OUTLIER,
+// SWEEP_MIN_SECTORS, SWEEP_CORE, SWEEP_BAND: BallMomentOptions; SWEEP_NOSTAND: the ball without
+// its stand; SWEEP_DUMP=<folder> (SWEEP_DUMP_K: which azimuth): 16x crops of both cameras round
+// the ball per cell; SWEEP_VERBOSE: every ray off by more than 0.4 degree. Per cell and camera:
+// the mean and the largest ray error, the mean signed elevation and azimuth (times cos
+// elevation) errors in degrees, the half-angle's mean error in pixels; then eq. (1)'s mean
+// signed and mean absolute horizontal (L) and vertical (Z) errors in mm over the azimuths both
+// cameras see; last a summary line.
 TEST_F(VStereoRender, DISABLED_Sweep) {
   const Rig& rig = *rig_;
   const core::Pose2 world_T_robot = kStart;
@@ -399,7 +403,7 @@ TEST_F(VStereoRender, DISABLED_Sweep) {
   const int n_az = env ? std::atoi(env) : 6;
   const char* dump = std::getenv("SWEEP_DUMP");
   VStereoDetectorOptions options;
-  options.ball_moments.enabled = std::getenv("SWEEP_MOMENTS") != nullptr;
+  if (std::getenv("SWEEP_EDGE_ONLY")) options.ball_moments.enabled = false;
   if (const char* v = std::getenv("SWEEP_SECTORS")) options.ball_moments.sectors = std::atoi(v);
   if (const char* v = std::getenv("SWEEP_OUTLIER")) options.ball_moments.outlier_px = std::atof(v);
   if (const char* v = std::getenv("SWEEP_CORE")) options.ball_moments.core_px = std::atof(v);
@@ -411,7 +415,7 @@ TEST_F(VStereoRender, DISABLED_Sweep) {
   int total_cells[2] = {0, 0}, total_tri = 0;
   for (double l = 0.2; l < 1.85; l += 0.2) {
     for (double z = 0.0; z < 0.75; z += 0.1) {
-      double se[2] = {0, 0}, sa[2] = {0, 0}, mx[2] = {0, 0}, sr[2] = {0, 0};
+      double se[2] = {0, 0}, sa[2] = {0, 0}, mx[2] = {0, 0}, sr[2] = {0, 0}, sm[2] = {0, 0};
       int n[2] = {0, 0};
       double sl = 0, sz = 0, sal = 0, saz = 0;
       int nt = 0;
@@ -453,6 +457,7 @@ TEST_F(VStereoRender, DISABLED_Sweep) {
           sa[c] += core::WrapAngle(b[c]->azimuth_rad - ta) * std::cos(te) / kDeg;
           sr[c] += (b[c]->angular_radius_rad - std::asin(kBallRadius / t.norm())) / b[c]->pitch_rad;
           mx[c] = std::max(mx[c], AngleBetween(b[c]->ray, truth) / kDeg);
+          sm[c] += AngleBetween(b[c]->ray, truth) / kDeg;
           if (std::getenv("SWEEP_VERBOSE") && AngleBetween(b[c]->ray, truth) > 0.4 * kDeg) {
             std::printf("  big: L %.1f Z %.1f az %.1f c%d err %.3f deg elev %+.3f radius %.2f px\n", l, z, azimuth, c,
                         AngleBetween(b[c]->ray, truth) / kDeg, (b[c]->elevation_rad - te) / kDeg,
@@ -481,7 +486,10 @@ TEST_F(VStereoRender, DISABLED_Sweep) {
       }
       std::printf("L %.1f Z %.1f |", l, z);
       for (int c = 0; c < 2; ++c) {
-        if (n[c]) std::printf(" c%d n%d elev %+6.3f az %+6.3f max %5.3f dr %+5.2fpx |", c, n[c], se[c] / n[c], sa[c] / n[c], mx[c], sr[c] / n[c]);
+        if (n[c]) {
+          std::printf(" c%d n%d mean %5.3f max %5.3f elev %+6.3f az %+6.3f dr %+5.2fpx |", c, n[c], sm[c] / n[c], mx[c],
+                      se[c] / n[c], sa[c] / n[c], sr[c] / n[c]);
+        }
         else std::printf(" c%d --- |", c);
       }
       if (nt) std::printf(" tri n%d L %+6.1f Z %+6.1f |L| %5.1f |Z| %5.1f", nt, 1000 * sl / nt, 1000 * sz / nt, 1000 * sal / nt, 1000 * saz / nt);

@@ -390,6 +390,8 @@ std::optional<std::pair<Eigen::Vector3d, double>> VStereoDetector::RefineBall(co
   const BallMomentOptions& o = options_.ball_moments;
   if (!o.enabled) return std::nullopt;
   const int sectors = o.sectors;
+  const Vec3 start_axis = axis;
+  const double start_radius = radius;
   for (int iteration = 0; iteration < o.iterations; ++iteration) {
     const double core_angle = std::max(0.0, radius - o.core_px * pitch), band_angle = radius + o.band_px * pitch;
     const double ring_angle = band_angle + o.ring_px * pitch;
@@ -538,10 +540,10 @@ std::optional<std::pair<Eigen::Vector3d, double>> VStereoDetector::RefineBall(co
     }
     const Vec3 moved = sum.normalized();
     if (!moved.allFinite() || !(fit[0] > 0.0)) return std::nullopt;
-    // A step of more than max_step_px from where this pass started: something else in the
-    // window (a post, an occluder), not the ball's silhouette.
-    if (std::acos(std::clamp(moved.dot(axis), -1.0, 1.0)) > o.max_step_px * pitch ||
-        std::abs(fit[0] - radius) > o.max_step_px * pitch) {
+    // Further than max_step_px from the ball detector's circle: something else in the window
+    // (a post, an occluder), not the ball's silhouette.
+    if (std::acos(std::clamp(moved.dot(start_axis), -1.0, 1.0)) > o.max_step_px * pitch ||
+        std::abs(fit[0] - start_radius) > o.max_step_px * pitch) {
       return std::nullopt;
     }
     axis = moved;

@@ -76,8 +76,8 @@ struct AzimuthSector {
 // the band of the kept sectors whose opposite sector is kept too (point-symmetric about the
 // axis, so its centroid is the axis). Unlike edge points on profiles through a rough centre,
 // these moments are not pulled in by the lit ball's dark underside. A ball whose ring meets an
-// invalid pixel or the border keeps the circle; so does one a pass would move by more than
-// max_step_px.
+// invalid pixel or the border keeps the circle; so does one the passes would move by more than
+// max_step_px from it.
 // Measured (the Sweep of tests/vision/vstereo_detector_test.cpp, six azimuths per cell of
 // Table 1's grid, both cameras): the edge fit alone has ray elevations high by +0.05 to +0.58
 // degree (the upper camera's the larger) and half-angles 0.1 to 0.4 px small, eq. (1)'s mean
@@ -95,7 +95,7 @@ struct BallMomentOptions {
   int sectors = 8;           // [8, 64]
   int min_sectors = 4;       // [4, sectors]: sectors the fit keeps
   double outlier_px = 1.0;   // > 0: pitches
-  double max_step_px = 1.0;  // > 0: a pass moving the axis or the radius further is refused
+  double max_step_px = 1.0;  // > 0: pitches: moving the axis or the radius further is refused
 
   std::optional<core::ParamError> Validate() const;
 };
