@@ -13,6 +13,7 @@
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
 
+#include "ball_share.h"
 #include "camera_util.h"
 #include "omnisim/core/math.h"
 #include "omnisim/vision/blobs.h"
@@ -86,35 +87,6 @@ std::optional<Vec3> SampleBgr(const cv::Mat& bgr, const Validity& valid, const T
   }
   return out;
 }
-
-// The ball's share a of a colour c on the edge between the local ball colour `inside` and the
-// local background `outside` (linear light): c = alpha inside + (1 - a) outside, with alpha >= 0
-// the ball's own brightness there (a shaded sphere darkens towards its limb), solved in least
-// squares over the three channels. Against a background whose colour is (nearly) parallel to
-// the ball's (within 18 degrees), or dark (under a quarter of the ball's brightness: a robot,
-// where the split would amplify the noise), brightness and share cannot be told apart: a is
-// then the projection onto the segment outside -> inside.
-class BallShare {
- public:
-  BallShare(const Vec3& inside, const Vec3& outside) : inside_(inside), outside_(outside) {
-    bb_ = inside.squaredNorm();
-    gg_ = outside.squaredNorm();
-    bg_ = inside.dot(outside);
-    det_ = bb_ * gg_ - bg_ * bg_;
-    decompose_ = det_ > 0.1 * bb_ * gg_ && det_ > 0.0 && gg_ > 0.0625 * bb_;
-    span_ = inside - outside;
-    span2_ = span_.squaredNorm();
-  }
-  double operator()(const Vec3& c) const {
-    if (decompose_) return 1.0 - (bb_ * outside_.dot(c) - bg_ * inside_.dot(c)) / det_;
-    return span2_ > 0.0 ? (c - outside_).dot(span_) / span2_ : 0.0;
-  }
-
- private:
-  Vec3 inside_, outside_, span_;
-  double bb_ = 0.0, gg_ = 0.0, bg_ = 0.0, det_ = 0.0, span2_ = 0.0;
-  bool decompose_ = false;
-};
 
 // --- Circle fits --------------------------------------------------------------------------------
 
@@ -359,7 +331,7 @@ class BlobFitter {
       }
       // The contrast in the image's own 8-bit values (at the nearest pixels).
       if (Contrast2(centre + start * n, centre + (start + 2.0 * w) * n) < o_.min_contrast * o_.min_contrast) continue;
-      const BallShare share(*inside, *outside);
+      const internal::BallShare share(*inside, *outside);
       double integral = 0.0;
       for (int k = 0; k < samples; ++k) integral += std::clamp(share(profile[static_cast<std::size_t>(k)]), 0.0, 1.0);
       edges.push_back(centre + (start + integral * step) * n);

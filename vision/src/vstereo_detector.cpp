@@ -9,6 +9,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "ball_share.h"
 #include "camera_util.h"
 #include "omnisim/core/math.h"
 #include "omnisim/core/pose2.h"
@@ -57,34 +58,6 @@ double PitchAlong(const optics::Camera& camera, const Vec2& px, const Vec2& alon
   const auto d = RayDifference(camera, px, along);
   return d ? d->norm() : 0.0;
 }
-
-// The ball's share of a colour c between the ball's colour (inside) and the background
-// (outside), in linear light: c = x inside + (1 - a) outside in least squares over the three
-// channels, x >= 0 free (the sphere is shaded), so a shaded limb still counts whole. Against a
-// background (nearly) parallel to the ball's colour or dark, brightness and share cannot be
-// told apart: a is then the projection onto the segment outside -> inside. Not clamped: the
-// noise of the background's pixels averages out in the moments.
-class BallShareModel {
- public:
-  BallShareModel(const Vec3& inside, const Vec3& outside) : inside_(inside), outside_(outside) {
-    bb_ = inside.squaredNorm();
-    gg_ = outside.squaredNorm();
-    bg_ = inside.dot(outside);
-    det_ = bb_ * gg_ - bg_ * bg_;
-    decompose_ = det_ > 0.1 * bb_ * gg_ && det_ > 0.0 && gg_ > 0.0625 * bb_;
-    span_ = inside - outside;
-    span2_ = span_.squaredNorm();
-  }
-  double operator()(const Vec3& c) const {
-    if (decompose_) return 1.0 - (bb_ * outside_.dot(c) - bg_ * inside_.dot(c)) / det_;
-    return span2_ > 0.0 ? (c - outside_).dot(span_) / span2_ : 0.0;
-  }
-
- private:
-  Vec3 inside_, outside_, span_;
-  double bb_ = 0.0, gg_ = 0.0, bg_ = 0.0, det_ = 0.0, span2_ = 0.0;
-  bool decompose_ = false;
-};
 
 // The post classes of `colours` alone, their boxes widened towards grey (see the options).
 ColourThresholds WidenedPostClasses(const ColourThresholds& colours, const VStereoDetectorOptions& o) {
@@ -469,7 +442,7 @@ std::optional<std::pair<Eigen::Vector3d, double>> VStereoDetector::RefineBall(co
     // (the cap's wedge between core_angle and r has the share (cos core - cos r) /
     // (cos core - cos band) of the band's).
     std::vector<double> share_sum(static_cast<std::size_t>(sectors), 0.0), weight_sum(static_cast<std::size_t>(sectors), 0.0);
-    std::vector<BallShareModel> models;
+    std::vector<internal::BallShare> models;
     for (int k = 0; k < sectors; ++k) {
       const int n = ring_count[static_cast<std::size_t>(k)];
       const Eigen::Vector3f background =
