@@ -53,6 +53,7 @@ struct Rig {
       if (p.name == "obstacle_stand" && std::getenv("SWEEP_NOSTAND")) continue;
       if (p.name == "obstacle_ball" || p.name == "obstacle_stand") {
         body.parts.push_back(p);
+        if (std::getenv("SWEEP_MATTE")) body.parts.back().material.specular = 0.0f;
         if (p.name == "obstacle_ball") {
           ball_in_file = p.world_T_body.translation();
           ball_part = p;
@@ -390,7 +391,7 @@ TEST_F(VStereoRender, TwoBallsOnOneRadialLineMatchByTheirSizes) {
 // --gtest_filter='*Sweep*'). Environment: SWEEP_AZ azimuths per cell (default 6); SWEEP_EDGE_ONLY
 // set: the ball detector's circle alone (BallMomentOptions off); SWEEP_SECTORS, SWEEP_OUTLIER,
 // SWEEP_MIN_SECTORS, SWEEP_CORE, SWEEP_BAND: BallMomentOptions; SWEEP_NOSTAND: the ball without
-// its stand; SWEEP_DUMP=<folder> (SWEEP_DUMP_K: which azimuth): 16x crops of both cameras round
+// its stand; SWEEP_MATTE: the ball and stand without the specular highlight; SWEEP_DUMP=<folder> (SWEEP_DUMP_K: which azimuth): 16x crops of both cameras round
 // the ball per cell; SWEEP_VERBOSE: every ray off by more than 0.4 degree. Per cell and camera:
 // the mean and the largest ray error, the mean signed elevation and azimuth (times cos
 // elevation) errors in degrees, the half-angle's mean error in pixels; then eq. (1)'s mean

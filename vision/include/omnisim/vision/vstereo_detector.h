@@ -78,13 +78,14 @@ struct AzimuthSector {
 // these moments are not pulled in by the lit ball's dark underside. A ball whose ring meets an
 // invalid pixel or the border keeps the circle; so does one the passes would move by more than
 // max_step_px from it.
-// Measured (the Sweep of tests/vision/vstereo_detector_test.cpp, six azimuths per cell of
-// Table 1's grid, both cameras): the edge fit alone has ray elevations high by +0.05 to +0.58
-// degree (the upper camera's the larger) and half-angles 0.1 to 0.4 px small, eq. (1)'s mean
-// |horizontal error| 16.3 mm over 51 cells, 37 of the 50 paper cells seen within half the
-// paper's; with these moments the elevations are low by 0.1 degree on average in both cameras
-// (a residual left: the specular highlight of a small ball lies in its band), the half-angles
-// within 0.1 px, and the mean |horizontal error| 12.6 mm, 46 of 50 cells within half the paper's.
+// Measured (the Sweep of tests/vision/vstereo_detector_test.cpp, 12 azimuths per cell of
+// Table 1's grid, both cameras): the edge fit alone has ray elevations high by up to +0.58
+// degree (mean |bias| per cell 0.09 lower, 0.16 upper camera) and half-angles 0.1 to 0.4 px
+// small; eq. (1)'s mean |horizontal error| is 15.0 mm over 52 cells, 40 of the 51 paper cells
+// seen within half the paper's. With these moments: mean |elevation bias| 0.08 and 0.10
+// degree, now low (the specular highlight of a small ball lies in its band and reads as
+// background against the grey wall: without it, 0.04 and 0.06), half-angles within 0.1 px,
+// mean |horizontal error| 11.8 mm, 46 of 51 cells within half the paper's.
 struct BallMomentOptions {
   bool enabled = true;
   int iterations = 3;        // [1, 10]: passes, each round the last estimate
