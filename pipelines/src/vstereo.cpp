@@ -166,7 +166,9 @@ Maker<runner::Perception> PerceptionFactory(config::MapReader& p, const StageSet
     throw p.Error("colours", "'" + colours_file + "' has no `ball` class");
   }
   c.names = ReadRigNames(p);
-  const bool moments = p.OptionalBool("ball_moments").value_or(false);
+  // The detector's default (on): the ball's cone re-measured from its outline's colour share,
+  // less biased by the shaded underside (vision/vstereo_detector.h).
+  const bool moments = p.OptionalBool("ball_moments").value_or(c.lower.ball_moments.enabled);
   c.lower.ball_moments.enabled = moments;
   c.upper.ball_moments.enabled = moments;
   c.lower.sector_margin_deg = InRange(p, "sector_margin_deg", c.lower.sector_margin_deg, 0.0, 30.0);

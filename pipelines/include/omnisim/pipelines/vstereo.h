@@ -14,7 +14,7 @@
 // Its PerceptionOutput carries the frame's vision::VStereoDetections (and which camera) in `observations` and a Detection per seen
 // ball ("ball", its unit ray in `sensor_direction`) and per seen post (the post's class name).
 //   Keys: colours (required), lower, upper, pillar_sectors ([]), sector_margin_deg (0.5),
-//   ball_moments (false: vision::BallMomentOptions).
+//   ball_moments (true: vision::BallMomentOptions, the outline re-measured by colour share).
 //   Metrics: vstereo.vision.frames.{lower,upper}, vstereo.vision.balls_seen.{lower,upper}
 //   (seen balls per frame, mean), vstereo.vision.posts_seen.{lower,upper} (mean),
 //   vstereo.vision.time_ms.mean (detection per frame, wall clock).
