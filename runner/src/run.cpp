@@ -12,12 +12,14 @@
 #include <cmath>
 #include <deque>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "grid_scores.h"
 #include "metric_table.h"
 #include "omnisim/core/math.h"
 #include "omnisim/render/renderer.h"
@@ -410,6 +412,10 @@ class ScenarioRun {
     BuildRobots();
     BuildFrameSource();
     BuildOccluders();
+    for (const GridMetric& g : s.grid_metrics) {
+      grids_.emplace_back(g, s.robots[g.robot].cameras[g.camera].robot_T_sensor.translation());
+    }
+    approach_min_.assign(s.approach_metrics.size(), std::numeric_limits<double>::infinity());
     poses_.assign(d_.scene.bodies.size(), Eigen::Isometry3d::Identity());
     before_.resize(robots_.size());
   }
@@ -515,13 +521,16 @@ class ScenarioRun {
   // --- The phases of step n (run.h gives the order) -----------------------------------------
 
   // Placements due now move their robots (without their encoders noticing) and the ball (put
-  // at rest; a kick due now acts after it).
+  // at rest; a kick due now acts after it). A held ball is put back at rest at its placement
+  // at every step.
   void Place(std::int64_t n) {
     const ScenarioBall& b = s_.ball;
-    if (next_ball_placement_ < b.placements.size() &&
-        StepOf(static_cast<double>(next_ball_placement_) * b.placement_period, d_.dt) <= n) {
+    const bool due = next_ball_placement_ < b.placements.size() &&
+                     StepOf(static_cast<double>(next_ball_placement_) * b.placement_period, d_.dt) <= n;
+    if (due || (b.placement_hold && !b.placements.empty())) {
+      if (due) ++next_ball_placement_;
       sim::BallState ball;
-      ball.world_p_ball = b.placements[next_ball_placement_++];
+      ball.world_p_ball = b.placements[next_ball_placement_ - 1];
       simulation_.SetBallState(ball);
       ball_.last = ball.world_p_ball;
       ball_.max_z = std::max(ball_.max_z, ball.world_p_ball.z());
@@ -563,6 +572,11 @@ class ScenarioRun {
     }
     for (RobotRuntime& rt : robots_) rt.history.push_back(state.robots[rt.sim_index].world_T_robot);
     ball_history_.push_back(state.ball.world_p_ball);
+    for (std::size_t i = 0; i < s_.approach_metrics.size(); ++i) {
+      const sim::Pose2& robot = state.robots[robots_[s_.approach_metrics[i].robot].sim_index].world_T_robot;
+      const double d = (robot.translation() - state.ball.world_p_ball.head<2>()).norm();
+      approach_min_[i] = std::min(approach_min_[i], d);
+    }
   }
 
   // 2. The camera frames due now: rendered, perceived, queued for their processing time.
@@ -734,6 +748,9 @@ class ScenarioRun {
         row.z = e.world_p_ball_3d->z();
         row.truth_z = truth.z();
         ScoreRobotFrame(rt.history[k], *e.world_p_ball_3d, truth, &st);
+        for (GridScores& g : grids_) {
+          if (g.grid().estimate == e.name && &robots_[g.grid().robot] == &rt) g.Add(rt.history[k], *e.world_p_ball_3d, truth);
+        }
       }
     } else {
       return;
@@ -954,6 +971,19 @@ class ScenarioRun {
       if (st.kind == ScoredKind::kBall3d) AddBall3dMetrics(name, st);
     }
     ShotMetrics();
+    for (const GridScores& g : grids_) {
+      g.AddMetrics(&m);
+      g.AddRows(&result_.grid);
+    }
+    for (std::size_t i = 0; i < s_.approach_metrics.size(); ++i) {
+      const ApproachMetric& a = s_.approach_metrics[i];
+      const sim::Pose2& last = simulation_.state().robots[robots_[a.robot].sim_index].world_T_robot;
+      m[a.name + ".final_error_m"] = (last.translation() - a.goal).norm();
+      if (std::isfinite(approach_min_[i])) {
+        m[a.name + ".min_centre_distance_m"] = approach_min_[i];
+        m[a.name + ".min_clearance_m"] = approach_min_[i] - s_.ball.radius - a.reach;
+      }
+    }
     for (const RobotRuntime& r : robots_) {
       r.perception->AddMetrics(&m);
       r.estimator->AddMetrics(&m);
@@ -1018,6 +1048,8 @@ class ScenarioRun {
   std::vector<bool> shot_scored_;        // per shot taken so far: whether it went in
   sim::Vec3 shot_ball_ = sim::Vec3::Zero();  // the ball after the previous step
   std::map<std::string, ScoredStats> scored_;
+  std::vector<GridScores> grids_;  // Scenario::grid_metrics, in order
+  std::vector<double> approach_min_;  // Scenario::approach_metrics: the closest approach so far, m
   metrics::RunTotals totals_;
   double next_progress_ = 0.1;  // s, simulated time of the next progress call
   RunResult result_;

@@ -95,6 +95,44 @@ bool IsFile(const fs::path& p) {
   return fs::is_regular_file(p, ec);
 }
 
+// `key: NAME`, a robot of the scenario (read so far): its index.
+std::size_t FindRobot(MapReader& r, const std::string& key, const Scenario& s) {
+  const std::string robot = r.String(key);
+  std::vector<std::string> robots;
+  for (const ScenarioRobot& other : s.robots) robots.push_back(other.name);
+  const auto it = std::find(robots.begin(), robots.end(), robot);
+  if (it == robots.end()) throw r.Error(key, "unknown robot '" + robot + "' (robots: " + Join(robots) + ")");
+  return static_cast<std::size_t>(it - robots.begin());
+}
+
+// `key: NAME`, a camera of robot `robot`: its index among the robot's cameras.
+std::size_t FindCamera(MapReader& r, const std::string& key, const ScenarioRobot& robot) {
+  const std::string camera = r.String(key);
+  std::vector<std::string> cameras;
+  for (const CameraMount& m : robot.cameras) cameras.push_back(m.name);
+  const auto it = std::find(cameras.begin(), cameras.end(), camera);
+  if (it == cameras.end()) {
+    throw r.Error(key, "robot '" + robot.name + "' has no camera '" + camera + "' (cameras: " + Join(cameras) + ")");
+  }
+  return static_cast<std::size_t>(it - cameras.begin());
+}
+
+// `key: [from, to, step]` (m) with lowest <= from <= to, step > 0 and at most kMaxGridNodes nodes.
+constexpr int kMaxGridNodes = 1000;
+GridAxis ReadGridAxis(MapReader& r, const std::string& key, std::optional<double> lowest) {
+  const std::vector<double> v = r.NumberList(key, 3);
+  GridAxis axis{v[0], v[1], v[2]};
+  if (!(axis.step > 0.0)) throw r.Error(key, "the step (third number) must be > 0, but it is " + Fmt(axis.step));
+  if (lowest && !(axis.from >= *lowest)) {
+    throw r.Error(key, "from (first number) must be >= " + Fmt(*lowest) + ", but it is " + Fmt(axis.from));
+  }
+  if (!(axis.to >= axis.from)) throw r.Error(key, "must be [from, to, step] with from <= to, but to is " + Fmt(axis.to));
+  if ((axis.to - axis.from) / axis.step >= kMaxGridNodes) {
+    throw r.Error(key, "more than " + std::to_string(kMaxGridNodes) + " nodes");
+  }
+  return axis;
+}
+
 // `start: {position: [x, y], yaw_deg: Y}`.
 sim::Pose2 ReadStart(MapReader& r) {
   MapReader s = r.Map("start");
@@ -378,14 +416,15 @@ bool OverGround(const sim::WorldDescription& world, const sim::Vec2& p) {
 
 // A ball centre `[x, y]` (resting on the floor: z = radius) or `[x, y, z]` (z >= radius) at
 // list item `key` (a key or a path such as "positions[2]"), over the world's ground.
+// `what`: the point's description, to open the rule with ("" for none).
 Eigen::Vector3d CheckBallPoint(MapReader& r, const std::string& key, const std::vector<double>& p,
-                               double radius, const sim::WorldDescription* world) {
+                               double radius, const sim::WorldDescription* world, const std::string& what = "") {
   if (p.size() == 3 && p[2] < radius) {
-    throw r.Error(key, "the ball's centre must be at least its radius (" + Fmt(radius) +
+    throw r.Error(key, what + "the ball's centre must be at least its radius (" + Fmt(radius) +
                            " m) above the floor");
   }
   if (world && !OverGround(*world, sim::Vec2(p[0], p[1]))) {
-    throw r.Error(key, "(" + Fmt(p[0]) + ", " + Fmt(p[1]) + ") is not over the world's ground");
+    throw r.Error(key, what + "(" + Fmt(p[0]) + ", " + Fmt(p[1]) + ") is not over the world's ground");
   }
   return Eigen::Vector3d(p[0], p[1], p.size() == 3 ? p[2] : radius);
 }
@@ -394,7 +433,64 @@ Eigen::Vector3d ReadBallPoint(MapReader& r, const std::string& key, double radiu
   return CheckBallPoint(r, key, r.NumberList(key, 2, 3), radius, nullptr);
 }
 
-// `placements: {every_s: T, positions: [[x, y], [x, y, z], ...]}` (docs/scenarios.md).
+// A held ball must not overlap a robot's or an occluder's body (its footprint up to its height)
+// at the start: held in place, it would push the body a step at a time.
+void CheckHeldBallClear(MapReader& p, const std::string& key, std::size_t k, const Scenario& s) {
+  const Eigen::Vector3d& c = s.ball.placements[k];
+  const double radius = s.ball.radius;
+  std::vector<std::pair<std::string, const sim::RobotSpec*>> bodies;
+  for (const ScenarioRobot& r : s.robots) bodies.emplace_back(r.name, &r.spec);
+  for (const Occluder& o : s.occluders) bodies.emplace_back(o.name, &o.spec);
+  for (const auto& [name, spec] : bodies) {
+    if (c.z() - radius >= spec->height) continue;
+    const sim::Vec2 local = spec->initial_world_T_robot.Inverse() * sim::Vec2(c.head<2>());
+    double gap = 0.0;
+    if (const auto* circle = std::get_if<sim::CircleFootprint>(&spec->footprint)) {
+      gap = local.norm() - circle->radius;
+    } else {
+      const auto& rectangle = std::get<sim::RectangleFootprint>(spec->footprint);
+      gap = std::hypot(std::max(0.0, std::abs(local.x()) - 0.5 * rectangle.length),
+                       std::max(0.0, std::abs(local.y()) - 0.5 * rectangle.width));
+    }
+    if (gap < radius) {
+      throw p.Error(key, "the held ball's placement " + std::to_string(k) + " (" + Fmt(c.x()) + ", " + Fmt(c.y()) + ", " +
+                             Fmt(c.z()) + ") overlaps '" + name + "' at its start");
+    }
+  }
+}
+
+// `grid: {L: [from, to, step], Z: [...], azimuths_deg: [...], robot: NAME, camera: NAME}`: ball
+// centres around the camera's axis of the robot at its start pose, L outer, then Z, then the
+// azimuths (robot frame).
+void ReadBallGrid(MapReader& p, const Scenario& s, std::vector<Eigen::Vector3d>* out) {
+  MapReader g = p.Map("grid");
+  const GridAxis l = ReadGridAxis(g, "L", 0.0);
+  const GridAxis z = ReadGridAxis(g, "Z", std::nullopt);
+  const std::vector<double> azimuths = g.NumberList("azimuths_deg", 1, 360);
+  const std::size_t robot = FindRobot(g, "robot", s);
+  const ScenarioRobot& r = s.robots[robot];
+  if (!r.placements.empty()) {
+    throw g.Error("robot", "robot '" + r.name + "' has placements: the grid stands around a robot that stays at its start");
+  }
+  const Eigen::Vector3d viewpoint = r.cameras[FindCamera(g, "camera", r)].robot_T_sensor.translation();
+  g.Finish();
+  if (static_cast<double>(l.Count()) * z.Count() * static_cast<double>(azimuths.size()) > 1e6) {
+    throw p.Error("grid", "more than 10^6 positions");
+  }
+  const sim::Pose2& start = r.spec.initial_world_T_robot;
+  for (int i = 0; i < l.Count(); ++i) {
+    for (int j = 0; j < z.Count(); ++j) {
+      for (const double azimuth : azimuths) {
+        const Eigen::Vector3d p_world = FromCameraAxis(start, viewpoint, {l.Node(i), z.Node(j), azimuth * core::kDegToRad});
+        const std::string what = "the point at L " + Fmt(l.Node(i)) + ", Z " + Fmt(z.Node(j)) + ", azimuth " + Fmt(azimuth) + " deg: ";
+        out->push_back(CheckBallPoint(p, "grid", {p_world.x(), p_world.y(), p_world.z()}, s.ball.radius, &s.physics_world, what));
+      }
+    }
+  }
+}
+
+// `placements: {every_s: T, positions: [[x, y], [x, y, z], ...] | grid: {...}, settle_s: S,
+// hold: B}` (docs/scenarios.md).
 void ReadBallPlacements(MapReader& r, Scenario* s) {
   ScenarioBall& ball = s->ball;
   MapReader p = r.Map("placements");
@@ -404,17 +500,29 @@ void ReadBallPlacements(MapReader& r, Scenario* s) {
     throw p.Error("settle_s", "must lie in [0, every_s) = [0, " + Fmt(ball.placement_period) + "), but it is " +
                                   Fmt(ball.placement_settle));
   }
-  const std::vector<std::vector<double>> list = p.NumberLists("positions", 2, 3);
-  if (list.empty()) throw p.Error("positions", "must list at least one position");
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    ball.placements.push_back(CheckBallPoint(p, "positions[" + std::to_string(k) + "]", list[k],
-                                             ball.radius, &s->physics_world));
+  ball.placement_hold = p.OptionalBool("hold").value_or(false);
+  if (p.Has("positions") == p.Has("grid")) {
+    throw r.Error("placements", "give exactly one of 'positions' and 'grid'");
   }
-  const double needed = static_cast<double>(list.size()) * ball.placement_period;
+  const std::string key = p.Has("positions") ? "positions" : "grid";
+  if (p.Has("positions")) {
+    const std::vector<std::vector<double>> list = p.NumberLists("positions", 2, 3);
+    if (list.empty()) throw p.Error("positions", "must list at least one position");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      ball.placements.push_back(CheckBallPoint(p, "positions[" + std::to_string(k) + "]", list[k],
+                                               ball.radius, &s->physics_world));
+    }
+  } else {
+    ReadBallGrid(p, *s, &ball.placements);
+  }
+  if (ball.placement_hold) {
+    for (std::size_t k = 0; k < ball.placements.size(); ++k) CheckHeldBallClear(p, key, k, *s);
+  }
+  const double needed = static_cast<double>(ball.placements.size()) * ball.placement_period;
   if (needed > s->duration + ball.placement_period + 1e-9) {
-    throw p.Error("positions", std::to_string(list.size()) + " positions every " +
-                                   Fmt(ball.placement_period) + " s need a duration of at least " +
-                                   Fmt(needed - ball.placement_period) + " s, but it is " + Fmt(s->duration));
+    throw p.Error(key, std::to_string(ball.placements.size()) + " positions every " +
+                           Fmt(ball.placement_period) + " s need a duration of at least " +
+                           Fmt(needed - ball.placement_period) + " s, but it is " + Fmt(s->duration));
   }
   p.Finish();
   ball.position = ball.placements.front();
@@ -524,6 +632,20 @@ void ReadShots(MapReader& r, Scenario* s) {
   ball.shots = std::move(schedule);
 }
 
+// `ball: {radius: R}`, the size of the ball of a world without one (the vertical stereo paper's
+// 75 mm obstacle ball), read before the robots: their kickers and stages depend on it.
+void ReadBallRadius(MapReader& root, Scenario* s) {
+  std::optional<MapReader> b = root.OptionalMap("ball");
+  if (!b || !b->Has("radius")) return;
+  for (const scene::Body& body : s->world.bodies) {
+    if (body.name == "ball" && !body.parts.empty()) {
+      throw b->Error("radius", "world '" + s->world.name + "' brings its own ball (radius " + Fmt(body.parts.front().size.x()) +
+                                   " m); a scenario sizes only the ball of a world without one");
+    }
+  }
+  s->ball.radius = Required(*b, "radius", 0.0, 0.5, true);
+}
+
 void ReadBall(MapReader& root, Scenario* s, const std::set<std::string>& robots) {
   ScenarioBall& ball = s->ball;
   // The world's ball, if it has one.
@@ -540,7 +662,8 @@ void ReadBall(MapReader& root, Scenario* s, const std::set<std::string>& robots)
   MapReader& r = *section;
   if (!ball.present) {
     ball.present = true;
-    ball.radius = scene::kMslBallRadius;
+    ball.radius = r.Has("radius") ? s->ball.radius : scene::kMslBallRadius;  // ReadBallRadius checked it
+    r.OptionalNumber("radius");
     ball.position = Eigen::Vector3d(0.0, 0.0, ball.radius);
   }
   if (r.Has("position")) {
@@ -561,6 +684,11 @@ void ReadBall(MapReader& root, Scenario* s, const std::set<std::string>& robots)
   if (r.Has("kicks")) {
     for (MapReader& k : r.MapList("kicks")) {
       ball.kicks.push_back(ReadKick(k, s->duration, robots, ball.radius));
+    }
+  }
+  if (ball.placement_hold) {
+    for (const char* key : {"kicks", "velocity"}) {
+      if (r.Has(key)) throw r.Error(key, "a held ball (placements: {hold: true}) cannot move: drop '" + std::string(key) + "' or the hold");
     }
   }
   r.Finish();
@@ -690,6 +818,14 @@ void ReadRender(MapReader& root, Scenario* s) {
   r.Finish();
 }
 
+// The radius of a body's circumscribed circle (m): a guide's radius, half an msl footprint's
+// diagonal.
+double CircumscribedRadius(const sim::RobotSpec& spec) {
+  if (const auto* circle = std::get_if<sim::CircleFootprint>(&spec.footprint)) return circle->radius;
+  const auto& rectangle = std::get<sim::RectangleFootprint>(spec.footprint);
+  return 0.5 * std::hypot(rectangle.length, rectangle.width);
+}
+
 // `placements: {every_s: T, poses: [...] | grid: {...} | random: {...}}` (docs/scenarios.md).
 void ReadPlacements(MapReader& r, const Scenario& s, std::size_t robot_index, ScenarioRobot* robot) {
   MapReader p = r.Map("placements");
@@ -752,13 +888,7 @@ void ReadPlacements(MapReader& r, const Scenario& s, std::size_t robot_index, Sc
     if (clearance) {
       obstacles = PhysicsWorld(s.world).colliders;
       const sim::RobotSpec spec = RobotSpecOf(robot->name, robot->body, sim::Pose2{}, s.ball.radius);
-      if (const auto* circle = std::get_if<sim::CircleFootprint>(&spec.footprint)) {
-        reach = circle->radius;
-      } else {
-        const auto& rectangle = std::get<sim::RectangleFootprint>(spec.footprint);
-        reach = 0.5 * std::hypot(rectangle.length, rectangle.width);
-      }
-      reach += *clearance;
+      reach = CircumscribedRadius(spec) + *clearance;
       height = spec.height;
     }
     const auto free = [&](double x, double y) {
@@ -913,20 +1043,8 @@ void ReadEvents(MapReader& root, Scenario* s) {
     if (!(event.t >= 0.0 && event.t < s->duration)) {
       throw e.Error("t", "must lie in [0, duration) = [0, " + Fmt(s->duration) + "), but it is " + Fmt(event.t));
     }
-    const std::string robot = e.String("robot");
-    std::vector<std::string> robots;
-    for (const ScenarioRobot& r : s->robots) robots.push_back(r.name);
-    const auto r = std::find(robots.begin(), robots.end(), robot);
-    if (r == robots.end()) throw e.Error("robot", "unknown robot '" + robot + "' (robots: " + Join(robots) + ")");
-    event.robot = static_cast<std::size_t>(r - robots.begin());
-    const std::string camera = e.String("camera");
-    std::vector<std::string> cameras;
-    for (const CameraMount& m : s->robots[event.robot].cameras) cameras.push_back(m.name);
-    const auto c = std::find(cameras.begin(), cameras.end(), camera);
-    if (c == cameras.end()) {
-      throw e.Error("camera", "robot '" + robot + "' has no camera '" + camera + "' (cameras: " + Join(cameras) + ")");
-    }
-    event.camera = static_cast<std::size_t>(c - cameras.begin());
+    event.robot = FindRobot(e, "robot", *s);
+    event.camera = FindCamera(e, "camera", s->robots[event.robot]);
     const std::vector<double> rpy = e.NumberList("rotate_deg", 3);
     for (const double a : rpy) Check(e, "rotate_deg", a, -180.0, 180.0, false);
     event.rotate_deg = Eigen::Vector3d(rpy[0], rpy[1], rpy[2]);
@@ -935,6 +1053,71 @@ void ReadEvents(MapReader& root, Scenario* s) {
   }
   std::stable_sort(s->events.begin(), s->events.end(),
                    [](const MountEvent& a, const MountEvent& b) { return a.t < b.t; });
+}
+
+// `grid_metrics: [{name: N, estimate: E, robot: R, camera: C, L: [from, to, step], Z: [...]}]`
+// (scenario.h: GridMetric). The estimate must be one of R's stages' 3D ball estimates (their
+// registry entries declare ScoredMetricNames(E, kBall3d)).
+void ReadGridMetrics(MapReader& root, Scenario* s) {
+  if (!root.Has("grid_metrics")) return;
+  std::set<std::string> names;
+  for (MapReader& g : root.MapList("grid_metrics")) {
+    GridMetric grid;
+    grid.name = g.String("name");
+    if (!IsMetricPrefix(grid.name)) {
+      throw g.Error("name", "must be a dotted name of letters, digits, '_' and '-' (vstereo.grid), but it is '" + grid.name + "'");
+    }
+    if (!names.insert(grid.name).second) throw g.Error("name", "'" + grid.name + "' is used by another grid metric");
+    grid.robot = FindRobot(g, "robot", *s);
+    const ScenarioRobot& robot = s->robots[grid.robot];
+    grid.camera = FindCamera(g, "camera", robot);
+    grid.estimate = g.String("estimate");
+    const std::string suffix = ".position_error_3d_m.mean";
+    std::vector<std::string> known;
+    bool found = false;
+    for (const auto* list : {&robot.perception_metrics, &robot.localization_metrics, &robot.controller_metrics}) {
+      for (const std::string& m : *list) {
+        if (m.size() <= suffix.size() || m.compare(m.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+        known.push_back(m.substr(0, m.size() - suffix.size()));
+        found = found || known.back() == grid.estimate;
+      }
+    }
+    if (!found) {
+      throw g.Error("estimate", "robot '" + robot.name + "' reports no 3D ball estimate '" + grid.estimate +
+                                    "' (its stages' 3D ball estimates: " + Join(known) + ")");
+    }
+    grid.l = ReadGridAxis(g, "L", 0.0);
+    grid.z = ReadGridAxis(g, "Z", std::nullopt);
+    if (static_cast<double>(grid.l.Count()) * grid.z.Count() > 10000.0) throw g.Error("Z", "more than 10^4 cells");
+    g.Finish();
+    s->grid_metrics.push_back(std::move(grid));
+  }
+}
+
+// `approach_metrics: [{name: N, robot: R, goal: [x, y]}]` (scenario.h: ApproachMetric); the
+// scenario must have a ball.
+void ReadApproachMetrics(MapReader& root, Scenario* s) {
+  if (!root.Has("approach_metrics")) return;
+  std::set<std::string> names;
+  for (MapReader& a : root.MapList("approach_metrics")) {
+    ApproachMetric approach;
+    approach.name = a.String("name");
+    if (!IsMetricPrefix(approach.name)) {
+      throw a.Error("name", "must be a dotted name of letters, digits, '_' and '-' (vstereo.drive), but it is '" +
+                                approach.name + "'");
+    }
+    if (!names.insert(approach.name).second) {
+      throw a.Error("name", "'" + approach.name + "' is used by another approach metric");
+    }
+    if (!s->ball.present) throw a.Error("name", "needs a ball (the obstacle whose approach it measures): add `ball:`");
+    approach.robot = FindRobot(a, "robot", *s);
+    const std::vector<double> goal = a.NumberList("goal", 2);
+    approach.goal = Eigen::Vector2d(goal[0], goal[1]);
+    const ScenarioRobot& robot = s->robots[approach.robot];
+    approach.reach = CircumscribedRadius(RobotSpecOf(robot.name, robot.body, sim::Pose2{}, s->ball.radius));
+    a.Finish();
+    s->approach_metrics.push_back(std::move(approach));
+  }
 }
 
 // A robot's `defends:` needs shots at its goal, and a name of its own for its metrics.
@@ -989,6 +1172,7 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
   for (const scene::Body& b : s.world.bodies) {
     if (b.name == "ball" && !b.parts.empty()) s.ball.radius = b.parts.front().size.x();
   }
+  ReadBallRadius(root, &s);
   std::set<std::string> names;
   std::vector<Placed> placed;
   if (root.Has("robots")) {
@@ -1013,6 +1197,8 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
   ReadBall(root, &s, names);
   CheckDefences(root, s);
   ReadEvents(root, &s);
+  ReadGridMetrics(root, &s);
+  ReadApproachMetrics(root, &s);
 
   if (root.Has("metrics")) {
     const std::vector<std::string> groups = root.StringList("metrics");
@@ -1068,6 +1254,12 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
 
 }  // namespace
 
+std::vector<std::string> ApproachMetricNames(const ApproachMetric& approach) {
+  return {approach.name + ".final_error_m", approach.name + ".min_centre_distance_m",
+          approach.name + ".min_clearance_m"};
+}
+
+
 const std::vector<std::string>& MetricGroups() {
   static const std::vector<std::string> groups = {"localization", "control", "odometry", "ball",
                                                   "timing"};
@@ -1102,6 +1294,12 @@ std::vector<std::string> MetricNames(const Scenario& s) {
     if (r.defends) {
       for (const char* q : kDefenceMetrics) names.push_back(r.defends->score_as + "." + q);
     }
+  }
+  for (const GridMetric& g : s.grid_metrics) {
+    for (const std::string& m : GridMetricNames(g)) names.push_back(m);
+  }
+  for (const ApproachMetric& a : s.approach_metrics) {
+    for (const std::string& m : ApproachMetricNames(a)) names.push_back(m);
   }
   std::sort(names.begin(), names.end());
   names.erase(std::unique(names.begin(), names.end()), names.end());
