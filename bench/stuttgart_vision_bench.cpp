@@ -22,6 +22,7 @@
 #include "omnisim/scene/scene_file.h"
 #include "omnisim/vision/ball_detector.h"
 #include "omnisim/vision/colour.h"
+#include "single_threaded_main.h"
 
 namespace {
 
@@ -140,13 +141,4 @@ BENCHMARK(BM_GeometryFromOmniCamera)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-// OpenCV single-threaded: the per-frame cost on one core, steadier on a shared machine (and a
-// robot runs other work on the other cores).
-int main(int argc, char** argv) {
-  cv::setNumThreads(1);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return omnisim::bench::RunSingleThreaded(argc, argv); }

@@ -20,6 +20,7 @@
 #include "omnisim/sim/ball.h"
 #include "omnisim/vision/perception.h"
 #include "omnisim/vision/synthetic_field.h"
+#include "single_threaded_main.h"
 
 namespace {
 
@@ -174,13 +175,4 @@ BENCHMARK(BM_Sun2004Stages)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-// OpenCV single-threaded: the per-frame cost on one core, steadier on a shared machine (and a
-// robot runs other work on the other cores).
-int main(int argc, char** argv) {
-  cv::setNumThreads(1);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return omnisim::bench::RunSingleThreaded(argc, argv); }

@@ -23,6 +23,7 @@
 #include "omnisim/scene/scene_file.h"
 #include "omnisim/vision/colour.h"
 #include "omnisim/vision/vstereo_detector.h"
+#include "single_threaded_main.h"
 
 namespace {
 
@@ -136,12 +137,4 @@ BENCHMARK(BM_PairWithDetection)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-// OpenCV single-threaded: the per-frame cost on one core, steadier on a shared machine.
-int main(int argc, char** argv) {
-  cv::setNumThreads(1);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return omnisim::bench::RunSingleThreaded(argc, argv); }

@@ -58,25 +58,14 @@ void PoseFilter::Initialise(const Pose2& world_T_robot, const Mat3& covariance, 
 }
 
 void PoseFilter::Predict(const Pose2& motion, double dt) {
-  const Pose2 x = estimate_.world_T_robot;
-  const double c = std::cos(x.yaw), s = std::sin(x.yaw);
-  Mat3 F = Mat3::Identity();
-  F(0, 2) = -s * motion.x - c * motion.y;
-  F(1, 2) = c * motion.x - s * motion.y;
-  Mat3 G = Mat3::Identity();
-  G.topLeftCorner<2, 2>() << c, -s, s, c;
-  const double d = std::hypot(motion.x, motion.y);
-  const double turn = std::abs(motion.yaw);
-  const Vec3 q_motion(options_.translation_variance_per_metre * d,
-                      options_.translation_variance_per_metre * d,
-                      options_.rotation_variance_per_radian * turn +
-                          options_.rotation_variance_per_metre * d);
+  PredictByOdometry(motion,
+                    {options_.translation_variance_per_metre, options_.rotation_variance_per_radian,
+                     options_.rotation_variance_per_metre},
+                    &estimate_.world_T_robot, &estimate_.covariance);
   const double t = std::max(dt, 0.0);
   const Vec3 q_time(options_.position_variance_per_second * t,
                     options_.position_variance_per_second * t, options_.yaw_variance_per_second * t);
-  estimate_.world_T_robot = x * motion;
-  estimate_.covariance = F * estimate_.covariance * F.transpose() +
-                         G * q_motion.asDiagonal() * G.transpose() + Mat3(q_time.asDiagonal());
+  estimate_.covariance += Mat3(q_time.asDiagonal());
 }
 
 void PoseFilter::Update(const Observations& observations) {

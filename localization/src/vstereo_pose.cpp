@@ -398,19 +398,10 @@ void BearingPoseFilter::RequireInitialised() const {
 void BearingPoseFilter::Predict(const Pose2& robot_increment) {
   RequireInitialised();
   if (!robot_increment.vector().allFinite()) return;
-  const double c = std::cos(world_T_robot_.yaw), s = std::sin(world_T_robot_.yaw);
-  Mat3 F = Mat3::Identity();
-  F(0, 2) = -s * robot_increment.x - c * robot_increment.y;
-  F(1, 2) = c * robot_increment.x - s * robot_increment.y;
-  Mat3 G = Mat3::Identity();
-  G.topLeftCorner<2, 2>() << c, -s, s, c;
-  const double d = std::hypot(robot_increment.x, robot_increment.y);
-  const double turn = std::abs(robot_increment.yaw);
-  const Vec3 q(
-      options_.translation_variance_per_metre * d, options_.translation_variance_per_metre * d,
-      options_.rotation_variance_per_radian * turn + options_.rotation_variance_per_metre * d);
-  world_T_robot_ = world_T_robot_ * robot_increment;
-  covariance_ = F * covariance_ * F.transpose() + G * q.asDiagonal() * G.transpose();
+  PredictByOdometry(robot_increment,
+                    {options_.translation_variance_per_metre, options_.rotation_variance_per_radian,
+                     options_.rotation_variance_per_metre},
+                    &world_T_robot_, &covariance_);
 }
 
 FilterUpdateCount BearingPoseFilter::UpdateBearings(const std::vector<PostBearing>& bearings) {

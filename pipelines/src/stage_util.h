@@ -98,4 +98,20 @@ inline runner::CameraInfo PickCamera(const std::string& file, const std::string&
   throw config::InputError(file, 0, key, "the robot has no camera '" + name + "'");
 }
 
+// PickCamera for a stage's camera key `key` (`omni`, `lower`, ...) that needs a kind of camera:
+// refused at robots.ROBOT.STAGE.KEY unless `accepts(model)`, "camera 'NAME' is a MODEL camera;
+// `KEY` must name WANTED".
+template <typename Accepts>
+runner::CameraInfo PickCameraOfKind(const std::string& file, const std::string& stage, const std::string& key,
+                                    const std::string& name, const runner::RobotContext& robot,
+                                    const std::string& what, Accepts accepts, const std::string& wanted) {
+  const runner::CameraInfo info = PickCamera(file, stage, name, robot, what);
+  if (!accepts(*info.model)) {
+    throw config::InputError(file, 0, "robots." + robot.robot + "." + stage + "." + key,
+                             "camera '" + name + "' is a " + std::string(info.model->model_name()) +
+                                 " camera; `" + key + "` must name " + wanted);
+  }
+  return info;
+}
+
 }  // namespace omnisim::pipelines::internal

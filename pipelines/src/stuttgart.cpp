@@ -89,16 +89,12 @@ RigNames ReadRigNames(config::MapReader& p) {
 // The robot's camera `name`, which must be of the kind the stage needs.
 runner::CameraInfo RigCamera(const std::string& file, const std::string& stage, const std::string& key,
                              const std::string& name, const RobotContext& robot, bool mirror) {
-  const runner::CameraInfo info =
-      internal::PickCamera(file, stage, name, robot, mirror ? "the omni camera" : "the front camera");
-  const std::string model(info.model->model_name());
-  const bool is_mirror = model == "hyperbolic" || model == "conical" || model == "fisheye";
-  if (mirror != is_mirror) {
-    throw config::InputError(file, 0, "robots." + robot.robot + "." + stage + "." + key,
-                             "camera '" + name + "' is a " + model + " camera; `" + key + "` must name " +
-                                 (mirror ? "a mirror or fisheye camera" : "a perspective camera"));
-  }
-  return info;
+  const auto kind = [mirror](const optics::Camera& camera) {
+    const std::string model(camera.model_name());
+    return mirror == (model == "hyperbolic" || model == "conical" || model == "fisheye");
+  };
+  return internal::PickCameraOfKind(file, stage, key, name, robot, mirror ? "the omni camera" : "the front camera",
+                                    kind, mirror ? "a mirror or fisheye camera" : "a perspective camera");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -63,13 +63,11 @@ RigNames ReadRigNames(config::MapReader& p) {
 // The robot's camera `name`, which must be a hyperbolic (central mirror) camera.
 runner::CameraInfo HyperbolicCamera(const std::string& file, const std::string& stage, const std::string& key,
                                     const std::string& name, const RobotContext& robot) {
-  const runner::CameraInfo info = internal::PickCamera(file, stage, name, robot, "the " + key + " camera");
-  if (!std::get_if<optics::HyperbolicCamera>(&info.model->model())) {
-    throw config::InputError(file, 0, "robots." + robot.robot + "." + stage + "." + key,
-                             "camera '" + name + "' is a " + std::string(info.model->model_name()) +
-                                 " camera; `" + key + "` must name a hyperbolic camera");
-  }
-  return info;
+  const auto hyperbolic = [](const optics::Camera& camera) {
+    return std::get_if<optics::HyperbolicCamera>(&camera.model()) != nullptr;
+  };
+  return internal::PickCameraOfKind(file, stage, key, name, robot, "the " + key + " camera", hyperbolic,
+                                    "a hyperbolic camera");
 }
 
 bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
