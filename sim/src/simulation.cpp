@@ -86,6 +86,87 @@ struct RobotRuntime {
   Vec2 target_world_v = Vec2::Zero();  // m/s, wheels' surface velocity in the world this step
 };
 
+// Bullet's sequential-impulse solver resists rolling with two torsional constraints per contact,
+// about the fixed tangent axes btPlaneSpace1(normal) (world x and y on the floor), each clamped
+// to the rolling-friction limit on its own. That limit is a box, not a disc: a ball rolling at
+// 45 degrees to the x axis was braked sqrt(2) times harder than one rolling along it, and one at
+// 30 degrees felt more torque across its heading than along it and curved towards the nearer
+// axis (a 6 m/s kick at 30 degrees turned to 0 degrees within 2.5 s). The row across the rolling
+// direction also held the spin's direction fixed against the sliding friction, so a kicked ball
+// left at the angle of its first step's torque. This solver re-aims each contact's two rolling
+// rows after Bullet has built them: the first about the pair's rolling axis (or, before the
+// ball turns, the axis about which the friction against its slip will turn it), with Bullet's
+// limit, and the second, across, with none. Rolling resistance is then a torque of Bullet's
+// magnitude against the rolling, the same in every direction. A contact that neither rolls nor
+// slips keeps Bullet's two rows, which hold it in every direction.
+class IsotropicRollingSolver : public btSequentialImpulseConstraintSolver {
+ protected:
+  void convertContacts(btPersistentManifold** manifolds, int count,
+                       const btContactSolverInfo& info) override {
+    btSequentialImpulseConstraintSolver::convertContacts(manifolds, count, info);
+    btConstraintArray& rows = m_tmpSolverContactRollingFrictionConstraintPool;
+    // Each contact adds its rows together: the spin row about the normal, then the two rolling
+    // rows (convertContact); all three carry the contact's index in m_frictionIndex.
+    for (int first = 0; first < rows.size();) {
+      int end = first + 1;
+      while (end < rows.size() && rows[end].m_frictionIndex == rows[first].m_frictionIndex) ++end;
+      AimRollingRows(first, end);
+      first = end;
+    }
+  }
+
+ private:
+  static constexpr btScalar kRollingRate = 1e-6;  // rad/s: slower counts as not rolling
+  static constexpr btScalar kSlipSpeed = 1e-6;    // m/s: slower counts as not slipping
+
+  void AimRollingRows(int first, int end) {
+    btConstraintArray& rows = m_tmpSolverContactRollingFrictionConstraintPool;
+    const btSolverConstraint& contact =
+        m_tmpSolverContactConstraintPool[rows[first].m_frictionIndex];
+    auto* point = static_cast<btManifoldPoint*>(contact.m_originalContactPoint);
+    if (point == nullptr) return;
+    const btVector3 normal = point->m_normalWorldOnB;
+    int rolling[2] = {-1, -1};
+    int found = 0;
+    for (int i = first; i < end; ++i) {
+      // setupTorsionalFrictionConstraint stores the row's axis in m_relpos2CrossNormal.
+      if (std::abs(rows[i].m_relpos2CrossNormal.dot(normal)) > 1e-6) continue;
+      if (found == 2) return;  // not the layout convertContact builds: leave Bullet's rows
+      rolling[found++] = i;
+    }
+    if (found != 2) return;
+    const int a = rows[first].m_solverBodyIdA;
+    const int b = rows[first].m_solverBodyIdB;
+    btSolverBody& body_a = m_tmpSolverBodyPool[a];
+    btSolverBody& body_b = m_tmpSolverBodyPool[b];
+    const btVector3 omega = (body_a.m_angularVelocity + body_a.m_externalTorqueImpulse) -
+                            (body_b.m_angularVelocity + body_b.m_externalTorqueImpulse);
+    btVector3 axis = omega - omega.dot(normal) * normal;
+    if (axis.length() < kRollingRate) {
+      btVector3 v_a, v_b;
+      body_a.getVelocityInLocalPointNoDelta(
+          point->getPositionWorldOnA() - body_a.getWorldTransform().getOrigin(), v_a);
+      body_b.getVelocityInLocalPointNoDelta(
+          point->getPositionWorldOnB() - body_b.getWorldTransform().getOrigin(), v_b);
+      btVector3 slip = v_a - v_b;
+      slip -= slip.dot(normal) * normal;
+      if (slip.length() < kSlipSpeed) return;  // at rest on this contact: Bullet's rows hold it
+      axis = normal.cross(slip);  // friction against the slip turns the pair about this axis
+    }
+    axis.normalize();
+    const btVector3 zero(0, 0, 0);
+    const btVector3 axes[2] = {axis, normal.cross(axis)};
+    for (int k = 0; k < 2; ++k) {
+      btSolverConstraint& row = rows[rolling[k]];
+      const int index = row.m_frictionIndex;
+      const btScalar limit = k == 0 ? row.m_friction : btScalar(0);
+      setupTorsionalFrictionConstraint(row, axes[k], a, b, *point, limit, zero, zero, nullptr,
+                                       nullptr, 1.0);
+      row.m_frictionIndex = index;
+    }
+  }
+};
+
 }  // namespace
 
 struct Simulation::Impl {
@@ -96,7 +177,7 @@ struct Simulation::Impl {
   std::unique_ptr<btDefaultCollisionConfiguration> collision_configuration;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btBroadphaseInterface> broadphase;
-  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
+  std::unique_ptr<IsotropicRollingSolver> solver;
   std::unique_ptr<btDiscreteDynamicsWorld> world;
 
   std::vector<std::unique_ptr<btCollisionShape>> static_shapes;
@@ -129,7 +210,7 @@ Simulation::Impl::Impl(SimModel m, std::uint64_t s) : model(std::move(m)), seed(
   collision_configuration = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_configuration.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
-  solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+  solver = std::make_unique<IsotropicRollingSolver>();
   world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(),
                                                     solver.get(), collision_configuration.get());
   world->setGravity(ToBt(model.world.gravity));

@@ -183,6 +183,59 @@ TEST(BallRolling, DecelerationMatchesRollingResistance) {
   EXPECT_NEAR(sim.state().ball.world_p_ball.y(), 0.0, 1e-3);  // and straight
 }
 
+// Rolling resistance must not depend on the direction of travel. Bullet clamps its rolling
+// friction per world axis; sim::Simulation aligns the clamp with the rolling direction. Before
+// that, a ball rolling at 45 degrees slowed sqrt(2) times faster than along x, and one at 30
+// degrees curved towards the x axis (27.8 to 0 degrees of heading in 2.5 s).
+class BallRollingDirection : public ::testing::TestWithParam<double> {};
+
+TEST_P(BallRollingDirection, KeepsItsHeadingAndTheAxisDeceleration) {
+  SimModel model = ModelOn(FloorOnly());
+  model.world.air_density = 0.0;
+  const double r = model.ball.radius;
+  model.ball_initial_position = Vec3(0, 0, r);
+  const double heading = GetParam() * core::kPi / 180.0;
+  const Vec3 direction(std::cos(heading), std::sin(heading), 0.0);
+  const double v0 = 3.0;
+  Simulation sim(model, 1);
+  // Pure rolling: omega = (z x v) / r.
+  sim.SetBallState({Vec3(0, 0, r), v0 * direction, Vec3::UnitZ().cross(direction) * (v0 / r)});
+  sim.Advance(0.5);
+  const double t1 = sim.state().time;
+  const double v1 = sim.state().ball.world_v_ball.norm();
+  sim.Advance(2.5);
+  const BallState& b = sim.state().ball;
+  const double measured = (v1 - b.world_v_ball.norm()) / (sim.state().time - t1);
+  const double expected =
+      kCarpetBallRollingResistance * 9.81 / (1.0 + model.ball.inertia_factor);
+  const double velocity_heading = std::atan2(b.world_v_ball.y(), b.world_v_ball.x());
+  const double position_heading = std::atan2(b.world_p_ball.y(), b.world_p_ball.x());
+  EXPECT_NEAR(measured / expected, 1.0, 0.03) << GetParam() << " deg";
+  EXPECT_NEAR(core::WrapAngle(velocity_heading - heading), 0.0, 1e-3) << GetParam() << " deg";
+  EXPECT_NEAR(core::WrapAngle(position_heading - heading), 0.0, 1e-3) << GetParam() << " deg";
+}
+
+INSTANTIATE_TEST_SUITE_P(Headings, BallRollingDirection,
+                         ::testing::Values(0.0, 30.0, 45.0, 60.0, 135.0, -100.0));
+
+// A flat kick slides, spins up and rolls; in any direction it stays on its line.
+TEST(BallRolling, FlatKickAtAnAngleStaysOnItsLine) {
+  SimModel model = ModelOn(FloorOnly());
+  const double r = model.ball.radius;
+  model.ball_initial_position = Vec3(0, 0, r);
+  Simulation sim(model, 1);
+  Kick flat;
+  flat.speed = 6.0;
+  flat.azimuth = 30.0 * core::kPi / 180.0;
+  ASSERT_TRUE(sim.ScheduleKick(flat));
+  for (double t : {0.5, 1.0, 1.5, 2.0, 2.5}) {
+    sim.Advance(0.5);
+    const Vec3& v = sim.state().ball.world_v_ball;
+    ASSERT_GT(v.head<2>().norm(), 0.5) << "t " << t;
+    EXPECT_NEAR(std::atan2(v.y(), v.x()), flat.azimuth, 1e-3) << "t " << t;
+  }
+}
+
 // Independent 1-D reference for a flat kick without spin (Euler, h = 0.1 ms): sliding, the
 // friction mu m g slows the centre and spins the ball up while rolling resistance c_rr m g r
 // resists the spin; once the contact point stops slipping the ball rolls, and rolling resistance
