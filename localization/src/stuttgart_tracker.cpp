@@ -95,6 +95,9 @@ void BallTracker::Predict(double t, BallEstimate* estimate) const {
 
 std::optional<BallEstimate> BallTracker::StateAt(double t) const {
   if (!track_ || !std::isfinite(t) || t < track_->stamp - kStampEpsilon) return std::nullopt;
+  // Lost: no accepted update for lost_after. Process drops such a track when the next ray
+  // comes; a ball no camera sees sends none, and its track must not coast on regardless.
+  if (t - last_accepted_ > options_.lost_after) return std::nullopt;
   BallEstimate estimate = *track_;
   Predict(t, &estimate);
   return estimate;

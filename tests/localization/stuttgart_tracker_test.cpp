@@ -245,6 +245,11 @@ TEST(StuttgartTracker, GatesAnOutlierAndPredictsAhead) {
   EXPECT_LT((ahead->position() - chip.truth.At(now + 0.1).head<3>()).norm(), 0.05);
   EXPECT_GT(ahead->covariance.trace(), tracker.latest()->covariance.trace());
   EXPECT_FALSE(tracker.StateAt(now - 0.01));
+  // A ball no camera sees any more (behind the robot, in a goal) sends no rays: the track is
+  // lost lost_after after its last accepted update, and is not predicted on beyond it.
+  const double lost = tracker.options().lost_after;
+  EXPECT_TRUE(tracker.StateAt(now + 0.9 * lost));
+  EXPECT_FALSE(tracker.StateAt(now + 1.1 * lost));
 }
 
 // A goalkeeper's question: where and when does the ball cross the goal line's plane?

@@ -110,7 +110,8 @@ class BallTracker {
   // The latest posterior (at the newest fused stamp), or nullopt before a start.
   std::optional<BallEstimate> latest() const;
   // The state predicted to time t (>= the latest stamp; covariance grown by Q), or nullopt
-  // before a start or for t earlier than the latest stamp.
+  // before a start, for t earlier than the latest stamp, or when t is more than lost_after
+  // past the last accepted update (the ball is lost, even if no camera has sent a ray since).
   std::optional<BallEstimate> StateAt(double t) const;
   // Where and when (BallEvent::dt: seconds after latest()->stamp) the ball next touches the
   // floor, or nullopt (no track, on the floor).
