@@ -36,6 +36,7 @@
 #include "omnisim/sim/world.h"
 #include "omnisim/vision/colour.h"
 #include "omnisim/vision/perception.h"
+#include "drive_to.h"
 #include "mirror_landmarks.h"
 #include "odometry_history.h"
 #include "stage_util.h"
@@ -573,20 +574,6 @@ Maker<runner::Estimator> LocalizationFactory(config::MapReader& p, const StageSe
 // ---------------------------------------------------------------------------------------------
 // Controllers
 
-// A world-frame velocity towards `target` (P gain, capped at the robot's speed) and a turn to
-// `yaw`, as a robot-frame command.
-sim::Twist2 DriveTo(const core::Pose2& pose, const Eigen::Vector2d& target, double yaw, double gain,
-                    double heading_gain, const sim::RobotLimits& limits) {
-  Eigen::Vector2d v = gain * (target - pose.translation());
-  if (v.norm() > limits.max_speed) v *= limits.max_speed / v.norm();
-  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-  sim::Twist2 cmd;
-  cmd.vx = c * v.x() + s * v.y();
-  cmd.vy = -s * v.x() + c * v.y();
-  cmd.omega = std::clamp(heading_gain * core::WrapAngle(yaw - pose.yaw), -limits.max_omega, limits.max_omega);
-  return cmd;
-}
-
 localization::BallState StateOf(const Estimate& e) {
   localization::BallState x;
   x << *e.world_p_ball, e.world_v_ball.value_or(Eigen::Vector3d::Zero());
@@ -635,7 +622,7 @@ class KeeperController : public runner::Controller {
     const double limit = c_.half_width + c_.reach;
     y = std::clamp(y, c_.mouth.y() - limit, c_.mouth.y() + limit);
     const double facing = c_.out_x > 0 ? 0.0 : core::kPi;
-    return DriveTo(e.world_T_robot, Eigen::Vector2d(line_x, y), facing, c_.gain, 4.0, limits_);
+    return internal::DriveTo(e.world_T_robot, Eigen::Vector2d(line_x, y), facing, c_.gain, 4.0, limits_);
   }
 
  private:
@@ -694,7 +681,7 @@ class InterceptController : public runner::Controller {
     const bool still = !landing && x.tail<3>().norm() < c_.still_speed;
     const Eigen::Vector2d target =
         !still && to_ball.norm() > c_.standoff ? ball - c_.standoff * to_ball.normalized() : me;
-    return DriveTo(e.world_T_robot, target, yaw, c_.gain, c_.heading_gain, limits_);
+    return internal::DriveTo(e.world_T_robot, target, yaw, c_.gain, c_.heading_gain, limits_);
   }
 
  private:

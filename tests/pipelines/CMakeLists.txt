@@ -16,8 +16,10 @@ omnisim_test(gamallo_pipeline_test
 # RFC Stuttgart's pipeline (pipelines/stuttgart.h): stages, metric names, the CI subset of its
 # scenarios and `omnisim stuttgart-calibrate`'s arguments.
 omnisim_test(stuttgart_pipeline_test
-  SOURCES stuttgart_pipeline_test.cpp
+  SOURCES stuttgart_pipeline_test.cpp drive_to_test.cpp
   DEPS pipelines runner localization scene config test_support)
+# drive_to_test.cpp tests a helper internal to pipelines/src.
+target_include_directories(stuttgart_pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/pipelines/src)
 
 # Omni-directional vertical stereo's pipeline (pipelines/vstereo.h): stages, metric names, the CI
 # subset of its scenarios.
