@@ -159,34 +159,11 @@ TEST(BallBounce, DragLowersTheBounces) {
   EXPECT_LT(first_with, first_without - 0.005);
 }
 
-TEST(BallRolling, DecelerationMatchesRollingResistance) {
-  SimModel model = ModelOn(FloorOnly());
-  model.world.air_density = 0.0;
-  const double r = model.ball.radius;
-  model.ball_initial_position = Vec3(0, 0, r);
-  Simulation sim(model, 1);
-  const double v0 = 3.0;
-  sim.SetBallState({Vec3(0, 0, r), Vec3(v0, 0, 0), Vec3(0, v0 / r, 0)});  // pure rolling
-  sim.Advance(0.5);
-  const double t1 = sim.state().time;
-  const double v1 = sim.state().ball.world_v_ball.norm();
-  sim.Advance(2.5);
-  const double t2 = sim.state().time;
-  const double v2 = sim.state().ball.world_v_ball.norm();
-  const double measured = (v1 - v2) / (t2 - t1);
-  const double expected =
-      kCarpetBallRollingResistance * 9.81 / (1.0 + model.ball.inertia_factor);
-  std::printf("rolling deceleration %.4f m/s^2, expected %.4f (%.2f %%); z %.5f\n", measured,
-              expected, 100 * (measured / expected - 1), sim.state().ball.world_p_ball.z());
-  EXPECT_NEAR(measured / expected, 1.0, 0.03);
-  EXPECT_NEAR(sim.state().ball.world_p_ball.z(), r, 0.002);  // it rolls, it does not hop
-  EXPECT_NEAR(sim.state().ball.world_p_ball.y(), 0.0, 1e-3);  // and straight
-}
-
-// Rolling resistance must not depend on the direction of travel. Bullet clamps its rolling
-// friction per world axis; sim::Simulation aligns the clamp with the rolling direction. Before
-// that, a ball rolling at 45 degrees slowed sqrt(2) times faster than along x, and one at 30
-// degrees curved towards the x axis (27.8 to 0 degrees of heading in 2.5 s).
+// A rolling ball decelerates at c_rr g / (1 + k), stays on the floor and keeps its heading, in
+// every direction. Bullet clamps its rolling friction per world axis; sim::Simulation aligns the
+// clamp with the rolling direction. Before that, a ball rolling at 45 degrees slowed sqrt(2)
+// times faster than along x, and one at 30 degrees curved towards the x axis (27.8 to 0 degrees
+// of heading in 2.5 s).
 class BallRollingDirection : public ::testing::TestWithParam<double> {};
 
 TEST_P(BallRollingDirection, KeepsItsHeadingAndTheAxisDeceleration) {
@@ -210,31 +187,16 @@ TEST_P(BallRollingDirection, KeepsItsHeadingAndTheAxisDeceleration) {
       kCarpetBallRollingResistance * 9.81 / (1.0 + model.ball.inertia_factor);
   const double velocity_heading = std::atan2(b.world_v_ball.y(), b.world_v_ball.x());
   const double position_heading = std::atan2(b.world_p_ball.y(), b.world_p_ball.x());
+  std::printf("rolling at %.0f deg: deceleration %.4f m/s^2, expected %.4f (%.2f %%); z %.5f\n",
+              GetParam(), measured, expected, 100 * (measured / expected - 1), b.world_p_ball.z());
   EXPECT_NEAR(measured / expected, 1.0, 0.03) << GetParam() << " deg";
+  EXPECT_NEAR(b.world_p_ball.z(), r, 0.002) << GetParam() << " deg";  // it rolls, it does not hop
   EXPECT_NEAR(core::WrapAngle(velocity_heading - heading), 0.0, 1e-3) << GetParam() << " deg";
   EXPECT_NEAR(core::WrapAngle(position_heading - heading), 0.0, 1e-3) << GetParam() << " deg";
 }
 
 INSTANTIATE_TEST_SUITE_P(Headings, BallRollingDirection,
                          ::testing::Values(0.0, 30.0, 45.0, 60.0, 135.0, -100.0));
-
-// A flat kick slides, spins up and rolls; in any direction it stays on its line.
-TEST(BallRolling, FlatKickAtAnAngleStaysOnItsLine) {
-  SimModel model = ModelOn(FloorOnly());
-  const double r = model.ball.radius;
-  model.ball_initial_position = Vec3(0, 0, r);
-  Simulation sim(model, 1);
-  Kick flat;
-  flat.speed = 6.0;
-  flat.azimuth = 30.0 * core::kPi / 180.0;
-  ASSERT_TRUE(sim.ScheduleKick(flat));
-  for (double t : {0.5, 1.0, 1.5, 2.0, 2.5}) {
-    sim.Advance(0.5);
-    const Vec3& v = sim.state().ball.world_v_ball;
-    ASSERT_GT(v.head<2>().norm(), 0.5) << "t " << t;
-    EXPECT_NEAR(std::atan2(v.y(), v.x()), flat.azimuth, 1e-3) << "t " << t;
-  }
-}
 
 // Independent 1-D reference for a flat kick without spin (Euler, h = 0.1 ms): sliding, the
 // friction mu m g slows the centre and spins the ball up while rolling resistance c_rr m g r
@@ -266,12 +228,20 @@ TEST(BallRolling, FlatKickSlidesRollsAndStops) {
   Simulation sim(model, 1);
   Kick flat;
   flat.speed = 4.0;
+  // Off the world axes, where Bullet's per-axis rolling friction turned a kicked ball (30 degrees
+  // became 27 after the first step, 0 after 2.5 s): the ball must stay on its line.
+  flat.azimuth = 30.0 * core::kPi / 180.0;
   ASSERT_TRUE(sim.ScheduleKick(flat));
   double max_z = 0.0;
   double stopped_at = -1.0;
+  double worst_heading = 0.0;
   for (int i = 0; i < 30000 && stopped_at < 0; ++i) {
     sim.Step();
     max_z = std::max(max_z, sim.state().ball.world_p_ball.z());
+    const Vec3& v = sim.state().ball.world_v_ball;
+    if (v.head<2>().norm() > 0.2) {
+      worst_heading = std::max(worst_heading, std::abs(std::atan2(v.y(), v.x()) - flat.azimuth));
+    }
     if (sim.state().ball.world_v_ball.norm() < 0.005) stopped_at = sim.state().time;
   }
   ASSERT_GT(stopped_at, 0.0) << "the ball never stopped";
@@ -280,10 +250,13 @@ TEST(BallRolling, FlatKickSlidesRollsAndStops) {
       FlatKickReferenceDistance(4.0, kCarpetBallFriction, kCarpetBallRollingResistance,
                                 model.ball.inertia_factor, r, c_over_m);
   const double distance = sim.state().ball.world_p_ball.head<2>().norm();
-  std::printf("flat kick: stopped after %.2f s, %.3f m (1-D reference %.3f m, %.2f %%), "
-              "max z %.4f\n", stopped_at, distance, reference,
-              100 * (distance / reference - 1), max_z);
+  std::printf("flat kick at 30 deg: stopped after %.2f s, %.3f m (1-D reference %.3f m, %.2f %%), "
+              "max z %.4f, heading within %.2g rad\n", stopped_at, distance, reference,
+              100 * (distance / reference - 1), max_z, worst_heading);
   EXPECT_LT(max_z, r + 0.005);  // a flat kick stays on the floor
+  EXPECT_LT(worst_heading, 1e-3);
+  EXPECT_NEAR(std::atan2(sim.state().ball.world_p_ball.y(), sim.state().ball.world_p_ball.x()),
+              flat.azimuth, 1e-3);
   EXPECT_NEAR(distance / reference, 1.0, 0.03);
 }
 
