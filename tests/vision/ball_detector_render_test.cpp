@@ -124,5 +124,56 @@ TEST(BallDetectorRender, StuttgartCamerasFindTheBallOnItsOutline) {
   }
 }
 
+
+// The far ball: the front camera's size range rests on the detected radius, and out at 7 to
+// 9 m (6 to 8 px) its bias depends on what lies behind the ball. The robot at (-3, 0) as in
+// scenarios/stuttgart_kick.yaml; six noisy frames per place. Printed (docs/results/stuttgart.md,
+// "The far ball's size"): the mean radius error in px and as the range error it makes. Bounded
+// here at a third of a pixel, which holds with room; the bias itself is an open problem.
+TEST(BallDetectorRender, FarBallRadiusBiasStaysUnderAThirdOfAPixel) {
+  Rig rig;
+  render::Renderer renderer(rig.scene);
+  const BallDetector detector(BallImageGeometry::FromCamera(rig.scene.cameras[1].camera), {});
+  struct Place {
+    Eigen::Vector2d xy;
+    const char* behind;
+  };
+  const std::vector<Place> places = {{{-1.0, 0.0}, "carpet"},
+                                     {{1.0, 0.0}, "carpet"},
+                                     {{3.0, 0.0}, "carpet"},
+                                     {{5.5, 0.5}, "the yellow goal"},
+                                     {{5.66, -1.19}, "the goal's white post and the grey wall"},
+                                     {{4.0, 2.0}, "the grey wall, the field's edge below"},
+                                     {{5.0, -2.5}, "the grey wall, the field's edge below"}};
+  std::uint64_t frame = 100;
+  for (const Place& place : places) {
+    std::vector<Eigen::Isometry3d> poses;
+    for (const auto& body : rig.scene.bodies) poses.push_back(body.world_T_body);
+    poses[rig.robot].translation().head<2>() = Eigen::Vector2d(-3.0, 0.0);
+    poses[rig.ball].translation() = Eigen::Vector3d(place.xy.x(), place.xy.y(), kBallRadius);
+    const Eigen::Isometry3d world_T_sensor = poses[rig.robot] * rig.scene.cameras[1].parent_T_sensor;
+    const Eigen::Vector3d centre = world_T_sensor.inverse() * poses[rig.ball].translation();
+    const Outline truth = ProjectedOutline(rig.scene.cameras[1].camera, centre, kBallRadius);
+    const double alpha = std::asin(kBallRadius / centre.norm());
+    const double rad_per_px = alpha / truth.radius_px;
+    double sum = 0.0;
+    int seen = 0;
+    for (int k = 0; k < 6; ++k) {
+      render::RenderOutputs out;
+      renderer.Render(1, poses, &out, {true, false, false}, ++frame);
+      const BallDetections d = detector.Detect(out.colour, rig.colours);
+      if (d.balls.empty()) continue;
+      sum += d.balls.front().angular_radius_rad - alpha;
+      ++seen;
+    }
+    ASSERT_EQ(seen, 6) << place.behind;
+    const double bias_px = sum / seen / rad_per_px;
+    std::printf("ball at (%5.2f, %5.2f), %.2f m, %5.2f px, behind it %s: radius %+.3f px, range %+.2f %%\n",
+                place.xy.x(), place.xy.y(), centre.norm(), truth.radius_px, place.behind, bias_px,
+                -100.0 * sum / seen / alpha);
+    EXPECT_LT(std::abs(bias_px), 1.0 / 3.0) << place.behind;
+  }
+}
+
 }  // namespace
 }  // namespace omnisim::vision
