@@ -36,9 +36,11 @@ robots:
     perception: {type: stuttgart_ball, colours: colours/stuttgart.yaml, landmarks: true}
     localization: {type: stuttgart, use: tracker, pose: landmarks}
     processing_time: 0.03
-    # Standoff 0.9 m: nearer, the robot's own body hides the ball from the omni camera (the floor
-    # within about 0.7 m) and the front camera looks over it.
-    controller: {type: ball_intercept, standoff: 0.9}
+    # Standoff 1.3 m: the front camera (0.5 m up, 0.25 m ahead, level, 25.6 degrees below its
+    # axis at the image's lower edge) sees the whole ball on the floor from 1.29 m on, and the
+    # robot's own body hides the floor within about 0.7 m from the omni camera. With 0.9 m and
+    # a drive that stops where it is sent, the ball left the front image for the last 7 s.
+    controller: {type: ball_intercept, standoff: 1.3}
 
 occluders:
   - name: opponent_1
