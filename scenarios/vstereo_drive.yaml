@@ -54,6 +54,10 @@ props:
 # approach of the body's circumscribed circle, radius 0.283 m, to the ball's surface).
 approach_metrics:
   - {name: vstereo.drive, robot: stereo_robot, goal: [1.5, 0.0]}
+# The ball as an object the stereo finds, frame pair by frame pair: detected, missed (in range
+# and in sight, not found), false (found where nothing is), and the found ones' error.
+object_metrics:
+  - {name: vstereo.drive.objects, estimate: vstereo.objects, robot: stereo_robot, objects: [ball], range: [0.3, 1.8]}
 
 # The issue's targets: the goal within 50 mm, never within 0.15 m of the obstacle, no NaN.
 expect:

@@ -459,6 +459,12 @@ class VStereoEstimator : public runner::Estimator {
     matches_ += static_cast<int>(matches.size());
     const Eigen::Isometry3d world_T_robot3 = world_T_robot.ToIsometry3();
     std::optional<Eigen::Vector3d> nearest;
+    // Every frame pair's obstacles as one objects entry, an empty one included (what it did
+    // not find counts as missed where a scenario's object_metrics scores it).
+    ScoredEstimate all;
+    all.name = "vstereo.objects";
+    all.stamp = stamp;
+    all.world_objects.emplace();
     for (const vision::RadialMatch& m : matches) {
       localization::CoaxialStereoOptions options = stereo_;
       options.lower.elevation_sigma = options.lower.azimuth_sigma = std::max(m.lower_sigma_rad, 1e-4);
@@ -487,10 +493,12 @@ class VStereoEstimator : public runner::Estimator {
       s.stamp = stamp;
       s.world_p_ball_3d = world_p;
       e->scored.push_back(s);
+      all.world_objects->push_back(runner::ObjectEstimate{vision::ColourClassName(m.colour), world_p});
       if (!nearest || p_robot.head<2>().norm() < (world_T_robot3.inverse() * *nearest).head<2>().norm()) {
         nearest = world_p;
       }
     }
+    e->scored.push_back(std::move(all));
     if (nearest) obstacle_ = nearest;
   }
 
@@ -666,6 +674,9 @@ const std::vector<std::string>& VStereoLocalizationMetrics() {
       for (std::string& s : runner::ScoredMetricNames(pose, runner::ScoredKind::kPose)) n.push_back(std::move(s));
     }
     for (std::string& s : runner::ScoredMetricNames("vstereo.obstacle", runner::ScoredKind::kBall3d)) {
+      n.push_back(std::move(s));
+    }
+    for (std::string& s : runner::ScoredMetricNames("vstereo.objects", runner::ScoredKind::kObjects)) {
       n.push_back(std::move(s));
     }
     return n;

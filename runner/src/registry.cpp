@@ -51,6 +51,10 @@ const RegistryEntry<Controller>* Registry::FindController(const std::string& nam
 
 std::vector<std::string> ScoredMetricNames(const std::string& name, ScoredKind kind) {
   std::vector<std::string> out = {name + ".count"};
+  if (kind == ScoredKind::kObjects) {
+    out.push_back(name + ".detections");
+    return out;
+  }
   const auto stats = [&](const std::string& quantity) {
     for (const char* stat : {"mean", "p95", "max"}) out.push_back(name + "." + quantity + "." + stat);
   };

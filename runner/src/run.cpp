@@ -20,6 +20,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "grid_scores.h"
+#include "object_scores.h"
 #include "metric_table.h"
 #include "omnisim/core/math.h"
 #include "omnisim/render/renderer.h"
@@ -370,12 +371,59 @@ struct RobotRuntime {
 // The errors of an estimator's scored estimates (interfaces.h: ScoredEstimate) of one name.
 struct ScoredStats {
   ScoredKind kind = ScoredKind::kPose;
+  int entries = 0, detections = 0;  // objects entries: how many, and the objects they reported
   metrics::Stats position_error, heading_error_deg;
   // 3D ball entries: the 3D error and, per robot-frame quantity (kRobotFrameQuantities), the
   // absolute errors and the relative ones of the samples whose truth is large enough.
   metrics::Stats position_error_3d;
   metrics::Stats abs_error[kRobotFrame], rel_error_pct[kRobotFrame];
 };
+
+// Object metrics (object_scores.h): a world primitive lower than this never hides anything
+// (the field's lines and discs); it can still be a scored object.
+constexpr double kHidingHeight = 0.05;  // m
+
+// A world primitive as a vertical cylinder: its footprint's circumscribed circle and its top.
+TruthObject PrimitiveObject(const scene::Primitive& p) {
+  TruthObject o;
+  o.name = p.name;
+  o.xy = p.world_T_body.translation().head<2>();
+  double half_height = 0.0;
+  switch (p.shape) {
+    case scene::Shape::kBox:
+      o.radius = 0.5 * std::hypot(p.size.x(), p.size.y());
+      half_height = 0.5 * p.size.z();
+      break;
+    case scene::Shape::kCylinder:
+      o.radius = p.size.x();
+      half_height = 0.5 * p.size.z();
+      break;
+    case scene::Shape::kSphere:
+      o.radius = half_height = p.size.x();
+      break;
+    case scene::Shape::kDisc:
+    case scene::Shape::kAnnulus:
+      o.radius = p.size.x();
+      break;
+  }
+  o.top = p.world_T_body.translation().z() + half_height;
+  return o;
+}
+
+// A robot or an occluder at `pose`: its footprint's circumscribed circle, its body's height.
+TruthObject RobotObject(const std::string& name, const sim::RobotSpec& spec, const sim::Pose2& pose) {
+  TruthObject o;
+  o.name = name;
+  o.xy = pose.translation();
+  if (const auto* circle = std::get_if<sim::CircleFootprint>(&spec.footprint)) {
+    o.radius = circle->radius;
+  } else {
+    const auto& rectangle = std::get<sim::RectangleFootprint>(spec.footprint);
+    o.radius = 0.5 * std::hypot(rectangle.length, rectangle.width);
+  }
+  o.top = spec.height;
+  return o;
+}
 
 // A ball's centre in a robot's frame as RFC Stuttgart's tables give it (interfaces.h): lateral
 // x (left), forward z, height h (m), horizontal distance d (m) and bearing phi (deg).
@@ -416,6 +464,14 @@ class ScenarioRun {
       grids_.emplace_back(g, s.robots[g.robot].cameras[g.camera].robot_T_sensor.translation());
     }
     approach_min_.assign(s.approach_metrics.size(), std::numeric_limits<double>::infinity());
+    for (const ObjectMetric& o : s.object_metrics) objects_.emplace_back(o);
+    if (!s.object_metrics.empty()) {
+      occluder_history_.resize(s.occluders.size());
+      for (const scene::Primitive& p : s.world.primitives) {
+        const TruthObject o = PrimitiveObject(p);
+        if (o.top > kHidingHeight) static_objects_.push_back(o);
+      }
+    }
     poses_.assign(d_.scene.bodies.size(), Eigen::Isometry3d::Identity());
     before_.resize(robots_.size());
   }
@@ -572,6 +628,9 @@ class ScenarioRun {
     }
     for (RobotRuntime& rt : robots_) rt.history.push_back(state.robots[rt.sim_index].world_T_robot);
     ball_history_.push_back(state.ball.world_p_ball);
+    for (std::size_t i = 0; i < occluder_history_.size(); ++i) {
+      occluder_history_[i].push_back(state.robots[s_.robots.size() + i].world_T_robot);
+    }
     for (std::size_t i = 0; i < s_.approach_metrics.size(); ++i) {
       const sim::Pose2& robot = state.robots[robots_[s_.approach_metrics[i].robot].sim_index].world_T_robot;
       const double d = (robot.translation() - state.ball.world_p_ball.head<2>()).norm();
@@ -698,27 +757,70 @@ class ScenarioRun {
     result_.estimated_paths[i].push_back(e.translation());
   }
 
+  // The truth at step k for an object metric: `names`' objects in order (`scored`), and every
+  // object that can hide one (`scene`: the robots, the occluders, the ball and the world's
+  // primitives above kHidingHeight).
+  void TruthAt(std::size_t k, const std::vector<std::string>& names, std::vector<TruthObject>* scored,
+               std::vector<TruthObject>* scene) const {
+    for (const RobotRuntime& rt : robots_) scene->push_back(RobotObject(rt.robot->name, rt.robot->spec, rt.history[k]));
+    for (std::size_t i = 0; i < s_.occluders.size(); ++i) {
+      scene->push_back(RobotObject(s_.occluders[i].name, s_.occluders[i].spec, occluder_history_[i][k]));
+    }
+    if (s_.ball.present) {
+      const sim::Vec3& b = ball_history_[k];
+      scene->push_back(TruthObject{"ball", b.head<2>(), s_.ball.radius, b.z() + s_.ball.radius});
+    }
+    scene->insert(scene->end(), static_objects_.begin(), static_objects_.end());
+    for (const std::string& name : names) {
+      const auto it = std::find_if(scene->begin(), scene->end(), [&](const TruthObject& o) { return o.name == name; });
+      if (it != scene->end()) {
+        scored->push_back(*it);
+        continue;
+      }
+      // A scored primitive too low to hide anything.
+      for (const scene::Primitive& p : s_.world.primitives) {
+        if (p.name == name) {
+          scored->push_back(PrimitiveObject(p));
+          break;
+        }
+      }
+    }
+  }
+
   // A scored estimate (interfaces.h) against the truth at its stamp: scored.csv and NAME.*.
   void ScoreAtStamp(const RobotRuntime& rt, const ScoredEstimate& e, std::int64_t now) {
     const int fields = int{e.world_T_robot.has_value()} + int{e.world_p_ball.has_value()} +
-                       int{e.world_p_ball_3d.has_value()};
+                       int{e.world_p_ball_3d.has_value()} + int{e.world_objects.has_value()};
     if (fields != 1) {
       throw std::logic_error("scored estimate '" + e.name + "' of robot '" + rt.robot->name +
-                             "' must hold exactly one of a pose, a ball position and a 3D ball position");
+                             "' must hold exactly one of a pose, a ball position, a 3D ball position and a set of objects");
     }
     if (!(std::isfinite(e.stamp) && e.stamp <= static_cast<double>(now) * d_.dt + 1e-9)) {
       throw std::logic_error("scored estimate '" + e.name + "' of robot '" + rt.robot->name +
                              "' has a stamp in the future");
     }
-    const ScoredKind kind = e.world_T_robot  ? ScoredKind::kPose
-                            : e.world_p_ball ? ScoredKind::kBall
-                                             : ScoredKind::kBall3d;
+    const ScoredKind kind = e.world_T_robot     ? ScoredKind::kPose
+                            : e.world_p_ball    ? ScoredKind::kBall
+                            : e.world_p_ball_3d ? ScoredKind::kBall3d
+                                                : ScoredKind::kObjects;
     const std::size_t k = static_cast<std::size_t>(std::max<std::int64_t>(0, StepOf(e.stamp, d_.dt)));
     auto [it, added] = scored_.try_emplace(e.name);
     ScoredStats& st = it->second;
     if (added) st.kind = kind;
     if (st.kind != kind) {
-      throw std::logic_error("scored estimate '" + e.name + "' mixes poses, ball positions and 3D ball positions");
+      throw std::logic_error("scored estimate '" + e.name + "' mixes poses, ball positions, 3D ball positions and objects");
+    }
+    if (e.world_objects) {
+      ++st.entries;
+      st.detections += static_cast<int>(e.world_objects->size());
+      const int robot_index = static_cast<int>(&rt - robots_.data());
+      for (ObjectScores& o : objects_) {
+        if (o.metric().estimate != e.name || &robots_[o.metric().robot] != &rt) continue;
+        std::vector<TruthObject> scored, scene;
+        TruthAt(k, o.metric().objects, &scored, &scene);
+        o.Add(e.stamp, robot_index, rt.history[k], *e.world_objects, scored, scene, &result_.scored);
+      }
+      return;
     }
     ScoredRow row;
     row.t = e.stamp;
@@ -958,6 +1060,11 @@ class ScenarioRun {
     }
     std::map<std::string, double>& m = result_.metrics;
     for (const auto& [name, st] : scored_) {
+      if (st.kind == ScoredKind::kObjects) {
+        m[name + ".count"] = st.entries;
+        m[name + ".detections"] = st.detections;
+        continue;
+      }
       m[name + ".count"] = static_cast<double>(st.position_error.values.size());
       if (st.position_error.values.empty()) continue;
       m[name + ".position_error_m.mean"] = st.position_error.Mean();
@@ -975,6 +1082,7 @@ class ScenarioRun {
       g.AddMetrics(&m);
       g.AddRows(&result_.grid);
     }
+    for (const ObjectScores& o : objects_) o.AddMetrics(&m);
     for (std::size_t i = 0; i < s_.approach_metrics.size(); ++i) {
       const ApproachMetric& a = s_.approach_metrics[i];
       const sim::Pose2& last = simulation_.state().robots[robots_[a.robot].sim_index].world_T_robot;
@@ -1050,6 +1158,9 @@ class ScenarioRun {
   std::map<std::string, ScoredStats> scored_;
   std::vector<GridScores> grids_;  // Scenario::grid_metrics, in order
   std::vector<double> approach_min_;  // Scenario::approach_metrics: the closest approach so far, m
+  std::vector<ObjectScores> objects_;  // Scenario::object_metrics, in order
+  std::vector<std::vector<sim::Pose2>> occluder_history_;  // with object metrics: per occluder, every step
+  std::vector<TruthObject> static_objects_;  // with object metrics: the world's primitives that can hide one
   metrics::RunTotals totals_;
   double next_progress_ = 0.1;  // s, simulated time of the next progress call
   RunResult result_;

@@ -1055,6 +1055,20 @@ void ReadEvents(MapReader& root, Scenario* s) {
                    [](const MountEvent& a, const MountEvent& b) { return a.t < b.t; });
 }
 
+// The scored estimates of a kind that `robot`'s stages declare: the prefixes of their declared
+// metric names that end in `suffix` (ScoredMetricNames: ".position_error_3d_m.mean" for 3D
+// ball estimates, ".detections" for objects estimates).
+std::vector<std::string> EstimatesOf(const ScenarioRobot& robot, const std::string& suffix) {
+  std::vector<std::string> out;
+  for (const auto* list : {&robot.perception_metrics, &robot.localization_metrics, &robot.controller_metrics}) {
+    for (const std::string& m : *list) {
+      if (m.size() <= suffix.size() || m.compare(m.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+      out.push_back(m.substr(0, m.size() - suffix.size()));
+    }
+  }
+  return out;
+}
+
 // `grid_metrics: [{name: N, estimate: E, robot: R, camera: C, L: [from, to, step], Z: [...]}]`
 // (scenario.h: GridMetric). The estimate must be one of R's stages' 3D ball estimates (their
 // registry entries declare ScoredMetricNames(E, kBall3d)).
@@ -1072,17 +1086,8 @@ void ReadGridMetrics(MapReader& root, Scenario* s) {
     const ScenarioRobot& robot = s->robots[grid.robot];
     grid.camera = FindCamera(g, "camera", robot);
     grid.estimate = g.String("estimate");
-    const std::string suffix = ".position_error_3d_m.mean";
-    std::vector<std::string> known;
-    bool found = false;
-    for (const auto* list : {&robot.perception_metrics, &robot.localization_metrics, &robot.controller_metrics}) {
-      for (const std::string& m : *list) {
-        if (m.size() <= suffix.size() || m.compare(m.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
-        known.push_back(m.substr(0, m.size() - suffix.size()));
-        found = found || known.back() == grid.estimate;
-      }
-    }
-    if (!found) {
+    const std::vector<std::string> known = EstimatesOf(robot, ".position_error_3d_m.mean");
+    if (std::find(known.begin(), known.end(), grid.estimate) == known.end()) {
       throw g.Error("estimate", "robot '" + robot.name + "' reports no 3D ball estimate '" + grid.estimate +
                                     "' (its stages' 3D ball estimates: " + Join(known) + ")");
     }
@@ -1117,6 +1122,57 @@ void ReadApproachMetrics(MapReader& root, Scenario* s) {
     approach.reach = CircumscribedRadius(RobotSpecOf(robot.name, robot.body, sim::Pose2{}, s->ball.radius));
     a.Finish();
     s->approach_metrics.push_back(std::move(approach));
+  }
+}
+
+// `object_metrics: [{name: N, estimate: E, robot: R, objects: [O...], gate: G, range: [a, b]}]`
+// (scenario.h: ObjectMetric). E must be one of R's stages' objects estimates (their registry
+// entries declare ScoredMetricNames(E, kObjects)); each O is "ball", another robot, an
+// occluder or a world primitive (a prop) by name, once.
+void ReadObjectMetrics(MapReader& root, Scenario* s) {
+  if (!root.Has("object_metrics")) return;
+  std::set<std::string> names;
+  for (MapReader& o : root.MapList("object_metrics")) {
+    ObjectMetric metric;
+    metric.name = o.String("name");
+    if (!IsMetricPrefix(metric.name)) {
+      throw o.Error("name", "must be a dotted name of letters, digits, '_' and '-' (vstereo.objects), but it is '" +
+                                metric.name + "'");
+    }
+    if (!names.insert(metric.name).second) throw o.Error("name", "'" + metric.name + "' is used by another object metric");
+    metric.robot = FindRobot(o, "robot", *s);
+    const ScenarioRobot& robot = s->robots[metric.robot];
+    metric.estimate = o.String("estimate");
+    const std::vector<std::string> known = EstimatesOf(robot, ".detections");
+    if (std::find(known.begin(), known.end(), metric.estimate) == known.end()) {
+      throw o.Error("estimate", "robot '" + robot.name + "' reports no objects estimate '" + metric.estimate +
+                                    "' (its stages' objects estimates: " + Join(known) + ")");
+    }
+    std::set<std::string> scored;
+    for (const std::string& object : o.StringList("objects")) {
+      bool exists = object == "ball" ? s->ball.present : false;
+      for (const ScenarioRobot& r : s->robots) exists = exists || (r.name == object && r.name != robot.name);
+      for (const Occluder& c : s->occluders) exists = exists || c.name == object;
+      for (const scene::Primitive& p : s->world.primitives) exists = exists || p.name == object;
+      if (!exists) {
+        throw o.Error("objects", "'" + object + "' is not the ball, another robot, an occluder or a prop of this scenario");
+      }
+      if (!IsMetricPrefix(object)) throw o.Error("objects", "'" + object + "' cannot be part of a metric name");
+      if (!scored.insert(object).second) throw o.Error("objects", "'" + object + "' is named twice");
+      metric.objects.push_back(object);
+    }
+    if (metric.objects.empty()) throw o.Error("objects", "must name at least one object");
+    if (o.Has("gate")) metric.gate = Required(o, "gate", 0.0, 10.0, true);
+    if (o.Has("range")) {
+      const std::vector<double> range = o.NumberList("range", 2);
+      if (!(range[0] >= 0.0 && range[1] > range[0] && range[1] <= 100.0)) {
+        throw o.Error("range", "must be [min, max] with 0 <= min < max <= 100 (m)");
+      }
+      metric.min_range = range[0];
+      metric.max_range = range[1];
+    }
+    o.Finish();
+    s->object_metrics.push_back(std::move(metric));
   }
 }
 
@@ -1199,6 +1255,7 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
   ReadEvents(root, &s);
   ReadGridMetrics(root, &s);
   ReadApproachMetrics(root, &s);
+  ReadObjectMetrics(root, &s);
 
   if (root.Has("metrics")) {
     const std::vector<std::string> groups = root.StringList("metrics");
@@ -1259,6 +1316,20 @@ std::vector<std::string> ApproachMetricNames(const ApproachMetric& approach) {
           approach.name + ".min_clearance_m"};
 }
 
+std::vector<std::string> ObjectMetricNames(const ObjectMetric& metric) {
+  std::vector<std::string> out;
+  for (const std::string& o : metric.objects) {
+    for (const char* q : {"expected", "detected", "hidden", "detection_rate", "position_error_m.mean"}) {
+      out.push_back(metric.name + "." + o + "." + q);
+    }
+  }
+  for (const char* q : {"frames", "estimates", "expected", "detected", "missed", "hidden", "false", "detection_rate",
+                        "false_per_frame", "position_error_m.mean", "position_error_m.p95", "position_error_m.max"}) {
+    out.push_back(metric.name + "." + q);
+  }
+  return out;
+}
+
 
 const std::vector<std::string>& MetricGroups() {
   static const std::vector<std::string> groups = {"localization", "control", "odometry", "ball",
@@ -1300,6 +1371,9 @@ std::vector<std::string> MetricNames(const Scenario& s) {
   }
   for (const ApproachMetric& a : s.approach_metrics) {
     for (const std::string& m : ApproachMetricNames(a)) names.push_back(m);
+  }
+  for (const ObjectMetric& o : s.object_metrics) {
+    for (const std::string& m : ObjectMetricNames(o)) names.push_back(m);
   }
   std::sort(names.begin(), names.end());
   names.erase(std::unique(names.begin(), names.end()), names.end());

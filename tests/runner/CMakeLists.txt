@@ -13,4 +13,5 @@ omnisim_test(runner_test
     shots_test.cpp
     mount_events_test.cpp
     grid_test.cpp
+    object_metrics_test.cpp
   DEPS runner pipelines test_support opencv_imgcodecs)

@@ -93,8 +93,8 @@ struct EstimatorInput {
 // it, the ball's ground position, the ball's 3D position. The runner scores each entry once,
 // against the truth at `stamp` (not at the tick it arrives: processing latency does not count
 // as error), into scored.csv and metrics.json. An entry holds exactly one of world_T_robot,
-// world_p_ball, world_p_ball_3d, and all entries of one name the same one (std::logic_error
-// otherwise).
+// world_p_ball, world_p_ball_3d, world_objects, and all entries of one name the same one
+// (std::logic_error otherwise).
 //   pose (world_T_robot):  NAME.position_error_m.{mean,p95,max}, NAME.heading_error_deg.{mean,
 //                          p95,max}, NAME.count;
 //   ball (world_p_ball):   the horizontal distance to the true ball as NAME.position_error_m.*,
@@ -113,15 +113,28 @@ struct EstimatorInput {
 //                          phi), so that a value near zero does not blow the ratio up; not
 //                          written while no sample qualifies. NAME.rel_error_pct.avg: the mean
 //                          of the five, written when all five are.
+//   objects (world_objects): the obstacles an estimator found in one frame, each a point in the
+//                          world frame (an obstacle's measured centre and height). NAME.count
+//                          (entries) and NAME.detections (objects reported). Matched to the
+//                          truth only where a scenario's `object_metrics:` names the estimate
+//                          (scenario.h: ObjectMetric, docs/scenarios.md): per object detected,
+//                          missed, hidden, false detections and the matched ones' errors.
 // Metrics without samples are not written (never NaN). Emit each entry on one tick only (the
 // tick its frame's result arrives). Declare the names in the registry entry: ScoredMetricNames
 // (registry.h) lists them per kind.
+// One obstacle an estimator found (ScoredEstimate::world_objects).
+struct ObjectEstimate {
+  std::string label;                                  // what it was seen as: "ball", ...
+  Eigen::Vector3d world_p = Eigen::Vector3d::Zero();  // m, world frame: centre (x, y), height
+};
+
 struct ScoredEstimate {
   std::string name;    // metric prefix, e.g. "sun2004.case_I"
   double stamp = 0.0;  // s, the instant it refers to; no later than the tick's time
   std::optional<sim::Pose2> world_T_robot;
   std::optional<Eigen::Vector2d> world_p_ball;  // m, ground position (x, y)
   std::optional<Eigen::Vector3d> world_p_ball_3d = std::nullopt;  // m, the ball's centre, world
+  std::optional<std::vector<ObjectEstimate>> world_objects = std::nullopt;  // a frame's obstacles
 };
 
 struct Estimate {

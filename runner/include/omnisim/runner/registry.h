@@ -90,6 +90,7 @@ enum class ScoredKind {
   kPose,    // world_T_robot
   kBall,    // world_p_ball
   kBall3d,  // world_p_ball_3d
+  kObjects,  // world_objects: NAME.count and NAME.detections (the matching: ObjectMetric)
 };
 // The robot-frame quantities of a 3D ball entry, in the order of the paper's Tables I and II.
 inline constexpr const char* kRobotFrameQuantities[] = {"x", "z", "h", "d", "phi"};

@@ -206,6 +206,27 @@ struct ApproachMetric {
 };
 std::vector<std::string> ApproachMetricNames(const ApproachMetric& approach);
 
+// `object_metrics:` the obstacles an objects estimate (interfaces.h: ScoredEstimate::
+// world_objects) finds, matched one to one to the truth at each entry's stamp (docs/scenarios.md):
+// nearest first, an estimate matching an object within its circumscribed radius plus `gate`
+// (horizontal distance between the estimate and the object's centre). An object is expected
+// while its centre lies within [min_range, max_range] of the robot's true centre and no nearer
+// object at least as tall hides its whole bearing interval (else it counts as hidden); an
+// estimate that matches no object is false. NAME.<object>.{expected, detected, hidden,
+// detection_rate, position_error_m.mean}, NAME.{frames, estimates, expected, detected, missed,
+// hidden, false, detection_rate, false_per_frame, position_error_m.{mean, p95, max}}.
+struct ObjectMetric {
+  std::string name;       // metric prefix, a dotted name
+  std::string estimate;   // the objects estimate's name
+  std::size_t robot = 0;  // index into Scenario::robots: the estimating robot
+  // The scored objects: "ball", another robot, an occluder or a prop (a world primitive) by name.
+  std::vector<std::string> objects;
+  double gate = 0.3;       // m
+  double min_range = 0.0;  // m
+  double max_range = 3.0;  // m
+};
+std::vector<std::string> ObjectMetricNames(const ObjectMetric& metric);
+
 // "NAME.L<L mm>_Z<Z mm>": the metric prefix of cell (i, j) (node i of l, node j of z).
 std::string GridCellPrefix(const GridMetric& grid, int i, int j);
 // Every name the grid may write: per cell .horizontal_error_mm and .vertical_error_mm, and
@@ -268,6 +289,7 @@ struct Scenario {
   std::vector<MountEvent> events;  // by time (file order among equal times)
   std::vector<GridMetric> grid_metrics;
   std::vector<ApproachMetric> approach_metrics;
+  std::vector<ObjectMetric> object_metrics;
 };
 
 // What the command line sets over the file (`omnisim run --seed`). Applied while loading, before
