@@ -10,6 +10,9 @@ python3-matplotlib (`apt-get install python3-matplotlib`; run with /usr/bin/pyth
                                                      drive's final error and closest approach
     vstereo_figures.py singular RUN_DIR [IMAGE_DIR]  the path with eq. (2)'s singular frames and
                                                      the pose errors along it
+    vstereo_figures.py obstacles RUN_DIR [IMAGE_DIR] the objects found and matched per object (top
+                                                     view) and each object's expected, detected,
+                                                     hidden (vstereo_obstacles; prints the table)
 
 RUN_DIR is an `omnisim run --out` folder (metrics.json, scored.csv, truth.csv, grid.csv).
 IMAGE_DIR defaults to docs/images.
@@ -249,11 +252,70 @@ def singular(run, images):
     print("wrote " + out)
 
 
+def obstacles(run, images, prefix="vstereo.objects_run"):
+    scored = read_scored(run)
+    robot = read_truth(run, "stereo_robot")
+    with open(os.path.join(run, "metrics.json")) as f:
+        metrics = json.load(f)["metrics"]
+    objects = sorted({k[len(prefix) + 1:].split(".")[0] for k in metrics
+                      if k.startswith(prefix + ".") and k.endswith(".expected") and k.count(".") == 3})
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig, (ax, bar) = plt.subplots(1, 2, figsize=(12, 4.8), gridspec_kw={"width_ratios": [1.6, 1]})
+    ax.plot([r[1] for r in robot], [r[2] for r in robot], color="black", lw=1.5, label="stereo robot (truth)")
+    for i, name in enumerate(objects):
+        rows = scored.get(prefix + "." + name, [])
+        c = colours[i % len(colours)]
+        track = read_truth(run, name)
+        if track:
+            ax.plot([r[1] for r in track], [r[2] for r in track], color=c, lw=1, alpha=0.5)
+        if rows:
+            ax.plot([float(r["truth_x"]) for r in rows], [float(r["truth_y"]) for r in rows], "o", ms=9,
+                    mfc="none", color=c, alpha=0.4)
+            ax.plot([float(r["x"]) for r in rows], [float(r["y"]) for r in rows], ".", ms=4, color=c,
+                    label=f"{name}: found (dots), its centre (circles)")
+        elif track:
+            ax.plot([], [], color=c, label=f"{name}: never found")
+    for x, y in [(2.01, 1.0), (2.01, -1.0), (-2.01, 1.0), (-2.01, -1.0)]:
+        ax.plot(x, y, "s", color="grey", ms=5)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="lower left")
+    ax.set_title("matched detections, world frame (grey squares: the posts)", fontsize=9)
+    expected = [metrics.get(f"{prefix}.{o}.expected", 0) for o in objects]
+    detected = [metrics.get(f"{prefix}.{o}.detected", 0) for o in objects]
+    hidden = [metrics.get(f"{prefix}.{o}.hidden", 0) for o in objects]
+    xs = range(len(objects))
+    bar.bar([x - 0.27 for x in xs], expected, width=0.27, label="expected (in range, in sight)", color="#bbbbbb")
+    bar.bar(list(xs), detected, width=0.27, label="detected", color="#2a7fbf")
+    bar.bar([x + 0.27 for x in xs], hidden, width=0.27, label="hidden behind a nearer object", color="#e08a2c")
+    bar.set_xticks(list(xs))
+    bar.set_xticklabels(objects)
+    bar.set_ylabel("frame pairs")
+    bar.legend(fontsize=7)
+    bar.set_title(f"false detections: {metrics.get(prefix + '.false', 0):.0f} in "
+                  f"{metrics.get(prefix + '.frames', 0):.0f} frame pairs", fontsize=9)
+    fig.tight_layout()
+    out = os.path.join(images, "vstereo_obstacles.png")
+    fig.savefig(out, dpi=110)
+    print("| object | expected | detected | detection rate | hidden | mean error of the found (m) |")
+    print("|---|---|---|---|---|---|")
+    for o, e, d, h in zip(objects, expected, detected, hidden):
+        rate = metrics.get(f"{prefix}.{o}.detection_rate")
+        err = metrics.get(f"{prefix}.{o}.position_error_m.mean")
+        print(f"| {o} | {e:.0f} | {d:.0f} | {'-' if rate is None else f'{rate:.2f}'} | {h:.0f} | "
+              f"{'-' if err is None else f'{err:.3f}'} |")
+    print(f"false: {metrics.get(prefix + '.false', 0):.0f} ({metrics.get(prefix + '.false_per_frame', 0):.2f} per "
+          f"frame pair); all found: {metrics.get(prefix + '.position_error_m.mean', float('nan')):.3f} m mean")
+    print(out)
+
+
 def main(argv):
-    if len(argv) < 3 or argv[1] not in ("grid", "drive", "singular"):
+    if len(argv) < 3 or argv[1] not in ("grid", "drive", "singular", "obstacles"):
         sys.exit(__doc__)
     images = argv[3] if len(argv) > 3 else "docs/images"
-    {"grid": grid, "drive": drive, "singular": singular}[argv[1]](argv[2], images)
+    {"grid": grid, "drive": drive, "singular": singular, "obstacles": obstacles}[argv[1]](argv[2], images)
 
 
 if __name__ == "__main__":

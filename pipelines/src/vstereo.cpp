@@ -82,6 +82,8 @@ struct PerceptionConfig {
   vision::ColourThresholds colours;
   vision::VStereoDetectorOptions lower;  // with the blocked sectors
   vision::VStereoDetectorOptions upper;
+  std::optional<Eigen::Vector2d> self_size;  // m: `self_body`, with self_height
+  double self_height = 0.0;                  // m
 };
 
 class VStereoPerceptionStage : public runner::Perception {
@@ -89,8 +91,13 @@ class VStereoPerceptionStage : public runner::Perception {
   VStereoPerceptionStage(const PerceptionConfig& c, const RobotContext& robot) : names_(c.names) {
     const runner::CameraInfo lower = HyperbolicCamera(c.file, "perception", "lower", c.names.lower, robot);
     const runner::CameraInfo upper = HyperbolicCamera(c.file, "perception", "upper", c.names.upper, robot);
-    detectors_[0] = std::make_unique<vision::VStereoDetector>(*lower.model, c.colours, c.lower);
-    detectors_[1] = std::make_unique<vision::VStereoDetector>(*upper.model, c.colours, c.upper);
+    vision::VStereoDetectorOptions lower_options = c.lower, upper_options = c.upper;
+    if (c.self_size) {
+      lower_options.self_body = vision::SelfBody{*c.self_size, c.self_height, lower.robot_T_sensor};
+      upper_options.self_body = vision::SelfBody{*c.self_size, c.self_height, upper.robot_T_sensor};
+    }
+    detectors_[0] = std::make_unique<vision::VStereoDetector>(*lower.model, c.colours, lower_options);
+    detectors_[1] = std::make_unique<vision::VStereoDetector>(*upper.model, c.colours, upper_options);
   }
 
   PerceptionOutput Process(const runner::CameraFrame& frame) override {
@@ -107,9 +114,9 @@ class VStereoPerceptionStage : public runner::Perception {
     ++frames_[which];
     for (const vision::VStereoBlob& b : seen.detections.blobs) {
       if (!b.seen()) continue;
-      ++balls_[which];
+      if (b.colour == vision::ColourClass::kBall) ++balls_[which];
       runner::Detection d;
-      d.label = "ball";
+      d.label = vision::ColourClassName(b.colour);
       d.pixel = b.centre_px;
       d.sensor_direction = b.ray;
       out.detections.push_back(d);
@@ -187,9 +194,44 @@ Maker<runner::Perception> PerceptionFactory(config::MapReader& p, const StageSet
       c.lower.blocked_sectors.push_back({sectors[i][0] * core::kDegToRad, sectors[i][1] * core::kDegToRad});
     }
   }
+  // Obstacles beyond the ball: blobs of these classes (e.g. [robot]: the dark bodies), each camera
+  // above its own elevation floor (the robot's own body lies below it: [lower, upper] degrees).
+  if (p.Has("obstacles")) {
+    for (const std::string& name : p.StringList("obstacles")) {
+      const auto k = vision::ColourClassFromName(name);
+      if (!k || *k == vision::ColourClass::kBall) {
+        throw p.Error("obstacles", "'" + name + "' is not a colour class other than the ball");
+      }
+      if (!c.colours.Find(*k)) throw p.Error("obstacles", "'" + colours_file + "' has no `" + name + "` class");
+      c.lower.obstacle_classes.push_back(*k);
+      c.upper.obstacle_classes.push_back(*k);
+    }
+  }
+  // The robot's own body (its design, not the truth): `self_body: {size: [x, y], height: h}`;
+  // the pixels that see it are never obstacles (the cameras' mounts come with the robot).
+  if (p.Has("self_body")) {
+    config::MapReader b = p.Map("self_body");
+    const std::vector<double> size = b.NumberList("size", 2);
+    c.self_size = Eigen::Vector2d(size[0], size[1]);
+    c.self_height = b.Number("height");
+    if (!(size[0] > 0.0 && size[1] > 0.0 && size[0] < 10.0 && size[1] < 10.0)) {
+      throw b.Error("size", "must be two lengths in (0, 10) m");
+    }
+    if (!(c.self_height > 0.0 && c.self_height < 10.0)) throw b.Error("height", "must lie in (0, 10) m");
+    b.Finish();
+  }
+  if (p.Has("obstacle_min_elevation_deg")) {
+    const std::vector<double> e = p.NumberList("obstacle_min_elevation_deg", 2);
+    c.lower.obstacle_min_elevation_deg = e[0];
+    c.upper.obstacle_min_elevation_deg = e[1];
+  }
   for (const vision::VStereoDetectorOptions* o : {&c.lower, &c.upper}) {
     if (const auto error = o->Validate()) {
-      throw OptionsError(p, *error, {{"sector_margin_deg", "sector_margin_deg"}}, "detector options");
+      throw OptionsError(p, *error,
+                         {{"sector_margin_deg", "sector_margin_deg"},
+                          {"obstacle_classes", "obstacles"},
+                          {"obstacle_min_elevation_deg", "obstacle_min_elevation_deg"}},
+                         "detector options");
     }
   }
   return [c](const RobotContext& robot) { return std::make_unique<VStereoPerceptionStage>(c, robot); };
@@ -304,6 +346,7 @@ class VStereoEstimator : public runner::Estimator {
     (*m)["vstereo.unpaired_frames"] = unpaired_;
     (*m)["vstereo.matches"] = matches_;
     (*m)["vstereo.obstacles"] = obstacles_;
+    (*m)["vstereo.other_obstacles"] = other_obstacles_;
     for (std::size_t k = 0; k < kRefusals.size(); ++k) {
       (*m)[std::string("vstereo.refused.") + kRefusals[k].second] = refused_[k];
     }
@@ -481,10 +524,27 @@ class VStereoEstimator : public runner::Estimator {
         continue;
       }
       Eigen::Vector3d p_robot = point->p_robot;
+      const bool ball = m.colour == vision::ColourClass::kBall;
+      if (!ball) {
+        // An obstacle's foot, where its near side meets the floor (from the lower camera's axis):
+        // its centre lies a radius further along the azimuth, the radius r from the half-width
+        // a of its azimuth extent, r = (d + r) sin a (a vertical cylinder of the foot's range d).
+        const double a = lower.blobs[static_cast<std::size_t>(m.lower)].azimuth_half_width_rad;
+        const double d = p_robot.head<2>().norm();
+        if (d > 0.0 && a > 0.0 && a < 0.5 * core::kPi) {
+          const double r = d * std::sin(a) / (1.0 - std::sin(a));
+          p_robot.head<2>() *= (d + r) / d;
+        }
+      }
       p_robot.head<2>() += mounts_[0].axis_xy;
       const Eigen::Vector3d world_p = world_T_robot3 * p_robot;
       if (!Finite(world_p)) {
         ++nan_count_;
+        continue;
+      }
+      all.world_objects->push_back(runner::ObjectEstimate{vision::ColourClassName(m.colour), world_p});
+      if (!ball) {
+        ++other_obstacles_;
         continue;
       }
       ++obstacles_;
@@ -493,7 +553,6 @@ class VStereoEstimator : public runner::Estimator {
       s.stamp = stamp;
       s.world_p_ball_3d = world_p;
       e->scored.push_back(s);
-      all.world_objects->push_back(runner::ObjectEstimate{vision::ColourClassName(m.colour), world_p});
       if (!nearest || p_robot.head<2>().norm() < (world_T_robot3.inverse() * *nearest).head<2>().norm()) {
         nearest = world_p;
       }
@@ -514,7 +573,7 @@ class VStereoEstimator : public runner::Estimator {
   std::optional<std::pair<core::Pose2, core::Pose2>> fused_at_;  // (world_T_robot, odom_T_robot)
   std::array<std::optional<std::pair<double, vision::VStereoDetections>>, 2> pending_;
   std::optional<Eigen::Vector3d> obstacle_;
-  int pairs_ = 0, unpaired_ = 0, matches_ = 0, obstacles_ = 0;
+  int pairs_ = 0, unpaired_ = 0, matches_ = 0, obstacles_ = 0, other_obstacles_ = 0;
   std::array<int, kRefusals.size()> refused_{};
   int four_posts_ = 0, singular_ = 0, lsq_fixes_ = 0, lsq_prior_ = 0, bearings_rejected_ = 0;
   int nan_count_ = 0;
@@ -665,6 +724,7 @@ const std::vector<std::string>& VStereoLocalizationMetrics() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n = {"vstereo.frame_pairs",       "vstereo.unpaired_frames",
                                   "vstereo.matches",           "vstereo.obstacles",
+                                  "vstereo.other_obstacles",
                                   "vstereo.paper.four_posts",  "vstereo.paper.singular_share",
                                   "vstereo.lsq.prior_share",   "vstereo.fused.bearings_rejected",
                                   "vstereo.nan_count",         "vstereo.time_ms.mean"};

@@ -60,6 +60,16 @@ TEST(VStereoStages, BadParametersNameTheKeyAndTheRule) {
       {"{type: vstereo, colours: colours/vstereo.yaml, pillar_sectors: [170, -170]}", l, c, "pillar_sectors", ""},
       {"{type: vstereo, colours: colours/vstereo.yaml, sector_margin_deg: -1}", l, c, "sector_margin_deg",
        "must lie in [0, 30]"},
+      {"{type: vstereo, colours: colours/vstereo.yaml, obstacles: [ball]}", l, c, "obstacles",
+       "not a colour class other than the ball"},
+      {"{type: vstereo, colours: colours/vstereo.yaml, obstacles: [post_red]}", l, c, "obstacles",
+       "a post class cannot be an obstacle class"},
+      {"{type: vstereo, colours: colours/vstereo.yaml, self_body: {size: [0.4, 0], height: 0.3}}", l, c,
+       "self_body.size", "must be two lengths"},
+      {"{type: vstereo, colours: colours/vstereo.yaml, self_body: {size: [0.4, 0.4]}}", l, c, "self_body.height",
+       "missing required key"},
+      {"{type: vstereo, colours: colours/vstereo.yaml, obstacle_min_elevation_deg: [-90, 95]}", l, c,
+       "obstacle_min_elevation_deg", "must lie in [-90, 90)"},
       {p, "{type: vstereo, obstacle_pose: truth}", c, "obstacle_pose", "must be fused or odometry"},
       {p, "{type: vstereo, sign_rule: guess}", c, "sign_rule", "must be paper or predicted"},
       {p, "{type: vstereo, half_width: 0}", c, "half_width", "must lie in [0.1, 50]"},
@@ -168,6 +178,25 @@ TEST(VStereoRendered, TableOneItsFirstTwoColumns) {
   EXPECT_EQ(m.at("vstereo.paper.count"), m.at("vstereo.frame_pairs"));
   EXPECT_LT(m.at("vstereo.paper.position_error_m.mean"), 0.25);
   EXPECT_LT(m.at("vstereo.lsq.position_error_m.mean"), 0.005);
+}
+
+TEST(VStereoRendered, TheObstaclesWholeRun) {
+  // vstereo_obstacles whole (16 s, two seconds of rendering at 256 x 240): the ball on its stand,
+  // the robot standing behind the dark person-sized cylinder, the person (found once the robot
+  // has passed it: nearer, its foot lies in the floor the robot's own body hides), a robot
+  // crossing, each matched to the truth per object. docs/results/vstereo.md has the figures.
+  const runner::Scenario s = testing::ShippedShortened("vstereo_obstacles", 16.0);
+  const runner::RunResult r = runner::RunScenario(s);
+  const auto& m = r.metrics;
+  EXPECT_EQ(m.at("vstereo.nan_count"), 0.0);
+  EXPECT_GE(m.at("vstereo.objects_run.frames"), 159.0);
+  EXPECT_GE(m.at("vstereo.objects_run.ball.detection_rate"), 0.8);
+  EXPECT_LT(m.at("vstereo.objects_run.ball.position_error_m.mean"), 0.05);
+  EXPECT_GT(m.at("vstereo.objects_run.person.detected"), 0.0);
+  EXPECT_LT(m.at("vstereo.objects_run.person.position_error_m.mean"), 0.15);
+  EXPECT_GT(m.at("vstereo.objects_run.behind.hidden"), 0.0);  // behind the person at the start
+  EXPECT_LT(m.at("vstereo.objects_run.false_per_frame"), 1.0);
+  EXPECT_GT(m.at("vstereo.other_obstacles"), 0.0);
 }
 
 TEST(VStereoRendered, TheDriveItsFirstSeconds) {

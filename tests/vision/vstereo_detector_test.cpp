@@ -6,6 +6,7 @@
 //
 // Truth: the ray from each camera's viewpoint to the ball's centre (the axis of the cone of
 // rays to its outline) and the bearing of each post's axis, in the camera's sensor frame.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -503,6 +504,72 @@ TEST_F(VStereoRender, DISABLED_Sweep) {
               total_max[1], 1000 * total_l / std::max(1, total_tri), total_tri);
 }
 
+// Obstacles other than the ball (`obstacle_classes`): a dark person-sized cylinder (0.2 m radius,
+// 1.7 m, the `robot` class's dark grey) 1.6 m from the robot at 40 degrees, and the robot's own
+// body, whose pixels the self mask (SelfBody) takes out.
+TEST(VStereoDetector, ADarkObstacleIsFoundAtItsFootItsBearingAndItsWidth) {
+  Rig rig;
+  scene::Primitive cylinder;
+  cylinder.name = "person";
+  cylinder.shape = scene::Shape::kCylinder;
+  cylinder.size = Vec3(0.2, 0.0, 1.7);
+  cylinder.world_T_body.translation() = Vec3(0.0, 0.0, 0.85);
+  cylinder.material.colour = Eigen::Vector3f(0.10f, 0.10f, 0.11f);
+  rig.scene.bodies.push_back(scene::Body{"person", {cylinder}, Eigen::Isometry3d::Identity()});
+  render::Renderer renderer(rig.scene);
+  const double bearing = 40.0 * core::kDegToRad, range = 1.6;
+  std::vector<Eigen::Isometry3d> poses = rig.Poses(kStart, Vec3(0, 0, -20));
+  poses.back().translation() = Vec3(kStart.x + range * std::cos(bearing), kStart.y + range * std::sin(bearing), 0.0);
+  const std::array<double, 2> min_elevation = {-90.0, -54.0};  // the upper camera: above its own mirror
+  for (std::size_t c = 0; c < 2; ++c) {
+    render::RenderOutputs out;
+    renderer.Render(c, poses, &out, {true, false, false}, c + 1);
+    VStereoDetectorOptions options;
+    options.obstacle_classes = {ColourClass::kRobot};
+    options.obstacle_min_elevation_deg = min_elevation[c];
+    const VStereoDetections without = VStereoDetector(rig.scene.cameras[c].camera, rig.colours, options).Detect(out.colour);
+    options.self_body = SelfBody{Eigen::Vector2d(0.40, 0.40), 0.30, rig.scene.cameras[c].parent_T_sensor};
+    const VStereoDetector detector(rig.scene.cameras[c].camera, rig.colours, options);
+    const VStereoDetections with = detector.Detect(out.colour);
+    EXPECT_GT(cv::countNonZero(detector.self()), 0);
+    const auto big = [](const VStereoDetections& d) {
+      std::vector<const VStereoBlob*> blobs;
+      for (const VStereoBlob& b : d.blobs) {
+        if (b.colour == ColourClass::kRobot && b.seen() && b.pixel_count >= 20) blobs.push_back(&b);
+      }
+      return blobs;
+    };
+    // With the mask: the cylinder alone, at its bearing, its foot where its near side meets the
+    // floor (1.4 m from the camera's axis, the camera 0.40 or 0.70 m up).
+    const std::vector<const VStereoBlob*> found = big(with);
+    ASSERT_EQ(found.size(), 1u) << "camera " << c;
+    const double height = rig.scene.cameras[c].parent_T_sensor.translation().z();
+    EXPECT_NEAR(found[0]->azimuth_rad, bearing, 1.0 * core::kDegToRad) << "camera " << c;
+    EXPECT_NEAR(found[0]->elevation_rad, std::atan2(-height, range - 0.2), 1.5 * core::kDegToRad) << "camera " << c;
+    EXPECT_NEAR(found[0]->azimuth_half_width_rad, std::asin(0.2 / range), 1.5 * core::kDegToRad) << "camera " << c;
+    // The mask only takes away: without it the cylinder is found the same.
+    const std::vector<const VStereoBlob*> unmasked = big(without);
+    ASSERT_FALSE(unmasked.empty()) << "camera " << c;
+    EXPECT_TRUE(Finite(with));
+  }
+  // The two feet match along their radial line.
+  {
+    VStereoDetectorOptions lo, up;
+    lo.obstacle_classes = up.obstacle_classes = {ColourClass::kRobot};
+    up.obstacle_min_elevation_deg = -54.0;
+    lo.self_body = SelfBody{Eigen::Vector2d(0.40, 0.40), 0.30, rig.scene.cameras[0].parent_T_sensor};
+    up.self_body = SelfBody{Eigen::Vector2d(0.40, 0.40), 0.30, rig.scene.cameras[1].parent_T_sensor};
+    render::RenderOutputs a, b;
+    renderer.Render(0, poses, &a, {true, false, false}, 11);
+    renderer.Render(1, poses, &b, {true, false, false}, 12);
+    const VStereoDetections dl = VStereoDetector(rig.scene.cameras[0].camera, rig.colours, lo).Detect(a.colour);
+    const VStereoDetections du = VStereoDetector(rig.scene.cameras[1].camera, rig.colours, up).Detect(b.colour);
+    int robots = 0;
+    for (const RadialMatch& m : MatchRadial(dl, du)) robots += m.colour == ColourClass::kRobot;
+    EXPECT_EQ(robots, 1);
+  }
+}
+
 TEST(VStereoDetector, BadOptionsAndImagesAreRejected) {
   const Rig rig;
   VStereoDetectorOptions options;
@@ -516,6 +583,17 @@ TEST(VStereoDetector, BadOptionsAndImagesAreRejected) {
   options.ball_moments.min_sectors = options.ball_moments.sectors + 1;
   ASSERT_TRUE(options.Validate().has_value());
   EXPECT_EQ(options.Validate()->key, "ball_moments.min_sectors");
+  options = {};
+  options.obstacle_classes = {ColourClass::kBall};
+  ASSERT_TRUE(options.Validate().has_value());
+  EXPECT_EQ(options.Validate()->key, "obstacle_classes");
+  options.obstacle_classes = {ColourClass::kPostRed};
+  ASSERT_TRUE(options.Validate().has_value());
+  EXPECT_EQ(options.Validate()->key, "obstacle_classes");
+  options = {};
+  options.self_body = SelfBody{Eigen::Vector2d(0.4, 0.0), 0.3, Eigen::Isometry3d::Identity()};
+  ASSERT_TRUE(options.Validate().has_value());
+  EXPECT_EQ(options.Validate()->key, "self_body");
   const VStereoDetector detector(rig.scene.cameras[0].camera, rig.colours);
   EXPECT_THROW(detector.Detect(cv::Mat::zeros(10, 10, CV_8UC3)), std::invalid_argument);
   RadialMatchOptions match;

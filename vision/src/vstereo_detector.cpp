@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -157,6 +158,26 @@ std::optional<core::ParamError> VStereoDetectorOptions::Validate() const {
       return ParamError{"blocked_sectors", "azimuths must be finite"};
     }
   }
+  for (std::size_t k = 0; k < obstacle_classes.size(); ++k) {
+    const ColourClass c = obstacle_classes[k];
+    if (c == ColourClass::kNone || c == ColourClass::kBall) {
+      return ParamError{"obstacle_classes", "an obstacle class is a real class other than the ball"};
+    }
+    if (std::find(post_classes.begin(), post_classes.end(), c) != post_classes.end()) {
+      return ParamError{"obstacle_classes", "a post class cannot be an obstacle class"};
+    }
+    for (std::size_t m = 0; m < k; ++m) {
+      if (obstacle_classes[m] == c) return ParamError{"obstacle_classes", "a class is listed twice"};
+    }
+  }
+  if (min_obstacle_pixels < 1) return ParamError{"min_obstacle_pixels", "must be at least 1"};
+  if (self_body && !(self_body->size.x() > 0.0 && self_body->size.y() > 0.0 && self_body->height > 0.0 &&
+                     self_body->robot_T_sensor.matrix().allFinite())) {
+    return ParamError{"self_body", "needs a positive size and height and a finite mount"};
+  }
+  if (!(obstacle_min_elevation_deg >= -90.0 && obstacle_min_elevation_deg < 90.0)) {
+    return ParamError{"obstacle_min_elevation_deg", "must lie in [-90, 90)"};
+  }
   if (auto e = ball.Validate()) return ParamError{"ball." + e->key, e->rule};
   if (auto e = ball_moments.Validate()) return ParamError{"ball_moments." + e->key, e->rule};
   return std::nullopt;
@@ -217,6 +238,34 @@ VStereoDetector::VStereoDetector(const optics::Camera& camera, const ColourThres
     }
   }
   mid_elevation_ = 0.5 * (lowest + highest);
+  self_ = cv::Mat::zeros(h, w, CV_8UC1);
+  if (options_.self_body) {
+    const SelfBody& body = *options_.self_body;
+    const Vec3 lo(-0.5 * body.size.x(), -0.5 * body.size.y(), 0.0), hi(0.5 * body.size.x(), 0.5 * body.size.y(), body.height);
+    const Vec3 origin = body.robot_T_sensor.translation();
+    for (int i = 0; i < h; ++i) {
+      for (int j = 0; j < w; ++j) {
+        if (!valid_.at<std::uint8_t>(i, j)) continue;
+        const cv::Vec3f& r = rays_.at<cv::Vec3f>(i, j);
+        const Vec3 d = body.robot_T_sensor.linear() * Vec3(r[0], r[1], r[2]);
+        // Slabs: the ray from the sensor meets the box for some t > 0.
+        double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
+        bool hit = true;
+        for (int a = 0; a < 3 && hit; ++a) {
+          if (std::abs(d[a]) < 1e-12) {
+            hit = origin[a] >= lo[a] && origin[a] <= hi[a];
+            continue;
+          }
+          double ta = (lo[a] - origin[a]) / d[a], tb = (hi[a] - origin[a]) / d[a];
+          if (ta > tb) std::swap(ta, tb);
+          t0 = std::max(t0, ta);
+          t1 = std::min(t1, tb);
+          hit = t0 <= t1;
+        }
+        if (hit) self_.at<std::uint8_t>(i, j) = 255;
+      }
+    }
+  }
   ball_.emplace(BallImageGeometry::FromCamera(camera_), options_.ball);
 }
 
@@ -575,7 +624,110 @@ VStereoDetections VStereoDetector::Detect(const cv::Mat& bgr) const {
     }
     out.blobs.push_back(blob);
   }
+  if (!options_.obstacle_classes.empty()) {
+    cv::Mat labels;
+    lut_.Classify(bgr, &labels);
+    for (ColourClass c : options_.obstacle_classes) MeasureObstacles(c, labels, &out.blobs);
+  }
   return out;
+}
+
+void VStereoDetector::MeasureObstacles(ColourClass colour, const cv::Mat& labels, std::vector<VStereoBlob>* out) const {
+  const double min_elevation = options_.obstacle_min_elevation_deg * core::kDegToRad;
+  cv::Mat mask = cv::Mat::zeros(labels.size(), CV_8UC1);
+  for (int i = 0; i < labels.rows; ++i) {
+    for (int j = 0; j < labels.cols; ++j) {
+      if (labels.at<std::uint8_t>(i, j) != static_cast<std::uint8_t>(colour) || !valid_.at<std::uint8_t>(i, j) ||
+          self_.at<std::uint8_t>(i, j)) {
+        continue;
+      }
+      const cv::Vec3f& r = rays_.at<cv::Vec3f>(i, j);
+      if (Elevation(Vec3(r[0], r[1], r[2])) > min_elevation) mask.at<std::uint8_t>(i, j) = 255;
+    }
+  }
+  cv::Mat components, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, components, stats, centroids, 8, CV_32S);
+  for (int k = 1; k < n; ++k) {
+    if (stats.at<int>(k, cv::CC_STAT_AREA) < options_.min_obstacle_pixels) continue;
+    const int x0 = stats.at<int>(k, cv::CC_STAT_LEFT), y0 = stats.at<int>(k, cv::CC_STAT_TOP);
+    const int w = stats.at<int>(k, cv::CC_STAT_WIDTH), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
+    // The mean azimuth (solid-angle weighted), then the extent about it and the foot.
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    int count = 0;
+    for (int i = y0; i < y0 + h; ++i) {
+      for (int j = x0; j < x0 + w; ++j) {
+        if (components.at<int>(i, j) != k) continue;
+        const cv::Vec3f& r = rays_.at<cv::Vec3f>(i, j);
+        const double a = std::atan2(r[1], r[0]), wt = weight_.at<float>(i, j);
+        sum += wt * Eigen::Vector2d(std::cos(a), std::sin(a));
+        ++count;
+      }
+    }
+    if (!(sum.norm() > 0.0)) continue;
+    const double azimuth = std::atan2(sum.y(), sum.x());
+    // The half-width from the spread of the pixels' azimuths about the mean (solid-angle
+    // weighted): a uniform band of half-width h has the variance h^2 / 3. The largest deviation
+    // would overstate it: pixels near the image's centre span several degrees of azimuth each.
+    double half = 0.0, foot = core::kHalfPi, spread = 0.0, weights = 0.0;
+    Eigen::Vector2d foot_px = Eigen::Vector2d::Zero();
+    bool foot_at_edge = false;
+    for (int i = y0; i < y0 + h; ++i) {
+      for (int j = x0; j < x0 + w; ++j) {
+        if (components.at<int>(i, j) != k) continue;
+        const cv::Vec3f& r = rays_.at<cv::Vec3f>(i, j);
+        const Vec3 d(r[0], r[1], r[2]);
+        const double deviation = core::WrapAngle(Azimuth(d) - azimuth), wt = weight_.at<float>(i, j);
+        spread += wt * deviation * deviation;
+        weights += wt;
+        const double e = Elevation(d);
+        if (e < foot) {
+          foot = e;
+          foot_px = Vec2(j, i);
+          // The lowest pixel next to one without a ray or below the elevation floor: the foot
+          // itself may lie beyond (the rim, the blind centre, the robot's own body).
+          foot_at_edge = false;
+          for (int di = -1; di <= 1 && !foot_at_edge; ++di) {
+            for (int dj = -1; dj <= 1 && !foot_at_edge; ++dj) {
+              const int ii = i + di, jj = j + dj;
+              if (ii < 0 || jj < 0 || ii >= labels.rows || jj >= labels.cols || !valid_.at<std::uint8_t>(ii, jj) ||
+                  self_.at<std::uint8_t>(ii, jj)) {
+                foot_at_edge = true;
+                continue;
+              }
+              const cv::Vec3f& q = rays_.at<cv::Vec3f>(ii, jj);
+              if (Elevation(Vec3(q[0], q[1], q[2])) <= min_elevation) foot_at_edge = true;
+            }
+          }
+        }
+      }
+    }
+    if (weights > 0.0) half = std::sqrt(3.0 * spread / weights);
+    VStereoBlob blob;
+    blob.colour = colour;
+    blob.azimuth_rad = azimuth;
+    blob.elevation_rad = foot;
+    blob.ray = Vec3(std::cos(foot) * std::cos(azimuth), std::cos(foot) * std::sin(azimuth), std::sin(foot));
+    blob.pixel_count = count;
+    const double pitch_u = PitchAlong(camera_, foot_px, Vec2(1, 0));
+    const double pitch_v = PitchAlong(camera_, foot_px, Vec2(0, 1));
+    blob.pitch_rad = pitch_u > 0.0 && pitch_v > 0.0 ? std::sqrt(pitch_u * pitch_v) : std::max(pitch_u, pitch_v);
+    if (!(blob.pitch_rad > 0.0)) continue;
+    // The lowest pixel's centre is half a pixel inside the blob's edge; its sigma a pixel.
+    blob.sigma_rad = blob.pitch_rad * std::max(options_.min_sigma_px, options_.edge_sigma_px);
+    blob.azimuth_half_width_rad = half;
+    const auto px = camera_.Project(blob.ray);
+    blob.centre_px = px ? *px : foot_px;
+    blob.radial_px = (blob.centre_px - principal_point_).norm();
+    // Something standing on the floor has its lowest point below the camera's horizon; a dark
+    // patch higher up (a window, the room's corners) is not an obstacle.
+    if (!(foot < 0.0)) continue;
+    if (Blocked(azimuth, half)) {
+      blob.visibility = Visibility::kBlockedSector;
+    } else if (foot_at_edge) {
+      blob.visibility = foot > mid_elevation_ ? Visibility::kCutByRim : Visibility::kCutByBlindCentre;
+    }
+    out->push_back(blob);
+  }
 }
 
 std::vector<RadialMatch> MatchRadial(const VStereoDetections& lower, const VStereoDetections& upper,

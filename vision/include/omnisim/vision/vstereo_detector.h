@@ -18,6 +18,8 @@
 //          sphere (ball_detector.h), then re-measured from the silhouette's moments
 //          (BallMomentOptions), which gives the unit ray to the ball's centre and its angular
 //          radius; a ball cut by the rim or the blind centre is reported, not seen.
+//   obstacles  optional (obstacle_classes, e.g. `robot`): each blob's foot, its lowest point at
+//          its mean azimuth, and its azimuth extent; matched and triangulated like the balls.
 // A blob or post whose azimuth extent meets a blocked sector (the support pillar of Sec. 3,
 // which hides a sector of the lower image) is reported, not seen (the pillar itself has no post
 // or ball colour; a ball it hides in part is fitted from its visible arc, then reported).
@@ -47,6 +49,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include "omnisim/core/param_error.h"
@@ -101,6 +104,15 @@ struct BallMomentOptions {
   std::optional<core::ParamError> Validate() const;
 };
 
+// The robot's own body as its software knows it (nominal, from its design): a box standing on
+// the floor round the robot's centre, and the camera's nominal mount. The pixels whose rays
+// meet it see the robot itself, never an obstacle.
+struct SelfBody {
+  Eigen::Vector2d size = Eigen::Vector2d::Zero();  // m: along the robot's x and y
+  double height = 0.0;                              // m
+  Eigen::Isometry3d robot_T_sensor = Eigen::Isometry3d::Identity();
+};
+
 struct VStereoDetectorOptions {
   // The post classes, in the order Detect reports them (one VStereoPost each).
   std::vector<ColourClass> post_classes = FieldPostClasses();
@@ -119,6 +131,15 @@ struct VStereoDetectorOptions {
   // The ball: BallDetector's options; the defaults here suit 256 x 240 (balls from 1.2 px radius).
   BallDetectorOptions ball = SmallBallOptions();
   BallMomentOptions ball_moments;
+  // Obstacles other than the ball (robots, people: the `robot` class of dark bodies): each
+  // connected blob of these classes of at least min_obstacle_pixels, above
+  // obstacle_min_elevation_deg (steeper rays see the robot's own body), is reported with the
+  // ray to its foot: the blob's lowest point, at the blob's mean azimuth (the point where a
+  // body standing on the floor meets it, nearest the robot). None by default.
+  std::vector<ColourClass> obstacle_classes;
+  int min_obstacle_pixels = 6;              // >= 1
+  double obstacle_min_elevation_deg = -90.0;  // [-90, 90)
+  std::optional<SelfBody> self_body;  // its pixels are never an obstacle's
   // Blocked azimuth sectors (the lower camera's support pillar) and the margin added to a blob's
   // azimuth extent when testing it against them.
   std::vector<AzimuthSector> blocked_sectors;
@@ -168,6 +189,9 @@ struct VStereoBlob {
   double radial_px = 0.0;
   double pitch_rad = 0.0;       // the image's angular pixel pitch at the centre
   int pixel_count = 0;          // class pixels of the blob
+  // Obstacles (not balls): `ray` is the foot's ray, `azimuth_half_width_rad` half the blob's
+  // azimuth extent (what the body's width subtends), angular_radius_rad 0.
+  double azimuth_half_width_rad = 0.0;
 };
 
 struct VStereoDetections {
@@ -191,9 +215,12 @@ class VStereoDetector {
   const optics::Camera& camera() const { return camera_; }
   const VStereoDetectorOptions& options() const { return options_; }
   const cv::Mat& valid() const { return valid_; }  // CV_8UC1: 255 where a pixel has a ray
+  const cv::Mat& self() const { return self_; }    // CV_8UC1: 255 where a ray meets the own body
 
  private:
   VStereoPost MeasurePost(ColourClass colour, const cv::Mat& bgr, const cv::Mat& labels) const;
+  // The obstacle blobs of `colour` in the classified image (options' obstacle_classes).
+  void MeasureObstacles(ColourClass colour, const cv::Mat& labels, std::vector<VStereoBlob>* out) const;
   bool Blocked(double azimuth, double half_width) const;
   // The cone (unit axis, half-angle) from the silhouette's moments, started at (axis, radius);
   // nothing when the window reaches an invalid pixel or the image's border.
@@ -202,6 +229,7 @@ class VStereoDetector {
 
   optics::Camera camera_;
   VStereoDetectorOptions options_;
+  cv::Mat self_;  // SelfBody's pixels (all 0 without one)
   ColourLut lut_;
   ColourLut post_lut_;  // the post classes alone, widened (post_saturation_scale, ...)
   cv::Mat valid_;       // CV_8UC1
