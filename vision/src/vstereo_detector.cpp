@@ -60,20 +60,33 @@ double PitchAlong(const optics::Camera& camera, const Vec2& px, const Vec2& alon
   return d ? d->norm() : 0.0;
 }
 
-// The post classes of `colours` alone, their boxes widened towards grey (see the options).
-ColourThresholds WidenedPostClasses(const ColourThresholds& colours, const VStereoDetectorOptions& o) {
-  ColourThresholds posts;
-  posts.description = colours.description;
-  for (ColourClass c : o.post_classes) {
+// The classes `which` of `colours` alone, each box changed by `edit` (see the options).
+template <typename Edit>
+ColourThresholds EditedClasses(const ColourThresholds& colours, const std::vector<ColourClass>& which, Edit edit) {
+  ColourThresholds out;
+  out.description = colours.description;
+  for (ColourClass c : which) {
     const HlsBox* box = colours.Find(c);
     if (!box) continue;
-    HlsBox wide = *box;
-    wide.saturation_min *= o.post_saturation_scale;
-    wide.lightness_min = std::max(0.0, wide.lightness_min - o.post_lightness_margin);
-    wide.lightness_max = std::min(1.0, wide.lightness_max + o.post_lightness_margin);
-    posts.classes.emplace_back(c, wide);
+    HlsBox edited = *box;
+    edit(&edited);
+    out.classes.emplace_back(c, edited);
   }
-  return posts;
+  return out;
+}
+
+// The post classes widened towards grey; the obstacle classes darkened (a body in shade).
+ColourThresholds WidenedPostClasses(const ColourThresholds& colours, const VStereoDetectorOptions& o) {
+  return EditedClasses(colours, o.post_classes, [&o](HlsBox* box) {
+    box->saturation_min *= o.post_saturation_scale;
+    box->lightness_min = std::max(0.0, box->lightness_min - o.post_lightness_margin);
+    box->lightness_max = std::min(1.0, box->lightness_max + o.post_lightness_margin);
+  });
+}
+ColourThresholds DarkenedObstacleClasses(const ColourThresholds& colours, const VStereoDetectorOptions& o) {
+  return EditedClasses(colours, o.obstacle_classes, [&o](HlsBox* box) {
+    box->lightness_min = std::min(box->lightness_min, o.obstacle_lightness_min);
+  });
 }
 
 }  // namespace
@@ -171,12 +184,22 @@ std::optional<core::ParamError> VStereoDetectorOptions::Validate() const {
     }
   }
   if (min_obstacle_pixels < 1) return ParamError{"min_obstacle_pixels", "must be at least 1"};
+  if (!(obstacle_lightness_min >= 0.0 && obstacle_lightness_min <= 1.0)) {
+    return ParamError{"obstacle_lightness_min", "must lie in [0, 1]"};
+  }
+  if (!(obstacle_split_deg > 0.0)) return ParamError{"obstacle_split_deg", "must be positive"};
+  if (!(obstacle_split_bin_deg > 0.0 && obstacle_split_bin_deg <= 30.0)) {
+    return ParamError{"obstacle_split_bin_deg", "must lie in (0, 30]"};
+  }
   if (self_body && !(self_body->size.x() > 0.0 && self_body->size.y() > 0.0 && self_body->height > 0.0 &&
                      self_body->robot_T_sensor.matrix().allFinite())) {
     return ParamError{"self_body", "needs a positive size and height and a finite mount"};
   }
   if (!(obstacle_min_elevation_deg >= -90.0 && obstacle_min_elevation_deg < 90.0)) {
     return ParamError{"obstacle_min_elevation_deg", "must lie in [-90, 90)"};
+  }
+  if (!(obstacle_max_elevation_deg > obstacle_min_elevation_deg && obstacle_max_elevation_deg <= 90.0)) {
+    return ParamError{"obstacle_max_elevation_deg", "must lie in (obstacle_min_elevation_deg, 90]"};
   }
   if (auto e = ball.Validate()) return ParamError{"ball." + e->key, e->rule};
   if (auto e = ball_moments.Validate()) return ParamError{"ball_moments." + e->key, e->rule};
@@ -204,7 +227,8 @@ const VStereoPost* VStereoDetections::Post(ColourClass colour) const {
 VStereoDetector::VStereoDetector(const optics::Camera& camera, const ColourThresholds& colours,
                                  VStereoDetectorOptions options)
     : camera_(camera), options_(std::move(options)), lut_(colours),
-      post_lut_(WidenedPostClasses(colours, options_)) {
+      post_lut_(WidenedPostClasses(colours, options_)),
+      obstacle_lut_(DarkenedObstacleClasses(colours, options_)) {
   if (const auto error = options_.Validate()) {
     throw std::invalid_argument("VStereoDetectorOptions: " + error->Message());
   }
@@ -626,7 +650,7 @@ VStereoDetections VStereoDetector::Detect(const cv::Mat& bgr) const {
   }
   if (!options_.obstacle_classes.empty()) {
     cv::Mat labels;
-    lut_.Classify(bgr, &labels);
+    obstacle_lut_.Classify(bgr, &labels);
     for (ColourClass c : options_.obstacle_classes) MeasureObstacles(c, labels, &out.blobs);
   }
   return out;
@@ -634,6 +658,7 @@ VStereoDetections VStereoDetector::Detect(const cv::Mat& bgr) const {
 
 void VStereoDetector::MeasureObstacles(ColourClass colour, const cv::Mat& labels, std::vector<VStereoBlob>* out) const {
   const double min_elevation = options_.obstacle_min_elevation_deg * core::kDegToRad;
+  const double max_elevation = options_.obstacle_max_elevation_deg * core::kDegToRad;
   cv::Mat mask = cv::Mat::zeros(labels.size(), CV_8UC1);
   for (int i = 0; i < labels.rows; ++i) {
     for (int j = 0; j < labels.cols; ++j) {
@@ -642,91 +667,128 @@ void VStereoDetector::MeasureObstacles(ColourClass colour, const cv::Mat& labels
         continue;
       }
       const cv::Vec3f& r = rays_.at<cv::Vec3f>(i, j);
-      if (Elevation(Vec3(r[0], r[1], r[2])) > min_elevation) mask.at<std::uint8_t>(i, j) = 255;
+      const double e = Elevation(Vec3(r[0], r[1], r[2]));
+      if (e > min_elevation && e < max_elevation) mask.at<std::uint8_t>(i, j) = 255;
     }
   }
   cv::Mat components, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, components, stats, centroids, 8, CV_32S);
-  for (int k = 1; k < n; ++k) {
-    if (stats.at<int>(k, cv::CC_STAT_AREA) < options_.min_obstacle_pixels) continue;
-    const int x0 = stats.at<int>(k, cv::CC_STAT_LEFT), y0 = stats.at<int>(k, cv::CC_STAT_TOP);
-    const int w = stats.at<int>(k, cv::CC_STAT_WIDTH), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
-    // The mean azimuth (solid-angle weighted), then the extent about it and the foot.
-    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-    int count = 0;
-    for (int i = y0; i < y0 + h; ++i) {
-      for (int j = x0; j < x0 + w; ++j) {
-        if (components.at<int>(i, j) != k) continue;
-        const cv::Vec3f& r = rays_.at<cv::Vec3f>(i, j);
-        const double a = std::atan2(r[1], r[0]), wt = weight_.at<float>(i, j);
-        sum += wt * Eigen::Vector2d(std::cos(a), std::sin(a));
-        ++count;
+  struct Pixel {
+    double azimuth, elevation, weight;
+    int i, j;
+  };
+  // A lowest pixel next to one without a ray, below the elevation floor or on the own body: the
+  // foot itself may lie beyond (the rim, the blind centre, the robot's own body).
+  const auto at_edge = [&](int i, int j) {
+    for (int di = -1; di <= 1; ++di) {
+      for (int dj = -1; dj <= 1; ++dj) {
+        const int ii = i + di, jj = j + dj;
+        if (ii < 0 || jj < 0 || ii >= labels.rows || jj >= labels.cols || !valid_.at<std::uint8_t>(ii, jj) ||
+            self_.at<std::uint8_t>(ii, jj)) {
+          return true;
+        }
+        const cv::Vec3f& q = rays_.at<cv::Vec3f>(ii, jj);
+        if (Elevation(Vec3(q[0], q[1], q[2])) <= min_elevation) return true;
       }
     }
-    if (!(sum.norm() > 0.0)) continue;
+    return false;
+  };
+  // One obstacle from pixels of one body.
+  const auto report = [&](const std::vector<Pixel>& pixels) {
+    if (static_cast<int>(pixels.size()) < options_.min_obstacle_pixels) return;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (const Pixel& q : pixels) sum += q.weight * Eigen::Vector2d(std::cos(q.azimuth), std::sin(q.azimuth));
+    if (!(sum.norm() > 0.0)) return;
     const double azimuth = std::atan2(sum.y(), sum.x());
     // The half-width from the spread of the pixels' azimuths about the mean (solid-angle
     // weighted): a uniform band of half-width h has the variance h^2 / 3. The largest deviation
     // would overstate it: pixels near the image's centre span several degrees of azimuth each.
-    double half = 0.0, foot = core::kHalfPi, spread = 0.0, weights = 0.0;
-    Eigen::Vector2d foot_px = Eigen::Vector2d::Zero();
-    bool foot_at_edge = false;
-    for (int i = y0; i < y0 + h; ++i) {
-      for (int j = x0; j < x0 + w; ++j) {
-        if (components.at<int>(i, j) != k) continue;
-        const cv::Vec3f& r = rays_.at<cv::Vec3f>(i, j);
-        const Vec3 d(r[0], r[1], r[2]);
-        const double deviation = core::WrapAngle(Azimuth(d) - azimuth), wt = weight_.at<float>(i, j);
-        spread += wt * deviation * deviation;
-        weights += wt;
-        const double e = Elevation(d);
-        if (e < foot) {
-          foot = e;
-          foot_px = Vec2(j, i);
-          // The lowest pixel next to one without a ray or below the elevation floor: the foot
-          // itself may lie beyond (the rim, the blind centre, the robot's own body).
-          foot_at_edge = false;
-          for (int di = -1; di <= 1 && !foot_at_edge; ++di) {
-            for (int dj = -1; dj <= 1 && !foot_at_edge; ++dj) {
-              const int ii = i + di, jj = j + dj;
-              if (ii < 0 || jj < 0 || ii >= labels.rows || jj >= labels.cols || !valid_.at<std::uint8_t>(ii, jj) ||
-                  self_.at<std::uint8_t>(ii, jj)) {
-                foot_at_edge = true;
-                continue;
-              }
-              const cv::Vec3f& q = rays_.at<cv::Vec3f>(ii, jj);
-              if (Elevation(Vec3(q[0], q[1], q[2])) <= min_elevation) foot_at_edge = true;
-            }
-          }
-        }
-      }
+    double spread = 0.0, weights = 0.0;
+    const Pixel* lowest = &pixels.front();
+    for (const Pixel& q : pixels) {
+      const double deviation = core::WrapAngle(q.azimuth - azimuth);
+      spread += q.weight * deviation * deviation;
+      weights += q.weight;
+      if (q.elevation < lowest->elevation) lowest = &q;
     }
-    if (weights > 0.0) half = std::sqrt(3.0 * spread / weights);
+    const double foot = lowest->elevation;
+    // Something standing on the floor has its lowest point below the camera's horizon.
+    if (!(foot < 0.0)) return;
     VStereoBlob blob;
     blob.colour = colour;
     blob.azimuth_rad = azimuth;
     blob.elevation_rad = foot;
     blob.ray = Vec3(std::cos(foot) * std::cos(azimuth), std::cos(foot) * std::sin(azimuth), std::sin(foot));
-    blob.pixel_count = count;
+    blob.pixel_count = static_cast<int>(pixels.size());
+    const Vec2 foot_px(lowest->j, lowest->i);
     const double pitch_u = PitchAlong(camera_, foot_px, Vec2(1, 0));
     const double pitch_v = PitchAlong(camera_, foot_px, Vec2(0, 1));
     blob.pitch_rad = pitch_u > 0.0 && pitch_v > 0.0 ? std::sqrt(pitch_u * pitch_v) : std::max(pitch_u, pitch_v);
-    if (!(blob.pitch_rad > 0.0)) continue;
+    if (!(blob.pitch_rad > 0.0)) return;
     // The lowest pixel's centre is half a pixel inside the blob's edge; its sigma a pixel.
     blob.sigma_rad = blob.pitch_rad * std::max(options_.min_sigma_px, options_.edge_sigma_px);
-    blob.azimuth_half_width_rad = half;
+    blob.azimuth_half_width_rad = weights > 0.0 ? std::sqrt(3.0 * spread / weights) : 0.0;
     const auto px = camera_.Project(blob.ray);
     blob.centre_px = px ? *px : foot_px;
     blob.radial_px = (blob.centre_px - principal_point_).norm();
-    // Something standing on the floor has its lowest point below the camera's horizon; a dark
-    // patch higher up (a window, the room's corners) is not an obstacle.
-    if (!(foot < 0.0)) continue;
-    if (Blocked(azimuth, half)) {
+    if (Blocked(azimuth, blob.azimuth_half_width_rad)) {
       blob.visibility = Visibility::kBlockedSector;
-    } else if (foot_at_edge) {
+    } else if (at_edge(lowest->i, lowest->j)) {
       blob.visibility = foot > mid_elevation_ ? Visibility::kCutByRim : Visibility::kCutByBlindCentre;
     }
     out->push_back(blob);
+  };
+  const double bin = options_.obstacle_split_bin_deg * core::kDegToRad;
+  const double step = options_.obstacle_split_deg * core::kDegToRad;
+  for (int k = 1; k < n; ++k) {
+    if (stats.at<int>(k, cv::CC_STAT_AREA) < options_.min_obstacle_pixels) continue;
+    const int x0 = stats.at<int>(k, cv::CC_STAT_LEFT), y0 = stats.at<int>(k, cv::CC_STAT_TOP);
+    const int w = stats.at<int>(k, cv::CC_STAT_WIDTH), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
+    std::vector<Pixel> pixels;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (int i = y0; i < y0 + h; ++i) {
+      for (int j = x0; j < x0 + w; ++j) {
+        if (components.at<int>(i, j) != k) continue;
+        const cv::Vec3f& r = rays_.at<cv::Vec3f>(i, j);
+        const Vec3 d(r[0], r[1], r[2]);
+        const Pixel q{Azimuth(d), Elevation(d), static_cast<double>(weight_.at<float>(i, j)), i, j};
+        sum += q.weight * Eigen::Vector2d(std::cos(q.azimuth), std::sin(q.azimuth));
+        pixels.push_back(q);
+      }
+    }
+    if (!(sum.norm() > 0.0)) continue;
+    // One blob can be several bodies at different ranges side by side in the image (a robot
+    // beside a nearer person): along the azimuth the blob's lowest elevation steps where one
+    // body's foot gives way to the other's. Split there, and across empty azimuth bins.
+    const double mean = std::atan2(sum.y(), sum.x());
+    double lo = 0.0, hi = 0.0;
+    for (const Pixel& q : pixels) {
+      const double dev = core::WrapAngle(q.azimuth - mean);
+      lo = std::min(lo, dev);
+      hi = std::max(hi, dev);
+    }
+    const int bins = std::max(1, static_cast<int>(std::ceil((hi - lo) / bin)) + 1);
+    const auto bin_of = [&](const Pixel& q) {
+      return static_cast<std::size_t>(
+          std::clamp(static_cast<int>((core::WrapAngle(q.azimuth - mean) - lo) / bin), 0, bins - 1));
+    };
+    std::vector<double> lowest(static_cast<std::size_t>(bins), core::kHalfPi);
+    std::vector<int> count(static_cast<std::size_t>(bins), 0);
+    for (const Pixel& q : pixels) {
+      const std::size_t b = bin_of(q);
+      lowest[b] = std::min(lowest[b], q.elevation);
+      ++count[b];
+    }
+    std::vector<int> segment(static_cast<std::size_t>(bins), -1);
+    int segments = 0;
+    for (std::size_t b = 0; b < lowest.size(); ++b) {
+      if (count[b] == 0) continue;
+      const bool joins = b > 0 && count[b - 1] > 0 && std::abs(lowest[b] - lowest[b - 1]) <= step;
+      segment[b] = joins ? segment[b - 1] : segments++;
+    }
+    std::vector<std::vector<Pixel>> parts(static_cast<std::size_t>(segments));
+    for (const Pixel& q : pixels) parts[static_cast<std::size_t>(segment[bin_of(q)])].push_back(q);
+    for (const std::vector<Pixel>& part : parts) report(part);
   }
 }
 

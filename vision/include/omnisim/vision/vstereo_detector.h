@@ -19,7 +19,8 @@
 //          (BallMomentOptions), which gives the unit ray to the ball's centre and its angular
 //          radius; a ball cut by the rim or the blind centre is reported, not seen.
 //   obstacles  optional (obstacle_classes, e.g. `robot`): each blob's foot, its lowest point at
-//          its mean azimuth, and its azimuth extent; matched and triangulated like the balls.
+//          its mean azimuth, and its azimuth extent, a blob split where its foot steps (two
+//          bodies side by side); matched and triangulated like the balls.
 // A blob or post whose azimuth extent meets a blocked sector (the support pillar of Sec. 3,
 // which hides a sector of the lower image) is reported, not seen (the pillar itself has no post
 // or ball colour; a ball it hides in part is fitted from its visible arc, then reported).
@@ -138,7 +139,18 @@ struct VStereoDetectorOptions {
   // body standing on the floor meets it, nearest the robot). None by default.
   std::vector<ColourClass> obstacle_classes;
   int min_obstacle_pixels = 6;              // >= 1
+  // A body in shade is darker than the lit samples its class was learned from: the obstacle
+  // classes are searched from this lightness up (at most their own minimum), [0, 1].
+  double obstacle_lightness_min = 0.0;
   double obstacle_min_elevation_deg = -90.0;  // [-90, 90)
+  // ... and below this one (> min, <= 90): above the horizon the dark parts of the room and the
+  // mirror's darkened rim would join every body into one blob; a body standing on the floor is
+  // found by the part of it below the camera.
+  double obstacle_max_elevation_deg = 0.0;
+  // A blob is split where its lowest elevation steps by more than obstacle_split_deg between
+  // neighbouring azimuth bins of obstacle_split_bin_deg: two bodies at different ranges.
+  double obstacle_split_deg = 5.0;      // > 0
+  double obstacle_split_bin_deg = 3.0;  // > 0
   std::optional<SelfBody> self_body;  // its pixels are never an obstacle's
   // Blocked azimuth sectors (the lower camera's support pillar) and the margin added to a blob's
   // azimuth extent when testing it against them.
@@ -232,6 +244,7 @@ class VStereoDetector {
   cv::Mat self_;  // SelfBody's pixels (all 0 without one)
   ColourLut lut_;
   ColourLut post_lut_;  // the post classes alone, widened (post_saturation_scale, ...)
+  ColourLut obstacle_lut_;  // the obstacle classes alone, darkened (obstacle_lightness_min)
   cv::Mat valid_;       // CV_8UC1
   cv::Mat rays_;        // CV_32FC3: unit ray per pixel (zero where invalid)
   cv::Mat weight_;      // CV_32FC1: solid angle per pixel (sr)
