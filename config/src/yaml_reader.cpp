@@ -87,11 +87,33 @@ MapReader::MapReader(Node node, std::shared_ptr<Source> source, std::string path
 
 MapReader MapReader::FromString(const std::string& text, const std::string& file) {
   YAML::Node root;
+  std::vector<YAML::Node> documents;
   try {
-    root = YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw InputError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
                      "invalid YAML: " + e.msg);
+  }
+  if (!documents.empty()) root = documents.front();
+  if (documents.size() > 1) {
+    // Name the `---` that starts the second document (its node's line, else the last `---`
+    // before it).
+    int line = LineOf(documents[1]);
+    std::istringstream lines(text);
+    std::string l;
+    int at = 0, marker = 0, markers = 0;
+    while (std::getline(lines, l)) {
+      ++at;
+      if (l.rfind("---", 0) != 0) continue;
+      ++markers;
+      // The first `---` may open the first document; the one that opens the second is the
+      // last one at or before the second document's node.
+      if (line == 0 || at <= line) marker = at;
+    }
+    if (marker > 0 && markers > 0) line = marker;
+    throw InputError(file, line, "",
+                     "a second YAML document starts here: a file holds one document (remove this `---` and "
+                     "what follows it, or merge it into the first)");
   }
   if (!root.IsMap()) {
     throw InputError(file, root.IsNull() ? 0 : LineOf(root), "",

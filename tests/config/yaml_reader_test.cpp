@@ -41,6 +41,20 @@ TEST(MapReader, ACopyKeepsItsOwnRecordOfTheKeysRead) {
   }
 }
 
+// One document per file: an opening `---` (and `...`) is fine, a second document is refused at
+// its `---` (it used to be read and ignored).
+TEST(MapReader, OneDocumentPerFile) {
+  EXPECT_EQ(MapReader::FromString("---\na: 1\n", "one.yaml").Number("a"), 1.0);
+  EXPECT_EQ(MapReader::FromString("---\na: 1\n...\n", "one.yaml").Number("a"), 1.0);
+  try {
+    MapReader::FromString("a: 1\n# a comment\n---\nb: 2\n", "two.yaml");
+    ADD_FAILURE() << "a second document was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_NE(std::string(e.what()).find("a second YAML document starts here"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MapReader, NestedReadersOutliveTheReaderTheyCameFrom) {
   std::optional<MapReader> inner;
   {
