@@ -29,6 +29,7 @@ namespace fs = std::filesystem;
 using config::MapReader;
 
 constexpr double kMaxDuration = 3600.0;  // s
+constexpr double kMinTimeStep = 1e-5;    // s
 constexpr double kShotClearance = 0.3;   // m, a shot's start from the world's obstacles
 
 std::string Fmt(double v) {
@@ -698,7 +699,9 @@ void ReadPhysics(MapReader& root, Scenario* s) {
   std::optional<MapReader> section = root.OptionalMap("physics");
   if (!section) return;
   MapReader& p = *section;
-  s->time_step = Optional(p, "time_step", s->time_step, 0.0, 0.01, true);
+  // At least 10 us: a smaller step is no physics Bullet resolves, and 1e-300 asked for more steps
+  // than memory holds.
+  s->time_step = Optional(p, "time_step", s->time_step, kMinTimeStep, 0.01, false);
   s->output_interval = Optional(p, "output_interval", s->output_interval, 0.0, 10.0, true);
   const double ratio = s->output_interval / s->time_step;
   if (ratio < 1.0 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-6) {
@@ -1219,6 +1222,10 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
   }
   if (overrides.seed) s.seed = *overrides.seed;  // before the draws below (lights, placements)
   ReadPhysics(root, &s);
+  if (s.duration < s.time_step) {
+    throw root.Error("duration", "must be at least one physics time step (" + Fmt(s.time_step) + " s), but it is " +
+                                     Fmt(s.duration));
+  }
   ReadRender(root, &s);
   ReadLightsOff(root, &s);
 
@@ -1406,6 +1413,11 @@ void SetDuration(Scenario* scenario, double duration, const std::string& what) {
     throw config::InputError(what, 0, "duration",
                              "must lie in (0, " + Fmt(kMaxDuration) + "] s, but it is " +
                                  Fmt(duration));
+  }
+  if (duration < scenario->time_step) {
+    throw config::InputError(what, 0, "duration",
+                             "must be at least one physics time step (" + Fmt(scenario->time_step) +
+                                 " s), but it is " + Fmt(duration));
   }
   scenario->duration = duration;
 }

@@ -63,7 +63,13 @@ std::vector<BadCase> Cases() {
        "must be in [1, 8]"},
       {"unknown_world", Replace("world: robocup_msl_2004", "world: moon_base"), "world", "unknown world"},
       {"time_step_too_large", Replace("time_step: 0.001", "time_step: 0.05"), "physics.time_step",
-       "must lie in (0, 0.01]"},
+       "must lie in [1e-05, 0.01]"},
+      // Issue 19's rows: a step of 1e-300 asked for more steps than memory holds; a duration
+      // shorter than one step ran and wrote an empty run.
+      {"time_step_tiny", Replace("time_step: 0.001", "time_step: 1e-300"), "physics.time_step",
+       "must lie in [1e-05, 0.01]"},
+      {"duration_under_one_step", Replace("duration: 2", "duration: 1e-300"), "duration",
+       "must be at least one physics time step (0.001 s)"},
       {"output_interval_not_multiple", Replace("output_interval: 0.01", "output_interval: 0.0125"),
        "physics.output_interval", "whole multiple of time_step"},
       {"unknown_kind", Replace("    team: cyan\n", "    kind: tank\n    team: cyan\n"), "robots[0].kind",
