@@ -132,6 +132,19 @@ MapReader MapReader::FromFile(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) {
     throw InputError(path, 0, "", "cannot open the file: it is a folder");
   }
+  // Only a regular file of a sane size: /dev/zero would be read until memory ran out, a FIFO
+  // with no writer would block for ever.
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw InputError(path, 0, "", "cannot read it: not a regular file (a device, a FIFO or a socket)");
+  }
+  if (!ec && std::filesystem::is_regular_file(status)) {
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxInputFileBytes) {
+      throw InputError(path, 0, "", "the file is " + std::to_string(size) + " bytes, over the limit of " +
+                                        std::to_string(kMaxInputFileBytes) + " bytes (16 MiB) for an input file");
+    }
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError(path, 0, "", std::string("cannot open the file: ") + std::strerror(errno));

@@ -10,6 +10,8 @@
 #include <optional>
 #include <string>
 
+#include <sys/stat.h>
+
 #include "omnisim/config/input_error.h"
 
 namespace omnisim::config {
@@ -39,6 +41,31 @@ TEST(MapReader, ACopyKeepsItsOwnRecordOfTheKeysRead) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "copy.yaml:1: a: unknown key: nothing is read here");
   }
+}
+
+// Only regular files of at most kMaxInputFileBytes (issue 19's rows: /dev/zero was read until
+// bad_alloc after 31 s, a FIFO without a writer hung).
+TEST(MapReader, OnlyARegularFileOfASaneSizeIsRead) {
+  const auto rule_of = [](const std::string& path) {
+    try {
+      MapReader::FromFile(path);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(rule_of("/dev/zero").find("not a regular file"), std::string::npos) << rule_of("/dev/zero");
+  const fs::path dir = fs::path(::testing::TempDir()) / "omnisim_yaml_reader_test";
+  fs::create_directories(dir);
+  const std::string fifo = (dir / "a.fifo").string();
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(rule_of(fifo).find("not a regular file"), std::string::npos);  // and does not block
+  fs::remove(fifo);
+  const std::string big = TempYaml("big.yaml", "a: 1\n# " + std::string(kMaxInputFileBytes, 'x') + "\n");
+  EXPECT_NE(rule_of(big).find("over the limit of 16777216 bytes (16 MiB)"), std::string::npos);
+  fs::remove(big);
+  EXPECT_EQ(MapReader::FromFile(TempYaml("small.yaml", "a: 1\n")).Number("a"), 1.0);
 }
 
 // One document per file: an opening `---` (and `...`) is fine, a second document is refused at

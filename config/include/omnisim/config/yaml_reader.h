@@ -8,6 +8,8 @@
 // see nor link yaml-cpp.
 #pragma once
 
+#include <cstdint>
+
 #include <cstddef>
 #include <memory>
 #include <optional>
@@ -18,6 +20,10 @@
 #include "omnisim/config/input_error.h"
 
 namespace omnisim::config {
+
+// The largest YAML file MapReader::FromFile reads (bytes): a camera, world, scene or scenario
+// file is kilobytes; anything larger is taken for a mistake.
+inline constexpr std::uintmax_t kMaxInputFileBytes = 16u * 1024u * 1024u;
 
 class MapReader {
  public:
