@@ -66,8 +66,13 @@ std::map<std::uint16_t, std::string> ReadLegend(const std::string& path) {
   std::map<std::uint16_t, std::string> legend;
   const std::regex entry("\"([0-9]+)\"\\s*:\\s*\"([^\"]*)\"");
   for (auto it = std::sregex_iterator(text.begin(), text.end(), entry); it != std::sregex_iterator(); ++it) {
-    const unsigned long id = std::stoul((*it)[1].str());
-    if (id == 0 || id > 65535) throw config::InputError(path, 0, (*it)[1].str(), "ids lie in [1, 65535]");
+    // At most five digits are read as a number: a longer one is out of range anyway (stoul
+    // would throw out_of_range on 20 digits, exit 4).
+    const std::string digits = (*it)[1].str();
+    const unsigned long id = digits.size() <= 5 ? std::stoul(digits) : 0;
+    if (id == 0 || id > 65535) {
+      throw config::InputError(path, 0, digits, "ids lie in [1, 65535], but one is '" + digits + "'");
+    }
     legend[static_cast<std::uint16_t>(id)] = (*it)[2].str();
   }
   if (legend.empty()) throw config::InputError(path, 0, "ids", "the legend names no object");

@@ -4,6 +4,7 @@
 // docs/results/sun2004.md).
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <random>
 #include <string>
@@ -396,6 +397,15 @@ TEST(Sun2004Cli, LearnColoursFromARunsFramesAndViewThem) {
                                          (dir / "x.yaml").string()).exit_code, 2);
   EXPECT_EQ(omnisim::testing::RunOmnisim("learn-colours " + (dir / "train").string() + " --out " +
                                          (dir / "x.yaml").string()).exit_code, 2);  // no ids.json
+  EXPECT_FALSE(fs::exists(dir / "x.yaml"));
+  // A legend whose id overflows (issue 19's row: stoul's out_of_range, exit 4): exit 2 naming it.
+  fs::create_directories(dir / "overflow");
+  std::ofstream(dir / "overflow" / "ids.json") << "{\"none\": 0, \"ids\": {\"99999999999999999999999\": \"carpet\"}}";
+  const auto overflow = omnisim::testing::RunOmnisim("learn-colours " + (dir / "overflow").string() + " --out " +
+                                                     (dir / "x.yaml").string());
+  EXPECT_EQ(overflow.exit_code, 2);
+  EXPECT_NE(overflow.err.find("ids lie in [1, 65535], but one is '99999999999999999999999'"), std::string::npos)
+      << overflow.err;
   EXPECT_FALSE(fs::exists(dir / "x.yaml"));
   EXPECT_EQ(omnisim::testing::RunOmnisim("sun2004-view x.png --camera cameras/sun2004_conical.yaml").exit_code, 2);
   EXPECT_EQ(omnisim::testing::RunOmnisim("sun2004-calibrate " + (dir / "calibration" / "frames").string() +
