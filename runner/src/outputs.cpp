@@ -16,10 +16,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Never cut: a value too long for the buffer is formatted again at the length snprintf asks for
+// (a %.6f of 1e62 has 70 characters; it used to be cut at 63).
 std::string Num(const char* format, double v) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
+  const int n = std::snprintf(buf, sizeof buf, format, v);
+  if (n < 0) return "nan";
+  if (static_cast<std::size_t>(n) < sizeof buf) return buf;
+  std::string out(static_cast<std::size_t>(n) + 1, '\0');
+  std::snprintf(out.data(), out.size(), format, v);
+  out.resize(static_cast<std::size_t>(n));
+  return out;
 }
 
 // "%.6f", without the sign of a value that rounds to zero ("-0.000000").

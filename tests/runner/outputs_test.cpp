@@ -1,5 +1,7 @@
 // The files of `omnisim run` and `omnisim list`: headers, rows, metric names, exit codes, the
 // rendered frames, atomic output folders.
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -92,6 +94,18 @@ TEST(Outputs, FilesHaveTheDocumentedColumnsAndRows) {
   const cv::Mat map = cv::imread(out + "/trajectory.png");
   EXPECT_GT(map.cols, 400);
   EXPECT_GT(map.rows, 300);
+}
+
+// A number is never cut (issue 19's row: a %.6f of 1e62 was cut at a 64-byte buffer).
+TEST(Outputs, ALongNumberIsWrittenWhole) {
+  RunResult r;
+  r.entities = {"r1"};
+  r.truth.push_back(TruthRow{0.5, 0, 1e62, -2.5, 0.0, 0.0, 0.0, 0.0});
+  const std::string csv = TruthCsv(r);
+  char expected[128];
+  std::snprintf(expected, sizeof expected, "%.6f", 1e62);
+  EXPECT_GT(std::strlen(expected), 64u);
+  EXPECT_NE(csv.find(std::string(expected) + ",-2.500000"), std::string::npos) << csv;
 }
 
 TEST(Outputs, AMissedExpectationExitsOneAndStillWrites) {
