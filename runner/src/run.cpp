@@ -388,41 +388,14 @@ TruthObject PrimitiveObject(const scene::Primitive& p) {
   TruthObject o;
   o.name = p.name;
   o.xy = p.world_T_body.translation().head<2>();
-  double half_height = 0.0;
-  switch (p.shape) {
-    case scene::Shape::kBox:
-      o.radius = 0.5 * std::hypot(p.size.x(), p.size.y());
-      half_height = 0.5 * p.size.z();
-      break;
-    case scene::Shape::kCylinder:
-      o.radius = p.size.x();
-      half_height = 0.5 * p.size.z();
-      break;
-    case scene::Shape::kSphere:
-      o.radius = half_height = p.size.x();
-      break;
-    case scene::Shape::kDisc:
-    case scene::Shape::kAnnulus:
-      o.radius = p.size.x();
-      break;
-  }
-  o.top = p.world_T_body.translation().z() + half_height;
+  o.radius = p.shape == scene::Shape::kBox ? 0.5 * std::hypot(p.size.x(), p.size.y()) : p.size.x();
+  o.top = p.world_T_body.translation().z() + HalfHeight(p);
   return o;
 }
 
 // A robot or an occluder at `pose`: its footprint's circumscribed circle, its body's height.
 TruthObject RobotObject(const std::string& name, const sim::RobotSpec& spec, const sim::Pose2& pose) {
-  TruthObject o;
-  o.name = name;
-  o.xy = pose.translation();
-  if (const auto* circle = std::get_if<sim::CircleFootprint>(&spec.footprint)) {
-    o.radius = circle->radius;
-  } else {
-    const auto& rectangle = std::get<sim::RectangleFootprint>(spec.footprint);
-    o.radius = 0.5 * std::hypot(rectangle.length, rectangle.width);
-  }
-  o.top = spec.height;
-  return o;
+  return TruthObject{name, pose.translation(), CircumscribedRadius(spec), spec.height};
 }
 
 // A ball's centre in a robot's frame as RFC Stuttgart's tables give it (interfaces.h): lateral

@@ -821,14 +821,6 @@ void ReadRender(MapReader& root, Scenario* s) {
   r.Finish();
 }
 
-// The radius of a body's circumscribed circle (m): a guide's radius, half an msl footprint's
-// diagonal.
-double CircumscribedRadius(const sim::RobotSpec& spec) {
-  if (const auto* circle = std::get_if<sim::CircleFootprint>(&spec.footprint)) return circle->radius;
-  const auto& rectangle = std::get<sim::RectangleFootprint>(spec.footprint);
-  return 0.5 * std::hypot(rectangle.length, rectangle.width);
-}
-
 // `placements: {every_s: T, poses: [...] | grid: {...} | random: {...}}` (docs/scenarios.md).
 void ReadPlacements(MapReader& r, const Scenario& s, std::size_t robot_index, ScenarioRobot* robot) {
   MapReader p = r.Map("placements");

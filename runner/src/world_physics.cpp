@@ -5,7 +5,23 @@
 namespace omnisim::runner {
 namespace {
 
-// Highest point of a primitive above its centre's height (m).
+sim::Shape ShapeOf(const scene::Primitive& p) {
+  switch (p.shape) {
+    case scene::Shape::kBox:
+      return sim::BoxShape{p.size};
+    case scene::Shape::kCylinder:
+      return sim::CylinderShape{p.size.x(), p.size.z()};
+    case scene::Shape::kSphere:
+      return sim::SphereShape{p.size.x()};
+    case scene::Shape::kDisc:
+    case scene::Shape::kAnnulus:
+      return sim::CylinderShape{p.size.x(), 0.002};
+  }
+  return sim::BoxShape{p.size};
+}
+
+}  // namespace
+
 double HalfHeight(const scene::Primitive& p) {
   const Eigen::Matrix3d r = p.world_T_body.linear();
   const double axial = std::abs(r(2, 2));
@@ -25,22 +41,12 @@ double HalfHeight(const scene::Primitive& p) {
   return 0.0;
 }
 
-sim::Shape ShapeOf(const scene::Primitive& p) {
-  switch (p.shape) {
-    case scene::Shape::kBox:
-      return sim::BoxShape{p.size};
-    case scene::Shape::kCylinder:
-      return sim::CylinderShape{p.size.x(), p.size.z()};
-    case scene::Shape::kSphere:
-      return sim::SphereShape{p.size.x()};
-    case scene::Shape::kDisc:
-    case scene::Shape::kAnnulus:
-      return sim::CylinderShape{p.size.x(), 0.002};
-  }
-  return sim::BoxShape{p.size};
+double CircumscribedRadius(const sim::RobotSpec& spec) {
+  if (const auto* circle = std::get_if<sim::CircleFootprint>(&spec.footprint)) return circle->radius;
+  const auto& rectangle = std::get<sim::RectangleFootprint>(spec.footprint);
+  return 0.5 * std::hypot(rectangle.length, rectangle.width);
 }
 
-}  // namespace
 
 sim::WorldDescription PhysicsWorld(const scene::World& world,
                                    const std::map<std::string, sim::Material>& overrides) {

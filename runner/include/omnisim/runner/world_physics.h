@@ -7,6 +7,7 @@
 
 #include "omnisim/runner/scenario.h"
 #include "omnisim/scene/world.h"
+#include "omnisim/sim/robot.h"
 #include "omnisim/sim/world.h"
 
 namespace omnisim::runner {
@@ -21,6 +22,13 @@ namespace omnisim::runner {
 inline constexpr double kGroundTop = 0.005;  // m
 sim::WorldDescription PhysicsWorld(const scene::World& world,
                                    const std::map<std::string, sim::Material>& overrides = {});
+
+// Highest point of a primitive above its centre's height (m), its rotation included.
+double HalfHeight(const scene::Primitive& p);
+
+// The radius of a body's circumscribed circle (m): a guide's radius, half an msl footprint's
+// diagonal.
+double CircumscribedRadius(const sim::RobotSpec& spec);
 
 // The rendered body of a robot (scene/robot.h templates).
 scene::Body RobotBodyOf(const std::string& name, const RobotBody& body);
