@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "../../runner/src/object_scores.h"
+#include "object_scores.h"
 #include "omnisim/runner/run.h"
 #include "runner_test_util.h"
 
