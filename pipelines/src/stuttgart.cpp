@@ -263,6 +263,7 @@ Maker<runner::Perception> PerceptionFactory(config::MapReader& p, const StageSet
   o.min_arc_fraction = InRange(p, "min_arc_fraction", o.min_arc_fraction, 0.0, 1.0);
   o.max_rms_px = InRange(p, "max_rms_px", o.max_rms_px, 0.0, 100.0);
   o.min_boundary_points = IntInRange(p, "min_boundary_points", o.min_boundary_points, 3, 10000);
+  o.edge_window_px = InRange(p, "edge_window_px", o.edge_window_px, 0.0, 8.0);
   c.mirror_centre_frames = IntInRange(p, "mirror_centre_frames", 0, 0, 100);
   c.landmarks = p.OptionalBool("landmarks").value_or(false);
   c.ball_radius = setup.ball_radius;
@@ -277,7 +278,8 @@ Maker<runner::Perception> PerceptionFactory(config::MapReader& p, const StageSet
   if (const auto error = o.Validate()) {
     throw OptionsError(p, *error,
                        {{"seed_step_px", "seed_step_px"}, {"min_arc_fraction", "min_arc_fraction"},
-                        {"max_rms_px", "max_rms_px"}, {"min_boundary_points", "min_boundary_points"}},
+                        {"max_rms_px", "max_rms_px"}, {"min_boundary_points", "min_boundary_points"},
+                        {"edge_window_px", "edge_window_px"}},
                        "ball detector options");
   }
   return [c](const RobotContext& robot) { return std::make_unique<BallPerceptionStage>(c, robot); };

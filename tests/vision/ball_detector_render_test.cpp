@@ -57,7 +57,7 @@ Outline ProjectedOutline(const optics::Camera& camera, const Eigen::Vector3d& c,
 struct Rig {
   scene::Scene scene = scene::LoadSceneFile(OMNISIM_SOURCE_DIR "/scenes/msl_stuttgart.yaml");
   ColourLut colours{ReadColourThresholds(OMNISIM_SOURCE_DIR "/colours/stuttgart.yaml")};
-  std::size_t ball = 0, robot = 0;
+  std::size_t ball = 0, robot = 0, opponent = 0;
 
   Rig() {
     for (auto& c : scene.cameras) {
@@ -66,6 +66,7 @@ struct Rig {
     }
     for (std::size_t k = 0; k < scene.bodies.size(); ++k) {
       if (scene.bodies[k].name == "ball") ball = k;
+      if (scene.bodies[k].name == "opponent_2") opponent = k;
       if (scene.bodies[k].name == scene.cameras.front().mounted_on) robot = k;
     }
   }
@@ -129,14 +130,17 @@ TEST(BallDetectorRender, StuttgartCamerasFindTheBallOnItsOutline) {
 // 9 m (6 to 8 px) its bias depends on what lies behind the ball. The robot at (-3, 0) as in
 // scenarios/stuttgart_kick.yaml; six noisy frames per place. Printed (docs/results/stuttgart.md,
 // "The far ball's size"): the mean radius error in px and as the range error it makes. Bounded
-// here at a third of a pixel, which holds with room; the bias itself is an open problem.
-TEST(BallDetectorRender, FarBallRadiusBiasStaysUnderAThirdOfAPixel) {
+// here at 0.15 px. The whole-profile edge integral (edge_window_px 0) broke it in front of
+// the goal's white post (+0.14 px) and above the goal's floor edge (+0.17 px).
+TEST(BallDetectorRender, FarBallRadiusBiasStaysUnderFifteenHundredthsOfAPixel) {
   Rig rig;
   render::Renderer renderer(rig.scene);
   const BallDetector detector(BallImageGeometry::FromCamera(rig.scene.cameras[1].camera), {});
   struct Place {
     Eigen::Vector2d xy;
     const char* behind;
+    double z = kBallRadius;  // the ball's centre above the floor
+    int min_seen = 6;        // of the six frames
   };
   const std::vector<Place> places = {{{-1.0, 0.0}, "carpet"},
                                      {{1.0, 0.0}, "carpet"},
@@ -144,13 +148,23 @@ TEST(BallDetectorRender, FarBallRadiusBiasStaysUnderAThirdOfAPixel) {
                                      {{5.5, 0.5}, "the yellow goal"},
                                      {{5.66, -1.19}, "the goal's white post and the grey wall"},
                                      {{4.0, 2.0}, "the grey wall, the field's edge below"},
-                                     {{5.0, -2.5}, "the grey wall, the field's edge below"}};
+                                     {{5.0, -2.5}, "the grey wall, the field's edge below"},
+                                     {{6.2, 0.1}, "the yellow goal's back wall, inside the goal"},
+                                     // Flying 6 cm above the floor: the outline's lower arc lies
+                                     // on the line where the goal's back wall meets its floor.
+                                     // That arc's edge points then mix three colours and half
+                                     // the frames are refused (too many points outside the
+                                     // circle) rather than seen 0.17 px large, as the whole-
+                                     // profile integral (edge_window_px 0) saw them.
+                                     {{5.64, 0.1}, "the goal's back wall meeting its floor", 0.17, 3}};
   std::uint64_t frame = 100;
   for (const Place& place : places) {
     std::vector<Eigen::Isometry3d> poses;
     for (const auto& body : rig.scene.bodies) poses.push_back(body.world_T_body);
     poses[rig.robot].translation().head<2>() = Eigen::Vector2d(-3.0, 0.0);
-    poses[rig.ball].translation() = Eigen::Vector3d(place.xy.x(), place.xy.y(), kBallRadius);
+    poses[rig.ball].translation() = Eigen::Vector3d(place.xy.x(), place.xy.y(), place.z);
+    // The scene's opponent_2 stands in the yellow goal's mouth: out of the way.
+    poses[rig.opponent].translation().head<2>() = Eigen::Vector2d(5.4, -3.5);
     const Eigen::Isometry3d world_T_sensor = poses[rig.robot] * rig.scene.cameras[1].parent_T_sensor;
     const Eigen::Vector3d centre = world_T_sensor.inverse() * poses[rig.ball].translation();
     const Outline truth = ProjectedOutline(rig.scene.cameras[1].camera, centre, kBallRadius);
@@ -166,12 +180,12 @@ TEST(BallDetectorRender, FarBallRadiusBiasStaysUnderAThirdOfAPixel) {
       sum += d.balls.front().angular_radius_rad - alpha;
       ++seen;
     }
-    ASSERT_EQ(seen, 6) << place.behind;
+    ASSERT_GE(seen, place.min_seen) << place.behind;
     const double bias_px = sum / seen / rad_per_px;
     std::printf("ball at (%5.2f, %5.2f), %.2f m, %5.2f px, behind it %s: radius %+.3f px, range %+.2f %%\n",
                 place.xy.x(), place.xy.y(), centre.norm(), truth.radius_px, place.behind, bias_px,
                 -100.0 * sum / seen / alpha);
-    EXPECT_LT(std::abs(bias_px), 1.0 / 3.0) << place.behind;
+    EXPECT_LT(std::abs(bias_px), 0.15) << place.behind;
   }
 }
 

@@ -303,6 +303,7 @@ class BlobFitter {
     constexpr double kStep = 0.25;
     const int samples_max = static_cast<int>(std::lround(2.0 * o_.profile_half_width_px / kStep));
     std::vector<Vec3> profile(static_cast<std::size_t>(samples_max));
+    std::vector<double> a(static_cast<std::size_t>(samples_max));
     for (const Vec2& p : outline_) {
       const Vec2 d = p - centre;
       const double s0 = d.norm();
@@ -332,12 +333,45 @@ class BlobFitter {
       // The contrast in the image's own 8-bit values (at the nearest pixels).
       if (Contrast2(centre + start * n, centre + (start + 2.0 * w) * n) < o_.min_contrast * o_.min_contrast) continue;
       const internal::BallShare share(*inside, *outside);
-      double integral = 0.0;
-      for (int k = 0; k < samples; ++k) integral += std::clamp(share(profile[static_cast<std::size_t>(k)]), 0.0, 1.0);
-      edges.push_back(centre + (start + integral * step) * n);
+      for (int k = 0; k < samples; ++k) a[static_cast<std::size_t>(k)] = share(profile[static_cast<std::size_t>(k)]);
+      if (const auto at = EdgeAlong(a, samples, step)) edges.push_back(centre + (start + *at) * n);
     }
     return edges;
   }
+
+  // Where the edge lies along one profile of `samples` shares a (spaced `step`, from the
+  // profile's start), or nothing when the profile shows no edge. With edge_window_px 0: the
+  // integral of a over the whole profile. Else the integral over edge_window_px either side of
+  // the steepest fall of a, between the levels at the window's two ends: the ball's highlight
+  // further in and a change of background further out (the goal's back wall meeting its floor
+  // just below a far ball, a white line) then move the edge by nothing.
+  std::optional<double> EdgeAlong(const std::vector<double>& a, int samples, double step) const {
+    if (o_.edge_window_px <= 0.0) {
+      double integral = 0.0;
+      for (int k = 0; k < samples; ++k) integral += std::clamp(a[static_cast<std::size_t>(k)], 0.0, 1.0);
+      return integral * step;
+    }
+    int steepest = -1;
+    double fall = 0.0;
+    for (int k = 0; k + 1 < samples; ++k) {
+      const double d = a[static_cast<std::size_t>(k)] - a[static_cast<std::size_t>(k + 1)];
+      if (d > fall) {
+        fall = d;
+        steepest = k;
+      }
+    }
+    if (steepest < 0) return std::nullopt;
+    const int half = std::max(1, static_cast<int>(std::lround(o_.edge_window_px / step)));
+    const int lo = std::max(0, steepest + 1 - half), hi = std::min(samples, steepest + 1 + half);
+    const double top = a[static_cast<std::size_t>(lo)], bottom = a[static_cast<std::size_t>(hi - 1)];
+    if (!(top - bottom >= kMinEdgeStep)) return std::nullopt;
+    double integral = 0.0;
+    for (int k = lo; k < hi; ++k) integral += std::clamp((a[static_cast<std::size_t>(k)] - bottom) / (top - bottom), 0.0, 1.0);
+    return (lo + integral) * step;
+  }
+
+  // The least fall of the ball's share across the edge window for a profile to show an edge.
+  static constexpr double kMinEdgeStep = 0.3;
 
   Outcome Fit(const cv::Mat& mask, const cv::Point& origin, const Blob& blob, BallCandidate* out) {
     if (blob.area < o_.min_pixels || blob.width() < o_.min_thickness_px || blob.height() < o_.min_thickness_px) {
@@ -566,6 +600,9 @@ std::optional<core::ParamError> BallDetectorOptions::Validate() const {
   }
   if (!(profile_half_width_px >= 1.0 && profile_half_width_px <= 8.0)) {
     return ParamError{"profile_half_width_px", "must lie in [1, 8]"};
+  }
+  if (!(edge_window_px == 0.0 || (edge_window_px >= 0.5 && edge_window_px <= 8.0))) {
+    return ParamError{"edge_window_px", "must be 0 (the whole profile) or lie in [0.5, 8]"};
   }
   if (!(min_contrast >= 0.0 && min_contrast < 442.0)) return ParamError{"min_contrast", "must lie in [0, 442)"};
   if (max_edge_points < min_boundary_points) return ParamError{"max_edge_points", "must be >= min_boundary_points"};

@@ -136,6 +136,10 @@ BallDetectorOptions VStereoDetectorOptions::SmallBallOptions() {
   o.min_contrast = 25.0;
   o.min_arc_fraction = 0.5;
   o.profile_half_width_px = 2.0;
+  // The whole profile's integral: the windowed edge (the default since 2026-12-23, measured on
+  // the RFC Stuttgart front camera's balls of 6 px and more) is not measured on these balls of
+  // 2 to 12 px, whose moments refine the circle anyway (BallMomentOptions).
+  o.edge_window_px = 0.0;
   o.max_rms_px = 0.8;
   o.inlier_px = 0.8;
   o.max_outside_share = 0.2;

@@ -12,8 +12,12 @@
 //      colour (inside), at any brightness (the sphere is shaded), and the local background
 //      colour (outside), which gives the ball's share a in [0, 1] of each sample (an
 //      anti-aliased edge pixel is a mix of the two); the edge lies where the integral of a
-//      says (exact for a linear ramp, unbiased for a blurred edge). Points whose profile touches an invalid pixel (outside the image, outside the
-//      valid mask: the mirror's rim, its blind centre) are never used: the ball is cut there;
+//      says (exact for a linear ramp, unbiased for a blurred edge), taken over
+//      `edge_window_px` either side of a's steepest fall between the levels there, so that
+//      the ball's highlight further in and a change of background further out (a far ball
+//      just above the goal's floor edge) do not move it. Points whose profile touches an
+//      invalid pixel (outside the image, outside the valid mask: the mirror's rim, its blind
+//      centre) are never used: the ball is cut there;
 //   4. a robust circle: the best-supported circle through triplets of edge points spread along
 //      the outline (deterministic consensus), then an algebraic (Kasa) fit and a geometric
 //      Gauss-Newton refinement on the inliers, repeated while points leave; with a camera model
@@ -63,6 +67,10 @@ struct BallDetectorOptions {
   // inlier_px): a ball's colour never reaches beyond its outline (an occluder's edge lies inside).
   double max_outside_share = 0.1;
   double profile_half_width_px = 2.5;  // [1, 8]: edge profile from -w to +w around the boundary
+  // 0 or [0.5, 8]: the edge integral's half-window around the profile's steepest fall; 0: the
+  // whole profile (the detector before 2026-12-23). 1.25: chosen on stuttgart_kick's far balls
+  // (docs/results/stuttgart.md, "The far ball's size").
+  double edge_window_px = 1.25;
   int max_edge_points = 120;        // >= min_boundary_points: a longer outline is subsampled evenly
   double min_contrast = 40.0;       // BGR distance (8-bit units) between ball and background
   // The image is sRGB-encoded and its edges mix ball and background in linear light, as the
