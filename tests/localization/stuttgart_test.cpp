@@ -109,7 +109,7 @@ TEST(StuttgartBallRay, CovarianceIsThePixelNoiseThroughTheModel) {
     const std::optional<BallRay> nominal = centre_ray(*exact);
     ASSERT_TRUE(nominal);
     core::Rng rng(12);
-    const testing::DetectionNoise noise{0.5, 0.0};
+    const testing::DetectionNoise noise{BallRayOptions{}.pixel_sigma, 0.0};  // the pixel noise the rays assume
     Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
     const int n = 400;
     for (int i = 0; i < n; ++i) {

@@ -63,7 +63,11 @@ struct MountedCamera {
 };
 
 struct BallRayOptions {
-  double pixel_sigma = 0.5;     // px, standard deviation of the detected centre (each axis)
+  // px, standard deviation of the detected centre (each axis). 0.2: the front camera's centres
+  // on the far-ball test's places (tests/vision/ball_detector_render_test.cpp, 1.8 to 9 m) lie
+  // 0.02 to 0.15 px from the true centre's image; a margin over that, as for the radius. The
+  // first guess, 0.5 px, made the tracker trust a far ball's size over its elevation.
+  double pixel_sigma = 0.2;
   // px, standard deviation of the detected radius. 0.1: the perspective camera's radii on
   // stuttgart_kick's frames (sensor noise 2.5, blur 0.5) scatter by 0.02 px at 1 m to 0.07 px
   // at 9 m (docs/results/stuttgart.md); a margin over that, not the 0.5 px of a first guess,
