@@ -396,6 +396,7 @@ class StuttgartEstimator : public runner::Estimator {
     const localization::FilterEstimate fused = filter_->Step(landmarks, localization::OdometryReading{stamp, odom});
     if (!fused.initialised) return;
     fix_ = std::make_pair(fused.world_T_robot, odom);
+    fix_covariance_ = fused.covariance;
     e->scored.push_back({c_.prefix + ".pose", stamp, fused.world_T_robot, std::nullopt});
   }
 
@@ -447,10 +448,37 @@ class StuttgartEstimator : public runner::Estimator {
     }
     latest_world_[k] = ray->Transformed(world_T_robot);
     latest_sensor_direction_[k] = SensorDirection(k, *seen.ball);
-    tracker_.Add(*ray, world_T_robot);
+    tracker_.Add(WithPoseUncertainty(*ray), world_T_robot);
     if (tracker_.tracking()) {
       if (const auto b = tracker_.latest()) Score(kTracker, b->stamp, b->position(), e);
     }
+  }
+
+  // The tracker fuses rays in the world frame: with the pose from landmarks (whose fix has a
+  // covariance; dead reckoning from the known start has none), the pose's uncertainty is the
+  // ray's too. The heading's variance turns the direction about the vertical; the position's
+  // moves it sideways by sigma / range, at the size range or else the track's distance (no
+  // range known: the heading alone). Robot frame, rad^2, added to direction_covariance.
+  localization::BallRay WithPoseUncertainty(localization::BallRay ray) const {
+    if (!fix_) return ray;
+    const Eigen::Vector3d turn = Eigen::Vector3d::UnitZ().cross(ray.direction);
+    ray.direction_covariance += fix_covariance_(2, 2) * turn * turn.transpose();
+    std::optional<double> range = ray.SizeRange(c_.ball_radius);
+    if (!range && tracker_.tracking()) {
+      if (const auto b = tracker_.latest()) {
+        const Eigen::Vector3d robot_p = PoseAt(odometry_.At(ray.stamp)).ToIsometry3().inverse() * b->position();
+        range = (robot_p - ray.origin).norm();
+      }
+    }
+    if (range && *range > c_.ball_radius) {
+      // The fix's position covariance is in the world frame: into the robot's.
+      const Eigen::Matrix2d robot_R_world = Eigen::Rotation2Dd(-fix_->first.yaw).toRotationMatrix();
+      Eigen::Matrix3d position = Eigen::Matrix3d::Zero();
+      position.topLeftCorner<2, 2>() = robot_R_world * fix_covariance_.topLeftCorner<2, 2>() * robot_R_world.transpose();
+      const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - ray.direction * ray.direction.transpose();
+      ray.direction_covariance += across * position * across.transpose() / (*range * *range);
+    }
+    return ray;
   }
 
   std::optional<Eigen::Vector3d> SensorDirection(int k, const vision::BallCandidate& ball) const {
@@ -508,6 +536,7 @@ class StuttgartEstimator : public runner::Estimator {
   double total_ms_ = 0.0;
   std::optional<localization::PoseFilter> filter_;
   std::optional<std::pair<core::Pose2, core::Pose2>> fix_;  // (world_T_robot, odom_T_robot) at the fix
+  Eigen::Matrix3d fix_covariance_ = Eigen::Matrix3d::Zero();  // the fix's (x, y, yaw), m^2 and rad^2
 };
 
 // The goals of the world as the tracker's obstacles (the field map the robot knows a priori):
