@@ -492,7 +492,12 @@ class StuttgartEstimator : public runner::Estimator {
   void Recalibrate(const localization::BallRay& omni, double stamp) {
     const auto b = tracker_.latest();
     if (!b || !latest_sensor_direction_[1]) return;
-    const bool still = b->velocity().norm() < c_.still_speed &&
+    // Still by the omni camera's own ground estimates (the reference the front camera is
+    // calibrated against), not by the tracker's velocity: right after a knock the tracker fuses
+    // the knocked camera's rays too, and the two cameras' disagreement jitters its velocity.
+    // On the floor by the tracker, which sees a raised ball (the omni estimate assumes the floor).
+    const EstimateTrail& omni_trail = trails_[kOmni];
+    const bool still = !omni_trail.empty() && omni_trail.Velocity().norm() < c_.still_speed &&
                        b->position().z() < c_.ball_radius + 0.05;
     if (!still) return;
     const std::optional<Eigen::Vector3d> ground = localization::EstimateOmni(omni, stereo_);
