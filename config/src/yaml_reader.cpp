@@ -1,5 +1,6 @@
 #include "omnisim/config/yaml_reader.h"
 
+#include <cctype>
 #include <cerrno>
 #include <climits>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 namespace omnisim::config {
@@ -73,6 +75,109 @@ void CheckKeys(const YAML::Node& node, const std::string& path, const std::strin
   }
 }
 
+// Refuses YAML anchors (`&name`) and aliases (`*name`) anywhere in a file, before any node is
+// built: a few nested aliases ("billion laughs") expand a kilobyte file into billions of values,
+// and no omnisim file needs them. Runs over the parser's events, keeping the key path of the
+// node at hand so that the error names file, line and key.
+class AnchorRefuser : public YAML::EventHandler {
+ public:
+  AnchorRefuser(const std::string& text, const std::string& file) : text_(text), file_(file) {}
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override { Done(""); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    throw Refuse(mark, "an alias '" + Word(mark, '*') + "'");
+  }
+  void OnAnchor(const YAML::Mark& mark, const std::string& name) override {
+    throw Refuse(mark, "an anchor '&" + name + "'");
+  }
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string& value) override {
+    Done(value);
+  }
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Open(false);
+  }
+  void OnSequenceEnd() override { Close(); }
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Open(true);
+  }
+  void OnMapEnd() override { Close(); }
+
+ private:
+  struct Level {
+    bool map = false;
+    bool at_key = true;  // a mapping: the next node is a key
+    std::string key;     // a mapping: the key of the value at hand
+    std::size_t index = 0;  // a list: the index of the element at hand
+  };
+
+  // The key path of the node the next event starts ("" at the top; a key's own path is its
+  // mapping's).
+  std::string Path() const {
+    std::string path;
+    for (const Level& level : levels_) {
+      if (level.map) {
+        if (!level.at_key) path = Join(path, level.key);
+      } else {
+        path += "[" + std::to_string(level.index) + "]";
+      }
+    }
+    return path;
+  }
+  void Open(bool map) {
+    levels_.push_back(Level{});
+    levels_.back().map = map;
+  }
+  void Close() {
+    levels_.pop_back();
+    Done("");
+  }
+  // A node ended: step its parent on to the next key, value or element.
+  void Done(const std::string& scalar) {
+    if (levels_.empty()) return;
+    Level& level = levels_.back();
+    if (!level.map) {
+      ++level.index;
+    } else if (level.at_key) {
+      level.key = scalar;
+      level.at_key = false;
+    } else {
+      level.at_key = true;
+    }
+  }
+  // The `*name` or `&name` at the mark, as the file spells it.
+  std::string Word(const YAML::Mark& mark, char sigil) const {
+    std::size_t at = mark.pos >= 0 ? static_cast<std::size_t>(mark.pos) : text_.size();
+    while (at < text_.size() && text_[at] != sigil && text_[at] != '\n') ++at;
+    if (at >= text_.size() || text_[at] != sigil) return std::string(1, sigil);
+    std::size_t end = at + 1;
+    while (end < text_.size() && !std::isspace(static_cast<unsigned char>(text_[end])) &&
+           std::strchr(",[]{}", text_[end]) == nullptr) {
+      ++end;
+    }
+    return text_.substr(at, end - at);
+  }
+  InputError Refuse(const YAML::Mark& mark, const std::string& what) const {
+    return InputError(file_, mark.line >= 0 ? mark.line + 1 : 0, Path(),
+                      what + " is not allowed: omnisim input files use no YAML anchors (&name) or "
+                             "aliases (*name), since nested aliases expand a small file into billions "
+                             "of values; write the value out in full");
+  }
+
+  const std::string& text_;
+  const std::string& file_;
+  std::vector<Level> levels_;
+};
+
+void RefuseAnchorsAndAliases(const std::string& text, const std::string& file) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  AnchorRefuser refuser(text, file);
+  while (parser.HandleNextDocument(refuser)) {
+  }
+}
+
 }  // namespace
 
 MapReader::MapReader(Node node, std::shared_ptr<Source> source, std::string path, int line)
@@ -89,6 +194,7 @@ MapReader MapReader::FromString(const std::string& text, const std::string& file
   YAML::Node root;
   std::vector<YAML::Node> documents;
   try {
+    RefuseAnchorsAndAliases(text, file);
     documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw InputError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",

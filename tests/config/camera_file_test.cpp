@@ -256,6 +256,19 @@ struct BadFile {
 // gtest prints a row by its name.
 void PrintTo(const BadFile& row, std::ostream* os) { *os << row.name; }
 
+// A "billion laughs": nine levels of ten aliases of the level below, 10^9 values from a
+// kilobyte, under the top-level key `key`.
+std::string AliasBomb(const std::string& key) {
+  std::string text = key + ":\n  l0: &l0 [lol, lol, lol, lol, lol, lol, lol, lol, lol, lol]\n";
+  for (int level = 1; level <= 9; ++level) {
+    const std::string below = "*l" + std::to_string(level - 1);
+    text += "  l" + std::to_string(level) + ": &l" + std::to_string(level) + " [";
+    for (int i = 0; i < 10; ++i) text += (i ? ", " : "") + below;
+    text += "]\n";
+  }
+  return text;
+}
+
 // clang-format off
 std::vector<BadFile> BadFiles() {
   return {
@@ -376,6 +389,14 @@ std::vector<BadFile> BadFiles() {
        "", 0, {"the file must hold a mapping of keys", "nothing (null)"}},
       {"top_level_list", "- model: hyperbolic\n",
        "", 1, {"the file must hold a mapping of keys", "a list"}},
+      // Issue 19: anchors and aliases are refused before any value is built (an alias bomb
+      // under an unknown key ran for minutes at full CPU).
+      {"yaml_alias_bomb_under_unknown_key", Hyperbolic(kGoodMirror) + AliasBomb("lols"),
+       "lols.l0", 6, {"an anchor '&l0' is not allowed", "no YAML anchors (&name) or aliases (*name)"}},
+      {"yaml_anchor_on_a_section",
+       "model: hyperbolic\nimage: &size {width: 640, height: 480}\n"
+       "pinhole: {fx: 400, fy: 400, cx: 319.5, cy: 239.5}\n" + std::string(kGoodMirror),
+       "image", 2, {"an anchor '&size' is not allowed"}},
       {"file_does_not_exist", "",
        "", 0, {"cannot open the file", "No such file or directory"}, Kind::kMissing},
       {"path_is_a_folder", "",

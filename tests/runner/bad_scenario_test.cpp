@@ -137,6 +137,13 @@ std::vector<BadCase> Cases() {
                "    placements: {every_s: 0.5, grid: {min: [-3, -1], max: [-2, 1], step: 0}}\n"),
        "robots[0].placements.grid.step", "must lie in (0, 100]"},
       {"yaml_syntax", Replace("duration: 2", "duration: [2"), "", "invalid YAML"},
+      // Issue 19: anchors and aliases are refused before any value is built (an alias bomb ran
+      // for minutes at full CPU).
+      {"yaml_alias_bomb", Replace("seed: 3", "seed: 3\nlols: {a: &a [x, x, x, x], b: &b [*a, *a, *a, *a], c: [*b, *b, *b, *b]}"),
+       "lols.a", "an anchor '&a' is not allowed"},
+      {"yaml_alias_of_a_camera", Replace("    cameras:\n      - {name: omni",
+                                         "    cameras:\n      - &cam {name: omni"),
+       "robots[0].cameras[0]", "an anchor '&cam' is not allowed"},
   };
 }
 

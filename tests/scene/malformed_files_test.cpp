@@ -162,6 +162,18 @@ std::vector<BadFile> BadFiles() {
        "name: w\nobjects:\n  - goal:\n      name: g\n      position: [6, 0]\n      width: 2\n      height: 1\n"
        "      depth: -0.5\n      colour: yellow\n",
        8, "objects[0].goal.depth", "must be > 0"},
+      // Issue 19: YAML anchors and aliases are refused before any value is built (nested
+      // aliases, a "billion laughs", ran for minutes).
+      {"WorldAliasBomb", Kind::kWorld,
+       "name: w\nobjects: []\nlols:\n  a: &a [x, x, x, x, x, x, x, x, x, x]\n  b: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a, *a]\n"
+       "  c: &c [*b, *b, *b, *b, *b, *b, *b, *b, *b, *b]\n  d: &d [*c, *c, *c, *c, *c, *c, *c, *c, *c, *c]\n"
+       "  e: &e [*d, *d, *d, *d, *d, *d, *d, *d, *d, *d]\n  f: &f [*e, *e, *e, *e, *e, *e, *e, *e, *e, *e]\n"
+       "  g: &g [*f, *f, *f, *f, *f, *f, *f, *f, *f, *f]\n  h: &h [*g, *g, *g, *g, *g, *g, *g, *g, *g, *g]\n"
+       "  i: [*h, *h, *h, *h, *h, *h, *h, *h, *h, *h]\n",
+       4, "lols.a", "an anchor '&a' is not allowed"},
+      {"SceneAnchorInAList", Kind::kScene,
+       "world: empty\nrobots:\n  - &r {name: r, team: cyan, pose: {position: [0, 0]}}\n", 3, "robots[0]",
+       "an anchor '&r' is not allowed"},
       {"YamlSyntaxError", Kind::kWorld, "name: w\nobjects: [\n", 3, "", "invalid YAML"},
   };
 }

@@ -4,6 +4,8 @@
 // Reading a key marks it used; Finish() then rejects every key that nobody read, so a typo
 // never silently falls back to a default. Wrong types, non-finite numbers, duplicate keys,
 // syntax errors and missing files all become an InputError naming file, line, key and rule.
+// YAML anchors and aliases are refused outright, before any node is built: nested aliases (a
+// "billion laughs") would expand a small file into billions of values.
 // yaml-cpp stays inside config: this header names no yaml-cpp type, so its includers neither
 // see nor link yaml-cpp.
 #pragma once
