@@ -1,8 +1,10 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 
 #include "cli.h"
+#include "omnisim/config/input_error.h"
 
 namespace omnisim::cli {
 
@@ -20,6 +22,19 @@ double ParseNumber(const std::string& text, const std::string& what) {
 const std::string& OptionValue(const Args& args, std::size_t* i, const char* what) {
   if (*i + 1 >= args.size()) throw UsageError{args[*i] + " needs " + what};
   return args[++*i];
+}
+
+void CheckOutputFile(const std::string& path, const std::string& option) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::symlink_status(path, ec);
+  if (ec || !fs::exists(status)) return;
+  if (fs::is_directory(status)) {
+    throw config::InputError(path, 0, option, "is an existing folder: name a file to write (a new one, or one to replace)");
+  }
+  if (!fs::is_regular_file(status)) {
+    throw config::InputError(path, 0, option, "exists and is not a regular file (a link, a device, a FIFO or a socket): name a file to write");
+  }
 }
 
 bool WantsHelp(const Args& args) {

@@ -142,6 +142,7 @@ int RunCamera(const Args& args) {
   if (!std::filesystem::is_directory(dir)) {
     throw config::InputError(out, 0, "--out", "the folder '" + dir.string() + "' does not exist");
   }
+  CheckOutputFile(out, "--out");
   const optics::Camera camera = config::LoadCameraFile(camera_file);
   const cv::Mat image = render::DrawCameraGrid(camera, options);
   // Write beside the target and rename, so that a failed write leaves no partial file.

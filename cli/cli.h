@@ -38,6 +38,11 @@ double ParseNumber(const std::string& text, const std::string& what);
 // The value after the option args[*i] (advancing *i to it); throws UsageError "OPTION needs
 // WHAT" when there is none.
 const std::string& OptionValue(const Args& args, std::size_t* i, const char* what);
+// Refuses, as an InputError at `option`, an output file path that names an existing folder or
+// anything else that is not a regular file (a device, a FIFO): omnisim writes beside the path
+// and renames onto it, which cannot replace a folder and must never touch one. Call it before
+// any work, so that nothing is left behind.
+void CheckOutputFile(const std::string& path, const std::string& option);
 // True when the arguments ask for help (-h or --help anywhere).
 bool WantsHelp(const Args& args);
 

@@ -50,6 +50,7 @@ LearnArgs ParseLearnArgs(const Args& args) {
   if (r.folders.empty()) throw UsageError{"expected at least one frames folder"};
   if (r.out.empty()) throw UsageError{"--out FILE.yaml is required"};
   if (fs::path(r.out).extension() != ".yaml") throw UsageError{"--out must name a .yaml file"};
+  CheckOutputFile(r.out, "--out");
   return r;
 }
 

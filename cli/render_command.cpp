@@ -87,6 +87,7 @@ void CheckOutput(const std::string& path, const std::string& option,
   if (!fs::is_directory(dir)) {
     throw config::InputError(path, 0, option, "the folder '" + dir.string() + "' does not exist");
   }
+  CheckOutputFile(path, option);
 }
 
 // Writes beside the target and renames, so that a failed write leaves no partial file.

@@ -51,6 +51,7 @@ int RunStuttgartCalibrate(const Args& args) {
   if (scenario_name.empty()) throw UsageError{"expected a scenario (a file or a name)"};
   if (out.empty()) throw UsageError{"--out POSE.yaml is required"};
   if (fs::path(out).extension() != ".yaml") throw UsageError{"--out must name a .yaml file"};
+  CheckOutputFile(out, "--out");
   const std::optional<std::string> file = runner::FindScenarioFile(scenario_name);
   if (!file) throw config::InputError(scenario_name, 0, "", "no such scenario: not a file, nor a scenario name");
   const runner::Scenario scenario = runner::LoadScenarioFile(*file);

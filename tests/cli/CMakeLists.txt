@@ -1,1 +1,1 @@
-omnisim_test(cli_test SOURCES camera_commands_test.cpp DEPS test_support config opencv_imgcodecs)
+omnisim_test(cli_test SOURCES camera_commands_test.cpp bad_outputs_test.cpp DEPS test_support config opencv_imgcodecs)
