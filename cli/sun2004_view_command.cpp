@@ -153,6 +153,52 @@ cv::Mat PlotK(const std::vector<KRow>& rows) {
   return plot;
 }
 
+// Reads a frame for Sun et al.'s perception: an image of exactly the camera's size, else an
+// InputError naming the frame (the perception would fail inside, exit 4).
+cv::Mat ReadFrame(const std::string& frame, const cv::Size& expected) {
+  const cv::Mat image = cv::imread(frame, cv::IMREAD_COLOR);
+  if (image.empty()) throw config::InputError(frame, 0, "image", "cannot be read as an image");
+  if (image.cols != expected.width || image.rows != expected.height) {
+    throw config::InputError(frame, 0, "image",
+                             "must be the camera's size (" + std::to_string(expected.width) + "x" +
+                                 std::to_string(expected.height) + "), but it is " +
+                                 std::to_string(image.cols) + "x" + std::to_string(image.rows));
+  }
+  return image;
+}
+
+// The files a command writes into its output folder, removed again (and the folder, when the
+// command made it) unless Keep() is called: a failed command leaves nothing behind.
+class WrittenFiles {
+ public:
+  explicit WrittenFiles(const std::string& folder) : folder_(folder) {
+    std::error_code ec;
+    created_ = !fs::exists(folder_, ec);
+    fs::create_directories(folder_, ec);
+    if (ec) throw config::InputError(folder_, 0, "--out", "cannot create the folder: " + ec.message());
+  }
+  ~WrittenFiles() {
+    if (kept_) return;
+    std::error_code ec;
+    for (const std::string& f : files_) fs::remove(f, ec);
+    if (created_) fs::remove(folder_, ec);  // only when empty: never what was there before
+  }
+  WrittenFiles(const WrittenFiles&) = delete;
+  WrittenFiles& operator=(const WrittenFiles&) = delete;
+  // The path of `name` in the folder, recorded as written.
+  std::string Add(const std::string& name) {
+    files_.push_back((fs::path(folder_) / name).string());
+    return files_.back();
+  }
+  void Keep() { kept_ = true; }
+
+ private:
+  std::string folder_;
+  bool created_ = false;
+  bool kept_ = false;
+  std::vector<std::string> files_;
+};
+
 std::string Opt(const std::optional<double>& v) {
   if (!v) return "";
   char s[32];
@@ -169,16 +215,16 @@ int RunSun2004View(const Args& args) {
   const vision::Sun2004Perception perception =
       vision::MakeSun2004Perception(camera, a.height, a.ball_radius, colours);
   const vision::CylindricalProjection& p = perception.projection();
-  fs::create_directories(a.out);
+  // Every frame is checked before anything is written (a bad second frame used to leave the
+  // first one's images behind).
+  for (const std::string& frame : a.frames) ReadFrame(frame, p.source_size());
+  if (fs::exists(a.out) && !fs::is_directory(a.out)) {
+    throw config::InputError(a.out, 0, "--out", "exists and is not a folder");
+  }
+  WrittenFiles written(a.out);
   std::vector<KRow> rows;
   for (const std::string& frame : a.frames) {
-    const cv::Mat image = cv::imread(frame, cv::IMREAD_COLOR);
-    if (image.empty()) throw config::InputError(frame, 0, "image", "cannot be read as an image");
-    if (image.cols != p.source_size().width || image.rows != p.source_size().height) {
-      throw config::InputError(frame, 0, "image", "must be the camera's size (" +
-                                                      std::to_string(p.source_size().width) + "x" +
-                                                      std::to_string(p.source_size().height) + ")");
-    }
+    const cv::Mat image = ReadFrame(frame, p.source_size());
     vision::PerceptionDebug debug;
     const localization::Observations obs = perception.Process(image, 0.0, &debug);
     const std::string stem = fs::path(frame).stem().string();
@@ -213,15 +259,15 @@ int RunSun2004View(const Args& args) {
     for (const vision::Blob& b : debug.post_bands) both(b, "");
     if (obs.ball && !debug.ball_blobs.empty()) both(debug.ball_blobs.front(), "ball");
     for (const vision::Blob& b : debug.robot_blobs) both(b, "robot");
-    const std::string omni_path = (fs::path(a.out) / (stem + "_omni.png")).string();
-    const std::string pano_path = (fs::path(a.out) / (stem + "_panorama.png")).string();
+    const std::string omni_path = written.Add(stem + "_omni.png");
+    const std::string pano_path = written.Add(stem + "_panorama.png");
     if (!cv::imwrite(omni_path, omni) || !cv::imwrite(pano_path, pano)) {
       throw std::runtime_error("cannot write into " + a.out);
     }
 
     rows.push_back(vision::CompareK(perception, image, obs, debug));
   }
-  std::ofstream csv(fs::path(a.out) / "k.csv");
+  std::ofstream csv(written.Add("k.csv"));
   csv << "frame,goal_yellow_panorama,goal_yellow_original,goal_blue_panorama,goal_blue_original,"
          "ball_panorama,ball_original\n";
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -250,9 +296,11 @@ int RunSun2004View(const Args& args) {
                   n, mean, std::sqrt(var) / mean);
     }
   }
-  if (rows.size() > 1 && !cv::imwrite((fs::path(a.out) / "k_plot.png").string(), PlotK(rows))) {
+  if (rows.size() > 1 && !cv::imwrite(written.Add("k_plot.png"), PlotK(rows))) {
     throw std::runtime_error("cannot write k_plot.png in " + a.out);
   }
+  csv.close();
+  written.Keep();
   std::printf("wrote %s: per frame NAME_omni.png, NAME_panorama.png; k.csv%s\n", a.out.c_str(),
               rows.size() > 1 ? ", k_plot.png" : "");
   return kOk;
@@ -334,9 +382,9 @@ int RunSun2004Calibrate(const Args& args) {
       camera, height, ball_radius, vision::ReadColourThresholds(colours_file));
   // The ball blob's centroid radius in every frame (frame i: distances[i mod n]).
   std::vector<std::vector<double>> radii(distances.size());
+  for (const std::string& frame : frames) ReadFrame(frame, perception.projection().source_size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
-    const cv::Mat image = cv::imread(frames[i], cv::IMREAD_COLOR);
-    if (image.empty()) throw config::InputError(frames[i], 0, "image", "cannot be read");
+    const cv::Mat image = ReadFrame(frames[i], perception.projection().source_size());
     vision::PerceptionDebug debug;
     perception.Process(image, 0.0, &debug);
     if (debug.ball_blobs.empty()) {

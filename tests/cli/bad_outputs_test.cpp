@@ -1,10 +1,13 @@
-// The omnisim program's file-writing subcommands on bad outputs (issue 19's rows): an --out
-// that names an existing folder exits 2 naming the path, and nothing is left behind.
+// The omnisim program's file-writing subcommands on bad outputs and bad frames (issue 19's
+// rows): an --out that names an existing folder, frames of the wrong size, a missing frame
+// after a good one. Each exits 2 naming the path, and nothing is left behind.
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "cli_runner.h"
 
@@ -70,6 +73,53 @@ TEST(BadOutputs, AnOutputFileThatIsAnExistingFolderIsRefusedAndNothingIsLeft) {
     EXPECT_TRUE(fs::is_directory(out));
     EXPECT_EQ(Entries(dir), std::vector<std::string>{out.filename().string()});
   }
+}
+
+// A black frame of the given size.
+std::string Frame(const fs::path& dir, const std::string& name, int width, int height) {
+  const std::string path = (dir / name).string();
+  EXPECT_TRUE(cv::imwrite(path, cv::Mat(height, width, CV_8UC3, cv::Scalar(0, 0, 0))));
+  return path;
+}
+
+const std::string kSunArgs = " --camera '" + Source("cameras/sun2004_conical.yaml") + "' --colours '" +
+                             Source("colours/sun2004_conical.yaml") + "'";
+
+// sun2004-calibrate on frames of another size than the camera's: exit 2 naming the frame and
+// the size (it used to fail inside the perception, exit 4).
+TEST(BadOutputs, Sun2004CalibrateOnFramesOfTheWrongSizeNamesTheFrameAndTheSize) {
+  const fs::path dir = Fresh("calibrate_wrong_size");
+  const std::string frame = Frame(dir, "r.omni_000000.png", 64, 48);
+  const auto run = RunOmnisim("sun2004-calibrate '" + dir.string() + "'" + kSunArgs + " --distances 1 --nodes 1");
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find(frame + ": image: must be the camera's size (320x240), but it is 64x48"), std::string::npos)
+      << run.err;
+}
+
+// sun2004-view of a good frame and a missing (or wrongly sized) one: exit 2, and nothing is
+// written (frame 1's images used to be left in the output folder).
+TEST(BadOutputs, Sun2004ViewWritesNothingWhenAFrameIsBad) {
+  const fs::path dir = Fresh("view_bad_frame");
+  const std::string good = Frame(dir, "good.png", 320, 240);
+  const std::string small = Frame(dir, "small.png", 32, 24);
+  for (const std::string& second : {(dir / "missing.png").string(), small}) {
+    SCOPED_TRACE(second);
+    const fs::path out = dir / "view";
+    const auto run = RunOmnisim("sun2004-view '" + good + "' '" + second + "'" + kSunArgs + " --out '" + out.string() + "'");
+    EXPECT_EQ(run.exit_code, 2) << run.err;
+    EXPECT_NE(run.err.find(second + ": image: "), std::string::npos) << run.err;
+    EXPECT_FALSE(fs::exists(out)) << "left behind: " << ::testing::PrintToString(Entries(out));
+  }
+  // Into a folder that exists: what was there stays, nothing is added.
+  const fs::path mine = dir / "mine";
+  fs::create_directories(mine);
+  Frame(mine, "keep.png", 8, 8);
+  EXPECT_EQ(RunOmnisim("sun2004-view '" + good + "' '" + small + "'" + kSunArgs + " --out '" + mine.string() + "'").exit_code, 2);
+  EXPECT_EQ(Entries(mine), std::vector<std::string>{"keep.png"});
+  // And the good frame alone works.
+  const auto ok = RunOmnisim("sun2004-view '" + good + "'" + kSunArgs + " --out '" + (dir / "ok").string() + "'");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_TRUE(fs::exists(dir / "ok" / "good_omni.png"));
 }
 
 }  // namespace
