@@ -2,12 +2,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <stdexcept>
+#include <vector>
 
 #include "omnisim/config/input_error.h"
 
@@ -133,31 +135,135 @@ std::string MetricsJson(const RunResult& result) {
   return out;
 }
 
-OutputFolder::OutputFolder(const std::string& dir) {
-  fs::path p = fs::path(dir).lexically_normal();
-  if (p.filename().empty()) p = p.parent_path();
-  if (p.empty()) throw config::InputError(dir, 0, "--out", "an empty folder name");
-  dir_ = p.string();
+namespace {
+
+// Whether `name` is a file a run writes into frames/: ROBOT.CAMERA_NNNNNN.png, its
+// ROBOT.CAMERA_NNNNNN_ids.png, and ids.json (docs/scenarios.md, "Frames").
+bool IsFrameFileName(const std::string& name) {
+  if (name == "ids.json") return true;
+  const auto is_name_char = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  };
+  std::string stem;
+  if (name.size() > 8 && name.compare(name.size() - 8, 8, "_ids.png") == 0) {
+    stem = name.substr(0, name.size() - 8);
+  } else if (name.size() > 4 && name.compare(name.size() - 4, 4, ".png") == 0) {
+    stem = name.substr(0, name.size() - 4);
+  } else {
+    return false;
+  }
+  // ROBOT.CAMERA_ then at least six digits.
+  const std::size_t underscore = stem.rfind('_');
+  if (underscore == std::string::npos || stem.size() - underscore - 1 < 6) return false;
+  for (std::size_t i = underscore + 1; i < stem.size(); ++i) {
+    if (stem[i] < '0' || stem[i] > '9') return false;
+  }
+  const std::size_t dot = stem.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 >= underscore) return false;
+  for (std::size_t i = 0; i < underscore; ++i) {
+    if (i != dot && !is_name_char(stem[i])) return false;
+  }
+  return true;
+}
+
+bool IsPlainFile(const fs::path& p) {
   std::error_code ec;
+  return fs::is_regular_file(fs::symlink_status(p, ec));
+}
+
+// The first entry of an existing folder `p` that a run does not write, relative to `p` ("" when
+// every entry is a run's own: the files above as plain files, frames/ as a plain folder of frame
+// files).
+std::string ForeignEntry(const fs::path& p) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(p, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (!RunFileNames().count(name)) return name;
+    if (name != "frames") {
+      if (!IsPlainFile(entry.path())) return name + " (not a plain file)";
+      continue;
+    }
+    if (!fs::is_directory(fs::symlink_status(entry.path(), ec))) return name + " (not a plain folder)";
+    for (const auto& frame : fs::directory_iterator(entry.path(), ec)) {
+      const std::string frame_name = frame.path().filename().string();
+      if (!IsFrameFileName(frame_name) || !IsPlainFile(frame.path())) return name + "/" + frame_name;
+    }
+  }
+  return "";
+}
+
+// Removes from `p` what a run writes, and `p` itself when that empties it; anything else (put
+// there during the run) stays.
+void RemoveRunFiles(const fs::path& p) {
+  std::error_code ec;
+  const fs::path frames = p / "frames";
+  if (fs::is_directory(fs::symlink_status(frames, ec))) {
+    std::vector<fs::path> files;
+    for (const auto& frame : fs::directory_iterator(frames, ec)) {
+      if (IsFrameFileName(frame.path().filename().string()) && IsPlainFile(frame.path())) files.push_back(frame.path());
+    }
+    for (const fs::path& f : files) fs::remove(f, ec);
+    fs::remove(frames, ec);  // only when empty
+  }
+  for (const std::string& name : RunFileNames()) {
+    if (name != "frames" && IsPlainFile(p / name)) fs::remove(p / name, ec);
+  }
+  fs::remove(p, ec);  // only when empty
+}
+
+// Whether the process's current folder is `p` or lies inside it.
+bool HoldsCurrentFolder(const fs::path& p) {
+  std::error_code ec;
+  const fs::path cwd = fs::current_path(ec);
+  if (ec) return false;
+  const fs::path relative = cwd.lexically_relative(p);
+  return !relative.empty() && *relative.begin() != "..";
+}
+
+}  // namespace
+
+OutputFolder::OutputFolder(const std::string& dir) {
+  fs::path shown = fs::path(dir).lexically_normal();
+  if (shown.filename().empty()) shown = shown.parent_path();
+  if (shown.empty()) throw config::InputError(dir, 0, "--out", "an empty folder name");
+  dir_ = shown.string();
+  // Staging and renames work on the absolute path: `--out .` has no sibling to stage in.
+  std::error_code ec;
+  fs::path p = fs::absolute(shown, ec).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  absolute_ = p.string();
+  bool empty = false;
   if (fs::exists(p, ec)) {
     if (!fs::is_directory(p, ec)) {
       throw config::InputError(dir_, 0, "--out", "exists and is not a folder");
     }
-    for (const auto& entry : fs::directory_iterator(p, ec)) {
-      const std::string name = entry.path().filename().string();
-      if (!RunFileNames().count(name)) {
-        throw config::InputError(dir_, 0, "--out",
-                                 "is neither empty nor a previous run's output (it holds '" +
-                                     name + "'): pick another folder or empty it");
-      }
+    empty = fs::is_empty(p, ec);
+    // What the run replaces must be all omnisim's own: never delete a user's file or folder.
+    const std::string foreign = ForeignEntry(p);
+    if (!foreign.empty()) {
+      throw config::InputError(dir_, 0, "--out",
+                               "is neither empty nor a previous run's output (it holds '" + foreign +
+                                   "', which a run never writes): pick another folder or empty it");
+    }
+    if (!empty && HoldsCurrentFolder(p)) {
+      throw config::InputError(dir_, 0, "--out",
+                               "holds a previous run's output and the current folder: a run replaces "
+                               "that folder whole; run from elsewhere or pick another folder");
     }
   }
-  const fs::path parent = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  fs::create_directories(parent, ec);
-  if (ec) throw config::InputError(dir_, 0, "--out", "cannot create its parent folder: " + ec.message());
   static int counter = 0;
-  const fs::path staging = parent / ("." + p.filename().string() + ".tmp-" +
-                                     std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  const std::string stem = ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  fs::path staging;
+  if (empty) {
+    // An empty folder (`--out .` among them) is kept, and the run's files are moved into it.
+    into_empty_ = true;
+    staging = p / ("." + std::string("omnisim") + stem);
+  } else {
+    const fs::path parent = p.parent_path();
+    fs::create_directories(parent, ec);
+    if (ec) throw config::InputError(dir_, 0, "--out", "cannot create its parent folder: " + ec.message());
+    staging = parent / ("." + p.filename().string() + stem);
+  }
   fs::remove_all(staging, ec);
   fs::create_directory(staging, ec);
   if (ec) throw config::InputError(dir_, 0, "--out", "cannot create a folder next to it: " + ec.message());
@@ -171,13 +277,21 @@ OutputFolder::~OutputFolder() {
 }
 
 void OutputFolder::Commit() {
-  const fs::path p(dir_);
+  const fs::path p(absolute_);
   std::error_code ec;
-  if (fs::exists(p, ec)) {
+  if (into_empty_) {
+    std::vector<fs::path> entries;
+    for (const auto& entry : fs::directory_iterator(staging_)) entries.push_back(entry.path());
+    // metrics.json last: a folder that has it is complete.
+    std::stable_partition(entries.begin(), entries.end(),
+                          [](const fs::path& e) { return e.filename() != "metrics.json"; });
+    for (const fs::path& e : entries) fs::rename(e, p / e.filename());
+    fs::remove(staging_, ec);
+  } else if (fs::exists(p, ec)) {
     const fs::path old = fs::path(staging_).string() + ".old";
     fs::rename(p, old);
     fs::rename(staging_, p);
-    fs::remove_all(old, ec);
+    RemoveRunFiles(old);
   } else {
     fs::rename(staging_, p);
   }

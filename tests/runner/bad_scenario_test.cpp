@@ -1,7 +1,12 @@
 // Malformed scenario files: each one stops loading with file, line, key and rule, through the
 // library and through `omnisim run` (exit 2, nothing written).
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -205,6 +210,73 @@ TEST(BadScenario, AnOutputFolderThatIsNotARunsIsRefused) {
   EXPECT_NE(r.err.find("is neither empty nor a previous run's output"), std::string::npos) << r.err;
   EXPECT_EQ(testing::ReadFile(out + "/notes.txt"), "mine");
   EXPECT_FALSE(fs::exists(out + "/truth.csv"));
+}
+
+// Issue 19's rows: an earlier run's folder whose frames/ holds a file of the user's, or where a
+// path the run writes is the user's folder, was deleted whole by the replacement. Refused, and
+// kept; a folder of only a run's files is still replaced.
+TEST(BadScenario, AnEarlierRunsFolderHoldingAUsersFileIsRefusedAndKept) {
+  const std::string good = omnisim::testing::WriteTempFile("good_cli3.yaml", kGood);
+  struct Row {
+    std::string name;
+    std::string mine;     // the user's file, relative to the folder
+    std::string foreign;  // what the message names
+  };
+  for (const Row& row : std::vector<Row>{{"frames_note", "frames/notes.txt", "frames/notes.txt"},
+                                         {"frames_png", "frames/holiday.png", "frames/holiday.png"},
+                                         {"folder_as_truth", "truth.csv/notes.txt", "truth.csv (not a plain file)"},
+                                         {"folder_as_frame", "frames/r1.omni_000000.png/notes.txt",
+                                          "frames/r1.omni_000000.png"}}) {
+    SCOPED_TRACE(row.name);
+    const std::string out = testing::TempFolder("earlier_" + row.name);
+    fs::create_directories(out + "/frames");
+    { std::ofstream(out + "/metrics.json") << "{}"; }
+    { std::ofstream(out + "/frames/ids.json") << "{}"; }
+    fs::create_directories(fs::path(out + "/" + row.mine).parent_path());
+    { std::ofstream(out + "/" + row.mine) << "mine"; }
+    const omnisim::testing::CliResult r =
+        omnisim::testing::RunOmnisim("run '" + good + "' --duration 0.1 --out '" + out + "'");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(out + ": --out: is neither empty nor a previous run's output (it holds '" + row.foreign + "'"),
+              std::string::npos) << r.err;
+    EXPECT_EQ(testing::ReadFile(out + "/" + row.mine), "mine");
+    EXPECT_EQ(testing::ReadFile(out + "/metrics.json"), "{}");
+  }
+  // Only a run's own files: replaced.
+  const std::string out = testing::TempFolder("earlier_own");
+  fs::create_directories(out + "/frames");
+  { std::ofstream(out + "/metrics.json") << "{}"; }
+  { std::ofstream(out + "/frames/r1.omni_000000.png") << "png"; }
+  { std::ofstream(out + "/frames/r1.omni_000000_ids.png") << "png"; }
+  const omnisim::testing::CliResult r =
+      omnisim::testing::RunOmnisim("run '" + good + "' --duration 0.1 --out '" + out + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(testing::ReadFile(out + "/metrics.json"), "{}");
+  EXPECT_FALSE(fs::exists(out + "/frames"));
+}
+
+// `omnisim run --out .` in an empty folder ran and then failed to rename the current folder
+// (exit 4, "Device or resource busy"): the run's files are moved into it instead.
+TEST(BadScenario, OutDotInAnEmptyFolderWritesTheRunThere) {
+  const std::string good = omnisim::testing::WriteTempFile("good_cli4.yaml", kGood);
+  const std::string here = testing::TempFolder("out_dot");
+  const std::string command = "cd '" + here + "' && '" + std::string(OMNISIM_BINARY) + "' run '" + good +
+                              "' --duration 0.1 --no-progress --out . >/dev/null 2>'" + here + ".err'";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << testing::ReadFile(here + ".err");
+  EXPECT_TRUE(fs::exists(here + "/metrics.json"));
+  EXPECT_TRUE(fs::exists(here + "/truth.csv"));
+  for (const auto& entry : fs::directory_iterator(here)) {
+    EXPECT_NE(entry.path().filename().string().front(), '.') << "left behind: " << entry.path();
+  }
+  // Again, now that it holds a run: refused (the run would replace the current folder).
+  const int again = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(again));
+  EXPECT_EQ(WEXITSTATUS(again), 2);
+  EXPECT_NE(testing::ReadFile(here + ".err").find("holds a previous run's output and the current folder"),
+            std::string::npos);
+  EXPECT_TRUE(fs::exists(here + "/metrics.json"));
 }
 
 }  // namespace

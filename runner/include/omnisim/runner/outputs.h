@@ -32,11 +32,13 @@ std::string MetricsJson(const RunResult& result);
 // trajectory, the occluders' and the ball's paths. Throws std::runtime_error if it cannot write.
 void WriteTrajectoryPng(const Scenario& scenario, const RunResult& result, const std::string& path);
 
-// An output folder that appears whole or not at all. The constructor checks `dir` (it must be
-// absent, an empty folder, or a previous run's output: only the files above) and creates a
-// temporary sibling folder; Commit() moves it into place (replacing a previous run's output).
-// Without Commit() the destructor removes the temporary folder. Throws config::InputError
-// (file = dir) when `dir` cannot be used.
+// An output folder that appears whole or not at all. The constructor checks `dir`: it must be
+// absent, an empty folder, or a previous run's output (only the files above, as plain files,
+// and frames/ holding only frame files: never a user's file or folder, which the replacement
+// would delete). It creates a temporary sibling folder (inside an empty `dir`, which is kept:
+// `--out .`); Commit() moves it into place (replacing a previous run's output, of which it
+// deletes only the run's files). Without Commit() the destructor removes the temporary folder.
+// Throws config::InputError (file = dir) when `dir` cannot be used.
 class OutputFolder {
  public:
   explicit OutputFolder(const std::string& dir);
@@ -49,8 +51,10 @@ class OutputFolder {
   void Commit();
 
  private:
-  std::string dir_;
+  std::string dir_;       // as given, for messages
+  std::string absolute_;  // where the renames go
   std::string staging_;
+  bool into_empty_ = false;  // dir_ exists and is empty: move the files into it
   bool committed_ = false;
 };
 
