@@ -1,16 +1,34 @@
 #include "omnisim/optics/types.h"
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace omnisim::optics {
 
+namespace {
+
+// "2.5 GiB", "40 GiB": a byte count for a message.
+std::string GiB(long long bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f GiB", static_cast<double>(bytes) / (1024.0 * 1024.0 * 1024.0));
+  return text;
+}
+
+}  // namespace
+
 std::optional<ParamError> ValidateImage(const ImageSize& image) {
-  constexpr int kMaxSide = 16384;
-  if (image.width <= 0 || image.width > kMaxSide) {
-    return ParamError{"image.width", "must be an integer in [1, 16384]"};
-  }
-  if (image.height <= 0 || image.height > kMaxSide) {
-    return ParamError{"image.height", "must be an integer in [1, 16384]"};
+  const std::string sides = "must be an integer in [1, " + std::to_string(kMaxImageSide) + "]";
+  if (image.width <= 0 || image.width > kMaxImageSide) return ParamError{"image.width", sides};
+  if (image.height <= 0 || image.height > kMaxImageSide) return ParamError{"image.height", sides};
+  const long long pixels = static_cast<long long>(image.width) * image.height;
+  if (pixels > kMaxImagePixels) {
+    return ParamError{"image", std::to_string(image.width) + "x" + std::to_string(image.height) + " is " +
+                                   std::to_string(pixels) + " pixels, over the limit of " +
+                                   std::to_string(kMaxImagePixels) + " (4096x4096): rendering it would need about " +
+                                   GiB(pixels * kRenderBytesPerPixel) + " of memory (" +
+                                   std::to_string(kRenderBytesPerPixel) + " bytes a pixel), the limit " +
+                                   GiB(kMaxImagePixels * kRenderBytesPerPixel)};
   }
   return std::nullopt;
 }

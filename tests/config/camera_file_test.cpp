@@ -359,7 +359,18 @@ std::vector<BadFile> BadFiles() {
       {"zero_width",
        "model: perspective\nimage: {width: 0, height: 480}\n"
        "pinhole: {fx: 400, fy: 400, cx: 319.5, cy: 239.5}\n",
-       "image.width", 2, {"must be an integer in [1, 16384]"}},
+       "image.width", 2, {"must be an integer in [1, 8192]"}},
+      // Issue 19: a 16384x16384 camera asked the renderer for 28 GiB (and more at supersampling
+      // 4, or for its camera grid): the loader states what it needs and the limit.
+      {"huge_image",
+       "model: perspective\nimage: {width: 8192, height: 8192}\n"
+       "pinhole: {fx: 4000, fy: 4000, cx: 4095.5, cy: 4095.5}\n",
+       "image", 2, {"8192x8192 is 67108864 pixels, over the limit of 16777216 (4096x4096)",
+                    "would need about 10.0 GiB of memory", "the limit 2.5 GiB"}},
+      {"image_side_16384",
+       "model: perspective\nimage: {width: 16384, height: 16}\n"
+       "pinhole: {fx: 4000, fy: 4000, cx: 8191.5, cy: 7.5}\n",
+       "image.width", 2, {"must be an integer in [1, 8192]"}},
       {"negative_focal_length",
        "model: perspective\nimage: {width: 640, height: 480}\n"
        "pinhole: {fx: 400, fy: -400, cx: 319.5, cy: 239.5}\n",
@@ -526,7 +537,7 @@ TEST(BlockStyleCameraFile, EveryErrorPointsAtItsOwnLine) {
       {2, "model: parabolic", "model", 2, "must be one of"},
       {3, "model: conical", "model", 3, "duplicate key"},
       {5, "  width: 640.5", "image.width", 5, "must be an integer"},
-      {6, "  height: -480", "image.height", 6, "must be an integer in [1, 16384]"},
+      {6, "  height: -480", "image.height", 6, "must be an integer in [1, 8192]"},
       {8, "  fx: {value: 400}", "pinhole.fx", 8, "a mapping"},
       {9, "  fy: -400", "pinhole.fy", 9, "must be a finite number > 0"},
       {10, "  cx: .nan", "pinhole.cx", 10, "must be a finite number"},

@@ -62,12 +62,14 @@ TEST(PerspectiveCamera, ValidateRules) {
       {"cy infinite", [](auto& p) { p.pinhole.cy = -kInf; }, "pinhole.cy"},
       {"width 0", [](auto& p) { p.image.width = 0; }, "image.width"},
       {"width < 0", [](auto& p) { p.image.width = -640; }, "image.width"},
-      {"width 16385", [](auto& p) { p.image.width = 16385; }, "image.width"},
+      {"width 8193", [](auto& p) { p.image.width = 8193; }, "image.width"},
+      {"8192 x 4096 image: over the pixel limit", [](auto& p) { p.image = {8192, 4096}; }, "image"},
       {"height 0", [](auto& p) { p.image.height = 0; }, "image.height"},
       // A perspective camera may have its principal point off the image (a shifted lens).
       {"principal point outside", [](auto& p) { p.pinhole.cx = -1000.0; }, nullptr},
       {"1 x 1 image", [](auto& p) { p.image = {1, 1}; }, nullptr},
-      {"16384 x 16384 image", [](auto& p) { p.image = {16384, 16384}; }, nullptr},
+      {"4096 x 4096 image", [](auto& p) { p.image = {4096, 4096}; }, nullptr},
+      {"8192 x 2048 image", [](auto& p) { p.image = {8192, 2048}; }, nullptr},
   };
   ExpectRules<PerspectiveCamera>(PerspectiveSetA(), cases);
 }

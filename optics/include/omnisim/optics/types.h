@@ -53,6 +53,14 @@ struct Pinhole {
   Vec3 Direction(const Vec2& px) const { return {(px.x() - cx) / fx, (px.y() - cy) / fy, 1.0}; }
 };
 
+// The largest camera image: each side at most kMaxImageSide pixels and at most kMaxImagePixels
+// in all (4096 x 4096). Rendering costs about kRenderBytesPerPixel of memory a pixel, at any
+// supersampling (measured: 2.6 GB for 4096 x 4096), so a 16384 x 16384 camera would need some
+// 40 GB; the camera grid of `omnisim camera` needs less.
+inline constexpr int kMaxImageSide = 8192;
+inline constexpr long long kMaxImagePixels = 4096LL * 4096LL;
+inline constexpr long long kRenderBytesPerPixel = 160;
+
 // Checks shared by every model; `prefix` is the camera-file section ("pinhole", "image").
 std::optional<ParamError> ValidateImage(const ImageSize& image);
 std::optional<ParamError> ValidatePinhole(const Pinhole& pinhole);
