@@ -1,6 +1,7 @@
 #include "elements.h"
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <utility>
 
@@ -18,6 +19,24 @@ constexpr double kPaintThickness = 0.002;
 // A light's housing starts this far above its emitting disc, so the two never share a plane.
 constexpr double kHousingGap = 0.002;
 constexpr double kStemRadius = 0.012;
+
+// Issue 19: a floor or a prop at 1e300 m reached float-to-int conversions (the renderer's and
+// the maps' grids) with values no int holds; every length and coordinate is bounded first.
+std::string Metres(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+void CheckExtent(MapReader& reader, const std::string& key, const std::vector<double>& values) {
+  for (const double v : values) {
+    if (!(std::abs(v) <= kMaxWorldCoordinate)) {
+      throw reader.Error(key, "every coordinate must lie in [-" + Metres(kMaxWorldCoordinate) + ", " +
+                                  Metres(kMaxWorldCoordinate) + "] m (a world spans at most 10 km), but one is " +
+                                  Metres(v));
+    }
+  }
+}
 
 std::string Join(const std::vector<std::string>& names) {
   std::string out;
@@ -96,6 +115,7 @@ void ReadBox(MapReader& e, const Palette& palette, Out* out) {
   for (const double s : size) {
     if (s <= 0.0) throw e.Error("size", "every extent must be > 0 (metres)");
   }
+  CheckExtent(e, "size", size);
   const Material m = ReadMaterial(e, palette);
   out->push_back(Make(name, Shape::kBox, pose, {size[0], size[1], size[2]}, m, Collides(e, true)));
 }
@@ -286,22 +306,44 @@ void AddLight(MapReader& e, const std::string& stem_key, const std::string& name
   }
 }
 
+// Whether the world already has a light (an emitting primitive) named `name`: lights are named
+// one by one (`lights_off: {names: ...}`, the beacon map's labels), so a name is one light.
+bool IsLightName(const Out& out, const std::string& name) {
+  for (const Primitive& p : *out.primitives) {
+    if (p.name == name && p.material.emission > 0.0f) return true;
+  }
+  return false;
+}
+
 void ReadLight(MapReader& e, const Palette& palette, Out* out) {
   const std::string name = ReadName(e);
+  if (IsLightName(*out, name)) throw e.Error("name", "a light named '" + name + "' is given twice: every light needs its own name");
   const Eigen::Vector3d p = ReadPoint(e, "position");
   const LightStyle style = ReadLightStyle(e, palette);
   AddLight(e, "stem_to", name, name, p, style, out);
 }
 
 // A table of lights in one style: `positions: {LABEL: [x, y, z], ...}`, each named
-// name_prefix + LABEL ("light_" + "E1").
+// name_prefix + LABEL ("light_" + "E1"). Each row must name one new light by a valid name (a
+// label such as "E 1" made a light no `lights_off` or id legend could name), and the table must
+// have a row.
 void ReadLightTable(MapReader& e, const Palette& palette, Out* out) {
   const std::string prefix = e.OptionalString("name_prefix").value_or("light_");
   const LightStyle style = ReadLightStyle(e, palette);
   MapReader positions = e.Map("positions");
-  for (const std::string& label : positions.Keys()) {
+  const std::vector<std::string> labels = positions.Keys();
+  if (labels.empty()) throw e.Error("positions", "must list at least one light (LABEL: [x, y, z])");
+  for (const std::string& label : labels) {
+    const std::string name = prefix + label;
+    if (!IsName(name)) {
+      throw positions.Error(label, "the light's name '" + name +
+                                       "' (name_prefix + label) must be of letters, digits, '_' and '-'");
+    }
+    if (IsLightName(*out, name)) {
+      throw positions.Error(label, "a light named '" + name + "' is given twice: every light needs its own name");
+    }
     const Eigen::Vector3d p = ReadPoint(positions, label);
-    AddLight(e, "stem_to", prefix + label, label, p, style, out);
+    AddLight(e, "stem_to", name, label, p, style, out);
   }
   positions.Finish();
 }
@@ -381,6 +423,10 @@ Eigen::Vector3f ReadColour(MapReader& reader, const std::string& key, const Pale
 double Positive(MapReader& reader, const std::string& key) {
   const double value = reader.Number(key);
   if (!(value > 0.0)) throw reader.Error(key, "must be > 0 (metres)");
+  if (!(value <= kMaxWorldCoordinate)) {
+    throw reader.Error(key, "must be at most " + Metres(kMaxWorldCoordinate) + " m (a world spans at most 10 km), but it is " +
+                                Metres(value));
+  }
   return value;
 }
 
@@ -394,11 +440,13 @@ double OptionalPositive(MapReader& reader, const std::string& key, double fallba
 
 Eigen::Vector3d ReadPoint(MapReader& reader, const std::string& key, const double* z_default) {
   const std::vector<double> v = z_default ? reader.NumberList(key, 2, 3) : reader.NumberList(key, 3);
+  CheckExtent(reader, key, v);
   return {v[0], v[1], v.size() == 3 ? v[2] : *z_default};
 }
 
 Eigen::Vector2d ReadPoint2(MapReader& reader, const std::string& key) {
   const std::vector<double> v = reader.NumberList(key, 2);
+  CheckExtent(reader, key, v);
   return {v[0], v[1]};
 }
 

@@ -27,6 +27,10 @@ bool IsName(const std::string& name);
 std::string ReadName(config::MapReader& reader, const std::string& key = "name");
 
 // A number that must be > 0 / >= 0.
+// The largest coordinate or length (m) a world or scene file may give: 10 km.
+inline constexpr double kMaxWorldCoordinate = 1e4;
+
+// A length (m) in (0, kMaxWorldCoordinate].
 double Positive(config::MapReader& reader, const std::string& key);
 double OptionalPositive(config::MapReader& reader, const std::string& key, double fallback);
 

@@ -153,6 +153,34 @@ std::vector<BadFile> BadFiles() {
        "name: w\nobjects:\n  - light_table:\n      radius: 0.1\n      positions:\n        L1: [0, 0, 3]\n"
        "        L2: [1, 0]\n",
        7, "objects[0].light_table.positions.L2", "a list of 3 numbers"},
+      // Issue 19: a light_table whose rows name no light a scenario can name (a label that is
+      // not a name, a light given twice, no row) ran.
+      {"LightTableLabelNotAName", Kind::kWorld,
+       "name: w\nobjects:\n  - light_table:\n      radius: 0.1\n      positions:\n        E1: [0, 0, 3]\n"
+       "        \"E 2\": [1, 0, 3]\n",
+       7, "objects[0].light_table.positions.E 2", "the light's name 'light_E 2' (name_prefix + label) must be"},
+      {"LightTableNamesALightTwice", Kind::kWorld,
+       "name: w\nobjects:\n  - light_table: {radius: 0.1, positions: {E1: [0, 0, 3]}}\n"
+       "  - light_table:\n      radius: 0.1\n      positions:\n        E1: [1, 0, 3]\n",
+       7, "objects[1].light_table.positions.E1", "a light named 'light_E1' is given twice"},
+      {"LightTableWithoutRows", Kind::kWorld,
+       "name: w\nobjects:\n  - light_table:\n      radius: 0.1\n      positions: {}\n",
+       5, "objects[0].light_table.positions", "must list at least one light"},
+      // Issue 19: a floor at 1e300 m reached float-to-int conversions no int holds (undefined
+      // behaviour); every coordinate and length is bounded to 10 km first.
+      {"FloorAt1e300", Kind::kWorld,
+       "name: w\nobjects:\n  - box:\n      name: floor\n      position: [1e300, 0, -0.05]\n"
+       "      size: [40, 20, 0.1]\n      colour: white\n",
+       5, "objects[0].box.position", "every coordinate must lie in [-10000, 10000] m"},
+      {"FloorOf1e300Metres", Kind::kWorld,
+       "name: w\nobjects:\n  - box: {name: floor, position: [0, 0, -0.05], size: [1e300, 20, 0.1], colour: white}\n",
+       3, "objects[0].box.size", "but one is 1e+300"},
+      {"LightAtMinus1e300", Kind::kWorld,
+       "name: w\nobjects:\n  - light: {name: l, position: [0, -1e300, 3], radius: 0.1}\n", 3,
+       "objects[0].light.position", "every coordinate must lie in"},
+      {"SceneSphereOfHugeRadius", Kind::kScene,
+       "world: empty\nprops:\n  - sphere: {name: s, position: [0, 0, 1], radius: 1e300, colour: red}\n", 3,
+       "props[0].sphere.radius", "must be at most 10000 m"},
       {"PaletteColourNotRgb", Kind::kWorld, "name: w\npalette:\n  grass: green\n", 3, "palette.grass",
        "unknown colour 'green'"},
       {"IlluminationZeroDirection", Kind::kWorld,
