@@ -52,6 +52,12 @@ std::optional<core::ParamError> FreeSpace::Validate() const {
   if (!min.allFinite()) return ParamError{"min", "must be finite"};
   if (!max.allFinite()) return ParamError{"max", "must be finite"};
   if (!(min.x() < max.x() && min.y() < max.y())) return ParamError{"min", "must be < max"};
+  // Bounded, so that grids over it (the merit's cells, Area's count) fit an int.
+  for (const Vec2* corner : {&min, &max}) {
+    if (!(corner->cwiseAbs().maxCoeff() <= kMaxFreeSpaceCoordinate)) {
+      return ParamError{corner == &min ? "min" : "max", "must lie within +-" + std::to_string(static_cast<int>(kMaxFreeSpaceCoordinate)) + " m"};
+    }
+  }
   for (std::size_t i = 0; i < discs.size(); ++i) {
     const Disc& d = discs[i];
     const std::string key = "discs[" + std::to_string(i) + "].";

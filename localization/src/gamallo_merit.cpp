@@ -60,8 +60,22 @@ MeritEvaluator::MeritEvaluator(const BeaconMap& map, const CeilingCameraSetup& s
   }
   // Cells over the free space's rectangle plus a metre (the lens may sit off the robot's centre).
   cell_origin_ = area.min - Vec2(1.0, 1.0);
-  cells_x_ = static_cast<int>(std::ceil((area.max.x() - area.min.x() + 2.0) / cell_size_));
-  cells_y_ = static_cast<int>(std::ceil((area.max.y() - area.min.y() + 2.0) / cell_size_));
+  // Counted in double and bounded before the conversion to int (a floor at 1e300 m would
+  // overflow it: undefined behaviour); a free space too large for 2^20 cells of 1 m gets
+  // coarser cells (each still lists every beacon it may see).
+  constexpr double kMaxCells = 1 << 20;
+  double cells_x = std::ceil((area.max.x() - area.min.x() + 2.0) / cell_size_);
+  double cells_y = std::ceil((area.max.y() - area.min.y() + 2.0) / cell_size_);
+  if (!(cells_x * cells_y <= kMaxCells)) {
+    if (!(std::isfinite(cells_x) && std::isfinite(cells_y))) {
+      throw std::invalid_argument("FreeSpace: its rectangle is too large for the merit's grid");
+    }
+    cell_size_ *= std::ceil(std::sqrt(cells_x * cells_y / kMaxCells));
+    cells_x = std::ceil((area.max.x() - area.min.x() + 2.0) / cell_size_);
+    cells_y = std::ceil((area.max.y() - area.min.y() + 2.0) / cell_size_);
+  }
+  cells_x_ = static_cast<int>(cells_x);
+  cells_y_ = static_cast<int>(cells_y);
   cells_.resize(static_cast<std::size_t>(cells_x_) * cells_y_);
   for (int cy = 0; cy < cells_y_; ++cy) {
     for (int cx = 0; cx < cells_x_; ++cx) {
@@ -97,9 +111,12 @@ void MeritEvaluator::SetDetections(const std::vector<Vec2>& detected) {
 }
 
 const std::vector<int>& MeritEvaluator::CellBeacons(double x, double y) const {
-  const int cx = static_cast<int>(std::floor((x - cell_origin_.x()) / cell_size_));
-  const int cy = static_cast<int>(std::floor((y - cell_origin_.y()) / cell_size_));
-  if (cx < 0 || cy < 0 || cx >= cells_x_ || cy >= cells_y_) return all_beacons_;
+  // Range-checked in double before the conversion: a lens pose far off the grid (or not finite)
+  // would overflow an int.
+  const double fx = std::floor((x - cell_origin_.x()) / cell_size_);
+  const double fy = std::floor((y - cell_origin_.y()) / cell_size_);
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < cells_x_ && fy < cells_y_)) return all_beacons_;
+  const int cx = static_cast<int>(fx), cy = static_cast<int>(fy);
   return cells_[static_cast<std::size_t>(cy) * cells_x_ + cx];
 }
 

@@ -55,6 +55,16 @@ TEST(GamalloFreeSpace, ObstaclesAndHallBounds) {
   bad.discs.at(1).radius = -0.5;
   ASSERT_TRUE(bad.Validate().has_value());
   EXPECT_EQ(bad.Validate()->key, "discs[1].radius");
+  // Issue 19: a floor at 1e300 m reached the merit's float-to-int grid; the rectangle is
+  // bounded to 10 km first.
+  bad = area;
+  bad.max.y() = 1e300;
+  ASSERT_TRUE(bad.Validate().has_value());
+  EXPECT_EQ(bad.Validate()->Message(), "max: must lie within +-10000 m");
+  bad = area;
+  bad.min.x() = -1e300;
+  ASSERT_TRUE(bad.Validate().has_value());
+  EXPECT_EQ(bad.Validate()->key, "min");
 }
 
 TEST(GamalloMapProjection, TableProjectorAgreesWithTheLensModel) {

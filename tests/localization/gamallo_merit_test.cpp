@@ -96,5 +96,23 @@ TEST(GamalloMerit, FastEvaluatorAgreesWithAlgorithmTwo) {
   EXPECT_EQ(static_cast<int>(matches.size()), at_truth.matched);
 }
 
+// Issue 19: a pose far off the cells (or a free space of 10 km) is range-checked in double
+// before any conversion to int; it sees no beacon rather than reading past the grid.
+TEST(GamalloMerit, APoseFarOffTheGridMatchesNothing) {
+  const BeaconMap map = DomusBeacons();
+  const CeilingCameraSetup setup = GamalloSetup(72.0);
+  FreeSpace wide = DomusFreeSpace();
+  wide.min = Vec2(-1e4, -1e4);
+  wide.max = Vec2(1e4, 1e4);
+  for (const FreeSpace& area : {DomusFreeSpace(), wide}) {
+    MeritEvaluator evaluator(map, setup, area, MeritOptions{});
+    evaluator.SetDetections({Vec2(300.0, 200.0), Vec2(320.0, 260.0)});
+    for (const double far : {1e12, -1e300, 1e300}) {
+      EXPECT_EQ(evaluator.Evaluate(Pose2{far, 0.0, 0.0}).matched, 0) << far;
+      EXPECT_EQ(evaluator.Evaluate(Pose2{0.0, far, 0.0}).matched, 0) << far;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace omnisim::localization

@@ -56,6 +56,9 @@ struct BeaconMap {
 
 // Where the robot may stand: a rectangle of floor minus obstacles' footprints (already grown by
 // the robot's radius). The search's grid and the sweep's poses lie in it.
+// The largest coordinate (m) of a free space's rectangle: 10 km, as a world's (scene files).
+inline constexpr double kMaxFreeSpaceCoordinate = 1e4;
+
 struct FreeSpace {
   Vec2 min = Vec2::Zero();  // m
   Vec2 max = Vec2::Zero();  // m
@@ -73,7 +76,8 @@ struct FreeSpace {
 
   bool Contains(const Vec2& p_world) const;
   double Area(double cell = 0.05) const;  // m^2, counted on a grid of `cell`
-  // min < max, everything finite, radii and half sizes > 0: nothing, or the broken rule ("min",
+  // min < max within +-kMaxFreeSpaceCoordinate, everything finite, radii and half sizes > 0:
+  // nothing, or the broken rule ("min",
   // "discs[i].radius", "boxes[i].half_size", ...).
   std::optional<core::ParamError> Validate() const;
 };
