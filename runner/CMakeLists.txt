@@ -5,6 +5,7 @@ omnisim_library(runner
   SOURCES
     src/builtins.cpp
     src/grid_scores.cpp
+    src/ground.cpp
     src/object_scores.cpp
     src/metric_table.cpp
     src/outputs.cpp

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <string>
 
+#include "ground.h"
 #include "omnisim/core/math.h"
 #include "omnisim/runner/registry.h"
 
@@ -27,7 +30,9 @@ double InRange(config::MapReader& r, const std::string& key, double fallback, do
   return v;
 }
 
-WaypointConfig ReadWaypointConfig(config::MapReader& p) {
+// The waypoints lie on the world's floor (issue 19: a waypoint at 1e300 m ran).
+WaypointConfig ReadWaypointConfig(config::MapReader& p, const scene::World* world) {
+  const std::optional<Ground> ground = world ? std::optional<Ground>(*world) : std::nullopt;
   WaypointConfig c;
   std::vector<config::MapReader> list = p.MapList("waypoints");
   if (list.empty()) throw p.Error("waypoints", "must list at least one waypoint");
@@ -35,6 +40,10 @@ WaypointConfig ReadWaypointConfig(config::MapReader& p) {
     Waypoint wp;
     const std::vector<double> xy = w.NumberList("position", 2);
     wp.position = sim::Vec2(xy[0], xy[1]);
+    if (ground) {
+      const std::string problem = ground->Problem(wp.position, "the waypoint");
+      if (!problem.empty()) throw w.Error("position", problem);
+    }
     if (std::optional<double> yaw = w.OptionalNumber("yaw_deg")) wp.yaw = sim::WrapAngle(*yaw * core::kDegToRad);
     w.Finish();
     c.waypoints.push_back(wp);
@@ -219,8 +228,8 @@ void AddBuiltins(Registry* registry) {
        false});
   registry->AddController(
       "waypoint", {"drives through waypoints on the estimated pose",
-                   [](config::MapReader& params, const StageSetup&) -> Maker<Controller> {
-                     const WaypointConfig config = ReadWaypointConfig(params);
+                   [](config::MapReader& params, const StageSetup& setup) -> Maker<Controller> {
+                     const WaypointConfig config = ReadWaypointConfig(params, setup.world);
                      return [config](const RobotContext& robot) {
                        return std::make_unique<WaypointController>(config, robot);
                      };

@@ -22,6 +22,8 @@
 #include "omnisim/scene/world_file.h"
 #include "omnisim/sim/random.h"
 
+#include "ground.h"
+
 namespace omnisim::runner {
 namespace {
 
@@ -291,7 +293,7 @@ StageChoice<T> ReadStage(MapReader& r, const std::string& key, const std::string
   return choice;
 }
 
-OccluderMotion ReadMotion(MapReader& r, const std::set<std::string>& robots) {
+OccluderMotion ReadMotion(MapReader& r, const std::set<std::string>& robots, const Ground& ground) {
   OccluderMotion m;
   std::optional<MapReader> section = r.OptionalMap("motion");
   if (!section) return m;
@@ -307,6 +309,8 @@ OccluderMotion ReadMotion(MapReader& r, const std::set<std::string>& robots) {
       const std::vector<double> xy = w.NumberList("position", 2);
       w.Finish();
       m.waypoints.emplace_back(xy[0], xy[1]);
+      const std::string problem = ground.Problem(m.waypoints.back(), "the waypoint");
+      if (!problem.empty()) throw w.Error("position", problem);
     }
     m.loop = s.OptionalBool("loop").value_or(true);
     m.speed = Optional(s, "speed", m.speed, 0.0, 10.0, true);
@@ -321,6 +325,8 @@ OccluderMotion ReadMotion(MapReader& r, const std::set<std::string>& robots) {
     }
     m.area_min = sim::Vec2(lo[0], lo[1]);
     m.area_max = sim::Vec2(hi[0], hi[1]);
+    const std::string problem = ground.BoxProblem(m.area_min, m.area_max, "the random walk's area");
+    if (!problem.empty()) throw s.Error("area", problem);
     m.speed = Optional(s, "speed", m.speed, 0.0, 10.0, true);
   } else if (type == "follow") {
     m.type = OccluderMotion::Type::kFollow;
@@ -851,11 +857,15 @@ void ReadPlacements(MapReader& r, const Scenario& s, std::size_t robot_index, Sc
     g.Finish();
     if (!(lo[0] <= hi[0] && lo[1] <= hi[1])) throw p.Error("grid", "min must not exceed max");
     if (yaws.empty()) throw p.Error("grid", "yaw_deg must list at least one heading");
-    const int nx = static_cast<int>(std::floor((hi[0] - lo[0]) / step + 1e-9)) + 1;
-    const int ny = static_cast<int>(std::floor((hi[1] - lo[1]) / step + 1e-9)) + 1;
-    if (static_cast<double>(nx) * ny * static_cast<double>(yaws.size()) > 1e6) {
-      throw p.Error("grid", "more than 10^6 poses");
+    // Counted in double and bounded before the conversion to int (a grid from -1e300 to 1e300
+    // overflowed it: undefined behaviour).
+    const double columns = std::floor((hi[0] - lo[0]) / step + 1e-9) + 1.0;
+    const double rows = std::floor((hi[1] - lo[1]) / step + 1e-9) + 1.0;
+    if (!(columns * rows * static_cast<double>(yaws.size()) <= 1e6)) {
+      throw p.Error("grid", "more than 10^6 poses (" + Fmt(columns) + " x " + Fmt(rows) + " x " +
+                                std::to_string(yaws.size()) + " headings)");
     }
+    const int nx = static_cast<int>(columns), ny = static_cast<int>(rows);
     for (int j = 0; j < ny; ++j) {
       for (int i = 0; i < nx; ++i) {
         for (double yaw : yaws) {
@@ -917,6 +927,33 @@ void ReadPlacements(MapReader& r, const Scenario& s, std::size_t robot_index, Sc
   }
 }
 
+double InscribedRadius(const sim::Footprint& f);  // below
+
+// Issue 19: a body's start on the world's floor and not inside one of its obstacles (walls,
+// goals, pillars: a footprint's inscribed circle overlapping one); a robot with placements: each
+// placement on the floor. The rules name the body, and the key's line.
+void CheckPlaces(MapReader& r, const std::string& name, const sim::RobotSpec& spec,
+                 const std::vector<sim::Pose2>& placements, const Ground& ground) {
+  if (placements.empty()) {
+    const sim::Vec2 p = spec.initial_world_T_robot.translation();
+    const std::string key = r.path() + ".start.position";
+    if (const std::string problem = ground.Problem(p, "the start of '" + name + "'"); !problem.empty()) {
+      throw r.ErrorAtPath(key, problem);
+    }
+    if (const std::string obstacle = ground.ObstacleAt(p, InscribedRadius(spec.footprint), spec.height);
+        !obstacle.empty()) {
+      throw r.ErrorAtPath(key, "'" + name + "' stands inside the world object '" + obstacle + "' at its start (" +
+                                   Fmt(p.x()) + ", " + Fmt(p.y()) + "): its footprint overlaps it");
+    }
+    return;
+  }
+  for (std::size_t i = 0; i < placements.size(); ++i) {
+    const std::string problem =
+        ground.Problem(placements[i].translation(), "placement " + std::to_string(i) + " of '" + name + "'");
+    if (!problem.empty()) throw r.Error("placements", problem);
+  }
+}
+
 ScenarioRobot ReadRobot(MapReader& r, const Scenario& s, const fs::path& folder,
                         const Registry& registry, std::size_t index) {
   ScenarioRobot robot;
@@ -930,6 +967,7 @@ ScenarioRobot ReadRobot(MapReader& r, const Scenario& s, const fs::path& folder,
   }
   const sim::Pose2 start = robot.placements.empty() ? ReadStart(r) : robot.placements.front();
   robot.spec = RobotSpecOf(robot.name, robot.body, start, s.ball.radius);
+  CheckPlaces(r, robot.name, robot.spec, robot.placements, Ground(s.world));
   ReadOdometry(r, &robot.spec.odometry);
   ReadLimits(r, &robot.spec.limits);
   ReadMountSwing(r, &robot.spec.mount_swing);
@@ -983,8 +1021,10 @@ Occluder ReadOccluder(MapReader& r, const Scenario& s, const std::set<std::strin
   o.body = scene::ReadRobotBodyParams(r, nullptr);
   const sim::Pose2 start = ReadStart(r);
   o.spec = RobotSpecOf(o.name, o.body, start, s.ball.radius);
+  const Ground ground(s.world);
+  CheckPlaces(r, o.name, o.spec, {}, ground);
   ReadLimits(r, &o.spec.limits);
-  o.motion = ReadMotion(r, robots);
+  o.motion = ReadMotion(r, robots, ground);
   r.Finish();
   return o;
 }

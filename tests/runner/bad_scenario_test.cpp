@@ -141,6 +141,31 @@ std::vector<BadCase> Cases() {
        Replace("    start: {position: [-2, 0], yaw_deg: 0}\n",
                "    placements: {every_s: 0.5, grid: {min: [-3, -1], max: [-2, 1], step: 0}}\n"),
        "robots[0].placements.grid.step", "must lie in (0, 100]"},
+      // Issue 19: bodies, waypoints and areas off the world's floor (or at 1e300 m), a robot
+      // inside a wall, and a placements grid from -1e300 to 1e300 m (undefined behaviour: a
+      // float-to-int overflow) ran.
+      {"robot_outside_the_world", Replace("start: {position: [-2, 0], yaw_deg: 0}", "start: {position: [-20, 0], yaw_deg: 0}"),
+       "robots[0].start.position", "the start of 'r1' (-20, 0) is outside the world 'robocup_msl_2004': no ground under it"},
+      {"robot_at_1e300", Replace("start: {position: [-2, 0], yaw_deg: 0}", "start: {position: [1e300, 0], yaw_deg: 0}"),
+       "robots[0].start.position", "the start of 'r1' (1e+300, 0) is beyond +-10000 m"},
+      {"robot_inside_a_wall", Replace("start: {position: [-2, 0], yaw_deg: 0}", "start: {position: [-9.95, 0], yaw_deg: 0}"),
+       "robots[0].start.position", "'r1' stands inside the world object 'wall' at its start (-9.95, 0)"},
+      {"occluder_inside_a_goal_post", Replace("start: {position: [2, 0]}", "start: {position: [6.0, 1.0]}"),
+       "occluders[0].start.position", "'o1' stands inside the world object 'goal_yellow' at its start"},
+      {"waypoint_at_1e300", Replace("waypoints: [{position: [-1, 0]}]", "waypoints: [{position: [-1, 1e300]}]"),
+       "robots[0].controller.waypoints[0].position", "the waypoint (-1, 1e+300) is beyond +-10000 m"},
+      {"occluder_path_waypoint_outside", Replace("motion: {type: static}", "motion: {type: path, waypoints: [{position: [2, 0]}, {position: [30, 0]}]}"),
+       "occluders[0].motion.waypoints[1].position", "the waypoint (30, 0) is outside the world"},
+      {"random_walk_area_at_1e300", Replace("motion: {type: static}", "motion: {type: random_walk, area: {min: [0, 0], max: [1e300, 1]}}"),
+       "occluders[0].motion.area", "the random walk's area reaches (1e+300, 1), beyond +-10000 m"},
+      {"placements_grid_at_1e300",
+       Replace("    start: {position: [-2, 0], yaw_deg: 0}\n",
+               "    placements: {every_s: 0.5, grid: {min: [-1e300, -1e300], max: [1e300, 1e300], step: 1}}\n"),
+       "robots[0].placements.grid", "more than 10^6 poses"},
+      {"placements_outside_the_world",
+       Replace("    start: {position: [-2, 0], yaw_deg: 0}\n",
+               "    placements: {every_s: 0.5, poses: [{position: [-2, 0]}, {position: [-2, 9]}]}\n"),
+       "robots[0].placements", "placement 1 of 'r1' (-2, 9) is outside the world"},
       {"yaml_syntax", Replace("duration: 2", "duration: [2"), "", "invalid YAML"},
       // Issue 19: anchors and aliases are refused before any value is built (an alias bomb ran
       // for minutes at full CPU).
