@@ -332,11 +332,18 @@ void ExpectLoadErrors(const std::string& prefix, const std::vector<BadCase>& cas
 }
 
 std::string LowResCameraFile() {
-  return omnisim::testing::WriteTempFile("runner_lowres_hyperbolic.yaml",
-                                         "model: hyperbolic\n"
-                                         "image: {width: 160, height: 120}\n"
-                                         "pinhole: {fx: 157.5, fy: 157.5, cx: 79.5, cy: 59.5}\n"
-                                         "mirror: {a: 0.028, b: 0.023, rim_radius: 0.030, blind_radius: 0.0018}\n");
+  // Written under a name of this process and renamed into place: test programs run in parallel
+  // (ctest -j) share the file, and a reader must never see it half-written (it read an empty
+  // file once: "the file must hold a mapping").
+  const std::string staged = omnisim::testing::WriteTempFile(
+      "runner_lowres_hyperbolic.yaml." + std::to_string(::getpid()) + ".tmp",
+      "model: hyperbolic\n"
+      "image: {width: 160, height: 120}\n"
+      "pinhole: {fx: 157.5, fy: 157.5, cx: 79.5, cy: 59.5}\n"
+      "mirror: {a: 0.028, b: 0.023, rim_radius: 0.030, blind_radius: 0.0018}\n");
+  const fs::path path = fs::path(staged).parent_path() / "runner_lowres_hyperbolic.yaml";
+  fs::rename(staged, path);
+  return path.string();
 }
 
 }  // namespace omnisim::runner::testing
