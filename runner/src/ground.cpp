@@ -51,10 +51,11 @@ bool Over(const sim::StaticCollider& c, const sim::Vec2& p) {
   return std::holds_alternative<sim::HalfSpaceShape>(c.shape);
 }
 
-// Horizontal distance (m) from `p` to an obstacle's footprint, for a body `height` tall on the
-// floor; +inf for an obstacle it passes under or over.
-double Distance(const sim::StaticCollider& c, const sim::Vec2& p, double height) {
+}  // namespace
+
+double ObstacleDistance(const sim::StaticCollider& c, const sim::Vec2& p, double height) {
   constexpr double kFar = std::numeric_limits<double>::infinity();
+  if (c.role != sim::ColliderRole::kObstacle) return kFar;
   const Eigen::Vector3d centre = c.world_T_body.translation();
   const auto overlaps = [&](double half_z) { return centre.z() - half_z < height && centre.z() + half_z > 0.0; };
   if (const auto* box = std::get_if<sim::BoxShape>(&c.shape)) {
@@ -74,8 +75,6 @@ double Distance(const sim::StaticCollider& c, const sim::Vec2& p, double height)
   }
   return kFar;
 }
-
-}  // namespace
 
 Ground::Ground(const scene::World& world) : world_(world.name) {
   for (sim::StaticCollider& c : PhysicsWorld(world).colliders) {
@@ -124,7 +123,7 @@ std::string Ground::BoxProblem(const sim::Vec2& lo, const sim::Vec2& hi, const s
 
 std::string Ground::ObstacleAt(const sim::Vec2& p, double radius, double height) const {
   for (const sim::StaticCollider& c : obstacles_) {
-    if (Distance(c, p, height) < radius) return c.name.substr(0, c.name.rfind('#'));
+    if (ObstacleDistance(c, p, height) < radius) return c.name.substr(0, c.name.rfind('#'));
   }
   return "";
 }

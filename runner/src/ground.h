@@ -15,6 +15,11 @@ namespace omnisim::runner {
 // The largest coordinate (m) of a place in a scenario: 10 km, as a world file's.
 inline constexpr double kMaxCoordinate = 1e4;
 
+// Horizontal distance (m) from `p` to an obstacle collider's footprint, for a body `height`
+// tall standing on the floor; +inf for a collider the body passes under or over, and for ground.
+// The scenario reader's clearances (shots, random placements) and Ground::ObstacleAt share it.
+double ObstacleDistance(const sim::StaticCollider& c, const sim::Vec2& p, double height);
+
 class Ground {
  public:
   explicit Ground(const scene::World& world);

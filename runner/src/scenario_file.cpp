@@ -377,31 +377,6 @@ sim::Kick ReadKick(MapReader& k, double duration, const std::set<std::string>& r
   return kick;
 }
 
-// Horizontal distance (m) from `p` to an obstacle collider's footprint, for a body `height`
-// tall standing on the floor; +inf for a collider the body passes under or over, and for ground.
-double ObstacleDistance(const sim::StaticCollider& c, const sim::Vec2& p, double height) {
-  constexpr double kFar = std::numeric_limits<double>::infinity();
-  if (c.role != sim::ColliderRole::kObstacle) return kFar;
-  const Eigen::Vector3d centre = c.world_T_body.translation();
-  const auto overlaps = [&](double half_z) { return centre.z() - half_z < height && centre.z() + half_z > 0.0; };
-  if (const auto* box = std::get_if<sim::BoxShape>(&c.shape)) {
-    if (!overlaps(0.5 * box->size.z())) return kFar;
-    const Eigen::Vector3d local = c.world_T_body.inverse() * Eigen::Vector3d(p.x(), p.y(), centre.z());
-    const double dx = std::max(0.0, std::abs(local.x()) - 0.5 * box->size.x());
-    const double dy = std::max(0.0, std::abs(local.y()) - 0.5 * box->size.y());
-    return std::hypot(dx, dy);
-  }
-  if (const auto* cylinder = std::get_if<sim::CylinderShape>(&c.shape)) {
-    if (!overlaps(0.5 * cylinder->height)) return kFar;
-    return std::max(0.0, (p - centre.head<2>()).norm() - cylinder->radius);
-  }
-  if (const auto* sphere = std::get_if<sim::SphereShape>(&c.shape)) {
-    if (!overlaps(sphere->radius)) return kFar;
-    return std::max(0.0, (p - centre.head<2>()).norm() - sphere->radius);
-  }
-  return kFar;
-}
-
 // Whether (x, y) lies over collider `c` (a box or a cylinder, seen from above; any point over a
 // half space), at least `margin` inside its edge.
 bool Over(const sim::StaticCollider& c, const sim::Vec2& p, double margin) {
