@@ -22,6 +22,7 @@
 #include "omnisim/scene/scene_file.h"
 #include "omnisim/vision/colour.h"
 #include "omnisim/vision/vstereo_detector.h"
+#include "ball_size_check.h"
 #include "odometry_history.h"
 #include "stage_util.h"
 
@@ -265,6 +266,12 @@ struct LocalizationConfig {
   double near_band = 0.45;            // m
   double bearing_sigma_floor = 0.002;  // rad
   double object_radius = 0.075;       // m, the world's ball
+  // A ball match whose two circle fits disagree with the triangulated point by more than this
+  // (|ln q|, q the ball radius the lower camera's angular radius and distance give over the
+  // upper camera's) is refused: one of the two fits is wrong (vstereo.refused.ball_size).
+  // 0.2: on vstereo_grid's 578 matches the two 0.2 m mismatches stand at 0.25 and 0.27, every
+  // other match at most 0.13 (median 0.02).
+  double max_ball_size_mismatch = 0.2;
 };
 
 // One camera's mount, as the rig sees it: the height of its focus, the xy of its axis, its yaw.
@@ -350,6 +357,7 @@ class VStereoEstimator : public runner::Estimator {
     for (std::size_t k = 0; k < kRefusals.size(); ++k) {
       (*m)[std::string("vstereo.refused.") + kRefusals[k].second] = refused_[k];
     }
+    (*m)["vstereo.refused.ball_size"] = refused_ball_size_;
     (*m)["vstereo.paper.four_posts"] = four_posts_;
     if (four_posts_ > 0) (*m)["vstereo.paper.singular_share"] = static_cast<double>(singular_) / four_posts_;
     if (lsq_fixes_ > 0) (*m)["vstereo.lsq.prior_share"] = static_cast<double>(lsq_prior_) / lsq_fixes_;
@@ -496,6 +504,17 @@ class VStereoEstimator : public runner::Estimator {
     bearings_rejected_ += count.rejected;
   }
 
+  // Both cameras see one sphere: at the triangulated point (robot frame, on the lower camera's
+  // axis), each camera's angular radius and distance give the ball's radius, and the two must
+  // agree. A blob without an angular radius (none fitted) is not checked.
+  bool BallSizesAgree(const vision::VStereoBlob& lower, const vision::VStereoBlob& upper,
+                      const Eigen::Vector3d& p_robot) const {
+    const std::optional<double> mismatch =
+        internal::BallSizeMismatch(lower.angular_radius_rad, Eigen::Vector3d(0, 0, rig_.bz_lower),
+                                   upper.angular_radius_rad, Eigen::Vector3d(0, 0, rig_.bz_upper), p_robot);
+    return !mismatch || *mismatch <= c_.max_ball_size_mismatch;
+  }
+
   void Obstacles(const vision::VStereoDetections& lower, const vision::VStereoDetections& upper, double stamp,
                  const core::Pose2& world_T_robot, Estimate* e) {
     const std::vector<vision::RadialMatch> matches = vision::MatchRadial(lower, upper);
@@ -525,6 +544,11 @@ class VStereoEstimator : public runner::Estimator {
       }
       Eigen::Vector3d p_robot = point->p_robot;
       const bool ball = m.colour == vision::ColourClass::kBall;
+      if (ball && !BallSizesAgree(lower.blobs[static_cast<std::size_t>(m.lower)],
+                                  upper.blobs[static_cast<std::size_t>(m.upper)], p_robot)) {
+        ++refused_ball_size_;
+        continue;
+      }
       if (!ball) {
         // An obstacle's foot, where its near side meets the floor (from the lower camera's axis):
         // its centre lies a radius further along the azimuth, the radius r from the half-width
@@ -575,6 +599,7 @@ class VStereoEstimator : public runner::Estimator {
   std::optional<Eigen::Vector3d> obstacle_;
   int pairs_ = 0, unpaired_ = 0, matches_ = 0, obstacles_ = 0, other_obstacles_ = 0;
   std::array<int, kRefusals.size()> refused_{};
+  int refused_ball_size_ = 0;
   int four_posts_ = 0, singular_ = 0, lsq_fixes_ = 0, lsq_prior_ = 0, bearings_rejected_ = 0;
   int nan_count_ = 0;
   double total_ms_ = 0.0;
@@ -606,6 +631,7 @@ Maker<runner::Estimator> LocalizationFactory(config::MapReader& p, const StageSe
     throw p.Error("near_band", "must be at least on_band (" + internal::Fmt(c.on_band) + " m)");
   }
   c.bearing_sigma_floor = InRange(p, "bearing_sigma_floor", c.bearing_sigma_floor, 1e-5, 0.1);
+  c.max_ball_size_mismatch = InRange(p, "max_ball_size_mismatch", c.max_ball_size_mismatch, 0.01, 10.0);
   c.filter.bearing_sigma = InRange(p, "filter_bearing_sigma", c.filter.bearing_sigma, 1e-5, 0.5);
   if (const auto error = c.field.Validate()) {
     throw OptionsError(p, *error, {{"half_length", "half_length"}, {"half_width", "half_width"}}, "post rectangle");

@@ -26,3 +26,5 @@ target_include_directories(stuttgart_pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}
 omnisim_test(vstereo_pipeline_test
   SOURCES vstereo_pipeline_test.cpp
   DEPS pipelines runner localization scene config test_support)
+# Its ball-size check is a helper internal to pipelines/src.
+target_include_directories(vstereo_pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/pipelines/src)

@@ -14,6 +14,7 @@
 #include "omnisim/pipelines/vstereo.h"
 #include "omnisim/runner/run.h"
 #include "omnisim/runner/scenario.h"
+#include "ball_size_check.h"
 #include "pipeline_test_util.h"
 
 namespace omnisim::pipelines {
@@ -135,6 +136,24 @@ TEST(VStereoStages, ApproachMetricsNeedABallAndARobot) {
 }
 
 // The upper camera must stand above the lower one on its axis: checked when the run starts.
+TEST(VStereoBallSize, TwoCirclesOfOneSphereAgreeAndAQuarterSmallerOneDoesNot) {
+  // The ball 1.6 m out at the lower viewpoint's height, the upper viewpoint 0.3 m above: the
+  // angular radii each camera sees of a 75 mm sphere there.
+  const Eigen::Vector3d lower(0, 0, 0.4), upper(0, 0, 0.7), ball(1.6, 0.0, 0.4);
+  const double r = 0.075;
+  const double a_lower = std::asin(r / (ball - lower).norm()), a_upper = std::asin(r / (ball - upper).norm());
+  EXPECT_NEAR(*internal::BallSizeMismatch(a_lower, lower, a_upper, upper, ball), 0.0, 1e-12);
+  // vstereo_grid's two mismatches: the upper circle a quarter too small (|ln q| 0.25 to 0.27,
+  // above the 0.2 the matcher allows); a 10 % error, as small balls' fits have, passes.
+  EXPECT_GT(*internal::BallSizeMismatch(a_lower, lower, 0.77 * a_upper, upper, ball), 0.2);
+  EXPECT_LT(*internal::BallSizeMismatch(a_lower, lower, 0.9 * a_upper, upper, ball), 0.2);
+  // Order does not matter; no circle, no verdict.
+  EXPECT_NEAR(*internal::BallSizeMismatch(0.77 * a_upper, upper, a_lower, lower, ball),
+              *internal::BallSizeMismatch(a_lower, lower, 0.77 * a_upper, upper, ball), 1e-12);
+  EXPECT_FALSE(internal::BallSizeMismatch(0.0, lower, a_upper, upper, ball));
+  EXPECT_FALSE(internal::BallSizeMismatch(a_lower, lower, a_upper, upper, upper));
+}
+
 TEST(VStereoStages, AnUpperCameraBelowTheLowerOneIsRefusedWhenTheRunStarts) {
   const runner::Scenario s = runner::LoadScenarioFile(
       omnisim::testing::WriteTempFile("vstereo_low.yaml", Rig(kOkPerception, kOkLocalization, kOkController, "0.30")),
