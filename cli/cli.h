@@ -13,6 +13,7 @@ enum ExitCode : int {
   kBadInput = 2,  // a malformed file or argument; the message names the file, key and rule
   kNoResult = 3,  // valid input without an answer, e.g. a point the camera does not see
   kInternalError = 4,  // something broke that no input explains (e.g. no OpenGL context)
+  kOutputError = 5,  // the output could not be written (a full disk): nothing looks complete
 };
 
 using Args = std::vector<std::string>;  // the arguments after the subcommand's name

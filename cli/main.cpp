@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "omnisim/config/input_error.h"
 #include "omnisim/pipelines/pipelines.h"
+#include "omnisim/runner/outputs.h"
 #include "omnisim/runner/registry.h"
 
 namespace {
@@ -153,7 +154,9 @@ void PrintHelp(std::FILE* out) {
   std::fprintf(out,
                "\nexit codes: 0 ok, 1 a scenario's expect: threshold missed, 2 bad input (the message\n"
                "            names file, key and rule), 3 no result (e.g. a point the camera does\n"
-               "            not see), 4 internal error (e.g. no OpenGL context)\n");
+               "            not see), 4 internal error (e.g. no OpenGL context), 5 the output\n"
+               "            could not be written (e.g. a full disk; nothing is left that looks\n"
+               "            complete)\n");
 }
 
 }  // namespace
@@ -189,6 +192,9 @@ int main(int argc, char** argv) {
   } catch (const omnisim::config::InputError& e) {
     std::fprintf(stderr, "omnisim %s: error: %s\n", argv[1], e.what());
     return omnisim::cli::kBadInput;
+  } catch (const omnisim::runner::OutputWriteError& e) {
+    std::fprintf(stderr, "omnisim %s: error: %s; the output was not written\n", argv[1], e.what());
+    return omnisim::cli::kOutputError;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "omnisim %s: internal error: %s\n", argv[1], e.what());
     return omnisim::cli::kInternalError;

@@ -149,10 +149,16 @@ int RunRun(const Args& args) {
   options.frames_folder = (fs::path(folder.staging()) / "frames").string();
   Progress progress(scenario.duration, a.progress);
   options.progress = [&progress](double sim_s, double wall_s) { progress.Update(sim_s, wall_s); };
-  const runner::RunResult result = runner::RunScenario(scenario, options);
-  progress.Finish();
-  runner::WriteRunFiles(scenario, result, folder.staging());
-  folder.Commit();
+  runner::RunResult result;
+  try {
+    result = runner::RunScenario(scenario, options);
+    progress.Finish();
+    runner::WriteRunFiles(scenario, result, folder.staging());
+    folder.Commit();
+  } catch (const runner::OutputWriteError& e) {
+    // The file named is in the staging folder, which the folder's destructor removes.
+    throw runner::OutputWriteError("--out " + out + ": " + e.what());
+  }
   PrintSummary(scenario, result, folder.final_path());
   if (!result.passed) {
     for (const runner::ThresholdResult& t : result.expectations) {

@@ -3,7 +3,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +16,19 @@
 #include "omnisim/config/input_error.h"
 
 namespace omnisim::runner {
+
+void ThrowOutputWriteError(const std::string& path, const std::string& what) {
+  const int error = errno;
+  std::string message = "cannot write " + (what.empty() ? "" : what + " ") + path;
+  if (error != 0) message += std::string(": ") + std::strerror(error);
+  std::error_code ec;
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  const std::filesystem::space_info space = std::filesystem::space(folder.empty() ? std::filesystem::path(".") : folder, ec);
+  if (!ec) message += " (" + std::to_string(space.available) + " bytes free there)";
+  throw OutputWriteError(message);
+}
+
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -38,10 +53,11 @@ std::string Fixed(double v) {
 }
 
 void WriteFile(const fs::path& path, const std::string& text) {
+  errno = 0;
   std::ofstream out(path, std::ios::binary);
   out << text;
   out.close();
-  if (!out) throw std::runtime_error("cannot write " + path.string());
+  if (!out) ThrowOutputWriteError(path.string());
 }
 
 // The files a run writes; a folder holding only these is a previous run's output.

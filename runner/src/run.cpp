@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <iterator>
 #include <chrono>
 #include <cstdio>
@@ -24,6 +25,7 @@
 #include "metric_table.h"
 #include "omnisim/core/math.h"
 #include "omnisim/render/renderer.h"
+#include "omnisim/runner/outputs.h"
 #include "omnisim/runner/world_physics.h"
 #include "omnisim/scene/pose.h"
 #include "omnisim/scene/scene.h"
@@ -661,9 +663,10 @@ class ScenarioRun {
     std::snprintf(stem, sizeof stem, "_%06llu", static_cast<unsigned long long>(cam.next_index));
     const std::string base =
         (fs::path(d_.options->frames_folder) / (rt.robot->name + "." + cam.mount->name + stem)).string();
+    errno = 0;
     if (!cv::imwrite(base + ".png", image) ||
         (!truth.ids.empty() && !cv::imwrite(base + "_ids.png", truth.ids))) {
-      throw std::runtime_error("cannot write the frame " + base + ".png");
+      ThrowOutputWriteError(base + ".png", "the frame");
     }
     ++result_.frames_written;
   }
@@ -958,10 +961,11 @@ class ScenarioRun {
     const std::string legend = frames_->LegendJson();
     if (legend.empty()) return;
     const std::string path = (fs::path(d_.options->frames_folder) / "ids.json").string();
+    errno = 0;
     std::FILE* f = std::fopen(path.c_str(), "wb");
     const bool ok = f != nullptr && std::fwrite(legend.data(), 1, legend.size(), f) == legend.size();
-    if (f != nullptr && std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
-    if (!ok) throw std::runtime_error("cannot write " + path);
+    if (f != nullptr && std::fclose(f) != 0) ThrowOutputWriteError(path);
+    if (!ok) ThrowOutputWriteError(path);
   }
 
   // What the run measured of the robots in `set`, pooled.

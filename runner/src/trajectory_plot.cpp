@@ -1,5 +1,6 @@
 // trajectory.png: the world seen from above with every trajectory of the run.
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -408,7 +409,8 @@ void WriteTrajectoryPng(const Scenario& scenario, const RunResult& result, const
                     ball_estimate);
   }
   DrawLegend(img, layout, scenario, !ball_estimate.t.empty());
-  if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write " + path);
+  errno = 0;
+  if (!cv::imwrite(path, img)) ThrowOutputWriteError(path);
 }
 
 }  // namespace omnisim::runner

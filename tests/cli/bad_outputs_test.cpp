@@ -1,6 +1,11 @@
 // The omnisim program's file-writing subcommands on bad outputs and bad frames (issue 19's
 // rows): an --out that names an existing folder, frames of the wrong size, a missing frame
 // after a good one. Each exits 2 naming the path, and nothing is left behind.
+#include <sys/mount.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -120,6 +125,31 @@ TEST(BadOutputs, Sun2004ViewWritesNothingWhenAFrameIsBad) {
   const auto ok = RunOmnisim("sun2004-view '" + good + "'" + kSunArgs + " --out '" + (dir / "ok").string() + "'");
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
   EXPECT_TRUE(fs::exists(dir / "ok" / "good_omni.png"));
+}
+
+// A disk that fills up during a run (issue 19's row): a small tmpfs mounted by the test, as
+// root. Too small for the run's frames (the run fails while it renders) and for its files
+// after the run (trajectory.png): exit 5, the message names --out and the OS's reason, and
+// nothing is left on the file system, no folder that looks like a run's. Skipped where the
+// test cannot mount (not root, no tmpfs in a container).
+TEST(BadOutputs, AFullDiskGivesExit5AndLeavesNothing) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to mount a tmpfs";
+  for (const char* size : {"64k", "300k"}) {
+    const fs::path disk = Fresh(std::string("full_disk_") + size);
+    const std::string options = std::string("size=") + size;
+    if (::mount("tmpfs", disk.c_str(), "tmpfs", 0, options.c_str()) != 0) {
+      GTEST_SKIP() << "cannot mount a tmpfs at " << disk << ": " << std::strerror(errno);
+    }
+    const omnisim::testing::CliResult r = RunOmnisim("run '" + Source("scenarios/default.yaml") +
+                                                     "' --duration 0.5 --no-progress --out '" +
+                                                     (disk / "run").string() + "'");
+    const std::vector<std::string> left = Entries(disk);
+    ::umount(disk.c_str());
+    EXPECT_EQ(r.exit_code, 5) << size << ": " << r.err;
+    EXPECT_NE(r.err.find("--out " + (disk / "run").string()), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+    EXPECT_TRUE(left.empty()) << size << ": left " << ::testing::PrintToString(left);
+  }
 }
 
 }  // namespace

@@ -3,12 +3,24 @@
 // metrics and optionally frames/, written atomically.
 #pragma once
 
+#include <stdexcept>
 #include <string>
 
 #include "omnisim/runner/run.h"
 #include "omnisim/runner/scenario.h"
 
 namespace omnisim::runner {
+
+// A file of the run's output could not be written: the disk is full, the folder's permissions
+// changed, the file system went away. what(): "cannot write PATH: REASON (N bytes free there)".
+// Not bad input and not a bug: `omnisim run` exits 5 and leaves nothing that looks complete.
+class OutputWriteError : public std::runtime_error {
+ public:
+  explicit OutputWriteError(const std::string& message) : std::runtime_error(message) {}
+};
+// Throws OutputWriteError for `path` (`what` names the file: "the frame", ""), with the OS's
+// reason when errno holds one and the bytes free on the path's file system.
+[[noreturn]] void ThrowOutputWriteError(const std::string& path, const std::string& what = "");
 
 inline constexpr const char* kTruthHeader = "t,entity,x,y,z,roll,pitch,yaw";
 inline constexpr const char* kEstimatesHeader = "t,robot,quantity,estimate,truth,error,age";
