@@ -83,7 +83,21 @@ class AnchorRefuser : public YAML::EventHandler {
  public:
   AnchorRefuser(const std::string& text, const std::string& file) : text_(text), file_(file) {}
 
-  void OnDocumentStart(const YAML::Mark&) override {}
+  // yaml-cpp 0.7 never moves past a ',' at the start of a document (outside [...] or {...}):
+  // HandleNextDocument then reports an empty document at the same place for ever, and LoadAll
+  // would collect them until memory ran out (found by fuzz/camera_file_fuzzer). A document
+  // that starts where the one before it started is that loop.
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (documents_ > 0 && mark.pos == last_start_) {
+      const std::size_t at = mark.pos >= 0 ? static_cast<std::size_t>(mark.pos) : text_.size();
+      const std::string what = at < text_.size() ? std::string(1, text_[at]) : "end of the file";
+      throw InputError(file_, mark.line >= 0 ? mark.line + 1 : 0, "",
+                       "invalid YAML: the '" + what +
+                           "' here cannot start a value (a ',' belongs inside [...] or {...})");
+    }
+    last_start_ = mark.pos;
+    ++documents_;
+  }
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark&, YAML::anchor_t) override { Done(""); }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
@@ -168,6 +182,8 @@ class AnchorRefuser : public YAML::EventHandler {
   const std::string& text_;
   const std::string& file_;
   std::vector<Level> levels_;
+  int documents_ = 0;   // documents started so far
+  int last_start_ = -1;  // the position of the last document's first token
 };
 
 void RefuseAnchorsAndAliases(const std::string& text, const std::string& file) {

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <sys/stat.h>
 
@@ -79,6 +81,25 @@ TEST(MapReader, OneDocumentPerFile) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 3);
     EXPECT_NE(std::string(e.what()).find("a second YAML document starts here"), std::string::npos) << e.what();
+  }
+}
+
+// A ',' that starts a document (outside [...] or {...}) made yaml-cpp 0.7 report empty
+// documents at the same place for ever: omnisim hung (fuzz/camera_file_fuzzer's first
+// finding). Now exit 2 at the comma's line.
+TEST(MapReader, CommaStartingADocumentIsRefusedNotLooped) {
+  for (const auto& [text, line] : std::vector<std::pair<std::string, int>>{
+           {",\n", 1}, {"# c\n, z\n", 2}, {"  ,\n", 1}, {"- a\n,\n", 2},
+           {"a: 1\n---\n,\n", 3}}) {
+    try {
+      MapReader::FromString(text, "comma.yaml");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), line) << text;
+      EXPECT_NE(std::string(e.what()).find("invalid YAML: the ',' here cannot start a value"),
+                std::string::npos)
+          << e.what();
+    }
   }
 }
 
