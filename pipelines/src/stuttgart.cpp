@@ -448,7 +448,7 @@ class StuttgartEstimator : public runner::Estimator {
     }
     latest_world_[k] = ray->Transformed(world_T_robot);
     latest_sensor_direction_[k] = SensorDirection(k, *seen.ball);
-    tracker_.Add(WithPoseUncertainty(*ray), world_T_robot);
+    tracker_.Add(WithPoseUncertainty(*ray, robot_T_world), world_T_robot);
     if (tracker_.tracking()) {
       if (const auto b = tracker_.latest()) Score(kTracker, b->stamp, b->position(), e);
     }
@@ -458,16 +458,16 @@ class StuttgartEstimator : public runner::Estimator {
   // covariance; dead reckoning from the known start has none), the pose's uncertainty is the
   // ray's too. The heading's variance turns the direction about the vertical; the position's
   // moves it sideways by sigma / range, at the size range or else the track's distance (no
-  // range known: the heading alone). Robot frame, rad^2, added to direction_covariance.
-  localization::BallRay WithPoseUncertainty(localization::BallRay ray) const {
+  // range known: the heading alone). Robot frame (robot_T_world: the ray's stamp), rad^2, added
+  // to direction_covariance.
+  localization::BallRay WithPoseUncertainty(localization::BallRay ray, const Eigen::Isometry3d& robot_T_world) const {
     if (!fix_) return ray;
     const Eigen::Vector3d turn = Eigen::Vector3d::UnitZ().cross(ray.direction);
     ray.direction_covariance += fix_covariance_(2, 2) * turn * turn.transpose();
     std::optional<double> range = ray.SizeRange(c_.ball_radius);
     if (!range && tracker_.tracking()) {
       if (const auto b = tracker_.latest()) {
-        const Eigen::Vector3d robot_p = PoseAt(odometry_.At(ray.stamp)).ToIsometry3().inverse() * b->position();
-        range = (robot_p - ray.origin).norm();
+        range = (robot_T_world * b->position() - ray.origin).norm();
       }
     }
     if (range && *range > c_.ball_radius) {
