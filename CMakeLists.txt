@@ -17,6 +17,28 @@ endif()
 option(OMNISIM_WERROR "Treat compiler warnings as errors (on in ./test.sh and CI)" OFF)
 option(OMNISIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OMNISIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(OMNISIM_SANITIZE
+  "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (./test.sh --sanitize)" OFF)
+option(OMNISIM_BUILD_FUZZERS "Build the libFuzzer harnesses in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
+
+# ASan + UBSan, float-cast-overflow included (GCC's `undefined` leaves it out), every report
+# fatal so that a finding fails its test; on every target, tests included (./test.sh
+# --sanitize builds build-sanitize/ this way). The fuzzers need clang and the same sanitizers,
+# and libFuzzer's coverage instrumentation on the code they reach.
+if(OMNISIM_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "omnisim: OMNISIM_BUILD_FUZZERS needs clang (libFuzzer): "
+                      "configure with -DCMAKE_CXX_COMPILER=clang++")
+endif()
+if(OMNISIM_SANITIZE OR OMNISIM_BUILD_FUZZERS)
+  set(OMNISIM_SANITIZER_FLAGS
+      -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
+      -fno-omit-frame-pointer)
+  if(OMNISIM_BUILD_FUZZERS)
+    list(APPEND OMNISIM_SANITIZER_FLAGS -fsanitize=fuzzer-no-link)
+  endif()
+  add_compile_options(${OMNISIM_SANITIZER_FLAGS})
+  add_link_options(${OMNISIM_SANITIZER_FLAGS})
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(OmnisimDependencies)
@@ -44,4 +66,8 @@ endif()
 
 if(OMNISIM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(OMNISIM_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

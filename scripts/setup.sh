@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Shared set-up for ./run.sh and ./test.sh: installs the Debian 12 packages that are missing,
 # configures the build into build/ and builds the given targets (all when none are given).
-#   scripts/setup.sh [--werror] [TARGET...]
+#   scripts/setup.sh [--werror] [--sanitize] [TARGET...]
+# --sanitize builds into build-sanitize/ instead: clang, -O1 -g, AddressSanitizer and
+# UndefinedBehaviorSanitizer (float-cast-overflow included, every report fatal) on everything,
+# the libFuzzer harnesses of fuzz/, no benchmarks (docs/testing.md, "Sanitizers and fuzzing").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -13,7 +16,21 @@ PACKAGES=(build-essential cmake pkg-config
 # --werror turns warnings into errors; without it an existing build keeps its setting, so that
 # ./run.sh after ./test.sh does not rebuild everything.
 werror=()
-if [[ "${1:-}" == "--werror" ]]; then werror=(-DOMNISIM_WERROR=ON); shift; fi
+build=build
+config=(-DCMAKE_BUILD_TYPE=Release)
+while (($#)); do
+  case "$1" in
+    --werror) werror=(-DOMNISIM_WERROR=ON); shift ;;
+    --sanitize)
+      PACKAGES+=(clang libclang-rt-14-dev)
+      build=build-sanitize
+      config=(-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
+              "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DOMNISIM_SANITIZE=ON
+              -DOMNISIM_BUILD_FUZZERS=ON -DOMNISIM_BUILD_BENCHMARKS=OFF)
+      shift ;;
+    *) break ;;
+  esac
+done
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -29,9 +46,9 @@ if ((${#missing[@]})); then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${werror[@]}" >/dev/null
+cmake -S . -B "$build" "${config[@]}" "${werror[@]}" >/dev/null
 if (($#)); then
-  cmake --build build -j "$jobs" --target "$@"
+  cmake --build "$build" -j "$jobs" --target "$@"
 else
-  cmake --build build -j "$jobs"
+  cmake --build "$build" -j "$jobs"
 fi
