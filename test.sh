@@ -1,9 +1,34 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds everything (warnings are errors) and runs the whole test
-# suite. Exits non-zero on any failure. The slow, full-length scenario checks are not part of
+# suite, then the sanitizer pass: the same suite built with AddressSanitizer and
+# UndefinedBehaviorSanitizer into build-sanitize/, and each libFuzzer harness briefly on its
+# corpus. Exits non-zero on any failure. The slow, full-length scenario checks are not part of
 # this suite; docs/testing.md says how to run them.
+#   ./test.sh                 # the suite, then the sanitizer pass (what CI runs)
+#   ./test.sh --sanitize      # the sanitizer pass only
+#   ./test.sh --no-sanitize   # the suite only
 set -euo pipefail
 cd "$(dirname "$0")"
-scripts/setup.sh --werror
+normal=1
+sanitize=1
+case "${1:-}" in
+  "") ;;
+  --sanitize) normal=0 ;;
+  --no-sanitize) sanitize=0 ;;
+  *) echo "usage: ./test.sh [--sanitize | --no-sanitize]" >&2; exit 2 ;;
+esac
 jobs=$(nproc 2>/dev/null || echo 2)
-ctest --test-dir build --output-on-failure -j "$jobs"
+
+if ((normal)); then
+  scripts/setup.sh --werror
+  ctest --test-dir build --output-on-failure -j "$jobs"
+fi
+
+if ((sanitize)); then
+  echo "omnisim: sanitizer pass (ASan + UBSan, build-sanitize/)"
+  scripts/setup.sh --sanitize
+  source tests/sanitize/env.sh
+  ctest --test-dir build-sanitize --output-on-failure -j "$jobs"
+  echo "omnisim: each fuzzer for 20 s on its corpus"
+  scripts/fuzz.sh --seconds 20 -j "$jobs"
+fi
