@@ -29,8 +29,12 @@ pinhole: {fx: 291.2, fy: 364, cx: 127.5, cy: 119.5}
 #   at (L, Z) = (200, 0), (400, 200), (600, 300), (800, 500), (1000, 600), (1400, 700) mm but not
 #   one row higher. With Z measured from the lower viewpoint, a whole ball in view of the lower
 #   camera fits every cell but (1200, 700) for an upper field limit of 36.6 to 38.5 degrees.
-# blind_radius = 0.002: chosen, the camera's own reflection (a board camera ~3 cm in radius,
+# blind_radius = 0.0015: chosen, the camera's own reflection (a board camera ~2 cm in radius,
 #   7 cm below F1) and the needle at the mirror's centre ("equipped with a needle to suppress
-#   diffused reflection", Sec. 2): nothing within 23 degrees of the nadir is seen, so the
-#   field spans elevations -67 to +37.5 degrees, about 1 degree per pixel vertically.
-mirror: {a: 0.030, b: 0.018, rim_radius: 0.0295, blind_radius: 0.002}
+#   diffused reflection", Sec. 2): nothing within 17 degrees of the nadir is seen, so the
+#   field spans elevations -72.9 to +37.5 degrees, about 1 degree per pixel vertically
+#   (0.4 px per degree radially near the blind centre). Table 1 bounds it too: the paper's
+#   upper camera saw the whole ball at (L, Z) = (200, 0) mm, whose lowest edge lies 68.3
+#   degrees below the upper viewpoint. (Until 2026-12-23 this was 0.002, a blind centre at
+#   -67 degrees, and that cell was not seen.)
+mirror: {a: 0.030, b: 0.018, rim_radius: 0.0295, blind_radius: 0.0015}

@@ -13,7 +13,7 @@ classes:
   - {name: goal_blue, hue_deg: [209.0, 227.0], lightness: [0.3129, 0.5380], saturation: [0.4149, 0.6714]}
   - {name: goal_yellow, hue_deg: [45.0, 63.0], lightness: [0.3639, 0.5616], saturation: [0.4855, 0.6871]}
   - {name: ball, hue_deg: [25.0, 45.0], lightness: [0.3522, 0.7694], saturation: [0.4659, 0.9929]}
-  - {name: robot, hue_deg: [0.0, 360.0], lightness: [0.1678, 0.3773], saturation: [0.0000, 0.1263]}
+  - {name: robot, hue_deg: [0.0, 360.0], lightness: [0.1678, 0.3851], saturation: [0.0000, 0.1263]}
   - {name: carpet, hue_deg: [115.0, 137.0], lightness: [0.4620, 0.5969], saturation: [0.2502, 0.4204]}
   - {name: post_red, hue_deg: [351.0, 9.0], lightness: [0.3600, 0.5773], saturation: [0.4149, 0.5929]}
   - {name: post_green, hue_deg: [119.0, 141.0], lightness: [0.3208, 0.5263], saturation: [0.2933, 0.4910]}

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -175,13 +176,21 @@ TEST(ShippedCameraFiles, VerticalStereoCamerasAreIdenticalAndShareTheTableOneFie
   const optics::Camera upper = Shipped("vertical_stereo_upper");
   const optics::Camera lower = Shipped("vertical_stereo_lower");
   const double baseline = 0.30;  // the comment in both files
-  // Cells of the paper's Table 1 that both cameras see (L, Z from the lower viewpoint).
+  // Cells of the paper's Table 1 that both cameras see (L, Z from the lower viewpoint), the whole
+  // 75 mm ball: both tangent rays of its outline in the vertical plane are imaged. The nearest,
+  // (0.2, 0), reaches 68.3 degrees below the upper viewpoint, inside its blind centre's -72.9.
+  const auto outline_seen = [](const optics::Camera& camera, double l, double z) {
+    const double d = std::hypot(l, z), e = std::atan2(z, l), a = std::asin(0.075 / d);
+    const double t = std::sqrt(d * d - 0.075 * 0.075);
+    return camera.Project({t * std::cos(e + a), 0.0, t * std::sin(e + a)}).has_value() &&
+           camera.Project({t * std::cos(e - a), 0.0, t * std::sin(e - a)}).has_value();
+  };
   for (const auto& [l, z] : std::vector<std::pair<double, double>>{
            {0.2, 0.0}, {0.4, 0.2}, {0.8, 0.5}, {1.0, 0.6}, {1.8, 0.7}, {1.8, 0.0}}) {
-    const auto lower_px = lower.Project({l, 0.0, z});
-    const auto upper_px = upper.Project({l, 0.0, z - baseline});
-    EXPECT_TRUE(lower_px && upper_px) << "L = " << l << ", Z = " << z;
+    EXPECT_TRUE(outline_seen(lower, l, z) && outline_seen(upper, l, z - baseline)) << "L = " << l << ", Z = " << z;
   }
+  // Nearer than Table 1's first column, the ball meets the upper camera's blind centre.
+  EXPECT_FALSE(outline_seen(upper, 0.15, -baseline));
   // Too high and too close for the lower camera's +37.5 degree field limit.
   EXPECT_FALSE(lower.Project({0.2, 0.0, 0.3}));
   for (const optics::Vec3& p : {optics::Vec3(1.0, 0.2, -0.3), optics::Vec3(-0.5, 2.0, 0.4)}) {

@@ -146,14 +146,14 @@ TEST(CoaxialStereo, CovarianceMatchesTheSpreadOfPerturbedRays) {
   }
 }
 
-// The shipped cameras see elevations -67.4 to +37.5 degrees at every azimuth (their files'
+// The shipped cameras see elevations -72.9 to +37.5 degrees at every azimuth (their files'
 // comments); directions 0.2 degrees inside the band are imaged, 0.2 degrees outside are not.
 TEST(CommonView, HyperbolicBandOfTheShippedCameras) {
   for (const char* name : {"vertical_stereo_lower.yaml", "vertical_stereo_upper.yaml"}) {
     const optics::Camera camera = LoadCamera(name);
     const auto band = HyperbolicElevationBand(Hyperbolic(camera));
     ASSERT_TRUE(band) << name;
-    EXPECT_NEAR(band->min_elevation / kDegToRad, -67.4, 0.05) << name;
+    EXPECT_NEAR(band->min_elevation / kDegToRad, -72.9, 0.05) << name;
     EXPECT_NEAR(band->max_elevation / kDegToRad, 37.5, 0.05) << name;
     const double margin = 0.2 * kDegToRad;
     for (int k = 0; k < 72; ++k) {
@@ -203,8 +203,9 @@ TEST(CommonView, PointsAndWholeBalls) {
 }
 
 // Table 1's cells with Z from the lower focus (the camera files' reading): the 75 mm ball is
-// seen wholly by both cameras in every cell the paper reports but (200, 0), where it dips
-// 1 degree under the upper camera's field, and in one cell the paper leaves blank, (1200, 700).
+// seen wholly by both cameras in every cell the paper reports, (200, 0) included (its outline
+// 4.6 degrees inside the upper camera's blind centre), and in one cell the paper leaves blank,
+// (1200, 700).
 TEST(CommonView, TableOneCellsForTheShippedCameras) {
   const CommonView view = ShippedCommonView();
   const int first_seen_column[8] = {0, 1, 1, 2, 3, 3, 4, 6};  // the paper's, per Z = 0..700
@@ -213,15 +214,16 @@ TEST(CommonView, TableOneCellsForTheShippedCameras) {
       const double L = 0.2 * (i + 1), Z = 0.1 * j;
       const bool paper = i >= first_seen_column[j];
       const bool seen = view.Sees(kRig, Vector3d(L, 0.0, 0.40 + Z), 0.075);
-      const bool exception = (i == 0 && j == 0) || (i == 5 && j == 7);
+      const bool exception = i == 5 && j == 7;
       EXPECT_EQ(seen, paper != exception) << "L " << L << " Z " << Z;
     }
   }
-  // Triangulation refuses a ball outside the view, with the reason.
+  // Triangulation refuses a ball outside the view, with the reason: 0.15 m out, the upper
+  // camera's blind centre cuts it.
   CoaxialStereoOptions options;
   options.common_view = view;
   options.object_radius = 0.075;
-  const Vector3d p(0.2, 0.0, 0.40);
+  const Vector3d p(0.15, 0.0, 0.40);
   StereoRefusal why = StereoRefusal::kNone;
   EXPECT_TRUE(TriangulateCoaxial(kRig, RayFrom(0.40, p), RayFrom(0.70, p)));
   EXPECT_FALSE(TriangulateCoaxial(kRig, RayFrom(0.40, p), RayFrom(0.70, p), options, &why));

@@ -171,22 +171,23 @@ TEST(VStereoStages, AnUpperCameraBelowTheLowerOneIsRefusedWhenTheRunStarts) {
 
 TEST(VStereoRendered, TableOneItsFirstTwoColumns) {
   // vstereo_grid's first 13.2 s: the ball at L = 0.2 m, Z = 0 .. 0.7 m, then at L = 0.4 m,
-  // Z = 0, 0.1, 0.2, three azimuths each, two frame pairs per position. At L = 0.2 m the ball
-  // is seen whole by at most one camera (at Z = 0 the upper camera's blind centre cuts it, where
-  // the paper still saw it: docs/results/vstereo.md); at L = 0.4 m both see it up to Z = 0.2 m.
+  // Z = 0, 0.1, 0.2, three azimuths each, two frame pairs per position. At L = 0.2 m both
+  // cameras see the ball whole only at Z = 0 (higher, it leaves the lower camera's field); at
+  // L = 0.4 m both see it up to Z = 0.2 m, as in the paper.
   const runner::Scenario s = testing::ShippedShortened("vstereo_grid", 13.2);
   const runner::RunResult r = runner::RunScenario(s);
   const auto& m = r.metrics;
   EXPECT_EQ(m.at("vstereo.nan_count"), 0.0);
-  EXPECT_EQ(m.at("vstereo.grid.cells_seen"), 3.0);
-  for (const char* z : {"0", "100", "200", "300", "400", "500", "600", "700"}) {
+  EXPECT_EQ(m.at("vstereo.grid.cells_seen"), 4.0);
+  for (const char* z : {"100", "200", "300", "400", "500", "600", "700"}) {
     EXPECT_EQ(m.count(std::string("vstereo.grid.L200_Z") + z + ".horizontal_error_mm"), 0u) << z;
   }
-  // The target: at most half the paper's horizontal error (59.2, 73.6, 115.6 mm); the
-  // vertical error within the paper's (17.2, 16.4, 26.8 mm).
-  const double paper_h[] = {59.2, 73.6, 115.6}, paper_v[] = {17.2, 16.4, 26.8};
-  for (int k = 0; k < 3; ++k) {
-    const std::string cell = "vstereo.grid.L400_Z" + std::to_string(100 * k);
+  // The target: at most half the paper's horizontal error (77.0, 59.2, 73.6, 115.6 mm);
+  // the vertical error within the paper's (22.6, 17.2, 16.4, 26.8 mm).
+  const char* cells[] = {"L200_Z0", "L400_Z0", "L400_Z100", "L400_Z200"};
+  const double paper_h[] = {77.0, 59.2, 73.6, 115.6}, paper_v[] = {22.6, 17.2, 16.4, 26.8};
+  for (int k = 0; k < 4; ++k) {
+    const std::string cell = std::string("vstereo.grid.") + cells[k];
     EXPECT_LT(m.at(cell + ".horizontal_error_mm"), 0.5 * paper_h[k]) << cell;
     EXPECT_LT(std::abs(m.at(cell + ".vertical_error_mm")), paper_v[k]) << cell;
   }

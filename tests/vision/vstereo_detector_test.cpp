@@ -44,7 +44,7 @@ struct Rig {
 
   Rig() {
     for (auto& c : scene.cameras) {
-      c.sensor.noise_sigma = 2.5;
+      c.sensor.noise_sigma = std::getenv("SWEEP_NONOISE") ? 0.0 : 2.5;
       c.sensor.blur_sigma = 0.5;
     }
     scene::Body body{"obstacle", {}, Eigen::Isometry3d::Identity()};
@@ -286,7 +286,7 @@ TEST_F(VStereoRender, ABallCutByTheRimOrTheBlindCentreIsNotSeen) {
     EXPECT_TRUE(MatchRadial(dl, du).empty());
   }
   // Under the upper camera, beside the axis (63 degrees down, 13 in radius; the blind centre
-  // ends 67 degrees down): cut there, while the lower camera sees it whole.
+  // ends 72.9 degrees down): cut there, while the lower camera sees it whole.
   {
     const Vec3 ball = rig.BallAt(world_T_robot, 0.15, 0.0, -30.0 * kDeg);
     const auto poses = rig.Poses(world_T_robot, ball);
@@ -392,7 +392,8 @@ TEST_F(VStereoRender, TwoBallsOnOneRadialLineMatchByTheirSizes) {
 // --gtest_filter='*Sweep*'). Environment: SWEEP_AZ azimuths per cell (default 6); SWEEP_EDGE_ONLY
 // set: the ball detector's circle alone (BallMomentOptions off); SWEEP_SECTORS, SWEEP_OUTLIER,
 // SWEEP_MIN_SECTORS, SWEEP_CORE, SWEEP_BAND: BallMomentOptions; SWEEP_NOSTAND: the ball without
-// its stand; SWEEP_MATTE: the ball and stand without the specular highlight; SWEEP_DUMP=<folder> (SWEEP_DUMP_K: which azimuth): 16x crops of both cameras round
+// its stand; SWEEP_MATTE: the ball and stand without the specular highlight; SWEEP_NONOISE: both
+// cameras without the sensor noise (the blur stays); SWEEP_DUMP=<folder> (SWEEP_DUMP_K: which azimuth): 16x crops of both cameras round
 // the ball per cell; SWEEP_VERBOSE: every ray off by more than 0.4 degree. Per cell and camera:
 // the mean and the largest ray error, the mean signed elevation and azimuth (times cos
 // elevation) errors in degrees, the half-angle's mean error in pixels; then eq. (1)'s mean
