@@ -4,6 +4,7 @@
 omnisim_library(runner
   SOURCES
     src/builtins.cpp
+    src/camera_truth.cpp
     src/grid_scores.cpp
     src/ground.cpp
     src/object_scores.cpp

@@ -431,6 +431,12 @@ bool MapReader::IsList(const std::string& key) const {
   return value && value.IsSequence();
 }
 
+bool MapReader::IsMap(const std::string& key) const {
+  const YAML::Node& node = node_->value;
+  const YAML::Node value = node[key];
+  return value && value.IsMap();
+}
+
 std::vector<MapReader> MapReader::MapList(const std::string& key) {
   const YAML::Node value = Require(key).value;
   if (!value.IsSequence()) {

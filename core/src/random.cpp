@@ -31,6 +31,7 @@ std::uint64_t StreamId(Stream stream, std::uint64_t index) {
     case Stream::kLightsOff: return 1u << 25;
     case Stream::kStage: return (1u << 26) + index;
     case Stream::kShots: return 1u << 27;
+    case Stream::kCameraTruth: return (1u << 28) + index;  // index = 2^8 robot + camera
   }
   return 0;  // not reached: every stream is listed
 }

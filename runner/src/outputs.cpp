@@ -63,7 +63,8 @@ void WriteFile(const fs::path& path, const std::string& text) {
 // The files a run writes; a folder holding only these is a previous run's output.
 const std::set<std::string>& RunFileNames() {
   static const std::set<std::string> names = {"truth.csv", "estimates.csv", "scored.csv", "metrics.json",
-                                              "trajectory.png", "shots.csv", "grid.csv", "frames"};
+                                              "trajectory.png", "shots.csv", "grid.csv", "frames",
+                                              "camera_truth.yaml"};
   return names;
 }
 
@@ -337,6 +338,36 @@ std::string ScoredCsv(const Scenario& scenario, const RunResult& result) {
   return out;
 }
 
+std::string CameraTruthYaml(const Scenario& scenario) {
+  std::string out =
+      "# The physical cameras of this run against what each robot's software believed: the errors\n"
+      "# of every camera with a `truth:` block, as applied (drawn ones resolved from the seed).\n"
+      "format: omnisim_camera_truth\n"
+      "seed: " + std::to_string(scenario.seed) + "\n"
+      "cameras:\n";
+  const auto list = [](const auto& v) {
+    std::string s = "[";
+    for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + Num("%.9g", v[i]);
+    return s + "]";
+  };
+  for (const ScenarioRobot& r : scenario.robots) {
+    for (const CameraMount& m : r.cameras) {
+      if (!m.truth) continue;
+      const CameraTruth& t = *m.truth;
+      out += "  - robot: " + r.name + "\n    camera: " + m.name + "\n    belief: " + m.calibration_file + "\n";
+      out += "    centre_px: " + list(t.centre_px) + "\n";
+      out += "    focal_scale: " + Num("%.9g", t.focal_scale) + "\n";
+      out += "    params: {";
+      for (std::size_t i = 0; i < t.params.size(); ++i) {
+        out += (i ? ", " : "") + t.params[i].first + ": " + Num("%.9g", t.params[i].second);
+      }
+      out += "}\n";
+      out += "    mount: {position_m: " + list(t.mount_position_m) + ", rotate_deg: " + list(t.mount_rotate_deg) + "}\n";
+    }
+  }
+  return out;
+}
+
 void WriteRunFiles(const Scenario& scenario, const RunResult& result, const std::string& folder) {
   const fs::path dir(folder);
   WriteFile(dir / "scored.csv", ScoredCsv(scenario, result));
@@ -345,6 +376,11 @@ void WriteRunFiles(const Scenario& scenario, const RunResult& result, const std:
   WriteFile(dir / "metrics.json", MetricsJson(result));
   if (scenario.ball.shots) WriteFile(dir / "shots.csv", ShotsCsv(result));
   if (!scenario.grid_metrics.empty()) WriteFile(dir / "grid.csv", GridCsv(result));
+  bool any_truth = false;
+  for (const ScenarioRobot& r : scenario.robots) {
+    for (const CameraMount& m : r.cameras) any_truth = any_truth || m.truth.has_value();
+  }
+  if (any_truth) WriteFile(dir / "camera_truth.yaml", CameraTruthYaml(scenario));
   WriteTrajectoryPng(scenario, result, (dir / "trajectory.png").string());
 }
 

@@ -301,7 +301,7 @@ scene::Scene RenderScene(const Scenario& s) {
   for (const ScenarioRobot& r : s.robots) {
     for (const CameraMount& m : r.cameras) {
       scene.cameras.push_back(scene::SceneCamera{r.name + "." + m.name, m.file, m.camera->camera,
-                                                 m.camera->sensor, r.name, m.robot_T_sensor});
+                                                 m.camera->sensor, r.name, m.true_robot_T_sensor});
     }
   }
   return scene;
@@ -510,7 +510,7 @@ class ScenarioRun {
         cam.mount = &m;
         cam.model = m.calibration;  // the software's model (the renderer keeps the file's)
         cam.next_step = StepOf(m.phase_s, d_.dt);
-        cam.true_robot_T_sensor = m.robot_T_sensor;
+        cam.true_robot_T_sensor = m.true_robot_T_sensor;
         rt.cameras.push_back(cam);
         rt.context.cameras.push_back(CameraInfo{m.name, cam.model, m.robot_T_sensor, m.rate_hz});
       }

@@ -204,7 +204,9 @@ Eigen::Isometry3d ReadMountPose(MapReader& pose) {
   return scene::PoseFromRpyDeg(Eigen::Vector3d(position[0], position[1], position[2]), rpy);
 }
 
-CameraMount ReadCameraMount(MapReader& c, const fs::path& folder, double time_step) {
+// `robot_index`, `camera_index`: whose stream of `seed` a `truth:` block draws from.
+CameraMount ReadCameraMount(MapReader& c, const fs::path& folder, double time_step, std::uint64_t seed,
+                            std::size_t robot_index, std::size_t camera_index) {
   CameraMount mount;
   mount.name = ReadName(c);
   mount.file = scene::ResolveCameraFile(c, c.String("file"), folder.string());
@@ -255,6 +257,14 @@ CameraMount ReadCameraMount(MapReader& c, const fs::path& folder, double time_st
                                        std::to_string(a.height));
     }
     mount.calibration = std::make_shared<const optics::Camera>(software);
+  }
+  mount.true_robot_T_sensor = mount.robot_T_sensor;
+  if (std::optional<MapReader> t = c.OptionalMap("truth")) {
+    if (camera_index >= 256) throw c.Error("truth", "a robot with a `truth:` camera may have at most 256 cameras");
+    sim::Rng rng(sim::DeriveSeed(seed, sim::Stream::kCameraTruth, 256 * robot_index + camera_index));
+    mount.truth = ReadCameraTruth(*t, camera.camera, rng);
+    camera.camera = TrueCamera(camera.camera, *mount.truth);
+    mount.true_robot_T_sensor = TrueMount(mount.robot_T_sensor, *mount.truth);
   }
   c.Finish();
   mount.camera = std::make_shared<const config::CameraFile>(std::move(camera));
@@ -956,7 +966,7 @@ ScenarioRobot ReadRobot(MapReader& r, const Scenario& s, const fs::path& folder,
   robot.processing_time = Optional(r, "processing_time", 0.0, 0.0, 10.0, false);
   if (r.Has("cameras")) {
     for (MapReader& c : r.MapList("cameras")) {
-      CameraMount mount = ReadCameraMount(c, folder, s.time_step);
+      CameraMount mount = ReadCameraMount(c, folder, s.time_step, s.seed, index, robot.cameras.size());
       for (const CameraMount& other : robot.cameras) {
         if (other.name == mount.name) {
           throw c.Error("name", "camera '" + mount.name + "' is used twice on robot '" +

@@ -18,6 +18,7 @@ TEST(RandomStreams, NumbersAreTheTablesOnes) {
   EXPECT_EQ(StreamId(Stream::kLightsOff), 1u << 25);
   EXPECT_EQ(StreamId(Stream::kStage, 4), (1u << 26) + 4u);
   EXPECT_EQ(StreamId(Stream::kShots), 1u << 27);
+  EXPECT_EQ(StreamId(Stream::kCameraTruth, 256 * 2 + 1), (1u << 28) + 513u);  // robot 2, camera 1
   EXPECT_EQ(DeriveSeed(5, Stream::kPlacements, 1), DeriveSeed(5, (1u << 24) + 1u));
 }
 
@@ -25,7 +26,7 @@ TEST(RandomStreams, EveryStreamOfEveryEntityIsItsOwn) {
   std::set<std::uint64_t> numbers, seeds;
   int count = 0;
   for (Stream s : {Stream::kOdometry, Stream::kMountSwing, Stream::kOccluderWalk, Stream::kPlacements,
-                   Stream::kStage}) {
+                   Stream::kStage, Stream::kCameraTruth}) {
     for (std::uint64_t i = 0; i < 100; ++i) {
       numbers.insert(StreamId(s, i));
       seeds.insert(DeriveSeed(1, s, i));

@@ -1,6 +1,7 @@
 // Camera mount events (`events: [{t, robot, camera, rotate_deg}]`: the true mount the renderer
-// uses turns, the nominal one the software gets stays) and a camera's `calibration:` file (the
-// model the software gets while the renderer keeps `file`).
+// uses turns, the nominal one the software gets stays), a camera's `calibration:` file (the
+// model the software gets while the renderer keeps `file`) and its `truth:` block (the renderer
+// uses the file with errors, the software the file).
 #include <cstring>
 #include <memory>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "cli_runner.h"
 #include "omnisim/config/input_error.h"
+#include "omnisim/runner/outputs.h"
 #include "omnisim/runner/run.h"
 #include "runner_test_util.h"
 
@@ -131,6 +133,7 @@ TEST(MountEvents, BadInputNamesFileLineKeyAndRule) {
       "model: hyperbolic\nimage: {width: 320, height: 240}\npinhole: {fx: 315, fy: 315, cx: 159.5, cy: 119.5}\n"
       "mirror: {a: 0.028, b: 0.023, rim_radius: 0.030, blind_radius: 0.0018}\n");
   const auto event = [](const std::string& e) { return Scenario3Frames("[0, 0, 0]", "", "events: [" + e + "]\n"); };
+  const auto truth = [](const std::string& t) { return Scenario3Frames("[0, 0, 0]", ", truth: " + t, ""); };
   const std::vector<testing::BadCase> cases = {
       {"late", event("{t: 0.25, robot: r1, camera: omni, rotate_deg: [0, 0, 3]}"), "events[0].t",
        "must lie in [0, duration)"},
@@ -148,10 +151,91 @@ TEST(MountEvents, BadInputNamesFileLineKeyAndRule) {
        "robots[0].cameras[0].calibration", "must be a hyperbolic camera"},
       {"calibration_size", Scenario3Frames("[0, 0, 0]", ", calibration: " + bigger, ""),
        "robots[0].cameras[0].calibration", "image size"},
+      {"truth_key", truth("{centre: [1, 0]}"), "robots[0].cameras[0].truth.centre", "unknown key"},
+      {"truth_param", truth("{params: {lens.a: 1}}"), "robots[0].cameras[0].truth.params.lens.a",
+       "is not a parameter of the hyperbolic camera (one of: pinhole.cx"},
+      {"truth_sigma", truth("{centre_px: {sigma: [1, -1]}}"), "robots[0].cameras[0].truth.centre_px.sigma",
+       "every sigma must be >= 0"},
+      {"truth_sigma_size", truth("{centre_px: {sigma: [1]}}"), "robots[0].cameras[0].truth.centre_px.sigma", ""},
+      {"truth_focal", truth("{focal_scale: 3}"), "robots[0].cameras[0].truth.focal_scale", "must lie in (0.5, 2)"},
+      {"truth_impossible", truth("{params: {mirror.a: -0.05}}"), "robots[0].cameras[0].truth.params",
+       "makes a camera that cannot exist: mirror.a: must be"},
+      {"truth_mount", truth("{mount: {position_m: [2, 0, 0]}}"), "robots[0].cameras[0].truth.mount.position_m",
+       "at most 1 m"},
+      {"truth_rotation", truth("{mount: {rotate_deg: [0, 200, 0]}}"), "robots[0].cameras[0].truth.mount.rotate_deg",
+       "[-180, 180]"},
   };
   auto seen = std::make_shared<std::vector<SeenFrame>>();
   const Registry registry = ProbeRegistry(seen);
   testing::ExpectLoadErrors("bad_events", cases, registry);
+}
+
+TEST(CameraTruth, TheRendererSeesTheTrueCameraAndTheSoftwareTheFile) {
+  // The truth's centre 3 px off renders what a file with that centre renders; the software is
+  // given the file.
+  const std::string shifted = omnisim::testing::WriteTempFile(
+      "runner_lowres_shifted.yaml",
+      "model: hyperbolic\nimage: {width: 160, height: 120}\npinhole: {fx: 157.5, fy: 157.5, cx: 82.5, cy: 59.5}\n"
+      "mirror: {a: 0.028, b: 0.023, rim_radius: 0.030, blind_radius: 0.0018}\n");
+  std::string text = Scenario3Frames("[0, 0, 0]", ", truth: {centre_px: [3, 0]}", "");
+  const std::vector<SeenFrame> truth = Frames(text, "truth_centre");
+  const std::vector<SeenFrame> nominal = Frames(Scenario3Frames("[0, 0, 0]", "", ""), "truth_nominal");
+  std::string shifted_text = Scenario3Frames("[0, 0, 0]", "", "");
+  shifted_text.replace(shifted_text.find(testing::LowResCameraFile()), testing::LowResCameraFile().size(), shifted);
+  const std::vector<SeenFrame> physical = Frames(shifted_text, "truth_physical");
+  ASSERT_EQ(truth.size(), 3u);
+  ASSERT_EQ(physical.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_TRUE(SameBytes(truth[k].image, physical[k].image)) << k;
+    EXPECT_FALSE(SameBytes(truth[k].image, nominal[k].image)) << k;
+    const Eigen::Vector3d p(0.6, 0.3, -0.7);
+    const auto a = truth[k].model->Project(p), b = nominal[k].model->Project(p);
+    ASSERT_TRUE(a && b);
+    EXPECT_EQ(*a, *b) << "the software's model is the file's";
+  }
+  // The mount error: the images of a camera mounted 3 degrees turned; the software is told the
+  // nominal mount.
+  const std::vector<SeenFrame> knocked =
+      Frames(Scenario3Frames("[0, 0, 0]", ", truth: {mount: {rotate_deg: [0, 0, 3]}}", ""), "truth_mount");
+  const std::vector<SeenFrame> turned = Frames(Scenario3Frames("[0, 0, 3]", "", ""), "truth_turned");
+  ASSERT_EQ(knocked.size(), 3u);
+  EXPECT_TRUE(SameBytes(knocked[1].image, turned[1].image));
+  EXPECT_TRUE(knocked[1].robot_T_sensor.isApprox(nominal[1].robot_T_sensor, 0.0));
+}
+
+TEST(CameraTruth, DrawsFollowTheSeedAndAreWrittenOut) {
+  auto seen = std::make_shared<std::vector<SeenFrame>>();
+  const Registry registry = ProbeRegistry(seen);
+  const std::string keys = ", truth: {centre_px: {sigma: [2, 2]}, focal_scale: {sigma: 0.01}, "
+                           "params: {mirror.a: {sigma: 0.0005}, pinhole.fy: 0.5}}";
+  std::string text = Scenario3Frames("[0, 0, 0]", keys, "");
+  const Scenario a = testing::LoadText(text, "truth_draw_a", registry);
+  const Scenario b = testing::LoadText(text, "truth_draw_b", registry);
+  text.replace(text.find("seed: 7"), 7, "seed: 8");
+  const Scenario c = testing::LoadText(text, "truth_draw_c", registry);
+  const CameraTruth& ta = *a.robots[0].cameras[0].truth;
+  const CameraTruth& tb = *b.robots[0].cameras[0].truth;
+  const CameraTruth& tc = *c.robots[0].cameras[0].truth;
+  EXPECT_EQ(ta.centre_px, tb.centre_px);
+  EXPECT_EQ(ta.focal_scale, tb.focal_scale);
+  EXPECT_NE(ta.centre_px, tc.centre_px);
+  EXPECT_NE(ta.focal_scale, 1.0);
+  ASSERT_EQ(ta.params.size(), 2u);
+  EXPECT_EQ(ta.params[0].first, "mirror.a");
+  EXPECT_EQ(ta.params[1], (std::pair<std::string, double>("pinhole.fy", 0.5)));
+  // The renderer's camera holds the errors; the software's is the file's.
+  const auto& mount = a.robots[0].cameras[0];
+  const auto& physical = std::get<optics::HyperbolicCamera>(mount.camera->camera.model()).params();
+  const auto& belief = std::get<optics::HyperbolicCamera>(mount.calibration->model()).params();
+  EXPECT_NEAR(physical.pinhole.cx - belief.pinhole.cx, ta.centre_px.x(), 1e-12);
+  EXPECT_NEAR(physical.pinhole.fx / belief.pinhole.fx, ta.focal_scale, 1e-12);
+  EXPECT_NEAR(physical.pinhole.fy - belief.pinhole.fy * ta.focal_scale, 0.5, 1e-12);
+  EXPECT_NEAR(physical.a - belief.a, ta.params[0].second, 1e-15);
+  // camera_truth.yaml records them.
+  const std::string yaml = CameraTruthYaml(a);
+  EXPECT_NE(yaml.find("format: omnisim_camera_truth"), std::string::npos);
+  EXPECT_NE(yaml.find("camera: omni"), std::string::npos);
+  EXPECT_NE(yaml.find("pinhole.fy: 0.5"), std::string::npos) << yaml;
 }
 
 // A camera-pose file (`pose_file:`, as omnisim stuttgart-calibrate writes it) mounts the camera

@@ -9,6 +9,7 @@
 
 #include "omnisim/runner/interfaces.h"
 #include "omnisim/runner/outputs.h"
+#include "omnisim/runner/registry.h"
 #include "omnisim/runner/run.h"
 #include "runner_test_util.h"
 
@@ -82,6 +83,19 @@ constexpr bool kSame = std::is_same_v<A, B>;
   static_assert(kSame<std::decay_t<decltype(model)>, std::shared_ptr<const optics::Camera>>);
   static_assert(kSame<std::decay_t<decltype(robot_T_sensor)>, Eigen::Isometry3d>);
   static_assert(kSame<std::decay_t<decltype(rate_hz)>, double>);
+}
+
+// What a stage's factory is given. `world` is the world as rendered: the surveyed map that
+// issue 14 asks for (the map with a documented error) is not built yet, so a stage may read
+// the true landmarks' positions from it; no camera is given here (the belief comes with
+// RobotContext::cameras, the truth camera (CameraMount::truth, camera_truth.h) never leaves the
+// runner and the renderer).
+[[maybe_unused]] void StageSetupHasNoCamera(const StageSetup& s) {
+  const auto& [scenario_file, world_file, world, ball_radius] = s;
+  static_assert(kSame<std::decay_t<decltype(scenario_file)>, std::string>);
+  static_assert(kSame<std::decay_t<decltype(world_file)>, std::string>);
+  static_assert(kSame<std::decay_t<decltype(world)>, const scene::World*>);
+  static_assert(kSame<std::decay_t<decltype(ball_radius)>, double>);
 }
 
 // The stages' entry points take exactly these inputs.

@@ -52,6 +52,8 @@ class MapReader {
   // Lists (YAML sequences). Element i of list `key` has the key path "key[i]" in errors.
   // True when `key` is present and holds a list.
   bool IsList(const std::string& key) const;
+  // True when `key` is present and holds a mapping.
+  bool IsMap(const std::string& key) const;
   // A list of mappings (`objects: [{box: {...}}, ...]`); each element must be a mapping.
   std::vector<MapReader> MapList(const std::string& key);
   // A list of exactly `size` finite numbers (`position: [x, y, z]`).

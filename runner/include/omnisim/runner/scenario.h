@@ -31,6 +31,7 @@
 #include <Eigen/Geometry>
 
 #include "omnisim/config/camera_file.h"
+#include "omnisim/runner/camera_truth.h"
 #include "omnisim/runner/registry.h"
 #include "omnisim/scene/robot.h"
 #include "omnisim/scene/world.h"
@@ -50,7 +51,13 @@ struct CameraMount {
   // same model kind and image size as `file`; by default `file` itself.
   std::string calibration_file;
   std::shared_ptr<const optics::Camera> calibration;
-  Eigen::Isometry3d robot_T_sensor = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d robot_T_sensor = Eigen::Isometry3d::Identity();  // nominal: the software's
+  // `truth:` (camera_truth.h) the errors of the physical camera against `file`, as applied:
+  // `camera` then holds the perturbed model the renderer uses, and true_robot_T_sensor the
+  // physical mount. Only the runner and the renderer read them; no stage-facing type
+  // (interfaces.h, registry.h StageSetup) holds a CameraMount.
+  std::optional<CameraTruth> truth;
+  Eigen::Isometry3d true_robot_T_sensor = Eigen::Isometry3d::Identity();
   double rate_hz = 30.0;  // frames per second, > 0
   double phase_s = 0.0;   // s, time of the first frame, in [0, 1 / rate_hz)
 };
