@@ -32,6 +32,7 @@ std::uint64_t StreamId(Stream stream, std::uint64_t index) {
     case Stream::kStage: return (1u << 26) + index;
     case Stream::kShots: return 1u << 27;
     case Stream::kCameraTruth: return (1u << 28) + index;  // index = 2^8 robot + camera
+    case Stream::kSurvey: return 1u << 29;
   }
   return 0;  // not reached: every stream is listed
 }

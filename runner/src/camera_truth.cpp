@@ -75,7 +75,7 @@ std::string KnownKeys(const optics::Camera& camera) {
 }
 
 // A scalar: a number, or {sigma: S} drawn N(0, S).
-double ReadScalar(MapReader& r, const std::string& key, core::Rng& rng) {
+double ReadScalarImpl(MapReader& r, const std::string& key, core::Rng& rng) {
   if (!r.IsMap(key)) return r.Number(key);
   MapReader d = r.Map(key);
   const double sigma = d.Number("sigma");
@@ -85,7 +85,7 @@ double ReadScalar(MapReader& r, const std::string& key, core::Rng& rng) {
 }
 
 // A vector of `n`: a list of numbers, or {sigma: [S...]} drawn per component.
-Eigen::VectorXd ReadVector(MapReader& r, const std::string& key, std::size_t n, core::Rng& rng) {
+Eigen::VectorXd ReadVectorImpl(MapReader& r, const std::string& key, std::size_t n, core::Rng& rng) {
   Eigen::VectorXd out(static_cast<Eigen::Index>(n));
   if (!r.IsMap(key)) {
     const std::vector<double> v = r.NumberList(key, n);
@@ -137,7 +137,17 @@ std::pair<optics::Camera, std::optional<core::ParamError>> Apply(const optics::C
   return {optics::Camera(std::move(out)), problem};
 }
 
+double ReadScalar(MapReader& r, const std::string& key, core::Rng& rng) { return ReadScalarImpl(r, key, rng); }
+Eigen::VectorXd ReadVector(MapReader& r, const std::string& key, std::size_t n, core::Rng& rng) {
+  return ReadVectorImpl(r, key, n, rng);
+}
+
 }  // namespace
+
+double ReadFixedOrDrawn(MapReader& r, const std::string& key, core::Rng& rng) { return ReadScalarImpl(r, key, rng); }
+Eigen::VectorXd ReadFixedOrDrawn(MapReader& r, const std::string& key, std::size_t n, core::Rng& rng) {
+  return ReadVectorImpl(r, key, n, rng);
+}
 
 CameraTruth ReadCameraTruth(MapReader& t, const optics::Camera& belief, core::Rng& rng) {
   CameraTruth truth;

@@ -64,7 +64,7 @@ void WriteFile(const fs::path& path, const std::string& text) {
 const std::set<std::string>& RunFileNames() {
   static const std::set<std::string> names = {"truth.csv", "estimates.csv", "scored.csv", "metrics.json",
                                               "trajectory.png", "shots.csv", "grid.csv", "frames",
-                                              "camera_truth.yaml"};
+                                              "camera_truth.yaml", "survey.csv"};
   return names;
 }
 
@@ -368,6 +368,29 @@ std::string CameraTruthYaml(const Scenario& scenario) {
   return out;
 }
 
+std::string SurveyCsv(const Scenario& scenario) {
+  std::string out = "kind,name,true_x,true_y,true_z,survey_x,survey_y,survey_z\n";
+  const scene::Landmarks& t = scenario.world.landmarks;
+  const scene::Landmarks& m = scenario.software_world.landmarks;
+  const auto row = [&out](const char* kind, const std::string& name, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    out += std::string(kind) + "," + name;
+    for (double v : {a.x(), a.y(), a.z(), b.x(), b.y(), b.z()}) out += "," + Fixed(v);
+    out += "\n";
+  };
+  for (std::size_t i = 0; i < t.goals.size() && i < m.goals.size(); ++i) {
+    row("goal", t.goals[i].name, {t.goals[i].mouth_centre.x(), t.goals[i].mouth_centre.y(), 0.0},
+        {m.goals[i].mouth_centre.x(), m.goals[i].mouth_centre.y(), 0.0});
+  }
+  for (std::size_t i = 0; i < t.corner_posts.size() && i < m.corner_posts.size(); ++i) {
+    row("corner_post", t.corner_posts[i].name, {t.corner_posts[i].position.x(), t.corner_posts[i].position.y(), t.corner_posts[i].z},
+        {m.corner_posts[i].position.x(), m.corner_posts[i].position.y(), m.corner_posts[i].z});
+  }
+  for (std::size_t i = 0; i < t.lights.size() && i < m.lights.size(); ++i) {
+    row("light", t.lights[i].name, t.lights[i].position, m.lights[i].position);
+  }
+  return out;
+}
+
 void WriteRunFiles(const Scenario& scenario, const RunResult& result, const std::string& folder) {
   const fs::path dir(folder);
   WriteFile(dir / "scored.csv", ScoredCsv(scenario, result));
@@ -381,6 +404,7 @@ void WriteRunFiles(const Scenario& scenario, const RunResult& result, const std:
     for (const CameraMount& m : r.cameras) any_truth = any_truth || m.truth.has_value();
   }
   if (any_truth) WriteFile(dir / "camera_truth.yaml", CameraTruthYaml(scenario));
+  if (scenario.survey) WriteFile(dir / "survey.csv", SurveyCsv(scenario));
   WriteTrajectoryPng(scenario, result, (dir / "trajectory.png").string());
 }
 

@@ -204,6 +204,42 @@ Eigen::Isometry3d ReadMountPose(MapReader& pose) {
   return scene::PoseFromRpyDeg(Eigen::Vector3d(position[0], position[1], position[2]), rpy);
 }
 
+// `survey: {sigma_m, height_sigma_m, scale}` (scenario.h Survey): the stages' map, a copy of
+// the world whose landmarks are moved by the survey's errors, drawn in file order (goals, corner
+// posts, lights; x then y, then a light's z) after the scale.
+void ReadSurvey(MapReader& root, Scenario* s) {
+  s->software_world = s->world;
+  std::optional<MapReader> r = root.OptionalMap("survey");
+  if (!r) return;
+  sim::Rng rng(sim::DeriveSeed(s->seed, sim::Stream::kSurvey));
+  Survey survey;
+  survey.sigma_m = Optional(*r, "sigma_m", 0.0, 0.0, 10.0, false);
+  survey.height_sigma_m = Optional(*r, "height_sigma_m", 0.0, 0.0, 10.0, false);
+  if (r->Has("scale")) {
+    survey.scale = (r->IsMap("scale") ? 1.0 : 0.0) + ReadFixedOrDrawn(*r, "scale", rng);
+    if (!(survey.scale > 0.9 && survey.scale < 1.1)) {
+      throw r->Error("scale", "must lie in (0.9, 1.1), but it is " + Fmt(survey.scale));
+    }
+  }
+  r->Finish();
+  const auto move = [&](Eigen::Vector2d* p) {
+    *p *= survey.scale;
+    const double dx = survey.sigma_m * rng.Normal();
+    const double dy = survey.sigma_m * rng.Normal();
+    *p += Eigen::Vector2d(dx, dy);
+  };
+  scene::Landmarks& m = s->software_world.landmarks;
+  for (scene::GoalLandmark& g : m.goals) move(&g.mouth_centre);
+  for (scene::CornerPostLandmark& p : m.corner_posts) move(&p.position);
+  for (scene::LightLandmark& l : m.lights) {
+    Eigen::Vector2d xy = l.position.head<2>();
+    move(&xy);
+    l.position.head<2>() = xy;
+    l.position.z() += survey.height_sigma_m * rng.Normal();
+  }
+  s->survey = survey;
+}
+
 // `robot_index`, `camera_index`: whose stream of `seed` a `truth:` block draws from.
 CameraMount ReadCameraMount(MapReader& c, const fs::path& folder, double time_step, std::uint64_t seed,
                             std::size_t robot_index, std::size_t camera_index) {
@@ -294,7 +330,7 @@ StageChoice<T> ReadStage(MapReader& r, const std::string& key, const std::string
   StageSetup setup;
   setup.scenario_file = r.file();
   setup.world_file = scenario.world_file;
-  setup.world = &scenario.world;
+  setup.world = &scenario.software_world;
   setup.ball_radius = scenario.ball.radius;
   choice.make = entry->factory(params, setup);
   params.Finish();
@@ -1245,6 +1281,7 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
   }
   ReadRender(root, &s);
   ReadLightsOff(root, &s);
+  ReadSurvey(root, &s);
 
   std::set<std::string> objects;
   for (const scene::Primitive& p : s.world.primitives) objects.insert(p.name);

@@ -19,6 +19,7 @@ TEST(RandomStreams, NumbersAreTheTablesOnes) {
   EXPECT_EQ(StreamId(Stream::kStage, 4), (1u << 26) + 4u);
   EXPECT_EQ(StreamId(Stream::kShots), 1u << 27);
   EXPECT_EQ(StreamId(Stream::kCameraTruth, 256 * 2 + 1), (1u << 28) + 513u);  // robot 2, camera 1
+  EXPECT_EQ(StreamId(Stream::kSurvey), 1u << 29);
   EXPECT_EQ(DeriveSeed(5, Stream::kPlacements, 1), DeriveSeed(5, (1u << 24) + 1u));
 }
 
@@ -33,7 +34,7 @@ TEST(RandomStreams, EveryStreamOfEveryEntityIsItsOwn) {
       ++count;
     }
   }
-  for (Stream s : {Stream::kSensorNoise, Stream::kLightsOff, Stream::kShots}) {
+  for (Stream s : {Stream::kSensorNoise, Stream::kLightsOff, Stream::kShots, Stream::kSurvey}) {
     numbers.insert(StreamId(s));
     seeds.insert(DeriveSeed(1, s));
     ++count;

@@ -12,6 +12,7 @@ omnisim_test(runner_test
     ball_scenario_test.cpp
     shots_test.cpp
     mount_events_test.cpp
+    survey_test.cpp
     grid_test.cpp
     object_metrics_test.cpp
   DEPS runner pipelines test_support opencv_imgcodecs)

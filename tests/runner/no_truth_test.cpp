@@ -85,11 +85,11 @@ constexpr bool kSame = std::is_same_v<A, B>;
   static_assert(kSame<std::decay_t<decltype(rate_hz)>, double>);
 }
 
-// What a stage's factory is given. `world` is the world as rendered: the surveyed map that
-// issue 14 asks for (the map with a documented error) is not built yet, so a stage may read
-// the true landmarks' positions from it; no camera is given here (the belief comes with
-// RobotContext::cameras, the truth camera (CameraMount::truth, camera_truth.h) never leaves the
-// runner and the renderer).
+// What a stage's factory is given. `world` is Scenario::software_world: the world as rendered,
+// or with `survey:` its surveyed copy (the landmarks moved by seeded errors; the walls are still
+// the world's, issue 14). No camera is given here: the belief comes with RobotContext::cameras,
+// the truth camera (CameraMount::truth, camera_truth.h) never leaves the runner and the
+// renderer.
 [[maybe_unused]] void StageSetupHasNoCamera(const StageSetup& s) {
   const auto& [scenario_file, world_file, world, ball_radius] = s;
   static_assert(kSame<std::decay_t<decltype(scenario_file)>, std::string>);

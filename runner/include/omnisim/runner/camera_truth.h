@@ -61,6 +61,11 @@ struct CameraTruth {
 // Consumes and finishes `t`. Throws config::InputError at the offending key.
 CameraTruth ReadCameraTruth(config::MapReader& t, const optics::Camera& belief, core::Rng& rng);
 
+// A fixed-or-drawn value at `key` of `r`: a number (a list of `n` for the vector form), or
+// `{sigma: S}` (S a list of `n`), drawn N(0, S) per component from `rng`. Throws InputError.
+double ReadFixedOrDrawn(config::MapReader& r, const std::string& key, core::Rng& rng);
+Eigen::VectorXd ReadFixedOrDrawn(config::MapReader& r, const std::string& key, std::size_t n, core::Rng& rng);
+
 // The physical camera: `belief` with the errors applied (valid: ReadCameraTruth checked it).
 optics::Camera TrueCamera(const optics::Camera& belief, const CameraTruth& truth);
 // The physical mount: the nominal one moved by the mount error.

@@ -42,6 +42,8 @@ std::string ScoredCsv(const Scenario& scenario, const RunResult& result);
 std::string MetricsJson(const RunResult& result);
 // camera_truth.yaml: every `truth:` camera's applied errors (written when a camera has one).
 std::string CameraTruthYaml(const Scenario& scenario);
+// survey.csv: every landmark the stages' map holds, true and surveyed (written with `survey:`).
+std::string SurveyCsv(const Scenario& scenario);
 // The field map from the world (top-down), with each robot's course, true and estimated
 // trajectory, the occluders' and the ball's paths. Throws std::runtime_error if it cannot write.
 void WriteTrajectoryPng(const Scenario& scenario, const RunResult& result, const std::string& path);

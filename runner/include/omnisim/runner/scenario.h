@@ -273,12 +273,27 @@ struct LightsOff {
   std::vector<std::string> names;  // the lights switched off (after the random draw)
 };
 
+// `survey:` the map the robots' software is given is a survey of the world, with errors
+// (docs/scenarios.md, "Surveyed maps"): every goal's mouth centre, corner post and light is
+// moved by N(0, sigma_m) in x and y, each light's height by N(0, height_sigma_m), and all of
+// them scaled about the origin by `scale` (the field measured long or short), drawn from the
+// seed's stream kSurvey. The renderer and the physics keep the world.
+struct Survey {
+  double sigma_m = 0.0;         // m, >= 0
+  double height_sigma_m = 0.0;  // m, >= 0
+  double scale = 1.0;           // as applied (fixed, or 1 + N(0, S))
+};
+
 struct Scenario {
   std::string file;  // the scenario file
   std::string name;
   std::string description;
   std::string world_file;
   scene::World world;
+  // What the stages' factories are given (StageSetup::world): `world`, or with `survey:` its
+  // surveyed copy (the landmarks moved; primitives, walls and illumination as in `world`).
+  scene::World software_world;
+  std::optional<Survey> survey;
   double duration = 10.0;  // s
   std::uint64_t seed = 1;
   double time_step = 0.001;        // s
