@@ -10,6 +10,7 @@ omnisim_library(render
     src/meshes.cpp
     src/pieces.cpp
     src/renderer.cpp
+    src/sensor_post.cpp
     src/shaders.cpp
   DEPS core optics scene opencv_core opencv_imgproc
-  PRIVATE_DEPS PkgConfig::OSMESA)
+  PRIVATE_DEPS PkgConfig::OSMESA opencv_imgcodecs)

@@ -34,6 +34,12 @@ optics::SensorModel ReadSensor(MapReader& root) {
   sensor.exposure_ev = s.OptionalNumber("exposure_ev").value_or(0.0);
   sensor.vignetting = s.OptionalNumber("vignetting").value_or(0.0);
   sensor.ir_filter = s.OptionalBool("ir_filter").value_or(false);
+  if (const std::optional<std::string> bayer = s.OptionalString("bayer")) {
+    const std::optional<optics::BayerPattern> pattern = optics::BayerPatternFromName(*bayer);
+    if (!pattern) throw s.Error("bayer", "must be none, rggb, bggr, grbg or gbrg, but it is '" + *bayer + "'");
+    sensor.bayer = *pattern;
+  }
+  if (s.Has("jpeg_quality")) sensor.jpeg_quality = s.Integer("jpeg_quality");
   s.Finish();
   if (auto error = optics::SensorModel::Validate(sensor)) {
     throw root.ErrorAtPath(error->key, error->rule);

@@ -17,6 +17,28 @@ std::optional<ParamError> SensorModel::Validate(const SensorModel& s) {
   if (!std::isfinite(s.vignetting) || s.vignetting < 0.0 || s.vignetting > 1.0) {
     return ParamError{"sensor.vignetting", "must lie in [0, 1]"};
   }
+  if (s.jpeg_quality < 0 || s.jpeg_quality > 100) {
+    return ParamError{"sensor.jpeg_quality", "must lie in [0, 100] (0: no compression)"};
+  }
+  return std::nullopt;
+}
+
+const char* BayerPatternName(BayerPattern p) {
+  switch (p) {
+    case BayerPattern::kNone: return "none";
+    case BayerPattern::kRggb: return "rggb";
+    case BayerPattern::kBggr: return "bggr";
+    case BayerPattern::kGrbg: return "grbg";
+    case BayerPattern::kGbrg: return "gbrg";
+  }
+  return "none";
+}
+
+std::optional<BayerPattern> BayerPatternFromName(const std::string& name) {
+  for (BayerPattern p : {BayerPattern::kNone, BayerPattern::kRggb, BayerPattern::kBggr, BayerPattern::kGrbg,
+                         BayerPattern::kGbrg}) {
+    if (name == BayerPatternName(p)) return p;
+  }
   return std::nullopt;
 }
 

@@ -16,6 +16,7 @@
 #include "meshes.h"
 #include "omnisim/core/random.h"
 #include "pieces.h"
+#include "sensor_post.h"
 #include "shaders.h"
 
 namespace omnisim::render {
@@ -805,6 +806,8 @@ void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometr
   const auto t4 = Clock::now();
 
   m.ReadBack(targets, rays.width, rays.height, blur, ground_truth, selection, outputs);
+  // The colour-filter array and JPEG act on the 8-bit image (sensor_post.h).
+  if (selection.colour && HasPostEffects(camera.sensor)) ApplyPostEffects(camera.sensor, &outputs->colour);
   const auto t5 = Clock::now();
   m.timings.prepare = Ms(t0, t1);
   m.timings.rasterise = Ms(t1, t2);

@@ -1,5 +1,5 @@
-// The sensor model (exposure, vignetting, blur, noise, 8-bit, IR filter), determinism, the id
-// legend, and the outputs' conventions.
+// The sensor model (exposure, vignetting, blur, noise, 8-bit, IR filter, the colour-filter array
+// and JPEG), determinism, the id legend, and the outputs' conventions.
 #include <cmath>
 #include <cstring>
 
@@ -265,6 +265,65 @@ TEST(RenderSensor, EdgesAreAntiAliased) {
     return n;
   };
   EXPECT_GT(intermediate(RenderWith({})), intermediate(RenderWith({}, one)));
+}
+
+// The colour-filter array: each pixel keeps one channel and the image is demosaiced from the
+// mosaic. Flat regions keep their colour; edges get the mosaic's colour fringes; every pixel of
+// the 2x2 pattern holds exactly the ideal image's value in its own channel.
+TEST(RenderSensor, BayerMosaicKeepsFlatColoursAndItsOwnChannelAndFringesEdges) {
+  const RenderOutputs ideal = RenderWith({});
+  for (const optics::BayerPattern pattern :
+       {optics::BayerPattern::kRggb, optics::BayerPattern::kBggr, optics::BayerPattern::kGrbg, optics::BayerPattern::kGbrg}) {
+    optics::SensorModel sensor;
+    sensor.bayer = pattern;
+    const RenderOutputs out = RenderWith(sensor);
+    ASSERT_EQ(out.colour.size(), ideal.colour.size());
+    EXPECT_TRUE(SameBytes(out.colour, RenderWith(sensor).colour)) << "deterministic";
+    // The floor far from any edge: the same colour within a grey level.
+    const cv::Rect flat(20, 200, 30, 30);
+    cv::Mat diff;
+    cv::absdiff(out.colour(flat), ideal.colour(flat), diff);
+    double worst = 0.0;
+    cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
+    EXPECT_LE(worst, 1.0) << optics::BayerPatternName(pattern);
+    // Each photosite's own channel is the ideal one.
+    const int own[4][4] = {{2, 1, 1, 0}, {0, 1, 1, 2}, {1, 2, 0, 1}, {1, 0, 2, 1}};
+    const int k = static_cast<int>(pattern) - 1;
+    int mismatches = 0;
+    for (int i = 2; i < out.colour.rows - 2; ++i) {
+      for (int j = 2; j < out.colour.cols - 2; ++j) {
+        const int c = own[k][2 * (i % 2) + (j % 2)];
+        mismatches += out.colour.at<cv::Vec3b>(i, j)[c] != ideal.colour.at<cv::Vec3b>(i, j)[c];
+      }
+    }
+    EXPECT_EQ(mismatches, 0) << optics::BayerPatternName(pattern);
+    // The ball's outline against the floor: interpolated colours differ from the ideal ones.
+    cv::absdiff(out.colour, ideal.colour, diff);
+    double edge = 0.0;
+    cv::minMaxLoc(diff.reshape(1), nullptr, &edge);
+    EXPECT_GT(edge, 20.0) << optics::BayerPatternName(pattern);
+  }
+}
+
+TEST(RenderSensor, JpegLosesMoreAtALowerQuality) {
+  const RenderOutputs ideal = RenderWith({});
+  double previous = 1e9;
+  for (const int quality : {10, 50, 95}) {
+    optics::SensorModel sensor;
+    sensor.jpeg_quality = quality;
+    const RenderOutputs out = RenderWith(sensor);
+    EXPECT_TRUE(SameBytes(out.colour, RenderWith(sensor).colour)) << "deterministic";
+    const double psnr = cv::PSNR(out.colour, ideal.colour);
+    EXPECT_GT(psnr, 20.0) << quality;
+    if (quality > 10) {
+      EXPECT_GT(psnr, previous + 2.0) << quality;
+    }
+    previous = psnr;
+  }
+  optics::SensorModel bad;
+  bad.jpeg_quality = 101;
+  ASSERT_TRUE(optics::SensorModel::Validate(bad));
+  EXPECT_EQ(optics::SensorModel::Validate(bad)->key, "sensor.jpeg_quality");
 }
 
 TEST(RenderLegend, NamesGetIdsInOrderAndJson) {

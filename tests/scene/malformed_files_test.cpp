@@ -96,6 +96,18 @@ std::vector<BadFile> BadFiles() {
        "world: empty\ncameras:\n  - name: a\n    file: cameras/gamallo_fisheye.yaml\n    pose: {position: [0, 0, 1]}\n"
        "    sensor:\n      vignetting: 2\n",
        7, "cameras[0].sensor.vignetting", "[0, 1]"},
+      {"SensorBayerUnknown", Kind::kScene,
+       "world: empty\ncameras:\n  - name: a\n    file: cameras/gamallo_fisheye.yaml\n    pose: {position: [0, 0, 1]}\n"
+       "    sensor:\n      bayer: rgb\n",
+       7, "cameras[0].sensor.bayer", "must be none, rggb, bggr, grbg or gbrg"},
+      {"SensorJpegQualityOutOfRange", Kind::kScene,
+       "world: empty\ncameras:\n  - name: a\n    file: cameras/gamallo_fisheye.yaml\n    pose: {position: [0, 0, 1]}\n"
+       "    sensor:\n      jpeg_quality: 101\n",
+       7, "cameras[0].sensor.jpeg_quality", "[0, 100]"},
+      {"SensorJpegQualityNotWhole", Kind::kScene,
+       "world: empty\ncameras:\n  - name: a\n    file: cameras/gamallo_fisheye.yaml\n    pose: {position: [0, 0, 1]}\n"
+       "    sensor:\n      jpeg_quality: 7.5\n",
+       7, "cameras[0].sensor.jpeg_quality", ""},
       {"DuplicateKey", Kind::kScene, "world: empty\nworld: museum_domus\n", 2, "world", "duplicate key"},
       {"PropsNotAList", Kind::kScene, "world: empty\nprops: {box: 1}\n", 2, "props", "must be a list"},
       {"QuotedNumber", Kind::kScene,

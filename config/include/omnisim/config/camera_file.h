@@ -5,7 +5,8 @@
 //   pinhole: {fx: 400, fy: 400, cx: 319.5, cy: 239.5}   # hyperbolic, conical, perspective
 //   mirror: {a: 0.028, b: 0.023, rim_radius: 0.030}      # hyperbolic / conical
 //   lens: {a: 230, b: 2, c: 0, d: 1, u0: 319.5, v0: 239.5, beta: 1.0, max_theta_deg: 92.5}
-//   sensor: {noise_sigma: 2, blur_sigma: 0.5, exposure_ev: 0, vignetting: 0.2, ir_filter: false}
+//   sensor: {noise_sigma: 2, blur_sigma: 0.5, exposure_ev: 0, vignetting: 0.2, ir_filter: false,
+//            bayer: none, jpeg_quality: 0}
 //                                          # optional, any model; every effect off at 0
 //
 // Loading validates everything and throws config::InputError (file, line, key, rule) on the
