@@ -201,6 +201,7 @@ struct Simulation::Impl {
   void ApplyKick(const Kick& kick);
   void ApplyWheels(std::size_t i, double dt, double g);
   void ApplyAirForces();
+  int ImpactSubsteps(double dt) const;
   void AfterStep(double dt);
   void UpdateContacts();
   void ReadBall();
@@ -455,6 +456,48 @@ void Simulation::Impl::ApplyAirForces() {
   ball->applyCentralForce(ToBt(force));
 }
 
+// Sweeps the ball and keeps, over every surface it would reach this step (its first touch of
+// each object), the fastest approach along that surface's normal: a ball rolling on the floor
+// does not approach the floor, while it can approach a post in the same step.
+struct BallSweep : btCollisionWorld::ConvexResultCallback {
+  BallSweep(const btVector3& velocity, const btCollisionObject* ball) : v(velocity), self(ball) {
+    m_collisionFilterGroup = kGroupBall;
+    m_collisionFilterMask = kGroupGround | kGroupObstacle | kGroupRobot;
+  }
+  bool needsCollision(btBroadphaseProxy* proxy) const override {
+    return proxy->m_clientObject != self && ConvexResultCallback::needsCollision(proxy);
+  }
+  btScalar addSingleResult(btCollisionWorld::LocalConvexResult& hit, bool normal_in_world) override {
+    const btVector3 normal = normal_in_world ? hit.m_hitNormalLocal
+                                             : hit.m_hitCollisionObject->getWorldTransform().getBasis() *
+                                                   hit.m_hitNormalLocal;
+    approach = std::max(approach, -v.dot(normal));
+    return m_closestHitFraction;  // unchanged: every object's first touch is reported
+  }
+  btVector3 v;
+  const btCollisionObject* self;
+  double approach = 0.0;  // m/s, the fastest approach to a surface reached in this step
+};
+
+// How many equal sub-steps this step needs so that the ball goes at most max_impact_depth into
+// what it would hit: the ball is swept along its velocity after this step's forces (Bullet's
+// semi-implicit Euler moves it by v' dt) and the fastest normal approach to a surface it reaches
+// counts. 1 when it approaches nothing that fast, or moves less than max_impact_depth.
+int Simulation::Impl::ImpactSubsteps(double dt) const {
+  constexpr int kMaxSubsteps = 256;  // 0.5 mm at 128 m/s
+  const double depth = model.max_impact_depth;
+  const btVector3 v = ball->getLinearVelocity() +
+                      (world->getGravity() + ball->getTotalForce() * ball->getInvMass()) * dt;
+  if (!(v.length() * dt > depth)) return 1;
+  const btTransform from = ball->getWorldTransform();
+  btTransform to = from;
+  to.setOrigin(from.getOrigin() + v * dt);
+  BallSweep sweep(v, ball.get());
+  world->convexSweepTest(static_cast<const btConvexShape*>(ball_shape.get()), from, to, sweep);
+  if (!(sweep.approach * dt > depth)) return 1;
+  return static_cast<int>(std::min<double>(kMaxSubsteps, std::ceil(sweep.approach * dt / depth)));
+}
+
 void Simulation::Impl::UpdateContacts() {
   for (RobotState& rs : state.robots) rs.in_contact = false;
   const int manifolds = dispatcher->getNumManifolds();
@@ -546,8 +589,27 @@ void Simulation::Step() {
   const double g = s.model.world.gravity.norm();
   for (std::size_t i = 0; i < s.robots.size(); ++i) s.ApplyWheels(i, dt, g);
   s.ApplyAirForces();
-  // maxSubSteps = 0: exactly one internal step of dt, no interpolation or accumulation.
-  s.world->stepSimulation(dt, 0, dt);
+  // maxSubSteps = 0: exactly one internal step per call, no interpolation or accumulation; at
+  // an impact the step is split into equal sub-steps (max_impact_depth). Bullet clears the
+  // forces after each call, so the air forces are applied again before each sub-step; the
+  // wheels' impulses and the kicks act once, before the first.
+  const int substeps = s.ImpactSubsteps(dt);
+  const btVector3 v_before = s.ball->getLinearVelocity();
+  const btVector3 free_dv = (s.world->getGravity() + s.ball->getTotalForce() * s.ball->getInvMass()) * dt;
+  for (int k = 0; k < substeps; ++k) {
+    if (k > 0) s.ApplyAirForces();
+    s.world->stepSimulation(dt / substeps, 0, dt / substeps);
+  }
+  // In free flight (its velocity changed by gravity and the air alone: nothing touched it),
+  // the ball moves by the trapezoid rule, (v + v') dt / 2, instead of Bullet's semi-implicit
+  // Euler v' dt, which puts it (v' - v) dt / 2 ahead: 3 mm low after a 2 m fall, and each bounce
+  // lower than e^2 times the last by that much on the way down and up (the penetration that
+  // the split impulse pushed out used to hide it).
+  const btVector3 dv = s.ball->getLinearVelocity() - v_before;
+  if (substeps == 1 && (dv - free_dv).length() <= 1e-9 * (1.0 + free_dv.length())) {
+    btTransform& t = s.ball->getWorldTransform();
+    t.setOrigin(t.getOrigin() - 0.5 * dt * dv);
+  }
   ++s.state.step;
   s.state.time = static_cast<double>(s.state.step) * dt;
   s.AfterStep(dt);
@@ -615,6 +677,9 @@ std::optional<core::ParamError> SimModel::Validate() const {
   if (!ball_initial_position.allFinite()) return ParamError{"ball_initial_position", "must be finite"};
   if (!std::isfinite(time_step) || time_step <= 0.0) return ParamError{"time_step", "must be > 0"};
   if (solver_iterations < 1) return ParamError{"solver_iterations", "must be >= 1"};
+  if (!(max_impact_depth > 0.0 && max_impact_depth <= 1.0)) {
+    return ParamError{"max_impact_depth", "must be in (0, 1] m"};
+  }
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const std::string where = "robots[" + std::to_string(i) + "].";
     const std::string which = " (robot '" + robots[i].name + "')";

@@ -17,6 +17,7 @@ using testing::EmptyWorld;
 using testing::FloorOnly;
 using testing::ModelOn;
 using testing::MslField;
+using testing::MslFieldSize;
 
 struct FlightSummary {
   double apex_z = 0.0;     // m
@@ -361,6 +362,76 @@ TEST(BallField, ShotAtThePostBouncesBack) {
   sim.Advance(1.5);
   EXPECT_LT(sim.state().ball.world_v_ball.x(), 0.0) << "rebounded";
   EXPECT_LT(sim.state().ball.world_p_ball.x(), 6.0 - 0.11);
+}
+
+// At an impact the ball never sinks more than 1 mm into what it hits (at the ends of the steps,
+// which is all a user sees). With one 1 ms step and penetrating contacts only, it went |v_n| dt
+// deep for a step before its contact acted (4.5 mm at a 9 m/s chip's first bounce, 3.2 mm after
+// a 2 m drop, 9.9 mm into a post at 12 m/s); Simulation sub-steps such a step
+// (SimModel::max_impact_depth).
+double DeepestSinkIntoTheFloor(Simulation& sim, double seconds, int* bounces) {
+  const double r = sim.model().ball.radius;
+  double deepest = 0.0, previous_vz = 0.0;
+  *bounces = 0;
+  const auto steps = static_cast<int>(std::llround(seconds / sim.model().time_step));
+  for (int i = 0; i < steps; ++i) {
+    sim.Step();
+    const BallState& b = sim.state().ball;
+    deepest = std::max(deepest, r - b.world_p_ball.z());
+    if (previous_vz < -0.5 && b.world_v_ball.z() > 0.5) ++*bounces;
+    previous_vz = b.world_v_ball.z();
+  }
+  return deepest;
+}
+
+TEST(BallImpact, AChipAndADropNeverSinkMoreThanAMillimetreIntoTheFloor) {
+  SimModel model = ModelOn(FloorOnly());
+  {
+    Simulation sim(model, 1);
+    Kick chip;
+    chip.speed = 9.0;
+    chip.elevation = 40.0 * core::kDegToRad;
+    ASSERT_TRUE(sim.ScheduleKick(chip));
+    int bounces = 0;
+    const double deepest = DeepestSinkIntoTheFloor(sim, 4.0, &bounces);
+    std::printf("chip: deepest %.3f mm over %d bounces\n", 1e3 * deepest, bounces);
+    EXPECT_GE(bounces, 3);
+    EXPECT_LE(deepest, 1e-3);
+  }
+  {
+    model.ball_initial_position = Vec3(0, 0, model.ball.radius + 2.0);  // lands at 6.3 m/s
+    Simulation sim(model, 1);
+    int bounces = 0;
+    const double deepest = DeepestSinkIntoTheFloor(sim, 4.0, &bounces);
+    std::printf("drop: deepest %.3f mm over %d bounces\n", 1e3 * deepest, bounces);
+    EXPECT_GE(bounces, 3);
+    EXPECT_LE(deepest, 1e-3);
+  }
+}
+
+TEST(BallImpact, AShotNeverSinksMoreThanAMillimetreIntoThePost) {
+  const MslFieldSize size;
+  const double post_x = 0.5 * size.length + size.post_radius;
+  const double post_y = 0.5 * size.goal_width + size.post_radius;
+  for (const double speed : {6.0, 12.0}) {
+    SimModel model = ModelOn(MslField());
+    const double r = model.ball.radius;
+    model.ball_initial_position = Vec3(3.0, post_y, r);  // in line with the post's axis
+    model.world.air_density = 0.0;
+    Simulation sim(model, 1);
+    Kick shot;
+    shot.speed = speed;
+    ASSERT_TRUE(sim.ScheduleKick(shot));
+    double deepest = -1.0;
+    for (int i = 0; i < 1500; ++i) {
+      sim.Step();
+      const Vec3& p = sim.state().ball.world_p_ball;
+      deepest = std::max(deepest, size.post_radius + r - std::hypot(p.x() - post_x, p.y() - post_y));
+    }
+    std::printf("%.0f m/s: deepest %.4f mm (negative: a gap)\n", speed, 1e3 * deepest);
+    EXPECT_LT(sim.state().ball.world_v_ball.x(), 0.0) << speed << " m/s: rebounded";
+    EXPECT_LE(deepest, 1e-3) << speed << " m/s";
+  }
 }
 
 }  // namespace

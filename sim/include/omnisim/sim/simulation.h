@@ -41,6 +41,11 @@ struct SimModel {
   std::vector<RobotSpec> robots;
   double time_step = 0.001;   // s, > 0
   int solver_iterations = 20;  // Bullet sequential-impulse iterations per step, >= 1
+  // m, > 0: at an impact the ball goes at most about this deep into what it hits. Only
+  // penetrating contacts act on the ball, so in one step it sinks |v_n| dt before its contact
+  // acts (4.5 mm at a 9 m/s chip's first bounce, 10 mm into a post at 12 m/s): a step whose
+  // swept ball would go deeper is split into ceil(|v_n| dt / max_impact_depth) equal sub-steps.
+  double max_impact_depth = 0.5e-3;
 
   // Checks the world, ball, every robot, the step, and that robot names are unique: the first
   // broken rule, keyed by the field's path, robots named in the rule ({"robots[1].limits.max_speed",
