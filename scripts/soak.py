@@ -456,6 +456,9 @@ class Builder:
         self.cam_cost = 0.0   # s, estimated
         self.names = set()
         self.ss = 2           # the render supersampling
+        self.tpp = 1.0        # the render texels_per_pixel
+        self.face_size = 0
+        self.render = None
         self.ball_radius = None
         self.light_props = []
 
@@ -511,6 +514,8 @@ class Builder:
             self.feat("edge:time_step_0.01")
         if self.duration <= self.dt * 1.0000001:
             self.feat("edge:duration_one_step")
+        # The renderer's quality before any camera, so that the cameras' cost knows it.
+        self.render = self.render_options()
 
     def t_in_run(self, lo=0.0):
         """A time in [lo, duration)."""
@@ -650,7 +655,12 @@ class Builder:
     def frame_cost(self, cam_name, sensor=None, perception=0.0):
         px = cam_pixels(cam_name)
         blur = (sensor or {}).get("blur_sigma", 0.0) or 0.0
-        return 0.0015 + 7e-8 * px * self.ss * self.ss / 4.0 + 2.5e-9 * px * blur * 6 + perception * (1e-3 + 3e-8 * px)
+        # The mapping pass scales with the rays (supersampling squared), the cube faces' raster
+        # with texels_per_pixel squared (or a fixed face_size); measured on llvmpipe: ~23 ms a
+        # 640 x 480 frame at the defaults.
+        raster = 3.5e-8 * px * self.tpp * self.tpp if not self.face_size else 6 * 2e-9 * self.face_size ** 2
+        return 0.0015 + 3.5e-8 * px * self.ss * self.ss / 4.0 + raster + 2.5e-9 * px * blur * 6 + \
+            perception * (1e-3 + 3e-8 * px)
 
     def camera_entry(self, name, cam_name, pose, rate, phase=None, sensor=None, perception=0.0,
                      calibration=None, pose_file=None):
@@ -1083,8 +1093,10 @@ class Builder:
             self.ss = r["supersampling"]
         if self.d.p(0.3):
             r["texels_per_pixel"] = self.pick(lambda: q(self.d.u(0.5, 1.5)), [0.25, 8.0])
+            self.tpp = r["texels_per_pixel"]
         if self.d.p(0.2):
             r["face_size"] = self.pick(lambda: self.d.choice([0, 64, 256]), [16, 17, 1024])
+            self.face_size = r["face_size"]
         if self.d.p(0.3):
             r["face_bands"] = self.pick(lambda: self.d.i(1, 4), [1, 8])
         self.feat("render_options")
@@ -1162,9 +1174,8 @@ def add_occluders(b, n, area=None):
 def common_tail(b, ball=None, props=None, events=True, lights=False, approach=True):
     """The sections every family may have, in file order."""
     doc = b.doc
-    r = b.render_options()
-    if r:
-        doc["render"] = r
+    if b.render:
+        doc["render"] = b.render
     m = b.materials()
     if m:
         doc.setdefault("physics", {})["materials"] = m
@@ -1338,7 +1349,7 @@ def sun2004_robot(b, area=None):
         cams += b.free_cameras(top, 1)
         perception["camera"] = "omni"
     r["cameras"] = cams
-    for key, lo, hi, edges in (("ball_radius", 0.08, 0.15, [0.01, 1.0]), ("min_goal_e", 0.0, 5.0, [100.0, 0.0]),
+    for key, lo, hi, edges in (("ball_radius", 0.08, 0.15, [0.01, 0.5]), ("min_goal_e", 0.0, 5.0, [100.0, 0.0]),
                                ("bottom_offset_rows", -1.0, 1.0, [-2.0, 2.0]), ("radius_sigma_px", 0.3, 3.0, [1e-3, 100.0])):
         if b.d.p(0.15 if not b.edge else 0.35):
             perception[key] = b.pick(lambda: q(b.d.u(lo, hi)), edges)
@@ -1837,7 +1848,7 @@ def vstereo_robot(b):
     if b.d.p(0.15 if not b.edge else 0.3):
         on = b.pick(lambda: q(b.d.u(0.0, 0.2)), [0.0, 5.0])
         loc["on_band"] = on
-        loc["near_band"] = b.pick(lambda: q(on + b.d.u(0.0, 0.5)), [on, 5.0])
+        loc["near_band"] = b.pick(lambda: q(min(5.0, on + b.d.u(0.0, 0.5))), [on, 5.0])
         if loc["near_band"] < on:
             loc["near_band"] = on
     r["localization"] = loc
