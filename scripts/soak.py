@@ -741,7 +741,6 @@ class Builder:
         """`count` cameras for a robot whose software does not look at them (perception none):
         any model, any size, any pose."""
         out = []
-        used = set()
         for k in range(count):
             kind = self.d.weighted([("shipped", 80), ("odd", 20)])
             if kind == "odd":
@@ -772,7 +771,6 @@ class Builder:
                     calibration = off
             out.append(self.camera_entry(name, cam_name, pose, self.rate(2.0, 30.0), sensor=self.sensor(small),
                                          calibration=calibration))
-            used.add(name)
         if count > 1:
             self.feat("several_cameras_per_robot")
         return out
