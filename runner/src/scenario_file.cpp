@@ -409,6 +409,10 @@ sim::Kick ReadKick(MapReader& k, double duration, const std::set<std::string>& r
   }
   if (k.IsList("from")) {
     const std::vector<double> p = k.NumberList("from", 2, 3);
+    if (p.size() == 3 && p[2] < ball_radius) {
+      throw k.Error("from", "the ball's centre must be at least its radius (" + Fmt(ball_radius) +
+                                " m) above the floor, but z is " + Fmt(p[2]));
+    }
     kick.world_p_ball = sim::Vec3(p[0], p[1], p.size() == 3 ? p[2] : ball_radius);
   } else if (k.Has("from")) {
     const std::string from = k.String("from");

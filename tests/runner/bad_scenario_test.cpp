@@ -111,6 +111,8 @@ std::vector<BadCase> Cases() {
        "robots[0].processing_time", "must lie in [0, 10]"},
       {"kick_from_unknown_robot", Replace("elevation_deg: 30}", "elevation_deg: 30, from: r9}"),
        "ball.kicks[0].from", "unknown robot 'r9'"},
+      {"kick_point_below_the_floor", Replace("elevation_deg: 30}", "elevation_deg: 30, from: [1, 0, -0.5]}"),
+       "ball.kicks[0].from", "at least its radius"},
       {"kick_after_the_end", Replace("{t: 1, speed", "{t: 2.5, speed"), "ball.kicks[0].t",
        "must lie in [0, duration)"},
       {"kick_elevation_too_steep", Replace("elevation_deg: 30", "elevation_deg: 120"),
