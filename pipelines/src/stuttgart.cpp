@@ -262,7 +262,8 @@ Maker<runner::Perception> PerceptionFactory(config::MapReader& p, const StageSet
   o.seed_step_px = IntInRange(p, "seed_step_px", o.seed_step_px, 1, 16);
   o.min_arc_fraction = InRange(p, "min_arc_fraction", o.min_arc_fraction, 0.0, 1.0);
   o.max_rms_px = InRange(p, "max_rms_px", o.max_rms_px, 0.0, 100.0);
-  o.min_boundary_points = IntInRange(p, "min_boundary_points", o.min_boundary_points, 3, 10000);
+  // At least the fit's 5 points, at most the outline's subsample (max_edge_points).
+  o.min_boundary_points = IntInRange(p, "min_boundary_points", o.min_boundary_points, 5, o.max_edge_points);
   o.edge_window_px = InRange(p, "edge_window_px", o.edge_window_px, 0.0, 8.0);
   c.mirror_centre_frames = IntInRange(p, "mirror_centre_frames", 0, 0, 100);
   c.landmarks = p.OptionalBool("landmarks").value_or(false);

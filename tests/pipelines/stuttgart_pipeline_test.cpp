@@ -49,6 +49,8 @@ TEST(StuttgartStages, BadParametersNameTheKey) {
   const Case cases[] = {
       {"{type: stuttgart_ball}", ok_l, "colours", "missing required key"},
       {"{type: stuttgart_ball, colours: colours/stuttgart.yaml, seed_step_px: 0}", ok_l, "seed_step_px", "must lie in"},
+      {"{type: stuttgart_ball, colours: colours/stuttgart.yaml, min_boundary_points: 200}", ok_l, "min_boundary_points",
+       "must lie in [5, 120]"},
       {"{type: stuttgart_ball, colours: colours/stuttgart.yaml, omni: front}", ok_l, "front", "another camera"},
       {"{type: stuttgart_ball, colours: colours/stuttgart.yaml, mirror_centre_frames: 1000}", ok_l,
        "mirror_centre_frames", "must lie in"},
