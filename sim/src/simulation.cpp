@@ -201,7 +201,7 @@ struct Simulation::Impl {
   void ApplyKick(const Kick& kick);
   void ApplyWheels(std::size_t i, double dt, double g);
   void ApplyAirForces();
-  int ImpactSubsteps(double dt) const;
+  int ImpactSubsteps(const btVector3& v, double dt) const;
   void AfterStep(double dt);
   void UpdateContacts();
   void ReadBall();
@@ -480,14 +480,12 @@ struct BallSweep : btCollisionWorld::ConvexResultCallback {
 };
 
 // How many equal sub-steps this step needs so that the ball goes at most max_impact_depth into
-// what it would hit: the ball is swept along its velocity after this step's forces (Bullet's
-// semi-implicit Euler moves it by v' dt) and the fastest normal approach to a surface it reaches
-// counts. 1 when it approaches nothing that fast, or moves less than max_impact_depth.
-int Simulation::Impl::ImpactSubsteps(double dt) const {
+// what it would hit: the ball is swept along `v`, its velocity after this step's forces
+// (Bullet's semi-implicit Euler moves it by v dt), and the fastest normal approach to a surface
+// it reaches counts. 1 when it approaches nothing that fast, or moves less than max_impact_depth.
+int Simulation::Impl::ImpactSubsteps(const btVector3& v, double dt) const {
   constexpr int kMaxSubsteps = 256;  // 0.5 mm at 128 m/s
   const double depth = model.max_impact_depth;
-  const btVector3 v = ball->getLinearVelocity() +
-                      (world->getGravity() + ball->getTotalForce() * ball->getInvMass()) * dt;
   if (!(v.length() * dt > depth)) return 1;
   const btTransform from = ball->getWorldTransform();
   btTransform to = from;
@@ -593,9 +591,9 @@ void Simulation::Step() {
   // an impact the step is split into equal sub-steps (max_impact_depth). Bullet clears the
   // forces after each call, so the air forces are applied again before each sub-step; the
   // wheels' impulses and the kicks act once, before the first.
-  const int substeps = s.ImpactSubsteps(dt);
   const btVector3 v_before = s.ball->getLinearVelocity();
   const btVector3 free_dv = (s.world->getGravity() + s.ball->getTotalForce() * s.ball->getInvMass()) * dt;
+  const int substeps = s.ImpactSubsteps(v_before + free_dv, dt);
   for (int k = 0; k < substeps; ++k) {
     if (k > 0) s.ApplyAirForces();
     s.world->stepSimulation(dt / substeps, 0, dt / substeps);
