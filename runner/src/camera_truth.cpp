@@ -74,34 +74,6 @@ std::string KnownKeys(const optics::Camera& camera) {
   return out;
 }
 
-// A scalar: a number, or {sigma: S} drawn N(0, S).
-double ReadScalarImpl(MapReader& r, const std::string& key, core::Rng& rng) {
-  if (!r.IsMap(key)) return r.Number(key);
-  MapReader d = r.Map(key);
-  const double sigma = d.Number("sigma");
-  if (!(sigma >= 0.0)) throw d.Error("sigma", "must be >= 0");
-  d.Finish();
-  return sigma * rng.Normal();
-}
-
-// A vector of `n`: a list of numbers, or {sigma: [S...]} drawn per component.
-Eigen::VectorXd ReadVectorImpl(MapReader& r, const std::string& key, std::size_t n, core::Rng& rng) {
-  Eigen::VectorXd out(static_cast<Eigen::Index>(n));
-  if (!r.IsMap(key)) {
-    const std::vector<double> v = r.NumberList(key, n);
-    for (std::size_t i = 0; i < n; ++i) out[static_cast<Eigen::Index>(i)] = v[i];
-    return out;
-  }
-  MapReader d = r.Map(key);
-  const std::vector<double> sigma = d.NumberList("sigma", n);
-  for (double s : sigma) {
-    if (!(s >= 0.0)) throw d.Error("sigma", "every sigma must be >= 0");
-  }
-  d.Finish();
-  for (std::size_t i = 0; i < n; ++i) out[static_cast<Eigen::Index>(i)] = sigma[i] * rng.Normal();
-  return out;
-}
-
 // `belief` with the errors applied, or the model's rule that the result breaks.
 std::pair<optics::Camera, std::optional<core::ParamError>> Apply(const optics::Camera& belief,
                                                                  const CameraTruth& t) {
@@ -137,24 +109,42 @@ std::pair<optics::Camera, std::optional<core::ParamError>> Apply(const optics::C
   return {optics::Camera(std::move(out)), problem};
 }
 
-double ReadScalar(MapReader& r, const std::string& key, core::Rng& rng) { return ReadScalarImpl(r, key, rng); }
-Eigen::VectorXd ReadVector(MapReader& r, const std::string& key, std::size_t n, core::Rng& rng) {
-  return ReadVectorImpl(r, key, n, rng);
-}
-
 }  // namespace
 
-double ReadFixedOrDrawn(MapReader& r, const std::string& key, core::Rng& rng) { return ReadScalarImpl(r, key, rng); }
+// A scalar: a number, or {sigma: S} drawn N(0, S).
+double ReadFixedOrDrawn(MapReader& r, const std::string& key, core::Rng& rng) {
+  if (!r.IsMap(key)) return r.Number(key);
+  MapReader d = r.Map(key);
+  const double sigma = d.Number("sigma");
+  if (!(sigma >= 0.0)) throw d.Error("sigma", "must be >= 0");
+  d.Finish();
+  return sigma * rng.Normal();
+}
+
+// A vector of `n`: a list of numbers, or {sigma: [S...]} drawn per component.
 Eigen::VectorXd ReadFixedOrDrawn(MapReader& r, const std::string& key, std::size_t n, core::Rng& rng) {
-  return ReadVectorImpl(r, key, n, rng);
+  Eigen::VectorXd out(static_cast<Eigen::Index>(n));
+  if (!r.IsMap(key)) {
+    const std::vector<double> v = r.NumberList(key, n);
+    for (std::size_t i = 0; i < n; ++i) out[static_cast<Eigen::Index>(i)] = v[i];
+    return out;
+  }
+  MapReader d = r.Map(key);
+  const std::vector<double> sigma = d.NumberList("sigma", n);
+  for (double s : sigma) {
+    if (!(s >= 0.0)) throw d.Error("sigma", "every sigma must be >= 0");
+  }
+  d.Finish();
+  for (std::size_t i = 0; i < n; ++i) out[static_cast<Eigen::Index>(i)] = sigma[i] * rng.Normal();
+  return out;
 }
 
 CameraTruth ReadCameraTruth(MapReader& t, const optics::Camera& belief, core::Rng& rng) {
   CameraTruth truth;
-  if (t.Has("centre_px")) truth.centre_px = ReadVector(t, "centre_px", 2, rng);
+  if (t.Has("centre_px")) truth.centre_px = ReadFixedOrDrawn(t, "centre_px", 2, rng);
   if (t.Has("focal_scale")) {
     const bool drawn = t.IsMap("focal_scale");
-    truth.focal_scale = (drawn ? 1.0 : 0.0) + ReadScalar(t, "focal_scale", rng);
+    truth.focal_scale = (drawn ? 1.0 : 0.0) + ReadFixedOrDrawn(t, "focal_scale", rng);
     if (!(truth.focal_scale > 0.5 && truth.focal_scale < 2.0)) {
       throw t.Error("focal_scale", "must lie in (0.5, 2), but it is " + std::to_string(truth.focal_scale));
     }
@@ -171,13 +161,13 @@ CameraTruth ReadCameraTruth(MapReader& t, const optics::Camera& belief, core::Rn
         throw params->Error(key, "is not a parameter of the " + std::string(belief.model_name()) +
                                      " camera (one of: " + KnownKeys(belief) + ")");
       }
-      truth.params.emplace_back(key, ReadScalar(*params, key, rng));
+      truth.params.emplace_back(key, ReadFixedOrDrawn(*params, key, rng));
     }
     params->Finish();
   }
   if (std::optional<MapReader> mount = t.OptionalMap("mount")) {
-    if (mount->Has("position_m")) truth.mount_position_m = ReadVector(*mount, "position_m", 3, rng);
-    if (mount->Has("rotate_deg")) truth.mount_rotate_deg = ReadVector(*mount, "rotate_deg", 3, rng);
+    if (mount->Has("position_m")) truth.mount_position_m = ReadFixedOrDrawn(*mount, "position_m", 3, rng);
+    if (mount->Has("rotate_deg")) truth.mount_rotate_deg = ReadFixedOrDrawn(*mount, "rotate_deg", 3, rng);
     if (truth.mount_position_m.norm() > 1.0) {
       throw mount->Error("position_m", "must move the camera by at most 1 m");
     }
