@@ -23,24 +23,31 @@ optics::Pinhole ReadPinhole(MapReader& root) {
   return p;
 }
 
+}  // namespace
+
+void ReadSensorKeys(MapReader& s, optics::SensorModel* sensor) {
+  sensor->noise_sigma = s.OptionalNumber("noise_sigma").value_or(sensor->noise_sigma);
+  sensor->blur_sigma = s.OptionalNumber("blur_sigma").value_or(sensor->blur_sigma);
+  sensor->exposure_ev = s.OptionalNumber("exposure_ev").value_or(sensor->exposure_ev);
+  sensor->vignetting = s.OptionalNumber("vignetting").value_or(sensor->vignetting);
+  sensor->ir_filter = s.OptionalBool("ir_filter").value_or(sensor->ir_filter);
+  if (const std::optional<std::string> bayer = s.OptionalString("bayer")) {
+    const std::optional<optics::BayerPattern> pattern = optics::BayerPatternFromName(*bayer);
+    if (!pattern) throw s.Error("bayer", "must be none, rggb, bggr, grbg or gbrg, but it is '" + *bayer + "'");
+    sensor->bayer = *pattern;
+  }
+  if (s.Has("jpeg_quality")) sensor->jpeg_quality = s.Integer("jpeg_quality");
+  s.Finish();
+}
+
+namespace {
+
 // The optional `sensor:` section; absent means an ideal sensor.
 optics::SensorModel ReadSensor(MapReader& root) {
   optics::SensorModel sensor;
   std::optional<MapReader> section = root.OptionalMap("sensor");
   if (!section) return sensor;
-  MapReader& s = *section;
-  sensor.noise_sigma = s.OptionalNumber("noise_sigma").value_or(0.0);
-  sensor.blur_sigma = s.OptionalNumber("blur_sigma").value_or(0.0);
-  sensor.exposure_ev = s.OptionalNumber("exposure_ev").value_or(0.0);
-  sensor.vignetting = s.OptionalNumber("vignetting").value_or(0.0);
-  sensor.ir_filter = s.OptionalBool("ir_filter").value_or(false);
-  if (const std::optional<std::string> bayer = s.OptionalString("bayer")) {
-    const std::optional<optics::BayerPattern> pattern = optics::BayerPatternFromName(*bayer);
-    if (!pattern) throw s.Error("bayer", "must be none, rggb, bggr, grbg or gbrg, but it is '" + *bayer + "'");
-    sensor.bayer = *pattern;
-  }
-  if (s.Has("jpeg_quality")) sensor.jpeg_quality = s.Integer("jpeg_quality");
-  s.Finish();
+  ReadSensorKeys(*section, &sensor);
   if (auto error = optics::SensorModel::Validate(sensor)) {
     throw root.ErrorAtPath(error->key, error->rule);
   }

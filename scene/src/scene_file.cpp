@@ -146,18 +146,7 @@ optics::SensorModel ReadSensorOverrides(config::MapReader& c, const optics::Sens
   std::optional<MapReader> section = c.OptionalMap("sensor");
   if (!section) return file_sensor;
   optics::SensorModel sensor = file_sensor;
-  sensor.noise_sigma = section->OptionalNumber("noise_sigma").value_or(sensor.noise_sigma);
-  sensor.blur_sigma = section->OptionalNumber("blur_sigma").value_or(sensor.blur_sigma);
-  sensor.exposure_ev = section->OptionalNumber("exposure_ev").value_or(sensor.exposure_ev);
-  sensor.vignetting = section->OptionalNumber("vignetting").value_or(sensor.vignetting);
-  sensor.ir_filter = section->OptionalBool("ir_filter").value_or(sensor.ir_filter);
-  if (const std::optional<std::string> bayer = section->OptionalString("bayer")) {
-    const std::optional<optics::BayerPattern> pattern = optics::BayerPatternFromName(*bayer);
-    if (!pattern) throw section->Error("bayer", "must be none, rggb, bggr, grbg or gbrg, but it is '" + *bayer + "'");
-    sensor.bayer = *pattern;
-  }
-  if (section->Has("jpeg_quality")) sensor.jpeg_quality = section->Integer("jpeg_quality");
-  section->Finish();
+  config::ReadSensorKeys(*section, &sensor);
   if (const std::optional<optics::ParamError> error = optics::SensorModel::Validate(sensor)) {
     throw c.Error(error->key, error->rule);
   }

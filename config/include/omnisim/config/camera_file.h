@@ -32,6 +32,11 @@ CameraFile ReadCameraFile(const std::string& path);
 // The geometry alone (the `sensor:` section is still read and checked).
 optics::Camera LoadCameraFile(const std::string& path);
 
+// The keys of a `sensor:` mapping that are present, over `sensor` (absent ones keep its
+// values); consumes and finishes `section`. The rules (SensorModel::Validate) are the caller's
+// to check, so that it names the key where its file has it.
+void ReadSensorKeys(MapReader& section, optics::SensorModel* sensor);
+
 // Reads a camera from an already opened mapping (a camera file's top level, or a camera
 // embedded in a scene); consumes and checks every key of it.
 CameraFile ReadCamera(MapReader& reader);
