@@ -523,8 +523,11 @@ ScenePrograms Renderer::Impl::PreparePrograms(const std::vector<Draw>& draws,
 
 void Renderer::Impl::Submit(const std::vector<Draw>& draws, const ScenePrograms& programs,
                             const CameraRays& rays, bool ground_truth) {
-  gl::BindTexture(5, shade_noise);
+  // The atlas first: creating it (the first frame) binds and unbinds textures on the active
+  // unit, which took the shade noise off unit 5 when it was bound before (the first frame of
+  // every renderer had no surface variation).
   Atlas& atlas = AtlasFor(rays);
+  gl::BindTexture(5, shade_noise);
   glBindFramebuffer(GL_FRAMEBUFFER, ground_truth ? atlas.ground_truth.get()
                                                  : atlas.colour_only.get());
   // Whole-framebuffer clears: llvmpipe clears whole tiles quickly, scissored clears slowly.

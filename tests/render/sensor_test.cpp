@@ -393,5 +393,26 @@ TEST(RenderContext, ReportsTheGlRenderer) {
   EXPECT_FALSE(renderer.gl_renderer().empty());
 }
 
+
+// A renderer's first frame is rendered as every later one: creating the GL targets on the first
+// frame once unbound the surface-variation texture, and the first frame came out without it
+// (up to 42 grey levels off on the carpet).
+TEST(RenderSensor, TheFirstFrameIsRenderedAsEveryLaterOne) {
+  for (const char* file : {"default_hyperbolic.yaml", "sun2004_conical.yaml", "gamallo_fisheye.yaml",
+                           "stuttgart_front.yaml"}) {
+    scene::Scene s;
+    s.world.primitives.push_back(Box("floor", Vec3(0, 0, -0.05), Vec3(6, 6, 0.1), {0.4f, 0.4f, 0.4f}));
+    s.world.primitives.back().material.variation = 0.3f;
+    s.world.primitives.push_back(Box("box", Vec3(0.9, 0.3, 0.2), Vec3(0.4, 0.4, 0.4), {0.7f, 0.7f, 0.7f}));
+    s.world.primitives.back().material.variation = 0.3f;
+    s.cameras.push_back(StaticCamera(CameraFromFile(file), SomePose()));
+    Renderer renderer(s);
+    RenderOutputs first, second;
+    renderer.Render(0, {}, &first);
+    renderer.Render(0, {}, &second);
+    EXPECT_TRUE(SameBytes(first.colour, second.colour)) << file;
+  }
+}
+
 }  // namespace
 }  // namespace omnisim::render
