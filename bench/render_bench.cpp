@@ -65,6 +65,35 @@ void RenderFrames(benchmark::State& state, Model model, int width, bool ground_t
   }
 }
 
+// The shutter (render/shutter.h): a frame through a sensor that exposes over time, the
+// sub-frames' bodies where MovedBodies' motion at 30 frames per second put them that long
+// before (the workload's cost, as omnisim-render-frames --exposure-s). `sensor` replaces
+// the camera's own sensor model; `motion_samples` the render option.
+void RenderShutterFrames(benchmark::State& state, Model model, int width, optics::SensorModel sensor,
+                         int motion_samples) {
+  scene::Scene scene = BenchScene(model, width);
+  scene.cameras[0].sensor = sensor;
+  render::RenderOptions options;
+  options.motion_samples = motion_samples;
+  render::Renderer renderer(scene, options);
+  render::OutputSelection selection;
+  selection.ids = selection.distance = false;
+  render::RenderOutputs out;
+  std::int64_t frame = 0;
+  const render::Renderer::BodyPosesAt poses_at = [&](double age_s, std::vector<Eigen::Isometry3d>* poses) {
+    *poses = MovedBodies(scene, frame - static_cast<std::int64_t>(std::llround(30.0 * age_s)));
+  };
+  renderer.RenderExposure(0, poses_at, &out, selection);  // builds the camera's ray table
+  const double cpu0 = ProcessCpuSeconds();
+  for (auto _ : state) {
+    renderer.RenderExposure(0, poses_at, &out, selection, static_cast<std::uint64_t>(frame));
+    benchmark::DoNotOptimize(out.colour.data);
+    ++frame;
+  }
+  state.counters["cpu_ms"] = 1e3 * (ProcessCpuSeconds() - cpu0) / double(std::max<std::int64_t>(frame, 1));
+  state.counters["fps"] = benchmark::Counter(double(frame), benchmark::Counter::kIsRate);
+}
+
 void Register() {
   const struct {
     const char* name;
@@ -90,6 +119,26 @@ void Register() {
     add(std::string("RenderStages/") + m.name + "/640x480", m.model, 640, false, true, 2);
     add(std::string("RenderStages/") + m.name + "/640x480/ground_truth", m.model, 640, true, true, 2);
   }
+  // The shutter's effects on the hyperbolic camera at the default quality (2 x 2 rays).
+  const auto shutter = [](const std::string& name, optics::SensorModel sensor, int motion_samples) {
+    benchmark::RegisterBenchmark(("RenderShutter/hyperbolic/640x480/" + name).c_str(), RenderShutterFrames,
+                                 bench::kHyperbolic, 640, sensor, motion_samples)
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(2.0)
+        ->UseRealTime();
+  };
+  optics::SensorModel blur;
+  blur.exposure_s = 0.02;
+  shutter("motion_blur:4", blur, 4);
+  shutter("motion_blur:8", blur, 8);
+  optics::SensorModel interlaced;
+  interlaced.shutter = optics::Shutter::kInterlaced;
+  interlaced.readout_s = 0.02;
+  shutter("interlaced", interlaced, 4);
+  optics::SensorModel rolling;
+  rolling.shutter = optics::Shutter::kRolling;
+  rolling.readout_s = 0.03;
+  shutter("rolling:8", rolling, 4);
 }
 
 const int registered = (Register(), 0);

@@ -6,13 +6,16 @@
 //
 //   omnisim-render-frames --camera hyperbolic|fisheye|conical|perspective [--width 640]
 //                         [--frames 100] [--supersampling 2] [--ground-truth] [--profile]
-//                         [--image last.png]
+//                         [--image last.png] [--exposure-s 0.02] [--motion-samples 4]
+//                         [--shutter global|rolling|interlaced --readout-s 0.02]
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +41,8 @@ struct Options {
   bool ground_truth = false;
   bool profile = false;
   std::string image;
+  optics::SensorModel shutter;  // its exposure_s, shutter and readout_s: the shutter's frames
+  int motion_samples = 4;
 };
 
 [[noreturn]] void Usage(const std::string& error) {
@@ -45,7 +50,8 @@ struct Options {
                "omnisim-render-frames: %s\n"
                "usage: omnisim-render-frames --camera hyperbolic|fisheye|conical|perspective "
                "[--width W] [--frames N] [--supersampling S] [--ground-truth] [--profile] "
-               "[--image FILE.png]\n",
+               "[--image FILE.png] [--exposure-s E] [--motion-samples K] "
+               "[--shutter global|rolling|interlaced --readout-s R]\n",
                error.c_str());
   std::exit(2);
 }
@@ -61,6 +67,20 @@ int IntValue(const std::string& flag, const std::string& text, int lo, int hi) {
   if (used != text.size() || value < lo || value > hi) {
     Usage(flag + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
           "], got '" + text + "'");
+  }
+  return value;
+}
+
+double Seconds(const std::string& flag, const std::string& text) {
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !(value >= 0.0 && value <= 1.0)) {
+    Usage(flag + " must be a number of seconds in [0, 1], got '" + text + "'");
   }
   return value;
 }
@@ -96,11 +116,22 @@ Options Parse(int argc, char** argv) {
       o.profile = true;
     } else if (flag == "--image") {
       o.image = value();
+    } else if (flag == "--exposure-s") {
+      o.shutter.exposure_s = Seconds(flag, value());
+    } else if (flag == "--readout-s") {
+      o.shutter.readout_s = Seconds(flag, value());
+    } else if (flag == "--motion-samples") {
+      o.motion_samples = IntValue(flag, value(), 1, 16);
+    } else if (flag == "--shutter") {
+      const std::optional<optics::Shutter> s = optics::ShutterFromName(value());
+      if (!s) Usage("--shutter must be global, rolling or interlaced");
+      o.shutter.shutter = *s;
     } else {
       Usage("unknown argument '" + flag + "'");
     }
   }
   if (!camera) Usage("--camera is required");
+  if (const auto error = optics::SensorModel::Validate(o.shutter)) Usage(error->Message());
   return o;
 }
 
@@ -109,9 +140,13 @@ Options Parse(int argc, char** argv) {
 int main(int argc, char** argv) {
   const Options o = Parse(argc, argv);
   try {
-    const scene::Scene scene = bench::BenchScene(o.model, o.width);
+    scene::Scene scene = bench::BenchScene(o.model, o.width);
+    scene.cameras[0].sensor.exposure_s = o.shutter.exposure_s;
+    scene.cameras[0].sensor.shutter = o.shutter.shutter;
+    scene.cameras[0].sensor.readout_s = o.shutter.readout_s;
     render::RenderOptions options;
     options.supersampling = o.supersampling;
+    options.motion_samples = o.motion_samples;
     options.profile = o.profile;
     render::Renderer renderer(scene, options);
     render::OutputSelection selection;
@@ -127,10 +162,22 @@ int main(int argc, char** argv) {
 #ifdef OMNISIM_CALLGRIND
     CALLGRIND_ZERO_STATS;  // under callgrind: count the frames only, not the set-up
 #endif
+    // With a shutter: the sub-frames' bodies where the motion put them that long before, at
+    // MovedBodies' 30 frames per second (the workload's cost, not a smooth motion).
+    const bool shutter = o.shutter.temporal();
+    int current = 0;
+    const render::Renderer::BodyPosesAt poses_at = [&](double age_s, std::vector<Eigen::Isometry3d>* poses) {
+      *poses = bench::MovedBodies(scene, current - static_cast<std::int64_t>(std::llround(30.0 * age_s)));
+    };
     for (int frame = 0; frame < o.frames; ++frame) {
       const auto t0 = Clock::now();
-      renderer.Render(0, bench::MovedBodies(scene, frame), &out, selection,
-                      static_cast<std::uint64_t>(frame));
+      current = frame;
+      if (shutter) {
+        renderer.RenderExposure(0, poses_at, &out, selection, static_cast<std::uint64_t>(frame));
+      } else {
+        renderer.Render(0, bench::MovedBodies(scene, frame), &out, selection,
+                        static_cast<std::uint64_t>(frame));
+      }
       ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
       const render::RenderTimings& t = renderer.last_timings();
       prepare += t.prepare;

@@ -11,6 +11,7 @@ omnisim_library(render
     src/pieces.cpp
     src/renderer.cpp
     src/sensor_post.cpp
+    src/shutter.cpp
     src/shaders.cpp
   DEPS core optics scene opencv_core opencv_imgproc
   PRIVATE_DEPS PkgConfig::OSMESA opencv_imgcodecs)

@@ -37,6 +37,13 @@ void ReadSensorKeys(MapReader& s, optics::SensorModel* sensor) {
     sensor->bayer = *pattern;
   }
   if (s.Has("jpeg_quality")) sensor->jpeg_quality = s.Integer("jpeg_quality");
+  sensor->exposure_s = s.OptionalNumber("exposure_s").value_or(sensor->exposure_s);
+  if (const std::optional<std::string> shutter = s.OptionalString("shutter")) {
+    const std::optional<optics::Shutter> kind = optics::ShutterFromName(*shutter);
+    if (!kind) throw s.Error("shutter", "must be global, rolling or interlaced, but it is '" + *shutter + "'");
+    sensor->shutter = *kind;
+  }
+  sensor->readout_s = s.OptionalNumber("readout_s").value_or(sensor->readout_s);
   s.Finish();
 }
 

@@ -20,6 +20,36 @@ std::optional<ParamError> SensorModel::Validate(const SensorModel& s) {
   if (s.jpeg_quality < 0 || s.jpeg_quality > 100) {
     return ParamError{"sensor.jpeg_quality", "must lie in [0, 100] (0: no compression)"};
   }
+  if (!std::isfinite(s.exposure_s) || s.exposure_s < 0.0 || s.exposure_s > 1.0) {
+    return ParamError{"sensor.exposure_s", "must lie in [0, 1] seconds"};
+  }
+  if (!std::isfinite(s.readout_s) || s.readout_s < 0.0 || s.readout_s > 1.0) {
+    return ParamError{"sensor.readout_s", "must lie in [0, 1] seconds"};
+  }
+  if (s.shutter == Shutter::kGlobal && s.readout_s != 0.0) {
+    return ParamError{"sensor.readout_s", "must be 0 with a global shutter (every row is read at once)"};
+  }
+  if (s.shutter != Shutter::kGlobal && s.readout_s == 0.0) {
+    return ParamError{"sensor.readout_s",
+                      std::string("must be above 0 when the shutter is ") + ShutterName(s.shutter) +
+                          " (the time between the first and the last rows' read-out)"};
+  }
+  return std::nullopt;
+}
+
+const char* ShutterName(Shutter s) {
+  switch (s) {
+    case Shutter::kGlobal: return "global";
+    case Shutter::kRolling: return "rolling";
+    case Shutter::kInterlaced: return "interlaced";
+  }
+  return "global";
+}
+
+std::optional<Shutter> ShutterFromName(const std::string& name) {
+  for (Shutter s : {Shutter::kGlobal, Shutter::kRolling, Shutter::kInterlaced}) {
+    if (name == ShutterName(s)) return s;
+  }
   return std::nullopt;
 }
 

@@ -78,6 +78,12 @@ void SetFilter(const Texture& texture, GLenum filter);
 void Upload(const Texture& texture, int width, int height, GLenum format, GLenum type,
             const void* data);
 void BindTexture(GLuint unit, const Texture& texture);
+// A 2D array texture of `layers` layers (nearest, clamped), bound to a unit, and a framebuffer
+// drawing into one of its layers with a depth renderbuffer.
+Texture MakeTexture2DArray(GLenum internal_format, int width, int height, int layers);
+void SetArrayFilter(const Texture& texture, GLenum filter);
+void BindTextureArray(GLuint unit, const Texture& texture);
+Framebuffer MakeLayerFramebuffer(const Texture& array, int layer, GLuint depth_renderbuffer);
 // Colour attachments 0..n-1 (all drawn), and a depth renderbuffer when not 0.
 Framebuffer MakeFramebuffer(const std::vector<GLuint>& colour_textures,
                             GLuint depth_renderbuffer = 0);

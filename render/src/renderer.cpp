@@ -1,4 +1,5 @@
 #include "omnisim/render/renderer.h"
+#include "omnisim/render/shutter.h"
 
 #include <algorithm>
 #include <array>
@@ -35,6 +36,10 @@ std::optional<core::ParamError> RenderOptions::Validate() const {
   if (face_size != 0 && (face_size < 16 || face_size > 4096)) {
     return ParamError{"face_size", "must be 0 (automatic) or lie in [16, 4096]"};
   }
+  if (motion_samples < 1 || motion_samples > 16) {
+    return ParamError{"motion_samples", "must lie in [1, 16]"};
+  }
+  if (rolling_bands < 2 || rolling_bands > 64) return ParamError{"rolling_bands", "must lie in [2, 64]"};
   return std::nullopt;
 }
 
@@ -86,8 +91,13 @@ void SetNoiseUniforms(GLuint program, double noise_sigma, std::uint64_t frame_se
 // The blur's normalised Gaussian weights for offsets 0 .. kMaxBlurRadius (0 beyond *radius,
 // the 3 sigma it reaches, at most kMaxBlurRadius pixels).
 std::vector<float> BlurWeights(double sigma, int* radius) {
-  *radius = std::min(kMaxBlurRadius, static_cast<int>(std::ceil(3.0 * sigma)));
   std::vector<float> weights(kMaxBlurRadius + 1, 0.0f);
+  if (sigma <= 0.0) {  // no blur: the pass only copies (and encodes)
+    *radius = 0;
+    weights[0] = 1.0f;
+    return weights;
+  }
+  *radius = std::min(kMaxBlurRadius, static_cast<int>(std::ceil(3.0 * sigma)));
   double total = 0.0;
   for (int k = 0; k <= *radius; ++k) {
     const double wk = std::exp(-0.5 * k * k / (sigma * sigma));
@@ -112,6 +122,9 @@ struct Atlas {
   gl::Renderbuffer depth;
   gl::Framebuffer colour_only;   // colour + depth: what a camera image needs
   gl::Framebuffer ground_truth;  // colour, id, distance + depth
+  // A shutter's time slices (render/shutter.h): one colour layer each, made when first needed.
+  gl::Texture slices;
+  std::vector<gl::Framebuffer> slice_targets;  // colour layer k + depth
 };
 
 // One instanced draw: `count` instances from `first` of one mesh into one face.
@@ -132,6 +145,15 @@ struct ImageTargets {
   // [ground truth][linear (a blur follows)]
   gl::Framebuffer map[2][2];
   gl::Framebuffer blur_h, blur_v;
+};
+
+// The rows a map pass draws, and from where: all of them from the atlas (the default), or one
+// shutter row group's from its time slices.
+struct MapRows {
+  int row_begin = 0;
+  int row_end = std::numeric_limits<int>::max();
+  int field = -1;   // -1 every row; 0 / 1 the even / odd rows
+  int slices = 0;   // 0: the atlas; K: the K layers of Atlas::slices (render/shutter.h)
 };
 
 }  // namespace
@@ -171,21 +193,35 @@ struct Renderer::Impl {
   GLuint SceneProgram(bool sphere, const std::string& defines);
   GLuint BlurProgram(const std::string& defines);
   void SetUpGeometry();
+  // Rasterises the scene into the atlas, or into `target` (a framebuffer of the atlas's size
+  // with its depth: a shutter's time slice) when not 0.
   void DrawScene(const CameraState& state, const scene::SceneCamera& camera,
                  const Eigen::Isometry3d& world_T_sensor,
-                 const std::vector<Eigen::Isometry3d>& poses, int mounted_body, bool ground_truth);
+                 const std::vector<Eigen::Isometry3d>& poses, int mounted_body, bool ground_truth,
+                 GLuint target = 0);
   ScenePrograms PreparePrograms(const std::vector<Draw>& draws, const scene::SceneCamera& camera,
                                 const Eigen::Isometry3d& world_T_sensor, const CameraRays& rays,
                                 bool ground_truth);
   void Submit(const std::vector<Draw>& draws, const ScenePrograms& programs,
-              const CameraRays& rays, bool ground_truth);
+              const CameraRays& rays, bool ground_truth, GLuint target);
+  // The atlas's time-slice layers, at least `count` of them.
+  void SliceTargets(Atlas& atlas, const CameraRays& rays, int count);
   // The phases of Renderer::Render after DrawScene: the map pass (rays into the atlas, sensor
   // model; the 8-bit image, or a linear one when a blur follows), the blur (two separable
   // passes, then the noise and the 8-bit encoding), and the read-back into cv::Mats.
   void MapPass(const CameraState& state, const optics::SensorModel& sensor,
                const ImageTargets& image, bool ground_truth, std::uint64_t frame_seed);
+  // The map pass's drawing into the bound framebuffer, without its clears: the 8-bit image or
+  // (linear_out) the linear one, over `rows` only.
+  void MapDraw(const CameraState& state, const optics::SensorModel& sensor, bool ground_truth,
+               bool linear_out, const MapRows& rows, std::uint64_t frame_seed);
+  // The blur from `source` (linear colour) into the 8-bit image; without a blur only its
+  // second pass, which copies, adds the noise and encodes.
   void BlurPass(const optics::SensorModel& sensor, const ImageTargets& image,
-                std::uint64_t frame_seed);
+                const gl::Texture& source, std::uint64_t frame_seed);
+  // A shutter's frame (Renderer::RenderExposure) up to the read-back.
+  void RenderShutter(std::size_t camera_index, const Renderer::BodyPosesAt& poses_at,
+                     bool ground_truth, std::uint64_t frame_seed);
   void ReadBack(const ImageTargets& image, int width, int height, bool blurred,
                 bool ground_truth, const OutputSelection& selection, RenderOutputs* outputs);
 };
@@ -342,6 +378,19 @@ Atlas& Renderer::Impl::AtlasFor(const CameraRays& rays) {
   return atlases.emplace(std::make_pair(w, h), std::move(atlas)).first->second;
 }
 
+void Renderer::Impl::SliceTargets(Atlas& atlas, const CameraRays& rays, int count) {
+  if (static_cast<int>(atlas.slice_targets.size()) >= count) return;
+  const int w = rays.environment.atlas_width;
+  const int h = rays.environment.atlas_height;
+  atlas.slice_targets.clear();
+  atlas.slices = gl::MakeTexture2DArray(GL_RGBA8, w, h, count);  // sqrt(radiance), as the atlas
+  if (options.bilinear) gl::SetArrayFilter(atlas.slices, GL_LINEAR);
+  for (int k = 0; k < count; ++k) {
+    atlas.slice_targets.push_back(gl::MakeLayerFramebuffer(atlas.slices, k, atlas.depth.get()));
+  }
+  gl::CheckErrors("shutter slices");
+}
+
 ImageTargets& Renderer::Impl::TargetsFor(int w, int h) {
   auto it = targets.find({w, h});
   if (it != targets.end()) return it->second;
@@ -399,7 +448,7 @@ GLuint Renderer::Impl::BlurProgram(const std::string& defines) {
 void Renderer::Impl::DrawScene(const CameraState& state, const scene::SceneCamera& camera,
                                const Eigen::Isometry3d& world_T_sensor,
                                const std::vector<Eigen::Isometry3d>& poses, int mounted_body,
-                               bool ground_truth) {
+                               bool ground_truth, GLuint target) {
   const CameraRays& rays = state.rays;
   detail::PieceContext ctx;
   ctx.sensor_T_world = world_T_sensor.inverse();
@@ -466,7 +515,7 @@ void Renderer::Impl::DrawScene(const CameraState& state, const scene::SceneCamer
                     instances.data());
   }
   const ScenePrograms programs = PreparePrograms(draws, camera, world_T_sensor, rays, ground_truth);
-  Submit(draws, programs, rays, ground_truth);
+  Submit(draws, programs, rays, ground_truth, target);
 }
 
 ScenePrograms Renderer::Impl::PreparePrograms(const std::vector<Draw>& draws,
@@ -522,14 +571,15 @@ ScenePrograms Renderer::Impl::PreparePrograms(const std::vector<Draw>& draws,
 }
 
 void Renderer::Impl::Submit(const std::vector<Draw>& draws, const ScenePrograms& programs,
-                            const CameraRays& rays, bool ground_truth) {
+                            const CameraRays& rays, bool ground_truth, GLuint target) {
   // The atlas first: creating it (the first frame) binds and unbinds textures on the active
   // unit, which took the shade noise off unit 5 when it was bound before (the first frame of
   // every renderer had no surface variation).
   Atlas& atlas = AtlasFor(rays);
   gl::BindTexture(5, shade_noise);
-  glBindFramebuffer(GL_FRAMEBUFFER, ground_truth ? atlas.ground_truth.get()
-                                                 : atlas.colour_only.get());
+  glBindFramebuffer(GL_FRAMEBUFFER, target != 0      ? target
+                                    : ground_truth ? atlas.ground_truth.get()
+                                                   : atlas.colour_only.get());
   // Whole-framebuffer clears: llvmpipe clears whole tiles quickly, scissored clears slowly.
   glDisable(GL_SCISSOR_TEST);
   const GLfloat black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
@@ -638,24 +688,9 @@ std::vector<std::string> Renderer::face_names(std::size_t camera) const {
 void Renderer::Impl::MapPass(const CameraState& state, const optics::SensorModel& sensor,
                              const ImageTargets& image, bool ground_truth,
                              std::uint64_t frame_seed) {
-  const CameraRays& rays = state.rays;
-  const int w = rays.width;
-  const int h = rays.height;
   const bool blur = sensor.blur_sigma > 0.0;
-  const bool noise = sensor.noise_sigma > 0.0;
-  std::string defines = "#define SAMPLES " + std::to_string(rays.samples) + "\n#define FACES " +
-                        std::to_string(rays.environment.faces.size()) + "\n";
-  if (options.bilinear) defines += "#define BILINEAR 1\n";
-  if (rays.clamp_to_face) defines += "#define CLAMP_TO_FACE 1\n";
-  if (ground_truth) defines += "#define GROUND_TRUTH 1\n";
-  if (blur) defines += "#define LINEAR_OUT 1\n";
-  if (sensor.vignetting > 0.0) defines += "#define VIGNETTING 1\n";
-  if (noise && !blur) defines += "#define NOISE 1\n";
-  const GLuint map = MapProgram(defines);
-  const Atlas& atlas = AtlasFor(rays);
   glBindFramebuffer(GL_FRAMEBUFFER, image.map[ground_truth][blur].get());
   glDisable(GL_SCISSOR_TEST);
-  glViewport(0, 0, w, h);
   // Pixels without a ray are black, id 0, distance 0: cleared (whole-framebuffer clears are
   // fast), and the pass runs only over the box of pixels that have one.
   const GLfloat black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
@@ -666,9 +701,35 @@ void Renderer::Impl::MapPass(const CameraState& state, const optics::SensorModel
     glClearBufferuiv(GL_COLOR, 1, none);
     glClearBufferfv(GL_COLOR, 2, zero);
   }
+  MapDraw(state, sensor, ground_truth, blur, MapRows{}, frame_seed);
+}
+
+void Renderer::Impl::MapDraw(const CameraState& state, const optics::SensorModel& sensor,
+                             bool ground_truth, bool linear_out, const MapRows& rows,
+                             std::uint64_t frame_seed) {
+  const CameraRays& rays = state.rays;
+  const int w = rays.width;
+  const int h = rays.height;
+  const bool noise = sensor.noise_sigma > 0.0;
+  std::string defines = "#define SAMPLES " + std::to_string(rays.samples) + "\n#define FACES " +
+                        std::to_string(rays.environment.faces.size()) + "\n";
+  if (options.bilinear) defines += "#define BILINEAR 1\n";
+  if (rays.clamp_to_face) defines += "#define CLAMP_TO_FACE 1\n";
+  if (ground_truth) defines += "#define GROUND_TRUTH 1\n";
+  if (linear_out) defines += "#define LINEAR_OUT 1\n";
+  if (sensor.vignetting > 0.0) defines += "#define VIGNETTING 1\n";
+  if (noise && !linear_out) defines += "#define NOISE 1\n";
+  if (rows.slices > 0) defines += "#define SHUTTER " + std::to_string(rows.slices) + "\n";
+  if (rows.field >= 0) defines += "#define FIELD 1\n";
+  const GLuint map = MapProgram(defines);
+  Atlas& atlas = AtlasFor(rays);
+  glViewport(0, 0, w, h);
+  // The pass runs only over the box of pixels that have a ray, and the rows asked for.
   const detail::TexelRect& valid = rays.image_use;
+  const int y0 = std::max(valid.y0, rows.row_begin);
+  const int y1 = std::min(valid.y1, rows.row_end);
   glEnable(GL_SCISSOR_TEST);
-  glScissor(valid.x0, valid.y0, std::max(0, valid.x1 - valid.x0), std::max(0, valid.y1 - valid.y0));
+  glScissor(valid.x0, y0, std::max(0, valid.x1 - valid.x0), std::max(0, y1 - y0));
   glUseProgram(map);
   glBindVertexArray(empty_vao.get());
   gl::BindTexture(0, atlas.colour);
@@ -694,19 +755,26 @@ void Renderer::Impl::MapPass(const CameraState& state, const optics::SensorModel
   glProgramUniform2f(map, glGetUniformLocation(map, "u_image_centre"), 0.5f * float(w - 1),
                      0.5f * float(h - 1));
   Uniform1f(map, "u_corner_radius", 0.5 * std::hypot(w - 1.0, h - 1.0));
+  if (rows.slices > 0) {
+    gl::BindTextureArray(6, atlas.slices);
+    Uniform1i(map, "u_shutter", 6);
+  }
+  if (rows.field >= 0) Uniform1i(map, "u_field", rows.field);
   SetNoiseUniforms(map, sensor.noise_sigma, frame_seed);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glDisable(GL_SCISSOR_TEST);
 }
 
 void Renderer::Impl::BlurPass(const optics::SensorModel& sensor, const ImageTargets& image,
-                              std::uint64_t frame_seed) {
+                              const gl::Texture& source, std::uint64_t frame_seed) {
   const bool noise = sensor.noise_sigma > 0.0;
+  const bool blur = sensor.blur_sigma > 0.0;
   int radius = 0;
   const std::vector<float> weights = BlurWeights(sensor.blur_sigma, &radius);
-  // Horizontally from the map pass's linear image, then vertically into the 8-bit image; the
-  // centre-ray table is still bound to unit 3 by MapPass (its masked pixels stay black).
-  for (int pass = 0; pass < 2; ++pass) {
+  // Horizontally from the linear image, then vertically into the 8-bit image (without a blur
+  // only the second pass, from the linear image); the centre-ray table is still bound to unit
+  // 3 by MapDraw (its masked pixels stay black).
+  for (int pass = blur ? 0 : 1; pass < 2; ++pass) {
     const GLuint program =
         BlurProgram(pass == 0 ? "" : (noise ? "#define ENCODE 1\n#define NOISE 1\n"
                                             : "#define ENCODE 1\n"));
@@ -720,7 +788,7 @@ void Renderer::Impl::BlurPass(const optics::SensorModel& sensor, const ImageTarg
                        pass == 1);
     SetNoiseUniforms(program, sensor.noise_sigma, frame_seed);
     glBindFramebuffer(GL_FRAMEBUFFER, pass == 0 ? image.blur_h.get() : image.blur_v.get());
-    gl::BindTexture(0, pass == 0 ? image.linear : image.blur);
+    gl::BindTexture(0, pass == 0 || !blur ? source : image.blur);
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }
 }
@@ -804,7 +872,7 @@ void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometr
   const std::uint64_t frame_seed = core::SplitMix64(seed ^ frame);
   m.MapPass(state, camera.sensor, targets, ground_truth, frame_seed);
   const bool blur = camera.sensor.blur_sigma > 0.0;
-  if (blur) m.BlurPass(camera.sensor, targets, frame_seed);
+  if (blur) m.BlurPass(camera.sensor, targets, targets.linear, frame_seed);
   if (m.options.profile) glFinish();
   const auto t4 = Clock::now();
 
@@ -817,6 +885,92 @@ void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometr
   m.timings.map = Ms(t2, t4);
   m.timings.readback = Ms(t4, t5);
   m.timings.total = Ms(t0, t5);
+}
+
+void Renderer::Impl::RenderShutter(std::size_t camera_index, const Renderer::BodyPosesAt& poses_at,
+                                   bool ground_truth, std::uint64_t frame_seed) {
+  const scene::SceneCamera& camera = cameras[camera_index];
+  const int body = camera_body[camera_index];
+  CameraState& state = State(camera_index);
+  const CameraRays& rays = state.rays;
+  ImageTargets& image = TargetsFor(rays.width, rays.height);
+  const std::vector<ShutterRows> groups =
+      MakeShutterSchedule(camera.sensor, rays.height, options.motion_samples, options.rolling_bands);
+  Atlas& atlas = AtlasFor(rays);
+  SliceTargets(atlas, rays, static_cast<int>(groups.front().ages_s.size()));
+  std::vector<Eigen::Isometry3d> poses;
+  const auto draw_at = [&](double age_s, bool truth, GLuint target) {
+    poses = body_poses;
+    poses_at(age_s, &poses);
+    if (poses.size() != body_poses.size()) {
+      throw std::invalid_argument("the shutter's poses: expected " + std::to_string(body_poses.size()) +
+                                  " body poses, got " + std::to_string(poses.size()));
+    }
+    const Eigen::Isometry3d world_T_sensor =
+        body < 0 ? camera.parent_T_sensor : poses[static_cast<std::size_t>(body)] * camera.parent_T_sensor;
+    DrawScene(state, camera, world_T_sensor, poses, body, truth, target);
+  };
+  // The image's targets cleared once (pixels without a ray stay black, id 0, distance 0); then
+  // each row group: its ids and distance at the end of its exposure (when asked), then its
+  // colour from its time slices, over its rows only.
+  const bool blur = camera.sensor.blur_sigma > 0.0;
+  glBindFramebuffer(GL_FRAMEBUFFER, image.map[ground_truth][blur].get());
+  glDisable(GL_SCISSOR_TEST);
+  const GLfloat black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+  const GLuint none[4] = {0, 0, 0, 0};
+  const GLfloat zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  glClearBufferfv(GL_COLOR, 0, black);
+  if (ground_truth) {
+    glClearBufferuiv(GL_COLOR, 1, none);
+    glClearBufferfv(GL_COLOR, 2, zero);
+  }
+  for (const ShutterRows& g : groups) {
+    if (ground_truth) {
+      draw_at(g.end_age_s, true, 0);
+      glBindFramebuffer(GL_FRAMEBUFFER, image.map[1][blur].get());
+      MapDraw(state, camera.sensor, true, blur, MapRows{g.row_begin, g.row_end, g.field, 0}, frame_seed);
+    }
+    for (std::size_t k = 0; k < g.ages_s.size(); ++k) draw_at(g.ages_s[k], false, atlas.slice_targets[k].get());
+    glBindFramebuffer(GL_FRAMEBUFFER, image.map[0][blur].get());
+    MapDraw(state, camera.sensor, false, blur,
+            MapRows{g.row_begin, g.row_end, g.field, static_cast<int>(g.ages_s.size())}, frame_seed);
+  }
+  if (blur) BlurPass(camera.sensor, image, image.linear, frame_seed);
+}
+
+void Renderer::RenderExposure(std::size_t camera_index, const BodyPosesAt& poses_at,
+                              RenderOutputs* outputs, const OutputSelection& selection,
+                              std::uint64_t frame) {
+  Impl& m = *impl_;
+  CheckCameraIndex(camera_index, m.cameras.size());
+  const scene::SceneCamera& camera = m.cameras[camera_index];
+  if (!camera.sensor.temporal()) {
+    std::vector<Eigen::Isometry3d> poses = m.body_poses;
+    poses_at(0.0, &poses);
+    Render(camera_index, poses, outputs, selection, frame);
+    return;
+  }
+  const auto t0 = Clock::now();
+  m.context.MakeCurrent();
+  m.timings.triangles = 0;
+  m.timings.draws = 0;
+  const std::uint64_t seed = core::SplitMix64(m.options.noise_seed ^ core::SplitMix64(camera_index));
+  const std::uint64_t frame_seed = core::SplitMix64(seed ^ frame);
+  const bool ground_truth = selection.ids || selection.distance;
+  m.RenderShutter(camera_index, poses_at, ground_truth, frame_seed);
+  if (m.options.profile) glFinish();
+  const auto t1 = Clock::now();
+  const CameraRays& rays = m.State(camera_index).rays;
+  m.ReadBack(m.TargetsFor(rays.width, rays.height), rays.width, rays.height,
+             camera.sensor.blur_sigma > 0.0, ground_truth, selection, outputs);
+  if (selection.colour && HasPostEffects(camera.sensor)) ApplyPostEffects(camera.sensor, &outputs->colour);
+  const auto t2 = Clock::now();
+  // Preparation, rasterisation and mapping interleave over the sub-frames: one figure for them.
+  m.timings.prepare = 0.0;
+  m.timings.rasterise = 0.0;
+  m.timings.map = Ms(t0, t1);
+  m.timings.readback = Ms(t1, t2);
+  m.timings.total = Ms(t0, t2);
 }
 
 }  // namespace omnisim::render

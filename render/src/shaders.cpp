@@ -307,8 +307,10 @@ vec3 Encode(vec3 linear, ivec2 pixel) {
 std::string MapFragmentShader(const std::string& defines) {
   return std::string("#version 450 core\n") + defines + R"(
 // Compile-time: SAMPLES (rays per pixel and axis), FACES (the environment's), BILINEAR, CLAMP_TO_FACE (some sub-pixel ray
-// would leave its face, camera_rays.h), GROUND_TRUTH, LINEAR_OUT (a blur follows), VIGNETTING,
-// NOISE.
+// would leave its face, camera_rays.h), GROUND_TRUTH, LINEAR_OUT (a blur or a shutter's sum
+// follows), VIGNETTING, NOISE, SHUTTER (K: the rays look into the K time slices' atlases of
+// u_shutter instead, render/shutter.h), FIELD (only the rows of parity u_field: one interlaced
+// field).
 uniform sampler2D u_atlas_colour;     // sqrt(radiance), see kShading
 uniform usampler2D u_atlas_id;
 uniform sampler2D u_atlas_distance;
@@ -319,6 +321,12 @@ uniform vec4 u_face_rect[FACES];      // each face's atlas texels, x0, y0, x1, y
 uniform float u_vignetting;
 uniform vec2 u_image_centre;
 uniform float u_corner_radius;
+#ifdef SHUTTER
+uniform sampler2DArray u_shutter;     // the time slices' atlases, one layer each
+#endif
+#ifdef FIELD
+uniform int u_field;
+#endif
 
 layout(location = 0) out vec4 o_colour;
 #ifdef GROUND_TRUTH
@@ -326,8 +334,22 @@ layout(location = 1) out uint o_id;
 layout(location = 2) out float o_distance;
 #endif
 )" + kEncode + R"(
+#ifdef SHUTTER
+// The radiance a ray sees at atlas texel position `a` in time slice `k`.
+vec3 SliceRadiance(vec2 a, int k) {
+#ifdef BILINEAR
+  vec3 c = textureLod(u_shutter, vec3(a / u_atlas_size, float(k)), 0.0).rgb;
+#else
+  vec3 c = texelFetch(u_shutter, ivec3(ivec2(a), k), 0).rgb;
+#endif
+  return c * c;
+}
+#endif
 void main() {
   ivec2 pixel = ivec2(gl_FragCoord.xy);  // x = column, y = image row (row 0 = top)
+#ifdef FIELD
+  if ((pixel.y & 1) != u_field) discard;
+#endif
   vec4 centre = texelFetch(u_centre_rays, pixel, 0);
   if (centre.w == 0.0) {
     o_colour = vec4(0.0, 0.0, 0.0, 1.0);
@@ -339,6 +361,7 @@ void main() {
   }
   uint flags = uint(centre.w);
   uint mask = (flags >> 1) & 0xffffu;
+
   vec4 j = texelFetch(u_jacobians, pixel, 0);
   mat2 jacobian = mat2(j.xy, j.zw);
 #ifdef CLAMP_TO_FACE
@@ -357,12 +380,23 @@ void main() {
 #else
       vec2 a = centre.xy + jacobian * offset;
 #endif
+#ifdef SHUTTER
+#if SHUTTER <= SAMPLES * SAMPLES
+      // Ray i looks into time slice i mod K (render/shutter.h).
+      sum += SliceRadiance(a, (sj * SAMPLES + si) % SHUTTER);
+#else
+      vec3 slices = vec3(0.0);
+      for (int k = 0; k < SHUTTER; ++k) slices += SliceRadiance(a, k);
+      sum += slices * (1.0 / float(SHUTTER));
+#endif
+#else
 #ifdef BILINEAR
       vec3 c = textureLod(u_atlas_colour, a / u_atlas_size, 0.0).rgb;
 #else
       vec3 c = texelFetch(u_atlas_colour, ivec2(a), 0).rgb;
 #endif
       sum += c * c;
+#endif
     }
   }
   vec3 linear = sum * (1.0 / float(SAMPLES * SAMPLES));

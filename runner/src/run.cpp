@@ -59,8 +59,9 @@ struct GroundTruthImages {
 class FrameSource {
  public:
   virtual ~FrameSource() = default;
-  // Renders scene camera `camera` with the bodies at `poses`; fills `truth` when not null.
-  virtual cv::Mat Render(std::size_t camera, const std::vector<Eigen::Isometry3d>& poses,
+  // Renders scene camera `camera` with the bodies where `poses_at` says (render::Renderer's
+  // shutter); fills `truth` when not null.
+  virtual cv::Mat Render(std::size_t camera, const render::Renderer::BodyPosesAt& poses_at,
                          std::uint64_t frame, GroundTruthImages* truth) = 0;
   // The id legend of the id images (render::IdLegend::ToJson); "" without a renderer.
   virtual std::string LegendJson() const { return ""; }
@@ -76,13 +77,13 @@ class RendererFrameSource : public FrameSource {
   void SetCameraMount(std::size_t camera, const Eigen::Isometry3d& body_T_sensor) override {
     renderer_.SetCameraMount(camera, body_T_sensor);
   }
-  cv::Mat Render(std::size_t camera, const std::vector<Eigen::Isometry3d>& poses,
+  cv::Mat Render(std::size_t camera, const render::Renderer::BodyPosesAt& poses_at,
                  std::uint64_t frame, GroundTruthImages* truth) override {
     render::OutputSelection selection;
     selection.colour = true;
     selection.ids = truth != nullptr;
     selection.distance = truth != nullptr;
-    renderer_.Render(camera, poses, &outputs_, selection, frame);
+    renderer_.RenderExposure(camera, poses_at, &outputs_, selection, frame);
     if (truth) {
       truth->ids = outputs_.ids.clone();
       truth->distance = outputs_.distance.clone();
@@ -97,7 +98,7 @@ class RendererFrameSource : public FrameSource {
 
 class BlankFrameSource : public FrameSource {
  public:
-  cv::Mat Render(std::size_t, const std::vector<Eigen::Isometry3d>&, std::uint64_t,
+  cv::Mat Render(std::size_t, const render::Renderer::BodyPosesAt&, std::uint64_t,
                  GroundTruthImages*) override {
     return {};
   }
@@ -448,6 +449,7 @@ class ScenarioRun {
       }
     }
     poses_.assign(d_.scene.bodies.size(), Eigen::Isometry3d::Identity());
+    placed_step_.assign(d_.scene.bodies.size(), 0);
     before_.resize(robots_.size());
   }
 
@@ -457,6 +459,7 @@ class ScenarioRun {
       Place(n);
       KnockMounts(n);
       RecordTruth(n, t);
+      RecordPoses(n);
       if (n == d_.steps) break;
       Cameras(n, t);
       Control(n, t);
@@ -532,6 +535,13 @@ class ScenarioRun {
         ro.texels_per_pixel = s_.render.texels_per_pixel;
         ro.face_size = s_.render.face_size;
         ro.face_bands = s_.render.face_bands;
+        ro.motion_samples = s_.render.motion_samples;
+        ro.rolling_bands = s_.render.rolling_bands;
+        // A camera whose sensor exposes over time needs the bodies' recent poses.
+        for (const scene::SceneCamera& c : d_.scene.cameras) {
+          shutter_history_steps_ = std::max(
+              shutter_history_steps_, static_cast<std::int64_t>(std::ceil(c.sensor.history_s() / d_.dt)) + 1);
+        }
         ro.noise_seed = sim::DeriveSeed(s_.seed, sim::Stream::kSensorNoise);
         frames_ = std::make_unique<RendererFrameSource>(d_.scene, ro);
       } else {
@@ -566,12 +576,14 @@ class ScenarioRun {
       ball_.last = ball.world_p_ball;
       ball_.max_z = std::max(ball_.max_z, ball.world_p_ball.z());
       ball_.falling = false;
+      if (s_.ball.present) placed_step_[d_.bots] = n;
     }
     for (RobotRuntime& rt : robots_) {
       const ScenarioRobot& r = *rt.robot;
       if (rt.next_placement < r.placements.size() &&
           StepOf(static_cast<double>(rt.next_placement) * r.placement_period, d_.dt) <= n) {
         simulation_.PlaceRobot(rt.sim_index, r.placements[rt.next_placement++]);
+        placed_step_[rt.sim_index] = n;
       }
     }
   }
@@ -613,27 +625,75 @@ class ScenarioRun {
     }
   }
 
+  // The bodies' render poses now (scene order), into `poses`.
+  void CurrentPoses(std::vector<Eigen::Isometry3d>* poses) const {
+    const sim::SimState& state = simulation_.state();
+    for (std::size_t i = 0; i < d_.bots; ++i) (*poses)[i] = RenderPose(state.robots[i]);
+    if (s_.ball.present) {
+      (*poses)[d_.bots] = Eigen::Isometry3d::Identity();
+      (*poses)[d_.bots].translation() = state.ball.world_p_ball;
+    }
+  }
+
+  // 1b. The render poses of the last steps, for a shutter that exposes over time.
+  void RecordPoses(std::int64_t n) {
+    if (shutter_history_steps_ == 0) return;
+    if (static_cast<std::int64_t>(pose_history_.size()) > shutter_history_steps_) {
+      std::vector<Eigen::Isometry3d> oldest = std::move(pose_history_.front());
+      pose_history_.pop_front();
+      pose_history_.push_back(std::move(oldest));
+    } else {
+      pose_history_.emplace_back(poses_.size(), Eigen::Isometry3d::Identity());
+    }
+    CurrentPoses(&pose_history_.back());
+    history_newest_step_ = n;
+  }
+
+  // The bodies `age_s` before step n's time, linearly between the recorded steps (rotations
+  // by slerp); never from before a body was last placed (a placement is a jump, not a motion),
+  // nor before the run began.
+  void PosesAt(double age_s, std::vector<Eigen::Isometry3d>* poses) const {
+    if (pose_history_.empty() || age_s <= 0.0) {
+      *poses = poses_;
+      return;
+    }
+    const double steps_back = age_s / d_.dt;
+    const auto k = static_cast<std::int64_t>(std::floor(steps_back));
+    const double frac = steps_back - static_cast<double>(k);
+    const auto newest = static_cast<std::int64_t>(pose_history_.size()) - 1;
+    for (std::size_t b = 0; b < poses->size(); ++b) {
+      const std::int64_t first = std::max<std::int64_t>(0, newest - (history_newest_step_ - placed_step_[b]));
+      const std::int64_t i1 = std::max(first, newest - k);
+      const std::int64_t i0 = std::max(first, i1 - 1);
+      const Eigen::Isometry3d& a = pose_history_[static_cast<std::size_t>(i1)][b];
+      const Eigen::Isometry3d& o = pose_history_[static_cast<std::size_t>(i0)][b];
+      const double w = i0 == i1 ? 0.0 : frac;
+      Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+      p.linear() = Eigen::Quaterniond(a.linear()).slerp(w, Eigen::Quaterniond(o.linear())).toRotationMatrix();
+      p.translation() = (1.0 - w) * a.translation() + w * o.translation();
+      (*poses)[b] = p;
+    }
+  }
+
   // 2. The camera frames due now: rendered, perceived, queued for their processing time.
   void Cameras(std::int64_t n, double t) {
-    const sim::SimState& state = simulation_.state();
     const Scenario& s = s_;
     bool poses_ready = false;
+    const render::Renderer::BodyPosesAt poses_at = [this](double age_s, std::vector<Eigen::Isometry3d>* p) {
+      PosesAt(age_s, p);
+    };
     for (RobotRuntime& rt : robots_) {
       for (CameraRuntime& cam : rt.cameras) {
         if (cam.next_step > n) continue;
         if (!poses_ready) {
-          for (std::size_t i = 0; i < d_.bots; ++i) poses_[i] = RenderPose(state.robots[i]);
-          if (s.ball.present) {
-            poses_[d_.bots] = Eigen::Isometry3d::Identity();
-            poses_[d_.bots].translation() = state.ball.world_p_ball;
-          }
+          CurrentPoses(&poses_);
           poses_ready = true;
         }
         const bool write = d_.write_frames && cam.next_index % static_cast<std::uint64_t>(s.frames.every) == 0;
         GroundTruthImages truth;
         const auto r0 = Clock::now();
         CameraFrame frame;
-        frame.image = frames_->Render(cam.scene_index, poses_,
+        frame.image = frames_->Render(cam.scene_index, poses_at,
                                       (static_cast<std::uint64_t>(cam.scene_index) << 32) + cam.next_index,
                                       write && s.frames.ids ? &truth : nullptr);
         const auto r1 = Clock::now();
@@ -1125,6 +1185,12 @@ class ScenarioRun {
   std::vector<OccluderDriver> occluders_;
   std::unique_ptr<FrameSource> frames_;       // none without cameras
   std::vector<Eigen::Isometry3d> poses_;      // the bodies' render poses, scene order
+  // The shutter's pose history: the render poses of the last shutter_history_steps_ + 1 steps,
+  // the newest (step history_newest_step_) last; the step each body was last placed at.
+  std::int64_t shutter_history_steps_ = 0;
+  std::deque<std::vector<Eigen::Isometry3d>> pose_history_;
+  std::int64_t history_newest_step_ = 0;
+  std::vector<std::int64_t> placed_step_;
   std::vector<sim::Vec2> before_;             // robot positions before the physics step
   std::vector<sim::Vec3> ball_history_;       // the ball's centre at every step so far
   BallTrack ball_;

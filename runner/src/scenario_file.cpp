@@ -849,6 +849,22 @@ void ReadRender(MapReader& root, Scenario* s) {
     }
     s->render.face_bands = bands;
   }
+  if (r.Has("motion_samples")) {
+    const int k = r.Integer("motion_samples");
+    if (k < 1 || k > 16) {
+      throw r.Error("motion_samples", "must be in [1, 16] (time slices per exposure), but it is " +
+                                          std::to_string(k));
+    }
+    s->render.motion_samples = k;
+  }
+  if (r.Has("rolling_bands")) {
+    const int b = r.Integer("rolling_bands");
+    if (b < 2 || b > 64) {
+      throw r.Error("rolling_bands", "must be in [2, 64] (bands of rows of a rolling shutter), but it is " +
+                                         std::to_string(b));
+    }
+    s->render.rolling_bands = b;
+  }
   r.Finish();
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "cli_runner.h"
 #include "omnisim/config/input_error.h"
@@ -297,6 +298,63 @@ TEST(CameraPoseFile, BadInputNamesFileLineKeyAndRule) {
       EXPECT_EQ(e.line(), c.line) << e.what();
       EXPECT_NE(std::string(e.what()).find(c.rule), std::string::npos) << e.what();
     }
+  }
+}
+
+
+// The shutter in the loop (render/shutter.h): the renderer is given the bodies' poses over the
+// exposure from the run's recorded steps.
+
+// The ball rolling at 8 m/s across the camera's view; a 30 ms exposure smears it over two of
+// its diameters, and the same run gives the same bytes.
+TEST(ShutterInTheLoop, AMovingBallIsSmearedOverTheExposureAndRunsRepeat) {
+  const std::string sharp_text = Scenario3Frames("[0, 0, 0]", "", "");
+  std::string moving = sharp_text;
+  const std::string still_ball = "ball: {position: [-1, 0]}";
+  moving.replace(moving.find(still_ball), still_ball.size(), "ball: {position: [-1.3, -0.6], velocity: [0, 8, 0]}");
+  std::string blurred = moving;
+  const std::string rate = "rate_hz: 10";
+  blurred.replace(blurred.find(rate), rate.size(), "rate_hz: 10, sensor: {exposure_s: 0.03}");
+  const std::vector<SeenFrame> sharp = Frames(moving, "shutter_sharp");
+  const std::vector<SeenFrame> a = Frames(blurred, "shutter_blur_a");
+  const std::vector<SeenFrame> b = Frames(blurred, "shutter_blur_b");
+  ASSERT_EQ(sharp.size(), 3u);
+  ASSERT_EQ(a.size(), 3u);
+  ASSERT_EQ(b.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_TRUE(SameBytes(a[i].image, b[i].image)) << i;
+  // The frame at 0 s has no past: the ball is where it starts, as in the sharp run.
+  EXPECT_TRUE(SameBytes(a[0].image, sharp[0].image));
+  // Later frames differ from the sharp ones where the ball moved, and only a little elsewhere.
+  for (std::size_t i = 1; i < 3; ++i) {
+    cv::Mat diff;
+    cv::absdiff(a[i].image, sharp[i].image, diff);
+    cv::Mat grey;
+    cv::cvtColor(diff, grey, cv::COLOR_BGR2GRAY);
+    EXPECT_GT(cv::countNonZero(grey > 30), 8) << i;
+    EXPECT_LT(cv::countNonZero(grey > 30), 200) << i;
+  }
+}
+
+// A placement is a jump, not a motion: a frame right after the ball is placed sees it only at
+// its new place, as an instantaneous shutter does.
+TEST(ShutterInTheLoop, APlacementIsNotSmeared) {
+  std::string text = Scenario3Frames("[0, 0, 0]", "", "");
+  const std::string still_ball = "ball: {position: [-1, 0]}";
+  text.replace(text.find(still_ball), still_ball.size(),
+               "ball: {placements: {every_s: 0.1, positions: [[-1, 0], [-1.5, 0.6], [-0.6, -0.5]]}}");
+  std::string exposed = text;
+  const std::string rate = "rate_hz: 10";
+  exposed.replace(exposed.find(rate), rate.size(), "rate_hz: 10, sensor: {exposure_s: 0.05}");
+  const std::vector<SeenFrame> sharp = Frames(text, "placed_sharp");
+  const std::vector<SeenFrame> blurred = Frames(exposed, "placed_exposed");
+  ASSERT_EQ(sharp.size(), 3u);
+  ASSERT_EQ(blurred.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    cv::Mat diff;
+    cv::absdiff(sharp[i].image, blurred[i].image, diff);
+    double worst = 0.0;
+    cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
+    EXPECT_LE(worst, 1.0) << "frame " << i;
   }
 }
 

@@ -108,6 +108,22 @@ std::vector<BadFile> BadFiles() {
        "world: empty\ncameras:\n  - name: a\n    file: cameras/gamallo_fisheye.yaml\n    pose: {position: [0, 0, 1]}\n"
        "    sensor:\n      jpeg_quality: 7.5\n",
        7, "cameras[0].sensor.jpeg_quality", ""},
+      {"SensorShutterUnknown", Kind::kScene,
+       "world: empty\ncameras:\n  - name: a\n    file: cameras/gamallo_fisheye.yaml\n    pose: {position: [0, 0, 1]}\n"
+       "    sensor:\n      shutter: progressive\n",
+       7, "cameras[0].sensor.shutter", "must be global, rolling or interlaced"},
+      {"SensorReadoutWithAGlobalShutter", Kind::kScene,
+       "world: empty\ncameras:\n  - name: a\n    file: cameras/gamallo_fisheye.yaml\n    pose: {position: [0, 0, 1]}\n"
+       "    sensor:\n      readout_s: 0.02\n",
+       7, "cameras[0].sensor.readout_s", "must be 0 with a global shutter"},
+      {"SensorInterlacedWithoutReadout", Kind::kScene,
+       "world: empty\ncameras:\n  - name: a\n    file: cameras/gamallo_fisheye.yaml\n    pose: {position: [0, 0, 1]}\n"
+       "    sensor:\n      shutter: interlaced\n",
+       6, "cameras[0].sensor.readout_s", "must be above 0 when the shutter is interlaced"},
+      {"SensorExposureTooLong", Kind::kScene,
+       "world: empty\ncameras:\n  - name: a\n    file: cameras/gamallo_fisheye.yaml\n    pose: {position: [0, 0, 1]}\n"
+       "    sensor:\n      exposure_s: 2\n",
+       7, "cameras[0].sensor.exposure_s", "[0, 1] seconds"},
       {"DuplicateKey", Kind::kScene, "world: empty\nworld: museum_domus\n", 2, "world", "duplicate key"},
       {"PropsNotAList", Kind::kScene, "world: empty\nprops: {box: 1}\n", 2, "props", "must be a list"},
       {"QuotedNumber", Kind::kScene,

@@ -1,7 +1,8 @@
 // What the sensor does to the light after the optics: the `sensor:` section of a camera file.
 // Every effect is off at 0 (the default), so an ideal camera needs no `sensor:` section.
-// The renderer applies them in this order: exposure, vignetting, blur, noise, 8-bit quantisation,
-// then on the 8-bit image the colour-filter array (the mosaic and its demosaicing) and JPEG.
+// The renderer applies them in this order: the shutter (motion blur over the exposure time, and
+// the rows' read-out times), exposure, vignetting, blur, noise, 8-bit quantisation, then on the
+// 8-bit image the colour-filter array (the mosaic and its demosaicing) and JPEG.
 #pragma once
 
 #include <optional>
@@ -19,6 +20,17 @@ enum class BayerPattern { kNone, kRggb, kBggr, kGrbg, kGbrg };
 const char* BayerPatternName(BayerPattern p);
 std::optional<BayerPattern> BayerPatternFromName(const std::string& name);
 
+// When the rows of an image are exposed (docs/rendering.md, "The shutter"). A frame stamped t:
+//   kGlobal      every row is exposed over [t - exposure_s, t];
+//   kRolling     row r of h over [t_r - exposure_s, t_r], t_r = t - readout_s (1 - r / (h - 1)):
+//                the top row first, the bottom row ends at the stamp (a CMOS rolling shutter);
+//   kInterlaced  two fields: the even rows (0, 2, ...) end readout_s before the stamp, the odd
+//                rows at it (an interlaced CCD: readout_s is the field period, 0.02 s for PAL).
+enum class Shutter { kGlobal, kRolling, kInterlaced };
+// "global", "rolling", "interlaced" (the camera file's `shutter:`), and back.
+const char* ShutterName(Shutter s);
+std::optional<Shutter> ShutterFromName(const std::string& name);
+
 struct SensorModel {
   double noise_sigma = 0.0;  // std. dev. of additive Gaussian noise, 8-bit grey levels
   double blur_sigma = 0.0;   // std. dev. of a Gaussian blur (defocus), pixels
@@ -30,6 +42,18 @@ struct SensorModel {
   // single-chip camera's does: colour fringes at edges, a 2-pixel pattern's aliasing.
   BayerPattern bayer = BayerPattern::kNone;
   int jpeg_quality = 0;  // JPEG compression of the delivered image at this quality, [1, 100]; 0: none
+  // Motion blur: each row integrates the light over this exposure time (seconds, [0, 1]) before
+  // its read-out; 0: an instantaneous exposure at the row's read-out time.
+  double exposure_s = 0.0;
+  Shutter shutter = Shutter::kGlobal;
+  // kRolling: from the top row's read-out to the bottom row's; kInterlaced: from the even
+  // field's to the odd field's. Seconds, (0, 1]; must be 0 for kGlobal.
+  double readout_s = 0.0;
+
+  // True when the image depends on where the bodies were before the stamp: a rendered frame
+  // then needs the bodies' poses over [t - history_s(), t].
+  bool temporal() const { return exposure_s > 0.0 || shutter != Shutter::kGlobal; }
+  double history_s() const { return exposure_s + readout_s; }
 
   static std::optional<ParamError> Validate(const SensorModel& sensor);
 };

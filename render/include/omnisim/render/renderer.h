@@ -20,6 +20,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -47,6 +48,11 @@ struct RenderOptions {
   // Conical mirror: render with the exact per-azimuth viewpoints (true) or look every ray up
   // from the apex as if the camera were central (false; wrong for near objects, for tests).
   bool conical_correction = true;
+  // Time slices per exposure for a camera whose sensor has an exposure time (motion blur,
+  // render/shutter.h), in [1, 16]; 1: each row seen at one instant, its exposure's middle.
+  int motion_samples = 4;
+  // Bands of rows that share one read-out time under a rolling shutter, in [2, 64].
+  int rolling_bands = 8;
   std::uint64_t noise_seed = 1;   // with the frame number, fixes the sensor noise
   bool profile = false;           // wait for the GL after each stage to time it (slower)
 
@@ -96,6 +102,16 @@ class Renderer {
   void Render(std::size_t camera, const std::vector<Eigen::Isometry3d>& world_T_bodies,
               RenderOutputs* outputs, const OutputSelection& selection = {},
               std::uint64_t frame = 0);
+  // Where the bodies were `age_s` seconds before the frame's stamp: fills one pose per
+  // Scene::bodies entry. Called with ages in [0, the camera's SensorModel::history_s()].
+  using BodyPosesAt = std::function<void(double age_s, std::vector<Eigen::Isometry3d>* world_T_bodies)>;
+  // Renders a frame stamped now through the camera's shutter (optics::Shutter, exposure_s):
+  // the sub-frames of render/shutter.h, each with the bodies where `poses_at` says they were,
+  // summed before the noise and the 8-bit encoding; the ids and distance of each row group are
+  // those at the end of its exposure. A sensor without temporal effects renders exactly as
+  // Render(camera, poses_at(0), ...) does.
+  void RenderExposure(std::size_t camera, const BodyPosesAt& poses_at, RenderOutputs* outputs,
+                      const OutputSelection& selection = {}, std::uint64_t frame = 0);
 
   // Moves scene camera `camera` on its mount: from now on it is rendered at `parent_T_sensor`
   // (body_T_sensor for a mounted camera, world_T_sensor for a static one) instead of the

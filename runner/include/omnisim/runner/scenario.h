@@ -265,6 +265,8 @@ struct RenderSettings {
   double texels_per_pixel = 1.0;
   int face_size = 0;
   int face_bands = 3;
+  int motion_samples = 4;  // the shutter's time slices per exposure (render/shutter.h)
+  int rolling_bands = 8;
 };
 
 // `lights_off:` lights of the world (its emitting primitives) switched off for the whole run:
