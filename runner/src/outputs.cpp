@@ -388,6 +388,13 @@ std::string SurveyCsv(const Scenario& scenario) {
   for (std::size_t i = 0; i < t.lights.size() && i < m.lights.size(); ++i) {
     row("light", t.lights[i].name, t.lights[i].position, m.lights[i].position);
   }
+  // The walls and obstacles the survey moved: their centres.
+  const std::vector<scene::Primitive>& tp = scenario.world.primitives;
+  const std::vector<scene::Primitive>& mp = scenario.software_world.primitives;
+  for (std::size_t i = 0; i < tp.size() && i < mp.size(); ++i) {
+    if (!tp[i].collides) continue;
+    row("obstacle", tp[i].name, tp[i].world_T_body.translation(), mp[i].world_T_body.translation());
+  }
   return out;
 }
 

@@ -205,8 +205,9 @@ Eigen::Isometry3d ReadMountPose(MapReader& pose) {
 }
 
 // `survey: {sigma_m, height_sigma_m, scale}` (scenario.h Survey): the stages' map, a copy of
-// the world whose landmarks are moved by the survey's errors, drawn in file order (goals, corner
-// posts, lights; x then y, then a light's z) after the scale.
+// the world whose landmarks, walls and obstacles are moved by the survey's errors, drawn in file
+// order (goals, corner posts, lights: x then y, then a light's z; then the colliding primitives:
+// x, y) after the scale.
 void ReadSurvey(MapReader& root, Scenario* s) {
   s->software_world = s->world;
   std::optional<MapReader> r = root.OptionalMap("survey");
@@ -236,6 +237,17 @@ void ReadSurvey(MapReader& root, Scenario* s) {
     move(&xy);
     l.position.head<2>() = xy;
     l.position.z() += survey.height_sigma_m * rng.Normal();
+  }
+  // Then the walls and obstacles (every colliding primitive, the ground's rectangle included, in
+  // file order): the maps built from the world's structure, such as Gamallo's free space, are
+  // built from the survey too. Their footprint is scaled with the map and their centre moved.
+  for (scene::Primitive& p : s->software_world.primitives) {
+    if (!p.collides) continue;
+    Eigen::Vector2d xy = p.world_T_body.translation().head<2>();
+    move(&xy);
+    p.world_T_body.translation().head<2>() = xy;
+    p.size.x() *= survey.scale;  // a box's x extent; a sphere's or cylinder's radius
+    if (p.shape == scene::Shape::kBox) p.size.y() *= survey.scale;
   }
   s->survey = survey;
 }

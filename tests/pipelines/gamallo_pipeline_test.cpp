@@ -232,5 +232,25 @@ TEST(GamalloRendered, TheShippedSweepsFirstPoses) {
   EXPECT_LT(r.metrics.at("gamallo.global.position_error_m.max"), 0.5);
 }
 
+
+// Gamallo's free space is built from the map the stages are given: with a `survey:` its walls
+// and obstacles are the surveyed ones, not the world's.
+TEST(GamalloPipeline, TheFreeSpaceIsBuiltFromTheSurvey) {
+  const std::string text = "world: museum_domus\nduration: 0.1\nseed: 3\nsurvey: {sigma_m: 0.05, scale: 1.002}\n"
+                           "robots:\n  - name: guide\n    kind: guide\n    start: {position: [0, 0], yaw_deg: 0}\n"
+                           "    controller: {type: scripted, commands: [{t: 0}]}\n";
+  const runner::Scenario s = runner::LoadScenarioString(text, "gamallo_survey.yaml");
+  const localization::FreeSpace truth = GamalloFreeSpace(s.world, 0.3);
+  const localization::FreeSpace surveyed = GamalloFreeSpace(s.software_world, 0.3);
+  ASSERT_EQ(surveyed.boxes.size(), truth.boxes.size());
+  ASSERT_FALSE(truth.boxes.empty());
+  for (std::size_t i = 0; i < truth.boxes.size(); ++i) {
+    const double d = (surveyed.boxes[i].centre - 1.002 * truth.boxes[i].centre).norm();
+    EXPECT_GT(d, 1e-6) << i;
+    EXPECT_LT(d, 0.4) << i;
+  }
+  EXPECT_GT((surveyed.min - truth.min).norm() + (surveyed.max - truth.max).norm(), 1e-3);
+}
+
 }  // namespace
 }  // namespace omnisim::pipelines

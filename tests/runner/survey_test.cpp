@@ -1,5 +1,6 @@
 // `survey:` (scenario.h Survey): the stages are given a surveyed copy of the world's landmarks,
-// with seeded errors, while the renderer and the physics keep the world (issue 14).
+// walls and obstacles, with seeded errors, while the renderer and the physics keep the world
+// (issue 14).
 #include <cmath>
 #include <memory>
 #include <string>
@@ -96,6 +97,36 @@ TEST(Survey, BadInputNamesTheKeyAndTheRule) {
       {"unknown", Museum("survey: {sigma: 0.1}\n"), "survey.sigma", "unknown key"},
   };
   testing::ExpectLoadErrors("bad_survey", cases);
+}
+
+
+// The walls and obstacles are surveyed too: every colliding primitive's centre moves by its
+// seeded error and its footprint scales with the map; the rendered world keeps its own.
+TEST(Survey, WallsAndObstaclesAreSurveyed) {
+  const Scenario a = testing::LoadText(Museum("survey: {sigma_m: 0.05, scale: 1.002}\n"), "survey_walls");
+  const Scenario plain = testing::LoadText(Museum(""), "survey_walls_none");
+  ASSERT_EQ(a.software_world.primitives.size(), a.world.primitives.size());
+  int moved = 0, colliding = 0;
+  for (std::size_t i = 0; i < a.world.primitives.size(); ++i) {
+    const scene::Primitive& t = a.world.primitives[i];
+    const scene::Primitive& m = a.software_world.primitives[i];
+    EXPECT_EQ(t.world_T_body.translation(), plain.world.primitives[i].world_T_body.translation()) << i;
+    if (!t.collides) {
+      EXPECT_EQ(m.world_T_body.translation(), t.world_T_body.translation()) << t.name;
+      continue;
+    }
+    ++colliding;
+    const Eigen::Vector2d d = m.world_T_body.translation().head<2>() - 1.002 * t.world_T_body.translation().head<2>();
+    moved += d.norm() > 1e-9;
+    EXPECT_LT(d.norm(), 0.4) << t.name;  // 8 sigma
+    EXPECT_DOUBLE_EQ(m.world_T_body.translation().z(), t.world_T_body.translation().z()) << t.name;
+    EXPECT_DOUBLE_EQ(m.size.x(), 1.002 * t.size.x()) << t.name;
+  }
+  ASSERT_GE(colliding, 5);
+  EXPECT_EQ(moved, colliding);
+  // (Gamallo's free space built from it: GamalloPipeline.TheFreeSpaceIsBuiltFromTheSurvey.)
+  // survey.csv lists them.
+  EXPECT_NE(SurveyCsv(a).find("\nobstacle,"), std::string::npos);
 }
 
 }  // namespace
