@@ -26,6 +26,15 @@ std::optional<ParamError> SensorModel::Validate(const SensorModel& s) {
   if (!std::isfinite(s.readout_s) || s.readout_s < 0.0 || s.readout_s > 1.0) {
     return ParamError{"sensor.readout_s", "must lie in [0, 1] seconds"};
   }
+  if (!std::isfinite(s.ae_target_level) || s.ae_target_level < 1.0 || s.ae_target_level > 254.0) {
+    return ParamError{"sensor.ae_target_level", "must lie in [1, 254] (an 8-bit level)"};
+  }
+  if (!std::isfinite(s.ae_speed) || s.ae_speed <= 0.0 || s.ae_speed > 1.0) {
+    return ParamError{"sensor.ae_speed", "must lie in (0, 1] (the share of the error corrected per frame)"};
+  }
+  if (!std::isfinite(s.ae_max_ev) || s.ae_max_ev < 0.0 || s.ae_max_ev > 10.0) {
+    return ParamError{"sensor.ae_max_ev", "must lie in [0, 10] stops"};
+  }
   if (s.shutter == Shutter::kGlobal && s.readout_s != 0.0) {
     return ParamError{"sensor.readout_s", "must be 0 with a global shutter (every row is read at once)"};
   }

@@ -115,6 +115,8 @@ struct CameraState {
   gl::Texture centre_rays;
   gl::Texture jacobians;
   double texel_angle = 0.0;
+  cv::Mat has_ray;      // CV_8UC1: 255 where the pixel centre has a ray (the metered pixels)
+  double ae_ev = 0.0;   // the auto-exposure's correction, stops (optics::SensorModel)
 };
 
 struct Atlas {
@@ -172,6 +174,7 @@ struct Renderer::Impl {
   std::map<std::pair<int, int>, Atlas> atlases;
   std::map<std::pair<int, int>, ImageTargets> targets;
   RenderTimings timings;
+  double frame_ae_ev = 0.0;  // the auto-exposure's correction for the frame being rendered
 
   detail::MeshLibrary meshes;
   gl::Buffer vertex_buffer, index_buffer, instance_buffer;
@@ -219,6 +222,12 @@ struct Renderer::Impl {
   // second pass, which copies, adds the noise and encodes.
   void BlurPass(const optics::SensorModel& sensor, const ImageTargets& image,
                 const gl::Texture& source, std::uint64_t frame_seed);
+  // The sensor noise of this frame: noise_sigma, amplified by the auto-exposure's gain.
+  double FrameNoiseSigma(const optics::SensorModel& sensor) const {
+    return sensor.noise_sigma * std::exp2(std::max(0.0, frame_ae_ev));
+  }
+  // The auto-exposure meters the delivered frame and sets the camera's next correction.
+  void MeterExposure(CameraState& state, const optics::SensorModel& sensor, const cv::Mat& colour);
   // A shutter's frame (Renderer::RenderExposure) up to the read-back.
   void RenderShutter(std::size_t camera_index, const Renderer::BodyPosesAt& poses_at,
                      bool ground_truth, std::uint64_t frame_seed);
@@ -348,6 +357,13 @@ CameraState& Renderer::Impl::State(std::size_t camera) {
   gl::Upload(state->centre_rays, rays.width, rays.height, GL_RGBA, GL_FLOAT, rays.centre.data());
   state->jacobians = gl::MakeTexture2D(GL_RGBA32F, rays.width, rays.height);
   gl::Upload(state->jacobians, rays.width, rays.height, GL_RGBA, GL_FLOAT, rays.jacobian.data());
+  state->has_ray = cv::Mat(rays.height, rays.width, CV_8UC1);
+  for (int v = 0; v < rays.height; ++v) {
+    for (int u = 0; u < rays.width; ++u) {
+      state->has_ray.at<std::uint8_t>(v, u) =
+          rays.centre[4 * (static_cast<std::size_t>(v) * rays.width + u) + 3] != 0.0f ? 255 : 0;
+    }
+  }
   state->rays.centre = {};
   state->rays.jacobian = {};
   gl::CheckErrors("camera ray tables");
@@ -562,7 +578,7 @@ ScenePrograms Renderer::Impl::PreparePrograms(const std::vector<Draw>& draws,
         glProgramUniform4f(program, glGetUniformLocation(program, name.c_str()), towards.x(),
                            towards.y(), towards.z(), light.intensity);
       }
-      Uniform1f(program, "u_gain", std::exp2(sensor.exposure_ev));
+      Uniform1f(program, "u_gain", std::exp2(sensor.exposure_ev + frame_ae_ev));
       Uniform1i(program, "u_shade_noise", 5);
       if (sphere) UniformMatrix4(program, "u_world_T_sensor", world_T_sensor.matrix());
     }
@@ -653,6 +669,12 @@ int Renderer::face_size(std::size_t camera) const {
   if (camera >= impl_->cameras.size()) throw std::invalid_argument("no such camera");
   impl_->context.MakeCurrent();
   return impl_->State(camera).rays.environment.face_size;
+}
+
+double Renderer::auto_exposure_ev(std::size_t camera) const {
+  if (camera >= impl_->cameras.size()) throw std::invalid_argument("no such camera");
+  const auto& state = impl_->camera_states[camera];
+  return state && impl_->cameras[camera].sensor.auto_exposure ? state->ae_ev : 0.0;
 }
 
 std::vector<std::pair<int, int>> Renderer::face_sizes(std::size_t camera) const {
@@ -760,7 +782,7 @@ void Renderer::Impl::MapDraw(const CameraState& state, const optics::SensorModel
     Uniform1i(map, "u_shutter", 6);
   }
   if (rows.field >= 0) Uniform1i(map, "u_field", rows.field);
-  SetNoiseUniforms(map, sensor.noise_sigma, frame_seed);
+  SetNoiseUniforms(map, FrameNoiseSigma(sensor), frame_seed);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glDisable(GL_SCISSOR_TEST);
 }
@@ -786,7 +808,7 @@ void Renderer::Impl::BlurPass(const optics::SensorModel& sensor, const ImageTarg
                         static_cast<GLsizei>(weights.size()), weights.data());
     glProgramUniform2i(program, glGetUniformLocation(program, "u_direction"), pass == 0,
                        pass == 1);
-    SetNoiseUniforms(program, sensor.noise_sigma, frame_seed);
+    SetNoiseUniforms(program, FrameNoiseSigma(sensor), frame_seed);
     glBindFramebuffer(GL_FRAMEBUFFER, pass == 0 ? image.blur_h.get() : image.blur_v.get());
     gl::BindTexture(0, pass == 0 || !blur ? source : image.blur);
     glDrawArrays(GL_TRIANGLES, 0, 3);
@@ -859,6 +881,7 @@ void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometr
   CameraState& state = m.State(camera_index);
   const CameraRays& rays = state.rays;
   ImageTargets& targets = m.TargetsFor(rays.width, rays.height);
+  m.frame_ae_ev = camera.sensor.auto_exposure ? state.ae_ev : 0.0;
 
   // The environment: the scene rasterised into the atlas.
   const bool ground_truth = selection.ids || selection.distance;
@@ -877,6 +900,7 @@ void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometr
   const auto t4 = Clock::now();
 
   m.ReadBack(targets, rays.width, rays.height, blur, ground_truth, selection, outputs);
+  if (camera.sensor.auto_exposure && selection.colour) m.MeterExposure(state, camera.sensor, outputs->colour);
   // The colour-filter array and JPEG act on the 8-bit image (sensor_post.h).
   if (selection.colour && HasPostEffects(camera.sensor)) ApplyPostEffects(camera.sensor, &outputs->colour);
   const auto t5 = Clock::now();
@@ -885,6 +909,37 @@ void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometr
   m.timings.map = Ms(t2, t4);
   m.timings.readback = Ms(t4, t5);
   m.timings.total = Ms(t0, t5);
+}
+
+void Renderer::Impl::MeterExposure(CameraState& state, const optics::SensorModel& sensor,
+                                   const cv::Mat& colour) {
+  // Linear light of each 8-bit sRGB level, and the mean luminance (Rec. 709) over the pixels
+  // that have a ray.
+  static const std::array<double, 256> kLinear = [] {
+    std::array<double, 256> t{};
+    for (int i = 0; i < 256; ++i) {
+      const double c = i / 255.0;
+      t[static_cast<std::size_t>(i)] = c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+    }
+    return t;
+  }();
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (int v = 0; v < colour.rows; ++v) {
+    const cv::Vec3b* row = colour.ptr<cv::Vec3b>(v);
+    const std::uint8_t* mask = state.has_ray.ptr<std::uint8_t>(v);
+    for (int u = 0; u < colour.cols; ++u) {
+      if (mask[u] == 0) continue;
+      sum += 0.0722 * kLinear[row[u][0]] + 0.7152 * kLinear[row[u][1]] + 0.2126 * kLinear[row[u][2]];
+      ++n;
+    }
+  }
+  const double level = sensor.ae_target_level / 255.0;
+  const double target = level <= 0.04045 ? level / 12.92 : std::pow((level + 0.055) / 1.055, 2.4);
+  const double mean = n > 0 ? sum / static_cast<double>(n) : 0.0;
+  // A black image (nothing lit) asks for the most gain; the error is in stops.
+  const double error = mean > 1e-6 ? std::log2(target / mean) : sensor.ae_max_ev;
+  state.ae_ev = std::clamp(state.ae_ev + sensor.ae_speed * error, -sensor.ae_max_ev, sensor.ae_max_ev);
 }
 
 void Renderer::Impl::RenderShutter(std::size_t camera_index, const Renderer::BodyPosesAt& poses_at,
@@ -957,12 +1012,16 @@ void Renderer::RenderExposure(std::size_t camera_index, const BodyPosesAt& poses
   const std::uint64_t seed = core::SplitMix64(m.options.noise_seed ^ core::SplitMix64(camera_index));
   const std::uint64_t frame_seed = core::SplitMix64(seed ^ frame);
   const bool ground_truth = selection.ids || selection.distance;
+  m.frame_ae_ev = camera.sensor.auto_exposure ? m.State(camera_index).ae_ev : 0.0;
   m.RenderShutter(camera_index, poses_at, ground_truth, frame_seed);
   if (m.options.profile) glFinish();
   const auto t1 = Clock::now();
   const CameraRays& rays = m.State(camera_index).rays;
   m.ReadBack(m.TargetsFor(rays.width, rays.height), rays.width, rays.height,
              camera.sensor.blur_sigma > 0.0, ground_truth, selection, outputs);
+  if (camera.sensor.auto_exposure && selection.colour) {
+    m.MeterExposure(m.State(camera_index), camera.sensor, outputs->colour);
+  }
   if (selection.colour && HasPostEffects(camera.sensor)) ApplyPostEffects(camera.sensor, &outputs->colour);
   const auto t2 = Clock::now();
   // Preparation, rasterisation and mapping interleave over the sub-frames: one figure for them.

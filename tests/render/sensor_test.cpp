@@ -414,5 +414,89 @@ TEST(RenderSensor, TheFirstFrameIsRenderedAsEveryLaterOne) {
   }
 }
 
+
+// Auto-exposure: a camera three stops under-exposed meters its frames and brightens until their
+// mean is the target level; without it the frames stay dark. The gain amplifies the noise.
+TEST(RenderSensor, AutoExposureBringsTheMeanToItsTargetAndItsGainAmplifiesTheNoise) {
+  const auto mean_level = [](const cv::Mat& colour) {
+    // The mean 8-bit luminance of the linear light, back to a level (the meter's own measure).
+    double sum = 0.0;
+    for (int v = 0; v < colour.rows; ++v) {
+      for (int u = 0; u < colour.cols; ++u) {
+        const cv::Vec3b& p = colour.at<cv::Vec3b>(v, u);
+        double y = 0.0;
+        const double w[3] = {0.0722, 0.7152, 0.2126};
+        for (int c = 0; c < 3; ++c) {
+          const double x = p[c] / 255.0;
+          y += w[c] * (x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4));
+        }
+        sum += y;
+      }
+    }
+    const double m = sum / static_cast<double>(colour.total());
+    return 255.0 * (m <= 0.0031308 ? 12.92 * m : 1.055 * std::pow(m, 1.0 / 2.4) - 0.055);
+  };
+  optics::SensorModel dark;
+  dark.exposure_ev = -3.0;
+  optics::SensorModel metered = dark;
+  metered.auto_exposure = true;
+  metered.ae_target_level = 118.0;
+  metered.ae_speed = 0.5;
+  Renderer fixed(TestScene(dark)), automatic(TestScene(metered));
+  RenderOutputs a, b;
+  std::vector<double> levels;
+  for (int frame = 0; frame < 12; ++frame) {
+    fixed.Render(0, {}, &a, {}, static_cast<std::uint64_t>(frame));
+    automatic.Render(0, {}, &b, {}, static_cast<std::uint64_t>(frame));
+    levels.push_back(mean_level(b.colour));
+  }
+  EXPECT_EQ(fixed.auto_exposure_ev(0), 0.0);
+  EXPECT_LT(mean_level(a.colour), 75.0);        // three stops under: dark
+  EXPECT_NEAR(levels.front(), mean_level(a.colour), 0.5);  // the first frame is not corrected yet
+  EXPECT_NEAR(levels.back(), 118.0, 6.0);      // the last ones are (clipping: within 6 levels)
+  EXPECT_GT(automatic.auto_exposure_ev(0), 1.0);
+  EXPECT_LE(automatic.auto_exposure_ev(0), 4.0);
+  // The noise: the same sensor with 2 levels of noise, metered or not: the difference of two
+  // late frames (other noise, the same light) on the floor.
+  const auto floor_noise = [](optics::SensorModel sensor) {
+    sensor.noise_sigma = 2.0;
+    Renderer renderer(TestScene(sensor));
+    RenderOutputs out;
+    cv::Mat previous;
+    for (int frame = 0; frame < 12; ++frame) {
+      renderer.Render(0, {}, &out, {}, static_cast<std::uint64_t>(frame));
+      if (frame == 10) previous = out.colour.clone();
+    }
+    const cv::Rect floor(20, 200, 30, 30);
+    cv::Mat now, before;
+    out.colour(floor).convertTo(now, CV_64F);
+    previous(floor).convertTo(before, CV_64F);
+    const cv::Mat d = now - before;
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(d.reshape(1), mean, stddev);
+    return stddev[0] / std::sqrt(2.0);
+  };
+  EXPECT_GT(floor_noise(metered), 1.8 * floor_noise(dark));
+}
+
+// Auto-exposure darkens an over-exposed camera too, within its ae_max_ev.
+TEST(RenderSensor, AutoExposureDarkensWithinItsRange) {
+  optics::SensorModel bright;
+  bright.exposure_ev = 3.0;
+  bright.auto_exposure = true;
+  bright.ae_max_ev = 1.5;
+  bright.ae_speed = 1.0;
+  Renderer renderer(TestScene(bright));
+  RenderOutputs out;
+  for (int frame = 0; frame < 8; ++frame) renderer.Render(0, {}, &out, {}, static_cast<std::uint64_t>(frame));
+  EXPECT_DOUBLE_EQ(renderer.auto_exposure_ev(0), -1.5);
+  EXPECT_EQ(optics::SensorModel::Validate([] {
+              optics::SensorModel s;
+              s.ae_speed = 0.0;
+              return s;
+            }())->key,
+            "sensor.ae_speed");
+}
+
 }  // namespace
 }  // namespace omnisim::render

@@ -120,6 +120,10 @@ std::vector<BadFile> BadFiles() {
        "world: empty\ncameras:\n  - name: a\n    file: cameras/gamallo_fisheye.yaml\n    pose: {position: [0, 0, 1]}\n"
        "    sensor:\n      shutter: interlaced\n",
        6, "cameras[0].sensor.readout_s", "must be above 0 when the shutter is interlaced"},
+      {"SensorAutoExposureSpeedZero", Kind::kScene,
+       "world: empty\ncameras:\n  - name: a\n    file: cameras/gamallo_fisheye.yaml\n    pose: {position: [0, 0, 1]}\n"
+       "    sensor:\n      auto_exposure: true\n      ae_speed: 0\n",
+       8, "cameras[0].sensor.ae_speed", "(0, 1]"},
       {"SensorExposureTooLong", Kind::kScene,
        "world: empty\ncameras:\n  - name: a\n    file: cameras/gamallo_fisheye.yaml\n    pose: {position: [0, 0, 1]}\n"
        "    sensor:\n      exposure_s: 2\n",

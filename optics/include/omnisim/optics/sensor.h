@@ -55,6 +55,16 @@ struct SensorModel {
   bool temporal() const { return exposure_s > 0.0 || shutter != Shutter::kGlobal; }
   double history_s() const { return exposure_s + readout_s; }
 
+  // Auto-exposure: after each frame the camera meters the mean brightness of its image (linear
+  // light, over the pixels that have a ray) and moves its exposure towards ae_target_level (the
+  // 8-bit level the mean should have, [1, 254]; 118 is 18 % grey) by ae_speed of the error in
+  // stops per frame ((0, 1]), within +-ae_max_ev stops ([0, 10]) of exposure_ev. Brightening is
+  // gain: the noise grows with it (noise_sigma x 2^ev above 0); darkening is a shorter exposure.
+  bool auto_exposure = false;
+  double ae_target_level = 118.0;
+  double ae_speed = 0.5;
+  double ae_max_ev = 4.0;
+
   static std::optional<ParamError> Validate(const SensorModel& sensor);
 };
 

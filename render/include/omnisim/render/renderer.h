@@ -120,6 +120,9 @@ class Renderer {
   // for a bad index.
   void SetCameraMount(std::size_t camera, const Eigen::Isometry3d& parent_T_sensor);
 
+  // The auto-exposure's correction (stops, added to exposure_ev) that the camera's next frame
+  // gets: 0 before its first frame and for a camera without auto_exposure.
+  double auto_exposure_ev(std::size_t camera) const;
   const IdLegend& legend() const;
   const RenderOptions& options() const;
   const RenderTimings& last_timings() const;
