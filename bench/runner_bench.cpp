@@ -85,6 +85,28 @@ void BM_ScenarioOmni640(benchmark::State& state) {
 }
 BENCHMARK(BM_ScenarioOmni640)->ArgName("supersampling")->Arg(2)->Arg(1)->Iterations(2)->Unit(benchmark::kSecond)->UseRealTime();
 
+// The same loop with truth and belief apart (issue 14): the camera's truth block (centre,
+// focal length, mirror and mount errors, drawn) and a surveyed map; against
+// BM_ScenarioOmni640/supersampling:2 it is their cost to the closed loop.
+const char* const kOmni640Truth =
+    "[{name: omni, file: cameras/default_hyperbolic.yaml, pose: {position: [0, 0, 0.80]}, rate_hz: 30,\n"
+    "      truth: {centre_px: {sigma: [1.0, 1.0]}, focal_scale: {sigma: 0.005}, params: {mirror.a: 0.0002},\n"
+    "              mount: {position_m: {sigma: [0.002, 0.002, 0.002]}, rotate_deg: {sigma: [0.3, 0.3, 0.3]}}}}]";
+void BM_ScenarioOmni640TruthApart(benchmark::State& state) {
+  RunLoop(state, OneRobot(kOmni640Truth, 2) + "survey: {sigma_m: 0.02, height_sigma_m: 0.01, scale: {sigma: 0.001}}\n",
+          runner::FrameMode::kRender);
+}
+BENCHMARK(BM_ScenarioOmni640TruthApart)->Iterations(2)->Unit(benchmark::kSecond)->UseRealTime();
+
+// The same loop through the shutter: a 20 ms exposure in 4 time slices (motion blur).
+const char* const kOmni640Blur =
+    "[{name: omni, file: cameras/default_hyperbolic.yaml, pose: {position: [0, 0, 0.80]}, rate_hz: 30,\n"
+    "      sensor: {exposure_s: 0.02}}]";
+void BM_ScenarioOmni640MotionBlur(benchmark::State& state) {
+  RunLoop(state, OneRobot(kOmni640Blur, 2), runner::FrameMode::kRender);
+}
+BENCHMARK(BM_ScenarioOmni640MotionBlur)->Iterations(2)->Unit(benchmark::kSecond)->UseRealTime();
+
 // The same loop with blank frames: the runner's own cost around the renderer.
 void BM_ScenarioOmni640NoRendering(benchmark::State& state) {
   RunLoop(state, OneRobot(kOmni640, 2), runner::FrameMode::kBlank);
