@@ -44,6 +44,19 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(OmnisimDependencies)
 include(OmnisimTargets)
 
+# The Python package `omnisim` and `type: python` stages (python/, docs/python.md): on when
+# pybind11 is found; off in the sanitizer build (a plain python3 cannot load ASan code). With it
+# the libraries are position-independent, to link into the extension module.
+set(OMNISIM_PYTHON_DEFAULT OFF)
+if(pybind11_FOUND AND NOT OMNISIM_SANITIZE AND NOT OMNISIM_BUILD_FUZZERS)
+  set(OMNISIM_PYTHON_DEFAULT ON)
+endif()
+option(OMNISIM_BUILD_PYTHON "Build the Python package omnisim (pybind11) and Python stages"
+       ${OMNISIM_PYTHON_DEFAULT})
+if(OMNISIM_BUILD_PYTHON AND NOT pybind11_FOUND)
+  omnisim_missing("pybind11 with Python 3's headers" "pybind11-dev python3-dev")
+endif()
+
 # The binaries land at the top of the build tree: build/omnisim, build/omnisim-bench.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
@@ -57,6 +70,9 @@ add_subdirectory(vision)
 add_subdirectory(render)
 add_subdirectory(runner)
 add_subdirectory(pipelines)
+if(OMNISIM_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 add_subdirectory(cli)
 
 if(OMNISIM_BUILD_TESTS)

@@ -3,3 +3,8 @@ add_executable(omnisim main.cpp args.cpp camera_commands.cpp render_command.cpp 
   sun2004_view_command.cpp stuttgart_command.cpp)
 target_link_libraries(omnisim PRIVATE config scene render runner pipelines vision localization opencv_imgcodecs opencv_imgproc)
 omnisim_warnings(omnisim)
+if(OMNISIM_BUILD_PYTHON)
+  # `type: python` stages (docs/python.md): the module omnisim and an interpreter built in.
+  target_link_libraries(omnisim PRIVATE python_embed)
+  target_compile_definitions(omnisim PRIVATE OMNISIM_WITH_PYTHON=1)
+endif()

@@ -10,6 +10,9 @@
 #include "omnisim/pipelines/pipelines.h"
 #include "omnisim/runner/outputs.h"
 #include "omnisim/runner/registry.h"
+#ifdef OMNISIM_WITH_PYTHON
+#include "omnisim/python/embedded.h"
+#endif
 
 namespace {
 
@@ -173,6 +176,10 @@ int main(int argc, char** argv) {
   }
   // The seed papers' pipelines join the built-in stages that scenarios can name.
   omnisim::pipelines::AddPipelines(&omnisim::runner::Registry::Default());
+#ifdef OMNISIM_WITH_PYTHON
+  // `type: python` stages (docs/python.md); the interpreter starts when a scenario names one.
+  omnisim::python::AddEmbeddedPythonStages(&omnisim::runner::Registry::Default());
+#endif
   const auto it = Commands().find(argv[1]);
   if (it == Commands().end()) {
     std::fprintf(stderr, "omnisim: unknown command '%s'\n\n", argv[1]);

@@ -58,14 +58,6 @@ RunArgs ParseRunArgs(const Args& args) {
   return r;
 }
 
-std::string KnownScenarios() {
-  std::string known;
-  for (const runner::ScenarioListing& s : runner::ListScenarios()) {
-    known += (known.empty() ? "" : ", ") + s.name;
-  }
-  return known.empty() ? "none" : known;
-}
-
 // A progress bar on stderr, only when it is a terminal and the run has already taken 2 s.
 class Progress {
  public:
@@ -132,38 +124,29 @@ void PrintSummary(const runner::Scenario& scenario, const runner::RunResult& res
 
 int RunRun(const Args& args) {
   const RunArgs a = ParseRunArgs(args);
-  const std::optional<std::string> file = runner::FindScenarioFile(a.scenario);
-  if (!file) {
-    throw config::InputError(a.scenario, 0, "",
-                             "no such scenario: not a file, nor a name in " +
-                                 runner::ScenariosFolder() + " (" + KnownScenarios() + ")");
-  }
+  const std::string file = runner::RequireScenarioFile(a.scenario);
   runner::ScenarioOverrides overrides;
   overrides.seed = a.seed;
-  runner::Scenario scenario = runner::LoadScenarioFile(*file, overrides);
+  runner::Scenario scenario = runner::LoadScenarioFile(file, overrides);
   if (a.duration) runner::SetDuration(&scenario, *a.duration, "--duration");
   const std::string out = a.out.empty() ? (fs::path("out") / scenario.name).string() : a.out;
-  runner::OutputFolder folder(out);  // checked before anything runs
 
   runner::RunOptions options;
-  options.frames_folder = (fs::path(folder.staging()) / "frames").string();
   Progress progress(scenario.duration, a.progress);
   options.progress = [&progress](double sim_s, double wall_s) { progress.Update(sim_s, wall_s); };
   runner::RunResult result;
   try {
-    result = runner::RunScenario(scenario, options);
+    result = runner::RunToFolder(scenario, out, options);
     progress.Finish();
-    runner::WriteRunFiles(scenario, result, folder.staging());
-    folder.Commit();
   } catch (const runner::OutputWriteError& e) {
-    // The file named is in the staging folder, which the folder's destructor removes.
+    // The file named is in the staging folder, which RunToFolder has removed.
     throw runner::OutputWriteError("--out " + out + ": " + e.what());
   }
-  PrintSummary(scenario, result, folder.final_path());
+  PrintSummary(scenario, result, out);
   if (!result.passed) {
     for (const runner::ThresholdResult& t : result.expectations) {
       if (!t.passed) {
-        std::fprintf(stderr, "omnisim run: %s: expectation missed: %s = %g\n", file->c_str(),
+        std::fprintf(stderr, "omnisim run: %s: expectation missed: %s = %g\n", file.c_str(),
                      t.threshold.metric.c_str(), t.value);
       }
     }

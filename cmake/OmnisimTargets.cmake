@@ -16,6 +16,10 @@ function(omnisim_library name)
   add_library(omnisim::${name} ALIAS ${name})
   target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  if(OMNISIM_BUILD_PYTHON)
+    # The Python extension module links these libraries into a shared object.
+    set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  endif()
   omnisim_warnings(${name})
 endfunction()
 

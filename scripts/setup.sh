@@ -11,7 +11,8 @@ cd "$(dirname "$0")/.."
 PACKAGES=(build-essential cmake pkg-config
           libeigen3-dev libyaml-cpp-dev libopencv-dev libopencv-contrib-dev
           libosmesa6-dev libbullet-dev
-          googletest libgtest-dev libbenchmark-dev)
+          googletest libgtest-dev libbenchmark-dev
+          python3-dev pybind11-dev python3-numpy python3-pytest python3-opencv python3-yaml)
 
 # --werror turns warnings into errors; without it an existing build keeps its setting, so that
 # ./run.sh after ./test.sh does not rebuild everything.

@@ -408,4 +408,13 @@ void WriteRunFiles(const Scenario& scenario, const RunResult& result, const std:
   WriteTrajectoryPng(scenario, result, (dir / "trajectory.png").string());
 }
 
+RunResult RunToFolder(const Scenario& scenario, const std::string& out, RunOptions options) {
+  OutputFolder folder(out);
+  options.frames_folder = (fs::path(folder.staging()) / "frames").string();
+  RunResult result = RunScenario(scenario, options);
+  WriteRunFiles(scenario, result, folder.staging());
+  folder.Commit();
+  return result;
+}
+
 }  // namespace omnisim::runner

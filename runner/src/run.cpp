@@ -451,24 +451,41 @@ class ScenarioRun {
     before_.resize(robots_.size());
   }
 
+  // Step n of run.h's loop (the last, n = steps, records the final truth only); false, doing
+  // nothing, once that last one is done.
+  bool Step() {
+    if (ended_) return false;
+    const std::int64_t n = n_;
+    const double t = static_cast<double>(n) * d_.dt;
+    Place(n);
+    KnockMounts(n);
+    RecordTruth(n, t);
+    if (n == d_.steps) {
+      ended_ = true;
+      return false;
+    }
+    Cameras(n, t);
+    Control(n, t);
+    DriveOccluders(n);
+    Physics();
+    JudgeShots(n);
+    ++n_;
+    return true;
+  }
+
   RunResult Run() {
-    for (std::int64_t n = 0;; ++n) {
-      const double t = static_cast<double>(n) * d_.dt;
-      Place(n);
-      KnockMounts(n);
-      RecordTruth(n, t);
-      if (n == d_.steps) break;
-      Cameras(n, t);
-      Control(n, t);
-      DriveOccluders(n);
-      Physics();
-      JudgeShots(n);
+    while (Step()) {
     }
     WriteIdLegend();
     Metrics();
     JudgeExpectations();
     return std::move(result_);
   }
+
+  double time() const { return static_cast<double>(n_) * d_.dt; }
+  bool ended() const { return ended_; }
+  const sim::SimState& state() const { return simulation_.state(); }
+  const RunResult& result_so_far() const { return result_; }
 
  private:
   // --- Build ---------------------------------------------------------------------------------
@@ -644,6 +661,7 @@ class ScenarioRun {
         frame.robot_T_sensor = cam.mount->robot_T_sensor;
         PerceptionOutput out = rt.perception->Process(frame);
         const auto r2 = Clock::now();
+        if (d_.options->on_frame) d_.options->on_frame(static_cast<std::size_t>(&rt - robots_.data()), frame, out);
         totals_.render_ms.Add(Ms(r1 - r0));
         totals_.perception_ms.Add(Ms(r2 - r1));
         ++result_.frames_rendered;
@@ -1140,6 +1158,8 @@ class ScenarioRun {
   std::vector<TruthObject> static_objects_;  // with object metrics: the world's primitives that can hide one
   metrics::RunTotals totals_;
   double next_progress_ = 0.1;  // s, simulated time of the next progress call
+  std::int64_t n_ = 0;          // the next step
+  bool ended_ = false;          // the last step (n = steps) is done
   RunResult result_;
 };
 
@@ -1147,6 +1167,31 @@ class ScenarioRun {
 
 RunResult RunScenario(const Scenario& s, const RunOptions& options) {
   return ScenarioRun(s, options).Run();
+}
+
+struct SteppedRun::Impl {
+  Impl(const Scenario& s, const RunOptions& o) : scenario(s), options(o), run(scenario, options) {}
+  const Scenario scenario;
+  const RunOptions options;
+  ScenarioRun run;
+  bool finished = false;
+};
+
+SteppedRun::SteppedRun(const Scenario& scenario, const RunOptions& options)
+    : impl_(std::make_unique<Impl>(scenario, options)) {}
+SteppedRun::~SteppedRun() = default;
+
+bool SteppedRun::Step() { return !impl_->finished && impl_->run.Step(); }
+bool SteppedRun::ended() const { return impl_->finished || impl_->run.ended(); }
+double SteppedRun::time() const { return impl_->run.time(); }
+const sim::SimState& SteppedRun::state() const { return impl_->run.state(); }
+const RunResult& SteppedRun::so_far() const { return impl_->run.result_so_far(); }
+const Scenario& SteppedRun::scenario() const { return impl_->scenario; }
+
+RunResult SteppedRun::Finish() {
+  if (impl_->finished) throw std::logic_error("SteppedRun::Finish: the run is already finished");
+  impl_->finished = true;
+  return impl_->run.Run();
 }
 
 }  // namespace omnisim::runner

@@ -1513,4 +1513,13 @@ std::vector<ScenarioListing> ListScenarios() {
   return list;
 }
 
+std::string RequireScenarioFile(const std::string& name_or_path) {
+  if (std::optional<std::string> file = FindScenarioFile(name_or_path)) return *file;
+  std::string known;
+  for (const ScenarioListing& s : ListScenarios()) known += (known.empty() ? "" : ", ") + s.name;
+  throw config::InputError(name_or_path, 0, "",
+                   "no such scenario: not a file, nor a name in " + ScenariosFolder() + " (" +
+                       (known.empty() ? "none" : known) + ")");
+}
+
 }  // namespace omnisim::runner

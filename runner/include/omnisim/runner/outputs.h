@@ -78,4 +78,10 @@ class OutputFolder {
 // scenario has shots) shots.csv and (when it has grid metrics) grid.csv into `folder`.
 void WriteRunFiles(const Scenario& scenario, const RunResult& result, const std::string& folder);
 
+// A run with its files in `out`, as `omnisim run --out` makes it: the folder is checked first
+// (OutputFolder), the frames go to its staging folder while the run goes on (`options`'
+// frames_folder is set), and the files appear whole after the run or not at all (an exception,
+// the run's or the writing's, leaves nothing behind).
+RunResult RunToFolder(const Scenario& scenario, const std::string& out, RunOptions options = {});
+
 }  // namespace omnisim::runner

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -120,11 +121,42 @@ struct RunOptions {
   // Called after every physics step with the new state. For tests (the test-only perfect
   // estimator reads the truth here); nothing in the library uses it.
   std::function<void(const sim::SimState&)> on_step;
+  // Called with every frame a robot's perception got (index into Scenario::robots, the frame,
+  // what perception made of it), after Process. For programs that watch a run (SteppedRun);
+  // nothing in the library uses it.
+  std::function<void(std::size_t robot, const CameraFrame& frame, const PerceptionOutput& output)> on_frame;
   // Called about every 0.1 s of simulated time: simulated time so far and wall seconds so far.
   std::function<void(double sim_seconds, double wall_seconds)> progress;
 };
 
 // Runs the scenario to its end. Throws std::runtime_error when the renderer cannot start.
 RunResult RunScenario(const Scenario& scenario, const RunOptions& options = {});
+
+// The same run one physics step at a time, for a program that watches it as it happens (the
+// Python package's Scenario.step(), docs/python.md): Step() is one pass of the loop above;
+// Finish() runs the steps left and scores the run, giving exactly what RunScenario gives. It
+// keeps its own copies of the scenario and the options.
+class SteppedRun {
+ public:
+  explicit SteppedRun(const Scenario& scenario, const RunOptions& options = {});
+  ~SteppedRun();
+  SteppedRun(const SteppedRun&) = delete;
+  SteppedRun& operator=(const SteppedRun&) = delete;
+
+  // Step n (time n dt); false, doing nothing, once the last step (n = steps: the final truth
+  // row) is done or the run is finished.
+  bool Step();
+  bool ended() const;
+  double time() const;                   // s, the time of the next step
+  const sim::SimState& state() const;    // the truth now
+  const RunResult& so_far() const;       // the rows so far; the metrics come with Finish()
+  const Scenario& scenario() const;
+  // The remaining steps, then the metrics and the expectations; once (std::logic_error after).
+  RunResult Finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace omnisim::runner

@@ -355,5 +355,7 @@ struct ScenarioListing {
 };
 // Every ScenariosFolder()/*.yaml, sorted by name (reads only each file's description).
 std::vector<ScenarioListing> ListScenarios();
+// FindScenarioFile's file, or a config::InputError that lists the known names.
+std::string RequireScenarioFile(const std::string& name_or_path);
 
 }  // namespace omnisim::runner
