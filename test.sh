@@ -7,6 +7,7 @@
 #   ./test.sh                 # the suite, then the sanitizer pass (what CI runs)
 #   ./test.sh --sanitize      # the sanitizer pass only
 #   ./test.sh --no-sanitize   # the suite only
+# The normal pass runs the Python package's pytest suite (tests/python) after ctest.
 set -euo pipefail
 cd "$(dirname "$0")"
 normal=1
@@ -22,6 +23,11 @@ jobs=$(nproc 2>/dev/null || echo 2)
 if ((normal)); then
   scripts/setup.sh --werror
   ctest --test-dir build --output-on-failure -j "$jobs"
+  # The Python package's tests (docs/python.md), with the Python it was built for.
+  if grep -q '^OMNISIM_BUILD_PYTHON:BOOL=ON' build/CMakeCache.txt; then
+    python=$(sed -n 's/^Python3_EXECUTABLE:FILEPATH=//p' build/CMakeCache.txt)
+    PYTHONPATH=build/python PYTHONDONTWRITEBYTECODE=1 "${python:-python3}" -m pytest -q -p no:cacheprovider tests/python
+  fi
 fi
 
 if ((sanitize)); then

@@ -61,7 +61,7 @@ endif()
 # The Python package (python/, docs/python.md): pybind11 (Debian's pybind11-dev) over Debian's
 # own Python 3 (python3-dev; numpy for the arrays), not whichever python3 is first on the PATH.
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python3_EXECUTABLE /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the package is built for")
 endif()
 find_package(Python3 QUIET COMPONENTS Interpreter Development)
 if(Python3_FOUND)
