@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include <pybind11/stl.h>
+
 namespace omnisim::python {
 
 py::array ImageView(const cv::Mat& image, py::handle owner, bool writable) {
