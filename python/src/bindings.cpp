@@ -469,11 +469,28 @@ runner::SteppedRun& Started(PyScenario& s) {
   return *s.run;
 }
 
+// The run being stepped (started now when none is), for reading; after a stage raised too.
+const runner::SteppedRun& Current(PyScenario& s) { return s.run ? *s.run : Started(s); }
+
 PyResult Finish(PyScenario& s) {
   runner::SteppedRun& run = Started(s);
   s.frames.clear();
   s.finished = true;
   return PyResult{s.scenario, run.Finish()};
+}
+
+// Steps; a run that raised (a stage's StageError) is over: its state is half a step.
+bool Step(PyScenario& s, int steps) {
+  runner::SteppedRun& run = Started(s);
+  s.frames.clear();
+  bool more = true;
+  try {
+    for (int i = 0; i < steps && more; ++i) more = run.Step();
+  } catch (...) {
+    s.finished = true;
+    throw;
+  }
+  return more;
 }
 
 // The current truth: per robot and occluder (x, y, yaw), the ball (x, y, z).
@@ -586,25 +603,17 @@ void DefineScenarios(py::module_& m) {
           py::arg("out") = std::nullopt,
           "Runs to the end (the rest, after step()); with out, writes the files there as "
           "`omnisim run --out` does, frames/ included.")
-      .def(
-          "step",
-          [](PyScenario& s, int steps) {
-            runner::SteppedRun& run = Started(s);
-            s.frames.clear();
-            bool more = true;
-            for (int i = 0; i < steps && more; ++i) more = run.Step();
-            return more;
-          },
-          py::arg("steps") = 1, "Advances physics steps; False once the run has reached its end.")
+      .def("step", &Step, py::arg("steps") = 1,
+           "Advances physics steps; False once the run has reached its end.")
       .def("finish", &Finish, "The remaining steps, then the metrics.")
-      .def_property_readonly("time", [](PyScenario& s) { return Started(s).time(); })
-      .def_property_readonly("truth", [](PyScenario& s) { return Truth(Started(s)); },
+      .def_property_readonly("time", [](PyScenario& s) { return Current(s).time(); })
+      .def_property_readonly("truth", [](PyScenario& s) { return Truth(Current(s)); },
                              "now: {robot or occluder: (x, y, yaw), 'ball': (x, y, z)}")
       .def_property_readonly("frames", [](const PyScenario& s) { return s.frames; },
                              "the frames perceived in the last step() call")
-      .def_property_readonly("estimates", [](PyScenario& s) { return EstimateRows(Started(s).so_far().estimates); },
+      .def_property_readonly("estimates", [](PyScenario& s) { return EstimateRows(Current(s).so_far().estimates); },
                              "estimates.csv's rows so far, N x 7")
-      .def_property_readonly("truth_rows", [](PyScenario& s) { return TruthRows(Started(s).so_far().truth); },
+      .def_property_readonly("truth_rows", [](PyScenario& s) { return TruthRows(Current(s).so_far().truth); },
                              "truth.csv's rows so far, N x 8");
 }
 

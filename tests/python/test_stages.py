@@ -55,6 +55,13 @@ def test_an_exception_raises_stage_error_from_python(tmp_path):
     with pytest.raises(omnisim.StageError, match=r"raised at t = 0\.4 s \(camera omni, frame 2\)"):
         omnisim.Scenario.load(str(DATA / "stage_raises.yaml")).run(out=str(tmp_path / "out"))
     assert list(tmp_path.iterdir()) == []
+    sim = omnisim.Scenario.load(str(DATA / "stage_raises.yaml"))
+    with pytest.raises(omnisim.StageError, match="ZeroDivisionError"):
+        while sim.step(100):
+            pass
+    assert sim.time == pytest.approx(0.4)  # the step of frame 2
+    with pytest.raises(ValueError, match="finished"):
+        sim.step()
 
 
 def test_bad_stage_names_fail_at_load_with_the_key(tmp_path):
