@@ -91,3 +91,14 @@ def test_stage_metrics_reach_metrics_json():
         "class: NoopPerception", "class: CountingPerception, params: {label: counted}")
     sim = omnisim.Scenario.from_dict(__import__("yaml").safe_load(text), file=str(DATA / "x.yaml"))
     assert sim.run().metrics["counted.frames"] == 8.0
+
+
+def test_a_module_that_does_not_import_is_exit_2_before_anything_runs(omnisim_cli, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text((DATA / "odometry_python.yaml").read_text().replace(
+        "module: stages_for_tests, class: NoopPerception", "module: no_such_module, class: X"))
+    r = omnisim_cli("run", bad, "--out", tmp_path / "out", "--no-progress")
+    assert r.returncode == 2
+    assert f"{bad}:16: robots[0].perception.module: cannot import 'no_such_module': " \
+           "ModuleNotFoundError: No module named 'no_such_module'" in r.stderr
+    assert not (tmp_path / "out").exists()
