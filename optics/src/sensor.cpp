@@ -26,6 +26,12 @@ std::optional<ParamError> SensorModel::Validate(const SensorModel& s) {
   if (!std::isfinite(s.readout_s) || s.readout_s < 0.0 || s.readout_s > 1.0) {
     return ParamError{"sensor.readout_s", "must lie in [0, 1] seconds"};
   }
+  if (!std::isfinite(s.bloom) || s.bloom < 0.0 || s.bloom > 1.0) {
+    return ParamError{"sensor.bloom", "must lie in [0, 1] (the share of the light above saturation spread)"};
+  }
+  if (!std::isfinite(s.bloom_sigma_px) || s.bloom_sigma_px <= 0.0 || s.bloom_sigma_px > 10.0) {
+    return ParamError{"sensor.bloom_sigma_px", "must lie in (0, 10] pixels"};
+  }
   if (!std::isfinite(s.ae_target_level) || s.ae_target_level < 1.0 || s.ae_target_level > 254.0) {
     return ParamError{"sensor.ae_target_level", "must lie in [1, 254] (an 8-bit level)"};
   }

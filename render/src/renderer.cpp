@@ -147,7 +147,12 @@ struct ImageTargets {
   // [ground truth][linear (a blur follows)]
   gl::Framebuffer map[2][2];
   gl::Framebuffer blur_h, blur_v;
+  gl::Texture bloom_h, bloomed;  // the bloom's halfway and finished linear images
+  gl::Framebuffer bloom_h_fb, bloomed_fb;
 };
+
+// Whether the map pass writes a linear image that more passes finish (the blur, the bloom).
+bool LinearImage(const optics::SensorModel& sensor) { return sensor.blur_sigma > 0.0 || sensor.bloom > 0.0; }
 
 // The rows a map pass draws, and from where: all of them from the atlas (the default), or one
 // shutter row group's from its time slices.
@@ -228,6 +233,8 @@ struct Renderer::Impl {
   }
   // The auto-exposure meters the delivered frame and sets the camera's next correction.
   void MeterExposure(CameraState& state, const optics::SensorModel& sensor, const cv::Mat& colour);
+  // The passes after a linear map pass: the bloom (when on), then BlurPass.
+  void FinishLinear(const optics::SensorModel& sensor, const ImageTargets& image, std::uint64_t frame_seed);
   // A shutter's frame (Renderer::RenderExposure) up to the read-back.
   void RenderShutter(std::size_t camera_index, const Renderer::BodyPosesAt& poses_at,
                      bool ground_truth, std::uint64_t frame_seed);
@@ -422,6 +429,10 @@ ImageTargets& Renderer::Impl::TargetsFor(int w, int h) {
   t.map[1][1] = gl::MakeFramebuffer({t.linear.get(), t.id.get(), t.distance.get()});
   t.blur_h = gl::MakeFramebuffer({t.blur.get()});
   t.blur_v = gl::MakeFramebuffer({t.colour8.get()});
+  t.bloom_h = gl::MakeTexture2D(GL_RGBA16F, w, h);
+  t.bloomed = gl::MakeTexture2D(GL_RGBA16F, w, h);
+  t.bloom_h_fb = gl::MakeFramebuffer({t.bloom_h.get()});
+  t.bloomed_fb = gl::MakeFramebuffer({t.bloomed.get()});
   gl::CheckErrors("image targets");
   return targets.emplace(std::make_pair(w, h), std::move(t)).first->second;
 }
@@ -710,8 +721,8 @@ std::vector<std::string> Renderer::face_names(std::size_t camera) const {
 void Renderer::Impl::MapPass(const CameraState& state, const optics::SensorModel& sensor,
                              const ImageTargets& image, bool ground_truth,
                              std::uint64_t frame_seed) {
-  const bool blur = sensor.blur_sigma > 0.0;
-  glBindFramebuffer(GL_FRAMEBUFFER, image.map[ground_truth][blur].get());
+  const bool linear = LinearImage(sensor);
+  glBindFramebuffer(GL_FRAMEBUFFER, image.map[ground_truth][linear].get());
   glDisable(GL_SCISSOR_TEST);
   // Pixels without a ray are black, id 0, distance 0: cleared (whole-framebuffer clears are
   // fast), and the pass runs only over the box of pixels that have one.
@@ -723,7 +734,7 @@ void Renderer::Impl::MapPass(const CameraState& state, const optics::SensorModel
     glClearBufferuiv(GL_COLOR, 1, none);
     glClearBufferfv(GL_COLOR, 2, zero);
   }
-  MapDraw(state, sensor, ground_truth, blur, MapRows{}, frame_seed);
+  MapDraw(state, sensor, ground_truth, linear, MapRows{}, frame_seed);
 }
 
 void Renderer::Impl::MapDraw(const CameraState& state, const optics::SensorModel& sensor,
@@ -815,6 +826,31 @@ void Renderer::Impl::BlurPass(const optics::SensorModel& sensor, const ImageTarg
   }
 }
 
+void Renderer::Impl::FinishLinear(const optics::SensorModel& sensor, const ImageTargets& image,
+                                  std::uint64_t frame_seed) {
+  if (sensor.bloom > 0.0) {
+    // The light above saturation, blurred horizontally, then vertically and added to the image.
+    int radius = 0;
+    const std::vector<float> weights = BlurWeights(sensor.bloom_sigma_px, &radius);
+    for (int pass = 0; pass < 2; ++pass) {
+      const GLuint program = BlurProgram(pass == 0 ? "#define EXCESS 1\n" : "#define ADD_BASE 1\n");
+      glUseProgram(program);
+      Uniform1i(program, "u_source", 0);
+      Uniform1i(program, "u_base", 1);
+      Uniform1f(program, "u_strength", sensor.bloom);
+      Uniform1i(program, "u_radius", radius);
+      glProgramUniform1fv(program, glGetUniformLocation(program, "u_weights"),
+                          static_cast<GLsizei>(weights.size()), weights.data());
+      glProgramUniform2i(program, glGetUniformLocation(program, "u_direction"), pass == 0, pass == 1);
+      glBindFramebuffer(GL_FRAMEBUFFER, pass == 0 ? image.bloom_h_fb.get() : image.bloomed_fb.get());
+      gl::BindTexture(0, pass == 0 ? image.linear : image.bloom_h);
+      gl::BindTexture(1, image.linear);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+  }
+  BlurPass(sensor, image, sensor.bloom > 0.0 ? image.bloomed : image.linear, frame_seed);
+}
+
 void Renderer::Impl::ReadBack(const ImageTargets& image, int w, int h, bool blurred,
                               bool ground_truth, const OutputSelection& selection,
                               RenderOutputs* outputs) {
@@ -894,12 +930,12 @@ void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometr
   const std::uint64_t seed = core::SplitMix64(m.options.noise_seed ^ core::SplitMix64(camera_index));
   const std::uint64_t frame_seed = core::SplitMix64(seed ^ frame);
   m.MapPass(state, camera.sensor, targets, ground_truth, frame_seed);
-  const bool blur = camera.sensor.blur_sigma > 0.0;
-  if (blur) m.BlurPass(camera.sensor, targets, targets.linear, frame_seed);
+  const bool linear = LinearImage(camera.sensor);
+  if (linear) m.FinishLinear(camera.sensor, targets, frame_seed);
   if (m.options.profile) glFinish();
   const auto t4 = Clock::now();
 
-  m.ReadBack(targets, rays.width, rays.height, blur, ground_truth, selection, outputs);
+  m.ReadBack(targets, rays.width, rays.height, linear, ground_truth, selection, outputs);
   if (camera.sensor.auto_exposure && selection.colour) m.MeterExposure(state, camera.sensor, outputs->colour);
   // The colour-filter array and JPEG act on the 8-bit image (sensor_post.h).
   if (selection.colour && HasPostEffects(camera.sensor)) ApplyPostEffects(camera.sensor, &outputs->colour);
@@ -968,8 +1004,8 @@ void Renderer::Impl::RenderShutter(std::size_t camera_index, const Renderer::Bod
   // The image's targets cleared once (pixels without a ray stay black, id 0, distance 0); then
   // each row group: its ids and distance at the end of its exposure (when asked), then its
   // colour from its time slices, over its rows only.
-  const bool blur = camera.sensor.blur_sigma > 0.0;
-  glBindFramebuffer(GL_FRAMEBUFFER, image.map[ground_truth][blur].get());
+  const bool linear = LinearImage(camera.sensor);
+  glBindFramebuffer(GL_FRAMEBUFFER, image.map[ground_truth][linear].get());
   glDisable(GL_SCISSOR_TEST);
   const GLfloat black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
   const GLuint none[4] = {0, 0, 0, 0};
@@ -982,15 +1018,15 @@ void Renderer::Impl::RenderShutter(std::size_t camera_index, const Renderer::Bod
   for (const ShutterRows& g : groups) {
     if (ground_truth) {
       draw_at(g.end_age_s, true, 0);
-      glBindFramebuffer(GL_FRAMEBUFFER, image.map[1][blur].get());
-      MapDraw(state, camera.sensor, true, blur, MapRows{g.row_begin, g.row_end, g.field, 0}, frame_seed);
+      glBindFramebuffer(GL_FRAMEBUFFER, image.map[1][linear].get());
+      MapDraw(state, camera.sensor, true, linear, MapRows{g.row_begin, g.row_end, g.field, 0}, frame_seed);
     }
     for (std::size_t k = 0; k < g.ages_s.size(); ++k) draw_at(g.ages_s[k], false, atlas.slice_targets[k].get());
-    glBindFramebuffer(GL_FRAMEBUFFER, image.map[0][blur].get());
-    MapDraw(state, camera.sensor, false, blur,
+    glBindFramebuffer(GL_FRAMEBUFFER, image.map[0][linear].get());
+    MapDraw(state, camera.sensor, false, linear,
             MapRows{g.row_begin, g.row_end, g.field, static_cast<int>(g.ages_s.size())}, frame_seed);
   }
-  if (blur) BlurPass(camera.sensor, image, image.linear, frame_seed);
+  if (linear) FinishLinear(camera.sensor, image, frame_seed);
 }
 
 void Renderer::RenderExposure(std::size_t camera_index, const BodyPosesAt& poses_at,
@@ -1018,7 +1054,7 @@ void Renderer::RenderExposure(std::size_t camera_index, const BodyPosesAt& poses
   const auto t1 = Clock::now();
   const CameraRays& rays = m.State(camera_index).rays;
   m.ReadBack(m.TargetsFor(rays.width, rays.height), rays.width, rays.height,
-             camera.sensor.blur_sigma > 0.0, ground_truth, selection, outputs);
+             LinearImage(camera.sensor), ground_truth, selection, outputs);
   if (camera.sensor.auto_exposure && selection.colour) {
     m.MeterExposure(m.State(camera_index), camera.sensor, outputs->colour);
   }

@@ -84,7 +84,8 @@ void PassMaterial() {
 // Lambert with ambient, a soft highlight, shade variation, emission, IR filter. Compile-time:
 // LIGHTS (number of directional lights), VARIATION (shade variation on), SPECULAR (highlight
 // on), IR_FILTER, GROUND_TRUTH. The atlas stores sqrt(radiance): a gamma of 2 that keeps 8 bits
-// enough in the shadows and costs one sqrt (llvmpipe's sRGB conversions are slow).
+// enough in the shadows and costs one sqrt (llvmpipe's sRGB conversions are slow); its alpha
+// the light above saturation, (max channel - 1) / 15, for the sensor's bloom.
 const char* kShading = R"(
 uniform vec3 u_eye_world;
 uniform float u_ambient;
@@ -121,7 +122,10 @@ void Shade(vec3 world, vec3 normal, vec4 colour, vec4 material) {
   const vec3 luma = vec3(0.2126, 0.7152, 0.0722);
   radiance = vec3(colour.a * max(dot(colour.rgb, luma), 0.25) + 0.03 * dot(radiance, luma));
 #endif
-  o_colour = vec4(sqrt(clamp(radiance * u_gain, 0.0, 1.0)), 1.0);
+  // Alpha: how far the brightest channel is above saturation, in 1/15ths (a bloom's source).
+  vec3 exposed = radiance * u_gain;
+  o_colour = vec4(sqrt(clamp(exposed, 0.0, 1.0)),
+                  clamp((max(exposed.r, max(exposed.g, exposed.b)) - 1.0) / 15.0, 0.0, 1.0));
 }
 )";
 
@@ -335,14 +339,15 @@ layout(location = 2) out float o_distance;
 #endif
 )" + kEncode + R"(
 #ifdef SHUTTER
-// The radiance a ray sees at atlas texel position `a` in time slice `k`.
-vec3 SliceRadiance(vec2 a, int k) {
+// The radiance a ray sees at atlas texel position `a` in time slice `k` (and, in alpha, its
+// light above saturation in 1/15ths).
+vec4 SliceRadiance(vec2 a, int k) {
 #ifdef BILINEAR
-  vec3 c = textureLod(u_shutter, vec3(a / u_atlas_size, float(k)), 0.0).rgb;
+  vec4 c = textureLod(u_shutter, vec3(a / u_atlas_size, float(k)), 0.0);
 #else
-  vec3 c = texelFetch(u_shutter, ivec3(ivec2(a), k), 0).rgb;
+  vec4 c = texelFetch(u_shutter, ivec3(ivec2(a), k), 0);
 #endif
-  return c * c;
+  return vec4(c.rgb * c.rgb, c.a);
 }
 #endif
 void main() {
@@ -370,7 +375,7 @@ void main() {
   vec2 cell_lo = rect.xy + 0.5;
   vec2 cell_hi = rect.zw - 0.5;
 #endif
-  vec3 sum = vec3(0.0);
+  vec4 sum = vec4(0.0);  // radiance; alpha: the light above saturation, in 1/15ths
   for (int sj = 0; sj < SAMPLES; ++sj) {
     for (int si = 0; si < SAMPLES; ++si) {
       if ((mask & (1u << uint(sj * SAMPLES + si))) == 0u) continue;  // no ray: black
@@ -385,24 +390,27 @@ void main() {
       // Ray i looks into time slice i mod K (render/shutter.h).
       sum += SliceRadiance(a, (sj * SAMPLES + si) % SHUTTER);
 #else
-      vec3 slices = vec3(0.0);
+      vec4 slices = vec4(0.0);
       for (int k = 0; k < SHUTTER; ++k) slices += SliceRadiance(a, k);
       sum += slices * (1.0 / float(SHUTTER));
 #endif
 #else
 #ifdef BILINEAR
-      vec3 c = textureLod(u_atlas_colour, a / u_atlas_size, 0.0).rgb;
+      vec4 c = textureLod(u_atlas_colour, a / u_atlas_size, 0.0);
 #else
-      vec3 c = texelFetch(u_atlas_colour, ivec2(a), 0).rgb;
+      vec4 c = texelFetch(u_atlas_colour, ivec2(a), 0);
 #endif
-      sum += c * c;
+      sum += vec4(c.rgb * c.rgb, c.a);
 #endif
     }
   }
-  vec3 linear = sum * (1.0 / float(SAMPLES * SAMPLES));
+  vec4 mean = sum * (1.0 / float(SAMPLES * SAMPLES));
+  vec3 linear = mean.rgb;
+  float excess = 15.0 * mean.a;
 #ifdef VIGNETTING
   float r = length(vec2(pixel) - u_image_centre) / u_corner_radius;
   linear *= 1.0 - u_vignetting * r * r;
+  excess *= 1.0 - u_vignetting * r * r;
 #endif
 #ifdef GROUND_TRUTH
   ivec2 c = ivec2(centre.xy);
@@ -410,7 +418,7 @@ void main() {
   o_distance = texelFetch(u_atlas_distance, c, 0).r - centre.z;
 #endif
 #ifdef LINEAR_OUT
-  o_colour = vec4(linear, 1.0);
+  o_colour = vec4(linear, excess);  // the blur and the bloom follow
 #else
   o_colour = vec4(Encode(linear, pixel), 1.0);
 #endif
@@ -422,20 +430,36 @@ std::string BlurFragmentShader(const std::string& defines) {
   return std::string("#version 450 core\n") + defines + R"(
 uniform sampler2D u_source;      // linear colour
 uniform sampler2D u_centre_rays; // ENCODE: pixels without a centre ray stay black
+// EXCESS: blur only the light above saturation (alpha, times the pixel's colour: a bloom's
+// first pass); ADD_BASE: the result
+// is u_base + u_strength x the blur (its second).
+uniform sampler2D u_base;
+uniform float u_strength;
 uniform ivec2 u_direction;       // (1, 0) or (0, 1)
 uniform int u_radius;
 uniform float u_weights[33];     // normalised Gaussian, u_weights[0] at the centre
 layout(location = 0) out vec4 o_colour;
 )" + kEncode + R"(
+vec3 Source(ivec2 p) {
+#ifdef EXCESS
+  vec4 c = texelFetch(u_source, p, 0);  // the light above saturation, in the pixel's colour
+  return c.a * c.rgb;
+#else
+  return texelFetch(u_source, p, 0).rgb;
+#endif
+}
 void main() {
   ivec2 pixel = ivec2(gl_FragCoord.xy);
   ivec2 size = textureSize(u_source, 0);
-  vec3 sum = texelFetch(u_source, pixel, 0).rgb * u_weights[0];
+  vec3 sum = Source(pixel) * u_weights[0];
   for (int k = 1; k <= u_radius; ++k) {
     ivec2 a = clamp(pixel + k * u_direction, ivec2(0), size - 1);
     ivec2 b = clamp(pixel - k * u_direction, ivec2(0), size - 1);
-    sum += (texelFetch(u_source, a, 0).rgb + texelFetch(u_source, b, 0).rgb) * u_weights[k];
+    sum += (Source(a) + Source(b)) * u_weights[k];
   }
+#ifdef ADD_BASE
+  sum = texelFetch(u_base, pixel, 0).rgb + u_strength * sum;
+#endif
 #ifdef ENCODE
   o_colour = texelFetch(u_centre_rays, pixel, 0).w == 0.0 ? vec4(0.0, 0.0, 0.0, 1.0)
                                                           : vec4(Encode(sum, pixel), 1.0);

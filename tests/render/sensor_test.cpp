@@ -498,5 +498,43 @@ TEST(RenderSensor, AutoExposureDarkensWithinItsRange) {
             "sensor.ae_speed");
 }
 
+
+// Bloom: the lamp (emission 4, saturated) glows beyond its outline; its core stays saturated,
+// and the image away from it is unchanged.
+TEST(RenderSensor, BloomSpreadsTheLightAboveSaturationIntoAHalo) {
+  const RenderOutputs ideal = RenderWith({});
+  optics::SensorModel sensor;
+  sensor.bloom = 0.3;
+  sensor.bloom_sigma_px = 4.0;
+  const RenderOutputs bloomed = RenderWith(sensor);
+  cv::Mat ideal_grey, bloomed_grey;
+  cv::cvtColor(ideal.colour, ideal_grey, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(bloomed.colour, bloomed_grey, cv::COLOR_BGR2GRAY);
+  // The lamp: the ideal image's saturated pixels.
+  const cv::Mat lamp = ideal_grey >= 250;
+  ASSERT_GT(cv::countNonZero(lamp), 50);
+  // Its halo: a ring 2 to 6 px outside it, brighter by more than 10 levels on average.
+  cv::Mat near, far;
+  cv::dilate(lamp, near, cv::getStructuringElement(cv::MORPH_ELLIPSE, {13, 13}));
+  cv::Mat inner;
+  cv::dilate(lamp, inner, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
+  const cv::Mat ring = near & ~inner;
+  cv::Mat gain;
+  cv::subtract(bloomed_grey, ideal_grey, gain, cv::noArray(), CV_32F);
+  EXPECT_GT(cv::mean(gain, ring)[0], 10.0);
+  // The core stays saturated.
+  EXPECT_GE(cv::mean(bloomed_grey, lamp)[0], 250.0);
+  // 30 px away nothing changes beyond a level.
+  cv::dilate(lamp, far, cv::getStructuringElement(cv::MORPH_ELLIPSE, {61, 61}));
+  cv::Mat diff;
+  cv::absdiff(bloomed.colour, ideal.colour, diff);
+  double worst = 0.0;
+  cv::Mat away;
+  cv::cvtColor(diff, away, cv::COLOR_BGR2GRAY);
+  away.setTo(0, far);
+  cv::minMaxLoc(away, nullptr, &worst);
+  EXPECT_LE(worst, 1.0);
+}
+
 }  // namespace
 }  // namespace omnisim::render

@@ -60,6 +60,12 @@ struct SensorModel {
   // 8-bit level the mean should have, [1, 254]; 118 is 18 % grey) by ae_speed of the error in
   // stops per frame ((0, 1]), within +-ae_max_ev stops ([0, 10]) of exposure_ev. Brightening is
   // gain: the noise grows with it (noise_sigma x 2^ev above 0); darkening is a shorter exposure.
+  // Bloom: light above the sensor's saturation (linear radiance 1) scatters in the lens and
+  // the sensor into a halo; `bloom` of the excess ([0, 1]; 0: none) is spread by a Gaussian of
+  // bloom_sigma_px ((0, 10] px) and added, so lamps saturate and glow beyond their outline.
+  double bloom = 0.0;
+  double bloom_sigma_px = 4.0;
+
   bool auto_exposure = false;
   double ae_target_level = 118.0;
   double ae_speed = 0.5;
