@@ -51,7 +51,19 @@ const std::map<std::string, Command>& Commands() {
         "Writes an image of the camera's pixels: lines of constant azimuth around the sensor's\n"
         "+z axis (default every 15 degrees; red is +x, green is +y) and constant polar angle\n"
         "from +z (default every 10 degrees; yellow is 90, the sensor's horizontal plane), the\n"
-        "pixels that see nothing (grey) and the blind zone (dark red), with a legend.\n"}},
+        "pixels that see nothing (grey) and the blind zone (dark red), with a legend.\n"
+        "\n"
+        "       omnisim camera import FORMAT FILE --out CAMERA.yaml [--camera cam0]\n"
+        "       omnisim camera export CAMERA.yaml FORMAT --out FILE\n"
+        "\n"
+        "FORMAT: opencv-omnidir (cv::FileStorage YAML: K, D, xi, image_width, image_height),\n"
+        "opencv-fisheye (K, D, image size), ocamcalib (calib_results.txt) or kalibr (a camchain\n"
+        "YAML: omni, ds or pinhole with radtan, equidistant or none; --camera picks the camera).\n"
+        "import writes an omnisim camera file of the toolbox's model (unified, kannala_brandt,\n"
+        "scaramuzza, double_sphere). export writes the format's model of any camera: exactly\n"
+        "where it can (the hyperbolic mirror is a unified camera), else by a least-squares fit\n"
+        "whose RMS and max residual (pixels) are printed and written in the file's comments\n"
+        "(docs/cameras.md).\n"}},
       {"render",
        {omnisim::cli::RunRender, "render what a scene's camera sees, with ground truth",
         "usage: omnisim render SCENE.yaml --camera NAME --out IMAGE.png [--time T]\n"

@@ -8,6 +8,13 @@ omnisim_library(optics
     src/hyperbolic.cpp
     src/conical.cpp
     src/fisheye.cpp
+    src/central.cpp
+    src/unified.cpp
+    src/kannala_brandt.cpp
+    src/double_sphere.cpp
+    src/scaramuzza.cpp
+    src/conversion.cpp
+    src/fit.cpp
     src/camera.cpp
     src/sensor.cpp
   DEPS core Eigen3::Eigen)

@@ -114,6 +114,74 @@ optics::Camera ReadPerspective(MapReader& root) {
   return Build<optics::PerspectiveCamera>(root, p);
 }
 
+// The field of a toolbox model: min_theta_deg (optional, 0) and max_theta_deg (required).
+void ReadField(MapReader& section, double* min_theta, double* max_theta) {
+  *min_theta = section.OptionalNumber("min_theta_deg").value_or(0.0) * core::kDegToRad;
+  *max_theta = section.Number("max_theta_deg") * core::kDegToRad;
+}
+
+optics::Camera ReadUnified(MapReader& root) {
+  optics::UnifiedCamera::Params p;
+  p.image = ReadImage(root);
+  p.pinhole = ReadPinhole(root);
+  MapReader m = root.Map("unified");
+  p.xi = m.Number("xi");
+  p.skew = m.OptionalNumber("s").value_or(0.0);
+  p.k1 = m.OptionalNumber("k1").value_or(0.0);
+  p.k2 = m.OptionalNumber("k2").value_or(0.0);
+  p.p1 = m.OptionalNumber("p1").value_or(0.0);
+  p.p2 = m.OptionalNumber("p2").value_or(0.0);
+  ReadField(m, &p.min_theta, &p.max_theta);
+  m.Finish();
+  root.Finish();
+  return Build<optics::UnifiedCamera>(root, p);
+}
+
+optics::Camera ReadKannalaBrandt(MapReader& root) {
+  optics::KannalaBrandtCamera::Params p;
+  p.image = ReadImage(root);
+  p.pinhole = ReadPinhole(root);
+  MapReader m = root.Map("kannala_brandt");
+  p.k1 = m.OptionalNumber("k1").value_or(0.0);
+  p.k2 = m.OptionalNumber("k2").value_or(0.0);
+  p.k3 = m.OptionalNumber("k3").value_or(0.0);
+  p.k4 = m.OptionalNumber("k4").value_or(0.0);
+  ReadField(m, &p.min_theta, &p.max_theta);
+  m.Finish();
+  root.Finish();
+  return Build<optics::KannalaBrandtCamera>(root, p);
+}
+
+optics::Camera ReadDoubleSphere(MapReader& root) {
+  optics::DoubleSphereCamera::Params p;
+  p.image = ReadImage(root);
+  p.pinhole = ReadPinhole(root);
+  MapReader m = root.Map("double_sphere");
+  p.xi = m.Number("xi");
+  p.alpha = m.Number("alpha");
+  ReadField(m, &p.min_theta, &p.max_theta);
+  m.Finish();
+  root.Finish();
+  return Build<optics::DoubleSphereCamera>(root, p);
+}
+
+optics::Camera ReadScaramuzza(MapReader& root) {
+  optics::ScaramuzzaCamera::Params p;
+  p.image = ReadImage(root);
+  MapReader m = root.Map("scaramuzza");
+  p.pol = m.NumberList("pol", 1, 21);
+  if (m.Has("invpol")) p.invpol = m.NumberList("invpol", 1, 40);
+  p.xc = m.Number("xc");
+  p.yc = m.Number("yc");
+  p.c = m.OptionalNumber("c").value_or(1.0);
+  p.d = m.OptionalNumber("d").value_or(0.0);
+  p.e = m.OptionalNumber("e").value_or(0.0);
+  ReadField(m, &p.min_theta, &p.max_theta);
+  m.Finish();
+  root.Finish();
+  return Build<optics::ScaramuzzaCamera>(root, p);
+}
+
 }  // namespace
 
 CameraFile ReadCamera(MapReader& reader) {
@@ -123,8 +191,13 @@ CameraFile ReadCamera(MapReader& reader) {
   if (model == "conical") return {ReadConical(reader), sensor};
   if (model == "fisheye") return {ReadFisheye(reader), sensor};
   if (model == "perspective") return {ReadPerspective(reader), sensor};
-  throw reader.Error("model", "must be one of hyperbolic, conical, fisheye, perspective, but it is '" +
-                                  model + "'");
+  if (model == "unified") return {ReadUnified(reader), sensor};
+  if (model == "kannala_brandt") return {ReadKannalaBrandt(reader), sensor};
+  if (model == "double_sphere") return {ReadDoubleSphere(reader), sensor};
+  if (model == "scaramuzza") return {ReadScaramuzza(reader), sensor};
+  throw reader.Error("model",
+                     "must be one of hyperbolic, conical, fisheye, perspective, unified, kannala_brandt, "
+                     "double_sphere, scaramuzza, but it is '" + model + "'");
 }
 
 CameraFile ReadCameraFile(const std::string& path) {

@@ -28,7 +28,18 @@ std::string_view Camera::model_name() const {
   return std::visit(Overloaded{[](const PerspectiveCamera&) { return "perspective"; },
                                [](const HyperbolicCamera&) { return "hyperbolic"; },
                                [](const ConicalCamera&) { return "conical"; },
-                               [](const FisheyeCamera&) { return "fisheye"; }},
+                               [](const FisheyeCamera&) { return "fisheye"; },
+                               [](const UnifiedCamera&) { return "unified"; },
+                               [](const KannalaBrandtCamera&) { return "kannala_brandt"; },
+                               [](const DoubleSphereCamera&) { return "double_sphere"; },
+                               [](const ScaramuzzaCamera&) { return "scaramuzza"; }},
+                    model_);
+}
+
+Vec2 Camera::principal_point() const {
+  return std::visit(Overloaded{[](const FisheyeCamera& m) { return Vec2(m.params().u0, m.params().v0); },
+                               [](const ScaramuzzaCamera& m) { return Vec2(m.params().yc, m.params().xc); },
+                               [](const auto& m) { return Vec2(m.params().pinhole.cx, m.params().pinhole.cy); }},
                     model_);
 }
 

@@ -54,6 +54,36 @@ const Fields<optics::FisheyeCamera::Params>& ModelFields(const optics::FisheyeCa
                               {"lens.max_theta_deg", {&P::max_theta, kDeg}}};
   return f;
 }
+const Fields<optics::UnifiedCamera::Params>& ModelFields(const optics::UnifiedCamera::Params&) {
+  using P = optics::UnifiedCamera::Params;
+  static const Fields<P> f = {{"unified.xi", {&P::xi, 1.0}}, {"unified.s", {&P::skew, 1.0}},
+                              {"unified.k1", {&P::k1, 1.0}}, {"unified.k2", {&P::k2, 1.0}},
+                              {"unified.p1", {&P::p1, 1.0}}, {"unified.p2", {&P::p2, 1.0}}};
+  return f;
+}
+const Fields<optics::KannalaBrandtCamera::Params>& ModelFields(const optics::KannalaBrandtCamera::Params&) {
+  using P = optics::KannalaBrandtCamera::Params;
+  static const Fields<P> f = {{"kannala_brandt.k1", {&P::k1, 1.0}}, {"kannala_brandt.k2", {&P::k2, 1.0}},
+                              {"kannala_brandt.k3", {&P::k3, 1.0}}, {"kannala_brandt.k4", {&P::k4, 1.0}}};
+  return f;
+}
+const Fields<optics::DoubleSphereCamera::Params>& ModelFields(const optics::DoubleSphereCamera::Params&) {
+  using P = optics::DoubleSphereCamera::Params;
+  static const Fields<P> f = {{"double_sphere.xi", {&P::xi, 1.0}}, {"double_sphere.alpha", {&P::alpha, 1.0}}};
+  return f;
+}
+const Fields<optics::ScaramuzzaCamera::Params>& ModelFields(const optics::ScaramuzzaCamera::Params&) {
+  using P = optics::ScaramuzzaCamera::Params;
+  static const Fields<P> f = {{"scaramuzza.xc", {&P::xc, 1.0}}, {"scaramuzza.yc", {&P::yc, 1.0}},
+                              {"scaramuzza.c", {&P::c, 1.0}},   {"scaramuzza.d", {&P::d, 1.0}},
+                              {"scaramuzza.e", {&P::e, 1.0}}};
+  return f;
+}
+// Models whose parameters hold no pinhole (their own centre and scale instead).
+template <typename P>
+constexpr bool kNoPinhole =
+    std::is_same_v<P, optics::FisheyeCamera::Params> || std::is_same_v<P, optics::ScaramuzzaCamera::Params>;
+
 const Fields<optics::PerspectiveCamera::Params>& ModelFields(const optics::PerspectiveCamera::Params&) {
   static const Fields<optics::PerspectiveCamera::Params> f;
   return f;
@@ -65,7 +95,7 @@ std::string KnownKeys(const optics::Camera& camera) {
   std::visit(
       [&out](const auto& model) {
         using P = std::decay_t<decltype(model.params())>;
-        if constexpr (!std::is_same_v<P, optics::FisheyeCamera::Params>) {
+        if constexpr (!kNoPinhole<P>) {
           for (const auto& [k, v] : PinholeFields()) out += (out.empty() ? "" : ", ") + k;
         }
         for (const auto& [k, v] : ModelFields(model.params())) out += (out.empty() ? "" : ", ") + k;
@@ -87,6 +117,17 @@ std::pair<optics::Camera, std::optional<core::ParamError>> Apply(const optics::C
           p.v0 += t.centre_px.y();
           p.a *= t.focal_scale;
           p.c *= t.focal_scale;
+        } else if constexpr (std::is_same_v<Model, optics::ScaramuzzaCamera>) {
+          // The image scaled by k about its centre: rho' = k rho sees what rho saw, so
+          // f'(rho') = k f(rho' / k) (pol[i] k^(1 - i)) and invpol' = k invpol.
+          p.xc += t.centre_px.y();
+          p.yc += t.centre_px.x();
+          double power = t.focal_scale;
+          for (double& a : p.pol) {
+            a *= power;
+            power /= t.focal_scale;
+          }
+          for (double& b : p.invpol) b *= t.focal_scale;
         } else {
           p.pinhole.cx += t.centre_px.x();
           p.pinhole.cy += t.centre_px.y();
@@ -97,7 +138,7 @@ std::pair<optics::Camera, std::optional<core::ParamError>> Apply(const optics::C
           const auto& fields = ModelFields(p);
           if (const auto f = fields.find(key); f != fields.end()) {
             p.*(f->second.member) += delta * f->second.factor;
-          } else if constexpr (!std::is_same_v<Model, optics::FisheyeCamera>) {
+          } else if constexpr (!kNoPinhole<typename Model::Params>) {
             p.pinhole.*(PinholeFields().at(key)) += delta;
           }
         }
@@ -150,11 +191,11 @@ CameraTruth ReadCameraTruth(MapReader& t, const optics::Camera& belief, core::Rn
     }
   }
   if (std::optional<MapReader> params = t.OptionalMap("params")) {
-    const bool fisheye = std::holds_alternative<optics::FisheyeCamera>(belief.model());
     for (const std::string& key : params->Keys()) {
       const bool known = std::visit(
-          [&key, fisheye](const auto& model) {
-            return ModelFields(model.params()).count(key) > 0 || (!fisheye && PinholeFields().count(key) > 0);
+          [&key](const auto& model) {
+            using P = std::decay_t<decltype(model.params())>;
+            return ModelFields(model.params()).count(key) > 0 || (!kNoPinhole<P> && PinholeFields().count(key) > 0);
           },
           belief.model());
       if (!known) {

@@ -245,6 +245,13 @@ std::string Lens(const std::string& a, const std::string& b, const std::string& 
 
 std::string Hyperbolic(const std::string& mirror) { return kHyperbolicHead + mirror; }
 
+// The calibration toolboxes' models: image and pinhole on lines 2-3, the model's section on 4.
+std::string Toolbox(const std::string& model, const std::string& section) {
+  return "model: " + model + "\nimage: {width: 640, height: 480}\n" +
+         (model == "scaramuzza" ? std::string("\n") : std::string("pinhole: {fx: 150, fy: 150, cx: 319.5, cy: 239.5}\n")) +
+         model + ": {" + section + "}\n";
+}
+
 std::string Conical(const std::string& angle, const std::string& base, const std::string& distance,
                     const std::string& extra = "") {
   return std::string(kConicalHead) + "mirror: {half_angle_deg: " + angle +
@@ -417,6 +424,38 @@ std::vector<BadFile> BadFiles() {
        "model: hyperbolic\nimage: &size {width: 640, height: 480}\n"
        "pinhole: {fx: 400, fy: 400, cx: 319.5, cy: 239.5}\n" + std::string(kGoodMirror),
        "image", 2, {"an anchor '&size' is not allowed"}},
+      // The calibration toolboxes' models (issue 16).
+      {"unified_missing_xi", Toolbox("unified", "max_theta_deg: 100"),
+       "unified.xi", 4, {"missing"}},
+      {"unified_field_beyond_the_model", Toolbox("unified", "xi: 0.5, max_theta_deg: 125"),
+       "unified.max_theta_deg", 4, {"must lie strictly between 0 and 120", "not one-to-one"}},
+      {"unified_folding_distortion", Toolbox("unified", "xi: 0.9, k1: -0.5, max_theta_deg: 110"),
+       "unified", 4, {"distortion (k1, k2, p1, p2) must be one-to-one", "lower unified.max_theta_deg"}},
+      {"unified_zero_fy",
+       "model: unified\nimage: {width: 640, height: 480}\npinhole: {fx: 150, fy: 0, cx: 319.5, cy: 239.5}\n"
+       "unified: {xi: 0.9, max_theta_deg: 100}\n",
+       "pinhole.fy", 3, {"other than 0"}},
+      {"unified_unknown_key", Toolbox("unified", "xi: 0.9, k3: 0.1, max_theta_deg: 100"),
+       "unified.k3", 4, {"unknown key"}},
+      {"kannala_brandt_not_increasing", Toolbox("kannala_brandt", "k1: -0.3, max_theta_deg: 120"),
+       "kannala_brandt", 4, {"must increase strictly", "lower kannala_brandt.max_theta_deg"}},
+      {"kannala_brandt_min_above_max", Toolbox("kannala_brandt", "min_theta_deg: 100, max_theta_deg: 90"),
+       "kannala_brandt.min_theta_deg", 4, {"< max_theta_deg"}},
+      {"double_sphere_alpha_one", Toolbox("double_sphere", "xi: -0.2, alpha: 1, max_theta_deg: 90"),
+       "double_sphere.alpha", 4, {"[0, 1)"}},
+      {"double_sphere_missing_field", Toolbox("double_sphere", "xi: -0.2, alpha: 0.6"),
+       "double_sphere.max_theta_deg", 4, {"missing"}},
+      {"scaramuzza_positive_a0", Toolbox("scaramuzza", "pol: [100, 0, 0.001], xc: 240, yc: 320, max_theta_deg: 90"),
+       "scaramuzza.pol[0]", 4, {"must be < 0", "OCamCalib"}},
+      {"scaramuzza_pol_not_a_list", Toolbox("scaramuzza", "pol: -100, xc: 240, yc: 320, max_theta_deg: 90"),
+       "scaramuzza.pol", 4, {"list"}},
+      {"scaramuzza_folding_polynomial",
+       Toolbox("scaramuzza", "pol: [-100, 0, 0.01, -0.0001], xc: 240, yc: 320, max_theta_deg: 170"),
+       "scaramuzza.pol", 4, {"must increase strictly", "lower scaramuzza.max_theta_deg"}},
+      {"pinhole_section_in_scaramuzza",
+       "model: scaramuzza\nimage: {width: 640, height: 480}\npinhole: {fx: 150, fy: 150, cx: 319.5, cy: 239.5}\n"
+       "scaramuzza: {pol: [-150, 0, 0.002], xc: 240, yc: 320, max_theta_deg: 90}\n",
+       "pinhole", 3, {"unknown key"}},
       {"file_does_not_exist", "",
        "", 0, {"cannot open the file", "No such file or directory"}, Kind::kMissing},
       {"path_is_a_folder", "",
@@ -486,6 +525,40 @@ TEST(MalformedCameraFiles, TheTableCoversEveryKindOfMistake) {
   EXPECT_GE(rows.size(), 12u);
   std::set<std::string> names;
   for (const auto& row : rows) EXPECT_TRUE(names.insert(row.name).second) << row.name;
+}
+
+// The calibration toolboxes' models load from their sections, with the defaults documented.
+TEST(ToolboxCameraFiles, EachModelLoadsWithItsParameters) {
+  const std::string unified = WriteFile(
+      "toolbox_unified.yaml", Toolbox("unified", "xi: 0.9, s: 0.5, k1: -0.05, p2: 0.001, min_theta_deg: 10, max_theta_deg: 110"));
+  const auto& u = std::get<optics::UnifiedCamera>(LoadCameraFile(unified).model()).params();
+  EXPECT_EQ(u.xi, 0.9);
+  EXPECT_EQ(u.skew, 0.5);
+  EXPECT_EQ(u.k1, -0.05);
+  EXPECT_EQ(u.k2, 0.0);
+  EXPECT_EQ(u.p2, 0.001);
+  EXPECT_NEAR(u.min_theta, 10.0 * M_PI / 180.0, 1e-15);
+  EXPECT_NEAR(u.max_theta, 110.0 * M_PI / 180.0, 1e-15);
+  const std::string kb = WriteFile("toolbox_kb.yaml", Toolbox("kannala_brandt", "k1: 0.01, k4: 0.0001, max_theta_deg: 95"));
+  const auto& k = std::get<optics::KannalaBrandtCamera>(LoadCameraFile(kb).model()).params();
+  EXPECT_EQ(k.k1, 0.01);
+  EXPECT_EQ(k.k4, 0.0001);
+  EXPECT_EQ(k.min_theta, 0.0);
+  const std::string ds = WriteFile("toolbox_ds.yaml", Toolbox("double_sphere", "xi: -0.2, alpha: 0.6, max_theta_deg: 100"));
+  const auto& d = std::get<optics::DoubleSphereCamera>(LoadCameraFile(ds).model()).params();
+  EXPECT_EQ(d.xi, -0.2);
+  EXPECT_EQ(d.alpha, 0.6);
+  const std::string sc = WriteFile(
+      "toolbox_sc.yaml", Toolbox("scaramuzza", "pol: [-150, 0, 0.002], invpol: [150, 80, 5], xc: 240.5, yc: 320.5, d: 0.001, max_theta_deg: 90"));
+  const optics::Camera camera = LoadCameraFile(sc);
+  EXPECT_EQ(camera.model_name(), "scaramuzza");
+  const auto& s = std::get<optics::ScaramuzzaCamera>(camera.model()).params();
+  EXPECT_EQ(s.pol.size(), 3u);
+  EXPECT_EQ(s.invpol.size(), 3u);
+  EXPECT_EQ(s.c, 1.0);
+  EXPECT_EQ(s.d, 0.001);
+  EXPECT_EQ(s.e, 0.0);
+  EXPECT_EQ(camera.principal_point(), optics::Vec2(320.5, 240.5));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -7,9 +7,12 @@ omnisim_test(optics_test
     conical_bruteforce_test.cpp
     validate_test.cpp
     camera_test.cpp
+    conversion_test.cpp
+    fit_test.cpp
   DEPS optics)
 
-# optics_opencv_test: the hyperbolic model against OpenCV's unified model (cv::omnidir).
+# optics_opencv_test: the hyperbolic and unified models against OpenCV's unified model
+# (cv::omnidir), the Kannala-Brandt model against cv::fisheye.
 # The only user of OpenCV's contrib module ccalib (libopencv-contrib-dev): required here, for
 # this test, and by none of the libraries.
 find_package(OpenCV QUIET COMPONENTS ccalib)
@@ -20,4 +23,5 @@ endif()
 omnisim_test(optics_opencv_test
   SOURCES
     hyperbolic_omnidir_test.cpp
-  DEPS optics opencv_core opencv_ccalib)
+    toolbox_opencv_test.cpp
+  DEPS optics opencv_core opencv_calib3d opencv_ccalib)

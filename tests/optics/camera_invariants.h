@@ -196,6 +196,14 @@ inline Vec2 WalkCentre(const ConicalCamera& m) {
   return {m.params().pinhole.cx, m.params().pinhole.cy};
 }
 inline Vec2 WalkCentre(const FisheyeCamera& m) { return {m.params().u0, m.params().v0}; }
+inline Vec2 WalkCentre(const UnifiedCamera& m) { return {m.params().pinhole.cx, m.params().pinhole.cy}; }
+inline Vec2 WalkCentre(const KannalaBrandtCamera& m) {
+  return {m.params().pinhole.cx, m.params().pinhole.cy};
+}
+inline Vec2 WalkCentre(const DoubleSphereCamera& m) {
+  return {m.params().pinhole.cx, m.params().pinhole.cy};
+}
+inline Vec2 WalkCentre(const ScaramuzzaCamera& m) { return {m.params().yc, m.params().xc}; }
 
 // Distance from the ray's origin to the mirror point of pixel px, for the hyperbolic mirror
 // (whose rays start at F1, inside the mirror); 0 for the other models.
@@ -311,6 +319,74 @@ inline Analytic PerspectiveAt(const PerspectiveCamera::Params& p, const Vec2& px
   return out;
 }
 
+// The toolbox models: the direction at (theta, phi) from the model's axis, at 3 m, imaged by
+// the documented formulas; regions "min_theta" and "max_theta" (the field).
+inline std::string FieldRegion(double theta, double min_theta, double max_theta) {
+  return theta > max_theta ? "max_theta" : theta < min_theta ? "min_theta" : "";
+}
+
+inline Analytic ToolboxAt(const UnifiedCamera::Params& p, double theta, double phi) {
+  const Vec3 d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+  const double mx = d.x() / (d.z() + p.xi), my = d.y() / (d.z() + p.xi);
+  const double r2 = mx * mx + my * my;
+  const double radial = 1.0 + p.k1 * r2 + p.k2 * r2 * r2;
+  const double xd = mx * radial + 2.0 * p.p1 * mx * my + p.p2 * (r2 + 2.0 * mx * mx);
+  const double yd = my * radial + p.p1 * (r2 + 2.0 * my * my) + 2.0 * p.p2 * mx * my;
+  Analytic out;
+  out.pixel = {p.pinhole.fx * xd + p.skew * yd + p.pinhole.cx, p.pinhole.fy * yd + p.pinhole.cy};
+  out.point = 3.0 * d;
+  out.region = FieldRegion(theta, p.min_theta, p.max_theta);
+  out.in_image = InsideImage(p.image, out.pixel);
+  return out;
+}
+
+inline Analytic ToolboxAt(const KannalaBrandtCamera::Params& p, double theta, double phi) {
+  const double t2 = theta * theta;
+  const double r = theta * (1.0 + p.k1 * t2 + p.k2 * t2 * t2 + p.k3 * t2 * t2 * t2 + p.k4 * t2 * t2 * t2 * t2);
+  Analytic out;
+  out.pixel = {p.pinhole.cx + p.pinhole.fx * r * std::cos(phi), p.pinhole.cy + p.pinhole.fy * r * std::sin(phi)};
+  out.point = 3.0 * Vec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+  out.region = FieldRegion(theta, p.min_theta, p.max_theta);
+  out.in_image = InsideImage(p.image, out.pixel);
+  return out;
+}
+
+inline Analytic ToolboxAt(const DoubleSphereCamera::Params& p, double theta, double phi) {
+  const Vec3 d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+  const double d2 = std::sqrt(d.x() * d.x() + d.y() * d.y() + (p.xi + d.z()) * (p.xi + d.z()));
+  const double denom = p.alpha * d2 + (1.0 - p.alpha) * (p.xi + d.z());
+  Analytic out;
+  out.pixel = {p.pinhole.cx + p.pinhole.fx * d.x() / denom, p.pinhole.cy + p.pinhole.fy * d.y() / denom};
+  out.point = 3.0 * d;
+  out.region = FieldRegion(theta, p.min_theta, p.max_theta);
+  out.in_image = InsideImage(p.image, out.pixel);
+  return out;
+}
+
+// Scaramuzza: theta from -z; the sensor-plane radius solved by the test's own bisection of
+// atan2(rho, -f(rho)) = theta.
+inline Analytic ToolboxAt(const ScaramuzzaCamera::Params& p, double theta, double phi) {
+  const auto angle = [&](double rho) {
+    double f = 0.0;
+    for (std::size_t i = p.pol.size(); i-- > 0;) f = f * rho + p.pol[i];
+    return std::atan2(rho, -f);
+  };
+  double lo = 0.0, hi = 1.0;
+  while (angle(hi) < theta && hi < 1e6) hi *= 2.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (angle(mid) < theta ? lo : hi) = mid;
+  }
+  const double rho = 0.5 * (lo + hi);
+  const double x = rho * std::cos(phi), y = rho * std::sin(phi);
+  Analytic out;
+  out.pixel = {p.e * x + y + p.yc, p.c * x + p.d * y + p.xc};
+  out.point = 3.0 * Vec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), -std::cos(theta));
+  out.region = FieldRegion(theta, p.min_theta, p.max_theta);
+  out.in_image = InsideImage(p.image, out.pixel);
+  return out;
+}
+
 // Two probes on either side of the boundary next to the visible pixel p_vis: the model's
 // natural coordinate there (mirror radius, theta, pixel radius) times (1 -+ eps), at the same
 // azimuth. nullopt when p_vis gives no geometry to start from.
@@ -324,6 +400,35 @@ std::optional<std::array<Analytic, 2>> Probes(const Mirror& m, const Vec2& p_vis
   const double azimuth = std::atan2(mirror->y(), mirror->x());
   return std::array<Analytic, 2>{MirrorAt(m.params(), radius * (1.0 - eps), azimuth),
                                  MirrorAt(m.params(), radius * (1.0 + eps), azimuth)};
+}
+
+// The toolbox models: the probes sit at theta of p_vis's ray (1 -+ eps), at its azimuth.
+template <class Model>
+std::optional<std::array<Analytic, 2>> ToolboxProbes(const Model& m, const Vec2& p_vis, double eps) {
+  const auto ray = m.Unproject(p_vis);
+  if (!ray) return std::nullopt;
+  const Vec3& d = ray->direction;
+  const double axis_z = std::is_same_v<Model, ScaramuzzaCamera> ? -d.z() : d.z();
+  const double theta = std::atan2(std::hypot(d.x(), d.y()), axis_z);
+  const double phi = std::atan2(d.y(), d.x());
+  return std::array<Analytic, 2>{ToolboxAt(m.params(), theta * (1.0 - eps), phi),
+                                 ToolboxAt(m.params(), theta * (1.0 + eps), phi)};
+}
+inline std::optional<std::array<Analytic, 2>> Probes(const UnifiedCamera& m, const Vec2& p_vis, const Vec2&,
+                                                     double eps) {
+  return ToolboxProbes(m, p_vis, eps);
+}
+inline std::optional<std::array<Analytic, 2>> Probes(const KannalaBrandtCamera& m, const Vec2& p_vis,
+                                                     const Vec2&, double eps) {
+  return ToolboxProbes(m, p_vis, eps);
+}
+inline std::optional<std::array<Analytic, 2>> Probes(const DoubleSphereCamera& m, const Vec2& p_vis,
+                                                     const Vec2&, double eps) {
+  return ToolboxProbes(m, p_vis, eps);
+}
+inline std::optional<std::array<Analytic, 2>> Probes(const ScaramuzzaCamera& m, const Vec2& p_vis,
+                                                     const Vec2&, double eps) {
+  return ToolboxProbes(m, p_vis, eps);
 }
 
 inline std::optional<std::array<Analytic, 2>> Probes(const FisheyeCamera& m, const Vec2& p_vis,

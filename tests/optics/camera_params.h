@@ -165,3 +165,157 @@ inline FisheyeCamera::Params FisheyeSetC() {
 }
 
 }  // namespace omnisim::optics::testing
+
+// --- the calibration toolboxes' central models ------------------------------------------------
+// Each is bounded by its field (min_theta..max_theta from its axis) and the image.
+
+namespace omnisim::optics::testing {
+
+// A catadioptric calibration as cv::omnidir gives one: xi = 0.9, mild distortion, a ring from
+// 10 to 115 degrees (the camera's own reflection in the middle), rim about 228 px inside VGA.
+inline UnifiedCamera::Params UnifiedSetA() {
+  UnifiedCamera::Params p;
+  p.image = {640, 480};
+  p.pinhole = {120.0, 120.0, 319.5, 239.5};
+  p.xi = 0.9;
+  p.k1 = -0.05;
+  p.k2 = 0.01;
+  p.p1 = 0.001;
+  p.p2 = -0.0005;
+  p.min_theta = 10.0 * core::kDegToRad;
+  p.max_theta = 115.0 * core::kDegToRad;
+  return p;
+}
+
+// xi > 1, a mirror image (fy < 0), skew, off-centre: field to 120 degrees, cut by the top and
+// bottom of the image.
+inline UnifiedCamera::Params UnifiedSetB() {
+  UnifiedCamera::Params p;
+  p.image = {800, 600};
+  p.pinhole = {300.0, -280.0, 402.3, 297.8};
+  p.skew = 2.0;
+  p.xi = 1.3;
+  p.k1 = 0.02;
+  p.p1 = -0.002;
+  p.max_theta = 120.0 * core::kDegToRad;
+  return p;
+}
+
+// xi = 0: a pinhole with strong barrel distortion to 50 degrees.
+inline UnifiedCamera::Params UnifiedSetC() {
+  UnifiedCamera::Params p;
+  p.image = {640, 480};
+  p.pinhole = {250.0, 250.0, 320.0, 240.0};
+  p.k1 = -0.2;
+  p.k2 = 0.03;
+  p.max_theta = 50.0 * core::kDegToRad;
+  return p;
+}
+
+// cv::fisheye-like: 100-degree half field, circle of about 237 px inside VGA.
+inline KannalaBrandtCamera::Params KannalaBrandtSetA() {
+  KannalaBrandtCamera::Params p;
+  p.image = {640, 480};
+  p.pinhole = {130.0, 130.0, 319.5, 239.5};
+  p.k1 = 0.02;
+  p.k2 = -0.005;
+  p.k3 = 0.001;
+  p.max_theta = 100.0 * core::kDegToRad;
+  return p;
+}
+
+// fx != fy, off-centre, a blind cone of 5 degrees, the field cut by the image.
+inline KannalaBrandtCamera::Params KannalaBrandtSetB() {
+  KannalaBrandtCamera::Params p;
+  p.image = {800, 600};
+  p.pinhole = {300.0, 280.0, 420.3, 290.1};
+  p.k1 = -0.01;
+  p.k2 = 0.002;
+  p.min_theta = 5.0 * core::kDegToRad;
+  p.max_theta = 80.0 * core::kDegToRad;
+  return p;
+}
+
+// A 340-degree field (max_theta 170 degrees), equidistant, cut at the top and bottom.
+inline KannalaBrandtCamera::Params KannalaBrandtSetC() {
+  KannalaBrandtCamera::Params p;
+  p.image = {640, 480};
+  p.pinhole = {90.0, 90.0, 320.0, 240.0};
+  p.max_theta = 170.0 * core::kDegToRad;
+  return p;
+}
+
+// Usenko et al.'s typical fisheye: xi = -0.2, alpha = 0.6 (limit 122 degrees), to 100 degrees.
+inline DoubleSphereCamera::Params DoubleSphereSetA() {
+  DoubleSphereCamera::Params p;
+  p.image = {640, 480};
+  p.pinhole = {110.0, 110.0, 319.5, 239.5};
+  p.xi = -0.2;
+  p.alpha = 0.6;
+  p.max_theta = 100.0 * core::kDegToRad;
+  return p;
+}
+
+// alpha < 0.5, xi = 0.5 (limit 135.8 degrees): a ring from 8 to 125 degrees, fx != fy.
+inline DoubleSphereCamera::Params DoubleSphereSetB() {
+  DoubleSphereCamera::Params p;
+  p.image = {800, 600};
+  p.pinhole = {70.0, 65.0, 405.2, 290.4};
+  p.xi = 0.5;
+  p.alpha = 0.3;
+  p.min_theta = 8.0 * core::kDegToRad;
+  p.max_theta = 125.0 * core::kDegToRad;
+  return p;
+}
+
+// xi = alpha = 0, a pinhole: the image cuts the 60-degree field everywhere.
+inline DoubleSphereCamera::Params DoubleSphereSetC() {
+  DoubleSphereCamera::Params p;
+  p.image = {640, 480};
+  p.pinhole = {200.0, 200.0, 320.0, 240.0};
+  p.max_theta = 60.0 * core::kDegToRad;
+  return p;
+}
+
+// OCamCalib's own example calibration (a catadioptric camera, 1024 x 768; the toolbox's
+// calib_results.txt): the ring from 20 to 110 degrees from -z.
+inline ScaramuzzaCamera::Params ScaramuzzaSetA() {
+  ScaramuzzaCamera::Params p;
+  p.image = {1024, 768};
+  p.pol = {-1.176206e+02, 0.0, 4.130387e-03, -1.115314e-05, 3.180154e-08};
+  p.xc = 383.879135;
+  p.yc = 511.740036;
+  p.c = 1.000243;
+  p.d = 0.000087;
+  p.e = -0.000027;
+  p.min_theta = 20.0 * core::kDegToRad;
+  p.max_theta = 110.0 * core::kDegToRad;
+  return p;
+}
+
+// A fisheye-like polynomial with a noticeable affine part, to 85 degrees, cut top and bottom.
+inline ScaramuzzaCamera::Params ScaramuzzaSetB() {
+  ScaramuzzaCamera::Params p;
+  p.image = {640, 480};
+  p.pol = {-180.0, 0.0, 2.0e-3};
+  p.xc = 241.3;
+  p.yc = 318.7;
+  p.c = 1.001;
+  p.d = 0.002;
+  p.e = -0.001;
+  p.max_theta = 85.0 * core::kDegToRad;
+  return p;
+}
+
+// A cubic term, an odd image, to 50 degrees.
+inline ScaramuzzaCamera::Params ScaramuzzaSetC() {
+  ScaramuzzaCamera::Params p;
+  p.image = {500, 400};
+  p.pol = {-250.0, 0.0, 1.0e-3, 1.0e-6};
+  p.xc = 199.5;
+  p.yc = 251.0;
+  p.max_theta = 50.0 * core::kDegToRad;
+  return p;
+}
+
+}  // namespace omnisim::optics::testing

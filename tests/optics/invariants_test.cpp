@@ -57,12 +57,61 @@ TEST(FisheyeCamera, InvariantsNegativeSineTerm) {
   ExpectCameraInvariants(FisheyeCamera(FisheyeSetC()), MakeOptions("fisheye C", {"max_theta"}));
 }
 
+TEST(UnifiedCamera, InvariantsCatadioptricRing) {
+  ExpectCameraInvariants(UnifiedCamera(UnifiedSetA()), MakeOptions("unified A", {"max_theta", "min_theta"}));
+}
+TEST(UnifiedCamera, InvariantsXiAboveOneMirrorImageSkew) {
+  ExpectCameraInvariants(UnifiedCamera(UnifiedSetB()), MakeOptions("unified B", {"max_theta", "image border"}));
+}
+TEST(UnifiedCamera, InvariantsPinholeWithBarrelDistortion) {
+  ExpectCameraInvariants(UnifiedCamera(UnifiedSetC()), MakeOptions("unified C", {"max_theta"}));
+}
+
+TEST(KannalaBrandtCamera, InvariantsFisheye100) {
+  ExpectCameraInvariants(KannalaBrandtCamera(KannalaBrandtSetA()), MakeOptions("kannala_brandt A", {"max_theta"}));
+}
+TEST(KannalaBrandtCamera, InvariantsBlindConeOffCentre) {
+  ExpectCameraInvariants(KannalaBrandtCamera(KannalaBrandtSetB()),
+                         MakeOptions("kannala_brandt B", {"min_theta", "image border"}));
+}
+TEST(KannalaBrandtCamera, InvariantsBeyondNinetyDegrees) {
+  ExpectCameraInvariants(KannalaBrandtCamera(KannalaBrandtSetC()),
+                         MakeOptions("kannala_brandt C", {"max_theta", "image border"}));
+}
+
+TEST(DoubleSphereCamera, InvariantsUsenkoFisheye) {
+  ExpectCameraInvariants(DoubleSphereCamera(DoubleSphereSetA()), MakeOptions("double_sphere A", {"max_theta"}));
+}
+TEST(DoubleSphereCamera, InvariantsRingOffCentre) {
+  ExpectCameraInvariants(DoubleSphereCamera(DoubleSphereSetB()),
+                         MakeOptions("double_sphere B", {"max_theta", "min_theta"}));
+}
+TEST(DoubleSphereCamera, InvariantsPinhole) {
+  ExpectCameraInvariants(DoubleSphereCamera(DoubleSphereSetC()), MakeOptions("double_sphere C", {"image border"}));
+}
+
+TEST(ScaramuzzaCamera, InvariantsOcamCalibExample) {
+  ExpectCameraInvariants(ScaramuzzaCamera(ScaramuzzaSetA()), MakeOptions("scaramuzza A", {"max_theta", "min_theta"}));
+}
+TEST(ScaramuzzaCamera, InvariantsAffineCutByImage) {
+  ExpectCameraInvariants(ScaramuzzaCamera(ScaramuzzaSetB()),
+                         MakeOptions("scaramuzza B", {"max_theta", "image border"}));
+}
+TEST(ScaramuzzaCamera, InvariantsCubicOddImage) {
+  ExpectCameraInvariants(ScaramuzzaCamera(ScaramuzzaSetC()),
+                         MakeOptions("scaramuzza C", {"max_theta", "image border"}));
+}
+
 // The same checks through the Camera value type.
 TEST(Camera, InvariantsThroughVariant) {
   ExpectCameraInvariants(Camera(HyperbolicCamera(HyperbolicSetB())),
                          MakeOptions("Camera(hyperbolic B)", {"rim", "blind"}));
   ExpectCameraInvariants(Camera(ConicalCamera(ConicalSetB())),
                          MakeOptions("Camera(conical B)", {"rim", "blind"}));
+  ExpectCameraInvariants(Camera(UnifiedCamera(UnifiedSetB())),
+                         MakeOptions("Camera(unified B)", {"max_theta", "image border"}));
+  ExpectCameraInvariants(Camera(ScaramuzzaCamera(ScaramuzzaSetA())),
+                         MakeOptions("Camera(scaramuzza A)", {"max_theta", "min_theta"}));
 }
 
 }  // namespace

@@ -627,9 +627,9 @@ BallImageGeometry BallImageGeometry::FromCamera(const optics::Camera& camera) {
     g.base = Base::kTowardsImageCentre;
     g.image_centre = Vec2(f->params().u0, f->params().v0);
   } else {
-    const optics::Pinhole* pinhole = internal::PinholeOf(camera);
+    // The mirrors and the calibration toolboxes' central models: the optical axis's pixel.
     g.base = Base::kTowardsImageCentre;
-    g.image_centre = Vec2(pinhole->cx, pinhole->cy);
+    g.image_centre = camera.principal_point();
   }
   return g;
 }

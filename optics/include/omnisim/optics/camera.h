@@ -15,9 +15,13 @@
 #include <variant>
 
 #include "omnisim/optics/conical.h"
+#include "omnisim/optics/double_sphere.h"
 #include "omnisim/optics/fisheye.h"
 #include "omnisim/optics/hyperbolic.h"
+#include "omnisim/optics/kannala_brandt.h"
 #include "omnisim/optics/perspective.h"
+#include "omnisim/optics/scaramuzza.h"
+#include "omnisim/optics/unified.h"
 
 namespace omnisim::optics {
 
@@ -32,7 +36,8 @@ struct Frustum {
 
 class Camera {
  public:
-  using Model = std::variant<PerspectiveCamera, HyperbolicCamera, ConicalCamera, FisheyeCamera>;
+  using Model = std::variant<PerspectiveCamera, HyperbolicCamera, ConicalCamera, FisheyeCamera, UnifiedCamera,
+                             KannalaBrandtCamera, DoubleSphereCamera, ScaramuzzaCamera>;
 
   explicit Camera(Model model) : model_(std::move(model)) {}
 
@@ -40,7 +45,9 @@ class Camera {
   std::optional<Ray> Unproject(const Vec2& px) const;
 
   const ImageSize& image() const;
-  // "perspective", "hyperbolic", "conical" or "fisheye": the camera file's `model:`.
+  // "perspective", "hyperbolic", "conical", "fisheye", or one of the calibration toolboxes'
+  // central models "unified", "kannala_brandt", "double_sphere", "scaramuzza": the camera
+  // file's `model:`.
   std::string_view model_name() const;
   // True when every ray starts at the sensor origin (all models but the conical mirror).
   bool is_central() const { return !std::holds_alternative<ConicalCamera>(model_); }
@@ -56,6 +63,9 @@ class Camera {
   double ViewpointDistance(const Ray& ray) const;
   // The perspective model's frustum; nullopt for the other models.
   std::optional<Frustum> perspective_frustum() const;
+
+  // The pixel the optical axis is imaged at (the principal point; Scaramuzza's centre).
+  Vec2 principal_point() const;
 
   const Model& model() const { return model_; }
 
