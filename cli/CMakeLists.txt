@@ -3,3 +3,5 @@ add_executable(omnisim main.cpp args.cpp camera_commands.cpp render_command.cpp 
   sun2004_view_command.cpp stuttgart_command.cpp)
 target_link_libraries(omnisim PRIVATE config scene render runner pipelines vision localization opencv_imgcodecs opencv_imgproc)
 omnisim_warnings(omnisim)
+# calibrate-check: OpenCV calibration (cv::omnidir from the contrib module ccalib, cv::fisheye).
+target_link_libraries(omnisim PRIVATE opencv_calib3d opencv_ccalib)

@@ -8,12 +8,16 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include <opencv2/calib3d.hpp>
+#include <opencv2/ccalib/omnidir.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "cli.h"
 #include "omnisim/config/camera_file.h"
@@ -23,6 +27,8 @@
 #include "omnisim/optics/conversion.h"
 #include "omnisim/optics/fit.h"
 #include "omnisim/render/camera_grid.h"
+#include "omnisim/render/renderer.h"
+#include "omnisim/scene/scene.h"
 
 namespace omnisim::cli {
 namespace {
@@ -783,5 +789,305 @@ int RunCamera(const Args& args) {
               std::string(camera.model_name()).c_str());
   return kOk;
 }
+
+namespace {
+
+// --- calibrate-check: OpenCV calibrates omnisim's rendered checkerboards ----------------------
+
+// A checkerboard of cols x rows squares of `square` metres in its own frame's xy plane, facing
+// +z: its (cols - 1) x (rows - 1) inner corners at (i square, j square, 0), a white margin of
+// one square round it. Black squares are boxes 0.2 mm thin in front of an emissive white board,
+// so that the pattern's contrast does not depend on the lighting (thicker ones show their
+// sides at oblique views and moved the corners: 1 mm is a pixel at 0.2 m).
+struct Board {
+  int cols = 9, rows = 7;
+  double square = 0.035;
+  std::vector<cv::Point3d> Corners() const {
+    std::vector<cv::Point3d> c;
+    for (int j = 0; j < rows - 1; ++j) {
+      for (int i = 0; i < cols - 1; ++i) c.emplace_back(i * square, j * square, 0.0);
+    }
+    return c;
+  }
+  optics::Vec3 Centre() const { return {0.5 * (cols - 2) * square, 0.5 * (rows - 2) * square, 0.0}; }
+};
+
+std::vector<scene::Primitive> BoardPrimitives(const Board& b) {
+  std::vector<scene::Primitive> out;
+  scene::Primitive white;
+  white.name = "board";
+  white.shape = scene::Shape::kBox;
+  const double w = (b.cols + 2) * b.square, h = (b.rows + 2) * b.square;
+  white.world_T_body.translation() = b.Centre() + optics::Vec3(0, 0, -0.0017);
+  white.size = {w, h, 0.003};
+  white.material.colour = {1.0f, 1.0f, 1.0f};
+  white.material.emission = 1.0f;
+  out.push_back(white);
+  for (int a = 0; a < b.cols; ++a) {
+    for (int c = 0; c < b.rows; ++c) {
+      if ((a + c) % 2 != 0) continue;
+      scene::Primitive black;
+      black.name = "board_square";
+      black.shape = scene::Shape::kBox;
+      black.world_T_body.translation() = optics::Vec3((a - 0.5) * b.square, (c - 0.5) * b.square, -0.0001);
+      black.size = {b.square, b.square, 0.0002};
+      black.material.colour = {0.01f, 0.01f, 0.01f};
+      out.push_back(black);
+    }
+  }
+  return out;
+}
+
+bool IsMirrorModel(const optics::Camera& c) {
+  const std::string m(c.model_name());
+  return m == "hyperbolic" || m == "conical" || m == "unified";
+}
+
+// Seeded board poses (sensor_T_board) that put the whole board inside the image, at least
+// 110 px (or 30 % of a small image's height) across, facing the camera.
+std::vector<Eigen::Isometry3d> BoardPoses(const optics::Camera& camera, const Board& board, int views,
+                                          std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto& image = camera.image();
+  const bool lens = !IsMirrorModel(camera);
+  // The direction the image centre sees: cv::fisheye images only the half-space in front of it.
+  const auto centre_ray = camera.Unproject(camera.principal_point());
+  const optics::Vec3 axis_dir = centre_ray ? centre_ray->direction : optics::Vec3(0, 0, 1);
+  std::vector<Eigen::Isometry3d> poses;
+  for (int tries = 0; static_cast<int>(poses.size()) < views && tries < 20000; ++tries) {
+    const optics::Vec2 px(unit(rng) * (image.width - 1), unit(rng) * (image.height - 1));
+    const auto ray = camera.Unproject(px);
+    if (!ray) continue;
+    const optics::Vec3 d = ray->direction;
+    if (lens && d.dot(axis_dir) < std::cos(60.0 * core::kDegToRad)) continue;  // cv::fisheye: z > 0 only
+    // 0.18 to 1.2 m, log-uniform: near for the wide cameras, farther for the narrow ones.
+    const double distance = 0.18 * std::exp(std::log(1.2 / 0.18) * unit(rng));
+    // The board's normal towards the camera, tilted up to 30 degrees; a random turn in its plane.
+    optics::Vec3 axis = d.unitOrthogonal();
+    axis = Eigen::AngleAxisd(2.0 * core::kPi * unit(rng), d) * axis;
+    const Eigen::Matrix3d tilt = Eigen::AngleAxisd(30.0 * core::kDegToRad * unit(rng), axis).toRotationMatrix();
+    const optics::Vec3 z_b = tilt * (-d);
+    optics::Vec3 x_b = z_b.unitOrthogonal();
+    x_b = Eigen::AngleAxisd(2.0 * core::kPi * unit(rng), z_b) * x_b;
+    Eigen::Matrix3d r;
+    r.col(0) = x_b;
+    r.col(1) = z_b.cross(x_b);
+    r.col(2) = z_b;
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = r;
+    t.translation() = distance * d - r * board.Centre();
+    // Every corner of the white margin and every inner corner imaged, 4 px inside the image.
+    bool ok = true;
+    double u_min = 1e9, u_max = -1e9, v_min = 1e9, v_max = -1e9;
+    std::vector<cv::Point3d> probe = board.Corners();
+    const double s = board.square;
+    for (const double x : {-1.5 * s, (board.cols - 0.5) * s}) {
+      for (const double y : {-1.5 * s, (board.rows - 0.5) * s}) probe.emplace_back(x, y, 0.0);
+    }
+    for (const auto& c : probe) {
+      const auto q = camera.Project(t * optics::Vec3(c.x, c.y, c.z));
+      if (!q || q->x() < 4 || q->y() < 4 || q->x() > image.width - 5 || q->y() > image.height - 5) {
+        ok = false;
+        break;
+      }
+      u_min = std::min(u_min, q->x());
+      u_max = std::max(u_max, q->x());
+      v_min = std::min(v_min, q->y());
+      v_max = std::max(v_max, q->y());
+    }
+    const double min_extent = std::min(110.0, 0.3 * std::min(image.width, image.height));
+    if (!ok || std::max(u_max - u_min, v_max - v_min) < min_extent) continue;
+    poses.push_back(t);
+  }
+  return poses;
+}
+
+int CalibrateCheck(const Args& args) {
+  std::string camera_file, save;
+  int views = 20;
+  std::uint32_t seed = 1;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--views") {
+      const double v = ParseNumber(OptionValue(args, &i, "a number of views"), a);
+      if (!(v >= 4 && v <= 200 && v == std::floor(v))) throw UsageError{"--views must be an integer in [4, 200]"};
+      views = static_cast<int>(v);
+    } else if (a == "--seed") {
+      const double v = ParseNumber(OptionValue(args, &i, "a seed"), a);
+      if (!(v >= 0 && v < 4294967296.0 && v == std::floor(v))) throw UsageError{"--seed must be an integer >= 0"};
+      seed = static_cast<std::uint32_t>(v);
+    } else if (a == "--save") {
+      save = OptionValue(args, &i, "a folder for the rendered views");
+    } else if (!a.empty() && a[0] == '-') {
+      throw UsageError{"unknown option '" + a + "'"};
+    } else if (camera_file.empty()) {
+      camera_file = a;
+    } else {
+      throw UsageError{"unexpected argument '" + a + "'"};
+    }
+  }
+  if (camera_file.empty()) throw UsageError{"expected CAMERA.yaml"};
+  if (!save.empty() && !std::filesystem::is_directory(save)) {
+    throw config::InputError(save, 0, "--save", "the folder does not exist");
+  }
+  const optics::Camera camera = config::LoadCameraFile(camera_file);
+  const bool mirror = IsMirrorModel(camera);
+  const Board board;
+  // Candidate poses: four for each view wanted; views are rendered until `views` of them have
+  // their corners found.
+  const std::vector<Eigen::Isometry3d> poses = BoardPoses(camera, board, 4 * views, seed);
+  if (static_cast<int>(poses.size()) < views) {
+    throw config::InputError(camera_file, 0, "", "found only " + std::to_string(poses.size()) +
+                                                     " board poses the camera sees whole (wanted " +
+                                                     std::to_string(views) + ")");
+  }
+  scene::Scene s;
+  s.world.primitives = BoardPrimitives(board);
+  s.cameras.push_back({"camera", camera_file, camera, {}, "", poses[0].inverse()});
+  render::Renderer renderer(s);
+  const cv::Size pattern(board.cols - 1, board.rows - 1);
+  std::vector<cv::Mat> object_points, image_points;
+  int found = 0;
+  std::size_t rendered = 0;
+  for (std::size_t v = 0; v < poses.size() && found < views; ++v) {
+    ++rendered;
+    renderer.SetCameraMount(0, poses[v].inverse());
+    render::RenderOutputs out;
+    render::OutputSelection only_colour;
+    only_colour.ids = false;
+    only_colour.distance = false;
+    renderer.Render(0, {}, &out, only_colour);
+    cv::Mat grey;
+    cv::cvtColor(out.colour, grey, cv::COLOR_BGR2GRAY);
+    if (!save.empty()) cv::imwrite(save + "/view_" + std::to_string(v) + ".png", out.colour);
+    std::vector<cv::Point2f> corners;
+    // OpenCV's sector-based detector (accurate to a fraction of a pixel on its own), else the
+    // classic one refined by cornerSubPix.
+    if (!cv::findChessboardCornersSB(grey, pattern, corners, cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY)) {
+      if (!cv::findChessboardCorners(grey, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
+        continue;
+      }
+      cv::cornerSubPix(grey, corners, cv::Size(5, 5), cv::Size(-1, -1),
+                       cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
+    }
+    ++found;
+    cv::Mat obj(1, static_cast<int>(corners.size()), CV_64FC3), img(1, static_cast<int>(corners.size()), CV_64FC2);
+    const std::vector<cv::Point3d> world = board.Corners();
+    for (std::size_t k = 0; k < corners.size(); ++k) {
+      obj.at<cv::Vec3d>(0, static_cast<int>(k)) = cv::Vec3d(world[k].x, world[k].y, world[k].z);
+      img.at<cv::Vec2d>(0, static_cast<int>(k)) = cv::Vec2d(corners[k].x, corners[k].y);
+    }
+    object_points.push_back(obj);
+    image_points.push_back(img);
+  }
+  std::printf("calibrate-check %s: %s camera, %dx%d; board %dx%d squares of %.0f mm; %d of %zu views' corners found "
+              "(seed %u)\n",
+              camera_file.c_str(), std::string(camera.model_name()).c_str(), camera.image().width,
+              camera.image().height, board.cols, board.rows, 1000.0 * board.square, found, rendered, seed);
+  if (found < 4) {
+    std::printf("too few views with corners to calibrate\n");
+    return kNoResult;
+  }
+  const cv::Size size(camera.image().width, camera.image().height);
+  const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 300, 1e-10);
+  if (mirror) {
+    const Converted exact = ToModel(camera, "unified");
+    const auto& e = std::get<optics::UnifiedCamera>(exact.camera.model()).params();
+    const bool hyperbolic = camera.model_name() == "hyperbolic";
+    std::printf("  %s: xi %.6f, fx %.4f, |fy| %.4f, cx %.4f, cy %.4f, D [%.3g, %.3g, %.3g, %.3g]\n",
+                hyperbolic ? "exact (UnifiedFromHyperbolic)" : "omnisim's own unified form", e.xi, e.pinhole.fx,
+                std::abs(e.pinhole.fy), e.pinhole.cx, e.pinhole.cy, e.k1, e.k2, e.p1, e.p2);
+    if (!hyperbolic) std::printf("%s", Commented(exact.how, "    ").c_str());
+    bool met = false;
+    // Twice: the distortion free (what a user would run), then fixed at the exact model's 0
+    // (the unified model's xi, focal length and k1 are strongly correlated over a partial
+    // field, so the free run may trade one for another at the same residual).
+    for (const bool fix_distortion : {false, true}) {
+      if (fix_distortion && (e.k1 != 0.0 || e.k2 != 0.0 || e.p1 != 0.0 || e.p2 != 0.0)) continue;
+      cv::Mat k, d, xi;
+      std::vector<cv::Mat> rvecs, tvecs;
+      const int flags = cv::omnidir::CALIB_FIX_SKEW |
+                        (fix_distortion ? cv::omnidir::CALIB_FIX_K1 | cv::omnidir::CALIB_FIX_K2 |
+                                              cv::omnidir::CALIB_FIX_P1 | cv::omnidir::CALIB_FIX_P2
+                                        : 0);
+      if (fix_distortion) d = cv::Mat::zeros(1, 4, CV_64F);
+      const double rms = cv::omnidir::calibrate(object_points, image_points, size, k, xi, d, rvecs, tvecs, flags, criteria);
+      const double cxi = xi.at<double>(0), fx = k.at<double>(0, 0), fy = k.at<double>(1, 1);
+      std::printf("cv::omnidir::calibrate (%s): RMS reprojection error %.4f px\n",
+                  fix_distortion ? "D fixed at 0, as the exact model" : "D free", rms);
+      std::printf("  recovered: xi %.6f, fx %.4f, fy %.4f, cx %.4f, cy %.4f, D [%.3g, %.3g, %.3g, %.3g]\n", cxi, fx, fy,
+                  k.at<double>(0, 2), k.at<double>(1, 2), d.at<double>(0), d.at<double>(1), d.at<double>(2),
+                  d.at<double>(3));
+      const double dxi = 100.0 * (cxi - e.xi) / e.xi, dfx = 100.0 * (fx - e.pinhole.fx) / e.pinhole.fx,
+                   dfy = 100.0 * (fy - std::abs(e.pinhole.fy)) / std::abs(e.pinhole.fy);
+      const bool ok = std::abs(dxi) < 1.0 && std::abs(dfx) < 0.5 && std::abs(dfy) < 0.5 && rms < 0.2;
+      std::printf("  difference: xi %+.3f %%, fx %+.3f %%, fy %+.3f %%; targets (xi within 1 %%, focal lengths within "
+                  "0.5 %%, RMS under 0.2 px): %s\n", dxi, dfx, dfy, ok ? "met" : "missed");
+      met = met || (fix_distortion && ok);
+    }
+    std::printf("  (fy is recovered positive: a mirror image calibrated with positive focal lengths describes the "
+                "world mirrored, docs/cameras.md)\n");
+    if (hyperbolic) std::printf("targets %s\n", met ? "met" : "MISSED");
+  } else {
+    const Converted fit = ToModel(camera, "kannala_brandt");
+    const auto& e = std::get<optics::KannalaBrandtCamera>(fit.camera.model()).params();
+    const cv::Matx33d k_guess(e.pinhole.fx, 0, e.pinhole.cx, 0, e.pinhole.fy, e.pinhole.cy, 0, 0, 1);
+    const cv::Vec4d d_guess(e.k1, e.k2, e.k3, e.k4);
+    std::vector<cv::Mat> obj3, img2;
+    int dropped = 0;
+    for (std::size_t v = 0; v < object_points.size(); ++v) {
+      // cv::fisheye's own start (InitExtrinsics) fails on some views ("fabs(norm_u1) > 0"):
+      // keep those whose extrinsics it can start from, with the intrinsics fixed at the guess.
+      std::vector<cv::Mat> one_obj = {object_points[v].reshape(3, 1)}, one_img = {image_points[v].reshape(2, 1)};
+      cv::Matx33d k1 = k_guess;
+      cv::Vec4d d1 = d_guess;
+      std::vector<cv::Vec3d> r1, t1;
+      try {
+        cv::fisheye::calibrate(one_obj, one_img, size, k1, d1, r1, t1,
+                               cv::fisheye::CALIB_USE_INTRINSIC_GUESS | cv::fisheye::CALIB_FIX_INTRINSIC, criteria);
+      } catch (const cv::Exception&) {
+        ++dropped;
+        continue;
+      }
+      obj3.push_back(one_obj[0]);
+      img2.push_back(one_img[0]);
+    }
+    if (dropped > 0) std::printf("  %d view(s) dropped: cv::fisheye cannot start their extrinsics\n", dropped);
+    if (obj3.size() < 4) {
+      std::printf("too few views for cv::fisheye::calibrate\n");
+      return kNoResult;
+    }
+    cv::Matx33d k = k_guess;
+    cv::Vec4d d(0, 0, 0, 0);
+    std::vector<cv::Vec3d> rvecs, tvecs;
+    double rms = 0.0;
+    try {
+      rms = cv::fisheye::calibrate(obj3, img2, size, k, d, rvecs, tvecs,
+                                   cv::fisheye::CALIB_RECOMPUTE_EXTRINSIC | cv::fisheye::CALIB_FIX_SKEW |
+                                       cv::fisheye::CALIB_USE_INTRINSIC_GUESS,
+                                   criteria);
+    } catch (const cv::Exception& x) {
+      std::printf("cv::fisheye::calibrate failed: %s\n", x.what());
+      return kNoResult;
+    }
+    std::printf("cv::fisheye::calibrate: RMS reprojection error %.4f px\n", rms);
+    std::printf("  recovered: fx %.4f, fy %.4f, cx %.4f, cy %.4f, D [%.5g, %.5g, %.5g, %.5g]\n", k(0, 0), k(1, 1),
+                k(0, 2), k(1, 2), d[0], d[1], d[2], d[3]);
+    std::printf("  omnisim's own kannala_brandt form: fx %.4f, fy %.4f, cx %.4f, cy %.4f, D [%.5g, %.5g, %.5g, %.5g]\n",
+                e.pinhole.fx, e.pinhole.fy, e.pinhole.cx, e.pinhole.cy, e.k1, e.k2, e.k3, e.k4);
+    std::printf("%s", Commented(fit.how, "    ").c_str());
+    std::printf("  model mismatch: cv::fisheye fits theta_d = theta (1 + k1 theta^2 + ... + k4 theta^8) to the %s's "
+                "projection; the line above is how far that polynomial can be from it over the whole image. The "
+                "boards are seen within 60 degrees of the axis only (cv::fisheye takes theta from x / z), so the "
+                "recovered k1..k4 describe that part of the field.\n",
+                std::string(camera.model_name()).c_str());
+  }
+  return kOk;
+}
+
+}  // namespace
+
+int RunCalibrateCheck(const Args& args) { return CalibrateCheck(args); }
 
 }  // namespace omnisim::cli

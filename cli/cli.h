@@ -21,6 +21,7 @@ using Args = std::vector<std::string>;  // the arguments after the subcommand's 
 int RunProject(const Args& args);
 int RunUnproject(const Args& args);
 int RunCamera(const Args& args);
+int RunCalibrateCheck(const Args& args);  // camera_commands.cpp
 int RunRender(const Args& args);
 int RunRun(const Args& args);   // run_command.cpp
 int RunList(const Args& args);

@@ -64,6 +64,15 @@ const std::map<std::string, Command>& Commands() {
         "where it can (the hyperbolic mirror is a unified camera), else by a least-squares fit\n"
         "whose RMS and max residual (pixels) are printed and written in the file's comments\n"
         "(docs/cameras.md).\n"}},
+      {"calibrate-check",
+       {omnisim::cli::RunCalibrateCheck, "calibrate a camera with OpenCV on rendered checkerboards",
+        "usage: omnisim calibrate-check CAMERA.yaml [--views N] [--seed S] [--save DIR]\n"
+        "\n"
+        "Renders a 9x7-square checkerboard (35 mm squares) at N (default 20) seeded poses the\n"
+        "camera sees whole, finds its corners with OpenCV and calibrates: cv::omnidir::calibrate\n"
+        "for the mirrors and the unified model, cv::fisheye::calibrate for the lenses. Prints the\n"
+        "recovered parameters beside the exact ones (or omnisim's own fit) and the RMS\n"
+        "reprojection error (docs/cameras.md). --save writes the rendered views.\n"}},
       {"render",
        {omnisim::cli::RunRender, "render what a scene's camera sees, with ground truth",
         "usage: omnisim render SCENE.yaml --camera NAME --out IMAGE.png [--time T]\n"

@@ -279,5 +279,47 @@ TEST(CameraImport, ImportedCamerasRender) {
   EXPECT_TRUE(fs::exists(grid));
 }
 
+
+// omnisim calibrate-check: OpenCV's own calibration on omnisim's rendered checkerboards, a check
+// of the renderer's geometry by a tool nobody here wrote. The targets for the hyperbolic
+// camera (xi within 1 %, focal lengths within 0.5 %, RMS under 0.2 px); the fisheye's RMS.
+TEST(CalibrateCheck, OpenCvRecoversTheDefaultHyperbolicCamerasExactUnifiedModel) {
+  const auto run = RunOmnisim("calibrate-check '" + Source("cameras/default_hyperbolic.yaml") + "' --views 20");
+  std::printf("%s", run.out.c_str());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_TRUE(Contains(run.out, "20 of 20 views' corners found")) << run.out;
+  EXPECT_TRUE(Contains(run.out, "D fixed at 0, as the exact model")) << run.out;
+  EXPECT_TRUE(Contains(run.out, "targets met")) << run.out;
+  const auto at = run.out.find("D fixed at 0");
+  double rms = -1.0;
+  std::sscanf(run.out.c_str() + run.out.find("RMS reprojection error", at), "RMS reprojection error %lf", &rms);
+  EXPECT_GT(rms, 0.0);
+  EXPECT_LT(rms, 0.2);
+}
+
+TEST(CalibrateCheck, CvFisheyeCalibratesTheGamalloFisheye) {
+  const auto run = RunOmnisim("calibrate-check '" + Source("cameras/gamallo_fisheye.yaml") + "' --views 20");
+  std::printf("%s", run.out.c_str());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  double rms = -1.0, fx = -1.0;
+  const auto at = run.out.find("cv::fisheye::calibrate: RMS reprojection error");
+  ASSERT_NE(at, std::string::npos) << run.out;
+  std::sscanf(run.out.c_str() + at, "cv::fisheye::calibrate: RMS reprojection error %lf", &rms);
+  std::sscanf(run.out.c_str() + run.out.find("recovered: fx", at), "recovered: fx %lf", &fx);
+  EXPECT_GT(rms, 0.0);
+  EXPECT_LT(rms, 0.3);
+  // cameras/gamallo_fisheye.yaml is equidistant to 1 % at 144.9 px/rad on the axis.
+  EXPECT_NEAR(fx, 144.93, 0.01 * 144.93);
+  EXPECT_TRUE(Contains(run.out, "model mismatch")) << run.out;
+}
+
+TEST(CalibrateCheck, BadArgumentsExitTwo) {
+  EXPECT_EQ(RunOmnisim("calibrate-check").exit_code, 2);
+  EXPECT_EQ(RunOmnisim("calibrate-check '" + Source("cameras/default_hyperbolic.yaml") + "' --views 2").exit_code, 2);
+  const auto run = RunOmnisim("calibrate-check '" + Source("cameras/nope.yaml") + "'");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_TRUE(Contains(run.err, "nope.yaml")) << run.err;
+}
+
 }  // namespace
 }  // namespace omnisim::config
