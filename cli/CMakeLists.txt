@@ -8,3 +8,5 @@ if(OMNISIM_BUILD_PYTHON)
   target_link_libraries(omnisim PRIVATE python_embed)
   target_compile_definitions(omnisim PRIVATE OMNISIM_WITH_PYTHON=1)
 endif()
+# calibrate-check: OpenCV calibration (cv::omnidir from the contrib module ccalib, cv::fisheye).
+target_link_libraries(omnisim PRIVATE opencv_calib3d opencv_ccalib)
