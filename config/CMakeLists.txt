@@ -4,5 +4,6 @@ omnisim_library(config
     src/input_error.cpp
     src/yaml_reader.cpp
     src/camera_file.cpp
+    src/yaml_document.cpp
   DEPS optics
   PRIVATE_DEPS yaml-cpp::yaml-cpp)

@@ -13,6 +13,8 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
+#include "yaml_emit.h"
+
 namespace omnisim::config {
 
 struct MapReader::Node {
@@ -524,6 +526,23 @@ std::vector<std::string> MapReader::StringList(const std::string& key) {
     strings.push_back(value[i].Scalar());
   }
   return strings;
+}
+
+std::vector<std::string> MapReader::ValueList(const std::string& key) {
+  const YAML::Node value = Require(key).value;
+  if (!value.IsSequence()) {
+    throw Error(key, std::string("must be a list of values, but it is ") + KindName(value));
+  }
+  if (value.size() == 0) throw Error(key, "must list at least one value");
+  std::vector<std::string> values;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    if (value[i].IsNull()) {
+      throw InputError(source_->file, LineOf(value[i]), PathOf(key) + "[" + std::to_string(i) + "]",
+                       "must be a value, but it is nothing (null)");
+    }
+    values.push_back(detail::EmitFlowYaml(value[i]));
+  }
+  return values;
 }
 
 std::vector<std::string> MapReader::Keys() const {

@@ -67,6 +67,10 @@ class MapReader {
                                                std::size_t max_size);
   // A list of strings (`bands: [yellow, blue, yellow]`); may be empty.
   std::vector<std::string> StringList(const std::string& key);
+  // A list of values of any kind, each as YAML text on one line (`0.6`, `[0, 0, 0.8]`,
+  // `{a: 1}`, `"400"` quoted as in the file): values copied into another file as they are (a
+  // sweep's axis values). Must not be empty.
+  std::vector<std::string> ValueList(const std::string& key);
   // The keys of this mapping, in file order (reading nothing: Finish still checks them).
   std::vector<std::string> Keys() const;
 
