@@ -57,6 +57,7 @@ add_subdirectory(vision)
 add_subdirectory(render)
 add_subdirectory(runner)
 add_subdirectory(pipelines)
+add_subdirectory(sweep)
 add_subdirectory(cli)
 
 if(OMNISIM_BUILD_TESTS)

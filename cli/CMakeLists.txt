@@ -1,5 +1,5 @@
 # The omnisim program (build/omnisim): subcommands over the libraries.
 add_executable(omnisim main.cpp args.cpp camera_commands.cpp render_command.cpp run_command.cpp learn_command.cpp
-  sun2004_view_command.cpp stuttgart_command.cpp)
-target_link_libraries(omnisim PRIVATE config scene render runner pipelines vision localization opencv_imgcodecs opencv_imgproc)
+  sun2004_view_command.cpp stuttgart_command.cpp sweep_command.cpp merge_command.cpp)
+target_link_libraries(omnisim PRIVATE config scene render runner sweep pipelines vision localization opencv_imgcodecs opencv_imgproc)
 omnisim_warnings(omnisim)

@@ -28,6 +28,9 @@ int RunLearnColours(const Args& args);  // learn_command.cpp
 int RunSun2004View(const Args& args);   // sun2004_view_command.cpp
 int RunSun2004Calibrate(const Args& args);  // sun2004_view_command.cpp
 int RunStuttgartCalibrate(const Args& args);  // stuttgart_command.cpp
+int RunSweep(const Args& args);     // sweep_command.cpp
+int RunSweepJob(const Args& args);  // sweep_command.cpp
+int RunMerge(const Args& args);     // merge_command.cpp
 
 // Thrown for a malformed command line; main prints it with the subcommand's usage, exit 2.
 struct UsageError {

@@ -134,6 +134,34 @@ const std::map<std::string, Command>& Commands() {
         "(default 3); k.csv, the area ratio K of the goals and the ball per frame in the\n"
         "panorama and in the original image, and with several frames k_plot.png. Prints K's\n"
         "mean and spread. Exit 2 for a bad file or argument.\n"}},
+      {"sweep",
+       {omnisim::cli::RunSweep, "run a scenario over a grid or sample of parameters and seeds",
+        "usage: omnisim sweep SWEEP.yaml --out DIR [--engine local|parallel] [--jobs N]\n"
+        "                     [--retries N] [--sshloginfile FILE] [--no-progress]\n"
+        "\n"
+        "Reads the sweep file (docs/sweeps.md: a base scenario, seeds, axes overriding scenario\n"
+        "keys by key path, grid / random / latin_hypercube sampling), writes each job's resolved\n"
+        "scenario to DIR/jobs/NNNNN/scenario.yaml and one command per job to DIR/jobs.txt, then\n"
+        "runs the jobs: --engine local (default) a pool of --jobs processes (default: the\n"
+        "cores), parallel GNU parallel with --joblog DIR/parallel.joblog (--sshloginfile for\n"
+        "other hosts). A failing job is tried --retries more times (default 2), then reported\n"
+        "with its stderr. The same command again resumes: only unfinished or failed jobs run.\n"
+        "Exit 0 when every job is done, 3 when some failed, 2 for a bad sweep file.\n"}},
+      {"sweep-job",
+       {omnisim::cli::RunSweepJob, "run one job of a sweep (the lines of DIR/jobs.txt)",
+        "usage: omnisim sweep-job DIR/jobs/NNNNN\n"
+        "\n"
+        "Runs the job's scenario.yaml into its out/ (whole or not at all), printing into its\n"
+        "stdout.txt and stderr.txt; does nothing when out/ is complete already. Exit 0 when the\n"
+        "run completed (a missed expect: threshold included), else the run's exit code.\n"}},
+      {"merge",
+       {omnisim::cli::RunMerge, "tabulate a sweep: sweep.csv and summary.csv with 95% intervals",
+        "usage: omnisim merge DIR [--no-wall-clock]\n"
+        "\n"
+        "Writes DIR/sweep.csv (one row per job: its parameters, status and every metric) and\n"
+        "DIR/summary.csv (per cell of the swept parameters, seeds pooled, per metric: count,\n"
+        "mean, std, ci95_low, ci95_high (Student's t), min, max). --no-wall-clock leaves out\n"
+        "the timing metrics, so that the files are the same bytes whichever engine ran the jobs.\n"}},
       {"list",
        {omnisim::cli::RunList, "list the scenarios with their descriptions",
         "usage: omnisim list\n"

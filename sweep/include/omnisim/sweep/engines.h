@@ -1,0 +1,45 @@
+// The engines that run a sweep's jobs (docs/sweeps.md). Every engine runs the same commands, the
+// lines of DIR/jobs.txt (`omnisim sweep-job DIR/jobs/NNNNN`), so a job's result depends only on
+// its folder, whatever ran it. A job whose output is complete is not run again: the same
+// command after a kill reruns only the unfinished and failed jobs.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "omnisim/sweep/sweep_folder.h"
+
+namespace omnisim::sweep {
+
+struct EngineOptions {
+  std::size_t jobs = 1;  // jobs at once (local, parallel: -j), at least 1
+  int retries = 2;       // tries of a failing job after its first
+  std::string omnisim;   // the omnisim program the jobs run
+  std::string sshloginfile;  // parallel: --sshloginfile (empty: this machine)
+  bool progress = true;      // progress on stderr: a bar on a terminal, plain lines otherwise
+};
+
+struct FailedJob {
+  std::string job_dir;
+  int exit_code = 0;       // the last try's; 128 + N for a job killed by signal N
+  std::string stderr_tail;  // the last lines of its stderr.txt
+};
+
+struct EngineResult {
+  std::size_t total = 0, done = 0, skipped = 0;  // skipped: done before this run
+  std::vector<FailedJob> failed;
+  double wall_s = 0.0;
+};
+
+// A pool of `jobs` processes on this machine.
+EngineResult RunLocalEngine(const SweepFolder& folder, const EngineOptions& options);
+// GNU parallel over DIR/jobs.txt with --joblog DIR/parallel.joblog --resume-failed and
+// --retries, on this machine or the --sshloginfile's hosts (which must see DIR and the program
+// at the same paths).
+EngineResult RunParallelEngine(const SweepFolder& folder, const EngineOptions& options);
+
+// The last `lines` lines of a file ("" when it cannot be read).
+std::string FileTail(const std::string& path, std::size_t lines);
+
+}  // namespace omnisim::sweep

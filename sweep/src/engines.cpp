@@ -1,0 +1,251 @@
+#include "omnisim/sweep/engines.h"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace omnisim::sweep {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// Jobs done, failed and running, and the time left: a bar on a terminal, else a line at most
+// every 2 s (and at the end).
+class Progress {
+ public:
+  Progress(std::size_t total, std::size_t skipped, std::size_t workers, bool enabled)
+      : total_(total), skipped_(skipped), workers_(workers), enabled_(enabled), tty_(::isatty(2) != 0),
+        start_(Clock::now()) {}
+
+  void Show(std::size_t done, std::size_t failed, std::size_t running, bool last) {
+    if (!enabled_) return;
+    const double t = Seconds();
+    if (!last && t - shown_at_ < (tty_ ? 0.2 : 2.0)) return;
+    shown_at_ = t;
+    const std::size_t ran = done - skipped_;
+    const std::size_t left = total_ - done - failed;
+    std::string eta = "--:--";
+    if (ran > 0) {
+      const double per_job = t * static_cast<double>(std::min(workers_, std::max<std::size_t>(1, ran))) /
+                             static_cast<double>(ran);
+      const double s = per_job * static_cast<double>(left) / static_cast<double>(workers_);
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%d:%02d", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+      eta = buf;
+    }
+    char line[160];
+    std::snprintf(line, sizeof line, "%zu/%zu done, %zu failed, %zu running, %s left", done, total_, failed, running,
+                  eta.c_str());
+    if (tty_) {
+      const int width = 30;
+      const int filled = total_ == 0 ? width : static_cast<int>(width * (done + failed) / total_);
+      std::fprintf(stderr, "\r[%.*s%*s] %s   ", filled, "##############################", width - filled, "", line);
+      if (last) std::fprintf(stderr, "\n");
+    } else {
+      std::fprintf(stderr, "sweep: %s\n", line);
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  double Seconds() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  std::size_t total_, skipped_, workers_;
+  bool enabled_, tty_;
+  Clock::time_point start_;
+  double shown_at_ = -1e9;
+};
+
+int ExitCodeOf(int status) {
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return 255;
+}
+
+pid_t Spawn(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("cannot start a job: fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    // The jobs print into their own files; keep the sweep's terminal for the progress.
+    const int null = ::open("/dev/null", O_RDWR);
+    if (null >= 0) {
+      ::dup2(null, 0);
+      ::dup2(null, 1);
+    }
+    ::execvp(args[0], args.data());
+    std::fprintf(stderr, "cannot run %s: %s\n", args[0], std::strerror(errno));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+FailedJob Failure(const std::string& job_dir, int code) {
+  return FailedJob{job_dir, code, FileTail((fs::path(job_dir) / "stderr.txt").string(), 20)};
+}
+
+}  // namespace
+
+std::string FileTail(const std::string& path, std::size_t lines) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "";
+  std::deque<std::string> tail;
+  std::string line;
+  while (std::getline(in, line)) {
+    tail.push_back(line);
+    if (tail.size() > lines) tail.pop_front();
+  }
+  std::string out;
+  for (const std::string& l : tail) out += l + "\n";
+  return out;
+}
+
+EngineResult RunLocalEngine(const SweepFolder& folder, const EngineOptions& options) {
+  const auto start = Clock::now();
+  EngineResult result;
+  result.total = folder.job_dirs.size();
+  std::deque<std::size_t> queue;
+  for (std::size_t j = 0; j < folder.job_dirs.size(); ++j) {
+    if (JobDone(folder.job_dirs[j])) {
+      ++result.skipped;
+    } else {
+      queue.push_back(j);
+    }
+  }
+  result.done = result.skipped;
+  const std::size_t workers = std::max<std::size_t>(1, options.jobs);
+  Progress progress(result.total, result.skipped, workers, options.progress);
+  std::map<pid_t, std::size_t> running;
+  std::vector<int> tries(folder.job_dirs.size(), 0);
+  while (!queue.empty() || !running.empty()) {
+    while (!queue.empty() && running.size() < workers) {
+      const std::size_t j = queue.front();
+      queue.pop_front();
+      ++tries[j];
+      running[Spawn({options.omnisim, "sweep-job", folder.job_dirs[j]})] = j;
+    }
+    progress.Show(result.done, result.failed.size(), running.size(), false);
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const std::size_t j = it->second;
+    running.erase(it);
+    const int code = ExitCodeOf(status);
+    if (code == 0 && JobDone(folder.job_dirs[j])) {
+      ++result.done;
+    } else if (tries[j] <= options.retries) {
+      queue.push_back(j);
+    } else {
+      result.failed.push_back(Failure(folder.job_dirs[j], code == 0 ? 4 : code));
+    }
+  }
+  progress.Show(result.done, result.failed.size(), 0, true);
+  std::sort(result.failed.begin(), result.failed.end(),
+            [](const FailedJob& a, const FailedJob& b) { return a.job_dir < b.job_dir; });
+  result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+EngineResult RunParallelEngine(const SweepFolder& folder, const EngineOptions& options) {
+  const auto start = Clock::now();
+  EngineResult result;
+  result.total = folder.job_dirs.size();
+  std::vector<std::size_t> pending;
+  for (std::size_t j = 0; j < folder.job_dirs.size(); ++j) {
+    if (JobDone(folder.job_dirs[j])) {
+      ++result.skipped;
+    } else {
+      pending.push_back(j);
+    }
+  }
+  result.done = result.skipped;
+  const fs::path dir(folder.dir);
+  const std::string joblog = (dir / "parallel.joblog").string();
+  std::vector<std::string> argv = {"parallel", "--joblog", joblog, "--resume-failed",
+                                   "--retries", std::to_string(options.retries + 1),
+                                   "-j", std::to_string(std::max<std::size_t>(1, options.jobs))};
+  if (!options.sshloginfile.empty()) {
+    argv.push_back("--sshloginfile");
+    argv.push_back(options.sshloginfile);
+  }
+  argv.push_back("-a");
+  argv.push_back((dir / "jobs.txt").string());
+  Progress progress(result.total, result.skipped, std::max<std::size_t>(1, options.jobs), options.progress);
+  const pid_t pid = Spawn(argv);
+  int status = 0;
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+    std::vector<std::size_t> still;
+    for (std::size_t j : pending) {
+      if (JobDone(folder.job_dirs[j])) {
+        ++result.done;
+      } else {
+        still.push_back(j);
+      }
+    }
+    pending.swap(still);
+    progress.Show(result.done, 0, std::min(pending.size(), options.jobs), false);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  const int code = ExitCodeOf(status);
+  if (code == 127 || code == 255) {
+    throw std::runtime_error("GNU parallel did not run (exit " + std::to_string(code) +
+                             "): is it installed (Debian package parallel)?");
+  }
+  // The last exit value the joblog holds for each job (its columns: Seq Host Starttime JobRuntime
+  // Send Receive Exitval Signal Command).
+  std::map<std::string, int> exit_of;
+  {
+    std::ifstream log(joblog);
+    std::string line;
+    std::getline(log, line);  // header
+    while (std::getline(log, line)) {
+      std::vector<std::string> cols;
+      std::stringstream s(line);
+      std::string col;
+      while (std::getline(s, col, '\t')) cols.push_back(col);
+      if (cols.size() < 9) continue;
+      const std::string& command = cols[8];
+      const std::size_t at = command.rfind(' ');
+      std::string job = command.substr(at == std::string::npos ? 0 : at + 1);
+      if (job.size() >= 2 && job.front() == '\'' && job.back() == '\'') job = job.substr(1, job.size() - 2);
+      exit_of[job] = std::atoi(cols[7].c_str()) != 0 ? 128 + std::atoi(cols[7].c_str()) : std::atoi(cols[6].c_str());
+    }
+  }
+  result.done = 0;
+  for (const std::string& job : folder.job_dirs) {
+    if (JobDone(job)) {
+      ++result.done;
+    } else {
+      const auto it = exit_of.find(job);
+      result.failed.push_back(Failure(job, it == exit_of.end() ? code : it->second));
+    }
+  }
+  progress.Show(result.done, result.failed.size(), 0, true);
+  result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+}  // namespace omnisim::sweep
