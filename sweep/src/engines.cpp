@@ -95,6 +95,21 @@ pid_t Spawn(const std::vector<std::string>& argv) {
   return pid;
 }
 
+// The jobs without complete output, in order; counts the others as done before this run.
+std::vector<std::size_t> Unfinished(const SweepFolder& folder, EngineResult* result) {
+  std::vector<std::size_t> jobs;
+  result->total = folder.job_dirs.size();
+  for (std::size_t j = 0; j < folder.job_dirs.size(); ++j) {
+    if (JobDone(folder.job_dirs[j])) {
+      ++result->skipped;
+    } else {
+      jobs.push_back(j);
+    }
+  }
+  result->done = result->skipped;
+  return jobs;
+}
+
 FailedJob Failure(const std::string& job_dir, int code) {
   return FailedJob{job_dir, code, FileTail((fs::path(job_dir) / "stderr.txt").string(), 20)};
 }
@@ -118,16 +133,8 @@ std::string FileTail(const std::string& path, std::size_t lines) {
 EngineResult RunLocalEngine(const SweepFolder& folder, const EngineOptions& options) {
   const auto start = Clock::now();
   EngineResult result;
-  result.total = folder.job_dirs.size();
-  std::deque<std::size_t> queue;
-  for (std::size_t j = 0; j < folder.job_dirs.size(); ++j) {
-    if (JobDone(folder.job_dirs[j])) {
-      ++result.skipped;
-    } else {
-      queue.push_back(j);
-    }
-  }
-  result.done = result.skipped;
+  const std::vector<std::size_t> unfinished = Unfinished(folder, &result);
+  std::deque<std::size_t> queue(unfinished.begin(), unfinished.end());
   const std::size_t workers = std::max<std::size_t>(1, options.jobs);
   Progress progress(result.total, result.skipped, workers, options.progress);
   std::map<pid_t, std::size_t> running;
@@ -169,16 +176,7 @@ EngineResult RunLocalEngine(const SweepFolder& folder, const EngineOptions& opti
 EngineResult RunParallelEngine(const SweepFolder& folder, const EngineOptions& options) {
   const auto start = Clock::now();
   EngineResult result;
-  result.total = folder.job_dirs.size();
-  std::vector<std::size_t> pending;
-  for (std::size_t j = 0; j < folder.job_dirs.size(); ++j) {
-    if (JobDone(folder.job_dirs[j])) {
-      ++result.skipped;
-    } else {
-      pending.push_back(j);
-    }
-  }
-  result.done = result.skipped;
+  std::vector<std::size_t> pending = Unfinished(folder, &result);
   const fs::path dir(folder.dir);
   const std::string joblog = (dir / "parallel.joblog").string();
   std::vector<std::string> argv = {"parallel", "--joblog", joblog, "--resume-failed",

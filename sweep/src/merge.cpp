@@ -22,14 +22,6 @@ namespace {
 namespace fs = std::filesystem;
 using config::InputError;
 
-std::optional<std::string> Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // The fields of the CSV line at text[*at...], moving *at past its line end.
 std::vector<std::string> CsvLine(const std::string& text, std::size_t* at) {
   std::vector<std::string> fields(1);
@@ -238,7 +230,7 @@ double StudentT975(int df) {
 
 MergeResult MergeSweep(const std::string& dir, const MergeOptions& options) {
   const fs::path root(dir);
-  const std::optional<std::string> plan = Slurp(root / "jobs.csv");
+  const std::optional<std::string> plan = ReadWholeFile(root / "jobs.csv");
   if (!plan) throw InputError(dir, 0, "", "not a sweep folder: it has no jobs.csv (omnisim sweep writes it)");
   std::size_t at = 0;
   const std::vector<std::string> header = CsvLine(*plan, &at);
@@ -264,7 +256,7 @@ MergeResult MergeSweep(const std::string& dir, const MergeOptions& options) {
   std::set<std::string> names;
   for (std::size_t j = 0; j < rows.size(); ++j) {
     const fs::path file = root / "jobs" / rows[j][0] / "out" / "metrics.json";
-    const std::optional<std::string> text = Slurp(file);
+    const std::optional<std::string> text = ReadWholeFile(file);
     if (!text) continue;
     metrics[j] = MetricsReader(*text, file.string()).Read();
     ++result.with_output;

@@ -18,14 +18,6 @@ namespace {
 namespace fs = std::filesystem;
 using config::InputError;
 
-std::optional<std::string> ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 void WritePlain(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << text;
@@ -69,6 +61,14 @@ class RemoveUnlessKept {
 };
 
 }  // namespace
+
+std::optional<std::string> ReadWholeFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
 std::string JobName(std::size_t index) {
   char buf[32];
@@ -138,12 +138,12 @@ SweepFolder PrepareSweepFolder(const SweepFile& sweep, const std::string& out, c
                         "holds another sweep's jobs (" + what +
                             " differs from what this sweep writes); give another --out, or remove the folder");
     };
-    if (ReadFile(dir / "jobs.csv") != jobs_csv) throw differs("jobs.csv");
+    if (ReadWholeFile(dir / "jobs.csv") != jobs_csv) throw differs("jobs.csv");
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       const fs::path job(folder.job_dirs[j]);
-      if (ReadFile(job / "scenario.yaml") != files[j].scenario) throw differs("jobs/" + JobName(j) + "/scenario.yaml");
+      if (ReadWholeFile(job / "scenario.yaml") != files[j].scenario) throw differs("jobs/" + JobName(j) + "/scenario.yaml");
       for (const auto& [name, text] : files[j].cameras) {
-        if (ReadFile(job / name) != text) throw differs("jobs/" + JobName(j) + "/" + name);
+        if (ReadWholeFile(job / name) != text) throw differs("jobs/" + JobName(j) + "/" + name);
       }
       if (JobDone(folder.job_dirs[j])) ++folder.resumed;
     }
@@ -180,7 +180,7 @@ SweepFolder PrepareSweepFolder(const SweepFile& sweep, const std::string& out, c
   fs::rename(staging, dir / "jobs", ec);
   if (ec) runner::ThrowOutputWriteError((dir / "jobs").string());
   remove_staging.Keep();
-  const std::optional<std::string> sweep_text = ReadFile(sweep.file);
+  const std::optional<std::string> sweep_text = ReadWholeFile(sweep.file);
   WriteFileAtomically((dir / "sweep.yaml").string(), sweep_text.value_or(""));
   WriteFileAtomically((dir / "jobs.csv").string(), jobs_csv);
   WriteFileAtomically((dir / "jobs.txt").string(), jobs_txt);  // last: the plan is complete

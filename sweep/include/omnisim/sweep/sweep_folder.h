@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,9 @@ bool JobDone(const std::string& job_dir);
 // Writes `text` to `path` by a temporary file in the same folder and a rename: readers see the
 // old file or the whole new one. Throws runner::OutputWriteError.
 void WriteFileAtomically(const std::string& path, const std::string& text);
+
+// The whole file, or nullopt when it cannot be opened.
+std::optional<std::string> ReadWholeFile(const std::string& path);
 
 // `s` as one CSV field (quoted when it holds a comma, a quote or a line break).
 std::string CsvField(const std::string& s);
