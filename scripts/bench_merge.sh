@@ -3,7 +3,8 @@
 # waypoint_odometry, copies its folder to N jobs (default 10000) of a two-axis sweep (jobs.csv
 # as omnisim sweep writes it), and times `omnisim merge` on them twice (the first run reads the
 # files from the page cache as written, like a merge right after a sweep).
-#   scripts/bench_merge.sh [build/omnisim] [N]
+# With METRICS.json, that file is copied instead (a run of a scenario with more metrics).
+#   scripts/bench_merge.sh [build/omnisim] [N] [METRICS.json]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 omnisim=${1:-build/omnisim}
@@ -11,9 +12,13 @@ n=${2:-10000}
 work=$(mktemp -d /tmp/omnisim_bench_merge.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 
-printf 'scenario: waypoint_odometry\nseeds: [1]\n' > "$work/one.yaml"
-"$omnisim" sweep "$work/one.yaml" --out "$work/one" --jobs 1 --no-progress > /dev/null
-metrics="$work/one/jobs/00000/out/metrics.json"
+if (($# >= 3)); then
+  metrics=$3
+else
+  printf 'scenario: waypoint_odometry\nseeds: [1]\n' > "$work/one.yaml"
+  "$omnisim" sweep "$work/one.yaml" --out "$work/one" --jobs 1 --no-progress > /dev/null
+  metrics="$work/one/jobs/00000/out/metrics.json"
+fi
 echo "metrics.json of one job: $(grep -c '": ' "$metrics") lines, $(wc -c < "$metrics") bytes"
 
 sweep="$work/sweep"

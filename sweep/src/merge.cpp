@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -126,7 +127,7 @@ class MetricsReader {
   std::string Scalar() {
     Space();
     const std::size_t from = at_;
-    while (at_ < t_.size() && std::string(",}] \n\t\r").find(t_[at_]) == std::string::npos) ++at_;
+    while (at_ < t_.size() && t_[at_] != '\0' && std::strchr(",}] \n\t\r", t_[at_]) == nullptr) ++at_;
     if (at_ == from) Fail("expected a value");
     std::string v = t_.substr(from, at_ - from);
     return v == "null" ? std::string() : v;
@@ -300,11 +301,13 @@ MergeResult MergeSweep(const std::string& dir, const MergeOptions& options) {
         if (end != value.c_str() && std::isfinite(x)) samples[it->second][c->second].push_back(x);
       }
     }
-    csv += row[0] + "," + row[1] + "," + (metrics[j] && !metrics[j]->seed.empty() ? metrics[j]->seed : row[2]);
-    for (std::size_t a = 3; a < row.size(); ++a) csv += "," + CsvField(row[a]);
+    (csv += row[0]) += ',';
+    (csv += row[1]) += ',';
+    csv += metrics[j] && !metrics[j]->seed.empty() ? metrics[j]->seed : row[2];
+    for (std::size_t a = 3; a < row.size(); ++a) (csv += ',') += CsvField(row[a]);
     csv += metrics[j] ? ",ok" : ",missing";
-    for (const std::string& v : values) csv += "," + v;
-    csv += "\n";
+    for (const std::string& v : values) (csv += ',') += v;
+    csv += '\n';
   }
   result.cells = cell_order.size();
 
@@ -318,7 +321,7 @@ MergeResult MergeSweep(const std::string& dir, const MergeOptions& options) {
     for (std::size_t a = 3; a < rows[cell_first_row[c]].size(); ++a) prefix += "," + CsvField(rows[cell_first_row[c]][a]);
     for (std::size_t m = 0; m < columns.size(); ++m) {
       const std::vector<double>& x = samples[c][m];
-      summary += prefix + "," + CsvField(columns[m]) + "," + std::to_string(x.size());
+      ((((summary += prefix) += ',') += CsvField(columns[m])) += ',') += std::to_string(x.size());
       if (x.empty()) {
         summary += ",,,,,,\n";
         continue;
