@@ -136,16 +136,18 @@ const std::map<std::string, Command>& Commands() {
         "mean and spread. Exit 2 for a bad file or argument.\n"}},
       {"sweep",
        {omnisim::cli::RunSweep, "run a scenario over a grid or sample of parameters and seeds",
-        "usage: omnisim sweep SWEEP.yaml --out DIR [--engine local|parallel] [--jobs N]\n"
-        "                     [--retries N] [--sshloginfile FILE] [--no-progress]\n"
+        "usage: omnisim sweep SWEEP.yaml --out DIR [--engine local|parallel|slurm] [--jobs N]\n"
+        "                     [--retries N] [--sshloginfile FILE] [--submit] [--no-progress]\n"
         "\n"
         "Reads the sweep file (docs/sweeps.md: a base scenario, seeds, axes overriding scenario\n"
         "keys by key path, grid / random / latin_hypercube sampling), writes each job's resolved\n"
         "scenario to DIR/jobs/NNNNN/scenario.yaml and one command per job to DIR/jobs.txt, then\n"
         "runs the jobs: --engine local (default) a pool of --jobs processes (default: the\n"
         "cores), parallel GNU parallel with --joblog DIR/parallel.joblog (--sshloginfile for\n"
-        "other hosts). A failing job is tried --retries more times (default 2), then reported\n"
-        "with its stderr. The same command again resumes: only unfinished or failed jobs run.\n"
+        "other hosts), slurm DIR/slurm.sh, an sbatch --array script throttled to --jobs tasks\n"
+        "(--submit: sbatch it and wait). A failing job is tried --retries more times (default 2),\n"
+        "then reported with its stderr. The same command again resumes: only unfinished or\n"
+        "failed jobs run.\n"
         "Exit 0 when every job is done, 3 when some failed, 2 for a bad sweep file.\n"}},
       {"sweep-job",
        {omnisim::cli::RunSweepJob, "run one job of a sweep (the lines of DIR/jobs.txt)",

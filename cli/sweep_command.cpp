@@ -25,6 +25,7 @@ struct SweepArgs {
   std::size_t jobs = 0;  // 0: the machine's cores
   int retries = 2;
   bool progress = true;
+  bool submit = false;  // slurm: sbatch and wait
 };
 
 std::size_t WholeNumber(const std::string& text, const std::string& option, double min, double max) {
@@ -44,11 +45,12 @@ SweepArgs ParseSweepArgs(const Args& args) {
     if (a == "--out") {
       s.out = value("a folder");
     } else if (a == "--engine") {
-      s.engine = value("local or parallel");
-      if (s.engine != "local" && s.engine != "parallel") {
-        throw UsageError{"--engine must be local or parallel, but it is '" + s.engine +
-                         "' (slurm is not built yet: docs/sweeps.md)"};
+      s.engine = value("local, parallel or slurm");
+      if (s.engine != "local" && s.engine != "parallel" && s.engine != "slurm") {
+        throw UsageError{"--engine must be local, parallel or slurm, but it is '" + s.engine + "'"};
       }
+    } else if (a == "--submit") {
+      s.submit = true;
     } else if (a == "--jobs") {
       s.jobs = WholeNumber(value("a number"), "--jobs", 1, 4096);
     } else if (a == "--retries") {
@@ -68,6 +70,7 @@ SweepArgs ParseSweepArgs(const Args& args) {
   if (s.file.empty()) throw UsageError{"expected a sweep file"};
   if (s.out.empty()) throw UsageError{"--out DIR is required: the sweep's folder"};
   if (!s.sshloginfile.empty() && s.engine != "parallel") throw UsageError{"--sshloginfile needs --engine parallel"};
+  if (s.submit && s.engine != "slurm") throw UsageError{"--submit needs --engine slurm"};
   if (s.jobs == 0) s.jobs = std::max(1u, std::thread::hardware_concurrency());
   return s;
 }
@@ -94,8 +97,16 @@ int RunSweep(const Args& args) {
   options.omnisim = ThisProgram();
   options.sshloginfile = a.sshloginfile;
   options.progress = a.progress;
-  const sweep::EngineResult result =
-      a.engine == "parallel" ? sweep::RunParallelEngine(folder, options) : sweep::RunLocalEngine(folder, options);
+  if (a.engine == "slurm" && !a.submit) {
+    const std::string script = sweep::WriteSlurmScript(folder, options);
+    std::printf("wrote %s (one array task per unfinished job, at most %zu at once): submit it with\n"
+                "  sbatch %s\nor run this command again with --submit to submit it and wait; then omnisim merge %s\n",
+                script.c_str(), a.jobs, script.c_str(), folder.dir.c_str());
+    return kOk;
+  }
+  const sweep::EngineResult result = a.engine == "parallel" ? sweep::RunParallelEngine(folder, options)
+                                     : a.engine == "slurm"  ? sweep::RunSlurmEngine(folder, options)
+                                                            : sweep::RunLocalEngine(folder, options);
   for (const sweep::FailedJob& f : result.failed) {
     std::fprintf(stderr, "omnisim sweep: job %s failed (exit %d) after %d tries; its stderr.txt ends:\n%s",
                  f.job_dir.c_str(), f.exit_code, a.retries + 1,

@@ -34,8 +34,14 @@ class Progress {
   void Show(std::size_t done, std::size_t failed, std::size_t running, bool last) {
     if (!enabled_) return;
     const double t = Seconds();
-    if (!last && t - shown_at_ < (tty_ ? 0.2 : 2.0)) return;
+    const std::size_t state[3] = {done, failed, running};
+    const bool changed = !std::equal(state, state + 3, shown_);
+    // A terminal's bar moves 5 times a second; a plain line comes when the counts change (at
+    // most every 2 s) and every 30 s when they do not.
+    if (!last && (tty_ ? t - shown_at_ < 0.2 : (t - shown_at_ < 2.0 || (!changed && t - shown_at_ < 30.0)))) return;
+    if (last && !tty_ && !changed && shown_at_ > 0) return;
     shown_at_ = t;
+    std::copy(state, state + 3, shown_);
     const std::size_t ran = done - skipped_;
     const std::size_t left = total_ - done - failed;
     std::string eta = "--:--";
@@ -67,6 +73,7 @@ class Progress {
   bool enabled_, tty_;
   Clock::time_point start_;
   double shown_at_ = -1e9;
+  std::size_t shown_[3] = {~std::size_t{0}, 0, 0};  // done, failed, running when last shown
 };
 
 int ExitCodeOf(int status) {
@@ -112,6 +119,47 @@ std::vector<std::size_t> Unfinished(const SweepFolder& folder, EngineResult* res
 
 FailedJob Failure(const std::string& job_dir, int code) {
   return FailedJob{job_dir, code, FileTail((fs::path(job_dir) / "stderr.txt").string(), 20)};
+}
+
+// Waits for the engine process `pid`, showing the jobs whose output appears meanwhile (the
+// engine runs them out of sight); returns its exit code.
+int WaitShowingProgress(pid_t pid, const SweepFolder& folder, const EngineOptions& options,
+                        std::vector<std::size_t> pending, EngineResult* result) {
+  Progress progress(result->total, result->skipped, std::max<std::size_t>(1, options.jobs), options.progress);
+  int status = 0;
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+    std::vector<std::size_t> still;
+    for (std::size_t j : pending) {
+      if (JobDone(folder.job_dirs[j])) {
+        ++result->done;
+      } else {
+        still.push_back(j);
+      }
+    }
+    pending.swap(still);
+    progress.Show(result->done, 0, std::min(pending.size(), options.jobs), false);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  return ExitCodeOf(status);
+}
+
+// Counts the jobs done and lists the failed ones after an engine process ended; `exit_of` gives
+// a job's last exit code where the engine logged it (else `code`).
+void CountResults(const SweepFolder& folder, const std::map<std::string, int>& exit_of, int code,
+                  const EngineOptions& options, EngineResult* result) {
+  result->done = 0;
+  for (const std::string& job : folder.job_dirs) {
+    if (JobDone(job)) {
+      ++result->done;
+    } else {
+      const auto it = exit_of.find(job);
+      result->failed.push_back(Failure(job, it == exit_of.end() ? code : it->second));
+    }
+  }
+  Progress(result->total, result->skipped, 1, options.progress).Show(result->done, result->failed.size(), 0, true);
 }
 
 }  // namespace
@@ -188,26 +236,7 @@ EngineResult RunParallelEngine(const SweepFolder& folder, const EngineOptions& o
   }
   argv.push_back("-a");
   argv.push_back((dir / "jobs.txt").string());
-  Progress progress(result.total, result.skipped, std::max<std::size_t>(1, options.jobs), options.progress);
-  const pid_t pid = Spawn(argv);
-  int status = 0;
-  for (;;) {
-    const pid_t r = ::waitpid(pid, &status, WNOHANG);
-    if (r == pid) break;
-    if (r < 0 && errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
-    std::vector<std::size_t> still;
-    for (std::size_t j : pending) {
-      if (JobDone(folder.job_dirs[j])) {
-        ++result.done;
-      } else {
-        still.push_back(j);
-      }
-    }
-    pending.swap(still);
-    progress.Show(result.done, 0, std::min(pending.size(), options.jobs), false);
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-  const int code = ExitCodeOf(status);
+  const int code = WaitShowingProgress(Spawn(argv), folder, options, pending, &result);
   if (code == 127 || code == 255) {
     throw std::runtime_error("GNU parallel did not run (exit " + std::to_string(code) +
                              "): is it installed (Debian package parallel)?");
@@ -232,16 +261,67 @@ EngineResult RunParallelEngine(const SweepFolder& folder, const EngineOptions& o
       exit_of[job] = std::atoi(cols[7].c_str()) != 0 ? 128 + std::atoi(cols[7].c_str()) : std::atoi(cols[6].c_str());
     }
   }
-  result.done = 0;
-  for (const std::string& job : folder.job_dirs) {
-    if (JobDone(job)) {
-      ++result.done;
-    } else {
-      const auto it = exit_of.find(job);
-      result.failed.push_back(Failure(job, it == exit_of.end() ? code : it->second));
-    }
+  CountResults(folder, exit_of, code, options, &result);
+  result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+}  // namespace omnisim::sweep
+
+namespace omnisim::sweep {
+
+std::string ArrayRanges(const std::vector<std::size_t>& indices) {
+  std::string out;
+  for (std::size_t i = 0; i < indices.size();) {
+    std::size_t k = i;
+    while (k + 1 < indices.size() && indices[k + 1] == indices[k] + 1) ++k;
+    out += (out.empty() ? "" : ",") + std::to_string(indices[i]);
+    if (k > i) out += "-" + std::to_string(indices[k]);
+    i = k + 1;
   }
-  progress.Show(result.done, result.failed.size(), 0, true);
+  return out;
+}
+
+std::string WriteSlurmScript(const SweepFolder& folder, const EngineOptions& options) {
+  EngineResult counts;
+  const std::vector<std::size_t> jobs = Unfinished(folder, &counts);
+  const fs::path dir(folder.dir);
+  std::error_code ec;
+  fs::create_directories(dir / "slurm", ec);
+  std::string script =
+      "#!/bin/bash\n"
+      "# One array task per unfinished job of the sweep in " + folder.dir + " (docs/sweeps.md):\n"
+      "# the task's index is the job's number, at most " + std::to_string(options.jobs) +
+      " tasks at once. Written by omnisim sweep --engine slurm; submit with sbatch.\n"
+      "#SBATCH --job-name=omnisim-sweep\n"
+      "#SBATCH --array=" + (jobs.empty() ? std::string("0") : ArrayRanges(jobs)) + "%" + std::to_string(options.jobs) +
+      "\n"
+      "#SBATCH --output=" + (dir / "slurm" / "%a.out").string() + "\n"
+      "#SBATCH --ntasks=1\n"
+      "#SBATCH --cpus-per-task=1\n"
+      "job=$(printf '%05d' \"$SLURM_ARRAY_TASK_ID\")\n"
+      "for try in $(seq " + std::to_string(options.retries + 1) + "); do\n"
+      "  " + ShellWord(options.omnisim) + " sweep-job " + ShellWord((dir / "jobs").string()) + "/\"$job\" && exit 0\n"
+      "  echo \"omnisim sweep: job $job: try $try failed (exit $?)\" >&2\n"
+      "done\n"
+      "exit 1\n";
+  const std::string path = (dir / "slurm.sh").string();
+  WriteFileAtomically(path, script);
+  fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
+  return path;
+}
+
+EngineResult RunSlurmEngine(const SweepFolder& folder, const EngineOptions& options) {
+  const auto start = Clock::now();
+  EngineResult result;
+  const std::vector<std::size_t> pending = Unfinished(folder, &result);
+  const std::string script = WriteSlurmScript(folder, options);
+  int code = 0;
+  if (!pending.empty()) {
+    code = WaitShowingProgress(Spawn({"sbatch", "--wait", "--quiet", script}), folder, options, pending, &result);
+    if (code == 127) throw std::runtime_error("sbatch did not run: is Slurm installed (Debian package slurm-wlm)?");
+  }
+  CountResults(folder, {}, code == 0 ? 1 : code, options, &result);
   result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }

@@ -1,2 +1,7 @@
 omnisim_test(sweep_test SOURCES sweep_file_test.cpp merge_test.cpp DEPS sweep config runner)
 omnisim_test(sweep_cli_test SOURCES sweep_cli_test.cpp DEPS test_support)
+# A one-node Slurm on this machine (needs root and the Debian packages slurm-wlm and munge;
+# skipped otherwise).
+add_test(NAME SweepSlurm.TwentyJobsThroughSbatchMatchTheLocalEngine
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep_test.sh $<TARGET_FILE:omnisim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(SweepSlurm.TwentyJobsThroughSbatchMatchTheLocalEngine PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

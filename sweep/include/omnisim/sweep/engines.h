@@ -39,6 +39,17 @@ EngineResult RunLocalEngine(const SweepFolder& folder, const EngineOptions& opti
 // at the same paths).
 EngineResult RunParallelEngine(const SweepFolder& folder, const EngineOptions& options);
 
+// Slurm: writes DIR/slurm.sh, an `sbatch --array` script with one array task per unfinished
+// job (the task's index is the job's number), at most `jobs` at once (`%M`), each task trying
+// its job 1 + retries times, its output in DIR/slurm/TASK.out. Returns the script's path.
+std::string WriteSlurmScript(const SweepFolder& folder, const EngineOptions& options);
+// Submits that script with `sbatch --wait` and waits for every task to end (nothing to run: no
+// submission). Throws std::runtime_error when sbatch cannot be run.
+EngineResult RunSlurmEngine(const SweepFolder& folder, const EngineOptions& options);
+
+// "0-3,7,9-12": the indices as Slurm's --array list (sorted, runs joined).
+std::string ArrayRanges(const std::vector<std::size_t>& indices);
+
 // The last `lines` lines of a file ("" when it cannot be read).
 std::string FileTail(const std::string& path, std::size_t lines);
 
