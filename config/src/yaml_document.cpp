@@ -210,6 +210,7 @@ PathMatch YamlDocument::Match(const std::vector<std::string>& segments) const {
     node.reset(step.child);  // rebinds the handle (operator= would overwrite the node)
   }
   match.scalar = node.IsScalar();
+  match.mapping = node.IsMap();
   if (match.scalar) match.value = node.Scalar();
   return match;
 }
@@ -225,6 +226,16 @@ void YamlDocument::Replace(const std::vector<std::string>& segments, const std::
   std::size_t at = 0;
   while (at < segments.size()) {
     const Step step = Child(node, segments, at, "");
+    if (!step.problem.empty() && node.IsMap()) {
+      // A key the mapping lacks: added, with mappings for the rest of the path.
+      for (std::size_t i = segments.size(); i-- > at + 1;) {
+        YAML::Node wrapped(YAML::NodeType::Map);
+        wrapped[segments[i]] = value;
+        value.reset(wrapped);
+      }
+      node[segments[at]] = value;
+      return;
+    }
     if (!step.problem.empty()) throw std::invalid_argument(step.problem);
     at += step.taken;
     if (at == segments.size()) {

@@ -154,8 +154,13 @@ void MatchAxis(const SweepFile& sweep, MapReader& axes, Axis* axis,
     if (s.empty()) throw fail("a key path is keys joined by single dots, with no empty key");
   }
   const config::PathMatch m = sweep.base->Match(segments);
-  if (m.consumed == segments.size()) {
+  if (m.consumed == segments.size() || m.mapping) {
     axis->scenario = segments;
+    axis->matched = m.matched;
+    for (std::size_t i = m.consumed; i < segments.size(); ++i) {
+      axis->matched += (axis->matched.empty() ? "" : ".") + segments[i];
+    }
+    axis->adds = m.consumed < segments.size();
     return;
   }
   if (!(m.scalar && (m.key == "file" || m.key == "calibration") && m.consumed > 0)) {

@@ -171,6 +171,13 @@ SweepFolder PrepareSweepFolder(const SweepFile& sweep, const std::string& out, c
     try {
       runner::LoadScenarioFile((job / "scenario.yaml").string());
     } catch (const InputError& e) {
+      // A key an axis added that the scenario has no place for: the axis names no key.
+      for (const Axis& axis : sweep.axes) {
+        if (axis.adds && (e.key() == axis.matched || axis.matched.rfind(e.key() + ".", 0) == 0)) {
+          throw InputError(sweep.file, axis.line, "axes." + axis.path,
+                           "names no key of the scenario " + sweep.scenario + ": " + e.key() + ": " + e.rule());
+        }
+      }
       const std::string where = fs::path(e.file()).filename().string();
       throw InputError(sweep.file, sweep.axes.empty() ? 0 : sweep.axes.front().line, "axes",
                        JobLabel(sweep, jobs[j], j) + ": the job's " + where + " is refused: " + e.key() +

@@ -80,6 +80,16 @@ TEST(YamlDocument, AReplacedValueIsWrittenBackWithTheRestAsItWas) {
   EXPECT_EQ(back.Integer("seed"), 3);
 }
 
+TEST(YamlDocument, AKeyAMappingLacksIsAddedWithTheRestOfThePath) {
+  YamlDocument doc = YamlDocument::FromFile(Write("e.yaml", kText));
+  EXPECT_TRUE(doc.Match(SplitKeyPath("robots.r2.sensor.noise_sigma")).mapping);
+  doc.Replace(SplitKeyPath("robots.r2.sensor.noise_sigma"), "2.5");
+  EXPECT_NE(doc.Emit().find("  - {name: r2, team: cyan, sensor: {noise_sigma: 2.5}}\n"), std::string::npos) << doc.Emit();
+  // Not past a single value, nor into a list.
+  EXPECT_THROW(doc.Replace(SplitKeyPath("name.x"), "1"), std::invalid_argument);
+  EXPECT_THROW(doc.Replace(SplitKeyPath("robots.r3"), "1"), std::invalid_argument);
+}
+
 TEST(YamlDocument, FromFileKeepsMapReadersRules) {
   EXPECT_THROW(YamlDocument::FromFile(Write("c.yaml", "a: 1\na: 2\n")), InputError);
   EXPECT_THROW(YamlDocument::FromFile(Write("d.yaml", "a: &x 1\nb: *x\n")), InputError);

@@ -107,13 +107,26 @@ TEST(SweepFile, APathThatNamesNoKeyIsAnErrorAtItsLine) {
   EXPECT_EQ(e.line(), 4);
   EXPECT_EQ(e.key(), "axes.robots.r2.start.position.1");
   EXPECT_NE(e.rule().find("no element named 'r2' (names: r1"), std::string::npos) << e.what();
-  e = ErrorOf(std::string(kScenario) + "axes:\n  robots.r1.odometry.wheel_radius_scale: [1.01]\n");
+  e = ErrorOf(std::string(kScenario) + "axes:\n  robots.r1.controller.waypoints.9.position: [[0, 0]]\n");
   EXPECT_EQ(e.line(), 3);
-  EXPECT_NE(e.rule().find("has no key 'wheel_radius_scale'"), std::string::npos) << e.what();
+  EXPECT_NE(e.rule().find("robots[0].controller.waypoints is a list of 4"), std::string::npos) << e.what();
   e = ErrorOf(std::string(kScenario) + "axes:\n  duration.x: [1]\n");
   EXPECT_NE(e.rule().find("holds a single value"), std::string::npos) << e.what();
   e = ErrorOf(std::string(kScenario) + "axes:\n  robots.r1.start.position.7: [1]\n");
   EXPECT_NE(e.rule().find("an index from 0 to 1"), std::string::npos) << e.what();
+}
+
+TEST(SweepFile, AKeyTheScenarioLeavesToItsDefaultIsAdded) {
+  const SweepFile s = LoadSweepFile(Write("adds.yaml", std::string(kScenario) +
+                                                           "axes:\n  robots.r1.odometry.wheel_radius_scale: [1.01]\n"
+                                                           "  robots.r1.limits.max_speed: [2.0]\n"));
+  EXPECT_TRUE(s.axes[0].adds);
+  EXPECT_EQ(s.axes[1].matched, "robots[0].limits.max_speed");
+  const JobFiles files = ResolveJob(s, PlanJobs(s).at(0));
+  EXPECT_NE(files.scenario.find("      wheel_radius_scale: 1.01\n"), std::string::npos) << files.scenario;
+  EXPECT_NE(files.scenario.find("    limits:\n      max_speed: 2.0\n"), std::string::npos) << files.scenario;
+  const runner::Scenario scenario = runner::LoadScenarioString(files.scenario, Write("job.yaml", files.scenario));
+  EXPECT_EQ(scenario.robots.at(0).spec.limits.max_speed, 2.0);
 }
 
 TEST(SweepFile, UnknownKeysWrongTypesAndBrokenRulesAreErrors) {

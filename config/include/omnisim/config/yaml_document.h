@@ -25,6 +25,7 @@ struct PathMatch {
   std::string key;           // the last mapping key matched ("" at the top or a list element)
   // When consumed == segments.size(): the value there. When fewer: the value where it stopped.
   bool scalar = false;  // that value is a scalar (its text in `value`)
+  bool mapping = false;  // that value is a mapping
   std::string value;
   // When consumed < segments.size() and the value there is a mapping or a list: why the next
   // segment names nothing there ("has no key 'x' (keys: a, b)").
@@ -47,7 +48,9 @@ class YamlDocument {
 
   PathMatch Match(const std::vector<std::string>& segments) const;
   // Replaces the value that Match(segments) fully matches by `yaml`, one value as YAML text.
-  // Throws std::invalid_argument when the path does not match fully or `yaml` does not parse.
+  // When the match stops at a mapping, adds the missing key there (and mappings for the rest of
+  // the path: `sensor.noise_sigma` on a camera without `sensor:` adds `sensor: {noise_sigma:
+  // ...}`). Throws std::invalid_argument when the path stops elsewhere or `yaml` does not parse.
   void Replace(const std::vector<std::string>& segments, const std::string& yaml);
   // Sets the top-level key `key` to `yaml`, adding it (last) when absent.
   void SetTopLevel(const std::string& key, const std::string& yaml);

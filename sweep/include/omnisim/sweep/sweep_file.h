@@ -37,6 +37,11 @@ struct Axis {
   // camera file that the scenario names (`...cameras.omni.file.mirror.a`), the key path of that
   // `file:` (or `calibration:`) value in the scenario, the file, and the segments inside it.
   std::vector<std::string> scenario;
+  // The key path in the scenario as the loader names it (robots[0].cameras[0].sensor.noise_sigma),
+  // and whether the scenario file lacks its last keys (a default swept: the key is added, and
+  // the job's scenario loader then decides whether it is a key at all).
+  std::string matched;
+  bool adds = false;
   std::string camera_key;   // "" when the path ends in the scenario
   std::string camera_file;  // the resolved camera file
   std::vector<std::string> in_camera;
