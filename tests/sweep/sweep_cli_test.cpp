@@ -177,5 +177,23 @@ TEST(SweepCli, ABadAxisIsExit2NamingTheSweepFileLineAndKeyAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
+TEST(SweepCli, EveryShippedSweepPlansWithEveryJobsScenarioAccepted) {
+  // --engine slurm without --submit plans and writes the script only: nothing runs.
+  int sweeps = 0;
+  for (const auto& entry : fs::directory_iterator(std::string(OMNISIM_SOURCE_DIR) + "/scenarios/sweeps")) {
+    const fs::path dir = Fresh("shipped_" + entry.path().stem().string());
+    const auto r = RunOmnisim("sweep " + Q(entry.path()) + " --out " + Q(dir) + " --engine slurm --jobs 4");
+    EXPECT_EQ(r.exit_code, 0) << entry.path() << r.err;
+    EXPECT_TRUE(fs::exists(dir / "slurm.sh")) << entry.path();
+    EXPECT_FALSE(fs::exists(dir / "jobs" / "00000" / "out")) << entry.path();
+    ++sweeps;
+  }
+  EXPECT_GE(sweeps, 3);
+  const fs::path gamallo = fs::path(::testing::TempDir()) / "omnisim_sweep_cli" / "shipped_gamallo_lights_off";
+  const std::string last = Read(gamallo / "jobs" / "00039" / "scenario.yaml");
+  EXPECT_NE(last.find("\nseed: 10\n"), std::string::npos) << last;
+  EXPECT_EQ(last.substr(last.size() - 26), "\nlights_off:\n  share: 0.3\n") << "added last, as the base lacks it";
+}
+
 }  // namespace
 }  // namespace omnisim::sweep
