@@ -12,7 +12,7 @@ PACKAGES=(build-essential cmake pkg-config
           libeigen3-dev libyaml-cpp-dev libopencv-dev libopencv-contrib-dev
           libosmesa6-dev libbullet-dev
           googletest libgtest-dev libbenchmark-dev
-          parallel slurm-wlm munge)
+          parallel slurm-wlm munge openssh-server)
 
 # --werror turns warnings into errors; without it an existing build keeps its setting, so that
 # ./run.sh after ./test.sh does not rebuild everything.

@@ -5,3 +5,7 @@ omnisim_test(sweep_cli_test SOURCES sweep_cli_test.cpp DEPS test_support)
 add_test(NAME SweepSlurm.TwentyJobsThroughSbatchMatchTheLocalEngine
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep_test.sh $<TARGET_FILE:omnisim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(SweepSlurm.TwentyJobsThroughSbatchMatchTheLocalEngine PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# GNU parallel with this machine as its ssh login (needs openssh-server; skipped otherwise).
+add_test(NAME SweepParallel.OverSshToThisMachineMatchesTheLocalEngine
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel_ssh_test.sh $<TARGET_FILE:omnisim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(SweepParallel.OverSshToThisMachineMatchesTheLocalEngine PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
