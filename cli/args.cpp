@@ -1,12 +1,33 @@
 #include <cerrno>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
 #include "cli.h"
 #include "omnisim/config/input_error.h"
+#include "omnisim/runner/outputs.h"
 
 namespace omnisim::cli {
+
+int RunWithExitCodes(const std::string& command, int (*run)(const Args&), const Args& args, const char* usage) {
+  const char* name = command.c_str();
+  try {
+    return run(args);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "omnisim %s: %s\n\n%s", name, e.message.c_str(), usage);
+    return kBadInput;
+  } catch (const config::InputError& e) {
+    std::fprintf(stderr, "omnisim %s: error: %s\n", name, e.what());
+    return kBadInput;
+  } catch (const runner::OutputWriteError& e) {
+    std::fprintf(stderr, "omnisim %s: error: %s; the output was not written\n", name, e.what());
+    return kOutputError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "omnisim %s: internal error: %s\n", name, e.what());
+    return kInternalError;
+  }
+}
 
 double ParseNumber(const std::string& text, const std::string& what) {
   char* end = nullptr;

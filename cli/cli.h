@@ -47,6 +47,10 @@ const std::string& OptionValue(const Args& args, std::size_t* i, const char* wha
 // and renames onto it, which cannot replace a folder and must never touch one. Call it before
 // any work, so that nothing is left behind.
 void CheckOutputFile(const std::string& path, const std::string& option);
+// Runs the subcommand `command` (`run` with `args`), turning what it throws into the message and
+// exit code every subcommand uses (a UsageError with `usage`: 2; an InputError: 2; an
+// OutputWriteError: 5; any other exception: 4).
+int RunWithExitCodes(const std::string& command, int (*run)(const Args&), const Args& args, const char* usage);
 // True when the arguments ask for help (-h or --help anywhere).
 bool WantsHelp(const Args& args);
 

@@ -214,19 +214,5 @@ int main(int argc, char** argv) {
     std::fputs(it->second.usage, stdout);
     return omnisim::cli::kOk;
   }
-  try {
-    return it->second.run(args);
-  } catch (const omnisim::cli::UsageError& e) {
-    std::fprintf(stderr, "omnisim %s: %s\n\n%s", argv[1], e.message.c_str(), it->second.usage);
-    return omnisim::cli::kBadInput;
-  } catch (const omnisim::config::InputError& e) {
-    std::fprintf(stderr, "omnisim %s: error: %s\n", argv[1], e.what());
-    return omnisim::cli::kBadInput;
-  } catch (const omnisim::runner::OutputWriteError& e) {
-    std::fprintf(stderr, "omnisim %s: error: %s; the output was not written\n", argv[1], e.what());
-    return omnisim::cli::kOutputError;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "omnisim %s: internal error: %s\n", argv[1], e.what());
-    return omnisim::cli::kInternalError;
-  }
+  return omnisim::cli::RunWithExitCodes(argv[1], it->second.run, args, it->second.usage);
 }

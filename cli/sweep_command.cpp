@@ -97,6 +97,9 @@ int RunSweep(const Args& args) {
   options.omnisim = ThisProgram();
   options.sshloginfile = a.sshloginfile;
   options.progress = a.progress;
+  options.run_job_in_fork = [](const std::string& job_dir) {
+    return RunWithExitCodes("sweep-job", RunSweepJob, {job_dir}, "");
+  };
   if (a.engine == "slurm" && !a.submit) {
     const std::string script = sweep::WriteSlurmScript(folder, options);
     std::printf("wrote %s (one array task per unfinished job, at most %zu at once): submit it with\n"

@@ -82,6 +82,28 @@ int ExitCodeOf(int status) {
   return 255;
 }
 
+// A forked copy of this process that runs `job` and exits with its code.
+pid_t Fork(const std::function<int(const std::string&)>& job, const std::string& job_dir) {
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("cannot start a job: fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_RDWR);
+    if (null >= 0) {
+      ::dup2(null, 0);
+      ::dup2(null, 1);
+    }
+    int code = 4;
+    try {
+      code = job(job_dir);
+    } catch (...) {
+    }
+    std::fflush(nullptr);
+    ::_exit(code);
+  }
+  return pid;
+}
+
 pid_t Spawn(const std::vector<std::string>& argv) {
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -185,14 +207,19 @@ EngineResult RunLocalEngine(const SweepFolder& folder, const EngineOptions& opti
   std::deque<std::size_t> queue(unfinished.begin(), unfinished.end());
   const std::size_t workers = std::max<std::size_t>(1, options.jobs);
   Progress progress(result.total, result.skipped, workers, options.progress);
-  std::map<pid_t, std::size_t> running;
+  std::map<pid_t, std::pair<std::size_t, Clock::time_point>> running;  // job, its start
   std::vector<int> tries(folder.job_dirs.size(), 0);
+  // DIR/local.joblog: a line per try, appended (GNU parallel's joblog, the columns that apply).
+  std::ofstream joblog((fs::path(folder.dir) / "local.joblog").string(), std::ios::app);
+  if (joblog.tellp() == 0) joblog << "Job\tTry\tStarttime\tJobRuntime\tExitval\n";
   while (!queue.empty() || !running.empty()) {
     while (!queue.empty() && running.size() < workers) {
       const std::size_t j = queue.front();
       queue.pop_front();
       ++tries[j];
-      running[Spawn({options.omnisim, "sweep-job", folder.job_dirs[j]})] = j;
+      const pid_t pid = options.run_job_in_fork ? Fork(options.run_job_in_fork, folder.job_dirs[j])
+                                                : Spawn({options.omnisim, "sweep-job", folder.job_dirs[j]});
+      running[pid] = {j, Clock::now()};
     }
     progress.Show(result.done, result.failed.size(), running.size(), false);
     int status = 0;
@@ -203,9 +230,14 @@ EngineResult RunLocalEngine(const SweepFolder& folder, const EngineOptions& opti
     }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
-    const std::size_t j = it->second;
+    const std::size_t j = it->second.first;
+    const double runtime = std::chrono::duration<double>(Clock::now() - it->second.second).count();
+    const double started = std::chrono::duration<double>(it->second.second - start).count();
     running.erase(it);
     const int code = ExitCodeOf(status);
+    char line[128];
+    std::snprintf(line, sizeof line, "\t%d\t%.3f\t%.3f\t%d\n", tries[j], started, runtime, code);
+    joblog << JobName(j) << line << std::flush;
     if (code == 0 && JobDone(folder.job_dirs[j])) {
       ++result.done;
     } else if (tries[j] <= options.retries) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,11 @@ struct EngineOptions {
   std::string omnisim;   // the omnisim program the jobs run
   std::string sshloginfile;  // parallel: --sshloginfile (empty: this machine)
   bool progress = true;      // progress on stderr: a bar on a terminal, plain lines otherwise
+  // local: when set, a job runs in a forked copy of this process, calling this with its folder
+  // (`omnisim sweep-job` without exec'ing the program again: a fresh omnisim spends ~0.2 s
+  // loading and relocating its libraries, more than a short job's own time). Else each job
+  // execs `omnisim sweep-job`, as the other engines do.
+  std::function<int(const std::string& job_dir)> run_job_in_fork;
 };
 
 struct FailedJob {

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The local engine's speed-up and overhead (docs/benchmarks.md, "Sweeps"): N jobs (default
+# 1000) of waypoint_odometry cut to 1 s, run with 1 worker and with 2, each then merged. Prints
+# the wall times, the speed-up, and the overhead: the wall time of planning, scheduling and
+# merging beyond the jobs' own (the sum of their processes' run times, DIR/local.joblog, over
+# the workers), as a share of the latter.
+#   scripts/bench_sweep.sh [build/omnisim] [N]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+omnisim=$(realpath "${1:-build/omnisim}")
+n=${2:-1000}
+work=$(mktemp -d /tmp/omnisim_bench_sweep.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+printf 'scenario: waypoint_odometry\nseeds: {from: 1, to: %d}\naxes:\n  duration: [1]\n' "$n" > "$work/sweep.yaml"
+declare -A wall
+for workers in 1 2; do
+  start=$(date +%s%N)
+  "$omnisim" sweep "$work/sweep.yaml" --out "$work/w$workers" --jobs "$workers" --no-progress > /dev/null
+  "$omnisim" merge "$work/w$workers" > /dev/null
+  end=$(date +%s%N)
+  wall[$workers]=$(((end - start) / 1000000))
+  # The jobs' own time: the sum of their run times (JobRuntime, s), in ms.
+  own=$(awk -F'\t' 'NR > 1 { s += $4 } END { printf "%d", s * 1000 }' "$work/w$workers/local.joblog")
+  echo "$n jobs, $workers worker(s): sweep + merge $((wall[$workers])) ms; the jobs' own time $own ms" \
+       "($((own / workers)) ms per worker); overhead $(((wall[$workers] - own / workers) * 100 / (own / workers))) %"
+done
+echo "speed-up of 2 workers over 1: $((wall[1] * 100 / wall[2]))/100"
