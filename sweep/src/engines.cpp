@@ -82,8 +82,9 @@ int ExitCodeOf(int status) {
   return 255;
 }
 
-// A forked copy of this process that runs `job` and exits with its code.
-pid_t Fork(const std::function<int(const std::string&)>& job, const std::string& job_dir) {
+// Forks; in the child, with stdin and stdout on /dev/null (the jobs print into their own files;
+// the sweep's terminal keeps the progress), runs `child`, which must not return.
+pid_t ForkQuiet(const std::function<void()>& child) {
   std::fflush(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error(std::string("cannot start a job: fork: ") + std::strerror(errno));
@@ -93,6 +94,15 @@ pid_t Fork(const std::function<int(const std::string&)>& job, const std::string&
       ::dup2(null, 0);
       ::dup2(null, 1);
     }
+    child();
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// A forked copy of this process that runs `job` and exits with its code.
+pid_t Fork(const std::function<int(const std::string&)>& job, const std::string& job_dir) {
+  return ForkQuiet([&] {
     int code = 4;
     try {
       code = job(job_dir);
@@ -100,28 +110,18 @@ pid_t Fork(const std::function<int(const std::string&)>& job, const std::string&
     }
     std::fflush(nullptr);
     ::_exit(code);
-  }
-  return pid;
+  });
 }
 
+// A child process running the program argv[0] (looked up in PATH) with `argv`.
 pid_t Spawn(const std::vector<std::string>& argv) {
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("cannot start a job: fork: ") + std::strerror(errno));
-  if (pid == 0) {
-    // The jobs print into their own files; keep the sweep's terminal for the progress.
-    const int null = ::open("/dev/null", O_RDWR);
-    if (null >= 0) {
-      ::dup2(null, 0);
-      ::dup2(null, 1);
-    }
+  return ForkQuiet([&] {
     ::execvp(args[0], args.data());
     std::fprintf(stderr, "cannot run %s: %s\n", args[0], std::strerror(errno));
-    ::_exit(127);
-  }
-  return pid;
+  });
 }
 
 // The jobs without complete output, in order; counts the others as done before this run.
