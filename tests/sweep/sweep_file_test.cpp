@@ -18,8 +18,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The test's own folder: ctest runs the tests of this program in parallel processes.
 fs::path Folder() {
-  const fs::path dir = fs::path(::testing::TempDir()) / "omnisim_sweep_file";
+  const fs::path dir = fs::path(::testing::TempDir()) / "omnisim_sweep_file" /
+                       ::testing::UnitTest::GetInstance()->current_test_info()->name();
   fs::create_directories(dir);
   return dir;
 }
