@@ -158,6 +158,36 @@ const std::map<std::string, Command>& Commands() {
         "(default 3); k.csv, the area ratio K of the goals and the ball per frame in the\n"
         "panorama and in the original image, and with several frames k_plot.png. Prints K's\n"
         "mean and spread. Exit 2 for a bad file or argument.\n"}},
+      {"sweep",
+       {omnisim::cli::RunSweep, "run a scenario over a grid or sample of parameters and seeds",
+        "usage: omnisim sweep SWEEP.yaml --out DIR [--engine local|parallel|slurm] [--jobs N]\n"
+        "                     [--retries N] [--sshloginfile FILE] [--submit] [--no-progress]\n"
+        "\n"
+        "Reads the sweep file (docs/sweeps.md: a base scenario, seeds, axes overriding scenario\n"
+        "keys by key path, grid / random / latin_hypercube sampling), writes each job's resolved\n"
+        "scenario to DIR/jobs/NNNNN/scenario.yaml and one command per job to DIR/jobs.txt, then\n"
+        "runs the jobs: --engine local (default) a pool of --jobs processes (default: the\n"
+        "cores), parallel GNU parallel with --joblog DIR/parallel.joblog (--sshloginfile for\n"
+        "other hosts), slurm DIR/slurm.sh, an sbatch --array script throttled to --jobs tasks\n"
+        "(--submit: sbatch it and wait). A failing job is tried --retries more times (default 2),\n"
+        "then reported with its stderr. The same command again resumes: only unfinished or\n"
+        "failed jobs run.\n"
+        "Exit 0 when every job is done, 3 when some failed, 2 for a bad sweep file.\n"}},
+      {"sweep-job",
+       {omnisim::cli::RunSweepJob, "run one job of a sweep (the lines of DIR/jobs.txt)",
+        "usage: omnisim sweep-job DIR/jobs/NNNNN\n"
+        "\n"
+        "Runs the job's scenario.yaml into its out/ (whole or not at all), printing into its\n"
+        "stdout.txt and stderr.txt; does nothing when out/ is complete already. Exit 0 when the\n"
+        "run completed (a missed expect: threshold included), else the run's exit code.\n"}},
+      {"merge",
+       {omnisim::cli::RunMerge, "tabulate a sweep: sweep.csv and summary.csv with 95% intervals",
+        "usage: omnisim merge DIR [--no-wall-clock]\n"
+        "\n"
+        "Writes DIR/sweep.csv (one row per job: its parameters, status and every metric) and\n"
+        "DIR/summary.csv (per cell of the swept parameters, seeds pooled, per metric: count,\n"
+        "mean, std, ci95_low, ci95_high (Student's t), min, max). --no-wall-clock leaves out\n"
+        "the timing metrics, so that the files are the same bytes whichever engine ran the jobs.\n"}},
       {"list",
        {omnisim::cli::RunList, "list the scenarios with their descriptions",
         "usage: omnisim list\n"
@@ -212,19 +242,5 @@ int main(int argc, char** argv) {
     std::fputs(it->second.usage, stdout);
     return omnisim::cli::kOk;
   }
-  try {
-    return it->second.run(args);
-  } catch (const omnisim::cli::UsageError& e) {
-    std::fprintf(stderr, "omnisim %s: %s\n\n%s", argv[1], e.message.c_str(), it->second.usage);
-    return omnisim::cli::kBadInput;
-  } catch (const omnisim::config::InputError& e) {
-    std::fprintf(stderr, "omnisim %s: error: %s\n", argv[1], e.what());
-    return omnisim::cli::kBadInput;
-  } catch (const omnisim::runner::OutputWriteError& e) {
-    std::fprintf(stderr, "omnisim %s: error: %s; the output was not written\n", argv[1], e.what());
-    return omnisim::cli::kOutputError;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "omnisim %s: internal error: %s\n", argv[1], e.what());
-    return omnisim::cli::kInternalError;
-  }
+  return omnisim::cli::RunWithExitCodes(argv[1], it->second.run, args, it->second.usage);
 }
