@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "omnisim/core/math.h"
+#include "solve.h"
 
 namespace omnisim::optics {
 namespace {
@@ -77,22 +78,11 @@ double FisheyeCamera::RadiusSlope(double theta) const { return SlopeOf(params_, 
 
 std::optional<double> FisheyeCamera::Theta(double radius) const {
   if (!std::isfinite(radius) || radius < 0.0 || radius > max_radius_) return std::nullopt;
-  // Safeguarded Newton on the bracket [lo, hi]: r is increasing, so f = r(theta) - radius
-  // changes sign once.
-  double lo = 0.0;
-  double hi = params_.max_theta;
-  double theta = params_.max_theta * radius / max_radius_;
-  for (int i = 0; i < 200; ++i) {
-    const double f = Radius(theta) - radius;
-    if (f == 0.0) return theta;
-    (f > 0.0 ? hi : lo) = theta;
-    double next = theta - f / RadiusSlope(theta);
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const double step = std::abs(next - theta);
-    theta = next;
-    if (step < 0.01 * kThetaTolerance || hi - lo < 0.01 * kThetaTolerance) break;
-  }
-  return theta;
+  // r is increasing, so r(theta) - radius changes sign once on [0, max_theta].
+  return internal::SolveIncreasing([this](double t) { return Radius(t); },
+                                   [this](double t) { return RadiusSlope(t); }, radius, params_.max_theta,
+                                   params_.max_theta * radius / max_radius_,
+                                   [](double) { return 0.01 * kThetaTolerance; });
 }
 
 std::optional<Vec2> FisheyeCamera::Project(const Vec3& p_sensor) const {

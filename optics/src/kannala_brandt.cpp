@@ -5,6 +5,7 @@
 
 #include "central.h"
 #include "omnisim/core/math.h"
+#include "solve.h"
 
 namespace omnisim::optics {
 namespace {
@@ -58,19 +59,9 @@ double KannalaBrandtCamera::ThetaDSlope(double theta) const { return SlopeOf(par
 
 std::optional<double> KannalaBrandtCamera::Theta(double theta_d) const {
   if (!std::isfinite(theta_d) || theta_d < 0.0 || theta_d > max_theta_d_) return std::nullopt;
-  double lo = 0.0, hi = params_.max_theta;
-  double theta = params_.max_theta * theta_d / max_theta_d_;
-  for (int i = 0; i < 200; ++i) {
-    const double f = ThetaD(theta) - theta_d;
-    if (f == 0.0) return theta;
-    (f > 0.0 ? hi : lo) = theta;
-    double next = theta - f / ThetaDSlope(theta);
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const double step = std::abs(next - theta);
-    theta = next;
-    if (step < 1e-16 || hi - lo < 1e-16) break;
-  }
-  return theta;
+  return internal::SolveIncreasing([this](double t) { return ThetaD(t); },
+                                   [this](double t) { return ThetaDSlope(t); }, theta_d, params_.max_theta,
+                                   params_.max_theta * theta_d / max_theta_d_, [](double) { return 1e-16; });
 }
 
 std::optional<Vec2> KannalaBrandtCamera::Project(const Vec3& p_sensor) const {

@@ -7,6 +7,7 @@
 
 #include "central.h"
 #include "omnisim/core/math.h"
+#include "solve.h"
 
 namespace omnisim::optics {
 namespace {
@@ -111,21 +112,13 @@ double ScaramuzzaCamera::AngleAt(double rho) const { return Angle(params_, rho);
 
 std::optional<double> ScaramuzzaCamera::RadiusAt(double theta) const {
   if (!std::isfinite(theta) || theta < 0.0 || theta > max_angle_) return std::nullopt;
-  double lo = 0.0, hi = max_rho_;
-  double rho = max_rho_ * theta / std::max(max_angle_, 1e-300);
-  for (int i = 0; i < 200; ++i) {
-    const double f = AngleAt(rho) - theta;
-    if (f == 0.0) return rho;
-    (f > 0.0 ? hi : lo) = rho;
+  const auto slope = [this](double rho) {
     const double fr = Forward(rho);
-    const double slope = (-fr + rho * PolySlope(params_.pol, rho)) / (rho * rho + fr * fr);
-    double next = rho - f / slope;
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const double step = std::abs(next - rho);
-    rho = next;
-    if (step < 1e-15 * (1.0 + rho) || hi - lo < 1e-15 * (1.0 + rho)) break;
-  }
-  return rho;
+    return (-fr + rho * PolySlope(params_.pol, rho)) / (rho * rho + fr * fr);
+  };
+  return internal::SolveIncreasing([this](double rho) { return AngleAt(rho); }, slope, theta, max_rho_,
+                                   max_rho_ * theta / std::max(max_angle_, 1e-300),
+                                   [](double rho) { return 1e-15 * (1.0 + rho); });
 }
 
 std::optional<Vec2> ScaramuzzaCamera::Project(const Vec3& p_sensor) const {

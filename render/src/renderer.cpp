@@ -219,6 +219,8 @@ struct Renderer::Impl {
   // passes, then the noise and the 8-bit encoding), and the read-back into cv::Mats.
   void MapPass(const CameraState& state, const optics::SensorModel& sensor,
                const ImageTargets& image, bool ground_truth, std::uint64_t frame_seed);
+  // The image's targets for a map pass cleared: black, id 0, distance 0.
+  void ClearImage(const ImageTargets& image, bool ground_truth, bool linear);
   // The map pass's drawing into the bound framebuffer, without its clears: the 8-bit image or
   // (linear_out) the linear one, over `rows` only.
   void MapDraw(const CameraState& state, const optics::SensorModel& sensor, bool ground_truth,
@@ -722,10 +724,15 @@ void Renderer::Impl::MapPass(const CameraState& state, const optics::SensorModel
                              const ImageTargets& image, bool ground_truth,
                              std::uint64_t frame_seed) {
   const bool linear = LinearImage(sensor);
+  ClearImage(image, ground_truth, linear);
+  MapDraw(state, sensor, ground_truth, linear, MapRows{}, frame_seed);
+}
+
+void Renderer::Impl::ClearImage(const ImageTargets& image, bool ground_truth, bool linear) {
+  // Pixels without a ray are black, id 0, distance 0: cleared (whole-framebuffer clears are
+  // fast), and the map pass runs only over the box of pixels that have one.
   glBindFramebuffer(GL_FRAMEBUFFER, image.map[ground_truth][linear].get());
   glDisable(GL_SCISSOR_TEST);
-  // Pixels without a ray are black, id 0, distance 0: cleared (whole-framebuffer clears are
-  // fast), and the pass runs only over the box of pixels that have one.
   const GLfloat black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
   const GLuint none[4] = {0, 0, 0, 0};
   const GLfloat zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
@@ -734,7 +741,6 @@ void Renderer::Impl::MapPass(const CameraState& state, const optics::SensorModel
     glClearBufferuiv(GL_COLOR, 1, none);
     glClearBufferfv(GL_COLOR, 2, zero);
   }
-  MapDraw(state, sensor, ground_truth, linear, MapRows{}, frame_seed);
 }
 
 void Renderer::Impl::MapDraw(const CameraState& state, const optics::SensorModel& sensor,
@@ -1005,16 +1011,7 @@ void Renderer::Impl::RenderShutter(std::size_t camera_index, const Renderer::Bod
   // each row group: its ids and distance at the end of its exposure (when asked), then its
   // colour from its time slices, over its rows only.
   const bool linear = LinearImage(camera.sensor);
-  glBindFramebuffer(GL_FRAMEBUFFER, image.map[ground_truth][linear].get());
-  glDisable(GL_SCISSOR_TEST);
-  const GLfloat black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-  const GLuint none[4] = {0, 0, 0, 0};
-  const GLfloat zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  glClearBufferfv(GL_COLOR, 0, black);
-  if (ground_truth) {
-    glClearBufferuiv(GL_COLOR, 1, none);
-    glClearBufferfv(GL_COLOR, 2, zero);
-  }
+  ClearImage(image, ground_truth, linear);
   for (const ShutterRows& g : groups) {
     if (ground_truth) {
       draw_at(g.end_age_s, true, 0);
