@@ -28,6 +28,7 @@
 #include "omnisim/optics/fit.h"
 #include "omnisim/render/camera_grid.h"
 #include "omnisim/render/renderer.h"
+#include "omnisim/scene/checkerboard.h"
 #include "omnisim/scene/scene.h"
 
 namespace omnisim::cli {
@@ -794,47 +795,13 @@ namespace {
 
 // --- calibrate-check: OpenCV calibrates omnisim's rendered checkerboards ----------------------
 
-// A checkerboard of cols x rows squares of `square` metres in its own frame's xy plane, facing
-// +z: its (cols - 1) x (rows - 1) inner corners at (i square, j square, 0), a white margin of
-// one square round it. Black squares are boxes 0.2 mm thin in front of an emissive white board,
-// so that the pattern's contrast does not depend on the lighting (thicker ones show their
-// sides at oblique views and moved the corners: 1 mm is a pixel at 0.2 m).
-struct Board {
-  int cols = 9, rows = 7;
-  double square = 0.035;
-  std::vector<cv::Point3d> Corners() const {
-    std::vector<cv::Point3d> c;
-    for (int j = 0; j < rows - 1; ++j) {
-      for (int i = 0; i < cols - 1; ++i) c.emplace_back(i * square, j * square, 0.0);
-    }
-    return c;
-  }
-  optics::Vec3 Centre() const { return {0.5 * (cols - 2) * square, 0.5 * (rows - 2) * square, 0.0}; }
-};
+// The board is scene/checkerboard.h's (9 x 7 squares of 35 mm), the scene files' `checkerboard:`.
+using Board = scene::Checkerboard;
 
-std::vector<scene::Primitive> BoardPrimitives(const Board& b) {
-  std::vector<scene::Primitive> out;
-  scene::Primitive white;
-  white.name = "board";
-  white.shape = scene::Shape::kBox;
-  const double w = (b.cols + 2) * b.square, h = (b.rows + 2) * b.square;
-  white.world_T_body.translation() = b.Centre() + optics::Vec3(0, 0, -0.0017);
-  white.size = {w, h, 0.003};
-  white.material.colour = {1.0f, 1.0f, 1.0f};
-  white.material.emission = 1.0f;
-  out.push_back(white);
-  for (int a = 0; a < b.cols; ++a) {
-    for (int c = 0; c < b.rows; ++c) {
-      if ((a + c) % 2 != 0) continue;
-      scene::Primitive black;
-      black.name = "board_square";
-      black.shape = scene::Shape::kBox;
-      black.world_T_body.translation() = optics::Vec3((a - 0.5) * b.square, (c - 0.5) * b.square, -0.0001);
-      black.size = {b.square, b.square, 0.0002};
-      black.material.colour = {0.01f, 0.01f, 0.01f};
-      out.push_back(black);
-    }
-  }
+// Its inner corners as OpenCV's points.
+std::vector<cv::Point3d> CornersCv(const Board& b) {
+  std::vector<cv::Point3d> out;
+  for (const Eigen::Vector3d& c : b.Corners()) out.emplace_back(c.x(), c.y(), c.z());
   return out;
 }
 
@@ -880,7 +847,7 @@ std::vector<Eigen::Isometry3d> BoardPoses(const optics::Camera& camera, const Bo
     // Every corner of the white margin and every inner corner imaged, 4 px inside the image.
     bool ok = true;
     double u_min = 1e9, u_max = -1e9, v_min = 1e9, v_max = -1e9;
-    std::vector<cv::Point3d> probe = board.Corners();
+    std::vector<cv::Point3d> probe = CornersCv(board);
     const double s = board.square;
     for (const double x : {-1.5 * s, (board.cols - 0.5) * s}) {
       for (const double y : {-1.5 * s, (board.rows - 0.5) * s}) probe.emplace_back(x, y, 0.0);
@@ -943,7 +910,7 @@ int CalibrateCheck(const Args& args) {
                                                      std::to_string(views) + ")");
   }
   scene::Scene s;
-  s.world.primitives = BoardPrimitives(board);
+  s.world.primitives = scene::CheckerboardPrimitives(board, Eigen::Isometry3d::Identity(), "board");
   s.cameras.push_back({"camera", camera_file, camera, {}, "", poses[0].inverse()});
   render::Renderer renderer(s);
   const cv::Size pattern(board.cols - 1, board.rows - 1);
@@ -973,7 +940,7 @@ int CalibrateCheck(const Args& args) {
     }
     ++found;
     cv::Mat obj(1, static_cast<int>(corners.size()), CV_64FC3), img(1, static_cast<int>(corners.size()), CV_64FC2);
-    const std::vector<cv::Point3d> world = board.Corners();
+    const std::vector<cv::Point3d> world = CornersCv(board);
     for (std::size_t k = 0; k < corners.size(); ++k) {
       obj.at<cv::Vec3d>(0, static_cast<int>(k)) = cv::Vec3d(world[k].x, world[k].y, world[k].z);
       img.at<cv::Vec2d>(0, static_cast<int>(k)) = cv::Vec2d(corners[k].x, corners[k].y);

@@ -5,6 +5,7 @@ omnisim_library(scene
     src/elements.cpp
     src/robot.cpp
     src/pillar.cpp
+    src/checkerboard.cpp
     src/world_file.cpp
     src/scene_file.cpp
   DEPS optics Eigen3::Eigen

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "omnisim/core/math.h"
+#include "omnisim/scene/checkerboard.h"
 #include "omnisim/scene/goal_geometry.h"
 #include "omnisim/scene/pose.h"
 
@@ -348,6 +349,25 @@ void ReadLightTable(MapReader& e, const Palette& palette, Out* out) {
   positions.Finish();
 }
 
+// `checkerboard: {name, squares: [cols, rows], square_m, position, rpy_deg}`: a calibration
+// board (scene/checkerboard.h), its face towards its frame's +z.
+void ReadCheckerboard(MapReader& e, const Palette&, Out* out) {
+  const std::string name = ReadName(e);
+  const Eigen::Isometry3d pose = ReadPlacement(e);
+  Checkerboard board;
+  const std::vector<double> squares = e.NumberList("squares", 2);
+  for (const double n : squares) {
+    if (!(n >= 3.0 && n <= 40.0) || n != std::floor(n)) {
+      throw e.Error("squares", "must be two whole numbers of squares in [3, 40] (columns, rows)");
+    }
+  }
+  board.cols = static_cast<int>(squares[0]);
+  board.rows = static_cast<int>(squares[1]);
+  board.square = Positive(e, "square_m");
+  if (board.square > 1.0) throw e.Error("square_m", "must lie in (0, 1] metres");
+  for (Primitive& p : CheckerboardPrimitives(board, pose, name)) out->push_back(p);
+}
+
 using ElementReader = std::function<void(MapReader&, const Palette&, Out*)>;
 
 const std::vector<std::pair<std::string, ElementReader>>& Readers() {
@@ -358,6 +378,7 @@ const std::vector<std::pair<std::string, ElementReader>>& Readers() {
       {"ring", ReadRing},        {"goal", ReadGoal},
       {"corner_post", ReadCornerPost}, {"light", ReadLight},
       {"light_table", ReadLightTable},
+      {"checkerboard", ReadCheckerboard},
   };
   return readers;
 }

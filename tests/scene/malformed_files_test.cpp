@@ -120,6 +120,12 @@ std::vector<BadFile> BadFiles() {
        "world: empty\ncameras:\n  - name: a\n    file: cameras/gamallo_fisheye.yaml\n    pose: {position: [0, 0, 1]}\n"
        "    sensor:\n      shutter: interlaced\n",
        6, "cameras[0].sensor.readout_s", "must be above 0 when the shutter is interlaced"},
+      {"CheckerboardOfTwoColumns", Kind::kScene,
+       "world: empty\nprops:\n  - checkerboard: {name: b, squares: [2, 7], square_m: 0.03, position: [1, 0, 1]}\n",
+       3, "props[0].checkerboard.squares", "whole numbers of squares in [3, 40]"},
+      {"CheckerboardSquareTooBig", Kind::kScene,
+       "world: empty\nprops:\n  - checkerboard:\n      name: b\n      squares: [9, 7]\n      square_m: 2\n      position: [1, 0, 1]\n",
+       6, "props[0].checkerboard.square_m", "(0, 1] metres"},
       {"SensorAutoExposureSpeedZero", Kind::kScene,
        "world: empty\ncameras:\n  - name: a\n    file: cameras/gamallo_fisheye.yaml\n    pose: {position: [0, 0, 1]}\n"
        "    sensor:\n      auto_exposure: true\n      ae_speed: 0\n",
