@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -520,6 +521,25 @@ py::array_t<double> EstimateRows(const std::vector<runner::EstimateRow>& rows) {
   return out;
 }
 
+// scored.csv's rows (the estimates scored at their stamps) by name: each an N x 3 float64
+// array of t, position_error (m) and heading_error (deg, absolute), in the order scored.
+py::dict ScoredRows(const std::vector<runner::ScoredRow>& rows) {
+  std::map<std::string, std::vector<const runner::ScoredRow*>> by_name;
+  for (const runner::ScoredRow& r : rows) by_name[r.name].push_back(&r);
+  py::dict out;
+  for (const auto& [name, list] : by_name) {
+    py::array_t<double> a({static_cast<py::ssize_t>(list.size()), py::ssize_t{3}});
+    double* d = a.mutable_data();
+    for (const runner::ScoredRow* r : list) {
+      *d++ = r->t;
+      *d++ = r->position_error;
+      *d++ = r->heading_error;
+    }
+    out[py::str(name)] = a;
+  }
+  return out;
+}
+
 // truth.csv's rows as an N x 8 float64 array (t, entity, x, y, z, roll, pitch, yaw).
 py::array_t<double> TruthRows(const std::vector<runner::TruthRow>& rows) {
   py::array_t<double> out({static_cast<py::ssize_t>(rows.size()), py::ssize_t{8}});
@@ -614,7 +634,9 @@ void DefineScenarios(py::module_& m) {
       .def_property_readonly("estimates", [](PyScenario& s) { return EstimateRows(Current(s).so_far().estimates); },
                              "estimates.csv's rows so far, N x 7")
       .def_property_readonly("truth_rows", [](PyScenario& s) { return TruthRows(Current(s).so_far().truth); },
-                             "truth.csv's rows so far, N x 8");
+                             "truth.csv's rows so far, N x 8")
+      .def_property_readonly("scored", [](PyScenario& s) { return ScoredRows(Current(s).so_far().scored); },
+                             "scored.csv's rows so far by name: {name: N x 3 (t, position_error, heading_error)}");
 }
 
 // --- Errors ----------------------------------------------------------------------------------

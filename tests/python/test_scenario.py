@@ -103,3 +103,22 @@ def test_scenario_errors_name_file_line_key_rule(tmp_path):
         omnisim.Scenario.load(str(bad))
     line = text.splitlines().index("duration: 1.5") + 1
     assert e.value.file == str(bad) and e.value.key == "duration" and e.value.line == line
+
+
+def test_scored_errors_as_they_happen_are_what_the_metrics_aggregate():
+    # Gamallo's path: the three methods' estimates are scored at their images' stamps.
+    sim = omnisim.Scenario.load("gamallo_domus_path")
+    counts = []
+    while sim.step(200):
+        scored = sim.scored
+        counts.append(sum(len(rows) for rows in scored.values()))
+    assert counts[0] < counts[-1]  # they arrive during the run
+    assert all(a <= b for a, b in zip(counts, counts[1:]))
+    scored = sim.scored
+    result = sim.finish()
+    for name in ("gamallo.paper", "gamallo.global", "gamallo.mcl"):
+        rows = scored[name]
+        assert rows.shape[1] == 3 and rows.dtype == np.float64 and len(rows) > 10
+        assert np.all(np.diff(rows[:, 0]) >= 0)
+        assert rows[:, 1].mean() == pytest.approx(result.metrics[name + ".position_error_m.mean"], abs=1e-9)
+        assert rows[:, 1].max() == pytest.approx(result.metrics[name + ".position_error_m.max"], abs=1e-9)
