@@ -21,6 +21,9 @@ omnisim_fuzzer(colours_fuzzer SOURCES colours_fuzzer.cpp DEPS vision config)
 omnisim_fuzzer(beacon_map_fuzzer SOURCES beacon_map_fuzzer.cpp DEPS pipelines localization scene config)
 set(stdin_sources stdin_rows_fuzzer.cpp ${PROJECT_SOURCE_DIR}/cli/camera_commands.cpp
                   ${PROJECT_SOURCE_DIR}/cli/args.cpp)
-omnisim_fuzzer(project_stdin_fuzzer SOURCES ${stdin_sources} DEPS config render opencv_imgcodecs)
-omnisim_fuzzer(unproject_stdin_fuzzer SOURCES ${stdin_sources} DEPS config render opencv_imgcodecs
+# cli/args.cpp maps runner::OutputWriteError to its exit code; camera_commands.cpp holds
+# calibrate-check too (OpenCV's calibration, the scene's checkerboard).
+set(stdin_deps config render runner scene opencv_imgcodecs opencv_calib3d opencv_ccalib)
+omnisim_fuzzer(project_stdin_fuzzer SOURCES ${stdin_sources} DEPS ${stdin_deps})
+omnisim_fuzzer(unproject_stdin_fuzzer SOURCES ${stdin_sources} DEPS ${stdin_deps}
                DEFINITIONS OMNISIM_FUZZ_UNPROJECT)
