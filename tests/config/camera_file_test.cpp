@@ -531,7 +531,8 @@ TEST(MalformedCameraFiles, TheTableCoversEveryKindOfMistake) {
 TEST(ToolboxCameraFiles, EachModelLoadsWithItsParameters) {
   const std::string unified = WriteFile(
       "toolbox_unified.yaml", Toolbox("unified", "xi: 0.9, s: 0.5, k1: -0.05, p2: 0.001, min_theta_deg: 10, max_theta_deg: 110"));
-  const auto& u = std::get<optics::UnifiedCamera>(LoadCameraFile(unified).model()).params();
+  const optics::Camera unified_camera = LoadCameraFile(unified);  // kept: params() refers into it
+  const auto& u = std::get<optics::UnifiedCamera>(unified_camera.model()).params();
   EXPECT_EQ(u.xi, 0.9);
   EXPECT_EQ(u.skew, 0.5);
   EXPECT_EQ(u.k1, -0.05);
@@ -540,12 +541,14 @@ TEST(ToolboxCameraFiles, EachModelLoadsWithItsParameters) {
   EXPECT_NEAR(u.min_theta, 10.0 * M_PI / 180.0, 1e-15);
   EXPECT_NEAR(u.max_theta, 110.0 * M_PI / 180.0, 1e-15);
   const std::string kb = WriteFile("toolbox_kb.yaml", Toolbox("kannala_brandt", "k1: 0.01, k4: 0.0001, max_theta_deg: 95"));
-  const auto& k = std::get<optics::KannalaBrandtCamera>(LoadCameraFile(kb).model()).params();
+  const optics::Camera kb_camera = LoadCameraFile(kb);  // kept: params() refers into it
+  const auto& k = std::get<optics::KannalaBrandtCamera>(kb_camera.model()).params();
   EXPECT_EQ(k.k1, 0.01);
   EXPECT_EQ(k.k4, 0.0001);
   EXPECT_EQ(k.min_theta, 0.0);
   const std::string ds = WriteFile("toolbox_ds.yaml", Toolbox("double_sphere", "xi: -0.2, alpha: 0.6, max_theta_deg: 100"));
-  const auto& d = std::get<optics::DoubleSphereCamera>(LoadCameraFile(ds).model()).params();
+  const optics::Camera ds_camera = LoadCameraFile(ds);  // kept: params() refers into it
+  const auto& d = std::get<optics::DoubleSphereCamera>(ds_camera.model()).params();
   EXPECT_EQ(d.xi, -0.2);
   EXPECT_EQ(d.alpha, 0.6);
   const std::string sc = WriteFile(
