@@ -51,18 +51,14 @@ std::optional<ParamError> FisheyeCamera::Validate(const Params& params) {
   }
   // r(theta) must increase strictly on [0, max_theta], so that every image radius belongs to
   // exactly one theta. r is smooth; a dense check of both slope and increments suffices.
-  double previous = 0.0;
-  for (int i = 0; i <= kMonotonicSamples; ++i) {
-    const double theta = params.max_theta * i / kMonotonicSamples;
-    const double r = RadiusOf(params, theta);
-    if (!(SlopeOf(params, theta) > 0.0) || (i > 0 && !(r > previous))) {
-      std::ostringstream rule;
-      rule << "r(theta) = a tan(theta / b) + c sin(theta / d) must increase strictly on "
-              "[0, max_theta], but it stops increasing at theta = "
-           << theta * 180.0 / core::kPi << " degrees";
-      return ParamError{"lens", rule.str()};
-    }
-    previous = r;
+  if (const auto theta = internal::FirstNonIncreasing([&params](double t) { return RadiusOf(params, t); },
+                                                      [&params](double t) { return SlopeOf(params, t); },
+                                                      params.max_theta, kMonotonicSamples)) {
+    std::ostringstream rule;
+    rule << "r(theta) = a tan(theta / b) + c sin(theta / d) must increase strictly on "
+            "[0, max_theta], but it stops increasing at theta = "
+         << *theta * 180.0 / core::kPi << " degrees";
+    return ParamError{"lens", rule.str()};
   }
   return std::nullopt;
 }

@@ -33,17 +33,13 @@ std::optional<ParamError> KannalaBrandtCamera::Validate(const Params& p) {
     if (auto e = internal::RequireFinite(value, key)) return e;
   }
   if (auto e = internal::ValidateField(p.min_theta, p.max_theta, core::kPi, "kannala_brandt")) return e;
-  double previous = 0.0;
-  for (int i = 0; i <= kMonotonicSamples; ++i) {
-    const double theta = p.max_theta * i / kMonotonicSamples;
-    const double r = ThetaDOf(p, theta);
-    if (!(SlopeOf(p, theta) > 0.0) || (i > 0 && !(r > previous))) {
-      return ParamError{"kannala_brandt",
-                        "theta_d = theta (1 + k1 theta^2 + k2 theta^4 + k3 theta^6 + k4 theta^8) must increase "
-                        "strictly on [0, max_theta], but it stops increasing at theta = " +
-                            std::to_string(theta * 180.0 / core::kPi) + " degrees; lower kannala_brandt.max_theta_deg"};
-    }
-    previous = r;
+  if (const auto theta = internal::FirstNonIncreasing([&p](double t) { return ThetaDOf(p, t); },
+                                                      [&p](double t) { return SlopeOf(p, t); }, p.max_theta,
+                                                      kMonotonicSamples)) {
+    return ParamError{"kannala_brandt",
+                      "theta_d = theta (1 + k1 theta^2 + k2 theta^4 + k3 theta^6 + k4 theta^8) must increase "
+                      "strictly on [0, max_theta], but it stops increasing at theta = " +
+                          std::to_string(*theta * 180.0 / core::kPi) + " degrees; lower kannala_brandt.max_theta_deg"};
   }
   return std::nullopt;
 }

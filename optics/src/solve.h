@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <optional>
 
 namespace omnisim::optics::internal {
 
@@ -25,6 +26,21 @@ double SolveIncreasing(const Value& value, const Slope& slope, double target, do
     if (step < tolerance(x) || hi - lo < tolerance(x)) break;
   }
   return x;
+}
+
+// Where value() stops increasing strictly on [0, hi], checked at samples + 1 evenly spaced
+// points (its slope positive at each, each value above the one before): the first such x, or
+// nullopt when it increases throughout. For smooth functions the dense check suffices.
+template <class Value, class Slope>
+std::optional<double> FirstNonIncreasing(const Value& value, const Slope& slope, double hi, int samples) {
+  double previous = 0.0;
+  for (int i = 0; i <= samples; ++i) {
+    const double x = hi * i / samples;
+    const double v = value(x);
+    if (!(slope(x) > 0.0) || (i > 0 && !(v > previous))) return x;
+    previous = v;
+  }
+  return std::nullopt;
 }
 
 }  // namespace omnisim::optics::internal
