@@ -628,6 +628,13 @@ void WriteWhole(const std::string& out, const std::string& text) {
   std::filesystem::rename(partial, out);
 }
 
+// FORMAT of camera import and export: one of kFormats, or a usage error.
+void CheckFormat(const std::string& format) {
+  if (format != "opencv-omnidir" && format != "opencv-fisheye" && format != "ocamcalib" && format != "kalibr") {
+    throw UsageError{"FORMAT must be " + std::string(kFormats) + ", but it is '" + format + "'"};
+  }
+}
+
 int RunCameraImport(const Args& args) {
   std::string format, file, out, name = "cam0";
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -648,9 +655,7 @@ int RunCameraImport(const Args& args) {
   }
   if (format.empty() || file.empty()) throw UsageError{"expected: camera import FORMAT FILE --out CAMERA.yaml"};
   if (out.empty()) throw UsageError{"expected --out CAMERA.yaml"};
-  if (format != "opencv-omnidir" && format != "opencv-fisheye" && format != "ocamcalib" && format != "kalibr") {
-    throw UsageError{"FORMAT must be " + std::string(kFormats) + ", but it is '" + format + "'"};
-  }
+  CheckFormat(format);
   CheckOutputFile(out, "--out");
   const optics::Camera camera = format == "opencv-omnidir"   ? ImportOpenCv(file, true)
                                 : format == "opencv-fisheye" ? ImportOpenCv(file, false)
@@ -683,9 +688,7 @@ int RunCameraExport(const Args& args) {
   }
   if (camera_file.empty() || format.empty()) throw UsageError{"expected: camera export CAMERA.yaml FORMAT --out FILE"};
   if (out.empty()) throw UsageError{"expected --out FILE"};
-  if (format != "opencv-omnidir" && format != "opencv-fisheye" && format != "ocamcalib" && format != "kalibr") {
-    throw UsageError{"FORMAT must be " + std::string(kFormats) + ", but it is '" + format + "'"};
-  }
+  CheckFormat(format);
   CheckOutputFile(out, "--out");
   const optics::Camera camera = config::LoadCameraFile(camera_file);
   const std::string target = TargetModel(camera, format);
