@@ -34,7 +34,9 @@ if ((sanitize)); then
   echo "omnisim: sanitizer pass (ASan + UBSan, build-sanitize/)"
   scripts/setup.sh --sanitize
   source tests/sanitize/env.sh
-  ctest --test-dir build-sanitize --output-on-failure -j "$jobs"
+  # The few tests that run in the normal pass only, each with its reason in the file.
+  skip=$(sed -e 's/#.*//' -e 's/[[:space:]]//g' -e '/^$/d' -e 's/\./\\./g' tests/sanitize/normal_pass_only.txt | paste -sd'|')
+  ctest --test-dir build-sanitize --output-on-failure -j "$jobs" ${skip:+-E "^($skip)\$"}
   echo "omnisim: each fuzzer for 20 s on its corpus"
   scripts/fuzz.sh --seconds 20 -j "$jobs"
 fi

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli_runner.h"
 #include "omnisim/config/camera_file.h"
@@ -168,19 +169,15 @@ std::pair<double, double> Residual(const std::string& text) {
   return {rms, max};
 }
 
-TEST(CameraExport, TheLensAndTheConeAreFittedWithTheirResidualsInTheFile) {
-  const struct {
-    const char* camera;
-    const char* format;
-    const char* ext;
-    double max_rms_px;
-  } rows[] = {
-      {"cameras/gamallo_fisheye.yaml", "opencv-fisheye", ".yaml", 0.05},
-      {"cameras/gamallo_fisheye.yaml", "ocamcalib", ".txt", 0.2},
-      {"cameras/gamallo_fisheye.yaml", "kalibr", ".yaml", 0.05},
-      {"cameras/sun2004_conical.yaml", "opencv-omnidir", ".yaml", 20.0},
-      {"cameras/stuttgart_front.yaml", "opencv-fisheye", ".yaml", 0.5},
-  };
+struct FittedExport {
+  const char* camera;
+  const char* format;
+  const char* ext;
+  double max_rms_px;
+};
+
+// Exports each camera in a format its model is not, and checks the fit's residual line.
+void ExpectFittedExports(const std::vector<FittedExport>& rows) {
   for (const auto& row : rows) {
     SCOPED_TRACE(std::string(row.camera) + " as " + row.format);
     const std::string out = Temp(fs::path(row.camera).stem().string() + ".fit." + row.format + row.ext);
@@ -195,6 +192,21 @@ TEST(CameraExport, TheLensAndTheConeAreFittedWithTheirResidualsInTheFile) {
     EXPECT_TRUE(Contains(text, "least-squares fit")) << text;
     EXPECT_EQ(Residual(text), Residual(run.out)) << text;
   }
+}
+
+TEST(CameraExport, TheLensesAreFittedWithTheirResidualsInTheFile) {
+  ExpectFittedExports({
+      {"cameras/gamallo_fisheye.yaml", "opencv-fisheye", ".yaml", 0.05},
+      {"cameras/gamallo_fisheye.yaml", "ocamcalib", ".txt", 0.2},
+      {"cameras/gamallo_fisheye.yaml", "kalibr", ".yaml", 0.05},
+      {"cameras/stuttgart_front.yaml", "opencv-fisheye", ".yaml", 0.5},
+  });
+}
+
+// The cone has no central model; its best unified fit is reported with a residual of pixels.
+// (Normal pass only: tests/sanitize/normal_pass_only.txt says why.)
+TEST(CameraExport, TheConeIsFittedWithItsResidualInTheFile) {
+  ExpectFittedExports({{"cameras/sun2004_conical.yaml", "opencv-omnidir", ".yaml", 20.0}});
 }
 
 struct BadImport {
