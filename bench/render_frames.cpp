@@ -6,7 +6,7 @@
 //
 //   omnisim-render-frames --camera hyperbolic|fisheye|conical|perspective [--width 640]
 //                         [--frames 100] [--supersampling 2] [--ground-truth] [--profile]
-//                         [--no-paint-filter]
+//                         [--no-paint-filter] [--shadows]
 //                         [--image last.png] [--exposure-s 0.02] [--motion-samples 4]
 //                         [--shutter global|rolling|interlaced --readout-s 0.02]
 #include <algorithm>
@@ -42,6 +42,7 @@ struct Options {
   bool ground_truth = false;
   bool profile = false;
   bool paint_filter = true;
+  bool shadows = false;
   std::string image;
   optics::SensorModel shutter;  // its exposure_s, shutter and readout_s: the shutter's frames
   int motion_samples = 4;
@@ -51,7 +52,7 @@ struct Options {
   std::fprintf(stderr,
                "omnisim-render-frames: %s\n"
                "usage: omnisim-render-frames --camera hyperbolic|fisheye|conical|perspective "
-               "[--width W] [--frames N] [--supersampling S] [--ground-truth] [--profile] [--no-paint-filter] "
+               "[--width W] [--frames N] [--supersampling S] [--ground-truth] [--profile] [--no-paint-filter] [--shadows] "
                "[--image FILE.png] [--exposure-s E] [--motion-samples K] "
                "[--shutter global|rolling|interlaced --readout-s R]\n",
                error.c_str());
@@ -118,6 +119,8 @@ Options Parse(int argc, char** argv) {
       o.profile = true;
     } else if (flag == "--no-paint-filter") {
       o.paint_filter = false;
+    } else if (flag == "--shadows") {
+      o.shadows = true;
     } else if (flag == "--image") {
       o.image = value();
     } else if (flag == "--exposure-s") {
@@ -153,6 +156,7 @@ int main(int argc, char** argv) {
     options.motion_samples = o.motion_samples;
     options.profile = o.profile;
     options.paint_filter = o.paint_filter;
+    options.shadows = o.shadows;
     render::Renderer renderer(scene, options);
     render::OutputSelection selection;
     selection.ids = selection.distance = o.ground_truth;

@@ -80,7 +80,8 @@ const std::map<std::string, Command>& Commands() {
        {omnisim::cli::RunRender, "render what a scene's camera sees, with ground truth",
         "usage: omnisim render SCENE.yaml --camera NAME --out IMAGE.png [--time T]\n"
         "                      [--ids IDS.png] [--legend IDS.json] [--depth DEPTH.exr|.tiff]\n"
-        "                      [--supersampling S] [--seed N] [--no-paint-filter] [--verbose]\n"
+        "                      [--supersampling S] [--seed N] [--no-paint-filter] [--shadows]\n"
+        "                      [--verbose]\n"
         "\n"
         "Renders one frame of the scene (docs/scenes.md) through the camera NAME and writes the\n"
         "8-bit colour image. --ids writes a 16-bit PNG of object ids (0 = nothing), --legend\n"
@@ -89,7 +90,8 @@ const std::map<std::string, Command>& Commands() {
         "nothing). --time selects the time (s, >= 0; static scenes look the same at every time,\n"
         "the time still varies the sensor noise), --supersampling the rays per pixel and axis\n"
         "(default 2), --seed the noise seed (default 1), --no-paint-filter rasterises the floor's\n"
-        "paint unfiltered (thin far lines break into dashes; for comparisons). --verbose prints the OpenGL renderer\n"
+        "paint unfiltered (thin far lines break into dashes; for comparisons), --shadows draws the\n"
+        "moving bodies' shadows on the floor. --verbose prints the OpenGL renderer\n"
         "(llvmpipe on a CPU) and the quality settings. docs/rendering.md has the details.\n"
         "Exit 2 for a bad scene, camera file or argument; outputs are written whole or not.\n"}},
       {"run",

@@ -60,6 +60,8 @@ RenderArgs ParseRenderArgs(const Args& args) {
       r.verbose = true;
     } else if (a == "--no-paint-filter") {
       r.options.paint_filter = false;
+    } else if (a == "--shadows") {
+      r.options.shadows = true;
     } else if (!a.empty() && a[0] == '-') {
       throw UsageError{"unknown option '" + a + "'"};
     } else if (r.scene.empty()) {

@@ -15,6 +15,7 @@
 #include "camera_rays.h"
 #include "gl_context.h"
 #include "meshes.h"
+#include "omnisim/core/math.h"
 #include "omnisim/core/random.h"
 #include "pieces.h"
 #include "sensor_post.h"
@@ -148,6 +149,91 @@ int ProgramRow(DrawKind kind) { return kind == DrawKind::kSphere ? 1 : kind == D
 
 constexpr int kMaxSubstrates = 8;  // the paint's substrates (surfaces under paint), per renderer
 
+// Shadows (RenderOptions::shadows): at most this many body parts cast them, the nearest to the
+// viewpoint first; floor fragments below kShadowReceiverZ (the carpet and its paint) receive.
+constexpr int kMaxOccluders = 64;
+constexpr double kShadowReceiverZ = 0.02;  // m
+
+// One shadow-casting part as the scene shaders read it (three vec4, shaders.cpp "SHADOWS").
+struct Occluder {
+  std::array<float, 12> data{};
+  int body = 0;
+  double distance = 0.0;  // from the viewpoint, for the choice of the nearest
+};
+
+// The shadow casters of a frame, grouped by body: each body's bounding sphere (centre, radius)
+// and the range of its parts, so that a floor point skips the bodies its ray passes far from.
+struct Occluders {
+  std::vector<float> parts;   // 12 floats a part, a body's parts together
+  std::vector<float> bodies;  // 4 floats a body
+  std::vector<int> ranges;    // first part, count, per body
+};
+
+// The moving bodies' solid parts at their poses of this frame.
+Occluders ShadowOccluders(const std::vector<detail::Drawable>& drawables,
+                          const std::vector<Eigen::Isometry3d>& poses, const Eigen::Vector3d& eye_world) {
+  std::vector<Occluder> out;
+  for (const detail::Drawable& d : drawables) {
+    if (d.body < 0) continue;
+    float shape = 0.0f;
+    Eigen::Vector3d half = 0.5 * d.size;
+    double bound = 0.0;
+    switch (d.shape) {
+      case scene::Shape::kSphere:
+        half = Eigen::Vector3d::Constant(d.size.x());
+        bound = d.size.x();
+        break;
+      case scene::Shape::kBox:
+        shape = 1.0f;
+        bound = half.norm();
+        break;
+      case scene::Shape::kCylinder:
+        shape = 2.0f;
+        half = Eigen::Vector3d(d.size.x(), d.size.x(), 0.5 * d.size.z());
+        bound = std::hypot(d.size.x(), 0.5 * d.size.z());
+        break;
+      default:
+        continue;  // flat parts (discs, rings) cast no shadow worth drawing
+    }
+    const Eigen::Isometry3d world_T = poses[static_cast<std::size_t>(d.body)] * d.parent_T_primitive;
+    const Eigen::Vector3d c = world_T.translation();
+    const Eigen::Quaterniond q(world_T.rotation());
+    Occluder o;
+    o.data = {static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z()),
+              static_cast<float>(bound), static_cast<float>(q.x()), static_cast<float>(q.y()),
+              static_cast<float>(q.z()), static_cast<float>(q.w()), static_cast<float>(half.x()),
+              static_cast<float>(half.y()), static_cast<float>(half.z()), shape};
+    o.body = d.body;
+    o.distance = (c - eye_world).norm();
+    out.push_back(o);
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Occluder& a, const Occluder& b) { return a.distance < b.distance; });
+  if (out.size() > static_cast<std::size_t>(kMaxOccluders)) out.resize(kMaxOccluders);
+  std::stable_sort(out.begin(), out.end(), [](const Occluder& a, const Occluder& b) { return a.body < b.body; });
+  Occluders grouped;
+  for (std::size_t first = 0; first < out.size();) {
+    std::size_t end = first;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    while (end < out.size() && out[end].body == out[first].body) {
+      centre += Eigen::Vector3d(out[end].data[0], out[end].data[1], out[end].data[2]);
+      ++end;
+    }
+    centre /= static_cast<double>(end - first);
+    double radius = 0.0;
+    for (std::size_t k = first; k < end; ++k) {
+      const Occluder& o = out[k];
+      radius = std::max(radius, (Eigen::Vector3d(o.data[0], o.data[1], o.data[2]) - centre).norm() + o.data[3]);
+      grouped.parts.insert(grouped.parts.end(), o.data.begin(), o.data.end());
+    }
+    grouped.bodies.insert(grouped.bodies.end(), {static_cast<float>(centre.x()), static_cast<float>(centre.y()),
+                                                 static_cast<float>(centre.z()), static_cast<float>(radius) + 1e-4f});
+    grouped.ranges.insert(grouped.ranges.end(), {static_cast<int>(first), static_cast<int>(end - first)});
+    first = end;
+  }
+  return grouped;
+}
+
 struct ImageTargets {
   gl::Texture colour8, linear, id, distance, blur;
   // [ground truth][linear (a blur follows)]
@@ -227,6 +313,7 @@ struct Renderer::Impl {
   gl::Texture shade_noise;
 
   std::vector<Piece> pieces;              // scratch, reused every frame
+  Occluders occluders;                    // this frame's shadow casters (options.shadows)
   std::vector<detail::Instance> instances;
   cv::Mat bgra;                           // the read-back image, before dropping alpha
 
@@ -562,6 +649,7 @@ void Renderer::Impl::DrawScene(const CameraState& state, const scene::SceneCamer
   ctx.texel_angle = state.texel_angle;
   ctx.mounted_body = mounted_body;
 
+  if (options.shadows) occluders = ShadowOccluders(drawables, poses, world_T_sensor.translation());
   pieces.clear();
   for (const detail::Drawable& d : drawables) {
     const Eigen::Isometry3d world_T =
@@ -634,6 +722,10 @@ ScenePrograms Renderer::Impl::PreparePrograms(const std::vector<Draw>& draws,
                        std::to_string(1.0 / detail::kNoiseTileMetres) + "\n";
   if (ground_truth) common += "#define GROUND_TRUTH 1\n";
   if (camera.sensor.ir_filter) common += "#define IR_FILTER 1\n";
+  if (options.shadows) {
+    common += "#define SHADOWS 1\n#define MAX_OCCLUDERS " + std::to_string(kMaxOccluders) +
+              "\n#define SHADOW_RECEIVER_Z " + std::to_string(kShadowReceiverZ) + "\n";
+  }
   ScenePrograms programs{};
   for (int row = 0; row < 3; ++row) {
     for (int variant = 0; variant < 4; ++variant) {
@@ -670,6 +762,21 @@ ScenePrograms Renderer::Impl::PreparePrograms(const std::vector<Draw>& draws,
         const std::string name = "u_lights[" + std::to_string(i) + "]";
         glProgramUniform4f(program, glGetUniformLocation(program, name.c_str()), towards.x(),
                            towards.y(), towards.z(), light.intensity);
+        if (options.shadows) {
+          const std::string spread = "u_light_spread[" + std::to_string(i) + "]";
+          Uniform1f(program, spread.c_str(),
+                    std::tan(light.angular_radius_deg * core::kDegToRad));
+        }
+      }
+      if (options.shadows) {
+        const auto bodies = static_cast<GLsizei>(occluders.bodies.size() / 4);
+        Uniform1i(program, "u_body_count", bodies);
+        if (bodies > 0) {
+          glProgramUniform4fv(program, glGetUniformLocation(program, "u_bodies"), bodies, occluders.bodies.data());
+          glProgramUniform2iv(program, glGetUniformLocation(program, "u_body_parts"), bodies, occluders.ranges.data());
+          glProgramUniform4fv(program, glGetUniformLocation(program, "u_occluders"),
+                              static_cast<GLsizei>(occluders.parts.size() / 4), occluders.parts.data());
+        }
       }
       Uniform1f(program, "u_gain", std::exp2(sensor.exposure_ev + frame_ae_ev));
       Uniform1i(program, "u_shade_noise", 5);

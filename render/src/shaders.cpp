@@ -103,6 +103,86 @@ layout(location = 1) out uint o_id;
 layout(location = 2) out float o_distance;
 #endif
 
+#ifdef SHADOWS
+// Shadows of the moving bodies' parts on the floor (RenderOptions::shadows; docs/rendering.md,
+// "Shadows"). Per part, three vec4: its centre (world) and bounding radius; its orientation
+// (world_q_part: x, y, z, w); its half-extents and shape (0 sphere, 1 box, 2 cylinder along
+// the part's z). u_light_spread[i]: tan of light i's angular radius, the penumbra's growth per
+// metre from the occluder to the floor.
+// Per moving body, its parts' bounding sphere (centre, radius) and their range in u_occluders
+// (first, count): a floor point tests the parts of the bodies whose sphere its ray passes.
+uniform int u_body_count;
+uniform vec4 u_bodies[MAX_OCCLUDERS];
+uniform ivec2 u_body_parts[MAX_OCCLUDERS];
+uniform vec4 u_occluders[3 * MAX_OCCLUDERS];
+uniform float u_light_spread[LIGHTS + 1];
+
+vec3 RotateInverse(vec4 q, vec3 v) {  // conj(q) * v * q
+  vec3 t = 2.0 * cross(-q.xyz, v);
+  return v + q.w * t + cross(-q.xyz, t);
+}
+
+float BoxDistance(vec3 x, vec3 h) {
+  vec3 d = abs(x) - h;
+  return length(max(d, 0.0)) + min(max(d.x, max(d.y, d.z)), 0.0);
+}
+
+float CylinderDistance(vec3 x, vec3 h) {
+  vec2 d = vec2(length(x.xy) - h.x, abs(x.z) - h.z);
+  return length(max(d, 0.0)) + min(max(d.x, d.y), 0.0);
+}
+
+// The fraction of light l (unit, towards the light) that reaches floor point p past the parts:
+// per part, the ray's closest approach to it (the signed distance along the ray is convex for a
+// convex part: a golden-section search finds its minimum, to 1 % of the part's size) against the penumbra's half-width
+// there, as a linear ramp over the light's disc; the parts' coverages multiply.
+float Visibility(vec3 p, vec3 l, float spread) {
+  float visible = 1.0;
+  for (int j = 0; j < u_body_count; ++j) {
+    vec4 body = u_bodies[j];
+    float t_b = dot(body.xyz - p, l);
+    if (t_b + body.w <= 0.0 || length(body.xyz - p - t_b * l) >= body.w + max(t_b, 0.0) * spread + 1e-4) continue;
+    ivec2 range = u_body_parts[j];
+  for (int k = range.x; k < range.x + range.y; ++k) {
+    vec4 centre = u_occluders[3 * k];
+    float t_c = dot(centre.xyz - p, l);
+    if (t_c <= 0.0) continue;
+    float miss = length(centre.xyz - p - t_c * l);
+    float w_c = max(t_c * spread, 1e-4);
+    if (miss >= centre.w + w_c) continue;
+    vec4 shape = u_occluders[3 * k + 2];
+    float closest, w;
+    if (shape.w < 0.5) {
+      closest = miss - shape.x;
+      w = w_c;
+    } else {
+      vec4 q = u_occluders[3 * k + 1];
+      vec3 o = RotateInverse(q, p - centre.xyz), d = RotateInverse(q, l);
+      float a = max(t_c - centre.w, 0.0), b = t_c + centre.w;
+      const float g = 0.381966;
+      float x1 = a + g * (b - a), x2 = b - g * (b - a);
+      float f1 = shape.w < 1.5 ? BoxDistance(o + x1 * d, shape.xyz) : CylinderDistance(o + x1 * d, shape.xyz);
+      float f2 = shape.w < 1.5 ? BoxDistance(o + x2 * d, shape.xyz) : CylinderDistance(o + x2 * d, shape.xyz);
+      for (int it = 0; it < 10; ++it) {
+        if (f1 < f2) {
+          b = x2; x2 = x1; f2 = f1; x1 = a + g * (b - a);
+          f1 = shape.w < 1.5 ? BoxDistance(o + x1 * d, shape.xyz) : CylinderDistance(o + x1 * d, shape.xyz);
+        } else {
+          a = x1; x1 = x2; f1 = f2; x2 = b - g * (b - a);
+          f2 = shape.w < 1.5 ? BoxDistance(o + x2 * d, shape.xyz) : CylinderDistance(o + x2 * d, shape.xyz);
+        }
+      }
+      closest = min(f1, f2);
+      w = max(0.5 * (a + b) * spread, 1e-4);
+    }
+    visible *= clamp(0.5 + 0.5 * closest / w, 0.0, 1.0);
+  }
+    if (visible <= 0.0) break;
+  }
+  return visible;
+}
+#endif
+
 // The radiance of a surface of `colour` (rgb, emission) and `material` (variation, specular)
 // at `world` with `normal`.
 vec3 Radiance(vec3 world, vec3 normal, vec4 colour, vec4 material) {
@@ -114,6 +194,9 @@ vec3 Radiance(vec3 world, vec3 normal, vec4 colour, vec4 material) {
   for (int i = 0; i < LIGHTS; ++i) {
     vec3 l = u_lights[i].xyz;
     float ndl = max(dot(n, l), 0.0);
+#ifdef SHADOWS
+    if (ndl > 0.0 && n.z > 0.9 && world.z < SHADOW_RECEIVER_Z) ndl *= Visibility(world, l, u_light_spread[i]);
+#endif
     diffuse += u_lights[i].w * ndl;
 #ifdef SPECULAR
     if (ndl > 0.0) highlight += u_lights[i].w * pow(max(dot(n, normalize(l + view)), 0.0), 24.0);

@@ -554,6 +554,7 @@ class ScenarioRun {
         ro.face_bands = s_.render.face_bands;
         ro.motion_samples = s_.render.motion_samples;
         ro.rolling_bands = s_.render.rolling_bands;
+        ro.shadows = s_.render.shadows;
         // A camera whose sensor exposes over time needs the bodies' recent poses.
         for (const scene::SceneCamera& c : d_.scene.cameras) {
           shutter_history_steps_ = std::max(

@@ -877,6 +877,7 @@ void ReadRender(MapReader& root, Scenario* s) {
     }
     s->render.rolling_bands = b;
   }
+  s->render.shadows = r.OptionalBool("shadows").value_or(s->render.shadows);
   r.Finish();
 }
 

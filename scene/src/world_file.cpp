@@ -44,7 +44,12 @@ Illumination ReadIllumination(MapReader& section) {
       if (!(direction.norm() > 0.0f)) throw d.Error("direction", "must not be zero");
       const double intensity = d.Number("intensity");
       if (intensity < 0.0) throw d.Error("intensity", "must be >= 0");
-      light.directional.push_back({direction.normalized(), static_cast<float>(intensity)});
+      scene::Illumination::Directional directional{direction.normalized(), static_cast<float>(intensity)};
+      if (std::optional<double> radius = d.OptionalNumber("angular_radius_deg")) {
+        if (!(*radius >= 0.0 && *radius <= 45.0)) throw d.Error("angular_radius_deg", "must lie in [0, 45] degrees");
+        directional.angular_radius_deg = static_cast<float>(*radius);
+      }
+      light.directional.push_back(directional);
       d.Finish();
     }
   }

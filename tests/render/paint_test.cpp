@@ -20,11 +20,6 @@ using namespace testing;
 constexpr double kHalfLength = 3.0, kHalfWidth = 0.025, kTop = 0.002;
 constexpr double kMountHeight = 0.7082;  // cameras/default_hyperbolic.yaml on the MSL robots' mast
 
-double SrgbToLinear(double level) {
-  const double c = level / 255.0;
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-}
-
 // Where a ray from the camera (sensor frame = world frame shifted up by the mount) meets the
 // plane z = kTop, or nothing.
 std::optional<Vec2> FloorHit(const optics::Camera& camera, const Vec2& px) {

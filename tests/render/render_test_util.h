@@ -75,6 +75,12 @@ inline scene::SceneCamera StaticCamera(const optics::Camera& camera,
   return scene::SceneCamera{name, "", camera, {}, "", world_T_sensor};
 }
 
+// An 8-bit sRGB level as linear radiance in [0, 1] (the renderer's output encoding).
+inline double SrgbToLinear(double level) {
+  const double c = level / 255.0;
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
 // Angle (radians) between the rays of neighbouring pixels at px: the camera's local resolution.
 inline double PixelAngle(const optics::Camera& camera, const Vec2& px) {
   const auto a = camera.Unproject(px);

@@ -70,6 +70,8 @@ std::vector<BadCase> Cases() {
        "must be in [1, 16]"},
       {"rolling_bands_one", Replace("seed: 3", "seed: 3\nrender: {rolling_bands: 1}"), "render.rolling_bands",
        "must be in [2, 64]"},
+      {"shadows_not_a_bool", Replace("seed: 3", "seed: 3\nrender: {shadows: 3}"), "render.shadows",
+       "must be true or false"},
       {"unknown_world", Replace("world: robocup_msl_2004", "world: moon_base"), "world", "unknown world"},
       {"time_step_too_large", Replace("time_step: 0.001", "time_step: 0.05"), "physics.time_step",
        "must lie in [1e-05, 0.01]"},

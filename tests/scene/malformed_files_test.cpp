@@ -224,6 +224,9 @@ std::vector<BadFile> BadFiles() {
       {"IlluminationZeroDirection", Kind::kWorld,
        "name: w\nillumination:\n  directional:\n    - {direction: [0, 0, 0], intensity: 1}\n", 4,
        "illumination.directional[0].direction", "must not be zero"},
+      {"IlluminationLightWiderThan45Degrees", Kind::kWorld,
+       "name: w\nillumination:\n  directional:\n    - {direction: [0, 0, -1], intensity: 1, angular_radius_deg: 60}\n", 4,
+       "illumination.directional[0].angular_radius_deg", "must lie in [0, 45] degrees"},
       {"GoalWithNegativeDepth", Kind::kWorld,
        "name: w\nobjects:\n  - goal:\n      name: g\n      position: [6, 0]\n      width: 2\n      height: 1\n"
        "      depth: -0.5\n      colour: yellow\n",

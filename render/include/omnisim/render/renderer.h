@@ -52,6 +52,10 @@ struct RenderOptions {
   // against the surfaces beside it (true), or rasterised as thin boxes and discs that break
   // into dashes far away (false; for tests and comparisons). docs/rendering.md, "Thin lines".
   bool paint_filter = true;
+  // Shadows of the moving bodies (robots, the ball, people) on the floor from the world's
+  // directional lights, with a penumbra from each light's angular_radius_deg (docs/rendering.md,
+  // "Shadows"). Off: the floor is lit as if nothing stood on it.
+  bool shadows = false;
   // Time slices per exposure for a camera whose sensor has an exposure time (motion blur,
   // render/shutter.h), in [1, 16]; 1: each row seen at one instant, its exposure's middle.
   int motion_samples = 4;

@@ -267,6 +267,7 @@ struct RenderSettings {
   int face_bands = 3;
   int motion_samples = 4;  // the shutter's time slices per exposure (render/shutter.h)
   int rolling_bands = 8;
+  bool shadows = false;  // the moving bodies' shadows on the floor
 };
 
 // `lights_off:` lights of the world (its emitting primitives) switched off for the whole run:

@@ -55,6 +55,9 @@ struct Illumination {
   struct Directional {
     Eigen::Vector3f direction_world{0.3f, 0.2f, -1.0f};  // direction the light travels
     float intensity = 0.65f;
+    // Half the angle the source subtends (degrees): the shadows' penumbra (render's `shadows`)
+    // grows by tan of it per metre from the occluder to the floor. The sun's by default.
+    float angular_radius_deg = 0.27f;
   };
   std::vector<Directional> directional{Directional{}};
 };
