@@ -8,6 +8,11 @@
 # the posts in view, Cases II and III hardly occur by themselves, so each frame also solves
 # them forced (each goal alone; each goal with the posts): sun2004.forced.case_II and _III. Camera noise 2.5
 # grey levels, blur 0.5 px; the renderer shades the landmarks and varies the carpet.
+# Calibration as the paper did it (Sec. 3.1): before the run the ball is rendered on the floor
+# 0.8 to 5 m from Jiaolong at the centre spot, at six azimuths (calibration_frames); the
+# perception finds the image circle in those frames and fits the paper's Lagrange tables
+# (sun2004.paper.*) and the camera model at a fitted height (the refined sun2004.*) on them;
+# the Lagrange table's residual at the held-out distances is sun2004.calibration.paper.*.
 name: sun2004_grid
 description: "Sun 2004: 1380 poses on a 0.5 m grid over the field, global localization per frame"
 world: robocup_msl_2004
@@ -27,7 +32,10 @@ robots:
       grid: {min: [-5.5, -3.5], max: [5.5, 3.5], step: 0.5, yaw_deg: [0, 90, 180, 270]}
     cameras:
       - {name: omni, file: cameras/sun2004_conical.yaml, pose: {position: [0, 0, 0.60]},
-         rate_hz: 5, phase_s: 0.1, sensor: {noise_sigma: 2.5, blur_sigma: 0.5}}
+         rate_hz: 5, phase_s: 0.1, sensor: {noise_sigma: 2.5, blur_sigma: 0.5},
+         calibration_frames: {pose: {position: [0, 0]}, distances_m: [1.25, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0],
+                              check_m: [1.75, 2.25, 2.75, 3.25, 3.75, 4.25, 4.75],
+                              azimuths_deg: [0, 45, 135, 180, 225, 315]}}
     perception: {type: sun2004, colours: colours/sun2004_conical.yaml}
     localization: {type: sun2004, use: frame, forced_cases: true}
     processing_time: 0.05

@@ -15,10 +15,14 @@
 #                      mast aligned by hand
 #   the field          every goal and corner post 2 cm off where the map has it, the whole
 #                      field 0.5 % long or short: chosen, a field laid out with a tape
-# Not modelled (docs/results/sun2004.md says what each would add): the paper's Lagrange range
-# calibration in the loop (sun2004.paper still reads its ranges from the believed camera
-# model), a mirror tilted or offset against its lens, the 2004 CCD's interlaced fields (the
-# grid's robot stands still: they would not move it).
+# The paper's calibration is in the loop (added after the first runs, with sun2004_grid's
+# calibration_frames: the ball at the distances of scenarios/sun2004_calibration.yaml, which
+# were chosen before either was run): sun2004.paper reads its ranges from the Lagrange tables
+# fitted on these frames, rendered through the physical camera, over the image circle found in
+# them; the refined variants from the believed model at the height the same frames fit.
+# Not modelled (docs/results/sun2004.md says what each would add): a mirror tilted or offset
+# against its lens, the 2004 CCD's interlaced fields (the grid's robot stands still: they
+# would not move it).
 #
 #   omnisim run sun2004_grid_real --out out/sun2004_grid_real
 name: sun2004_grid_real
@@ -43,7 +47,10 @@ robots:
       - {name: omni, file: cameras/sun2004_conical.yaml, pose: {position: [0, 0, 0.60]},
          rate_hz: 5, phase_s: 0.1, sensor: {noise_sigma: 2.5, blur_sigma: 0.5},
          truth: {centre_px: {sigma: [1.0, 1.0]}, focal_scale: {sigma: 0.01},
-                 mount: {position_m: {sigma: [0.002, 0.002, 0.002]}, rotate_deg: {sigma: [0.5, 0.5, 0.5]}}}}
+                 mount: {position_m: {sigma: [0.002, 0.002, 0.002]}, rotate_deg: {sigma: [0.5, 0.5, 0.5]}}},
+         calibration_frames: {pose: {position: [0, 0]}, distances_m: [1.25, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0],
+                              check_m: [1.75, 2.25, 2.75, 3.25, 3.75, 4.25, 4.75],
+                              azimuths_deg: [0, 45, 135, 180, 225, 315]}}
     perception: {type: sun2004, colours: colours/sun2004_conical.yaml}
     localization: {type: sun2004, use: frame, forced_cases: true}
     processing_time: 0.05

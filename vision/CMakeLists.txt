@@ -12,6 +12,7 @@ omnisim_library(vision
     src/blobs.cpp
     src/range_calibration.cpp
     src/perception.cpp
+    src/sun2004_calibration.cpp
     src/ball_tracker.cpp
     src/synthetic_field.cpp
     src/ceiling_lights.cpp

@@ -23,6 +23,7 @@
 #include "omnisim/vision/ball_tracker.h"
 #include "omnisim/vision/colour.h"
 #include "omnisim/vision/perception.h"
+#include "omnisim/vision/sun2004_calibration.h"
 #include "mirror_landmarks.h"
 #include "odometry_history.h"
 #include "stage_util.h"
@@ -47,6 +48,16 @@ using runner::StageSetup;
 
 const char* const kKNames[3] = {"goal_yellow", "goal_blue", "ball"};
 
+// What the "sun2004" perception hands its estimator (PerceptionOutput::observations): one
+// frame's landmarks read through two sets of range tables. `paper`: the paper's Lagrange
+// tables fitted on the scenario's calibration frames; `refined`: the refined variants' (the
+// believed model at the height those frames fit). Without calibration frames both are the
+// believed model's tables over its ring.
+struct Sun2004Observations {
+  localization::Observations paper;
+  localization::Observations refined;
+};
+
 // ---------------------------------------------------------------------------------------------
 // perception "sun2004"
 
@@ -62,10 +73,35 @@ struct PerceptionConfig {
 class Sun2004PerceptionStage : public runner::Perception {
  public:
   Sun2004PerceptionStage(const PerceptionConfig& config, const RobotContext& robot)
-      : camera_(PickCamera(config, robot)),
+      : config_(config),
+        camera_(PickCamera(config, robot)),
         perception_(Make(config, camera_)),
         ball_radius_(config.ball_radius),
         compare_original_(config.compare_original) {}
+
+  // The scenario's calibration frames of this camera (vision/sun2004_calibration.h): from then
+  // on the paper's observations read the Lagrange tables over the image circle found in them,
+  // the refined ones the believed model at the fitted height over the same circle.
+  void Calibrate(const std::vector<runner::CalibrationFrame>& frames) override {
+    std::vector<vision::CalibrationImage> images;
+    for (const runner::CalibrationFrame& f : frames) {
+      if (f.frame.camera != camera_.name || f.frame.image.empty()) continue;
+      images.push_back({f.frame.image, f.distance_m, f.azimuth_rad, f.check});
+    }
+    if (images.empty()) return;
+    const vision::PerceptionOptions& o = perception_->options();
+    try {
+      calibration_ = vision::CalibrateSun2004(images, *camera_.model, camera_.robot_T_sensor.translation().z(),
+                                              o.sensor_yaw, ball_radius_, config_.colours, o);
+      const cv::Size size = images.front().image.size();
+      paper_ = std::make_unique<vision::Sun2004Perception>(vision::PaperPerception(*calibration_, size, config_.colours, o));
+      perception_ = std::make_unique<vision::Sun2004Perception>(
+          vision::RefinedPerception(*calibration_, size, config_.colours, o));
+    } catch (const std::invalid_argument& e) {
+      throw config::InputError(config_.file, 0, "calibration_frames",
+                               "camera '" + camera_.name + "': " + e.what());
+    }
+  }
 
   PerceptionOutput Process(const runner::CameraFrame& frame) override {
     PerceptionOutput out;
@@ -74,8 +110,12 @@ class Sun2004PerceptionStage : public runner::Perception {
     if (frame.camera != camera_.name || frame.image.empty()) return out;  // another camera, or blank
     const auto t0 = Clock::now();
     vision::PerceptionDebug debug;
+    Sun2004Observations both;
     localization::Observations obs =
-        perception_->Process(frame.image, frame.stamp, compare_original_ ? &debug : nullptr);
+        perception_->Process(frame.image, frame.stamp, compare_original_ || paper_ ? &debug : nullptr);
+    // Without calibration frames the paper's observations are the refined ones (the believed
+    // model's tables over its ring).
+    if (paper_) both.paper = paper_->FromLabels(debug.labels, frame.stamp);
     total_ms_ += Ms(Clock::now() - t0);
     ++frames_;
     if (compare_original_) {
@@ -112,13 +152,36 @@ class Sun2004PerceptionStage : public runner::Perception {
              p.bearing, p.range, 0.0);
     }
     if (obs.ball) detect("ball", obs.ball->bearing, obs.ball->range, ball_radius_);
-    out.observations = std::move(obs);
+    if (!paper_) both.paper = obs;
+    both.refined = std::move(obs);
+    out.observations = std::move(both);
     return out;
   }
 
   void AddMetrics(MetricValues* m) const override {
     (*m)["sun2004.vision.frames"] = frames_;
     (*m)["timing.vision_ms.mean"] = frames_ > 0 ? total_ms_ / frames_ : 0.0;
+    if (calibration_) {
+      const vision::Sun2004Calibration& c = *calibration_;
+      const std::string p = "sun2004.calibration.";
+      (*m)[p + "frames"] = c.frames;
+      (*m)[p + "markers_found"] = c.markers_found;
+      (*m)[p + "nodes"] = static_cast<double>(c.floor_nodes.size());
+      (*m)[p + "range_max_m"] = c.floor_nodes.back().distance_m;
+      (*m)[p + "circle.cx_px"] = c.circle.cx;
+      (*m)[p + "circle.cy_px"] = c.circle.cy;
+      (*m)[p + "circle.outer_px"] = c.circle.outer_radius;
+      (*m)[p + "circle.inner_px"] = c.circle.inner_radius;
+      (*m)[p + "refined.scale"] = c.refined_scale;
+      for (const auto& [name, r] : {std::pair<const char*, const vision::CalibrationResidual*>{"paper", &c.paper_residual},
+                                    {"refined", &c.refined_residual}}) {
+        (*m)[p + name + ".checks"] = r->checks;
+        (*m)[p + name + ".checks_outside"] = r->missing;
+        if (r->checks == 0) continue;
+        (*m)[p + name + ".residual_m.mean"] = r->mean_m;
+        (*m)[p + name + ".residual_m.max"] = r->max_m;
+      }
+    }
     if (!compare_original_) return;
     for (int c = 0; c < 3; ++c) {
       for (const auto& [where, values] : {std::pair<const char*, const std::vector<double>*>{"panorama", &k_panorama_[c]},
@@ -150,8 +213,11 @@ class Sun2004PerceptionStage : public runner::Perception {
                                                   c.options);
   }
 
+  PerceptionConfig config_;
   runner::CameraInfo camera_;
-  std::unique_ptr<vision::Sun2004Perception> perception_;
+  std::unique_ptr<vision::Sun2004Perception> perception_;  // the refined variants' (and, uncalibrated, the paper's)
+  std::unique_ptr<vision::Sun2004Perception> paper_;       // the paper's tables, once calibrated
+  std::optional<vision::Sun2004Calibration> calibration_;
   double ball_radius_;
   bool compare_original_;
   int frames_ = 0;
@@ -214,11 +280,12 @@ class Sun2004Estimator : public runner::Estimator {
     odometry_.Add(in.t, in.odometry.odom_T_robot);
     Estimate e;
     for (const PerceptionOutput& p : in.perceptions) {
-      const auto* obs = std::any_cast<localization::Observations>(&p.observations);
-      if (obs == nullptr) continue;  // another pipeline's or a blank frame's output
+      const auto* both = std::any_cast<Sun2004Observations>(&p.observations);
+      if (both == nullptr) continue;  // another pipeline's or a blank frame's output
+      const localization::Observations* obs = &both->refined;
       const auto t0 = Clock::now();
       const localization::OdometryReading odo{p.stamp, odometry_.At(p.stamp)};
-      const localization::CaseEstimate paper = paper_.Step(*obs, odo);
+      const localization::CaseEstimate paper = paper_.Step(both->paper, odo);
       const localization::CaseEstimate frame = frame_.Step(*obs, odo);
       const localization::FilterEstimate fused = filter_.Step(*obs, odo);
       ++frames_;
@@ -228,8 +295,10 @@ class Sun2004Estimator : public runner::Estimator {
       if (use_ == Use::kPaper && paper.valid()) chosen = paper.world_T_robot;
       if (use_ == Use::kFrame && frame.valid()) chosen = frame.world_T_robot;
       if (use_ == Use::kFused && fused.initialised) chosen = fused.world_T_robot;
-      if (chosen && obs->ball) {
-        const vision::WorldBall ball = vision::BallInWorld(*obs->ball, *chosen);
+      // The ball as the chosen estimate's observations saw it (the paper's tables for `paper`).
+      const localization::Observations& seen = use_ == Use::kPaper ? both->paper : *obs;
+      if (chosen && seen.ball) {
+        const vision::WorldBall ball = vision::BallInWorld(*seen.ball, *chosen);
         ball_.Update(p.stamp, ball.position, ball.sigma);
       }
       total_ms_ += Ms(Clock::now() - t0);
@@ -245,12 +314,12 @@ class Sun2004Estimator : public runner::Estimator {
       if (fused.initialised) {
         e.scored.push_back({"sun2004.fused", p.stamp, fused.world_T_robot, std::nullopt});
       }
-      if (obs->ball && chosen) {
+      if (seen.ball && chosen) {
         if (const auto b = ball_.Predict(p.stamp)) {
           e.scored.push_back({"sun2004.ball", p.stamp, std::nullopt, b->position});
         }
       }
-      if (forced_cases_) AddForcedCases(*obs, p.stamp, &e);
+      if (forced_cases_) AddForcedCases(*both, p.stamp, &e);
       if (chosen) {
         fix_ = *chosen;
         fix_odometry_ = odo.odom_T_robot;
@@ -287,21 +356,22 @@ class Sun2004Estimator : public runner::Estimator {
   // Cases II and III forced on a frame that has more (an evaluation, not the pipeline): each
   // goal seen, alone (Case II) and with the frame's corner posts (Case III), the other goal
   // dropped, solved by both localizers without state.
-  void AddForcedCases(const localization::Observations& obs, double stamp, Estimate* e) const {
-    for (const localization::GoalObservation& goal : obs.goals) {
-      localization::Observations one;
-      one.time = obs.time;
-      one.goals = {goal};
-      localization::Observations with_posts = one;
-      with_posts.posts = obs.posts;
-      for (const auto& [prefix, localizer] :
-           {std::pair<std::string, const localization::FrameLocalizer*>{"sun2004.forced.", &frame_},
-            {"sun2004.paper.forced.", &paper_}}) {
+  void AddForcedCases(const Sun2004Observations& both, double stamp, Estimate* e) const {
+    for (const auto& [prefix, localizer, obs] :
+         {std::tuple<std::string, const localization::FrameLocalizer*, const localization::Observations*>{
+              "sun2004.forced.", &frame_, &both.refined},
+          {"sun2004.paper.forced.", &paper_, &both.paper}}) {
+      for (const localization::GoalObservation& goal : obs->goals) {
+        localization::Observations one;
+        one.time = obs->time;
+        one.goals = {goal};
+        localization::Observations with_posts = one;
+        with_posts.posts = obs->posts;
         for (const auto& [name, input, want] :
              {std::tuple<const char*, const localization::Observations*, localization::LocalizationCase>{
                   "case_II", &one, localization::LocalizationCase::kII},
               {"case_III", &with_posts, localization::LocalizationCase::kIII}}) {
-          if (want == localization::LocalizationCase::kIII && obs.posts.empty()) continue;
+          if (want == localization::LocalizationCase::kIII && obs->posts.empty()) continue;
           const std::optional<localization::CaseEstimate> solved = localizer->Solve(*input);
           if (solved && solved->which == want) {
             e->scored.push_back({prefix + name, stamp, solved->world_T_robot, std::nullopt});
@@ -362,6 +432,15 @@ Maker<runner::Estimator> LocalizationFactory(config::MapReader& p, const StageSe
 const std::vector<std::string>& Sun2004PerceptionMetrics() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n = {"sun2004.vision.frames", "timing.vision_ms.mean"};
+    for (const char* c : {"frames", "markers_found", "nodes", "range_max_m", "circle.cx_px", "circle.cy_px",
+                          "circle.outer_px", "circle.inner_px", "refined.scale"}) {
+      n.push_back(std::string("sun2004.calibration.") + c);
+    }
+    for (const char* t : {"paper", "refined"}) {
+      for (const char* c : {"checks", "checks_outside", "residual_m.mean", "residual_m.max"}) {
+        n.push_back(std::string("sun2004.calibration.") + t + "." + c);
+      }
+    }
     for (const char* where : {"panorama", "original"}) {
       for (const char* landmark : kKNames) {
         for (const char* stat : {"count", "mean", "cv"}) {

@@ -141,7 +141,7 @@ std::string MetricsJson(const RunResult& result) {
     name += ch;
   }
   std::string out = "{\n  \"scenario\": \"" + name + "\",\n  \"seed\": " +
-                    std::to_string(result.seed) + ",\n  \"metrics\": {";
+                    std::to_string(result.seed) + ",\n  \"belief\": \"" + result.belief + "\",\n  \"metrics\": {";
   bool first = true;
   for (const auto& [key, value] : result.metrics) {
     out += first ? "\n" : ",\n";
@@ -354,7 +354,9 @@ std::string CameraTruthYaml(const Scenario& scenario) {
     for (const CameraMount& m : r.cameras) {
       if (!m.truth) continue;
       const CameraTruth& t = *m.truth;
-      out += "  - robot: " + r.name + "\n    camera: " + m.name + "\n    belief: " + m.calibration_file + "\n";
+      // With `belief: exact` the software was handed this camera as rendered, errors and all.
+      out += "  - robot: " + r.name + "\n    camera: " + m.name + "\n    belief: " +
+             (scenario.belief == Belief::kExact ? std::string("exact") : m.calibration_file) + "\n";
       out += "    centre_px: " + list(t.centre_px) + "\n";
       out += "    focal_scale: " + Num("%.9g", t.focal_scale) + "\n";
       out += "    params: {";

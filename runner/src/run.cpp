@@ -28,6 +28,7 @@
 #include "omnisim/runner/outputs.h"
 #include "omnisim/runner/world_physics.h"
 #include "omnisim/scene/pose.h"
+#include "omnisim/scene/robot.h"
 #include "omnisim/scene/scene.h"
 #include "omnisim/sim/random.h"
 
@@ -258,6 +259,7 @@ struct RunDescription {
   std::int64_t occluder_period = 1;  // steps between occluder commands (10 ms)
   std::size_t bots = 0;              // the simulation's robots: the scenario's, then the occluders
   int ball_entity = -1;              // the ball's entity in truth.csv; -1 without a ball
+  int marker = -1;                   // the calibration marker's scene body; -1 without calibration frames
   bool write_frames = false;         // Scenario::frames goes to RunOptions::frames_folder
   scene::Scene scene;                // what is rendered: the world, every body, every camera
 };
@@ -284,6 +286,37 @@ sim::SimModel PhysicsModel(const Scenario& s) {
   return model;
 }
 
+// The marker of the cameras' `calibration_frames:` (scenario.h CalibrationFrames): an orange
+// box (the ball's colour) 0.3 m wide, 0.1 m deep and 0.3 m tall standing on the floor, its body
+// origin at the foot of its near face (+x: away from the robot). It is parked below the floor
+// except in the calibration frames.
+constexpr double kMarkerWidth = 0.3, kMarkerDepth = 0.1, kMarkerHeight = 0.3;
+constexpr double kMarkerParkDepth = 10.0;  // m below the floor while the run renders
+
+scene::Body CalibrationMarker() {
+  scene::Body body;
+  body.name = "calibration_marker";
+  scene::Primitive box;
+  box.name = body.name;
+  box.shape = scene::Shape::kBox;
+  box.world_T_body = Eigen::Isometry3d::Identity();
+  box.world_T_body.translation() = Eigen::Vector3d(0.5 * kMarkerDepth, 0.0, 0.5 * kMarkerHeight);
+  box.size = Eigen::Vector3d(kMarkerDepth, kMarkerWidth, kMarkerHeight);
+  box.material.colour = scene::BallColour();
+  box.collides = false;
+  body.parts.push_back(box);
+  return body;
+}
+
+bool HasCalibrationFrames(const Scenario& s) {
+  for (const ScenarioRobot& r : s.robots) {
+    for (const CameraMount& m : r.cameras) {
+      if (m.calibration_frames) return true;
+    }
+  }
+  return false;
+}
+
 // The scene the renderer draws: the world without its loose bodies, every robot's and
 // occluder's body, the ball, and every mounted camera (robot by robot, in mount order).
 scene::Scene RenderScene(const Scenario& s) {
@@ -299,6 +332,7 @@ scene::Scene RenderScene(const Scenario& s) {
     }
     scene.bodies.push_back(ball);
   }
+  if (HasCalibrationFrames(s)) scene.bodies.push_back(CalibrationMarker());
   for (const ScenarioRobot& r : s.robots) {
     for (const CameraMount& m : r.cameras) {
       scene.cameras.push_back(scene::SceneCamera{r.name + "." + m.name, m.file, m.camera->camera,
@@ -320,6 +354,7 @@ RunDescription Describe(const Scenario& s, const RunOptions& options) {
   d.ball_entity = s.ball.present ? static_cast<int>(d.bots) : -1;
   d.write_frames = s.frames.every > 0 && !options.frames_folder.empty();
   d.scene = RenderScene(s);
+  if (HasCalibrationFrames(s)) d.marker = static_cast<int>(d.scene.bodies.size()) - 1;
   return d;
 }
 
@@ -429,6 +464,7 @@ class ScenarioRun {
       : wall_start_(Clock::now()), d_(Describe(s, options)), s_(s), simulation_(PhysicsModel(s), s.seed) {
     result_.scenario = s.name;
     result_.seed = s.seed;
+    result_.belief = BeliefName(s.belief);
     BuildBall();
     for (const ScenarioRobot& r : s.robots) result_.entities.push_back(r.name);
     for (const Occluder& o : s.occluders) result_.entities.push_back(o.name);
@@ -451,6 +487,7 @@ class ScenarioRun {
     poses_.assign(d_.scene.bodies.size(), Eigen::Isometry3d::Identity());
     placed_step_.assign(d_.scene.bodies.size(), 0);
     before_.resize(robots_.size());
+    RenderCalibrationFrames();
   }
 
   // Step n of run.h's loop (the last, n = steps, records the final truth only); false, doing
@@ -541,6 +578,54 @@ class ScenarioRun {
       rt.course = rt.controller->Course();
       result_.courses.push_back(rt.course);
       result_.estimated_paths.emplace_back();
+    }
+  }
+
+  // The cameras' `calibration_frames:` (scenario.h CalibrationFrames), before step 0: every
+  // body where it starts, the robot moved to the calibration pose and the marker's near face on
+  // the floor at each distance and azimuth, rendered through the physical camera (the truth's model and
+  // mount), each frame's noise from the scenario seed (frame numbers of their own, above every
+  // run frame's), handed to the robot's perception with the scenario's distance and azimuth.
+  void RenderCalibrationFrames() {
+    if (!frames_) return;
+    for (RobotRuntime& rt : robots_) {
+      std::vector<CalibrationFrame> out;
+      for (CameraRuntime& cam : rt.cameras) {
+        if (!cam.mount->calibration_frames) continue;
+        const CalibrationFrames& c = *cam.mount->calibration_frames;
+        std::vector<Eigen::Isometry3d> poses(d_.scene.bodies.size(), Eigen::Isometry3d::Identity());
+        CurrentPoses(&poses);
+        poses[rt.sim_index] = c.world_T_robot.ToIsometry3();
+        std::uint64_t k = 0;
+        for (const bool check : {false, true}) {
+          for (const double distance : check ? c.check_m : c.distances_m) {
+            for (const double azimuth_deg : c.azimuths_deg) {
+              const double azimuth = azimuth_deg * core::kDegToRad;
+              const double world_azimuth = c.world_T_robot.yaw + azimuth;
+              Eigen::Isometry3d& marker = poses[static_cast<std::size_t>(d_.marker)];
+              marker = Eigen::Isometry3d::Identity();
+              marker.translation() = Eigen::Vector3d(c.world_T_robot.x + distance * std::cos(world_azimuth),
+                                                     c.world_T_robot.y + distance * std::sin(world_azimuth), 0.0);
+              marker.rotate(Eigen::AngleAxisd(world_azimuth, Eigen::Vector3d::UnitZ()));
+              const render::Renderer::BodyPosesAt at = [&poses](double, std::vector<Eigen::Isometry3d>* p) { *p = poses; };
+              CalibrationFrame f;
+              f.frame.image = frames_->Render(cam.scene_index, at,
+                                              (std::uint64_t{1} << 63) + (static_cast<std::uint64_t>(cam.scene_index) << 32) + k++,
+                                              nullptr);
+              f.frame.stamp = 0.0;
+              f.frame.index = k - 1;
+              f.frame.camera = cam.mount->name;
+              f.frame.model = cam.model;
+              f.frame.robot_T_sensor = cam.mount->robot_T_sensor;
+              f.distance_m = distance;
+              f.azimuth_rad = azimuth;
+              f.check = check;
+              out.push_back(std::move(f));
+            }
+          }
+        }
+      }
+      if (!out.empty()) rt.perception->Calibrate(out);
     }
   }
 
@@ -649,6 +734,10 @@ class ScenarioRun {
     if (s_.ball.present) {
       (*poses)[d_.bots] = Eigen::Isometry3d::Identity();
       (*poses)[d_.bots].translation() = state.ball.world_p_ball;
+    }
+    if (d_.marker >= 0) {
+      (*poses)[static_cast<std::size_t>(d_.marker)] = Eigen::Isometry3d::Identity();
+      (*poses)[static_cast<std::size_t>(d_.marker)].translation() = Eigen::Vector3d(0.0, 0.0, -kMarkerParkDepth);
     }
   }
 

@@ -67,6 +67,12 @@ bool IsMetricPrefix(const std::string& prefix) {
   }
 }
 
+}  // namespace
+
+const char* BeliefName(Belief belief) { return belief == Belief::kExact ? "exact" : "calibrated"; }
+
+namespace {
+
 std::string ReadName(MapReader& r, const std::string& key = "name") {
   const std::string name = r.String(key);
   if (!IsName(name)) {
@@ -253,8 +259,42 @@ void ReadSurvey(MapReader& root, Scenario* s) {
 }
 
 // `robot_index`, `camera_index`: whose stream of `seed` a `truth:` block draws from.
+// `calibration_frames: {pose: {position: [x, y], yaw_deg: Y}, distances_m: [...], check_m:
+// [...], azimuths_deg: [...]}` (scenario.h CalibrationFrames).
+CalibrationFrames ReadCalibrationFrames(MapReader& r) {
+  CalibrationFrames f;
+  MapReader pose = r.Map("pose");
+  const std::vector<double> xy = pose.NumberList("position", 2);
+  const double yaw = pose.OptionalNumber("yaw_deg").value_or(0.0);
+  pose.Finish();
+  f.world_T_robot = sim::Pose2{xy[0], xy[1], sim::WrapAngle(yaw * core::kDegToRad)};
+  const auto distances = [&](const std::string& key, std::size_t min_size) {
+    std::vector<double> v = r.NumberList(key, min_size, 64);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!(v[i] > 0.0 && v[i] <= 20.0)) {
+        throw r.Error(key, "every distance must lie in (0, 20] m, but item " + std::to_string(i + 1) + " is " + Fmt(v[i]));
+      }
+      if (i > 0 && !(v[i] > v[i - 1])) throw r.Error(key, "the distances must increase");
+    }
+    return v;
+  };
+  f.distances_m = distances("distances_m", 3);
+  if (r.Has("check_m")) f.check_m = distances("check_m", 1);
+  for (double c : f.check_m) {
+    if (std::find(f.distances_m.begin(), f.distances_m.end(), c) != f.distances_m.end()) {
+      throw r.Error("check_m", "must not repeat a distance of distances_m (" + Fmt(c) + ")");
+    }
+  }
+  f.azimuths_deg = r.Has("azimuths_deg") ? r.NumberList("azimuths_deg", 1, 36) : std::vector<double>{0.0};
+  for (double a : f.azimuths_deg) {
+    if (!(a >= -180.0 && a < 360.0)) throw r.Error("azimuths_deg", "every azimuth must lie in [-180, 360), but one is " + Fmt(a));
+  }
+  r.Finish();
+  return f;
+}
+
 CameraMount ReadCameraMount(MapReader& c, const fs::path& folder, double time_step, std::uint64_t seed,
-                            std::size_t robot_index, std::size_t camera_index) {
+                            std::size_t robot_index, std::size_t camera_index, Belief belief) {
   CameraMount mount;
   mount.name = ReadName(c);
   mount.file = scene::ResolveCameraFile(c, c.String("file"), folder.string());
@@ -314,6 +354,15 @@ CameraMount ReadCameraMount(MapReader& c, const fs::path& folder, double time_st
     camera.camera = TrueCamera(camera.camera, *mount.truth);
     mount.true_robot_T_sensor = TrueMount(mount.robot_T_sensor, *mount.truth);
   }
+  if (belief == Belief::kExact) {
+    // The runner hands the software the camera as rendered: the truth's model and mount.
+    if (c.Has("calibration")) {
+      throw c.Error("calibration", "must not be given with belief: exact (the software gets the camera as rendered)");
+    }
+    mount.calibration = std::make_shared<const optics::Camera>(camera.camera);
+    mount.robot_T_sensor = mount.true_robot_T_sensor;
+  }
+  if (std::optional<MapReader> f = c.OptionalMap("calibration_frames")) mount.calibration_frames = ReadCalibrationFrames(*f);
   c.Finish();
   mount.camera = std::make_shared<const config::CameraFile>(std::move(camera));
   return mount;
@@ -1034,7 +1083,7 @@ ScenarioRobot ReadRobot(MapReader& r, const Scenario& s, const fs::path& folder,
   robot.processing_time = Optional(r, "processing_time", 0.0, 0.0, 10.0, false);
   if (r.Has("cameras")) {
     for (MapReader& c : r.MapList("cameras")) {
-      CameraMount mount = ReadCameraMount(c, folder, s.time_step, s.seed, index, robot.cameras.size());
+      CameraMount mount = ReadCameraMount(c, folder, s.time_step, s.seed, index, robot.cameras.size(), s.belief);
       for (const CameraMount& other : robot.cameras) {
         if (other.name == mount.name) {
           throw c.Error("name", "camera '" + mount.name + "' is used twice on robot '" +
@@ -1313,7 +1362,15 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
   }
   ReadRender(root, &s);
   ReadLightsOff(root, &s);
+  if (const std::optional<std::string> belief = root.OptionalString("belief")) {
+    if (*belief == "exact") {
+      s.belief = Belief::kExact;
+    } else if (*belief != "calibrated") {
+      throw root.Error("belief", "must be calibrated or exact, but it is '" + *belief + "'");
+    }
+  }
   ReadSurvey(root, &s);
+  if (s.belief == Belief::kExact) s.software_world = s.world;  // the survey drawn, not handed over
 
   std::set<std::string> objects;
   for (const scene::Primitive& p : s.world.primitives) objects.insert(p.name);

@@ -28,3 +28,9 @@ omnisim_test(vstereo_pipeline_test
   DEPS pipelines runner localization scene config test_support)
 # Its ball-size check is a helper internal to pipelines/src.
 target_include_directories(vstereo_pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/pipelines/src)
+
+# Sun et al.'s calibration in the loop (vision/sun2004_calibration.h, `calibration_frames:`):
+# the fitted tables against the truth camera, ideal and decalibrated; the stage's metrics.
+omnisim_test(sun2004_calibration_test
+  SOURCES sun2004_calibration_test.cpp
+  DEPS pipelines runner vision scene config test_support)

@@ -216,6 +216,65 @@ TEST(CameraTruth, TheRendererSeesTheTrueCameraAndTheSoftwareTheFile) {
   EXPECT_TRUE(knocked[1].robot_T_sensor.isApprox(nominal[1].robot_T_sensor, 0.0));
 }
 
+TEST(Belief, ExactHandsTheSoftwareTheCameraAsRenderedAndTheRunSaysSo) {
+  // belief: exact gives the software the truth's model and mount; the default, calibrated, the
+  // file's and the nominal mount. The images are the same either way.
+  const std::string keys = ", truth: {centre_px: [3, -1], mount: {rotate_deg: [0, 0, 2]}}";
+  const std::string calibrated_text = Scenario3Frames("[0, 0, 0]", keys, "");
+  std::string exact_text = calibrated_text;
+  exact_text.replace(exact_text.find("seed: 7"), 7, "seed: 7\nbelief: exact");
+  const std::vector<SeenFrame> calibrated = Frames(calibrated_text, "belief_calibrated");
+  const std::vector<SeenFrame> exact = Frames(exact_text, "belief_exact");
+  ASSERT_EQ(calibrated.size(), 3u);
+  ASSERT_EQ(exact.size(), 3u);
+  auto seen = std::make_shared<std::vector<SeenFrame>>();
+  const Scenario s = testing::LoadText(exact_text, "belief_exact_load", ProbeRegistry(seen));
+  EXPECT_EQ(s.belief, Belief::kExact);
+  const CameraMount& m = s.robots[0].cameras[0];
+  const Eigen::Vector3d p(0.6, 0.3, -0.7);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_TRUE(SameBytes(calibrated[k].image, exact[k].image)) << k;
+    const auto rendered = m.camera->camera.Project(p), got = exact[k].model->Project(p);
+    const auto believed = calibrated[k].model->Project(p);
+    ASSERT_TRUE(rendered && got && believed);
+    EXPECT_EQ(*got, *rendered) << "exact: the software's model is the rendered one";
+    EXPECT_NEAR((*rendered - *believed).x(), 3.0, 1e-9) << "calibrated: the file's";
+    EXPECT_TRUE(exact[k].robot_T_sensor.isApprox(m.true_robot_T_sensor, 1e-12));
+    EXPECT_FALSE(calibrated[k].robot_T_sensor.isApprox(m.true_robot_T_sensor, 1e-6));
+  }
+  // The run's header says which belief it had; camera_truth.yaml too.
+  RunResult r;
+  r.scenario = "x";
+  r.belief = BeliefName(s.belief);
+  EXPECT_NE(MetricsJson(r).find("\"belief\": \"exact\""), std::string::npos) << MetricsJson(r);
+  EXPECT_NE(CameraTruthYaml(s).find("belief: exact"), std::string::npos);
+  const Scenario c = testing::LoadText(calibrated_text, "belief_calibrated_load", ProbeRegistry(seen));
+  EXPECT_EQ(c.belief, Belief::kCalibrated);
+  EXPECT_STREQ(BeliefName(c.belief), "calibrated");
+}
+
+TEST(Belief, BadValuesAreErrors) {
+  auto seen = std::make_shared<std::vector<SeenFrame>>();
+  std::string text = Scenario3Frames("[0, 0, 0]", "", "");
+  text.replace(text.find("seed: 7"), 7, "seed: 7\nbelief: truth");
+  try {
+    testing::LoadText(text, "belief_bad", ProbeRegistry(seen));
+    ADD_FAILURE() << "no error";
+  } catch (const config::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(":5: belief: must be calibrated or exact, but it is 'truth'"), std::string::npos)
+        << e.what();
+  }
+  std::string with_calibration = Scenario3Frames("[0, 0, 0]", ", calibration: " + testing::LowResCameraFile(), "");
+  with_calibration.replace(with_calibration.find("seed: 7"), 7, "seed: 7\nbelief: exact");
+  try {
+    testing::LoadText(with_calibration, "belief_calibration", ProbeRegistry(seen));
+    ADD_FAILURE() << "no error";
+  } catch (const config::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("calibration: must not be given with belief: exact"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(CameraTruth, DrawsFollowTheSeedAndAreWrittenOut) {
   auto seen = std::make_shared<std::vector<SeenFrame>>();
   const Registry registry = ProbeRegistry(seen);

@@ -32,6 +32,16 @@ constexpr bool kSame = std::is_same_v<A, B>;
   static_assert(kSame<std::decay_t<decltype(image)>, cv::Mat>);
 }
 
+// A calibration frame is a CameraFrame and the scenario's own numbers for the ball it shows
+// (where a person put it with a tape), never the truth camera or the ball's simulated state.
+[[maybe_unused]] void CalibrationFrameHasOnlyAFrameAndTheScenariosPlacement(const CalibrationFrame& c) {
+  const auto& [frame, distance_m, azimuth_rad, check] = c;
+  static_assert(kSame<std::decay_t<decltype(frame)>, CameraFrame>);
+  static_assert(kSame<std::decay_t<decltype(distance_m)>, double>);
+  static_assert(kSame<std::decay_t<decltype(azimuth_rad)>, double>);
+  static_assert(kSame<std::decay_t<decltype(check)>, bool>);
+}
+
 [[maybe_unused]] void OdometryReadingHasOnlyWhatTheRobotMeasures(const OdometryReading& o) {
   const auto& [stamp, command_robot, wheel_twist_robot, wheel_angles, odom_T_robot] = o;
   static_assert(kSame<std::decay_t<decltype(stamp)>, double>);

@@ -72,6 +72,7 @@ TEST(Outputs, FilesHaveTheDocumentedColumnsAndRows) {
   const testing::MetricsFile m = testing::ParseMetricsJson(testing::ReadFile(out + "/metrics.json"));
   EXPECT_EQ(m.scenario, "waypoint_odometry");
   EXPECT_EQ(m.seed, 1);
+  EXPECT_EQ(m.belief, "calibrated");
   for (const char* name : {"localization.position_error_m.mean", "localization.position_error_m.p95",
                            "localization.position_error_m.max", "localization.heading_error_deg.mean",
                            "timing.realtime_factor", "control.cross_track_error_m.mean", "run.steps"}) {

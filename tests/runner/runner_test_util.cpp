@@ -113,6 +113,8 @@ class Json {
         f.scenario = String();
       } else if (key == "seed") {
         f.seed = static_cast<long long>(Number());
+      } else if (key == "belief") {
+        f.belief = String();
       } else if (key == "metrics") {
         Expect('{');
         if (Peek() == '}') {

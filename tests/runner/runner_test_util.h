@@ -60,9 +60,10 @@ RunOptions OptionsRecording(std::shared_ptr<TruthLog> log, FrameMode mode = Fram
 struct MetricsFile {
   std::string scenario;
   long long seed = -1;
+  std::string belief;
   std::map<std::string, double> metrics;  // null values are NaN
 };
-// Parses a JSON object {"scenario": S, "seed": N, "metrics": {NAME: NUMBER|null, ...}};
+// Parses a JSON object {"scenario": S, "seed": N, "belief": B, "metrics": {NAME: NUMBER|null, ...}};
 // fails the current test (ADD_FAILURE) and returns what it got on a syntax error.
 MetricsFile ParseMetricsJson(const std::string& text);
 

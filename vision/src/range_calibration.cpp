@@ -200,6 +200,19 @@ RangeCurve RangeCurve::CameraModel(const optics::Camera& camera, double point_he
   return c;
 }
 
+RangeCurve RangeCurve::ScaledRadius(double scale) const {
+  if (method_ == Method::kLagrange || !(scale > 0.0)) {
+    throw std::invalid_argument("RangeCurve::ScaledRadius: needs a scale > 0 and a curve that is not Lagrange");
+  }
+  RangeCurve c = *this;
+  for (RangeSample& n : c.nodes_) n.radius_px *= scale;
+  for (RangeSample& n : c.fit_nodes_) n.radius_px *= scale;
+  for (double& slope : c.slopes_) slope /= scale;
+  c.min_radius_ *= scale;
+  c.max_radius_ *= scale;
+  return c;
+}
+
 double RangeCurve::Evaluate(double radius_px) const {
   switch (method_) {
     case Method::kLagrange: return LagrangeInterpolate(nodes_, radius_px);

@@ -11,6 +11,17 @@
 // ball's centre height for the ball). Its PerceptionOutput carries the localization::
 // Observations (goals, corner posts, the ball, obstacles) in `observations`, and one Detection
 // per goal, post and ball at the pixel of its floor contact (the ball's centre).
+//   Calibration (runner::Perception::Calibrate): when the camera has `calibration_frames:`
+//   (docs/scenarios.md), vision::CalibrateSun2004 on them: the image circle from the images,
+//   the paper's Lagrange tables radius -> distance (the ball's centre, floor contacts) fitted on
+//   the ball's blob at the known distances, and for the refined variants the believed model at
+//   the height those nodes fit. The paper's localizer then reads only the Lagrange tables (over
+//   the found circle), the refined ones and the filter the fitted model; the estimator gets
+//   both readings of each frame. Without calibration frames both read the believed model over
+//   its ring. Metrics sun2004.calibration.{frames,balls_found,nodes,range_max_m,
+//   circle.{cx_px,cy_px,outer_px,inner_px},refined.sensor_height_m} and per table (paper,
+//   refined) .checks, .checks_outside, .residual_m.{mean,max}: the ball-centre residual at the
+//   held-out `check_m` distances.
 //   Keys (all optional but `colours`): camera, ball_radius (m; the world's ball),
 //   min_goal_e, bottom_offset_rows, radius_sigma_px, merge_seam (vision/perception.h),
 //   compare_original (false; an evaluation: the area ratio K of the goals and the ball in the

@@ -156,9 +156,25 @@ struct ControllerInput {
 // declares (Registry: `metric_names`).
 using MetricValues = std::map<std::string, double>;
 
+// A frame of a scenario's `calibration_frames:` (docs/scenarios.md), rendered before the run
+// starts: the robot stands where the scenario puts it for calibrating and the ball lies on the
+// floor at a known distance and azimuth from the robot's centre, as a person places it with a
+// tape (Sun et al. 2004, Sec. 3.1). The distance and azimuth are the scenario's numbers, not
+// the truth's: what the robot's owner knows. `check` marks a placement held out from the fit,
+// to judge it.
+struct CalibrationFrame {
+  CameraFrame frame;          // the rendered image and the camera as the software knows it
+  double distance_m = 0.0;    // the ball's centre from the robot's vertical axis, on the floor
+  double azimuth_rad = 0.0;   // the ball's direction in the robot frame (counter-clockwise from x)
+  bool check = false;         // held out from the fit, to judge it
+};
+
 class Perception {
  public:
   virtual ~Perception() = default;
+  // The scenario's calibration frames of this robot (all its cameras'), once, before the first
+  // Process; not called when the scenario has none.
+  virtual void Calibrate(const std::vector<CalibrationFrame>& /*frames*/) {}
   virtual PerceptionOutput Process(const CameraFrame& frame) = 0;
   virtual void AddMetrics(MetricValues* /*metrics*/) const {}
 };

@@ -92,6 +92,7 @@ struct ThresholdResult {
 struct RunResult {
   std::string scenario;
   std::uint64_t seed = 0;
+  std::string belief = "calibrated";  // the scenario's `belief:` (BeliefName), metrics.json's header
   std::vector<std::string> entities;  // robots, occluders, then "ball" when there is one
   std::vector<TruthRow> truth;
   std::vector<EstimateRow> estimates;

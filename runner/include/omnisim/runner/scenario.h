@@ -42,6 +42,18 @@
 
 namespace omnisim::runner {
 
+// A camera's `calibration_frames:` (docs/scenarios.md, "Calibration frames"): before the run
+// the runner renders the camera with its robot standing at `world_T_robot` and the ball on the
+// floor at each distance (from the robot's vertical axis) and azimuth (robot frame), and hands
+// the frames to the robot's perception (Perception::Calibrate). `check_m` are further
+// distances rendered the same way, held out from the fit to judge it.
+struct CalibrationFrames {
+  sim::Pose2 world_T_robot;
+  std::vector<double> distances_m;
+  std::vector<double> check_m;
+  std::vector<double> azimuths_deg;
+};
+
 struct CameraMount {
   std::string name;  // unique within its robot; the scene camera is "ROBOT.NAME"
   std::string file;  // the resolved camera file: what the renderer uses
@@ -60,6 +72,7 @@ struct CameraMount {
   Eigen::Isometry3d true_robot_T_sensor = Eigen::Isometry3d::Identity();
   double rate_hz = 30.0;  // frames per second, > 0
   double phase_s = 0.0;   // s, time of the first frame, in [0, 1 / rate_hz)
+  std::optional<CalibrationFrames> calibration_frames;
 };
 
 using RobotKind = scene::RobotKind;
@@ -286,6 +299,15 @@ struct Survey {
   double scale = 1.0;           // as applied (fixed, or 1 + N(0, S))
 };
 
+// `belief:` what the robot's software is given (docs/scenarios.md, "Truth and belief").
+//   kCalibrated  each camera's `file` (or `calibration:`) and nominal mount, and with
+//                `survey:` the surveyed map: a camera's `truth:` errors stay unknown to it;
+//   kExact       the camera as rendered (`file` with its `truth:` errors applied, the true
+//                mount) and the world as rendered: the runner hands the truth's parameters
+//                over as the belief. The stages' types do not change (interfaces.h).
+enum class Belief { kCalibrated, kExact };
+const char* BeliefName(Belief belief);  // "calibrated", "exact"
+
 struct Scenario {
   std::string file;  // the scenario file
   std::string name;
@@ -298,6 +320,7 @@ struct Scenario {
   std::optional<Survey> survey;
   double duration = 10.0;  // s
   std::uint64_t seed = 1;
+  Belief belief = Belief::kCalibrated;
   double time_step = 0.001;        // s
   double output_interval = 0.01;   // s between truth.csv rows
   std::map<std::string, sim::Material> material_overrides;  // physics.materials, by object name

@@ -47,6 +47,10 @@ class RangeCurve {
   static RangeCurve CameraModelAt(const optics::Camera& camera, double sensor_height,
                                   double point_height);
 
+  // The same curve for an image `scale` times as large (a focal length `scale` times as long):
+  // Distance(scale r) of the result is Distance(r) of this one. Not for Lagrange curves.
+  RangeCurve ScaledRadius(double scale) const;
+
   // The distance (m) at an image radius, nullopt outside the curve's valid radii: the nodes'
   // span widened by `extrapolation_px` (Lagrange, MonotoneCubic), or where the model's ray
   // reaches the point height (CameraModel).
