@@ -281,7 +281,13 @@ class Sun2004Estimator : public runner::Estimator {
     Estimate e;
     for (const PerceptionOutput& p : in.perceptions) {
       const auto* both = std::any_cast<Sun2004Observations>(&p.observations);
-      if (both == nullptr) continue;  // another pipeline's or a blank frame's output
+      Sun2004Observations single;  // a perception with one reading: the same for both
+      if (both == nullptr) {
+        const auto* one = std::any_cast<localization::Observations>(&p.observations);
+        if (one == nullptr) continue;  // another pipeline's or a blank frame's output
+        single.paper = single.refined = *one;
+        both = &single;
+      }
       const localization::Observations* obs = &both->refined;
       const auto t0 = Clock::now();
       const localization::OdometryReading odo{p.stamp, odometry_.At(p.stamp)};

@@ -13,15 +13,15 @@
 // per goal, post and ball at the pixel of its floor contact (the ball's centre).
 //   Calibration (runner::Perception::Calibrate): when the camera has `calibration_frames:`
 //   (docs/scenarios.md), vision::CalibrateSun2004 on them: the image circle from the images,
-//   the paper's Lagrange tables radius -> distance (the ball's centre, floor contacts) fitted on
-//   the ball's blob at the known distances, and for the refined variants the believed model at
-//   the height those nodes fit. The paper's localizer then reads only the Lagrange tables (over
-//   the found circle), the refined ones and the filter the fitted model; the estimator gets
-//   both readings of each frame. Without calibration frames both read the believed model over
-//   its ring. Metrics sun2004.calibration.{frames,balls_found,nodes,range_max_m,
-//   circle.{cx_px,cy_px,outer_px,inner_px},refined.sensor_height_m} and per table (paper,
-//   refined) .checks, .checks_outside, .residual_m.{mean,max}: the ball-centre residual at the
-//   held-out `check_m` distances.
+//   the paper's Lagrange table radius -> floor distance fitted on the marker's blob bottom at
+//   the known distances, and for the refined variants the believed model at the image scale
+//   those nodes fit. The paper's localizer then reads only the Lagrange table (over the found
+//   circle), the refined ones and the filter the fitted model; the estimator gets both
+//   readings of each frame (the ball's range is the fitted model's in both). Without
+//   calibration frames both read the believed model over its ring. Metrics
+//   sun2004.calibration.{frames,markers_found,nodes,range_max_m,circle.{cx_px,cy_px,outer_px,
+//   inner_px},refined.scale} and per table (paper, refined) .checks, .checks_outside,
+//   .residual_m.{mean,max}: the floor-range residual at the held-out `check_m` distances.
 //   Keys (all optional but `colours`): camera, ball_radius (m; the world's ball),
 //   min_goal_e, bottom_offset_rows, radius_sigma_px, merge_seam (vision/perception.h),
 //   compare_original (false; an evaluation: the area ratio K of the goals and the ball in the
@@ -30,7 +30,10 @@
 //   sun2004.k.{panorama,original}.{goal_yellow,goal_blue,ball}.{count,mean,cv} (cv: the
 //   standard deviation over the frames divided by the mean).
 //
-// localization "sun2004": per frame result, with the odometry interpolated to the frame's
+// localization "sun2004": it takes the "sun2004" perception's two readings of a frame (the
+// paper's tables for the paper's localizer, the refined ones for the rest), or a plain
+// localization::Observations from another perception for all of them. Per frame result, with
+// the odometry interpolated to the frame's
 // stamp, four estimates side by side:
 //   the paper's frame-by-frame localizer, its closed forms as printed (localization::
 //     FrameLocalizer, Cases I-IV), scored as sun2004.paper.frame and, by the case that made
