@@ -22,6 +22,19 @@ inline std::string Source(const std::string& path) {
   return std::string(OMNISIM_SOURCE_DIR) + "/" + path;
 }
 
+// The start of Jiaolong's robot entry as the shipped sun2004 scenarios give it (its name, team
+// and body), at the indent of an item of `robots:`; the caller adds its pose, cameras and stages.
+inline std::string JiaolongBody() {
+  return R"(
+  - name: jiaolong
+    team: cyan
+    height: 0.45
+    mast_height: 0.60
+    mirror_radius: 0.06
+    mirror_height: 0.025
+)";
+}
+
 // scenarios/NAME.yaml cut to its first `seconds`, without its `expect:` thresholds (which are
 // the full run's); the test states its own.
 inline runner::Scenario ShippedShortened(const std::string& name, double seconds) {

@@ -64,14 +64,7 @@ world: robocup_msl_2004
 duration: )" + std::to_string(duration) + R"(
 seed: 3
 metrics: [timing]
-robots:
-  - name: jiaolong
-    team: cyan
-    height: 0.45
-    mast_height: 0.60
-    mirror_radius: 0.06
-    mirror_height: 0.025
-    start: {position: [-3, 1]}
+robots:)" + testing::JiaolongBody() + R"(    start: {position: [-3, 1]}
     cameras:
       - name: omni
         file: )" + Source("cameras/sun2004_conical.yaml") + R"(
@@ -219,20 +212,17 @@ TEST(Sun2004Calibration, TheStageReportsItsResidualAndBadInputIsAnError) {
     text.replace(text.find(from), from.size(), to);
     runner::LoadScenarioFile(omnisim::testing::WriteTempFile("sun_calibration_bad.yaml", text), registry);
   };
-  try {
-    load("[1.25, 1.5, 2.0,", "[1.25, 1.0, 2.0,");
-    ADD_FAILURE() << "no error";
-  } catch (const config::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("distances_m: the distances must increase"), std::string::npos) << e.what();
-    EXPECT_GT(e.line(), 0);
-  }
-  try {
-    load("[1.75, 2.25,", "[1.5, 2.25,");
-    ADD_FAILURE() << "no error";
-  } catch (const config::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("check_m: must not repeat a distance of distances_m"), std::string::npos)
-        << e.what();
-  }
+  const auto expect_error = [&](const std::string& from, const std::string& to, const std::string& message) {
+    try {
+      load(from, to);
+      ADD_FAILURE() << "no error for " << to;
+    } catch (const config::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+      EXPECT_GT(e.line(), 0);
+    }
+  };
+  expect_error("[1.25, 1.5, 2.0,", "[1.25, 1.0, 2.0,", "distances_m: the distances must increase");
+  expect_error("[1.75, 2.25,", "[1.5, 2.25,", "check_m: must not repeat a distance of distances_m");
 }
 
 }  // namespace

@@ -38,14 +38,7 @@ runner::Scenario Load(const std::string& text, const std::string& name) {
 // Jiaolong as the shipped sun2004 scenarios mount it.
 std::string Jiaolong(const std::string& where, const std::string& localization,
                      const std::string& controller, double rate_hz = 15.0) {
-  return R"(
-  - name: jiaolong
-    team: cyan
-    height: 0.45
-    mast_height: 0.60
-    mirror_radius: 0.06
-    mirror_height: 0.025
-)" + where + R"(
+  return testing::JiaolongBody() + where + R"(
     cameras:
       - {name: omni, file: cameras/sun2004_conical.yaml, pose: {position: [0, 0, 0.60]},
          rate_hz: )" + std::to_string(rate_hz) + R"(, sensor: {noise_sigma: 2.5, blur_sigma: 0.5}}

@@ -255,24 +255,19 @@ TEST(Belief, ExactHandsTheSoftwareTheCameraAsRenderedAndTheRunSaysSo) {
 
 TEST(Belief, BadValuesAreErrors) {
   auto seen = std::make_shared<std::vector<SeenFrame>>();
-  std::string text = Scenario3Frames("[0, 0, 0]", "", "");
-  text.replace(text.find("seed: 7"), 7, "seed: 7\nbelief: truth");
-  try {
-    testing::LoadText(text, "belief_bad", ProbeRegistry(seen));
-    ADD_FAILURE() << "no error";
-  } catch (const config::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(":5: belief: must be calibrated or exact, but it is 'truth'"), std::string::npos)
-        << e.what();
-  }
-  std::string with_calibration = Scenario3Frames("[0, 0, 0]", ", calibration: " + testing::LowResCameraFile(), "");
-  with_calibration.replace(with_calibration.find("seed: 7"), 7, "seed: 7\nbelief: exact");
-  try {
-    testing::LoadText(with_calibration, "belief_calibration", ProbeRegistry(seen));
-    ADD_FAILURE() << "no error";
-  } catch (const config::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("calibration: must not be given with belief: exact"), std::string::npos)
-        << e.what();
-  }
+  // Scenario3Frames with `belief: VALUE` after its seed (line 5) and `camera_keys` on its camera.
+  const auto expect_error = [&](const std::string& value, const std::string& camera_keys, const std::string& message) {
+    std::string text = Scenario3Frames("[0, 0, 0]", camera_keys, "");
+    text.replace(text.find("seed: 7"), 7, "seed: 7\nbelief: " + value);
+    try {
+      testing::LoadText(text, "belief_bad", ProbeRegistry(seen));
+      ADD_FAILURE() << "no error for belief: " << value;
+    } catch (const config::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  expect_error("truth", "", ":5: belief: must be calibrated or exact, but it is 'truth'");
+  expect_error("exact", ", calibration: " + testing::LowResCameraFile(), "calibration: must not be given with belief: exact");
 }
 
 TEST(CameraTruth, DrawsFollowTheSeedAndAreWrittenOut) {
