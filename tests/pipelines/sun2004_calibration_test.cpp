@@ -206,6 +206,13 @@ TEST(Sun2004Calibration, TheStageReportsItsResidualAndBadInputIsAnError) {
   EXPECT_LT(r.metrics.at("sun2004.calibration.refined.residual_m.mean"), 0.05);
   EXPECT_LT(r.metrics.at("sun2004.calibration.refined.residual_m.mean"),
             r.metrics.at("sun2004.calibration.paper.residual_m.mean"));
+  // The calibration frames' noise comes from the scenario seed: the same run, the same fit.
+  const runner::RunResult again = runner::RunScenario(s);
+  for (const auto& [name, value] : r.metrics) {
+    if (name.rfind("sun2004.calibration.", 0) == 0) {
+      EXPECT_EQ(again.metrics.at(name), value) << name;
+    }
+  }
   // Bad input: distances that do not increase; a check distance that repeats a node.
   const auto load = [&](const std::string& from, const std::string& to) {
     std::string text = Scenario("", perception);
