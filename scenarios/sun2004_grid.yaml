@@ -8,11 +8,12 @@
 # the posts in view, Cases II and III hardly occur by themselves, so each frame also solves
 # them forced (each goal alone; each goal with the posts): sun2004.forced.case_II and _III. Camera noise 2.5
 # grey levels, blur 0.5 px; the renderer shades the landmarks and varies the carpet.
-# Calibration as the paper did it (Sec. 3.1): before the run the ball is rendered on the floor
-# 0.8 to 5 m from Jiaolong at the centre spot, at six azimuths (calibration_frames); the
-# perception finds the image circle in those frames and fits the paper's Lagrange tables
-# (sun2004.paper.*) and the camera model at a fitted height (the refined sun2004.*) on them;
-# the Lagrange table's residual at the held-out distances is sun2004.calibration.paper.*.
+# Calibration as the paper did it (Sec. 3.1), with a floor marker where the paper placed a
+# ball: before the run the marker is rendered 1.25 to 5 m from Jiaolong at the centre spot,
+# at six azimuths (calibration_frames); the perception finds the image circle in those frames
+# and fits the paper's Lagrange table (sun2004.paper.*) and the camera model at a fitted image
+# scale (the refined sun2004.*) on them; each table's residual at the held-out distances is
+# sun2004.calibration.{paper,refined}.residual_m.*.
 name: sun2004_grid
 description: "Sun 2004: 1380 poses on a 0.5 m grid over the field, global localization per frame"
 world: robocup_msl_2004

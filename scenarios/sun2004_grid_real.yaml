@@ -15,11 +15,12 @@
 #                      mast aligned by hand
 #   the field          every goal and corner post 2 cm off where the map has it, the whole
 #                      field 0.5 % long or short: chosen, a field laid out with a tape
-# The paper's calibration is in the loop (added after the first runs, with sun2004_grid's
-# calibration_frames: the ball at the distances of scenarios/sun2004_calibration.yaml, which
-# were chosen before either was run): sun2004.paper reads its ranges from the Lagrange tables
-# fitted on these frames, rendered through the physical camera, over the image circle found in
-# them; the refined variants from the believed model at the height the same frames fit.
+# The paper's calibration is in the loop (added after the first runs of this profile, with
+# sun2004_grid's calibration_frames: a floor marker at 1.25-5 m, sun2004_calibration's ball
+# distances moved out of the 1.1 m that Jiaolong's body hides): sun2004.paper reads its ranges
+# from the Lagrange table fitted on these frames, rendered through the physical camera, over
+# the image circle found in them; the refined variants from the believed model at the image
+# scale the same frames fit.
 # Not modelled (docs/results/sun2004.md says what each would add): a mirror tilted or offset
 # against its lens, the 2004 CCD's interlaced fields (the grid's robot stands still: they
 # would not move it).

@@ -50,8 +50,8 @@ const char* const kKNames[3] = {"goal_yellow", "goal_blue", "ball"};
 
 // What the "sun2004" perception hands its estimator (PerceptionOutput::observations): one
 // frame's landmarks read through two sets of range tables. `paper`: the paper's Lagrange
-// tables fitted on the scenario's calibration frames; `refined`: the refined variants' (the
-// believed model at the height those frames fit). Without calibration frames both are the
+// table fitted on the scenario's calibration frames; `refined`: the refined variants' (the
+// believed model at the image scale those frames fit). Without calibration frames both are the
 // believed model's tables over its ring.
 struct Sun2004Observations {
   localization::Observations paper;
@@ -80,8 +80,8 @@ class Sun2004PerceptionStage : public runner::Perception {
         compare_original_(config.compare_original) {}
 
   // The scenario's calibration frames of this camera (vision/sun2004_calibration.h): from then
-  // on the paper's observations read the Lagrange tables over the image circle found in them,
-  // the refined ones the believed model at the fitted height over the same circle.
+  // on the paper's observations read the Lagrange table over the image circle found in them,
+  // the refined ones the believed model at the fitted image scale over the same circle.
   void Calibrate(const std::vector<runner::CalibrationFrame>& frames) override {
     std::vector<vision::CalibrationImage> images;
     for (const runner::CalibrationFrame& f : frames) {
