@@ -47,3 +47,13 @@ target_link_libraries(omnisim-bench-vstereo PRIVATE vision localization render s
 target_compile_definitions(omnisim-bench-vstereo PRIVATE OMNISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(omnisim-bench-vstereo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 omnisim_warnings(omnisim-bench-vstereo)
+
+# build/omnisim-vstereo-sweep: the vertical stereo pair's ball rays and eq. (1) over Table 1's grid
+# under chosen render and detector settings, a measurement (docs/results/vstereo.md, "The
+# render's sampling"); its rig is the detector test's (tests/support/vstereo_rig.h).
+add_executable(omnisim-vstereo-sweep vstereo_sweep.cpp)
+target_link_libraries(omnisim-vstereo-sweep PRIVATE vision render scene config opencv_imgcodecs opencv_imgproc)
+target_include_directories(omnisim-vstereo-sweep PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(omnisim-vstereo-sweep PRIVATE OMNISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(omnisim-vstereo-sweep PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+omnisim_warnings(omnisim-vstereo-sweep)

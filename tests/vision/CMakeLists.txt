@@ -25,4 +25,5 @@ omnisim_test(ball_detector_render_test
 # colours/vstereo.yaml): post bearings, ball rays, radial matching, the rim and blocked sectors.
 omnisim_test(vstereo_detector_test
   SOURCES vstereo_detector_test.cpp
-  DEPS vision render scene config opencv_imgcodecs)
+  DEPS vision render scene config)
+target_include_directories(vstereo_detector_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # vstereo_rig.h

@@ -9,11 +9,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
-#include <type_traits>
 
 #include <gtest/gtest.h>
 
@@ -22,6 +19,7 @@
 #include "omnisim/render/renderer.h"
 #include "omnisim/scene/scene_file.h"
 #include "omnisim/vision/vstereo_detector.h"
+#include "vstereo_rig.h"
 
 namespace omnisim::vision {
 namespace {
@@ -35,71 +33,10 @@ double AngleBetween(const Vec3& a, const Vec3& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
-// The scene with the ball and its stand as body `obstacle` (moved by its translation from where
-// the scene file puts it) and a second ball, body `second_ball`, parked out of sight.
-struct Rig {
-  scene::Scene scene = scene::LoadSceneFile(OMNISIM_SOURCE_DIR "/scenes/vertical_stereo.yaml");
-  ColourThresholds colours = ReadColourThresholds(OMNISIM_SOURCE_DIR "/colours/vstereo.yaml");
-  std::size_t robot = 0, obstacle = 0, second = 0;
-  Vec3 ball_in_file = Vec3::Zero();  // world: the obstacle ball's centre in the scene file
-
-  Rig() {
-    for (auto& c : scene.cameras) {
-      c.sensor.noise_sigma = std::getenv("SWEEP_NONOISE") ? 0.0 : 2.5;
-      c.sensor.blur_sigma = 0.5;
-    }
-    scene::Body body{"obstacle", {}, Eigen::Isometry3d::Identity()};
-    std::vector<scene::Primitive> kept;
-    scene::Primitive ball_part;
-    for (const scene::Primitive& p : scene.world.primitives) {
-      if (p.name == "obstacle_stand" && std::getenv("SWEEP_NOSTAND")) continue;
-      if (p.name == "obstacle_ball" || p.name == "obstacle_stand") {
-        body.parts.push_back(p);
-        if (std::getenv("SWEEP_MATTE")) body.parts.back().material.specular = 0.0f;
-        if (p.name == "obstacle_ball") {
-          ball_in_file = p.world_T_body.translation();
-          ball_part = p;
-        }
-      } else {
-        kept.push_back(p);
-      }
-    }
-    scene.world.primitives = kept;
-    scene.bodies.push_back(body);
-    ball_part.name = "second_ball";
-    ball_part.world_T_body = Eigen::Isometry3d::Identity();
-    scene.bodies.push_back(scene::Body{"second_ball", {ball_part}, Eigen::Isometry3d::Identity()});
-    for (std::size_t k = 0; k < scene.bodies.size(); ++k) {
-      if (scene.bodies[k].name == scene.cameras.front().mounted_on) robot = k;
-      if (scene.bodies[k].name == "obstacle") obstacle = k;
-      if (scene.bodies[k].name == "second_ball") second = k;
-    }
-  }
-
-  // Poses with the robot at (x, y, yaw), the ball at `ball` and the second ball at `ball2`
-  // (world centres; far below the floor: out of sight).
-  std::vector<Eigen::Isometry3d> Poses(const core::Pose2& world_T_robot, const Vec3& ball,
-                                       const Vec3& ball2 = Vec3(0, 0, -20)) const {
-    std::vector<Eigen::Isometry3d> poses;
-    for (const auto& b : scene.bodies) poses.push_back(b.world_T_body);
-    Eigen::Isometry3d robot_pose = Eigen::Isometry3d::Identity();
-    robot_pose.translation() = Vec3(world_T_robot.x, world_T_robot.y, 0.0);
-    robot_pose.linear() = Eigen::AngleAxisd(world_T_robot.yaw, Vec3::UnitZ()).toRotationMatrix();
-    poses[robot] = robot_pose;
-    poses[obstacle].translation() = ball - ball_in_file;
-    poses[second].translation() = ball2;
-    return poses;
-  }
-  Eigen::Isometry3d WorldTSensor(const std::vector<Eigen::Isometry3d>& poses, std::size_t camera) const {
-    return poses[robot] * scene.cameras[camera].parent_T_sensor;
-  }
-  // A ball at horizontal distance L from the axis, Z above the lower viewpoint, azimuth a in
-  // the robot frame.
-  Vec3 BallAt(const core::Pose2& world_T_robot, double l, double z, double azimuth) const {
-    const double a = world_T_robot.yaw + azimuth;
-    return {world_T_robot.x + l * std::cos(a), world_T_robot.y + l * std::sin(a),
-            scene.cameras[0].parent_T_sensor.translation().z() + z};
-  }
+// The scene with the ball and its stand as body `obstacle` and a second ball (tests/support/vstereo_rig.h),
+// with the vstereo scenarios' noise and blur.
+struct Rig : omnisim::testing::VStereoRig {
+  Rig() : VStereoRig(OMNISIM_SOURCE_DIR) {}
 };
 
 // The seen ball blob nearest a true ray, or nullptr.
@@ -129,11 +66,7 @@ class VStereoRender : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     rig_ = new Rig();
-    render::RenderOptions options;
-    // SWEEP_TEXELS: the renderer's cube-map texels per pixel (the Sweep's diagnostic; default 1).
-    if (const char* v = std::getenv("SWEEP_TEXELS")) options.texels_per_pixel = std::atof(v);
-    if (const char* v = std::getenv("SWEEP_SUPERSAMPLING")) options.supersampling = std::atoi(v);
-    renderer_ = new render::Renderer(rig_->scene, options);
+    renderer_ = new render::Renderer(rig_->scene);
     lower_ = new VStereoDetector(rig_->scene.cameras[0].camera, rig_->colours);
     upper_ = new VStereoDetector(rig_->scene.cameras[1].camera, rig_->colours);
   }
@@ -523,137 +456,6 @@ TEST_F(VStereoRender, TheModelsSeedsFindFarBallsTooSmallForTheBallDetector) {
     if (blob.colour == ColourClass::kBall) ++seen;
   }
   EXPECT_EQ(seen, 0);
-}
-
-// The ball rays over Table 1's grid, for the record (run by hand: --gtest_also_run_disabled_tests
-// --gtest_filter='*Sweep*'). Environment: SWEEP_AZ azimuths per cell (default 6); SWEEP_EDGE_ONLY
-// set: the ball detector's circle alone (BallMomentOptions off); SWEEP_SECTORS, SWEEP_OUTLIER,
-// SWEEP_MIN_SECTORS, SWEEP_CORE, SWEEP_BAND: BallMomentOptions; SWEEP_NOSTAND: the ball without
-// its stand; SWEEP_NO_MODEL: BallModelOptions off; SWEEP_MODEL_MAX, SWEEP_MODEL_WINDOW,
-// SWEEP_MODEL_BLUR, SWEEP_MODEL_HUBER, SWEEP_MODEL_SUB: BallModelOptions' max_radius_px,
-// window_px, blur_px, huber, subsamples; SWEEP_TEXELS, SWEEP_SUPERSAMPLING: the renderer's
-// texels_per_pixel and supersampling (its sampling of the outline);
-// SWEEP_MATTE: the ball and stand without the specular highlight; SWEEP_NONOISE: both
-// cameras without the sensor noise (the blur stays); SWEEP_DUMP=<folder> (SWEEP_DUMP_K: which azimuth): 16x crops of both cameras round
-// the ball per cell; SWEEP_VERBOSE: every ray off by more than 0.4 degree. Per cell and camera:
-// the mean and the largest ray error, the mean signed elevation and azimuth (times cos
-// elevation) errors in degrees, the half-angle's mean error in pixels; then eq. (1)'s mean
-// signed and mean absolute horizontal (L) and vertical (Z) errors in mm over the azimuths both
-// cameras see; last a summary line.
-TEST_F(VStereoRender, DISABLED_Sweep) {
-  const Rig& rig = *rig_;
-  const core::Pose2 world_T_robot = kStart;
-  const char* env = std::getenv("SWEEP_AZ");
-  const int n_az = env ? std::atoi(env) : 6;
-  const char* dump = std::getenv("SWEEP_DUMP");
-  VStereoDetectorOptions options;
-  if (std::getenv("SWEEP_EDGE_ONLY")) options.ball_moments.enabled = false;
-  if (std::getenv("SWEEP_NO_MODEL")) options.ball_model.enabled = false;
-  // An option from the environment variable `name`, when set.
-  const auto number = [](const char* name, auto* field) {
-    if (const char* v = std::getenv(name)) *field = static_cast<std::remove_pointer_t<decltype(field)>>(std::atof(v));
-  };
-  number("SWEEP_SECTORS", &options.ball_moments.sectors);
-  number("SWEEP_OUTLIER", &options.ball_moments.outlier_px);
-  number("SWEEP_CORE", &options.ball_moments.core_px);
-  number("SWEEP_BAND", &options.ball_moments.band_px);
-  number("SWEEP_MIN_SECTORS", &options.ball_moments.min_sectors);
-  number("SWEEP_MODEL_MAX", &options.ball_model.max_radius_px);
-  number("SWEEP_MODEL_WINDOW", &options.ball_model.window_px);
-  number("SWEEP_MODEL_BLUR", &options.ball_model.blur_px);
-  number("SWEEP_MODEL_HUBER", &options.ball_model.huber);
-  number("SWEEP_MODEL_SUB", &options.ball_model.subsamples);
-  const VStereoDetector lower(rig.scene.cameras[0].camera, rig.colours, options);
-  const VStereoDetector upper(rig.scene.cameras[1].camera, rig.colours, options);
-  double total_bias[2] = {0, 0}, total_max[2] = {0, 0}, total_l = 0;
-  int total_cells[2] = {0, 0}, total_tri = 0;
-  for (double l = 0.2; l < 1.85; l += 0.2) {
-    for (double z = 0.0; z < 0.75; z += 0.1) {
-      double se[2] = {0, 0}, sa[2] = {0, 0}, mx[2] = {0, 0}, sr[2] = {0, 0}, sm[2] = {0, 0};
-      int n[2] = {0, 0};
-      double sl = 0, sz = 0, sal = 0, saz = 0;
-      int nt = 0;
-      for (int k = 0; k < n_az; ++k) {
-        const double azimuth = -170.0 + 360.0 * (k + 0.37) / n_az;
-        const Vec3 ball = rig.BallAt(world_T_robot, l, z, azimuth * kDeg);
-        const auto poses = rig.Poses(world_T_robot, ball);
-        cv::Mat img[2] = {Render(0, poses), Render(1, poses)};
-        if (dump && k == (std::getenv("SWEEP_DUMP_K") ? std::atoi(std::getenv("SWEEP_DUMP_K")) : 0)) {
-          char name[200];
-          cv::Mat crops[2];
-          for (int c = 0; c < 2; ++c) {
-            const Vec3 t = (rig.WorldTSensor(poses, c).inverse() * ball).normalized();
-            const auto px = rig.scene.cameras[c].camera.Project(t);
-            cv::Mat crop = cv::Mat::zeros(20, 20, CV_8UC3);
-            if (px) {
-              const int u0 = static_cast<int>(px->x()) - 10, v0 = static_cast<int>(px->y()) - 10;
-              for (int i = 0; i < 20; ++i) for (int j = 0; j < 20; ++j) {
-                const int v = v0 + i, u = u0 + j;
-                if (v >= 0 && v < img[c].rows && u >= 0 && u < img[c].cols) crop.at<cv::Vec3b>(i, j) = img[c].at<cv::Vec3b>(v, u);
-              }
-            }
-            cv::resize(crop, crops[c], cv::Size(320, 320), 0, 0, cv::INTER_NEAREST);
-          }
-          cv::Mat both;
-          cv::hconcat(crops[0], crops[1], both);
-          std::snprintf(name, sizeof name, "%s/L%.1f_Z%.1f.png", dump, l, z);
-          cv::imwrite(name, both);
-        }
-        VStereoDetections d[2] = {lower.Detect(img[0]), upper.Detect(img[1])};
-        const VStereoBlob* b[2] = {nullptr, nullptr};
-        for (int c = 0; c < 2; ++c) {
-          const Vec3 t = (rig.WorldTSensor(poses, c).inverse() * ball);
-          const Vec3 truth = t.normalized();
-          b[c] = Nearest(d[c], truth);
-          if (!b[c] || AngleBetween(b[c]->ray, truth) > 3 * kDeg) { b[c] = nullptr; continue; }
-          const double te = std::asin(truth.z()), ta = std::atan2(truth.y(), truth.x());
-          se[c] += (b[c]->elevation_rad - te) / kDeg;
-          sa[c] += core::WrapAngle(b[c]->azimuth_rad - ta) * std::cos(te) / kDeg;
-          sr[c] += (b[c]->angular_radius_rad - std::asin(kBallRadius / t.norm())) / b[c]->pitch_rad;
-          mx[c] = std::max(mx[c], AngleBetween(b[c]->ray, truth) / kDeg);
-          sm[c] += AngleBetween(b[c]->ray, truth) / kDeg;
-          if (std::getenv("SWEEP_VERBOSE") && AngleBetween(b[c]->ray, truth) > 0.4 * kDeg) {
-            std::printf("  big: L %.1f Z %.1f az %.1f c%d err %.3f deg elev %+.3f radius %.2f px\n", l, z, azimuth, c,
-                        AngleBetween(b[c]->ray, truth) / kDeg, (b[c]->elevation_rad - te) / kDeg,
-                        b[c]->angular_radius_rad / b[c]->pitch_rad);
-          }
-          ++n[c];
-        }
-        if (b[0] && b[1]) {
-          const Vec3& e1 = b[0]->ray; const Vec3& e2 = b[1]->ray;
-          const double h1 = std::hypot(e1.x(), e1.y()), h2 = std::hypot(e2.x(), e2.y());
-          const double lt = h1 * h2 * 0.30 / (h2 * e1.z() - e2.z() * h1);
-          sl += lt - l; sz += lt * e1.z() / h1 - z; sal += std::abs(lt - l); saz += std::abs(lt * e1.z() / h1 - z);
-          ++nt;
-        }
-      }
-      for (int c = 0; c < 2; ++c) {
-        if (n[c]) {
-          total_bias[c] += std::abs(se[c] / n[c]);
-          ++total_cells[c];
-          total_max[c] = std::max(total_max[c], mx[c]);
-        }
-      }
-      if (nt) {
-        total_l += sal / nt;
-        ++total_tri;
-      }
-      std::printf("L %.1f Z %.1f |", l, z);
-      for (int c = 0; c < 2; ++c) {
-        if (n[c]) {
-          std::printf(" c%d n%d mean %5.3f max %5.3f elev %+6.3f az %+6.3f dr %+5.2fpx |", c, n[c], sm[c] / n[c], mx[c],
-                      se[c] / n[c], sa[c] / n[c], sr[c] / n[c]);
-        }
-        else std::printf(" c%d --- |", c);
-      }
-      if (nt) std::printf(" tri n%d L %+6.1f Z %+6.1f |L| %5.1f |Z| %5.1f", nt, 1000 * sl / nt, 1000 * sz / nt, 1000 * sal / nt, 1000 * saz / nt);
-      std::printf("\n");
-    }
-  }
-  std::printf("SUMMARY mean |elevation bias| lower %.3f upper %.3f deg, max error lower %.3f upper %.3f deg; "
-              "mean |L error| %.1f mm over %d cells\n",
-              total_bias[0] / std::max(1, total_cells[0]), total_bias[1] / std::max(1, total_cells[1]), total_max[0],
-              total_max[1], 1000 * total_l / std::max(1, total_tri), total_tri);
 }
 
 // Obstacles other than the ball (`obstacle_classes`): a dark person-sized cylinder (0.2 m radius,
