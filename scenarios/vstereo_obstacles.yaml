@@ -14,6 +14,13 @@ world: vertical_stereo_field
 duration: 16.0
 seed: 3
 metrics: [localization, control, odometry, timing]
+# The renderer's sampling of the image (docs/rendering.md): 4 cube texels per pixel pitch and
+# 4 x 4 rays per pixel instead of the defaults' 1 and 2 x 2. The 75 mm ball is 3 px across at
+# L = 1.8 m; at the defaults its outline is sampled about once per pixel, so its image moves in
+# steps as it moves and the far cells carried errors of 20 to 45 mm fixed per position; at these
+# values the image has converged for the vstereo cameras (docs/results/vstereo.md, "The render's
+# sampling", measured with build/omnisim-vstereo-sweep). About twice the defaults' frame time.
+render: {texels_per_pixel: 4, supersampling: 4}
 
 robots:
   - name: stereo_robot
