@@ -104,6 +104,7 @@ Args Parse(int argc, char** argv) {
   }
   if (a.azimuths < 1) Usage("--azimuths must be at least 1");
   if (const auto e = a.render.Validate()) Usage(e->key + " " + e->rule);
+  if (const auto e = a.detector.ball_model.Validate()) Usage(e->key + " " + e->rule);
   return a;
 }
 
