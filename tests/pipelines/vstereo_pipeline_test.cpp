@@ -203,6 +203,30 @@ TEST(VStereoRendered, TableOneItsFirstTwoColumns) {
   EXPECT_LT(m.at("vstereo.lsq.position_error_m.mean"), 0.005);
 }
 
+TEST(VStereoRendered, TableOneItsLastColumnIsWithinHalfThePapers) {
+  // vstereo_grid's last 9.6 s: the ball at L = 1.8 m, Z = 0 .. 0.7 m, three azimuths each, two
+  // frame pairs per position, rendered as the scenario renders (4 cube texels per pixel, 4 x 4
+  // rays). The target for the cells where the 3 px ball is hardest: seen, and at most
+  // half the paper's horizontal error (docs/results/vstereo.md, Table 1).
+  runner::Scenario s = runner::LoadScenarioFile(testing::Source("scenarios/vstereo_grid.yaml"), testing::FullRegistry());
+  std::vector<Eigen::Vector3d>& placements = s.ball.placements;
+  ASSERT_EQ(placements.size(), 9u * 8u * 3u);  // L outermost: the last 24 are L = 1.8 m
+  placements.erase(placements.begin(), placements.end() - 24);
+  s.ball.position = placements.front();
+  runner::SetDuration(&s, 24 * s.ball.placement_period, "test");
+  s.expect.clear();
+  const runner::RunResult r = runner::RunScenario(s);
+  const auto& m = r.metrics;
+  EXPECT_EQ(m.at("vstereo.nan_count"), 0.0);
+  EXPECT_EQ(m.at("vstereo.grid.cells_seen"), 8.0);
+  const double paper_h[] = {49.2, 46.1, 32.6, 53.7, 43.4, 36.4, 25.9, 40.5};  // Z = 0 .. 700 mm
+  for (int k = 0; k < 8; ++k) {
+    const std::string cell = "vstereo.grid.L1800_Z" + std::to_string(100 * k);
+    ASSERT_EQ(m.count(cell + ".horizontal_error_mm"), 1u) << cell;
+    EXPECT_LT(m.at(cell + ".horizontal_error_mm"), 0.5 * paper_h[k]) << cell;
+  }
+}
+
 TEST(VStereoRendered, TheObstaclesWholeRun) {
   // vstereo_obstacles whole (16 s, two seconds of rendering at 256 x 240): the ball on its stand,
   // the robot standing behind the dark person-sized cylinder, the person (found once the robot
