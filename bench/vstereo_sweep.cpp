@@ -5,7 +5,7 @@
 //
 //   build/omnisim-vstereo-sweep [--texels T] [--supersampling S] [--azimuths N] [--min-L M]
 //                               [--scenario] [--no-noise] [--matte] [--no-stand] [--no-model] [--no-moments]
-//                               [--dump DIR] [--verbose]
+//                               [--no-shading] [--dark-fraction F] [--dump DIR] [--verbose]
 //
 // The rig is tests/support/vstereo_rig.h (scenes/vertical_stereo.yaml, the robot at (-1.5, 0),
 // 2.5 grey levels of noise and 0.5 px blur, colours/vstereo.yaml); the detectors have their
@@ -23,6 +23,8 @@
 //   --no-stand       the ball without its stand
 //   --no-model       the ball's model fit off (BallModelOptions), the moments' cone kept
 //   --no-moments     the ball detector's circle alone (BallMomentOptions and the fit off)
+//   --no-shading     the fit without the ball's brightness gradient against dark backgrounds
+//   --dark-fraction F  BallModelOptions::dark_fraction (default 0.35; 0: every pixel counts)
 //   --dump DIR       per cell, 16x crops of both cameras round the ball (the first azimuth)
 //   --verbose        every ray more than 0.4 degree off
 // Per cell and camera: the mean and the largest ray error, the mean signed elevation and azimuth
@@ -71,7 +73,7 @@ struct Args {
   std::fprintf(stderr,
                "omnisim-vstereo-sweep: %s\nusage: omnisim-vstereo-sweep [--texels T] [--supersampling S] "
                "[--azimuths N] [--min-L M] [--scenario] [--no-noise] [--matte] [--no-stand] [--no-model] [--no-moments] "
-               "[--dump DIR] [--verbose]\n",
+               "[--no-shading] [--dark-fraction F] [--dump DIR] [--verbose]\n",
                why.c_str());
   std::exit(2);
 }
@@ -98,6 +100,8 @@ Args Parse(int argc, char** argv) {
     else if (s == "--no-stand") a.rig.stand = false;
     else if (s == "--no-model") a.detector.ball_model.enabled = false;
     else if (s == "--no-moments") a.detector.ball_moments.enabled = a.detector.ball_model.enabled = false;
+    else if (s == "--no-shading") a.detector.ball_model.shading = false;
+    else if (s == "--dark-fraction") a.detector.ball_model.dark_fraction = Number(argc, argv, &i);
     else if (s == "--dump" && i + 1 < argc) a.dump = argv[++i];
     else if (s == "--verbose") a.verbose = true;
     else Usage("unknown argument " + s);

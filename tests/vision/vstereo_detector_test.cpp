@@ -458,6 +458,43 @@ TEST_F(VStereoRender, TheModelsSeedsFindFarBallsTooSmallForTheBallDetector) {
   EXPECT_EQ(seen, 0);
 }
 
+// vstereo_grid's L1400_Z700 at azimuth 0 (the robot at the origin facing +x, the ball held
+// without its stand, rendered as the vstereo scenarios render: 4 texels per pixel, 4 x 4 rays):
+// the lower camera sees the ball just above the +x wall's top, against the black void, with a
+// dark gap between the wall's grey and the ball. Without the fit's dark pixels and shading
+// (BallModelOptions dark_fraction, shading) its ray was 0.46 degree off (the moments' cone: the
+// fit did not converge); with them, within a tenth of a degree.
+TEST(VStereoDetector, ABallAgainstTheVoidAboveAWallIsFittedByItsLitOutline) {
+  testing::VStereoRigOptions rig_options;
+  rig_options.stand = false;
+  const testing::VStereoRig rig(OMNISIM_SOURCE_DIR, rig_options);
+  render::RenderOptions render_options;
+  render_options.texels_per_pixel = 4.0;
+  render_options.supersampling = 4;
+  render::Renderer renderer(rig.scene, render_options);
+  const core::Pose2 world_T_robot{0.0, 0.0, 0.0};
+  const Vec3 ball = rig.BallAt(world_T_robot, 1.4, 0.7, 0.0);
+  const auto poses = rig.Poses(world_T_robot, ball);
+  render::RenderOutputs out;
+  renderer.Render(0, poses, &out, {true, false, false}, 1);
+  const Vec3 truth = (rig.WorldTSensor(poses, 0).inverse() * ball).normalized();
+  VStereoDetectorOptions before;
+  before.ball_model.dark_fraction = 0.0;
+  before.ball_model.shading = false;
+  double error[2] = {0.0, 0.0};
+  const VStereoDetectorOptions options[2] = {VStereoDetectorOptions(), before};
+  for (int k = 0; k < 2; ++k) {
+    const VStereoDetector detector(rig.scene.cameras[0].camera, rig.colours, options[k]);
+    const VStereoBlob* b = Nearest(detector.Detect(out.colour), truth);
+    ASSERT_NE(b, nullptr) << k;
+    error[k] = AngleBetween(b->ray, truth);
+  }
+  std::printf("ball against the void: ray %.3f deg off (%.3f without the dark pixels and shading)\n", error[0] / kDeg,
+              error[1] / kDeg);
+  EXPECT_LT(error[0], 0.12 * kDeg);
+  EXPECT_GT(error[1], 0.3 * kDeg);
+}
+
 // Obstacles other than the ball (`obstacle_classes`): a dark person-sized cylinder (0.2 m radius,
 // 1.7 m, the `robot` class's dark grey) 1.6 m from the robot at 40 degrees, and the robot's own
 // body, whose pixels the self mask (SelfBody) takes out.

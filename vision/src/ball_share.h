@@ -29,6 +29,13 @@ class BallShare {
     if (decompose_) return 1.0 - (bb_ * outside_.dot(c) - bg_ * inside_.dot(c)) / det_;
     return span2_ > 0.0 ? (c - outside_).dot(span_) / span2_ : 0.0;
   }
+  // Whether c is split into the ball's light and the background's (false: against a background
+  // parallel to the ball's colour or dark, the projection, which is coverage times brightness).
+  bool decomposes() const { return decompose_; }
+  // The ball's own light alpha in c where the split is made (1: the whole pixel `inside`).
+  double Brightness(const Eigen::Vector3d& c) const {
+    return decompose_ ? (gg_ * inside_.dot(c) - bg_ * outside_.dot(c)) / det_ : 0.0;
+  }
 
  private:
   Eigen::Vector3d inside_, outside_, span_;

@@ -168,6 +168,7 @@ std::optional<core::ParamError> BallModelOptions::Validate() const {
   if (!(huber > 0.0)) return ParamError{"huber", "must be positive"};
   if (iterations < 1 || iterations > 50) return ParamError{"iterations", "must be in [1, 50]"};
   if (!(max_step_px > 0.0)) return ParamError{"max_step_px", "must be positive"};
+  if (!(dark_fraction >= 0.0 && dark_fraction < 1.0)) return ParamError{"dark_fraction", "must lie in [0, 1)"};
   if (!(seed_saturation_scale > 0.0 && seed_saturation_scale <= 1.0)) {
     return ParamError{"seed_saturation_scale", "must lie in (0, 1]"};
   }
@@ -718,7 +719,14 @@ std::optional<VStereoDetector::ModelFit> VStereoDetector::FitBallModel(const cv:
         n >= o.min_sector_pixels ? Eigen::Vector3d(ring_sum[static_cast<std::size_t>(k)] / n) : Eigen::Vector3d(ring_all / ring_total);
     models.emplace_back(ball_colour_, background);
   }
-  for (Pixel& p : window) p.share = models[static_cast<std::size_t>(p.sector)](p.colour);
+  std::vector<char> counts(window.size(), 1);
+  for (std::size_t i = 0; i < window.size(); ++i) {
+    Pixel& p = window[i];
+    const internal::BallShare& split = models[static_cast<std::size_t>(p.sector)];
+    p.share = split(p.colour);
+    // Ball only by the background light it lacks (BallModelOptions::dark_fraction): left out.
+    if (split.decomposes() && p.share > 0.1 && split.Brightness(p.colour) < o.dark_fraction * p.share) counts[i] = 0;
+  }
 
   // The model's share per pixel and its derivatives along (e1, e2, r) at the cone (axis, radius).
   const int n = o.subsamples;
@@ -775,10 +783,41 @@ std::optional<VStereoDetector::ModelFit> VStereoDetector::FitBallModel(const cv:
       if (jac) (*jac)[i] = dsum / (n * n);
     }
   };
+  // Where the background is dark (a sector whose split is the projection on the ball's colour,
+  // internal::BallShare), a pixel's share is its coverage times the ball's own brightness there,
+  // and a ball lit from one side darkens across its disc: with `shading`, that brightness is
+  // fitted with the cone as b0 + b1 x1 + b2 x2 over the pixel's offset (x1, x2) from the start
+  // axis in start radii, so that a shaded limb is not read as an outline. Elsewhere the split
+  // already leaves the brightness free per pixel (brightness 1 in the model).
+  std::vector<Eigen::Vector3d> regressor(window.size(), Eigen::Vector3d::Zero());
+  bool shading = false;
+  for (std::size_t i = 0; i < window.size(); ++i) {
+    if (models[static_cast<std::size_t>(window[i].sector)].decomposes()) continue;
+    regressor[i] = Eigen::Vector3d(1.0, window[i].ray.dot(s1) / start_radius, window[i].ray.dot(s2) / start_radius);
+    shading = o.shading;
+  }
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  // The prediction and its derivatives along (e1, e2, r, b0, b1, b2) from the coverage m.
+  const auto predict = [&](const std::vector<double>& m, const std::vector<Eigen::Vector3d>& jac,
+                           const Eigen::Vector3d& b, std::vector<double>* pred, std::vector<Vec6>* j6) {
+    pred->assign(m.size(), 0.0);
+    j6->assign(m.size(), Vec6::Zero());
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      const bool dark = shading && regressor[i][0] > 0.0;
+      const double brightness = dark ? b.dot(regressor[i]) : 1.0;
+      (*pred)[i] = m[i] * brightness;
+      (*j6)[i].head<3>() = brightness * jac[i];
+      if (dark) (*j6)[i].tail<3>() = m[i] * regressor[i];
+    }
+  };
   const auto cost_of = [&](const std::vector<double>& m, std::vector<double>* w) {
     double cost = 0.0;
     if (w) w->assign(m.size(), 1.0);
     for (std::size_t i = 0; i < m.size(); ++i) {
+      if (!counts[i]) {
+        if (w) (*w)[i] = 0.0;
+        continue;
+      }
       const double r = std::abs(window[i].share - m[i]);
       // Huber: quadratic within o.huber, linear beyond.
       cost += r <= o.huber ? 0.5 * r * r : o.huber * (r - 0.5 * o.huber);
@@ -788,46 +827,56 @@ std::optional<VStereoDetector::ModelFit> VStereoDetector::FitBallModel(const cv:
   };
   Vec3 axis = start_axis;
   double radius = start_radius;
-  std::vector<double> m, w;
+  Eigen::Vector3d shade(1.0, 0.0, 0.0);
+  std::vector<double> cover, m, w;
   std::vector<Eigen::Vector3d> jac;
-  evaluate(axis, radius, &m, &jac);
+  std::vector<Vec6> j6;
+  evaluate(axis, radius, &cover, &jac);
+  predict(cover, jac, shade, &m, &j6);
   double cost = cost_of(m, &w);
   double lambda = 1e-3;
   bool converged = false;
   for (int iteration = 0; iteration < o.iterations; ++iteration) {
-    Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
+    Eigen::Matrix<double, 6, 6> jtj = Eigen::Matrix<double, 6, 6>::Zero();
+    Vec6 jtr = Vec6::Zero();
     for (std::size_t i = 0; i < window.size(); ++i) {
-      jtj += w[i] * jac[i] * jac[i].transpose();
-      jtr += w[i] * jac[i] * (window[i].share - m[i]);
+      jtj += w[i] * j6[i] * j6[i].transpose();
+      jtr += w[i] * j6[i] * (window[i].share - m[i]);
     }
     const Vec3 e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
     bool improved = false;
     for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
-      Eigen::Matrix3d a = jtj;
-      for (int k = 0; k < 3; ++k) a(k, k) += lambda * std::max(jtj(k, k), 1e-12);
-      const Eigen::Vector3d step = a.ldlt().solve(jtr);
+      Eigen::Matrix<double, 6, 6> a = jtj;
+      for (int k = 0; k < 6; ++k) a(k, k) += lambda * std::max(jtj(k, k), 1e-12);
+      if (!shading) {
+        for (int k = 3; k < 6; ++k) a(k, k) = 1.0;  // no dark background: the brightness stays 1
+      }
+      const Vec6 step = a.ldlt().solve(jtr);
       if (!step.allFinite()) return std::nullopt;
       const Vec3 next_axis = (axis + step[0] * e1 + step[1] * e2).normalized();
       const double next_radius = radius + step[2];
+      const Eigen::Vector3d next_shade = shade + step.tail<3>();
       if (!(next_radius > 0.0)) {
         lambda *= 10.0;
         continue;
       }
-      std::vector<double> next_m, next_w;
+      std::vector<double> next_cover, next_m, next_w;
       std::vector<Eigen::Vector3d> next_jac;
-      evaluate(next_axis, next_radius, &next_m, &next_jac);
+      std::vector<Vec6> next_j6;
+      evaluate(next_axis, next_radius, &next_cover, &next_jac);
+      predict(next_cover, next_jac, next_shade, &next_m, &next_j6);
       const double next_cost = cost_of(next_m, &next_w);
       if (next_cost <= cost) {
         improved = true;
         axis = next_axis;
         radius = next_radius;
+        shade = next_shade;
         m = std::move(next_m);
         w = std::move(next_w);
-        jac = std::move(next_jac);
+        j6 = std::move(next_j6);
         cost = next_cost;
         lambda = std::max(1e-6, 0.3 * lambda);
-        if (step.norm() < 1e-3 * pitch) converged = true;
+        if (step.head<3>().norm() < 1e-3 * pitch && step.tail<3>().norm() < 1e-3) converged = true;
       } else {
         lambda *= 10.0;
       }
@@ -844,12 +893,18 @@ std::optional<VStereoDetector::ModelFit> VStereoDetector::FitBallModel(const cv:
   out.axis = axis;
   out.radius = radius;
   double mean = 0.0, total = 0.0, residual = 0.0;
-  for (const Pixel& p : window) mean += p.share;
-  mean /= static_cast<double>(window.size());
+  int counted = 0;
   for (std::size_t i = 0; i < window.size(); ++i) {
+    if (!counts[i]) continue;
+    mean += window[i].share;
+    ++counted;
+  }
+  mean /= static_cast<double>(std::max(counted, 1));
+  for (std::size_t i = 0; i < window.size(); ++i) {
+    out.peak = std::max(out.peak, m[i]);
+    if (!counts[i]) continue;
     total += (window[i].share - mean) * (window[i].share - mean);
     residual += (window[i].share - m[i]) * (window[i].share - m[i]);
-    out.peak = std::max(out.peak, m[i]);
   }
   out.explained = total > 0.0 ? 1.0 - residual / total : 0.0;
   return out;

@@ -140,6 +140,15 @@ struct BallModelOptions {
   double huber = 0.15;         // > 0: share residual beyond which a pixel's weight falls as 1 / |r|
   int iterations = 12;         // [1, 50]
   double max_step_px = 1.0;    // > 0: pitches
+  // Against a dark background the ball's brightness across its disc (a linear gradient) is
+  // fitted with the cone (FitBallModel): a shaded limb is then not read as its outline. Both
+  // this and dark_fraction since 2026-12-24 (false / 0: the fit before).
+  bool shading = true;
+  // Against a bright background, a window pixel whose split gives it a share a of ball but the
+  // ball's own light alpha < dark_fraction a is left out of the fit: it is ball only by the
+  // background light it lacks, and a ball in deep shade cannot be told from something dark that
+  // is neither (the void above a wall's top, a dark edge: a third colour). 0: every pixel counts.
+  double dark_fraction = 0.35;  // [0, 1)
   // Seeds beyond the ball detector's: a far ball against a grey background is 3 to 4 px across
   // and most of its pixels mix its colour with the background's below the class's saturation,
   // too few for the ball detector. The connected pixels of the ball class with its minimum
