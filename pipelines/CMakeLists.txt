@@ -8,6 +8,7 @@ omnisim_library(pipelines
     src/gamallo.cpp
     src/stuttgart.cpp
     src/vstereo.cpp
+    src/msl_match.cpp
     src/world_maps.cpp
     src/mirror_landmarks.cpp
   DEPS runner

@@ -77,8 +77,11 @@ const char* const kPrefixes[] = {"stuttgart", "stuttgart.kick", "stuttgart.keepe
                                  "stuttgart.decalibrated"};
 
 // The two cameras' names, `omni` and `front` keys of either stage.
+// `front: none`: an omni camera alone (the MSL match's robots; only the omni-only method and
+// the tracker on omni rays then have frames).
 struct RigNames {
   std::string omni = "omni", front = "front";
+  bool has_front() const { return front != "none"; }
 };
 
 RigNames ReadRigNames(config::MapReader& p) {
@@ -134,7 +137,6 @@ class BallPerceptionStage : public runner::Perception {
   BallPerceptionStage(const PerceptionConfig& c, const RobotContext& robot)
       : names_(c.names), lut_(c.colours), options_(c.options), mirror_centre_frames_(c.mirror_centre_frames) {
     const runner::CameraInfo omni = RigCamera(c.file, "perception", "omni", c.names.omni, robot, true);
-    const runner::CameraInfo front = RigCamera(c.file, "perception", "front", c.names.front, robot, false);
     if (mirror_centre_frames_ > 0 && omni.model->model_name() != "hyperbolic") {
       throw config::InputError(c.file, 0, "robots." + robot.robot + ".perception.mirror_centre_frames",
                                "the mirror centre is estimated for a hyperbolic omni camera, but '" + omni.name +
@@ -144,8 +146,11 @@ class BallPerceptionStage : public runner::Perception {
     believed_centre_ = PrincipalPoint(*omni_model_).value_or(Eigen::Vector2d::Zero());
     detectors_[0] = std::make_unique<vision::BallDetector>(vision::BallImageGeometry::FromCamera(*omni_model_),
                                                            c.options);
-    detectors_[1] = std::make_unique<vision::BallDetector>(vision::BallImageGeometry::FromCamera(*front.model),
-                                                           c.options);
+    if (c.names.has_front()) {
+      const runner::CameraInfo front = RigCamera(c.file, "perception", "front", c.names.front, robot, false);
+      detectors_[1] = std::make_unique<vision::BallDetector>(vision::BallImageGeometry::FromCamera(*front.model),
+                                                             c.options);
+    }
     if (c.landmarks) {
       landmarks_ = internal::MakeMirrorLandmarkPerception(c.file, "robots." + robot.robot + ".perception.landmarks",
                                                           omni, c.ball_radius, c.colours, vision::PerceptionOptions{});
@@ -156,7 +161,7 @@ class BallPerceptionStage : public runner::Perception {
     PerceptionOutput out;
     out.stamp = frame.stamp;
     out.camera = frame.camera;
-    const int which = frame.camera == names_.omni ? 0 : frame.camera == names_.front ? 1 : -1;
+    const int which = frame.camera == names_.omni ? 0 : names_.has_front() && frame.camera == names_.front ? 1 : -1;
     if (which < 0 || frame.image.empty()) return out;  // another camera, or blank
     if (which == 0 && static_cast<int>(centres_.size()) < mirror_centre_frames_) EstimateMirrorCentre(frame.image);
     const auto t0 = Clock::now();
@@ -332,11 +337,13 @@ class StuttgartEstimator : public runner::Estimator {
   StuttgartEstimator(const LocalizationConfig& c, const RobotContext& robot)
       : c_(c), start_(robot.known_world_T_robot_start), tracker_(c.tracker) {
     const runner::CameraInfo omni = RigCamera(c.file, "localization", "omni", c.names.omni, robot, true);
-    const runner::CameraInfo front = RigCamera(c.file, "localization", "front", c.names.front, robot, false);
     cameras_[0] = {omni.model, omni.robot_T_sensor, localization::StereoCamera::kOmni};
-    cameras_[1] = {front.model, front.robot_T_sensor, localization::StereoCamera::kPerspective};
-    if (c.recalibrate) {
-      recalibrator_ = std::make_unique<localization::PerspectiveRecalibrator>(front.robot_T_sensor);
+    if (c.names.has_front()) {
+      const runner::CameraInfo front = RigCamera(c.file, "localization", "front", c.names.front, robot, false);
+      cameras_[1] = {front.model, front.robot_T_sensor, localization::StereoCamera::kPerspective};
+      if (c.recalibrate) {
+        recalibrator_ = std::make_unique<localization::PerspectiveRecalibrator>(front.robot_T_sensor);
+      }
     }
     stereo_.ball_radius = c.ball_radius;
     if (c.landmark_map) {
@@ -591,6 +598,9 @@ Maker<runner::Estimator> LocalizationFactory(config::MapReader& p, const StageSe
   c.velocity_window = InRange(p, "velocity_window", c.velocity_window, 0.01, 2.0);
   c.still_speed = InRange(p, "still_speed", c.still_speed, 0.0, 5.0);
   c.recalibrate = p.OptionalBool("recalibrate").value_or(false);
+  if (c.recalibrate && !c.names.has_front()) {
+    throw p.Error("recalibrate", "needs the front camera, but `front` is none");
+  }
   const std::string pose = p.OptionalString("pose").value_or("odometry");
   if (pose != "odometry" && pose != "landmarks") {
     throw p.Error("pose", "must be odometry or landmarks, but it is '" + pose + "'");

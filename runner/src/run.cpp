@@ -509,6 +509,8 @@ class ScenarioRun {
     DriveOccluders(n);
     Physics();
     JudgeShots(n);
+    Kickers();
+    JudgeMatch(n);
     ++n_;
     return true;
   }
@@ -1089,6 +1091,74 @@ class ScenarioRun {
     shot_ball_ = ball;
   }
 
+  // Each robot's automatic kicker (scenario.h: Kicker): the ball at its kicker, on the floor,
+  // and the kicker recharged: a kick straight ahead, applied before the next step.
+  void Kickers() {
+    if (!s_.ball.present) return;
+    const sim::SimState& state = simulation_.state();
+    const sim::Vec3& ball = state.ball.world_p_ball;
+    if (ball.z() > 2.0 * s_.ball.radius) return;
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+      const ScenarioRobot& r = s_.robots[i];
+      if (!r.kicker) continue;
+      const sim::Pose2& pose = state.robots[robots_[i].sim_index].world_T_robot;
+      const sim::Vec2 at = pose.Inverse() * sim::Vec2(ball.head<2>());
+      if ((at - r.spec.robot_p_kicker).norm() > r.kicker->reach) continue;
+      if (last_kick_.count(i) && state.time - last_kick_[i] < r.kicker->recharge_s) continue;
+      sim::Kick kick;
+      kick.time = state.time;
+      kick.speed = r.kicker->speed;
+      kick.elevation = r.kicker->elevation;
+      kick.robot = r.name;
+      std::string error;
+      if (!simulation_.ScheduleKick(kick, &error)) throw std::runtime_error("kicker: " + error);
+      last_kick_[i] = state.time;
+      ++match_kicks_;
+    }
+  }
+
+  // `match:` a ball entering a goal scores for it and is put back `restart_s` later.
+  void JudgeMatch(std::int64_t n) {
+    if (!s_.match || !s_.ball.present) return;
+    const sim::Vec3 ball = simulation_.state().ball.world_p_ball;
+    if (restart_step_ < 0) {
+      const auto& goals = s_.world.landmarks.goals;
+      for (std::size_t g = 0; g < goals.size(); ++g) {
+        if (!EntersGoal(goals[g], match_ball_, ball)) continue;
+        ++match_goals_[goals[g].name];
+        restart_step_ = n + StepOf(s_.match->restart_s, d_.dt);
+        break;
+      }
+      const std::optional<Eigen::Vector2d>& field = s_.match->field;
+      if (restart_step_ < 0 && field &&
+          (std::abs(ball.x()) > 0.5 * field->x() + s_.ball.radius ||
+           std::abs(ball.y()) > 0.5 * field->y() + s_.ball.radius)) {
+        ++match_outs_;
+        restart_step_ = n + StepOf(s_.match->restart_s, d_.dt);
+      }
+    } else if (n >= restart_step_) {
+      sim::BallState restart;
+      restart.world_p_ball = sim::Vec3(s_.match->restart_at.x(), s_.match->restart_at.y(), s_.ball.radius);
+      simulation_.SetBallState(restart);
+      ball_.last = restart.world_p_ball;
+      restart_step_ = -1;
+    }
+    match_ball_ = simulation_.state().ball.world_p_ball;
+  }
+
+  void MatchMetrics() {
+    if (!s_.match) return;
+    double total = 0.0;
+    for (const scene::GoalLandmark& g : s_.world.landmarks.goals) {
+      const double goals = match_goals_.count(g.name) ? match_goals_.at(g.name) : 0.0;
+      result_.metrics["match.goals." + g.name] = goals;
+      total += goals;
+    }
+    result_.metrics["match.goals_total"] = total;
+    result_.metrics["match.kicks"] = static_cast<double>(match_kicks_);
+    result_.metrics["match.outs"] = static_cast<double>(match_outs_);
+  }
+
   // --- The end -------------------------------------------------------------------------------
 
   // shots.csv's rows and each defender's SCORE_AS.* (scenario.h: Defence).
@@ -1223,6 +1293,7 @@ class ScenarioRun {
       if (st.kind == ScoredKind::kBall3d) AddBall3dMetrics(name, st);
     }
     ShotMetrics();
+    MatchMetrics();
     for (const GridScores& g : grids_) {
       g.AddMetrics(&m);
       g.AddRows(&result_.grid);
@@ -1306,6 +1377,12 @@ class ScenarioRun {
   std::size_t next_event_ = 0;           // into s_.events, sorted by time
   std::vector<bool> shot_scored_;        // per shot taken so far: whether it went in
   sim::Vec3 shot_ball_ = sim::Vec3::Zero();  // the ball after the previous step
+  std::map<std::size_t, double> last_kick_;  // per robot with a kicker: the time of its last kick
+  std::int64_t match_kicks_ = 0;
+  std::int64_t match_outs_ = 0;
+  std::map<std::string, double> match_goals_;  // `match:` goals per goal name
+  std::int64_t restart_step_ = -1;             // `match:` when the scored ball is put back, or -1
+  sim::Vec3 match_ball_ = sim::Vec3::Zero();   // `match:` the ball after the previous step
   std::map<std::string, ScoredStats> scored_;
   std::vector<GridScores> grids_;  // Scenario::grid_metrics, in order
   std::vector<double> approach_min_;  // Scenario::approach_metrics: the closest approach so far, m

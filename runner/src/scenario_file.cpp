@@ -1105,6 +1105,15 @@ ScenarioRobot ReadRobot(MapReader& r, const Scenario& s, const fs::path& folder,
     d->Finish();
     robot.defends = defence;
   }
+  if (std::optional<MapReader> k = r.OptionalMap("kicker")) {
+    Kicker kicker;
+    kicker.speed = Optional(*k, "speed", kicker.speed, 0.0, 20.0, true);
+    kicker.elevation = Optional(*k, "elevation_deg", 0.0, 0.0, 60.0, false) * core::kDegToRad;
+    kicker.reach = Optional(*k, "reach", kicker.reach, 0.0, 1.0, true);
+    kicker.recharge_s = Optional(*k, "recharge_s", kicker.recharge_s, 0.0, 60.0, true);
+    k->Finish();
+    robot.kicker = kicker;
+  }
   robot.perception = ReadStage<Perception>(r, "perception", "none", &Registry::FindPerception,
                                            &Registry::PerceptionNames, registry, s,
                                            &robot.perception_metrics, nullptr);
@@ -1362,6 +1371,26 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
                                      Fmt(s.duration));
   }
   ReadRender(root, &s);
+  if (std::optional<MapReader> m = root.OptionalMap("match")) {
+    Match match;
+    match.restart_s = Optional(*m, "restart_s", match.restart_s, 0.0, 60.0, false);
+    if (m->Has("restart_at")) {
+      const std::vector<double> at = m->NumberList("restart_at", 2);
+      for (const double v : at) {
+        if (!(std::abs(v) <= 100.0)) throw m->Error("restart_at", "every coordinate must lie in [-100, 100] m");
+      }
+      match.restart_at = Eigen::Vector2d(at[0], at[1]);
+    }
+    if (m->Has("field")) {
+      const std::vector<double> field = m->NumberList("field", 2);
+      for (const double v : field) {
+        if (!(v > 0.0 && v <= 200.0)) throw m->Error("field", "length and width must lie in (0, 200] m");
+      }
+      match.field = Eigen::Vector2d(field[0], field[1]);
+    }
+    m->Finish();
+    s.match = match;
+  }
   ReadLightsOff(root, &s);
   if (const std::optional<std::string> belief = root.OptionalString("belief")) {
     if (*belief == "exact") {
@@ -1516,6 +1545,10 @@ std::vector<std::string> MetricNames(const Scenario& s) {
     if (r.defends) {
       for (const char* q : kDefenceMetrics) names.push_back(r.defends->score_as + "." + q);
     }
+  }
+  if (s.match) {
+    for (const char* m : kMatchMetrics) names.push_back(m);
+    for (const scene::GoalLandmark& g : s.world.landmarks.goals) names.push_back("match.goals." + g.name);
   }
   for (const GridMetric& g : s.grid_metrics) {
     for (const std::string& m : GridMetricNames(g)) names.push_back(m);

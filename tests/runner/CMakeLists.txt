@@ -10,6 +10,7 @@ omnisim_test(runner_test
     outputs_test.cpp
     placements_scored_test.cpp
     ball_scenario_test.cpp
+    match_test.cpp
     shots_test.cpp
     mount_events_test.cpp
     survey_test.cpp

@@ -12,6 +12,7 @@
 //   "ball_intercept"         RFC Stuttgart: the ball in an omni and a front perspective camera,
 //                            the paper's four stereo methods and a ballistic tracker, and the
 //                            controllers that act on the ball's estimate (pipelines/stuttgart.h)
+//   controller "msl_player"  the MSL match's scripted players (pipelines/msl_match.h)
 #pragma once
 
 #include "omnisim/runner/registry.h"

@@ -93,6 +93,17 @@ struct Defence {
   std::string score_as;
 };
 
+// `kicker:` a robot's automatic kicker, as MSL robots have: a ball sensor at the kicker fires it
+// when the ball lies there (its centre within `reach` of RobotSpec::robot_p_kicker, on the
+// floor) and the kicker has recharged. Hardware, not software: it reads the physics, and the
+// robot's software only aims by turning the robot. docs/scenarios.md, "A match".
+struct Kicker {
+  double speed = 8.0;       // m/s
+  double elevation = 0.0;   // rad
+  double reach = 0.12;      // m
+  double recharge_s = 1.0;  // s
+};
+
 struct ScenarioRobot {
   std::string name;
   RobotBody body;
@@ -111,6 +122,18 @@ struct ScenarioRobot {
   std::vector<sim::Pose2> placements;
   double placement_period = 0.0;  // s
   std::optional<Defence> defends;  // a goalkeeper: its shots are scored (needs ball.shots)
+  std::optional<Kicker> kicker;
+};
+
+// `match:` a game: a ball that enters a goal scores (match.goals.GOAL) and, `restart_s` later,
+// is put back at rest on `restart_at`; with `field: [length, width]` (centred on the origin) a
+// ball wholly over a touch or goal line elsewhere is out (match.outs) and put back the same way.
+// match.kicks counts the robots' kicks.
+inline constexpr const char* kMatchMetrics[] = {"match.kicks", "match.goals_total", "match.outs"};
+struct Match {
+  double restart_s = 1.0;  // s
+  Eigen::Vector2d restart_at = Eigen::Vector2d::Zero();  // m
+  std::optional<Eigen::Vector2d> field;  // m, length (x) and width (y)
 };
 
 // How an occluder robot moves. Occluders are scenery: they drive on their true pose.
@@ -338,6 +361,7 @@ struct Scenario {
   std::vector<GridMetric> grid_metrics;
   std::vector<ApproachMetric> approach_metrics;
   std::vector<ObjectMetric> object_metrics;
+  std::optional<Match> match;
 };
 
 // What the command line sets over the file (`omnisim run --seed`). Applied while loading, before
