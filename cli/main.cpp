@@ -163,7 +163,8 @@ const std::map<std::string, Command>& Commands() {
       {"sweep",
        {omnisim::cli::RunSweep, "run a scenario over a grid or sample of parameters and seeds",
         "usage: omnisim sweep SWEEP.yaml --out DIR [--engine local|parallel|slurm] [--jobs N]\n"
-        "                     [--retries N] [--sshloginfile FILE] [--submit] [--no-progress]\n"
+        "                     [--retries N] [--sshloginfile FILE] [--submit] [--max-array-size N]\n"
+        "                     [--no-progress]\n"
         "\n"
         "Reads the sweep file (docs/sweeps.md: a base scenario, seeds, axes overriding scenario\n"
         "keys by key path, grid / random / latin_hypercube sampling), writes each job's resolved\n"
@@ -171,7 +172,9 @@ const std::map<std::string, Command>& Commands() {
         "runs the jobs: --engine local (default) a pool of --jobs processes (default: the\n"
         "cores), parallel GNU parallel with --joblog DIR/parallel.joblog (--sshloginfile for\n"
         "other hosts), slurm DIR/slurm.sh, an sbatch --array script throttled to --jobs tasks\n"
-        "(--submit: sbatch it and wait). A failing job is tried --retries more times (default 2),\n"
+        "(--submit: sbatch it and wait); a sweep of more jobs than the cluster's MaxArraySize\n"
+        "(--max-array-size N, else scontrol show config's, else 1001) gets a script per N jobs,\n"
+        "DIR/slurm_001.sh ... A failing job is tried --retries more times (default 2),\n"
         "then reported with its stderr. The same command again resumes: only unfinished or\n"
         "failed jobs run.\n"
         "Exit 0 when every job is done, 3 when some failed, 2 for a bad sweep file.\n"}},

@@ -23,6 +23,7 @@ namespace fs = std::filesystem;
 struct SweepArgs {
   std::string file, out, engine = "local", sshloginfile;
   std::size_t jobs = 0;  // 0: the machine's cores
+  std::size_t max_array_size = 0;  // slurm: 0 = scontrol show config's MaxArraySize
   int retries = 2;
   bool progress = true;
   bool submit = false;  // slurm: sbatch and wait
@@ -53,6 +54,8 @@ SweepArgs ParseSweepArgs(const Args& args) {
       s.submit = true;
     } else if (a == "--jobs") {
       s.jobs = WholeNumber(value("a number"), "--jobs", 1, 4096);
+    } else if (a == "--max-array-size") {
+      s.max_array_size = WholeNumber(value("a number"), "--max-array-size", 1, 1e8);
     } else if (a == "--retries") {
       s.retries = static_cast<int>(WholeNumber(value("a number"), "--retries", 0, 100));
     } else if (a == "--sshloginfile") {
@@ -71,6 +74,7 @@ SweepArgs ParseSweepArgs(const Args& args) {
   if (s.out.empty()) throw UsageError{"--out DIR is required: the sweep's folder"};
   if (!s.sshloginfile.empty() && s.engine != "parallel") throw UsageError{"--sshloginfile needs --engine parallel"};
   if (s.submit && s.engine != "slurm") throw UsageError{"--submit needs --engine slurm"};
+  if (s.max_array_size > 0 && s.engine != "slurm") throw UsageError{"--max-array-size needs --engine slurm"};
   if (s.jobs == 0) s.jobs = std::max(1u, std::thread::hardware_concurrency());
   return s;
 }
@@ -97,14 +101,24 @@ int RunSweep(const Args& args) {
   options.omnisim = ThisProgram();
   options.sshloginfile = a.sshloginfile;
   options.progress = a.progress;
+  options.max_array_size = a.max_array_size;
   options.run_job_in_fork = [](const std::string& job_dir) {
     return RunWithExitCodes("sweep-job", RunSweepJob, {job_dir}, "");
   };
   if (a.engine == "slurm" && !a.submit) {
-    const std::string script = sweep::WriteSlurmScript(folder, options);
-    std::printf("wrote %s (one array task per unfinished job, at most %zu at once): submit it with\n"
-                "  sbatch %s\nor run this command again with --submit to submit it and wait; then omnisim merge %s\n",
-                script.c_str(), a.jobs, script.c_str(), folder.dir.c_str());
+    const std::vector<sweep::SlurmPart> parts = sweep::WriteSlurmScripts(folder, options);
+    if (parts.size() == 1) {
+      std::printf("wrote %s (one array task per unfinished job, at most %zu at once): submit it with\n"
+                  "  sbatch %s\n",
+                  parts[0].script.c_str(), a.jobs, parts[0].script.c_str());
+    } else {
+      std::printf("wrote %zu array scripts (the cluster's MaxArraySize is %zu; one task per unfinished job, at most "
+                  "%zu at once in each): submit them one after the other with\n",
+                  parts.size(), sweep::SlurmMaxArraySize(options), a.jobs);
+      for (const sweep::SlurmPart& p : parts) std::printf("  sbatch --wait %s\n", p.script.c_str());
+    }
+    std::printf("or run this command again with --submit to submit and wait; then omnisim merge %s\n",
+                folder.dir.c_str());
     return kOk;
   }
   const sweep::EngineResult result = a.engine == "parallel" ? sweep::RunParallelEngine(folder, options)

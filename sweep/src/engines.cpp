@@ -1,6 +1,8 @@
 #include "omnisim/sweep/engines.h"
 
 #include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -314,44 +317,154 @@ std::string ArrayRanges(const std::vector<std::size_t>& indices) {
   return out;
 }
 
-std::string WriteSlurmScript(const SweepFolder& folder, const EngineOptions& options) {
+std::optional<std::size_t> MaxArraySizeOf(const std::string& config) {
+  std::istringstream in(config);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string key, eq, value;
+    if (!(words >> key >> eq >> value) || key != "MaxArraySize" || eq != "=") continue;
+    if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos || value.size() > 9) return {};
+    const std::size_t n = std::stoul(value);
+    if (n == 0) return {};
+    return n;
+  }
+  return {};
+}
+
+std::optional<std::size_t> ScontrolMaxArraySize() {
+  int fds[2];
+  if (::pipe(fds) != 0) return {};
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return {};
+  }
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_RDWR);
+    if (null >= 0) {
+      ::dup2(null, 0);
+      ::dup2(null, 2);
+    }
+    ::dup2(fds[1], 1);
+    ::close(fds[0]);
+    ::close(fds[1]);
+    ::execlp("scontrol", "scontrol", "show", "config", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  // A controller that does not answer: scontrol retries for long; 10 s is plenty for a live one.
+  const auto deadline = Clock::now() + std::chrono::seconds(10);
+  std::string out;
+  bool timed_out = false;
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+    if (left <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd p{fds[0], POLLIN, 0};
+    const int r = ::poll(&p, 1, static_cast<int>(left));
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) continue;
+    char buf[4096];
+    const ssize_t n = ::read(fds[0], buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    out.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  if (timed_out) ::kill(pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out || ExitCodeOf(status) != 0) return {};
+  return MaxArraySizeOf(out);
+}
+
+std::vector<SlurmPart> SlurmParts(const std::vector<std::size_t>& jobs, std::size_t max_array_size) {
+  std::vector<SlurmPart> parts;
+  const std::size_t m = std::max<std::size_t>(1, max_array_size);
+  for (std::size_t j : jobs) {
+    const std::size_t offset = j / m * m;
+    if (parts.empty() || parts.back().offset != offset) parts.push_back(SlurmPart{offset, {}, ""});
+    parts.back().indices.push_back(j - offset);
+  }
+  return parts;
+}
+
+std::size_t SlurmMaxArraySize(const EngineOptions& options) {
+  if (options.max_array_size > 0) return options.max_array_size;
+  return ScontrolMaxArraySize().value_or(kSlurmDefaultMaxArraySize);
+}
+
+std::vector<SlurmPart> WriteSlurmScripts(const SweepFolder& folder, const EngineOptions& options) {
   EngineResult counts;
   const std::vector<std::size_t> jobs = Unfinished(folder, &counts);
+  const std::size_t max_array_size = SlurmMaxArraySize(options);
+  std::vector<SlurmPart> parts = SlurmParts(jobs, max_array_size);
   const fs::path dir(folder.dir);
   std::error_code ec;
   fs::create_directories(dir / "slurm", ec);
-  std::string script =
-      "#!/bin/bash\n"
-      "# One array task per unfinished job of the sweep in " + folder.dir + " (docs/sweeps.md):\n"
-      "# the task's index is the job's number, at most " + std::to_string(options.jobs) +
-      " tasks at once. Written by omnisim sweep --engine slurm; submit with sbatch.\n"
-      "#SBATCH --job-name=omnisim-sweep\n"
-      "#SBATCH --array=" + (jobs.empty() ? std::string("0") : ArrayRanges(jobs)) + "%" + std::to_string(options.jobs) +
-      "\n"
-      "#SBATCH --output=" + (dir / "slurm" / "%a.out").string() + "\n"
-      "#SBATCH --ntasks=1\n"
-      "#SBATCH --cpus-per-task=1\n"
-      "job=$(printf '%05d' \"$SLURM_ARRAY_TASK_ID\")\n"
-      "for try in $(seq " + std::to_string(options.retries + 1) + "); do\n"
-      "  " + ShellWord(options.omnisim) + " sweep-job " + ShellWord((dir / "jobs").string()) + "/\"$job\" && exit 0\n"
-      "  echo \"omnisim sweep: job $job: try $try failed (exit $?)\" >&2\n"
-      "done\n"
-      "exit 1\n";
-  const std::string path = (dir / "slurm.sh").string();
-  WriteFileAtomically(path, script);
-  fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
-  return path;
+  // A previous run's scripts go first: a part with nothing left to run has no script.
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name == "slurm.sh" || (name.rfind("slurm_", 0) == 0 && name.size() > 9 &&
+                               name.compare(name.size() - 3, 3, ".sh") == 0)) {
+      fs::remove(entry.path(), ec);
+    }
+  }
+  const bool split = parts.size() > 1;
+  if (parts.empty()) parts.push_back(SlurmPart{0, {}, ""});  // nothing to run: a script all the same
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    SlurmPart& part = parts[k];
+    const std::string offset = std::to_string(part.offset);
+    std::string script =
+        "#!/bin/bash\n"
+        "# One array task per unfinished job of the sweep in " + folder.dir + " (docs/sweeps.md):\n"
+        "# the job's number is " + (part.offset ? offset + " + " : std::string()) +
+        "the task's index, at most " + std::to_string(options.jobs) + " tasks at once" +
+        (split ? "; part " + std::to_string(k + 1) + " of " + std::to_string(parts.size()) +
+                     " (jobs " + std::to_string(part.offset + part.indices.front()) + " to " +
+                     std::to_string(part.offset + part.indices.back()) +
+                     ": the cluster's MaxArraySize is " + std::to_string(max_array_size) + ")"
+               : std::string()) +
+        ". Written by omnisim sweep --engine slurm; submit with sbatch.\n"
+        "#SBATCH --job-name=omnisim-sweep\n"
+        "#SBATCH --array=" + (part.indices.empty() ? std::string("0") : ArrayRanges(part.indices)) + "%" +
+        std::to_string(options.jobs) + "\n"
+        "#SBATCH --output=" + (dir / "slurm" / (split ? offset + "+%a.out" : std::string("%a.out"))).string() + "\n"
+        "#SBATCH --ntasks=1\n"
+        "#SBATCH --cpus-per-task=1\n"
+        "job=$(printf '%05d' \"$((" + offset + " + SLURM_ARRAY_TASK_ID))\")\n"
+        "for try in $(seq " + std::to_string(options.retries + 1) + "); do\n"
+        "  " + ShellWord(options.omnisim) + " sweep-job " + ShellWord((dir / "jobs").string()) + "/\"$job\" && exit 0\n"
+        "  echo \"omnisim sweep: job $job: try $try failed (exit $?)\" >&2\n"
+        "done\n"
+        "exit 1\n";
+    char name[32];
+    std::snprintf(name, sizeof name, "slurm_%03zu.sh", k + 1);
+    part.script = (dir / (split ? std::string(name) : std::string("slurm.sh"))).string();
+    WriteFileAtomically(part.script, script);
+    fs::permissions(part.script, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
+  }
+  return parts;
 }
 
 EngineResult RunSlurmEngine(const SweepFolder& folder, const EngineOptions& options) {
   const auto start = Clock::now();
   EngineResult result;
   const std::vector<std::size_t> pending = Unfinished(folder, &result);
-  const std::string script = WriteSlurmScript(folder, options);
+  const std::vector<SlurmPart> parts = WriteSlurmScripts(folder, options);
   int code = 0;
-  if (!pending.empty()) {
-    code = WaitShowingProgress(Spawn({"sbatch", "--wait", "--quiet", script}), folder, options, pending, &result);
-    if (code == 127) throw std::runtime_error("sbatch did not run: is Slurm installed (Debian package slurm-wlm)?");
+  // One array after the other: each keeps the %M throttle, so the cluster never runs more.
+  for (const SlurmPart& part : pending.empty() ? std::vector<SlurmPart>{} : parts) {
+    const int c = WaitShowingProgress(Spawn({"sbatch", "--wait", "--quiet", part.script}), folder, options, pending,
+                                      &result);
+    if (c == 127) throw std::runtime_error("sbatch did not run: is Slurm installed (Debian package slurm-wlm)?");
+    if (c != 0) code = c;
   }
   CountResults(folder, {}, code == 0 ? 1 : code, options, &result);
   result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();

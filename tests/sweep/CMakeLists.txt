@@ -1,4 +1,4 @@
-omnisim_test(sweep_test SOURCES sweep_file_test.cpp merge_test.cpp DEPS sweep config runner)
+omnisim_test(sweep_test SOURCES sweep_file_test.cpp merge_test.cpp slurm_parts_test.cpp DEPS sweep config runner)
 omnisim_test(sweep_cli_test SOURCES sweep_cli_test.cpp DEPS test_support)
 # A one-node Slurm on this machine (needs root and the Debian packages slurm-wlm and munge;
 # skipped otherwise).

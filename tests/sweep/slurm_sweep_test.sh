@@ -36,4 +36,15 @@ cmp "$work/local/summary.csv" "$work/slurm/summary.csv"
 [[ $(wc -l < "$work/slurm/sweep.csv") == 21 ]]
 # Resumed: nothing left to run, no submission.
 "$omnisim" sweep "$work/sweep.yaml" --out "$work/slurm" --engine slurm --jobs 4 --submit --no-progress | grep -q '20 of 20 jobs done (20 before this run)'
-echo "20 jobs through sbatch --array: the same metrics and merged files as the local engine"
+# A MaxArraySize of 8: three arrays submitted in turn, the same merged files.
+"$omnisim" sweep "$work/sweep.yaml" --out "$work/split" --engine slurm --jobs 4 --max-array-size 8 --submit --no-progress \
+  | grep -q '20 of 20 jobs done (0 before this run), 0 failed'
+[[ ! -e "$work/split/slurm.sh" ]]
+grep -q -- '--array=0-7%4' "$work/split/slurm_001.sh"
+grep -q -- '--array=0-7%4' "$work/split/slurm_002.sh"
+grep -q -- '--array=0-3%4' "$work/split/slurm_003.sh"
+[[ -e "$work/split/slurm/16+3.out" ]]
+"$omnisim" merge "$work/split" --no-wall-clock > /dev/null
+cmp "$work/local/sweep.csv" "$work/split/sweep.csv"
+cmp "$work/local/summary.csv" "$work/split/summary.csv"
+echo "20 jobs through sbatch --array: the same metrics and merged files as the local engine, also split into 3 arrays"

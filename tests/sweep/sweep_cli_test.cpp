@@ -3,6 +3,7 @@
 // with only its unfinished jobs, a failing job is retried then reported with its stderr.
 #include <sys/stat.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -175,6 +176,77 @@ TEST(SweepCli, ABadAxisIsExit2NamingTheSweepFileLineAndKeyAndWritesNothing) {
             std::string::npos)
       << e.err;
   EXPECT_FALSE(fs::exists(dir));
+}
+
+// Each slurm script's jobs: offset + every index of its --array line.
+std::vector<std::size_t> ScriptJobs(const std::string& script, std::size_t max_array_size) {
+  const std::size_t a = script.find("#SBATCH --array=");
+  const std::size_t o = script.find("$((");
+  EXPECT_NE(a, std::string::npos) << script;
+  EXPECT_NE(o, std::string::npos) << script;
+  if (a == std::string::npos || o == std::string::npos) return {};
+  const std::size_t offset = std::stoul(script.substr(o + 3));
+  const std::string list = script.substr(a + 16, script.find('%', a) - a - 16);
+  std::vector<std::size_t> jobs;
+  std::istringstream in(list);
+  std::string run;
+  while (std::getline(in, run, ',')) {
+    const std::size_t dash = run.find('-');
+    const std::size_t lo = std::stoul(run), hi = dash == std::string::npos ? lo : std::stoul(run.substr(dash + 1));
+    for (std::size_t i = lo; i <= hi; ++i) {
+      EXPECT_LT(i, max_array_size) << script;
+      jobs.push_back(offset + i);
+    }
+  }
+  return jobs;
+}
+
+TEST(SweepCli, SlurmSplitsASweepLargerThanMaxArraySizeAndResumesAcrossTheArrays) {
+  const std::string sweep = omnisim::testing::WriteTempFile(
+      "slurm_split.yaml", "scenario: waypoint_odometry\nseeds: {from: 1, to: 10}\naxes:\n  duration: [1, 2]\n");
+  const fs::path dir = Fresh("slurm_split");
+  const std::string command = "sweep " + sweep + " --out " + Q(dir) + " --engine slurm --jobs 3 --max-array-size 8";
+  const auto r = RunOmnisim(command);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("wrote 3 array scripts (the cluster's MaxArraySize is 8"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "slurm.sh"));
+  std::vector<std::size_t> all;
+  for (const char* name : {"slurm_001.sh", "slurm_002.sh", "slurm_003.sh"}) {
+    const std::string script = Read(dir / name);
+    EXPECT_NE(script.find("%3\n"), std::string::npos) << "the %M throttle: " << script;
+    for (std::size_t j : ScriptJobs(script, 8)) all.push_back(j);
+  }
+  EXPECT_FALSE(fs::exists(dir / "slurm_004.sh"));
+  std::vector<std::size_t> every(20);
+  for (std::size_t j = 0; j < 20; ++j) every[j] = j;
+  EXPECT_EQ(all, every) << "every job once, in order";
+  // A task of the last array runs job 16 + its index.
+  const int task = std::system(("cd " + Q(dir) + " && SLURM_ARRAY_TASK_ID=1 bash slurm_003.sh > /dev/null 2>&1").c_str());
+  EXPECT_EQ(task, 0);
+  EXPECT_TRUE(fs::exists(dir / "jobs" / "00017" / "out" / "metrics.json"));
+  EXPECT_FALSE(fs::exists(dir / "jobs" / "00016" / "out"));
+  // Resumed with jobs 0-9 and 17 done: the first array is gone, the others hold the rest.
+  for (int j = 0; j < 10; ++j) {
+    const fs::path out = dir / "jobs" / ("0000" + std::to_string(j)) / "out";
+    fs::create_directories(out);
+    std::ofstream(out / "metrics.json") << Read(dir / "jobs" / "00017" / "out" / "metrics.json");
+  }
+  const auto again = RunOmnisim(command);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_TRUE(fs::exists(dir / "slurm_002.sh"));
+  EXPECT_FALSE(fs::exists(dir / "slurm_003.sh")) << "the previous run's scripts are removed";
+  std::vector<std::size_t> rest = ScriptJobs(Read(dir / "slurm_001.sh"), 8);
+  for (std::size_t j : ScriptJobs(Read(dir / "slurm_002.sh"), 8)) rest.push_back(j);
+  EXPECT_EQ(rest, (std::vector<std::size_t>{10, 11, 12, 13, 14, 15, 16, 18, 19}));
+  // Within the limit: one DIR/slurm.sh, the split scripts gone.
+  const auto whole = RunOmnisim("sweep " + sweep + " --out " + Q(dir) + " --engine slurm --jobs 3 --max-array-size 1001");
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  EXPECT_TRUE(fs::exists(dir / "slurm.sh"));
+  EXPECT_FALSE(fs::exists(dir / "slurm_001.sh"));
+  EXPECT_NE(Read(dir / "slurm.sh").find("--array=10-16,18-19%3\n"), std::string::npos) << Read(dir / "slurm.sh");
+  const auto bad = RunOmnisim("sweep " + sweep + " --out " + Q(dir) + " --max-array-size 8");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--max-array-size needs --engine slurm"), std::string::npos) << bad.err;
 }
 
 TEST(SweepCli, EveryShippedSweepPlansWithEveryJobsScenarioAccepted) {

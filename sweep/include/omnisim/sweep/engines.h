@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,9 @@ struct EngineOptions {
   int retries = 2;       // tries of a failing job after its first
   std::string omnisim;   // the omnisim program the jobs run
   std::string sshloginfile;  // parallel: --sshloginfile (empty: this machine)
+  // slurm: the cluster's MaxArraySize (--max-array-size); 0: `scontrol show config`'s, else
+  // Slurm's default, kSlurmDefaultMaxArraySize.
+  std::size_t max_array_size = 0;
   bool progress = true;      // progress on stderr: a bar on a terminal, plain lines otherwise
   // local: when set, a job runs in a forked copy of this process, calling this with its folder
   // (`omnisim sweep-job` without exec'ing the program again: a fresh omnisim spends ~0.2 s
@@ -45,12 +49,37 @@ EngineResult RunLocalEngine(const SweepFolder& folder, const EngineOptions& opti
 // at the same paths).
 EngineResult RunParallelEngine(const SweepFolder& folder, const EngineOptions& options);
 
-// Slurm: writes DIR/slurm.sh, an `sbatch --array` script with one array task per unfinished
-// job (the task's index is the job's number), at most `jobs` at once (`%M`), each task trying
-// its job 1 + retries times, its output in DIR/slurm/TASK.out. Returns the script's path.
-std::string WriteSlurmScript(const SweepFolder& folder, const EngineOptions& options);
-// Submits that script with `sbatch --wait` and waits for every task to end (nothing to run: no
-// submission). Throws std::runtime_error when sbatch cannot be run.
+// Slurm's MaxArraySize when slurm.conf does not set it: array indices 0 to 1000.
+inline constexpr std::size_t kSlurmDefaultMaxArraySize = 1001;
+
+// One `sbatch --array` submission: the jobs offset + index for each index (all below the
+// cluster's MaxArraySize), and its script.
+struct SlurmPart {
+  std::size_t offset = 0;            // a multiple of MaxArraySize
+  std::vector<std::size_t> indices;  // the array's task indices, sorted
+  std::string script;                // DIR/slurm.sh, or DIR/slurm_NNN.sh when split
+};
+
+// The unfinished jobs split by MaxArraySize: jobs [k M, (k + 1) M) go to part k as indices
+// 0 .. M - 1 (a part with no unfinished job is left out).
+std::vector<SlurmPart> SlurmParts(const std::vector<std::size_t>& jobs, std::size_t max_array_size);
+// MaxArraySize from the text of `scontrol show config` ("MaxArraySize = 1001"), if it is there.
+std::optional<std::size_t> MaxArraySizeOf(const std::string& config);
+// `scontrol show config`'s MaxArraySize; none when scontrol is missing, fails or takes 10 s.
+std::optional<std::size_t> ScontrolMaxArraySize();
+// options.max_array_size, else scontrol's, else kSlurmDefaultMaxArraySize.
+std::size_t SlurmMaxArraySize(const EngineOptions& options);
+
+// Slurm: writes the `sbatch --array` scripts of the unfinished jobs, one per part (above):
+// DIR/slurm.sh when one array holds them, else DIR/slurm_001.sh, slurm_002.sh, ...; the
+// previous run's scripts are removed first. Each task runs job offset + $SLURM_ARRAY_TASK_ID,
+// at most `jobs` tasks of an array at once (`%M`), trying its job 1 + retries times, its output
+// in DIR/slurm/INDEX.out (split: DIR/slurm/OFFSET+INDEX.out). With nothing left to run, one
+// DIR/slurm.sh of array 0 (whose task finds its job done).
+std::vector<SlurmPart> WriteSlurmScripts(const SweepFolder& folder, const EngineOptions& options);
+// Submits the scripts one after the other with `sbatch --wait`, each waited for, so the %M
+// throttle holds for the whole sweep (nothing to run: no submission). Throws
+// std::runtime_error when sbatch cannot be run.
 EngineResult RunSlurmEngine(const SweepFolder& folder, const EngineOptions& options);
 
 // "0-3,7,9-12": the indices as Slurm's --array list (sorted, runs joined).
