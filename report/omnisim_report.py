@@ -385,6 +385,208 @@ def error_plot(run_dir, plt):
     return png_bytes(fig, plt)
 
 
+WORLD_FORMAT = "omnisim_world_map"  # world.json, written by omnisim run (docs/scenarios.md)
+MAP_SMALL_SHAPE_M = 3.0  # m: shapes smaller than this each way (goals, posts, props) set the view
+PATH_JUMP_M = 0.5  # m between two truth rows beyond which an entity was placed, not moved
+ROBOT_COLOURS = ("#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#e377c2")
+ESTIMATE_COLOURS = ("#ff7f0e", "#17becf", "#bcbd22", "#7f7f7f", "#e377c2", "#8c564b", "#9467bd", "#1f77b4")
+
+
+def read_world_map(path):
+    """world.json: the map omnisim run writes beside truth.csv, checked for its form."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            doc = json.load(f)
+    except json.JSONDecodeError as e:
+        raise BadInput(path, "not valid JSON: %s (column %d)" % (e.msg, e.colno), e.lineno)
+    except UnicodeDecodeError as e:
+        raise BadInput(path, "not UTF-8 text: %s" % e)
+    if not isinstance(doc, dict) or doc.get("format") != WORLD_FORMAT:
+        raise BadInput(path, "format: must be %s" % WORLD_FORMAT)
+    for key in ("shapes", "landmarks", "entities"):
+        if not isinstance(doc.get(key), list):
+            raise BadInput(path, "%s: must be a list" % key)
+    for i, shape in enumerate(doc["shapes"]):
+        if not isinstance(shape, dict) or ("polygon" not in shape) == ("ring" not in shape):
+            raise BadInput(path, "shapes[%d]: must hold a polygon or a ring" % i)
+    return doc
+
+
+def split_at_jumps(points):
+    """A path as runs of points no more than PATH_JUMP_M apart (a placement starts a new run)."""
+    runs = []
+    for p in points:
+        if runs and math.hypot(p[0] - runs[-1][-1][0], p[1] - runs[-1][-1][1]) <= PATH_JUMP_M:
+            runs[-1].append(p)
+        else:
+            runs.append([p])
+    return runs
+
+
+def plot_runs(ax, points, label, **style):
+    """The path's runs as lines (one legend entry); single points of a placement as dots."""
+    for run in split_at_jumps(points):
+        xs, ys = [p[0] for p in run], [p[1] for p in run]
+        if len(run) == 1:
+            ax.plot(xs, ys, ".", color=style.get("color"), ms=3, label=label)
+        else:
+            ax.plot(xs, ys, label=label, **style)
+        label = None
+
+
+def trajectory_figure(run_dir, plt):
+    """The run over the world's map (world.json): each robot's true path, its controller's
+    estimate (estimates.csv) and every scored estimate (scored.csv), the occluders', the ball's;
+    axes in m, equal aspect; below, the ball's height over time when it leaves the floor. None
+    when the run has no world.json (a run of an older omnisim)."""
+    world_path = os.path.join(run_dir, "world.json")
+    if not os.path.isfile(world_path):
+        return None
+    from matplotlib.patches import Polygon, Wedge
+    world = read_world_map(world_path)
+    truth_path = os.path.join(run_dir, "truth.csv")
+    _, truth = read_csv(truth_path, ("t", "entity", "x", "y", "z"))
+    tracks = {}
+    for n, r in enumerate(truth, start=2):
+        tracks.setdefault(r["entity"], []).append(
+            tuple(number(r[c], truth_path, n, c) for c in ("t", "x", "y", "z")))
+    est_path = os.path.join(run_dir, "estimates.csv")
+    _, est = read_csv(est_path, ("t", "robot", "quantity", "estimate"))
+    estimate = {}  # (robot, "pose" | "ball") -> {t: {quantity: value}}
+    for n, r in enumerate(est, start=2):
+        q = r["quantity"]
+        kind = "pose" if q in ("x", "y") else "ball" if q in ("ball_x", "ball_y", "ball_z") else None
+        if kind:
+            estimate.setdefault((r["robot"], kind), {}).setdefault(
+                number(r["t"], est_path, n, "t"), {})[q] = number(r["estimate"], est_path, n, "estimate")
+    scored = {}
+    scored_path = os.path.join(run_dir, "scored.csv")
+    if os.path.isfile(scored_path):
+        _, rows = read_csv(scored_path, ("t", "robot", "name", "x", "y"))
+        for n, r in enumerate(rows, start=2):
+            scored.setdefault((r["robot"], r["name"]), []).append(
+                (number(r["x"], scored_path, n, "x"), number(r["y"], scored_path, n, "y")))
+    kinds = {e.get("name"): e.get("kind") for e in world["entities"] if isinstance(e, dict)}
+    ball_radius = float(world.get("ball_radius_m", 0.0) or 0.0)
+    ball_track = tracks.get("ball", []) if kinds.get("ball") == "ball" else []
+    ball_top = max((p[3] for p in ball_track), default=0.0)
+    height_panel = bool(ball_track) and ball_top > ball_radius + 0.05
+
+    fig = plt.figure()
+    if height_panel:
+        ax, axh = fig.subplots(2, 1, gridspec_kw={"height_ratios": [4, 1.2]})
+    else:
+        ax = fig.subplots()
+    # The view holds the paint, the small shapes (goals, posts, props), the landmarks and every
+    # path; the hall's floor and walls around them are drawn but do not widen it.
+    xs, ys = [], []
+    wide = []
+    for shape in world["shapes"]:
+        colour = shape.get("colour", "#999999")
+        if "ring" in shape:
+            ring = shape["ring"]
+            c, outer, inner = ring["centre"], ring["outer_m"], ring["inner_m"]
+            ax.add_patch(Wedge((c[0], c[1]), outer, 0, 360, width=outer - inner, color=colour, lw=0, zorder=1))
+            xs += [c[0] - outer, c[0] + outer]
+            ys += [c[1] - outer, c[1] + outer]
+        elif len(shape["polygon"]) >= 3:
+            poly = shape["polygon"]
+            ax.add_patch(Polygon(poly, closed=True, facecolor=colour, edgecolor="none", zorder=1))
+            extent = max(max(p[k] for p in poly) - min(p[k] for p in poly) for k in (0, 1))
+            if shape.get("kind") == "paint" or extent < MAP_SMALL_SHAPE_M:
+                xs += [p[0] for p in poly]
+                ys += [p[1] for p in poly]
+            else:
+                wide.append(poly)
+    lights = [l for l in world["landmarks"] if l.get("kind") == "light"]
+    if lights:
+        ax.plot([l["position"][0] for l in lights], [l["position"][1] for l in lights], "o", ms=7, mfc="#ffe066",
+                mec="0.2", zorder=3, label="ceiling lights (world.json)")
+        for l in lights:
+            ax.annotate(l.get("label", ""), (l["position"][0], l["position"][1]), xytext=(4, 4),
+                        textcoords="offset points", fontsize=6, color="0.15", zorder=3)
+        xs += [l["position"][0] for l in lights]
+        ys += [l["position"][1] for l in lights]
+    robots = [e["name"] for e in world["entities"] if e.get("kind") == "robot"]
+    occluder_label = "occluders (true paths)"
+    for e in world["entities"]:
+        points = [(p[1], p[2]) for p in tracks.get(e.get("name"), [])]
+        xs += [p[0] for p in points]
+        ys += [p[1] for p in points]
+        if e.get("kind") == "occluder":
+            plot_runs(ax, points, occluder_label, color="0.35", lw=1, zorder=4)
+            occluder_label = None
+    if ball_track:
+        plot_runs(ax, [(p[1], p[2]) for p in ball_track], "ball (truth)", color="#ff8c00", lw=1.5, zorder=5)
+        ax.plot([ball_track[0][1]], [ball_track[0][2]], "o", color="#ff8c00", mec="0.1", ms=6, zorder=5,
+                label="ball at the start")
+    k = 0
+    for i, name in enumerate(robots):
+        colour = ROBOT_COLOURS[i % len(ROBOT_COLOURS)]
+        entity = next(e for e in world["entities"] if e.get("name") == name)
+        if entity.get("course"):
+            c = entity["course"]
+            ax.plot([p[0] for p in c], [p[1] for p in c], ":", color="white", lw=1.2, zorder=4)
+            ax.plot([p[0] for p in c[1:]], [p[1] for p in c[1:]], "x", color="white", mec="0.2", ms=7, mew=1.5,
+                    zorder=4, label="%s course (waypoints)" % name)
+            xs += [p[0] for p in c]
+            ys += [p[1] for p in c]
+        points = [(p[1], p[2]) for p in tracks.get(name, [])]
+        plot_runs(ax, points, "%s truth" % name, color=colour, lw=2.2, zorder=6)
+        if points:
+            ax.plot([points[0][0]], [points[0][1]], "o", mfc="none", mec=colour, ms=10, mew=2, zorder=6)
+            ax.plot([points[-1][0]], [points[-1][1]], "o", color=colour, ms=6, zorder=6)
+        pose = estimate.get((name, "pose"), {})
+        ts = sorted(t for t in pose if "x" in pose[t] and "y" in pose[t])
+        if ts:
+            plot_runs(ax, [(pose[t]["x"], pose[t]["y"]) for t in ts], "%s estimate (controller's)" % name,
+                      color=colour, lw=1, ls="--", zorder=7)
+        for (robot, est_name), pts in sorted(scored.items()):
+            if robot != name:
+                continue
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], ".", ms=4 if len(pts) < 200 else 2, zorder=8,
+                    color=ESTIMATE_COLOURS[k % len(ESTIMATE_COLOURS)],
+                    label="%s (scored)" % est_name if len(robots) == 1 else "%s %s (scored)" % (name, est_name))
+            k += 1
+        ball_est = estimate.get((name, "ball"), {})
+        bts = sorted(t for t in ball_est if len(ball_est[t]) == 3)
+        if bts and i == 0:
+            plot_runs(ax, [(ball_est[t]["ball_x"], ball_est[t]["ball_y"]) for t in bts],
+                      "%s's ball estimate" % name, color="#1f3fbf", lw=1, zorder=7)
+    if not xs:  # nothing small: the whole world
+        xs = [p[0] for poly in wide for p in poly]
+        ys = [p[1] for poly in wide for p in poly]
+    aspect = 0.7
+    if xs:
+        pad = 0.04 * max(max(xs) - min(xs), max(ys) - min(ys), 1.0)
+        ax.set_xlim(min(xs) - pad, max(xs) + pad)
+        ax.set_ylim(min(ys) - pad, max(ys) + pad)
+        aspect = (max(ys) - min(ys) + 2 * pad) / (max(xs) - min(xs) + 2 * pad)
+    # The map 8 in wide (its height as the world's, within 3 to 9 in), the legend beside it.
+    map_height = min(9.0, max(3.0, 8.0 * aspect)) + 0.9
+    fig.set_size_inches(12.5, map_height + (2.4 if height_panel else 0.0))
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.grid(True, color="0.5", alpha=0.35)
+    ax.set_axisbelow(False)
+    ax.set_title("%s over the map of %s (top view)" % (world.get("scenario", ""), world.get("world", "")))
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, markerscale=1.5)
+    if height_panel:
+        axh.plot([p[0] for p in ball_track], [p[3] for p in ball_track], color="#ff8c00", lw=1.5,
+                 label="ball centre (truth)")
+        ball_est = estimate.get((robots[0], "ball"), {}) if robots else {}
+        bts = sorted(t for t in ball_est if len(ball_est[t]) == 3)
+        if bts:
+            axh.plot(bts, [ball_est[t]["ball_z"] for t in bts], ".", color="#1f3fbf", ms=2,
+                     label="%s's ball estimate" % robots[0])
+        axh.set_ylim(0, 1.1 * ball_top)
+        axh.set_xlabel("simulation time t (s)")
+        axh.set_ylabel("ball height (m)")
+        axh.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    return png_bytes(fig, plt)
+
+
 def camera_times(scenario):
     """ROBOT.CAMERA -> (rate_hz, phase_s) from the scenario file (defaults 30 Hz, 0 s)."""
     out = {}
@@ -528,12 +730,17 @@ def run_page(run_dir, data_root, plt, back_link=None):
                     else "<p class=\"note\">The scenario has no <code>expect:</code>.</p>")
 
     body.append("<h2>Trajectory over the map</h2>")
-    traj = os.path.join(run_dir, "trajectory.png")
-    if os.path.isfile(traj):
-        with open(traj, "rb") as f:
-            body.append(img(data_uri(f.read()), "trajectory.png"))
+    traj = trajectory_figure(run_dir, plt)
+    fallback = os.path.join(run_dir, "trajectory.png")
+    if traj:
+        body.append(img(data_uri(traj), "trajectory over the map"))
+    elif os.path.isfile(fallback):  # a run without world.json: its own quick look
+        with open(fallback, "rb") as f:
+            body.append(img(data_uri(f.read()), "trajectory.png",
+                            "the run's trajectory.png: the run has no world.json to draw the map from"))
     else:
-        body.append("<p class=\"note\">%s is missing.</p>" % esc(traj))
+        body.append("<p class=\"note\">%s and %s are missing.</p>" % (esc(os.path.join(run_dir, "world.json")),
+                                                                     esc(fallback)))
 
     body.append("<h2>Error over time</h2>")
     plot = error_plot(run_dir, plt)
@@ -604,6 +811,12 @@ def sweep_plots(sweep_dir, metrics, plt):
         for axis in axes:
             others = [a for a in axes if a != axis]
             on_axis = [r for r in cells if r[axis] != ""]
+            # A list axis of which one component varies ([0, 0, 0.5], [0, 0, 1], ...: a mount's
+            # rotation) is drawn against that component.
+            component = varying_component([r[axis] for r in on_axis])
+            label_axis = axis if component is None else "%s[%d]" % (axis, component)
+            if component is not None:
+                on_axis = [dict(r, **{axis: number_list(r[axis])[component]}) for r in on_axis]
             numeric = bool(on_axis) and all(is_number(r[axis]) for r in on_axis)
             categories = sorted({r[axis] for r in on_axis}, key=lambda v: float(v) if numeric else v)
             groups = {}
@@ -649,16 +862,39 @@ def sweep_plots(sweep_dir, metrics, plt):
             if not numeric:
                 ax.set_xticks(range(len(categories)))
                 ax.set_xticklabels(categories, rotation=20, ha="right")
-            ax.set_xlabel(axis + axis_unit(axis) + (" (log scale)" if log_x else ""))
+            ax.set_xlabel(label_axis + axis_unit(axis) + (" (log scale)" if log_x else ""))
             ax.set_ylabel(m + unit_of(m))
-            ax.set_title("%s against %s\n(mean over the seeds, bars: 95 %% interval)" % (m, axis.split(".")[-1]), fontsize=10)
+            ax.set_title("%s against %s\n(mean over the seeds, bars: 95 %% interval)" % (m, label_axis.split(".")[-1]),
+                         fontsize=10)
             ax.margins(x=0.08, y=0.12)
             ax.legend(fontsize=8, title=None if many else ("other axes" if others else None))
             out[m][axis] = png_bytes(fig, plt)
     return out
 
 
+def number_list(text):
+    """The components of a flow list of numbers as written ("[0, 0, 0.5]"), else None."""
+    if not (text.startswith("[") and text.endswith("]")):
+        return None
+    parts = [p.strip() for p in text[1:-1].split(",")]
+    return parts if parts and all(is_number(p) for p in parts) else None
+
+
+def varying_component(values):
+    """The index of the one component that varies among lists of numbers of one length, else None."""
+    lists = [number_list(v) for v in values]
+    if len(set(values)) < 2 or any(l is None for l in lists) or len({len(l) for l in lists}) != 1:
+        return None
+    varying = [k for k in range(len(lists[0])) if len({float(l[k]) for l in lists}) > 1]
+    return varying[0] if len(varying) == 1 else None
+
+
 def unit_of(metric):
+    # RFC Stuttgart's Table I (docs/results/stuttgart.md): abs_error.x, z, h, d in m, phi in deg.
+    if re.search(r"\.abs_error\.phi$", metric):
+        return " (deg)"
+    if re.search(r"\.abs_error\.[xzhd]$", metric):
+        return " (m)"
     for suffix, unit in (("_m", "m"), ("_deg", "deg"), ("_s", "s"), ("_ms", "ms"), ("_mps", "m/s"),
                          ("_pct", "%"), ("_us_per_step", "µs")):
         parts = metric.split(".")
@@ -914,6 +1150,9 @@ def main(argv):
     p = sub.add_parser("plots")
     p.add_argument("dir")
     p.add_argument("--metric", action="append", default=[])
+    p = sub.add_parser("trajectory")
+    p.add_argument("dir")
+    p.add_argument("--out", required=True)
     for name in ("sun2004-k", "gamallo-errors", "gamallo-sweep"):
         p = sub.add_parser(name)
         p.add_argument("csv")
@@ -925,6 +1164,14 @@ def main(argv):
         figures = {"sun2004-k": lambda: sun2004_k_figure(args.csv, plt),
                    "gamallo-errors": lambda: gamallo_errors_figure(args.csv, args.title, plt),
                    "gamallo-sweep": lambda: gamallo_sweep_figure(args.csv, args.title, plt)}
+        if args.command == "trajectory":
+            check_run_dir(args.dir)
+            png = trajectory_figure(args.dir, plt)
+            if png is None:
+                raise BadInput(os.path.join(args.dir, "world.json"), "missing: run it with an omnisim that writes it")
+            write_bytes_atomically(args.out, png)
+            print("wrote %s" % args.out)
+            return 0
         if args.command in figures:
             write_bytes_atomically(args.out, figures[args.command]())
             print("wrote %s" % args.out)

@@ -64,7 +64,7 @@ void WriteFile(const fs::path& path, const std::string& text) {
 const std::set<std::string>& RunFileNames() {
   static const std::set<std::string> names = {"truth.csv", "estimates.csv", "scored.csv", "metrics.json",
                                               "trajectory.png", "shots.csv", "grid.csv", "frames",
-                                              "camera_truth.yaml", "survey.csv"};
+                                              "camera_truth.yaml", "survey.csv", "world.json"};
   return names;
 }
 
@@ -416,6 +416,7 @@ void WriteRunFiles(const Scenario& scenario, const RunResult& result, const std:
   }
   if (any_truth) WriteFile(dir / "camera_truth.yaml", CameraTruthYaml(scenario));
   if (scenario.survey) WriteFile(dir / "survey.csv", SurveyCsv(scenario));
+  WriteFile(dir / "world.json", WorldJson(scenario, result));
   WriteTrajectoryPng(scenario, result, (dir / "trajectory.png").string());
 }
 

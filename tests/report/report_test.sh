@@ -62,6 +62,23 @@ RunPage)
   [[ $(grep -o 'src="data:image/png;base64,' report.html | wc -l) == 3 ]] || fail "not 3 inline images"
   ! grep -q 'src="[^d]' report.html || fail "an image not inline"
   [[ $(ls -A | grep -c -v -e '^run$' -e '^out.txt$' -e '^report.html$') == 0 ]] || { ls -A; fail "files left beside the report"; }
+  # The trajectory is drawn from world.json over the map (matplotlib), not the run's own
+  # trajectory.png; without world.json (a run of an older omnisim) the page shows that PNG.
+  contains report.html 'alt="trajectory over the map"'
+  traj=$(base64 -w0 run/trajectory.png)
+  ! grep -qF "$traj" report.html || fail "the page shows the run's trajectory.png, not the map from world.json"
+  "$python" "$source_dir/report/omnisim_report.py" trajectory run --out traj.png > /dev/null
+  "$python" -c "import base64, sys; sys.exit(base64.b64encode(open('traj.png', 'rb').read()).decode() not in open('report.html').read())" ||
+    fail "omnisim_report.py trajectory draws another figure than the page's"
+  rm traj.png
+  cp -r run old_run && rm old_run/world.json
+  "$omnisim" report old_run --out old.html > /dev/null
+  grep -qF "$traj" old.html || fail "without world.json the page lacks the run's trajectory.png"
+  contains old.html "the run has no world.json to draw the map from"
+  printf '{"format": "omnisim_world_map",\n "shapes": [oops]}\n' > old_run/world.json
+  expect_exit 2 "old_run/world.json:2: not valid JSON" "$omnisim" report old_run --out old2.html
+  [[ ! -e old2.html ]] || fail "a page was written from a corrupt world.json"
+  rm -r old_run old.html
   # The same run gives the same bytes.
   "$omnisim" report run --out again.html > /dev/null
   cmp report.html again.html
@@ -232,7 +249,7 @@ t = t[:i] + 'AAAA' + t[i + 40:]
 open('broken.html', 'w').write(t.replace('</body>', '<script>console.error(\"omnisim test error\")</script></body>'))"
   set +e; check broken.html --screenshot broken.png 2> err.txt; code=$?; set -e
   [[ $code == 1 ]] || { cat err.txt; fail "a broken page passed (exit $code)"; }
-  grep -q "1 of 3 images did not decode: trajectory.png" err.txt || { cat err.txt; fail "a broken image passed"; }
+  grep -q "1 of 3 images did not decode: trajectory over the map" err.txt || { cat err.txt; fail "a broken image passed"; }
   grep -q 'console: "omnisim test error"' err.txt || { cat err.txt; fail "a console error passed"; }
   echo "headless Chromium: the run and sweep pages clean, screenshots in $work; a broken image and a console error fail"
   ;;

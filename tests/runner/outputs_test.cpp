@@ -39,7 +39,7 @@ TEST(Outputs, FilesHaveTheDocumentedColumnsAndRows) {
   const std::string file = testing::ShippedWithoutExpect("waypoint_odometry");
   const CliResult r = RunOmnisim("run '" + file + "' --duration 2 --out '" + out + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"truth.csv", "estimates.csv", "metrics.json", "trajectory.png"}) {
+  for (const char* f : {"truth.csv", "estimates.csv", "metrics.json", "trajectory.png", "world.json"}) {
     EXPECT_TRUE(fs::is_regular_file(out + "/" + f)) << f;
   }
   EXPECT_FALSE(fs::exists(out + "/frames")) << "waypoint_odometry has no camera";
@@ -90,6 +90,22 @@ TEST(Outputs, FilesHaveTheDocumentedColumnsAndRows) {
   EXPECT_NE(r.out.find("localization.position_error_m.mean"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("wrote " + out), std::string::npos) << r.out;
   EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
+
+  // world.json: the map the report draws (docs/scenarios.md, "Outputs").
+  const std::string world = testing::ReadFile(out + "/world.json");
+  EXPECT_EQ(world.rfind("{\n  \"format\": \"omnisim_world_map\",\n  \"version\": 1,\n  \"world\": \"robocup_msl_2004\",\n", 0),
+            0u) << world.substr(0, 200);
+  EXPECT_NE(world.find("{\"name\": \"carpet\", \"kind\": \"solid\", \"colour\": \"#"), std::string::npos);
+  EXPECT_NE(world.find("\"polygon\": [[6.0000, 4.0000], [-6.0000, 4.0000], [-6.0000, -4.0000], [6.0000, -4.0000]]"),
+            std::string::npos) << "the 12 x 8 m carpet";
+  EXPECT_NE(world.find("\"kind\": \"paint\""), std::string::npos) << "the field lines";
+  EXPECT_NE(world.find("\"ring\": {\"centre\": [0.0000, 0.0000]"), std::string::npos) << "the centre circle";
+  EXPECT_NE(world.find("{\"kind\": \"corner_post\", \"name\": \"post_1\", \"label\": \"post_1\", \"position\": [6.5000, 4.5000, 0.0000]}"),
+            std::string::npos);
+  EXPECT_NE(world.find("{\"name\": \"r1\", \"kind\": \"robot\", \"course\": [[-2.5000, -1.0000], [0.5000, -1.0000]"),
+            std::string::npos);
+  EXPECT_NE(world.find("{\"name\": \"ball\", \"kind\": \"ball\"}"), std::string::npos);
+  EXPECT_EQ(world.substr(world.size() - 26), "\"ball_radius_m\": 0.1100\n}\n");
 
   const cv::Mat map = cv::imread(out + "/trajectory.png");
   EXPECT_GT(map.cols, 400);

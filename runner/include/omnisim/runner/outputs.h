@@ -44,6 +44,12 @@ std::string MetricsJson(const RunResult& result);
 std::string CameraTruthYaml(const Scenario& scenario);
 // survey.csv: every landmark the stages' map holds, true and surveyed (written with `survey:`).
 std::string SurveyCsv(const Scenario& scenario);
+// world.json: what the report's map is drawn from (docs/scenarios.md, "Outputs"): the world's
+// primitives below 2 m seen from above (each a convex polygon, or a ring for a flat annulus,
+// with its colour, kind and top), the goals, corner posts and lights, the entities of truth.csv
+// with their kind and each robot's course. Coordinates in m to 0.1 mm: the same bytes for the
+// same scenario.
+std::string WorldJson(const Scenario& scenario, const RunResult& result);
 // The field map from the world (top-down), with each robot's course, true and estimated
 // trajectory, the occluders' and the ball's paths. Throws std::runtime_error if it cannot write.
 void WriteTrajectoryPng(const Scenario& scenario, const RunResult& result, const std::string& path);
