@@ -389,7 +389,8 @@ WORLD_FORMAT = "omnisim_world_map"  # world.json, written by omnisim run (docs/s
 MAP_SMALL_SHAPE_M = 3.0  # m: shapes smaller than this each way (goals, posts, props) set the view
 PATH_JUMP_M = 0.5  # m between two truth rows beyond which an entity was placed, not moved
 ROBOT_COLOURS = ("#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#e377c2")
-ESTIMATE_COLOURS = ("#ff7f0e", "#17becf", "#bcbd22", "#7f7f7f", "#e377c2", "#8c564b", "#9467bd", "#1f77b4")
+# The scored estimates' dots: none of them red, the first robot's truth.
+ESTIMATE_COLOURS = ("#ff7f0e", "#17becf", "#bcbd22", "#1f77b4", "#9467bd", "#7f7f7f", "#2ca02c", "#e377c2")
 
 
 def read_world_map(path):
@@ -540,11 +541,11 @@ def trajectory_figure(run_dir, plt):
         ts = sorted(t for t in pose if "x" in pose[t] and "y" in pose[t])
         if ts:
             plot_runs(ax, [(pose[t]["x"], pose[t]["y"]) for t in ts], "%s estimate (controller's)" % name,
-                      color=colour, lw=1, ls="--", zorder=7)
+                      color="black" if len(robots) == 1 else colour, lw=1, ls="--", zorder=7)
         for (robot, est_name), pts in sorted(scored.items()):
             if robot != name:
                 continue
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], ".", ms=4 if len(pts) < 200 else 2, zorder=8,
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], ".", ms=4 if len(pts) < 200 else 2, zorder=5.5,
                     color=ESTIMATE_COLOURS[k % len(ESTIMATE_COLOURS)],
                     label="%s (scored)" % est_name if len(robots) == 1 else "%s %s (scored)" % (name, est_name))
             k += 1
