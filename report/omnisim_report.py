@@ -101,17 +101,22 @@ def data_uri(png):
 # Reading the inputs, strictly
 
 
-def read_metrics(path):
-    """metrics.json: {"scenario": str, "seed": int, "metrics": {name: number or null}}."""
-    if not os.path.isfile(path):
-        raise BadInput(path, "missing: a run folder holds the metrics.json that `omnisim run` writes")
+def read_json(path):
+    """A JSON file's value, or BadInput naming its line where it is not JSON."""
     try:
         with open(path, encoding="utf-8") as f:
-            doc = json.load(f)
+            return json.load(f)
     except json.JSONDecodeError as e:
         raise BadInput(path, "not valid JSON: %s (column %d)" % (e.msg, e.colno), e.lineno)
     except UnicodeDecodeError as e:
         raise BadInput(path, "not UTF-8 text: %s" % e)
+
+
+def read_metrics(path):
+    """metrics.json: {"scenario": str, "seed": int, "metrics": {name: number or null}}."""
+    if not os.path.isfile(path):
+        raise BadInput(path, "missing: a run folder holds the metrics.json that `omnisim run` writes")
+    doc = read_json(path)
     if not isinstance(doc, dict):
         raise BadInput(path, "must be a JSON object with scenario, seed and metrics")
     for key, kind, what in (("scenario", str, "a string"), ("seed", int, "a whole number"),
@@ -395,13 +400,7 @@ ESTIMATE_COLOURS = ("#ff7f0e", "#17becf", "#bcbd22", "#1f77b4", "#9467bd", "#7f7
 
 def read_world_map(path):
     """world.json: the map omnisim run writes beside truth.csv, checked for its form."""
-    try:
-        with open(path, encoding="utf-8") as f:
-            doc = json.load(f)
-    except json.JSONDecodeError as e:
-        raise BadInput(path, "not valid JSON: %s (column %d)" % (e.msg, e.colno), e.lineno)
-    except UnicodeDecodeError as e:
-        raise BadInput(path, "not UTF-8 text: %s" % e)
+    doc = read_json(path)
     if not isinstance(doc, dict) or doc.get("format") != WORLD_FORMAT:
         raise BadInput(path, "format: must be %s" % WORLD_FORMAT)
     for key in ("shapes", "landmarks", "entities"):
