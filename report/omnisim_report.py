@@ -864,8 +864,9 @@ def sweep_plots(sweep_dir, metrics, plt):
                 ax.set_xticklabels(categories, rotation=20, ha="right")
             ax.set_xlabel(label_axis + axis_unit(axis) + (" (log scale)" if log_x else ""))
             ax.set_ylabel(m + unit_of(m))
-            ax.set_title("%s against %s\n(mean over the seeds, bars: 95 %% interval)" % (m, label_axis.split(".")[-1]),
-                         fontsize=10)
+            short = label_axis.split(".")
+            short = ".".join(short[-2:]) if short[-1].isdigit() else short[-1]  # position.2, not 2
+            ax.set_title("%s against %s\n(mean over the seeds, bars: 95 %% interval)" % (m, short), fontsize=10)
             ax.margins(x=0.08, y=0.12)
             ax.legend(fontsize=8, title=None if many else ("other axes" if others else None))
             out[m][axis] = png_bytes(fig, plt)
