@@ -409,13 +409,15 @@ std::vector<SlurmPart> WriteSlurmScripts(const SweepFolder& folder, const Engine
   std::error_code ec;
   fs::create_directories(dir / "slurm", ec);
   // A previous run's scripts go first: a part with nothing left to run has no script.
+  std::vector<fs::path> old_scripts;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
-    if (name == "slurm.sh" || (name.rfind("slurm_", 0) == 0 && name.size() > 9 &&
-                               name.compare(name.size() - 3, 3, ".sh") == 0)) {
-      fs::remove(entry.path(), ec);
-    }
+    const bool part = name.size() >= 12 && name.rfind("slurm_", 0) == 0 &&
+                      name.compare(name.size() - 3, 3, ".sh") == 0 &&
+                      name.find_first_not_of("0123456789", 6) == name.size() - 3;  // slurm_NNN.sh
+    if (name == "slurm.sh" || part) old_scripts.push_back(entry.path());
   }
+  for (const fs::path& p : old_scripts) fs::remove(p, ec);
   const bool split = parts.size() > 1;
   if (parts.empty()) parts.push_back(SlurmPart{0, {}, ""});  // nothing to run: a script all the same
   for (std::size_t k = 0; k < parts.size(); ++k) {

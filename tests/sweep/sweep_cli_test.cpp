@@ -231,8 +231,10 @@ TEST(SweepCli, SlurmSplitsASweepLargerThanMaxArraySizeAndResumesAcrossTheArrays)
     fs::create_directories(out);
     std::ofstream(out / "metrics.json") << Read(dir / "jobs" / "00017" / "out" / "metrics.json");
   }
+  std::ofstream(dir / "slurm_notes.sh") << "# not omnisim's\n";
   const auto again = RunOmnisim(command);
   ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_TRUE(fs::exists(dir / "slurm_notes.sh")) << "only slurm.sh and slurm_NNN.sh are omnisim's to remove";
   EXPECT_TRUE(fs::exists(dir / "slurm_002.sh"));
   EXPECT_FALSE(fs::exists(dir / "slurm_003.sh")) << "the previous run's scripts are removed";
   std::vector<std::size_t> rest = ScriptJobs(Read(dir / "slurm_001.sh"), 8);
