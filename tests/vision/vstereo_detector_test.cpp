@@ -48,6 +48,8 @@ const VStereoBlob* Nearest(const VStereoDetections& d, const Vec3& truth, bool s
   }
   return best;
 }
+// The blob points into `d`: a temporary would be gone before the pointer is read.
+const VStereoBlob* Nearest(VStereoDetections&& d, const Vec3& truth, bool seen_only = true) = delete;
 
 bool Finite(const VStereoDetections& d) {
   for (const VStereoBlob& b : d.blobs) {
@@ -485,7 +487,8 @@ TEST(VStereoDetector, ABallAgainstTheVoidAboveAWallIsFittedByItsLitOutline) {
   const VStereoDetectorOptions options[2] = {VStereoDetectorOptions(), before};
   for (int k = 0; k < 2; ++k) {
     const VStereoDetector detector(rig.scene.cameras[0].camera, rig.colours, options[k]);
-    const VStereoBlob* b = Nearest(detector.Detect(out.colour), truth);
+    const auto found = detector.Detect(out.colour);  // Nearest points into it: keep it alive
+    const VStereoBlob* b = Nearest(found, truth);
     ASSERT_NE(b, nullptr) << k;
     error[k] = AngleBetween(b->ray, truth);
   }
