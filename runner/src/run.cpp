@@ -933,6 +933,18 @@ class ScenarioRun {
     }
   }
 
+  // The statistics of scored estimate `name` in `stats`, created with `kind`; one name never
+  // mixes kinds.
+  static ScoredStats& ScoredStatsFor(std::map<std::string, ScoredStats>* stats, const std::string& name,
+                                     ScoredKind kind) {
+    auto [it, added] = stats->try_emplace(name);
+    if (added) it->second.kind = kind;
+    if (it->second.kind != kind) {
+      throw std::logic_error("scored estimate '" + name + "' mixes poses, ball positions, 3D ball positions and objects");
+    }
+    return it->second;
+  }
+
   // A scored estimate (interfaces.h) against the truth at its stamp: scored.csv and NAME.*.
   void ScoreAtStamp(const RobotRuntime& rt, const ScoredEstimate& e, std::int64_t now) {
     const int fields = int{e.world_T_robot.has_value()} + int{e.world_p_ball.has_value()} +
@@ -950,16 +962,16 @@ class ScenarioRun {
                             : e.world_p_ball_3d ? ScoredKind::kBall3d
                                                 : ScoredKind::kObjects;
     const std::size_t k = static_cast<std::size_t>(std::max<std::int64_t>(0, StepOf(e.stamp, d_.dt)));
-    auto [it, added] = scored_.try_emplace(e.name);
-    ScoredStats& st = it->second;
-    if (added) st.kind = kind;
-    if (st.kind != kind) {
-      throw std::logic_error("scored estimate '" + e.name + "' mixes poses, ball positions, 3D ball positions and objects");
-    }
+    const int robot_index = static_cast<int>(&rt - robots_.data());
+    // The pooled statistics (NAME.*, every robot's samples) and, in a run with several robots,
+    // this robot's own (robot.R.NAME.*).
+    std::vector<ScoredStats*> targets = {&ScoredStatsFor(&scored_, e.name, kind)};
+    if (robots_.size() > 1) targets.push_back(&ScoredStatsFor(&robot_scored_[robot_index], e.name, kind));
     if (e.world_objects) {
-      ++st.entries;
-      st.detections += static_cast<int>(e.world_objects->size());
-      const int robot_index = static_cast<int>(&rt - robots_.data());
+      for (ScoredStats* st : targets) {
+        ++st->entries;
+        st->detections += static_cast<int>(e.world_objects->size());
+      }
       for (ObjectScores& o : objects_) {
         if (o.metric().estimate != e.name || &robots_[o.metric().robot] != &rt) continue;
         std::vector<TruthObject> scored, scene;
@@ -982,7 +994,7 @@ class ScenarioRun {
       row.truth_yaw = truth.yaw;
       row.position_error = (e.world_T_robot->translation() - truth.translation()).norm();
       row.heading_error = std::abs(sim::WrapAngle(e.world_T_robot->yaw - truth.yaw)) * core::kRadToDeg;
-      st.heading_error_deg.Add(row.heading_error);
+      for (ScoredStats* st : targets) st->heading_error_deg.Add(row.heading_error);
     } else if (s_.ball.present) {
       if (InBallSettling(e.stamp)) return;
       const sim::Vec3& truth = ball_history_[k];
@@ -995,7 +1007,7 @@ class ScenarioRun {
       if (e.world_p_ball_3d) {
         row.z = e.world_p_ball_3d->z();
         row.truth_z = truth.z();
-        ScoreRobotFrame(rt.history[k], *e.world_p_ball_3d, truth, &st);
+        for (ScoredStats* st : targets) ScoreRobotFrame(rt.history[k], *e.world_p_ball_3d, truth, st);
         for (GridScores& g : grids_) {
           if (g.grid().estimate == e.name && &robots_[g.grid().robot] == &rt) g.Add(rt.history[k], *e.world_p_ball_3d, truth);
         }
@@ -1003,7 +1015,7 @@ class ScenarioRun {
     } else {
       return;
     }
-    st.position_error.Add(row.position_error);
+    for (ScoredStats* st : targets) st->position_error.Add(row.position_error);
     result_.scored.push_back(std::move(row));
   }
 
@@ -1274,23 +1286,9 @@ class ScenarioRun {
       for (const RobotRuntime& r : robots_) AddRobotMetrics("robot." + r.robot->name + ".", {&r});
     }
     std::map<std::string, double>& m = result_.metrics;
-    for (const auto& [name, st] : scored_) {
-      if (st.kind == ScoredKind::kObjects) {
-        m[name + ".count"] = st.entries;
-        m[name + ".detections"] = st.detections;
-        continue;
-      }
-      m[name + ".count"] = static_cast<double>(st.position_error.values.size());
-      if (st.position_error.values.empty()) continue;
-      m[name + ".position_error_m.mean"] = st.position_error.Mean();
-      m[name + ".position_error_m.p95"] = st.position_error.P95();
-      m[name + ".position_error_m.max"] = st.position_error.Max();
-      if (st.kind == ScoredKind::kPose) {
-        m[name + ".heading_error_deg.mean"] = st.heading_error_deg.Mean();
-        m[name + ".heading_error_deg.p95"] = st.heading_error_deg.P95();
-        m[name + ".heading_error_deg.max"] = st.heading_error_deg.Max();
-      }
-      if (st.kind == ScoredKind::kBall3d) AddBall3dMetrics(name, st);
+    for (const auto& [name, st] : scored_) AddScoredMetrics(name, st);
+    for (const auto& [robot, stats] : robot_scored_) {
+      for (const auto& [name, st] : stats) AddScoredMetrics(RobotPrefix(robot) + name, st);
     }
     ShotMetrics();
     MatchMetrics();
@@ -1308,14 +1306,65 @@ class ScenarioRun {
         m[a.name + ".min_clearance_m"] = approach_min_[i] - s_.ball.radius - a.reach;
       }
     }
-    for (const RobotRuntime& r : robots_) {
-      r.perception->AddMetrics(&m);
-      r.estimator->AddMetrics(&m);
-      r.controller->AddMetrics(&m);
-    }
+    AddStageMetrics();
     result_.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start_).count();
     totals_.wall_s = result_.wall_seconds;
     AddRunMetrics(false);
+  }
+
+  std::string RobotPrefix(int robot) const { return "robot." + robots_[static_cast<std::size_t>(robot)].robot->name + "."; }
+
+  // NAME.* of one scored estimate's statistics (interfaces.h lists them by kind).
+  void AddScoredMetrics(const std::string& name, const ScoredStats& st) {
+    std::map<std::string, double>& m = result_.metrics;
+    if (st.kind == ScoredKind::kObjects) {
+      m[name + ".count"] = st.entries;
+      m[name + ".detections"] = st.detections;
+      return;
+    }
+    m[name + ".count"] = static_cast<double>(st.position_error.values.size());
+    if (st.position_error.values.empty()) return;
+    m[name + ".position_error_m.mean"] = st.position_error.Mean();
+    m[name + ".position_error_m.p95"] = st.position_error.P95();
+    m[name + ".position_error_m.max"] = st.position_error.Max();
+    if (st.kind == ScoredKind::kPose) {
+      m[name + ".heading_error_deg.mean"] = st.heading_error_deg.Mean();
+      m[name + ".heading_error_deg.p95"] = st.heading_error_deg.P95();
+      m[name + ".heading_error_deg.max"] = st.heading_error_deg.Max();
+    }
+    if (st.kind == ScoredKind::kBall3d) AddBall3dMetrics(name, st);
+  }
+
+  // The stages' own metrics (AddMetrics). One robot: as the stages write them. Several robots:
+  // each robot's under robot.R.NAME, and NAME itself is the one robot's value where only one
+  // robot writes it, or the mean over the robots that write it (docs/scenarios.md, "Metrics of
+  // several robots"); never one robot's value standing for all.
+  void AddStageMetrics() {
+    std::map<std::string, double>& m = result_.metrics;
+    if (robots_.size() == 1) {
+      const RobotRuntime& r = robots_.front();
+      r.perception->AddMetrics(&m);
+      r.estimator->AddMetrics(&m);
+      r.controller->AddMetrics(&m);
+      return;
+    }
+    std::map<std::string, std::vector<double>> written;  // NAME -> each writing robot's value
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+      const RobotRuntime& r = robots_[i];
+      MetricValues own;
+      r.perception->AddMetrics(&own);
+      r.estimator->AddMetrics(&own);
+      r.controller->AddMetrics(&own);
+      for (const auto& [name, value] : own) {
+        m[RobotPrefix(static_cast<int>(i)) + name] = value;
+        written[name].push_back(value);
+      }
+    }
+    for (const auto& [name, values] : written) {
+      double sum = 0.0;
+      for (const double v : values) sum += v;
+      m[name] = sum / static_cast<double>(values.size());
+    }
   }
 
   void AddBall3dMetrics(const std::string& name, const ScoredStats& st) {
@@ -1384,6 +1433,7 @@ class ScenarioRun {
   std::int64_t restart_step_ = -1;             // `match:` when the scored ball is put back, or -1
   sim::Vec3 match_ball_ = sim::Vec3::Zero();   // `match:` the ball after the previous step
   std::map<std::string, ScoredStats> scored_;
+  std::map<int, std::map<std::string, ScoredStats>> robot_scored_;  // several robots: per robot
   std::vector<GridScores> grids_;  // Scenario::grid_metrics, in order
   std::vector<double> approach_min_;  // Scenario::approach_metrics: the closest approach so far, m
   std::vector<ObjectScores> objects_;  // Scenario::object_metrics, in order

@@ -1540,7 +1540,10 @@ std::vector<std::string> MetricNames(const Scenario& s) {
   }
   for (const ScenarioRobot& r : s.robots) {
     for (const auto* list : {&r.perception_metrics, &r.localization_metrics, &r.controller_metrics}) {
-      for (const std::string& m : *list) names.push_back(m);
+      for (const std::string& m : *list) {
+        names.push_back(m);
+        if (s.robots.size() > 1) names.push_back("robot." + r.name + "." + m);  // each robot's own
+      }
     }
     if (r.defends) {
       for (const char* q : kDefenceMetrics) names.push_back(r.defends->score_as + "." + q);
