@@ -17,9 +17,14 @@
 #   the omni mirror    tilted 0.5 degrees (x, y) and moved 0.5 mm (x, y, z) against its lens:
 #                      chosen, a mirror fitted to its lens by hand (added with the misaligned
 #                      mirror of 2026-12-24, before the first run that had it)
-# Not modelled (docs/results/stuttgart.md says what each would add): the paper's manual ground
-# truth of where the ball lay, the front lens's
-# own distortion.
+#   the ground truth   the ball's place "measured manually" (Sec. IV, Table II's caption):
+#                      `reference: {ball_sigma_m: 0.01}`, 1 cm per axis, one reading per
+#                      placement: chosen, a tape from the robot's centre (inside its body) to
+#                      a ball's centre (not marked on it), read to about a centimetre; added
+#                      after the first runs of this profile (2026-12-24, fourth session),
+#                      chosen before any run that had it
+# Not modelled (docs/results/stuttgart.md says what each would add): the front lens's own
+# distortion.
 #
 #   omnisim run stuttgart_static_real --out out/stuttgart_static_real
 #   /usr/bin/python3 scripts/stuttgart_figures.py tables out/stuttgart_static_real
@@ -29,6 +34,8 @@ world: robocup_msl_2004
 duration: 14
 seed: 1
 metrics: [ball, timing]
+# The paper's manual measurement of where the ball lay (above): the scored errors are against it.
+reference: {ball_sigma_m: 0.01}
 
 robots:
   - name: rfc_1

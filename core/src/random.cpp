@@ -33,6 +33,7 @@ std::uint64_t StreamId(Stream stream, std::uint64_t index) {
     case Stream::kShots: return 1u << 27;
     case Stream::kCameraTruth: return (1u << 28) + index;  // index = 2^8 robot + camera
     case Stream::kSurvey: return 1u << 29;
+    case Stream::kReference: return (1u << 30) + index;  // index = robot, or 2^24 for the ball
   }
   return 0;  // not reached: every stream is listed
 }

@@ -985,7 +985,7 @@ class ScenarioRun {
     row.robot = static_cast<int>(&rt - robots_.data());
     row.name = e.name;
     if (e.world_T_robot) {
-      const sim::Pose2& truth = rt.history[k];
+      const sim::Pose2 truth = ReferencePose(robot_index, k);
       row.x = e.world_T_robot->x;
       row.y = e.world_T_robot->y;
       row.yaw = e.world_T_robot->yaw;
@@ -997,7 +997,7 @@ class ScenarioRun {
       for (ScoredStats* st : targets) st->heading_error_deg.Add(row.heading_error);
     } else if (s_.ball.present) {
       if (InBallSettling(e.stamp)) return;
-      const sim::Vec3& truth = ball_history_[k];
+      const sim::Vec3 truth = ReferenceBall(k, e.stamp);
       const Eigen::Vector2d xy = e.world_p_ball ? *e.world_p_ball : Eigen::Vector2d(e.world_p_ball_3d->head<2>());
       row.x = xy.x();
       row.y = xy.y();
@@ -1017,6 +1017,34 @@ class ScenarioRun {
     }
     for (ScoredStats* st : targets) st->position_error.Add(row.position_error);
     result_.scored.push_back(std::move(row));
+  }
+
+  // What the scoring compares a pose estimate with: robot `robot`'s true pose at step k or,
+  // with `reference:`, that pose as the reference instrument read it (scenario.h Reference).
+  sim::Pose2 ReferencePose(int robot, std::size_t k) const {
+    sim::Pose2 pose = robots_[static_cast<std::size_t>(robot)].history[k];
+    if (!s_.reference || (s_.reference->position_sigma_m == 0.0 && s_.reference->heading_sigma_deg == 0.0)) return pose;
+    sim::Rng rng(sim::DeriveSeed(sim::DeriveSeed(s_.seed, sim::Stream::kReference, static_cast<std::uint64_t>(robot)), k));
+    pose.x += s_.reference->position_sigma_m * rng.Normal();
+    pose.y += s_.reference->position_sigma_m * rng.Normal();
+    pose.yaw = sim::WrapAngle(pose.yaw + s_.reference->heading_sigma_deg * core::kDegToRad * rng.Normal());
+    return pose;
+  }
+
+  // The same for the ball's centre: one reading per ball placement (the placement's number),
+  // or per step without placements.
+  sim::Vec3 ReferenceBall(std::size_t k, double stamp) const {
+    sim::Vec3 ball = ball_history_[k];
+    if (!s_.reference || s_.reference->ball_sigma_m == 0.0) return ball;
+    const ScenarioBall& b = s_.ball;
+    std::uint64_t reading = k;
+    if (!b.placements.empty()) {
+      const double n = std::floor(stamp / b.placement_period + 1e-9);
+      reading = static_cast<std::uint64_t>(std::clamp(n, 0.0, static_cast<double>(b.placements.size() - 1)));
+    }
+    sim::Rng rng(sim::DeriveSeed(sim::DeriveSeed(s_.seed, sim::Stream::kReference, std::uint64_t{1} << 24), reading));
+    for (int axis = 0; axis < 3; ++axis) ball[axis] += s_.reference->ball_sigma_m * rng.Normal();
+    return ball;
   }
 
   // Whether `stamp` lies in the first placement_settle seconds after a ball placement (the

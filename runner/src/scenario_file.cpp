@@ -210,6 +210,18 @@ Eigen::Isometry3d ReadMountPose(MapReader& pose) {
   return scene::PoseFromRpyDeg(Eigen::Vector3d(position[0], position[1], position[2]), rpy);
 }
 
+// `reference: {position_sigma_m, heading_sigma_deg, ball_sigma_m}` (scenario.h Reference).
+void ReadReference(MapReader& root, Scenario* s) {
+  std::optional<MapReader> r = root.OptionalMap("reference");
+  if (!r) return;
+  Reference reference;
+  reference.position_sigma_m = Optional(*r, "position_sigma_m", 0.0, 0.0, 1.0, false);
+  reference.heading_sigma_deg = Optional(*r, "heading_sigma_deg", 0.0, 0.0, 10.0, false);
+  reference.ball_sigma_m = Optional(*r, "ball_sigma_m", 0.0, 0.0, 1.0, false);
+  r->Finish();
+  s->reference = reference;
+}
+
 // `survey: {sigma_m, height_sigma_m, scale}` (scenario.h Survey): the stages' map, a copy of
 // the world whose landmarks, walls and obstacles are moved by the survey's errors, drawn in file
 // order (goals, corner posts, lights: x then y, then a light's z; then the colliding primitives:
@@ -1400,6 +1412,7 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
     }
   }
   ReadSurvey(root, &s);
+  ReadReference(root, &s);
   if (s.belief == Belief::kExact) s.software_world = s.world;  // the survey drawn, not handed over
 
   std::set<std::string> objects;

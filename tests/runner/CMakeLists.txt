@@ -17,6 +17,7 @@ omnisim_test(runner_test
     grid_test.cpp
     object_metrics_test.cpp
     stage_metrics_test.cpp
+    reference_test.cpp
   DEPS runner pipelines test_support opencv_imgcodecs)
 # object_metrics_test.cpp tests a part internal to runner/src (object_scores.h).
 target_include_directories(runner_test PRIVATE ${PROJECT_SOURCE_DIR}/runner/src)

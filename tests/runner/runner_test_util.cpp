@@ -195,6 +195,38 @@ class Json {
   bool ok_ = true;
 };
 
+// Believes the robot stands `offset_m` ahead (world x) of its known start, and says so as the
+// scored pose "tagged.pose" at every update; reports `value` and its update count.
+class TaggedEstimator : public Estimator {
+ public:
+  TaggedEstimator(const RobotContext& robot, double value, double offset)
+      : start_(robot.known_world_T_robot_start), value_(value), offset_(offset) {}
+
+  Estimate Update(const EstimatorInput& in) override {
+    ++updates_;
+    Estimate e;
+    e.stamp = in.t;
+    e.valid = true;
+    e.world_T_robot = start_;
+    e.world_T_robot.x += offset_;
+    ScoredEstimate scored;
+    scored.name = "tagged.pose";
+    scored.stamp = in.t;
+    scored.world_T_robot = e.world_T_robot;
+    e.scored.push_back(scored);
+    return e;
+  }
+  void AddMetrics(MetricValues* m) const override {
+    (*m)["tagged.value"] = value_;
+    (*m)["tagged.updates"] = updates_;
+  }
+
+ private:
+  sim::Pose2 start_;
+  double value_, offset_;
+  int updates_ = 0;
+};
+
 }  // namespace
 
 std::string SourceDir() { return OMNISIM_SOURCE_DIR; }
@@ -277,6 +309,22 @@ Registry RegistryWithTestEstimators(std::shared_ptr<TruthLog> log,
                            {},
                            false});
   }
+  return registry;
+}
+
+Registry RegistryWithTagged() {
+  Registry registry = Registry::WithBuiltins();
+  std::vector<std::string> names = {"tagged.value", "tagged.updates"};
+  for (std::string& n : ScoredMetricNames("tagged.pose", ScoredKind::kPose)) names.push_back(std::move(n));
+  registry.AddEstimator("tagged", {"test only: a fixed offset and a fixed value",
+                                   [](config::MapReader& p, const StageSetup&) -> Maker<Estimator> {
+                                     const double value = p.Number("value");
+                                     const double offset = p.Number("offset_m");
+                                     return [value, offset](const RobotContext& robot) {
+                                       return std::make_unique<TaggedEstimator>(robot, value, offset);
+                                     };
+                                   },
+                                   names, false});
   return registry;
 }
 

@@ -53,6 +53,12 @@ class TruthLog {
 Registry RegistryWithTestEstimators(std::shared_ptr<TruthLog> log,
                                     std::shared_ptr<std::string> recorded = nullptr);
 
+// The built-ins plus localization "tagged" (test only: no truth): {type: tagged, value: V,
+// offset_m: D} believes its robot stands D metres along world x from its known start, says so
+// at every update as the scored pose "tagged.pose", and reports the metrics tagged.value = V and
+// tagged.updates (its update count).
+Registry RegistryWithTagged();
+
 // RunOptions whose on_step feeds `log`.
 RunOptions OptionsRecording(std::shared_ptr<TruthLog> log, FrameMode mode = FrameMode::kBlank);
 

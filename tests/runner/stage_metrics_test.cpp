@@ -9,7 +9,6 @@
 
 #include <gtest/gtest.h>
 
-#include "omnisim/config/yaml_reader.h"
 #include "omnisim/runner/registry.h"
 #include "omnisim/runner/run.h"
 #include "runner_test_util.h"
@@ -17,53 +16,7 @@
 namespace omnisim::runner {
 namespace {
 
-// Believes the robot stands `offset_m` ahead (world x) of its known start, and says so as the
-// scored pose "tagged.pose" at every update; reports `value` and its update count.
-class TaggedEstimator : public Estimator {
- public:
-  TaggedEstimator(const RobotContext& robot, double value, double offset)
-      : start_(robot.known_world_T_robot_start), value_(value), offset_(offset) {}
-
-  Estimate Update(const EstimatorInput& in) override {
-    ++updates_;
-    Estimate e;
-    e.stamp = in.t;
-    e.valid = true;
-    e.world_T_robot = start_;
-    e.world_T_robot.x += offset_;
-    ScoredEstimate scored;
-    scored.name = "tagged.pose";
-    scored.stamp = in.t;
-    scored.world_T_robot = e.world_T_robot;
-    e.scored.push_back(scored);
-    return e;
-  }
-  void AddMetrics(MetricValues* m) const override {
-    (*m)["tagged.value"] = value_;
-    (*m)["tagged.updates"] = updates_;
-  }
-
- private:
-  sim::Pose2 start_;
-  double value_, offset_;
-  int updates_ = 0;
-};
-
-Registry RegistryWithTagged() {
-  Registry registry = Registry::WithBuiltins();
-  std::vector<std::string> names = {"tagged.value", "tagged.updates"};
-  for (std::string& n : ScoredMetricNames("tagged.pose", ScoredKind::kPose)) names.push_back(std::move(n));
-  registry.AddEstimator("tagged", {"test only: a fixed offset and a fixed value",
-                                   [](config::MapReader& p, const StageSetup&) -> Maker<Estimator> {
-                                     const double value = p.Number("value");
-                                     const double offset = p.Number("offset_m");
-                                     return [value, offset](const RobotContext& robot) {
-                                       return std::make_unique<TaggedEstimator>(robot, value, offset);
-                                     };
-                                   },
-                                   names, false});
-  return registry;
-}
+using testing::RegistryWithTagged;
 
 std::string Robot(const std::string& name, double y, double value, double offset) {
   return "  - name: " + name + "\n    team: cyan\n    start: {position: [0.0, " + std::to_string(y) +

@@ -36,12 +36,15 @@ std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t stream);
 //   kShots         (none)                    2^27         runner: `ball: {shots: ...}`
 //   kCameraTruth   robot i, camera j         2^28 + 2^8 i + j  runner: a camera's `truth:` errors
 //   kSurvey        (none)                    2^29         runner: `survey:`, the map's errors
+//   kReference     scenario robot i          2^30 + i     runner: `reference:`, the robot's
+//                  the ball: 2^24            2^30 + 2^24  measured pose / the ball's (then
+//                                                         derived per step or placement)
 //
 // "Physics robot i" counts the scenario's robots, then its occluders. The index ranges keep the
 // numbers apart: fewer than 2^15 physics robots, 2^20 - 2^16 occluders, 2^24 robots (2^20 with
 // a `truth:` camera), 2^8 cameras per robot. A new consumer of randomness gets a new row here,
 // never a number of its own.
-enum class Stream { kOdometry, kMountSwing, kOccluderWalk, kSensorNoise, kPlacements, kLightsOff, kStage, kShots, kCameraTruth, kSurvey };
+enum class Stream { kOdometry, kMountSwing, kOccluderWalk, kSensorNoise, kPlacements, kLightsOff, kStage, kShots, kCameraTruth, kSurvey, kReference };
 
 // The stream number of `stream` for entity `index` (0 for the streams without one), as tabled above.
 std::uint64_t StreamId(Stream stream, std::uint64_t index = 0);

@@ -323,6 +323,20 @@ struct Survey {
   double scale = 1.0;           // as applied (fixed, or 1 + N(0, S))
 };
 
+// `reference:` the instrument the scored errors are measured against (docs/scenarios.md,
+// "The reference"): a paper's figure is its method's error against its own ground truth (a
+// laser localizer, a tape), which has errors of its own. Without it every scored estimate is
+// compared with the truth. With it, with the truth plus seeded errors: a robot's pose by
+// N(0, position_sigma_m) in x and y and N(0, heading_sigma_deg) in heading, drawn once per
+// robot and physics step (every estimate of one instant meets one reading); the ball by
+// N(0, ball_sigma_m) in x, y and z, drawn once per ball placement (a ball put down is measured
+// once) or, without placements, per step. Streams kReference (core/random.h).
+struct Reference {
+  double position_sigma_m = 0.0;   // m, >= 0
+  double heading_sigma_deg = 0.0;  // degrees, >= 0
+  double ball_sigma_m = 0.0;       // m, >= 0
+};
+
 // `belief:` what the robot's software is given (docs/scenarios.md, "Truth and belief").
 //   kCalibrated  each camera's `file` (or `calibration:`) and nominal mount, and with
 //                `survey:` the surveyed map: a camera's `truth:` errors stay unknown to it;
@@ -342,6 +356,7 @@ struct Scenario {
   // surveyed copy (the landmarks moved; primitives, walls and illumination as in `world`).
   scene::World software_world;
   std::optional<Survey> survey;
+  std::optional<Reference> reference;  // the scoring's ground-truth instrument; none: the truth
   double duration = 10.0;  // s
   std::uint64_t seed = 1;
   Belief belief = Belief::kCalibrated;
