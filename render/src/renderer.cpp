@@ -119,56 +119,7 @@ struct CameraState {
   double texel_angle = 0.0;
   cv::Mat has_ray;      // CV_8UC1: 255 where the pixel centre has a ray (the metered pixels)
   double ae_ev = 0.0;   // the auto-exposure's correction, stops (optics::SensorModel)
-  // The map pass's cover: quads over the 4 x 4 pixel blocks that hold a pixel with a centre ray
-  // (MapCover), so that llvmpipe shades no block that only the clear fills.
-  gl::Buffer cover_buffer;
-  gl::VertexArray cover_vao;
-  GLsizei cover_vertices = 0;
 };
-
-// The map pass's cover of a camera's image (CameraState::cover_buffer): two triangles, in pixel
-// coordinates, per run of 4 x 4 pixel blocks along a band of 4 rows where each block holds a
-// pixel whose centre has a ray. llvmpipe shades whole 4 x 4 blocks and runs a fragment shader's
-// branches under a mask, so a pixel without a ray costs the map pass as much as one with four;
-// the blocks the cover leaves out hold only such pixels, which the clear already made black,
-// id 0, distance 0: what the shader would write there. The images are the same bytes.
-constexpr int kCoverBlock = 4;
-std::vector<float> MapCover(const cv::Mat& has_ray) {
-  std::vector<float> vertices;
-  const int w = has_ray.cols, h = has_ray.rows;
-  const int columns = (w + kCoverBlock - 1) / kCoverBlock;
-  std::vector<std::uint8_t> block(static_cast<std::size_t>(columns));
-  for (int y0 = 0; y0 < h; y0 += kCoverBlock) {
-    const int y1 = std::min(h, y0 + kCoverBlock);
-    std::fill(block.begin(), block.end(), 0);
-    for (int v = y0; v < y1; ++v) {
-      const std::uint8_t* row = has_ray.ptr<std::uint8_t>(v);
-      for (int u = 0; u < w; ++u) block[static_cast<std::size_t>(u / kCoverBlock)] |= row[u];
-    }
-    for (int c = 0; c < columns;) {
-      if (block[static_cast<std::size_t>(c)] == 0) {
-        ++c;
-        continue;
-      }
-      int end = c;
-      while (end < columns && block[static_cast<std::size_t>(end)] != 0) ++end;
-      const float x0 = float(c * kCoverBlock), x1 = float(std::min(w, end * kCoverBlock));
-      const float ya = float(y0), yb = float(y1);
-      vertices.insert(vertices.end(), {x0, ya, x1, ya, x1, yb, x0, ya, x1, yb, x0, yb});
-      c = end;
-    }
-  }
-  return vertices;
-}
-
-// The map pass's vertex shader: the cover's pixel coordinates to clip space.
-constexpr const char* kCoverVertexShader = R"(#version 450 core
-layout(location = 0) in vec2 a_pixel;
-uniform vec2 u_image_size;
-void main() {
-  gl_Position = vec4(a_pixel / u_image_size * 2.0 - 1.0, 0.0, 1.0);
-}
-)";
 
 struct Atlas {
   gl::Texture colour, id, distance;
@@ -586,21 +537,6 @@ CameraState& Renderer::Impl::State(std::size_t camera) {
           rays.centre[4 * (static_cast<std::size_t>(v) * rays.width + u) + 3] != 0.0f ? 255 : 0;
     }
   }
-  const std::vector<float> cover = MapCover(state->has_ray);
-  state->cover_vertices = static_cast<GLsizei>(cover.size() / 2);
-  GLuint ids[2] = {0, 0};
-  glGenVertexArrays(1, &ids[0]);
-  state->cover_vao = gl::VertexArray(ids[0]);
-  glGenBuffers(1, &ids[1]);
-  state->cover_buffer = gl::Buffer(ids[1]);
-  glBindVertexArray(ids[0]);
-  glBindBuffer(GL_ARRAY_BUFFER, ids[1]);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(cover.size() * sizeof(float)),
-               cover.data(), GL_STATIC_DRAW);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
-  glBindVertexArray(0);
-  glBindBuffer(GL_ARRAY_BUFFER, 0);
   state->rays.centre = {};
   state->rays.jacobian = {};
   gl::CheckErrors("camera ray tables");
@@ -671,7 +607,7 @@ GLuint Renderer::Impl::MapProgram(const std::string& defines) {
   auto it = map_programs.find(defines);
   if (it == map_programs.end()) {
     it = map_programs
-             .emplace(defines, gl::MakeProgram(kCoverVertexShader,
+             .emplace(defines, gl::MakeProgram(detail::FullScreenVertexShader(),
                                                detail::MapFragmentShader(defines)))
              .first;
   }
@@ -1033,7 +969,7 @@ void Renderer::Impl::MapDraw(const CameraState& state, const optics::SensorModel
   glEnable(GL_SCISSOR_TEST);
   glScissor(valid.x0, y0, std::max(0, valid.x1 - valid.x0), std::max(0, y1 - y0));
   glUseProgram(map);
-  glBindVertexArray(state.cover_vao.get());
+  glBindVertexArray(empty_vao.get());
   gl::BindTexture(0, atlas.colour);
   gl::BindTexture(1, atlas.id);
   gl::BindTexture(2, atlas.distance);
@@ -1062,10 +998,8 @@ void Renderer::Impl::MapDraw(const CameraState& state, const optics::SensorModel
     Uniform1i(map, "u_shutter", 6);
   }
   if (rows.field >= 0) Uniform1i(map, "u_field", rows.field);
-  glProgramUniform2f(map, glGetUniformLocation(map, "u_image_size"), float(w), float(h));
   SetNoiseUniforms(map, FrameNoiseSigma(sensor), frame_seed);
-  glDrawArrays(GL_TRIANGLES, 0, state.cover_vertices);
-  glBindVertexArray(empty_vao.get());  // the blur and bloom passes' full-screen triangle
+  glDrawArrays(GL_TRIANGLES, 0, 3);
   glDisable(GL_SCISSOR_TEST);
 }
 
