@@ -5,10 +5,14 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
 #include <limits>
 #include <map>
 #include <optional>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 #include <opencv2/imgproc.hpp>
 
@@ -158,6 +162,7 @@ constexpr double kShadowReceiverZ = 0.02;  // m
 struct Occluder {
   std::array<float, 12> data{};
   int body = 0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // world
   double distance = 0.0;  // from the viewpoint, for the choice of the nearest
 };
 
@@ -169,11 +174,20 @@ struct Occluders {
   std::vector<int> ranges;    // first part, count, per body
 };
 
-// The moving bodies' solid parts at their poses of this frame.
-Occluders ShadowOccluders(const std::vector<detail::Drawable>& drawables,
-                          const std::vector<Eigen::Isometry3d>& poses, const Eigen::Vector3d& eye_world) {
+// What every camera of one instant shares (Renderer::RenderBatch: computed once a tick): each
+// drawable's world pose and, with shadows, every shadow caster.
+struct Tick {
+  std::vector<Eigen::Isometry3d> world_T;  // per Renderer::Impl::drawables entry
+  std::vector<Occluder> casters;           // RenderOptions::shadows only
+};
+
+// The moving bodies' solid parts at their poses of this instant, every one of them (the same for
+// every camera of a tick; SelectOccluders picks each camera's).
+std::vector<Occluder> ShadowCasters(const std::vector<detail::Drawable>& drawables,
+                                    const std::vector<Eigen::Isometry3d>& world_T) {
   std::vector<Occluder> out;
-  for (const detail::Drawable& d : drawables) {
+  for (std::size_t i = 0; i < drawables.size(); ++i) {
+    const detail::Drawable& d = drawables[i];
     if (d.body < 0) continue;
     float shape = 0.0f;
     Eigen::Vector3d half = 0.5 * d.size;
@@ -195,18 +209,24 @@ Occluders ShadowOccluders(const std::vector<detail::Drawable>& drawables,
       default:
         continue;  // flat parts (discs, rings) cast no shadow worth drawing
     }
-    const Eigen::Isometry3d world_T = poses[static_cast<std::size_t>(d.body)] * d.parent_T_primitive;
-    const Eigen::Vector3d c = world_T.translation();
-    const Eigen::Quaterniond q(world_T.rotation());
+    const Eigen::Vector3d c = world_T[i].translation();
+    const Eigen::Quaterniond q(world_T[i].rotation());
     Occluder o;
     o.data = {static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z()),
               static_cast<float>(bound), static_cast<float>(q.x()), static_cast<float>(q.y()),
               static_cast<float>(q.z()), static_cast<float>(q.w()), static_cast<float>(half.x()),
               static_cast<float>(half.y()), static_cast<float>(half.z()), shape};
     o.body = d.body;
-    o.distance = (c - eye_world).norm();
+    o.centre = c;
     out.push_back(o);
   }
+  return out;
+}
+
+// A camera's shadow casters among a tick's: the kMaxOccluders nearest to its viewpoint, grouped
+// by body.
+Occluders SelectOccluders(std::vector<Occluder> out, const Eigen::Vector3d& eye_world) {
+  for (Occluder& o : out) o.distance = (o.centre - eye_world).norm();
   std::stable_sort(out.begin(), out.end(),
                    [](const Occluder& a, const Occluder& b) { return a.distance < b.distance; });
   if (out.size() > static_cast<std::size_t>(kMaxOccluders)) out.resize(kMaxOccluders);
@@ -317,8 +337,30 @@ struct Renderer::Impl {
   std::vector<detail::Instance> instances;
   cv::Mat bgra;                           // the read-back image, before dropping alpha
 
+  // RenderBatch's second lane (Lane, below): a context of its own on a thread of its own,
+  // which renders the odd-numbered cameras once it exists; made at the first batch that has
+  // cameras of both parities.
+  struct Lane;
+  scene::Scene source_scene;  // the second lane builds from it
+  std::unique_ptr<Lane> second;
+
   explicit Impl(const scene::Scene& scene, const RenderOptions& opts);
+  ~Impl();
   CameraState& State(std::size_t camera);
+  // The poses and shadow casters every camera of this instant shares.
+  Tick MakeTick(const std::vector<Eigen::Isometry3d>& poses) const;
+  // One frame of a camera without a shutter (Renderer::Render after its checks), with the
+  // instant's shared part.
+  void RenderFrame(std::size_t camera, const Tick& tick, const std::vector<Eigen::Isometry3d>& poses,
+                   RenderOutputs* outputs, const OutputSelection& selection, std::uint64_t frame);
+  // Renderer::RenderExposure after its checks.
+  void RenderExposureFrame(std::size_t camera, const Renderer::BodyPosesAt& poses_at, RenderOutputs* outputs,
+                           const OutputSelection& selection, std::uint64_t frame);
+  // Runs `job` on the Impl that owns camera `camera` (this one, or the second lane's for an
+  // odd camera once the lane exists), on that Impl's thread, and waits for it.
+  void OnOwner(std::size_t camera, const std::function<void(Impl&)>& job);
+  // Makes the second lane (once): the auto-exposure state of the odd cameras moves to it.
+  void MakeSecondLane();
   Atlas& AtlasFor(const CameraRays& rays);
   ImageTargets& TargetsFor(int width, int height);
   GLuint MapProgram(const std::string& defines);
@@ -328,9 +370,8 @@ struct Renderer::Impl {
   // Rasterises the scene into the atlas, or into `target` (a framebuffer of the atlas's size
   // with its depth: a shutter's time slice) when not 0.
   void DrawScene(const CameraState& state, const scene::SceneCamera& camera,
-                 const Eigen::Isometry3d& world_T_sensor,
-                 const std::vector<Eigen::Isometry3d>& poses, int mounted_body, bool ground_truth,
-                 GLuint target = 0);
+                 const Eigen::Isometry3d& world_T_sensor, const Tick& tick, int mounted_body,
+                 bool ground_truth, GLuint target = 0);
   ScenePrograms PreparePrograms(const std::vector<Draw>& draws, const scene::SceneCamera& camera,
                                 const Eigen::Isometry3d& world_T_sensor, const CameraRays& rays,
                                 bool ground_truth);
@@ -368,7 +409,94 @@ struct Renderer::Impl {
                 bool ground_truth, const OutputSelection& selection, RenderOutputs* outputs);
 };
 
-Renderer::Impl::Impl(const scene::Scene& scene, const RenderOptions& opts) : options(opts) {
+// The second lane: a Renderer::Impl of its own (its own GL context and llvmpipe threads), built,
+// used and destroyed on a thread of its own, which runs one job at a time.
+struct Renderer::Impl::Lane {
+  std::mutex mutex;
+  std::condition_variable wake;
+  std::function<void(Impl&)> job;
+  bool has_job = false;
+  bool done = false;
+  bool stop = false;
+  std::exception_ptr error;
+  std::unique_ptr<Impl> impl;
+  std::thread thread;
+
+  Lane(const scene::Scene& scene, const RenderOptions& options) {
+    thread = std::thread([this, &scene, options] { Loop(scene, options); });
+    try {
+      Wait();  // the construction (the scene is read only until then)
+    } catch (...) {
+      Stop();
+      throw;
+    }
+  }
+  ~Lane() { Stop(); }
+  Lane(const Lane&) = delete;
+  Lane& operator=(const Lane&) = delete;
+
+  void Loop(const scene::Scene& scene, const RenderOptions& options) {
+    try {
+      impl = std::make_unique<Impl>(scene, options);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    Finish(error);
+    for (;;) {
+      std::function<void(Impl&)> run;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        wake.wait(lock, [this] { return has_job || stop; });
+        if (stop) break;
+        run = std::move(job);
+        has_job = false;
+      }
+      std::exception_ptr failure;
+      try {
+        if (impl) run(*impl);
+      } catch (...) {
+        failure = std::current_exception();
+      }
+      Finish(failure);
+    }
+    impl.reset();  // its GL objects go with its context, current on this thread
+  }
+  void Finish(std::exception_ptr failure) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      error = std::move(failure);
+      done = true;
+    }
+    wake.notify_all();
+  }
+  void Start(std::function<void(Impl&)> run) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      job = std::move(run);
+      has_job = true;
+      done = false;
+    }
+    wake.notify_all();
+  }
+  void Wait() {
+    std::unique_lock<std::mutex> lock(mutex);
+    wake.wait(lock, [this] { return done; });
+    if (error) std::rethrow_exception(std::exchange(error, nullptr));
+  }
+  void Stop() {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      stop = true;
+    }
+    wake.notify_all();
+    if (thread.joinable()) thread.join();
+  }
+};
+
+Renderer::Impl::~Impl() = default;
+
+Renderer::Impl::Impl(const scene::Scene& scene, const RenderOptions& opts)
+    : options(opts), source_scene(scene) {
   if (const auto error = options.Validate()) {
     throw std::invalid_argument("render options: " + error->Message());
   }
@@ -638,10 +766,20 @@ GLuint Renderer::Impl::BlurProgram(const std::string& defines) {
   return it->second.get();
 }
 
+Tick Renderer::Impl::MakeTick(const std::vector<Eigen::Isometry3d>& poses) const {
+  Tick tick;
+  tick.world_T.reserve(drawables.size());
+  for (const detail::Drawable& d : drawables) {
+    tick.world_T.push_back(d.body < 0 ? d.parent_T_primitive
+                                      : poses[static_cast<std::size_t>(d.body)] * d.parent_T_primitive);
+  }
+  if (options.shadows) tick.casters = ShadowCasters(drawables, tick.world_T);
+  return tick;
+}
+
 void Renderer::Impl::DrawScene(const CameraState& state, const scene::SceneCamera& camera,
-                               const Eigen::Isometry3d& world_T_sensor,
-                               const std::vector<Eigen::Isometry3d>& poses, int mounted_body,
-                               bool ground_truth, GLuint target) {
+                               const Eigen::Isometry3d& world_T_sensor, const Tick& tick,
+                               int mounted_body, bool ground_truth, GLuint target) {
   const CameraRays& rays = state.rays;
   detail::PieceContext ctx;
   ctx.sensor_T_world = world_T_sensor.inverse();
@@ -649,13 +787,10 @@ void Renderer::Impl::DrawScene(const CameraState& state, const scene::SceneCamer
   ctx.texel_angle = state.texel_angle;
   ctx.mounted_body = mounted_body;
 
-  if (options.shadows) occluders = ShadowOccluders(drawables, poses, world_T_sensor.translation());
+  if (options.shadows) occluders = SelectOccluders(tick.casters, world_T_sensor.translation());
   pieces.clear();
-  for (const detail::Drawable& d : drawables) {
-    const Eigen::Isometry3d world_T =
-        d.body < 0 ? d.parent_T_primitive : poses[static_cast<std::size_t>(d.body)] *
-                                                d.parent_T_primitive;
-    detail::AppendPieces(d, world_T, ctx, &pieces);
+  for (std::size_t i = 0; i < drawables.size(); ++i) {
+    detail::AppendPieces(drawables[i], tick.world_T[i], ctx, &pieces);
   }
 
   // Front to back, so that the depth test rejects hidden surfaces before they are shaded.
@@ -885,8 +1020,9 @@ int Renderer::face_size(std::size_t camera) const {
 
 double Renderer::auto_exposure_ev(std::size_t camera) const {
   if (camera >= impl_->cameras.size()) throw std::invalid_argument("no such camera");
-  const auto& state = impl_->camera_states[camera];
-  return state && impl_->cameras[camera].sensor.auto_exposure ? state->ae_ev : 0.0;
+  const Impl& owner = impl_->second && camera % 2 == 1 ? *impl_->second->impl : *impl_;
+  const auto& state = owner.camera_states[camera];
+  return state && owner.cameras[camera].sensor.auto_exposure ? state->ae_ev : 0.0;
 }
 
 std::vector<std::pair<int, int>> Renderer::face_sizes(std::size_t camera) const {
@@ -1097,6 +1233,35 @@ void Renderer::SetCameraMount(std::size_t camera_index, const Eigen::Isometry3d&
   Impl& m = *impl_;
   CheckCameraIndex(camera_index, m.cameras.size());
   m.cameras[camera_index].parent_T_sensor = parent_T_sensor;
+  if (m.second) m.second->impl->cameras[camera_index].parent_T_sensor = parent_T_sensor;
+}
+
+void Renderer::Impl::OnOwner(std::size_t camera, const std::function<void(Impl&)>& job) {
+  if (!second || camera % 2 == 0) {
+    job(*this);
+    return;
+  }
+  second->Start(job);
+  second->Wait();
+  timings = second->impl->timings;
+}
+
+void Renderer::Impl::MakeSecondLane() {
+  if (second) return;
+  second = std::make_unique<Lane>(source_scene, options);
+  // The odd cameras' auto-exposure continues on the lane, and so do their mounts.
+  std::vector<std::pair<std::size_t, double>> exposure;
+  for (std::size_t c = 1; c < cameras.size(); c += 2) {
+    if (camera_states[c] && cameras[c].sensor.auto_exposure) exposure.emplace_back(c, camera_states[c]->ae_ev);
+  }
+  second->Start([this, &exposure](Impl& lane) {
+    lane.cameras = cameras;
+    for (const auto& [c, ev] : exposure) {
+      lane.context.MakeCurrent();
+      lane.State(c).ae_ev = ev;
+    }
+  });
+  second->Wait();
 }
 
 void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometry3d>& world_T_bodies,
@@ -1108,12 +1273,21 @@ void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometr
     throw std::invalid_argument("expected " + std::to_string(m.body_poses.size()) +
                                 " body poses, got " + std::to_string(world_T_bodies.size()));
   }
+  const std::vector<Eigen::Isometry3d>& poses = world_T_bodies.empty() ? m.body_poses
+                                                                       : world_T_bodies;
+  m.OnOwner(camera_index, [&](Impl& owner) {
+    owner.RenderFrame(camera_index, owner.MakeTick(poses), poses, outputs, selection, frame);
+  });
+}
+
+void Renderer::Impl::RenderFrame(std::size_t camera_index, const Tick& tick,
+                                 const std::vector<Eigen::Isometry3d>& poses, RenderOutputs* outputs,
+                                 const OutputSelection& selection, std::uint64_t frame) {
+  Impl& m = *this;
   const auto t0 = Clock::now();
   m.context.MakeCurrent();
   m.timings.triangles = 0;
   m.timings.draws = 0;
-  const std::vector<Eigen::Isometry3d>& poses = world_T_bodies.empty() ? m.body_poses
-                                                                       : world_T_bodies;
   const scene::SceneCamera& camera = m.cameras[camera_index];
   const int body = m.camera_body[camera_index];
   const Eigen::Isometry3d world_T_sensor =
@@ -1121,12 +1295,12 @@ void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometr
                                               camera.parent_T_sensor;
   CameraState& state = m.State(camera_index);
   const CameraRays& rays = state.rays;
-  ImageTargets& targets = m.TargetsFor(rays.width, rays.height);
+  ImageTargets& image = m.TargetsFor(rays.width, rays.height);
   m.frame_ae_ev = camera.sensor.auto_exposure ? state.ae_ev : 0.0;
 
   // The environment: the scene rasterised into the atlas.
   const bool ground_truth = selection.ids || selection.distance;
-  m.DrawScene(state, camera, world_T_sensor, poses, body, ground_truth);
+  m.DrawScene(state, camera, world_T_sensor, tick, body, ground_truth);
   const auto t1 = Clock::now();
   if (m.options.profile) glFinish();
   const auto t2 = Clock::now();
@@ -1134,13 +1308,13 @@ void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometr
   // The camera image: rays into the atlas, sensor model.
   const std::uint64_t seed = core::SplitMix64(m.options.noise_seed ^ core::SplitMix64(camera_index));
   const std::uint64_t frame_seed = core::SplitMix64(seed ^ frame);
-  m.MapPass(state, camera.sensor, targets, ground_truth, frame_seed);
+  m.MapPass(state, camera.sensor, image, ground_truth, frame_seed);
   const bool linear = LinearImage(camera.sensor);
-  if (linear) m.FinishLinear(camera.sensor, targets, frame_seed);
+  if (linear) m.FinishLinear(camera.sensor, image, frame_seed);
   if (m.options.profile) glFinish();
   const auto t4 = Clock::now();
 
-  m.ReadBack(targets, rays.width, rays.height, linear, ground_truth, selection, outputs);
+  m.ReadBack(image, rays.width, rays.height, linear, ground_truth, selection, outputs);
   if (camera.sensor.auto_exposure && selection.colour) m.MeterExposure(state, camera.sensor, outputs->colour);
   // The colour-filter array and JPEG act on the 8-bit image (sensor_post.h).
   if (selection.colour && HasPostEffects(camera.sensor)) ApplyPostEffects(camera.sensor, &outputs->colour);
@@ -1150,6 +1324,73 @@ void Renderer::Render(std::size_t camera_index, const std::vector<Eigen::Isometr
   m.timings.map = Ms(t2, t4);
   m.timings.readback = Ms(t4, t5);
   m.timings.total = Ms(t0, t5);
+}
+
+void Renderer::RenderBatch(const std::vector<BatchItem>& items, const BodyPosesAt& poses_at,
+                           const OutputSelection& selection) {
+  Impl& m = *impl_;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    CheckCameraIndex(items[i].camera, m.cameras.size());
+    if (items[i].outputs == nullptr) throw std::invalid_argument("batch item " + std::to_string(i) + ": no outputs");
+    for (std::size_t k = 0; k < i; ++k) {
+      if (items[k].outputs == items[i].outputs) {
+        throw std::invalid_argument("batch items " + std::to_string(k) + " and " + std::to_string(i) +
+                                    " share their outputs");
+      }
+    }
+  }
+  const auto t0 = Clock::now();
+  std::vector<Eigen::Isometry3d> poses = m.body_poses;
+  poses_at(0.0, &poses);
+  if (poses.size() != m.body_poses.size()) {
+    throw std::invalid_argument("the batch's poses: expected " + std::to_string(m.body_poses.size()) +
+                                " body poses, got " + std::to_string(poses.size()));
+  }
+  const auto sharp = [&m](const BatchItem& item) { return !m.cameras[item.camera].sensor.temporal(); };
+  bool even = false, odd = false;
+  for (const BatchItem& item : items) {
+    if (!sharp(item)) continue;
+    (item.camera % 2 == 0 ? even : odd) = true;
+  }
+  if (even && odd) m.MakeSecondLane();
+  // The instant's poses and shadow casters once, for both lanes (each only reads them).
+  const Tick tick = m.MakeTick(poses);
+  std::size_t triangles = 0, draws = 0;
+  const auto run = [&](Impl& lane, int parity, std::size_t* lane_triangles, std::size_t* lane_draws) {
+    for (const BatchItem& item : items) {
+      if (!sharp(item) || (parity >= 0 && static_cast<int>(item.camera % 2) != parity)) continue;
+      lane.RenderFrame(item.camera, tick, poses, item.outputs, selection, item.frame);
+      *lane_triangles += lane.timings.triangles;
+      *lane_draws += lane.timings.draws;
+    }
+  };
+  std::size_t odd_triangles = 0, odd_draws = 0;
+  if (m.second && odd) {
+    m.second->Start([&](Impl& lane) { run(lane, 1, &odd_triangles, &odd_draws); });
+    std::exception_ptr failure;
+    try {
+      run(m, 0, &triangles, &draws);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    m.second->Wait();  // before anything the lane reads goes out of scope
+    if (failure) std::rethrow_exception(failure);
+  } else {
+    run(m, -1, &triangles, &draws);
+  }
+  // Cameras with a shutter: their sub-frames' own poses, one camera after another.
+  for (const BatchItem& item : items) {
+    if (sharp(item)) continue;
+    m.OnOwner(item.camera, [&](Impl& owner) {
+      owner.RenderExposureFrame(item.camera, poses_at, item.outputs, selection, item.frame);
+      triangles += owner.timings.triangles;
+      draws += owner.timings.draws;
+    });
+  }
+  m.timings = RenderTimings{};
+  m.timings.total = Ms(t0, Clock::now());
+  m.timings.triangles = triangles + odd_triangles;
+  m.timings.draws = draws + odd_draws;
 }
 
 void Renderer::Impl::MeterExposure(CameraState& state, const optics::SensorModel& sensor,
@@ -1204,7 +1445,7 @@ void Renderer::Impl::RenderShutter(std::size_t camera_index, const Renderer::Bod
     }
     const Eigen::Isometry3d world_T_sensor =
         body < 0 ? camera.parent_T_sensor : poses[static_cast<std::size_t>(body)] * camera.parent_T_sensor;
-    DrawScene(state, camera, world_T_sensor, poses, body, truth, target);
+    DrawScene(state, camera, world_T_sensor, MakeTick(poses), body, truth, target);
   };
   // The image's targets cleared once (pixels without a ray stay black, id 0, distance 0); then
   // each row group: its ids and distance at the end of its exposure (when asked), then its
@@ -1230,11 +1471,24 @@ void Renderer::RenderExposure(std::size_t camera_index, const BodyPosesAt& poses
                               std::uint64_t frame) {
   Impl& m = *impl_;
   CheckCameraIndex(camera_index, m.cameras.size());
+  m.OnOwner(camera_index, [&](Impl& owner) {
+    owner.RenderExposureFrame(camera_index, poses_at, outputs, selection, frame);
+  });
+}
+
+void Renderer::Impl::RenderExposureFrame(std::size_t camera_index, const BodyPosesAt& poses_at,
+                                         RenderOutputs* outputs, const OutputSelection& selection,
+                                         std::uint64_t frame) {
+  Impl& m = *this;
   const scene::SceneCamera& camera = m.cameras[camera_index];
   if (!camera.sensor.temporal()) {
     std::vector<Eigen::Isometry3d> poses = m.body_poses;
     poses_at(0.0, &poses);
-    Render(camera_index, poses, outputs, selection, frame);
+    if (poses.size() != m.body_poses.size()) {
+      throw std::invalid_argument("expected " + std::to_string(m.body_poses.size()) +
+                                  " body poses, got " + std::to_string(poses.size()));
+    }
+    m.RenderFrame(camera_index, m.MakeTick(poses), poses, outputs, selection, frame);
     return;
   }
   const auto t0 = Clock::now();

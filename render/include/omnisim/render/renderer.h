@@ -93,6 +93,13 @@ struct RenderTimings {
   std::size_t draws = 0;      // instanced draw calls
 };
 
+// One camera's frame in a batch (Renderer::RenderBatch).
+struct BatchItem {
+  std::size_t camera = 0;            // index into Scene::cameras
+  std::uint64_t frame = 0;           // numbers the frame for the sensor noise, as in Render
+  RenderOutputs* outputs = nullptr;  // where its images go; one per item
+};
+
 class Renderer {
  public:
   // Copies the scene's world, bodies and cameras; builds the meshes and, per camera, its ray
@@ -120,6 +127,20 @@ class Renderer {
   // Render(camera, poses_at(0), ...) does.
   void RenderExposure(std::size_t camera, const BodyPosesAt& poses_at, RenderOutputs* outputs,
                       const OutputSelection& selection = {}, std::uint64_t frame = 0);
+
+  // Renders the frames of several cameras at one instant (a tick of the closed loop): each item
+  // exactly as RenderExposure(item.camera, poses_at, item.outputs, selection, item.frame) would,
+  // the same bytes in any order, with what the cameras share done once: the bodies' poses
+  // (poses_at(0)), every part's world pose and the shadow casters. Cameras of both parities in
+  // one batch make a second lane (once): a GL context of its own on a thread of its own, which
+  // from then on renders the odd-numbered cameras (in every call, so that each camera's
+  // auto-exposure stays in one place), while the calling thread renders the even ones: both
+  // cores work while one lane's llvmpipe threads wait for its CPU side. Cameras with a shutter
+  // (SensorModel::temporal) are rendered after the others, one by one. Throws
+  // std::invalid_argument for a bad index, a missing or shared outputs pointer or a bad pose
+  // count.
+  void RenderBatch(const std::vector<BatchItem>& items, const BodyPosesAt& poses_at,
+                   const OutputSelection& selection = {});
 
   // Moves scene camera `camera` on its mount: from now on it is rendered at `parent_T_sensor`
   // (body_T_sensor for a mounted camera, world_T_sensor for a static one) instead of the
