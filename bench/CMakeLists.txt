@@ -17,6 +17,14 @@ target_link_libraries(omnisim-render-frames PRIVATE bench_scene render opencv_im
 set_target_properties(omnisim-render-frames PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 omnisim_warnings(omnisim-render-frames)
 
+# build/omnisim-render-fillrate: llvmpipe's fill rate at a frame's sizes against the renderer
+# (docs/benchmarks.md, "The fill rate"); it uses render/'s GL helpers (gl_context.h) directly.
+add_executable(omnisim-render-fillrate render_fillrate.cpp)
+target_link_libraries(omnisim-render-fillrate PRIVATE bench_scene render PkgConfig::OSMESA)
+target_include_directories(omnisim-render-fillrate PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
+set_target_properties(omnisim-render-fillrate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+omnisim_warnings(omnisim-render-fillrate)
+
 # build/omnisim-bench-sun2004: vision + localization per 320x240 frame (docs/sun2004_method.md).
 add_executable(omnisim-bench-sun2004 sun2004_bench.cpp)
 target_link_libraries(omnisim-bench-sun2004 PRIVATE vision localization pipelines scene config benchmark::benchmark)
