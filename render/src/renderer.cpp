@@ -335,7 +335,7 @@ struct Renderer::Impl {
   std::vector<Piece> pieces;              // scratch, reused every frame
   Occluders occluders;                    // this frame's shadow casters (options.shadows)
   std::vector<detail::Instance> instances;
-  cv::Mat bgra;                           // the read-back image, before dropping alpha
+  cv::Mat bgra;                           // the read-back image (RGBA), before dropping alpha
 
   // RenderBatch's second lane (Lane, below): a context of its own on a thread of its own,
   // which renders the odd-numbered cameras once it exists; made at the first batch that has
@@ -1201,8 +1201,10 @@ void Renderer::Impl::ReadBack(const ImageTargets& image, int w, int h, bool blur
     glBindFramebuffer(GL_READ_FRAMEBUFFER,
                       blurred ? image.blur_v.get() : image.map[ground_truth][0].get());
     glReadBuffer(GL_COLOR_ATTACHMENT0);
-    glReadPixels(0, 0, w, h, GL_BGRA, GL_UNSIGNED_BYTE, bgra.data);
-    cv::cvtColor(bgra, outputs->colour, cv::COLOR_BGRA2BGR);
+    // In the target's own layout (RGBA8): Mesa copies it as it is, where GL_BGRA took a
+    // conversion pass on llvmpipe (a blit into a temporary texture); OpenCV swaps the channels.
+    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, bgra.data);
+    cv::cvtColor(bgra, outputs->colour, cv::COLOR_RGBA2BGR);
   }
   glBindFramebuffer(GL_READ_FRAMEBUFFER, image.map[1][0].get());
   if (selection.ids) {
