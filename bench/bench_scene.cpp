@@ -1,6 +1,8 @@
 #include "bench_scene.h"
 
 #include <cmath>
+#include <exception>
+#include <map>
 
 #include "omnisim/config/camera_file.h"
 #include "omnisim/scene/pose.h"
@@ -84,6 +86,26 @@ std::vector<Eigen::Isometry3d> MovedBodies(const scene::Scene& scene, std::int64
     poses.push_back(pose);
   }
   return poses;
+}
+
+std::optional<int> IntInRange(const std::string& text, int lo, int hi) {
+  std::size_t used = 0;
+  int value = 0;
+  try {
+    value = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used != text.size() || value < lo || value > hi) return std::nullopt;
+  return value;
+}
+
+std::optional<Model> ModelFromName(const std::string& name) {
+  static const std::map<std::string, Model> kModels = {
+      {"hyperbolic", kHyperbolic}, {"fisheye", kFisheye}, {"conical", kConical}, {"perspective", kPerspective}};
+  const auto it = kModels.find(name);
+  if (it == kModels.end()) return std::nullopt;
+  return it->second;
 }
 
 }  // namespace omnisim::bench

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,5 +32,10 @@ scene::Scene BenchScene(Model model, int width);
 // The bodies move every frame, as in the closed loop: the robots drive slowly and the ball
 // rolls. Periodic in `frame` with period 300.
 std::vector<Eigen::Isometry3d> MovedBodies(const scene::Scene& scene, std::int64_t frame);
+
+// The benchmark programs' flags: `text` as an integer in [lo, hi], or nothing; the model a
+// --camera value names (hyperbolic, fisheye, conical, perspective), or nothing.
+std::optional<int> IntInRange(const std::string& text, int lo, int hi);
+std::optional<Model> ModelFromName(const std::string& name);
 
 }  // namespace omnisim::bench

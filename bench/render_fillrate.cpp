@@ -19,8 +19,9 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <exception>
-#include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,6 +34,7 @@
 #include "bench_scene.h"
 #include "gl_context.h"
 #include "omnisim/render/renderer.h"
+#include "shaders.h"
 
 namespace {
 
@@ -49,25 +51,11 @@ using Clock = std::chrono::steady_clock;
 }
 
 int IntValue(const std::string& flag, const std::string& text, int lo, int hi) {
-  std::size_t used = 0;
-  int value = 0;
-  try {
-    value = std::stoi(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || value < lo || value > hi) {
-    Usage(flag + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + text + "'");
-  }
-  return value;
+  const std::optional<int> value = bench::IntInRange(text, lo, hi);
+  if (!value) Usage(flag + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + text + "'");
+  return *value;
 }
 
-constexpr const char* kVertex = R"(#version 450 core
-void main() {
-  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
-}
-)";
 constexpr const char* kTrivial = R"(#version 450 core
 layout(location = 0) out vec4 o_colour;
 void main() { o_colour = vec4(0.5, 0.25, 0.125, 1.0); }
@@ -89,10 +77,6 @@ int main(int argc, char** argv) {
   bench::Model model = bench::kHyperbolic;
   int width = 640;
   int frames = 100;
-  const std::map<std::string, bench::Model> models = {{"hyperbolic", bench::kHyperbolic},
-                                                      {"fisheye", bench::kFisheye},
-                                                      {"conical", bench::kConical},
-                                                      {"perspective", bench::kPerspective}};
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     const auto value = [&]() -> std::string {
@@ -100,9 +84,9 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     if (flag == "--camera") {
-      const auto it = models.find(value());
-      if (it == models.end()) Usage("--camera: unknown model");
-      model = it->second;
+      const std::optional<bench::Model> named = bench::ModelFromName(value());
+      if (!named) Usage("--camera: unknown model");
+      model = *named;
     } else if (flag == "--width") {
       width = IntValue(flag, value(), 16, 4096);
     } else if (flag == "--frames") {
@@ -144,8 +128,8 @@ int main(int argc, char** argv) {
     const render::gl::Texture source = render::gl::MakeTexture2D(GL_RGBA8, max_w, max_h);
     render::gl::Upload(source, max_w, max_h, GL_RGBA, GL_UNSIGNED_BYTE, pattern.data());
     render::gl::SetFilter(source, GL_LINEAR);
-    const render::gl::Program trivial = render::gl::MakeProgram(kVertex, kTrivial);
-    const render::gl::Program lookup = render::gl::MakeProgram(kVertex, kLookup);
+    const render::gl::Program trivial = render::gl::MakeProgram(render::detail::FullScreenVertexShader(), kTrivial);
+    const render::gl::Program lookup = render::gl::MakeProgram(render::detail::FullScreenVertexShader(), kLookup);
     GLuint vao = 0;
     glGenVertexArrays(1, &vao);
     const render::gl::VertexArray empty(vao);

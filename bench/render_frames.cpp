@@ -67,18 +67,12 @@ struct Options {
 }
 
 int IntValue(const std::string& flag, const std::string& text, int lo, int hi) {
-  std::size_t used = 0;
-  int value = 0;
-  try {
-    value = std::stoi(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || value < lo || value > hi) {
+  const std::optional<int> value = bench::IntInRange(text, lo, hi);
+  if (!value) {
     Usage(flag + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
           "], got '" + text + "'");
   }
-  return value;
+  return *value;
 }
 
 double Seconds(const std::string& flag, const std::string& text) {
@@ -98,10 +92,6 @@ double Seconds(const std::string& flag, const std::string& text) {
 Options Parse(int argc, char** argv) {
   Options o;
   bool camera = false;
-  const std::map<std::string, bench::Model> models = {{"hyperbolic", bench::kHyperbolic},
-                                                      {"fisheye", bench::kFisheye},
-                                                      {"conical", bench::kConical},
-                                                      {"perspective", bench::kPerspective}};
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     const auto value = [&]() -> std::string {
@@ -110,9 +100,9 @@ Options Parse(int argc, char** argv) {
     };
     if (flag == "--camera") {
       const std::string name = value();
-      const auto it = models.find(name);
-      if (it == models.end()) Usage("--camera: unknown model '" + name + "'");
-      o.model = it->second;
+      const std::optional<bench::Model> model = bench::ModelFromName(name);
+      if (!model) Usage("--camera: unknown model '" + name + "'");
+      o.model = *model;
       camera = true;
     } else if (flag == "--width") {
       o.width = IntValue(flag, value(), 16, 4096);

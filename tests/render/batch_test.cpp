@@ -2,7 +2,6 @@
 // world pose and the shadow casters once, the odd cameras on a second GL context and thread)
 // give exactly the bytes of rendering them one by one, tick after tick, including the
 // auto-exposure's state that each camera carries from frame to frame.
-#include <cstring>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -14,11 +13,6 @@ namespace omnisim::render {
 namespace {
 
 using namespace testing;
-
-bool SameBytes(const cv::Mat& a, const cv::Mat& b) {
-  return !a.empty() && a.size() == b.size() && a.type() == b.type() &&
-         std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
-}
 
 constexpr int kRobots = 4;
 

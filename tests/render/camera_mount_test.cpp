@@ -1,7 +1,5 @@
 // Renderer::SetCameraMount: a camera moved on its mount (a knocked mount) renders exactly as a
 // scene built with that mount, without rebuilding the ray tables.
-#include <cstring>
-
 #include <gtest/gtest.h>
 
 #include "omnisim/scene/pose.h"
@@ -11,11 +9,6 @@ namespace omnisim::render {
 namespace {
 
 using namespace testing;
-
-bool SameBytes(const cv::Mat& a, const cv::Mat& b) {
-  return a.size() == b.size() && a.type() == b.type() &&
-         std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
-}
 
 // RFC Stuttgart's front camera 0.5 m up on a robot body at `robot`, looking along the robot's
 // x (the scenarios' mount) at a box, a ball and a lamp on a grey floor.

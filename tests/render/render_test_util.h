@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +20,12 @@ namespace omnisim::render::testing {
 
 using optics::Vec2;
 using optics::Vec3;
+
+// The same images, byte for byte (an empty image is the same as none: not at all).
+inline bool SameBytes(const cv::Mat& a, const cv::Mat& b) {
+  return !a.empty() && a.size() == b.size() && a.type() == b.type() &&
+         std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
+}
 
 inline optics::Camera CameraFromFile(const std::string& name) {
   return config::LoadCameraFile(std::string(OMNISIM_SOURCE_DIR) + "/cameras/" + name);
