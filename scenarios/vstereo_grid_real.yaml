@@ -30,6 +30,10 @@ world: vertical_stereo_field
 duration: 86.4
 seed: 2
 metrics: [localization, timing]
+# The renderer's sampling as in vstereo_grid (4 cube texels per pixel pitch, 4 x 4 rays per
+# pixel; docs/results/vstereo.md, "The render's sampling"), so that this profile differs from
+# the ideal run only by the profile's effects.
+render: {texels_per_pixel: 4, supersampling: 4}
 
 robots:
   - name: stereo_robot
