@@ -18,5 +18,6 @@ omnisim_library(vision
     src/ceiling_lights.cpp
     src/ball_detector.cpp
     src/vstereo_detector.cpp
+    src/vstereo_calibration.cpp
   DEPS core optics localization scene opencv_core opencv_imgproc
   PRIVATE_DEPS config)

@@ -27,3 +27,11 @@ omnisim_test(vstereo_detector_test
   SOURCES vstereo_detector_test.cpp
   DEPS vision render scene config)
 target_include_directories(vstereo_detector_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # vstereo_rig.h
+
+# The vertical stereo's calibration in the loop (vision/vstereo_calibration.h) on rendered frames
+# of decalibrated physical cameras: the mirror centre from its dark disc, the relative azimuth
+# from the posts.
+omnisim_test(vstereo_calibration_test
+  SOURCES vstereo_calibration_test.cpp
+  DEPS vision render scene config)
+target_include_directories(vstereo_calibration_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # vstereo_rig.h

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -108,17 +109,57 @@ double Distance(const Circle& c, cv::Point2d p) {
   return std::abs(std::hypot(p.x - c.centre.x, p.y - c.centre.y) - c.radius);
 }
 
+// RANSAC over three-point circles, then least squares on the inliers; `inliers` gets the
+// points within options.inlier_px of the refined circle.
+std::optional<Circle> RobustCircle(const std::vector<cv::Point2d>& edges, const CircleEstimationOptions& options,
+                                   core::Rng& rng, std::vector<cv::Point2d>* inliers) {
+  std::optional<Circle> best;
+  std::size_t best_count = 0;
+  for (int it = 0; it < options.ransac_iterations; ++it) {
+    // Drawn one by one: the order of a call's arguments is unspecified.
+    const std::size_t first = rng.UniformIndex(edges.size());
+    const std::size_t second = rng.UniformIndex(edges.size());
+    const std::size_t third = rng.UniformIndex(edges.size());
+    const auto c = CircleThrough(edges[first], edges[second], edges[third]);
+    if (!c || c->radius < 4.0) continue;
+    std::size_t count = 0;
+    for (const cv::Point2d& p : edges) count += Distance(*c, p) <= options.inlier_px ? 1 : 0;
+    if (count > best_count) {
+      best_count = count;
+      best = c;
+    }
+  }
+  if (!best) return std::nullopt;
+  inliers->clear();
+  for (const cv::Point2d& p : edges) {
+    if (Distance(*best, p) <= options.inlier_px) inliers->push_back(p);
+  }
+  const auto fitted = FitCircle(*inliers);
+  if (!fitted) return std::nullopt;
+  // The final inlier set is measured against the refined circle.
+  inliers->clear();
+  for (const cv::Point2d& p : edges) {
+    if (Distance(*fitted, p) <= options.inlier_px) inliers->push_back(p);
+  }
+  return fitted;
+}
+
+// The image's grey levels, 8-bit and as float.
+void Grey(const cv::Mat& bgr, cv::Mat* grey8, cv::Mat* grey) {
+  if (bgr.channels() == 3) {
+    cv::cvtColor(bgr, *grey8, cv::COLOR_BGR2GRAY);
+  } else {
+    *grey8 = bgr;
+  }
+  grey8->convertTo(*grey, CV_32F);
+}
+
 }  // namespace
 
 std::optional<CircleEstimate> EstimateImageCircle(const cv::Mat& bgr,
                                                   const CircleEstimationOptions& options) {
   cv::Mat grey8, grey;
-  if (bgr.channels() == 3) {
-    cv::cvtColor(bgr, grey8, cv::COLOR_BGR2GRAY);
-  } else {
-    grey8 = bgr;
-  }
-  grey8.convertTo(grey, CV_32F);
+  Grey(bgr, &grey8, &grey);
   cv::Mat bright;
   double threshold = options.dark_threshold;
   if (threshold < 0.0) {
@@ -156,36 +197,9 @@ std::optional<CircleEstimate> EstimateImageCircle(const cv::Mat& bgr,
       }
     }
     if (edges.size() < 8) return std::nullopt;
-    // RANSAC.
-    std::optional<Circle> best;
-    std::size_t best_count = 0;
-    for (int it = 0; it < options.ransac_iterations; ++it) {
-      // Drawn one by one: the order of a call's arguments is unspecified.
-      const std::size_t first = rng.UniformIndex(edges.size());
-      const std::size_t second = rng.UniformIndex(edges.size());
-      const std::size_t third = rng.UniformIndex(edges.size());
-      const auto c = CircleThrough(edges[first], edges[second], edges[third]);
-      if (!c || c->radius < 4.0) continue;
-      std::size_t count = 0;
-      for (const cv::Point2d& p : edges) count += Distance(*c, p) <= options.inlier_px ? 1 : 0;
-      if (count > best_count) {
-        best_count = count;
-        best = c;
-      }
-    }
-    if (!best) return std::nullopt;
-    inliers.clear();
-    for (const cv::Point2d& p : edges) {
-      if (Distance(*best, p) <= options.inlier_px) inliers.push_back(p);
-    }
-    const auto fitted = FitCircle(inliers);
+    const std::optional<Circle> fitted = RobustCircle(edges, options, rng, &inliers);
     if (!fitted) return std::nullopt;
     circle = *fitted;
-    // The final inlier set is measured against the refined circle.
-    inliers.clear();
-    for (const cv::Point2d& p : edges) {
-      if (Distance(circle, p) <= options.inlier_px) inliers.push_back(p);
-    }
     result.edge_points = static_cast<int>(edges.size());
   }
   double sum2 = 0.0;
@@ -216,6 +230,91 @@ std::optional<CircleEstimate> EstimateImageCircle(const cv::Mat& bgr,
       result.circle.inner_radius = inner[inner.size() / 2];
     }
   }
+  return result;
+}
+
+std::optional<CircleEstimate> EstimateCentreDisc(const cv::Mat& bgr, const cv::Point2d& guess,
+                                                 const CentreDiscOptions& options) {
+  if (!(options.x_scale > 0.0) || !(options.max_radius_px > 0.0)) return std::nullopt;
+  cv::Mat grey8, grey;
+  Grey(bgr, &grey8, &grey);
+  // The level between the disc and its surround, over a window twice the disc's largest
+  // size about the guess.
+  const double half_rows = 2.0 * options.max_radius_px, half_cols = half_rows * options.x_scale;
+  const cv::Rect window = cv::Rect(static_cast<int>(std::floor(guess.x - half_cols)),
+                                   static_cast<int>(std::floor(guess.y - half_rows)),
+                                   static_cast<int>(std::ceil(2.0 * half_cols)) + 1,
+                                   static_cast<int>(std::ceil(2.0 * half_rows)) + 1) &
+                          cv::Rect(0, 0, grey8.cols, grey8.rows);
+  if (window.area() < 16 || !Inside(grey, guess.x, guess.y)) return std::nullopt;
+  // The disc is the window's darkest part and a small one, its surround most of the window
+  // (Otsu's split would follow anything brighter beside it): a quarter of the way from the
+  // darkest percent to the median (a darker ring round the disc, as the upper camera's view of
+  // the lower camera's housing, stays above it).
+  std::vector<std::uint8_t> levels;
+  levels.reserve(static_cast<std::size_t>(window.area()));
+  for (int y = window.y; y < window.y + window.height; ++y) {
+    const std::uint8_t* row = grey8.ptr<std::uint8_t>(y);
+    levels.insert(levels.end(), row + window.x, row + window.x + window.width);
+  }
+  std::sort(levels.begin(), levels.end());
+  const double darkest = levels[levels.size() / 100], median = levels[levels.size() / 2];
+  if (median - darkest < 20.0) return std::nullopt;
+  const double threshold = darkest + 0.25 * (median - darkest);
+  // Fitted in rows: x divided by x_scale, so that the disc is a circle.
+  const auto scaled = [&](cv::Point2d p) { return cv::Point2d((p.x - guess.x) / options.x_scale, p.y - guess.y); };
+  const auto image = [&](cv::Point2d q) { return cv::Point2d(guess.x + q.x * options.x_scale, guess.y + q.y); };
+  // The start: the centroid of the dark region nearest the guess (the disc may have moved off it).
+  cv::Mat dark, labels, stats, centroids;
+  cv::threshold(grey8(window), dark, threshold, 255, cv::THRESH_BINARY_INV);
+  const int count = cv::connectedComponentsWithStats(dark, labels, stats, centroids, 8, CV_32S);
+  std::optional<cv::Point2d> start;
+  double nearest = 0.0;
+  for (int k = 1; k < count; ++k) {
+    if (stats.at<int>(k, cv::CC_STAT_AREA) < 10) continue;
+    const cv::Point2d c(window.x + centroids.at<double>(k, 0), window.y + centroids.at<double>(k, 1));
+    const double d = std::hypot(c.x - guess.x, c.y - guess.y);
+    if (!start || d < nearest) {
+      start = c;
+      nearest = d;
+    }
+  }
+  if (!start) return std::nullopt;
+  cv::Point2d centre = *start;
+  CircleEstimate result;
+  std::vector<cv::Point2d> inliers;
+  std::optional<Circle> circle;
+  core::Rng rng(options.fit.seed);
+  for (int pass = 0; pass < std::max(1, options.fit.passes); ++pass) {
+    if (!Inside(grey, centre.x, centre.y) || Sample(grey, centre.x, centre.y) > threshold) return std::nullopt;
+    // Walking out from the centre, the first sample above the level (Otsu's: above it is
+    // bright), then its mid-level crossing.
+    std::vector<cv::Point2d> edges;
+    for (int k = 0; k < options.fit.rays; ++k) {
+      const double a = 2.0 * core::kPi * k / options.fit.rays;
+      const cv::Point2d d(options.x_scale * std::cos(a), std::sin(a));
+      for (double r = 0.25; r <= options.max_radius_px; r += 0.25) {
+        if (!Inside(grey, centre.x + r * d.x, centre.y + r * d.y)) break;
+        if (Sample(grey, centre.x + r * d.x, centre.y + r * d.y) > threshold) {
+          if (auto exact = MidLevelCrossing(grey, centre, d, std::max(0.0, r - 2.5), r + 2.5)) {
+            edges.push_back(scaled(centre + *exact * d));
+          }
+          break;
+        }
+      }
+    }
+    if (static_cast<int>(edges.size()) < options.fit.rays / 2) return std::nullopt;
+    circle = RobustCircle(edges, options.fit, rng, &inliers);
+
+    if (!circle || !(circle->radius < options.max_radius_px)) return std::nullopt;
+    centre = image(circle->centre);
+    result.edge_points = static_cast<int>(edges.size());
+  }
+  double sum2 = 0.0;
+  for (const cv::Point2d& p : inliers) sum2 += Distance(*circle, p) * Distance(*circle, p);
+  result.inliers = static_cast<int>(inliers.size());
+  result.rms_px = inliers.empty() ? 0.0 : std::sqrt(sum2 / static_cast<double>(inliers.size()));
+  result.circle = ImageCircle{centre.x, centre.y, 0.0, circle->radius};
   return result;
 }
 

@@ -45,4 +45,32 @@ struct CircleEstimate {
 std::optional<CircleEstimate> EstimateImageCircle(const cv::Mat& bgr,
                                                   const CircleEstimationOptions& options = {});
 
+// The mirror's centre from the dark disc at its middle (the lens's own reflection and the
+// mirror's blind centre, blind_radius: a mirror camera images nothing of the world there), for
+// mirrors whose rim cannot be found (a rim against a dark sky, or against the dark housing it
+// is mounted in):
+//
+//   1. the level between the disc and its surround: a quarter of the way from the darkest
+//      percent to the median grey level of a window about `guess` (the believed principal
+//      point) twice the disc's largest radius (the disc is the window's darkest and a small
+//      part of it);
+//   2. from the centroid of the dark region nearest the guess, along `fit.rays` radial lines,
+//      the first sample above that level, then the sub-pixel crossing of the midway grey
+//      level (as EstimateImageCircle's rim);
+//   3. the same robust circle fit as the rim's (RANSAC, then least squares), in rows: x is
+//      divided by x_scale = fx / fy first, so that a camera with non-square pixels images the
+//      disc as a circle;
+//   4. steps 2-3 again from the new centre (`fit.passes`).
+// The result: circle.cx, cy the disc's centre (px), outer_radius its radius in rows. nullopt
+// when no dark region lies in the window, when the circle is not smaller than max_radius_px,
+// or when fewer than half the lines cross its edge.
+struct CentreDiscOptions {
+  double x_scale = 1.0;         // fx / fy
+  double max_radius_px = 20.0;  // rows: the largest disc looked for
+  CircleEstimationOptions fit{180, -1.0, 0.5, 200, 2, 12345};  // rays, (unused), inlier_px, RANSAC, passes, seed
+};
+
+std::optional<CircleEstimate> EstimateCentreDisc(const cv::Mat& bgr, const cv::Point2d& guess,
+                                                 const CentreDiscOptions& options = {});
+
 }  // namespace omnisim::vision

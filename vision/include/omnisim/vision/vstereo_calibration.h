@@ -1,0 +1,115 @@
+// The vertical stereo rig's calibration in the loop, from the frames the software gets
+// (issue 14: the software has only the camera files, its belief; the physical cameras differ).
+// Two things the radial epipolar match (MatchRadial) cannot tolerate are measured, and nothing
+// else (docs/vstereo_method.md, "Calibration in the loop"):
+//
+// - Each camera's image centre, the principal point: from the dark disc at the mirror's middle
+//   (the lens's own reflection and the blind centre, EstimateCentreDisc), in each of a camera's
+//   first `centre_frames` frames; the median of the centres found so far replaces the camera
+//   file's principal point. A 1 px centre error turns the azimuth of a ball r px from the
+//   centre by 1 / r rad: 2 degrees at 30 px, twice the match's tolerance.
+// - The upper camera's azimuths against the lower one's: the two cameras see the same four
+//   posts on one vertical axis, so a post's azimuth is the same in both (within the mounts'
+//   millimetres at metres: hundredths of a degree). Upper minus lower is fitted over the posts
+//   both see as d(az) = offset + c cos(az) + s sin(az): the offset is the mounts' relative
+//   yaw; c and s what the centre and a misaligned mirror leave after the disc (a misaligned
+//   mirror turns azimuths by about a degree times the cosine of the azimuth against its
+//   direction, nearly the same at every image radius: tests/vision/vstereo_calibration_test.cpp).
+//   In each of the first `azimuth_pairs` frame pairs; the median of each term over them turns
+//   the upper camera's detections onto the lower camera's azimuths before the match.
+//
+// Both are deterministic (a fixed RANSAC seed, medians of what was seen in order).
+#pragma once
+
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "omnisim/core/param_error.h"
+#include "omnisim/optics/camera.h"
+#include "omnisim/vision/calibration.h"
+#include "omnisim/vision/vstereo_detector.h"
+
+namespace omnisim::vision {
+
+struct VStereoCalibrationOptions {
+  int centre_frames = 0;  // frames per camera measured for its centre (0: the camera file's)
+  int azimuth_pairs = 0;  // frame pairs measured for the relative azimuth (0: none)
+  // The disc's fit (EstimateCentreDisc); x_scale and max_radius_px come from the camera.
+  CircleEstimationOptions disc{180, -1.0, 0.5, 200, 2, 12345};
+  // A frame's centre counts when at least this share of its lines fit the disc.
+  double min_inlier_share = 0.5;
+
+  std::optional<core::ParamError> Validate() const;
+};
+
+// The hyperbolic camera with its principal point moved to `centre` (std::invalid_argument for
+// another model).
+optics::Camera WithPrincipalPoint(const optics::Camera& camera, const Eigen::Vector2d& centre);
+
+// The image radius (rows) of the mirror's blind centre as `camera` images it: its mirror point
+// at blind_radius seen from the pinhole (std::invalid_argument for a camera that is not
+// hyperbolic or has no blind centre).
+double BlindDiscRadiusPx(const optics::Camera& camera);
+
+// One frame's mirror centre: EstimateCentreDisc about the camera's principal point, with
+// x_scale = fx / fy and the disc looked for up to 1.5 times its believed radius plus 2 px;
+// nullopt when not found, or when its radius is not within 25 % of the believed one.
+std::optional<Eigen::Vector2d> MeasureMirrorCentre(const cv::Mat& bgr, const optics::Camera& believed,
+                                                   const VStereoCalibrationOptions& options = {});
+
+// The centre of one camera: the median of its first frames' centres.
+class MirrorCentreCalibration {
+ public:
+  MirrorCentreCalibration(const optics::Camera& believed, const VStereoCalibrationOptions& options);
+  // Measures the frame while fewer than centre_frames were tried; true when the centre moved.
+  bool Add(const cv::Mat& bgr);
+  const optics::Camera& camera() const { return camera_; }  // the belief with the centre so far
+  Eigen::Vector2d shift() const { return centre_ - believed_centre_; }  // px, from the file's
+  int tried() const { return tried_; }
+  int found() const { return static_cast<int>(xs_.size()); }
+
+ private:
+  optics::Camera believed_, camera_;
+  VStereoCalibrationOptions options_;
+  Eigen::Vector2d believed_centre_, centre_;
+  std::vector<double> xs_, ys_;
+  int tried_ = 0;
+};
+
+// The upper camera's azimuth minus the lower's, as a function of the (lower) azimuth, rad.
+struct AzimuthDifference {
+  double offset_rad = 0.0, cos_rad = 0.0, sin_rad = 0.0;
+  double At(double azimuth) const { return offset_rad + cos_rad * std::cos(azimuth) + sin_rad * std::sin(azimuth); }
+};
+
+// Upper minus lower azimuth of the posts both cameras see (sensor frames, which the rig's
+// belief holds parallel): with three or four posts the three terms by least squares, with two
+// the offset alone (their circular mean); nullopt with fewer.
+std::optional<AzimuthDifference> PostAzimuthDifference(const VStereoDetections& lower,
+                                                       const VStereoDetections& upper);
+
+// The upper camera's azimuths against the lower's: each term the median over the first pairs.
+class RelativeAzimuthCalibration {
+ public:
+  explicit RelativeAzimuthCalibration(int pairs) : pairs_(pairs) {}
+  // Measures the pair while fewer than `pairs` pairs gave a difference.
+  void Add(const VStereoDetections& lower, const VStereoDetections& upper);
+  const AzimuthDifference& difference() const { return difference_; }  // zero until a pair gave one
+  int found() const { return static_cast<int>(offsets_.size()); }
+
+ private:
+  int pairs_;
+  std::vector<double> offsets_, cos_, sin_;
+  AzimuthDifference difference_;
+};
+
+// The upper camera's detections put onto the lower camera's azimuths: each ray turned about
+// the common axis (sensor z) by -difference.At(its azimuth), its azimuth with it; the pixels
+// stay where they were seen.
+VStereoDetections AlignedToLower(VStereoDetections upper, const AzimuthDifference& difference);
+
+}  // namespace omnisim::vision

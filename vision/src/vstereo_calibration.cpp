@@ -1,0 +1,156 @@
+#include "omnisim/vision/vstereo_calibration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <variant>
+
+#include <Eigen/Dense>
+
+#include "omnisim/core/pose2.h"
+#include "omnisim/optics/hyperbolic.h"
+
+namespace omnisim::vision {
+
+namespace {
+
+const optics::HyperbolicCamera& Hyperbolic(const optics::Camera& camera) {
+  const auto* h = std::get_if<optics::HyperbolicCamera>(&camera.model());
+  if (!h) throw std::invalid_argument("the vertical stereo's calibration is for hyperbolic cameras only");
+  return *h;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+std::optional<core::ParamError> VStereoCalibrationOptions::Validate() const {
+  using core::ParamError;
+  if (centre_frames < 0 || centre_frames > 1000) return ParamError{"centre_frames", "must be in [0, 1000]"};
+  if (azimuth_pairs < 0 || azimuth_pairs > 1000) return ParamError{"azimuth_pairs", "must be in [0, 1000]"};
+  if (disc.rays < 16) return ParamError{"disc.rays", "must be at least 16"};
+  if (!(disc.inlier_px > 0.0)) return ParamError{"disc.inlier_px", "must be positive"};
+  if (!(min_inlier_share > 0.0 && min_inlier_share <= 1.0)) {
+    return ParamError{"min_inlier_share", "must lie in (0, 1]"};
+  }
+  return std::nullopt;
+}
+
+optics::Camera WithPrincipalPoint(const optics::Camera& camera, const Eigen::Vector2d& centre) {
+  optics::HyperbolicCamera::Params p = Hyperbolic(camera).params();
+  p.pinhole.cx = centre.x();
+  p.pinhole.cy = centre.y();
+  return optics::Camera(optics::HyperbolicCamera(p));
+}
+
+double BlindDiscRadiusPx(const optics::Camera& camera) {
+  const optics::HyperbolicCamera& h = Hyperbolic(camera);
+  const optics::HyperbolicCamera::Params& p = h.params();
+  if (!(p.blind_radius > 0.0)) throw std::invalid_argument("the camera has no blind centre to measure");
+  // The mirror point at blind_radius: (z + c)^2 / a^2 - r^2 / b^2 = 1, seen from F2 = (0, 0, -2c).
+  const double r = p.blind_radius;
+  const double z = p.a * std::sqrt(1.0 + r * r / (p.b * p.b)) - h.c();
+  return p.pinhole.fy * r / (z + 2.0 * h.c());
+}
+
+std::optional<Eigen::Vector2d> MeasureMirrorCentre(const cv::Mat& bgr, const optics::Camera& believed,
+                                                   const VStereoCalibrationOptions& options) {
+  const optics::HyperbolicCamera::Params& p = Hyperbolic(believed).params();
+  const double radius = BlindDiscRadiusPx(believed);
+  CentreDiscOptions disc;
+  disc.x_scale = p.pinhole.fx / p.pinhole.fy;
+  disc.max_radius_px = 1.5 * radius + 2.0;
+  disc.fit = options.disc;
+  const std::optional<CircleEstimate> e = EstimateCentreDisc(bgr, cv::Point2d(p.pinhole.cx, p.pinhole.cy), disc);
+  if (!e || e->inliers < options.min_inlier_share * options.disc.rays ||
+      std::abs(e->circle.outer_radius / radius - 1.0) > 0.25) {
+    return std::nullopt;
+  }
+  return Eigen::Vector2d(e->circle.cx, e->circle.cy);
+}
+
+MirrorCentreCalibration::MirrorCentreCalibration(const optics::Camera& believed,
+                                                 const VStereoCalibrationOptions& options)
+    : believed_(believed), camera_(believed), options_(options) {
+  const optics::HyperbolicCamera::Params& p = Hyperbolic(believed).params();
+  believed_centre_ = centre_ = Eigen::Vector2d(p.pinhole.cx, p.pinhole.cy);
+}
+
+bool MirrorCentreCalibration::Add(const cv::Mat& bgr) {
+  if (tried_ >= options_.centre_frames) return false;
+  ++tried_;
+  // Measured about the believed centre every time: the disc is found from there, and a frame's
+  // answer does not depend on the frames before it.
+  const std::optional<Eigen::Vector2d> c = MeasureMirrorCentre(bgr, believed_, options_);
+  if (!c) return false;
+  xs_.push_back(c->x());
+  ys_.push_back(c->y());
+  const Eigen::Vector2d centre(Median(xs_), Median(ys_));
+  if (centre == centre_) return false;
+  centre_ = centre;
+  camera_ = WithPrincipalPoint(believed_, centre_);
+  return true;
+}
+
+std::optional<AzimuthDifference> PostAzimuthDifference(const VStereoDetections& lower,
+                                                       const VStereoDetections& upper) {
+  std::vector<double> az, diff;
+  for (const VStereoPost& l : lower.posts) {
+    if (!l.seen() || !std::isfinite(l.azimuth_rad)) continue;
+    const VStereoPost* u = upper.Post(l.colour);
+    if (!u || !u->seen() || !std::isfinite(u->azimuth_rad)) continue;
+    az.push_back(l.azimuth_rad);
+    diff.push_back(core::WrapAngle(u->azimuth_rad - l.azimuth_rad));
+  }
+  AzimuthDifference d;
+  if (az.size() < 2) return std::nullopt;
+  if (az.size() == 2) {
+    d.offset_rad = std::atan2(std::sin(diff[0]) + std::sin(diff[1]), std::cos(diff[0]) + std::cos(diff[1]));
+    return d;
+  }
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(az.size()), 3);
+  Eigen::VectorXd b(static_cast<Eigen::Index>(az.size()));
+  for (std::size_t i = 0; i < az.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    a(r, 0) = 1.0;
+    a(r, 1) = std::cos(az[i]);
+    a(r, 2) = std::sin(az[i]);
+    b(r) = diff[i];
+  }
+  const Eigen::Vector3d x = a.colPivHouseholderQr().solve(b);
+  if (!x.allFinite()) return std::nullopt;
+  d.offset_rad = x(0);
+  d.cos_rad = x(1);
+  d.sin_rad = x(2);
+  return d;
+}
+
+void RelativeAzimuthCalibration::Add(const VStereoDetections& lower, const VStereoDetections& upper) {
+  if (found() >= pairs_) return;
+  const std::optional<AzimuthDifference> d = PostAzimuthDifference(lower, upper);
+  if (!d) return;
+  offsets_.push_back(d->offset_rad);
+  cos_.push_back(d->cos_rad);
+  sin_.push_back(d->sin_rad);
+  // The terms are small (degrees): no wrap between them.
+  difference_ = {Median(offsets_), Median(cos_), Median(sin_)};
+}
+
+VStereoDetections AlignedToLower(VStereoDetections upper, const AzimuthDifference& difference) {
+  const auto turn = [&](Eigen::Vector3d& ray, double& azimuth) {
+    const double angle = -difference.At(azimuth);
+    ray = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()) * ray;
+    azimuth = core::WrapAngle(azimuth + angle);
+  };
+  for (VStereoPost& p : upper.posts) {
+    if (p.seen()) turn(p.ray, p.azimuth_rad);
+  }
+  for (VStereoBlob& b : upper.blobs) turn(b.ray, b.azimuth_rad);
+  return upper;
+}
+
+}  // namespace omnisim::vision
