@@ -59,8 +59,14 @@ robots:
          truth: {centre_px: {sigma: [1.0, 1.0]}, focal_scale: {sigma: 0.01},
                  mount: {position_m: {sigma: [0.002, 0.002, 0.002]}, rotate_deg: {sigma: [0.5, 0.5, 0.5]}},
                  mirror_tilt_deg: {sigma: [0.5, 0.5]}, mirror_offset_m: {sigma: [0.0005, 0.0005, 0.0005]}}}
-    perception: {type: vstereo, colours: colours/vstereo.yaml, pillar_sectors: [[168.4, -168.4]]}
-    localization: {type: vstereo, obstacle_pose: odometry}
+    # The calibration in the loop (docs/vstereo_method.md, "Calibration in the loop"; added
+    # after the first runs of this profile, which matched almost nothing): each camera's
+    # principal point from the dark disc at its mirror's centre in its first 10 frames
+    # (`centre_frames`), and the upper camera's azimuths against the lower's from the four posts
+    # in the first 10 frame pairs (`azimuth_pairs`); 10 of each: 1 s at 10 Hz, the medians of
+    # frames that differ only by the sensor noise and the ball's first two places.
+    perception: {type: vstereo, colours: colours/vstereo.yaml, pillar_sectors: [[168.4, -168.4]], centre_frames: 10}
+    localization: {type: vstereo, obstacle_pose: odometry, azimuth_pairs: 10}
     controller: {type: scripted, commands: [{t: 0}]}
 
 ball:

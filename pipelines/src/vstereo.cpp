@@ -21,6 +21,7 @@
 #include "omnisim/localization/vstereo_pose.h"
 #include "omnisim/scene/scene_file.h"
 #include "omnisim/vision/colour.h"
+#include "omnisim/vision/vstereo_calibration.h"
 #include "omnisim/vision/vstereo_detector.h"
 #include "ball_size_check.h"
 #include "odometry_history.h"
@@ -85,6 +86,9 @@ struct PerceptionConfig {
   vision::VStereoDetectorOptions upper;
   std::optional<Eigen::Vector2d> self_size;  // m: `self_body`, with self_height
   double self_height = 0.0;                  // m
+  // `centre_frames`: each camera's principal point from its first frames' mirror centre
+  // (vision::MirrorCentreCalibration); 0: the camera files'.
+  vision::VStereoCalibrationOptions calibration;
 };
 
 class VStereoPerceptionStage : public runner::Perception {
@@ -97,8 +101,14 @@ class VStereoPerceptionStage : public runner::Perception {
       lower_options.self_body = vision::SelfBody{*c.self_size, c.self_height, lower.robot_T_sensor};
       upper_options.self_body = vision::SelfBody{*c.self_size, c.self_height, upper.robot_T_sensor};
     }
+    colours_ = c.colours;
+    options_ = {lower_options, upper_options};
     detectors_[0] = std::make_unique<vision::VStereoDetector>(*lower.model, c.colours, lower_options);
     detectors_[1] = std::make_unique<vision::VStereoDetector>(*upper.model, c.colours, upper_options);
+    if (c.calibration.centre_frames > 0) {
+      centres_[0].emplace(*lower.model, c.calibration);
+      centres_[1].emplace(*upper.model, c.calibration);
+    }
   }
 
   PerceptionOutput Process(const runner::CameraFrame& frame) override {
@@ -108,6 +118,11 @@ class VStereoPerceptionStage : public runner::Perception {
     const int which = frame.camera == names_.lower ? 0 : frame.camera == names_.upper ? 1 : -1;
     if (which < 0 || frame.image.empty()) return out;  // another camera, or blank
     const auto t0 = Clock::now();
+    // The calibration in the loop: this frame's mirror centre, before it is detected.
+    if (centres_[which] && centres_[which]->Add(frame.image)) {
+      detectors_[which] = std::make_unique<vision::VStereoDetector>(centres_[which]->camera(), colours_,
+                                                                    options_[which]);
+    }
     VStereoSeen seen;
     seen.lower = which == 0;
     seen.detections = detectors_[which]->Detect(frame.image);
@@ -128,7 +143,7 @@ class VStereoPerceptionStage : public runner::Perception {
       runner::Detection d;
       d.label = vision::ColourClassName(post.colour);
       d.sensor_direction = post.ray;
-      if (const auto px = frame.model->Project(post.ray)) d.pixel = *px;
+      if (const auto px = detectors_[which]->camera().Project(post.ray)) d.pixel = *px;
       out.detections.push_back(d);
     }
     out.observations = std::move(seen);
@@ -146,10 +161,20 @@ class VStereoPerceptionStage : public runner::Perception {
     }
     const int frames = frames_[0] + frames_[1];
     if (frames > 0) (*m)["vstereo.vision.time_ms.mean"] = total_ms_ / frames;
+    for (int k = 0; k < 2; ++k) {
+      if (!centres_[k]) continue;
+      const std::string prefix = "vstereo.calibration.centre_";
+      (*m)[prefix + "frames." + which[k]] = centres_[k]->found();
+      (*m)[prefix + "shift_px." + which[k] + ".x"] = centres_[k]->shift().x();
+      (*m)[prefix + "shift_px." + which[k] + ".y"] = centres_[k]->shift().y();
+    }
   }
 
  private:
   RigNames names_;
+  vision::ColourThresholds colours_;
+  std::array<vision::VStereoDetectorOptions, 2> options_;
+  std::array<std::optional<vision::MirrorCentreCalibration>, 2> centres_;
   std::array<std::unique_ptr<vision::VStereoDetector>, 2> detectors_;
   std::array<int, 2> frames_{0, 0}, balls_{0, 0}, posts_{0, 0};
   double total_ms_ = 0.0;
@@ -230,6 +255,7 @@ Maker<runner::Perception> PerceptionFactory(config::MapReader& p, const StageSet
     if (!(c.self_height > 0.0 && c.self_height < 10.0)) throw b.Error("height", "must lie in (0, 10) m");
     b.Finish();
   }
+  c.calibration.centre_frames = internal::IntInRange(p, "centre_frames", 0, 0, 1000);
   if (p.Has("obstacle_min_elevation_deg")) {
     const std::vector<double> e = p.NumberList("obstacle_min_elevation_deg", 2);
     c.lower.obstacle_min_elevation_deg = e[0];
@@ -281,6 +307,9 @@ struct LocalizationConfig {
   // 0.2: on vstereo_grid's 578 matches the two 0.2 m mismatches stand at 0.25 and 0.27, every
   // other match at most 0.13 (median 0.02).
   double max_ball_size_mismatch = 0.2;
+  // The upper camera's azimuth against the lower's from the posts both see, in the first
+  // `azimuth_pairs` frame pairs (vision::RelativeAzimuthCalibration); 0: none.
+  int azimuth_pairs = 0;
 };
 
 // One camera's mount, as the rig sees it: the height of its focus, the xy of its axis, its yaw.
@@ -308,7 +337,7 @@ RigMount MountOf(const std::string& file, const std::string& key, const RobotCon
 class VStereoEstimator : public runner::Estimator {
  public:
   VStereoEstimator(const LocalizationConfig& c, const RobotContext& robot)
-      : c_(c), start_(robot.known_world_T_robot_start), filter_(c.filter) {
+      : c_(c), start_(robot.known_world_T_robot_start), filter_(c.filter), azimuth_(c.azimuth_pairs) {
     const runner::CameraInfo lower = HyperbolicCamera(c.file, "localization", "lower", c.names.lower, robot);
     const runner::CameraInfo upper = HyperbolicCamera(c.file, "localization", "upper", c.names.upper, robot);
     mounts_[0] = MountOf(c.file, "lower", robot, lower);
@@ -373,6 +402,12 @@ class VStereoEstimator : public runner::Estimator {
     (*m)["vstereo.fused.bearings_rejected"] = bearings_rejected_;
     (*m)["vstereo.nan_count"] = nan_count_;
     if (pairs_ > 0) (*m)["vstereo.time_ms.mean"] = total_ms_ / pairs_;
+    if (c_.azimuth_pairs > 0) {
+      (*m)["vstereo.calibration.azimuth_pairs"] = azimuth_.found();
+      (*m)["vstereo.calibration.relative_azimuth_deg"] = azimuth_.difference().offset_rad * core::kRadToDeg;
+      (*m)["vstereo.calibration.relative_azimuth_cos_deg"] = azimuth_.difference().cos_rad * core::kRadToDeg;
+      (*m)["vstereo.calibration.relative_azimuth_sin_deg"] = azimuth_.difference().sin_rad * core::kRadToDeg;
+    }
   }
 
  private:
@@ -413,9 +448,17 @@ class VStereoEstimator : public runner::Estimator {
     e->scored.push_back(s);
   }
 
-  void Pair(const vision::VStereoDetections& lower, const vision::VStereoDetections& upper, double stamp,
+  void Pair(const vision::VStereoDetections& lower, const vision::VStereoDetections& upper_seen, double stamp,
             Estimate* e) {
     ++pairs_;
+    // The calibration in the loop: the upper camera put onto the lower camera's azimuths by the
+    // posts both see (this pair's included while it is measured).
+    std::optional<vision::VStereoDetections> turned;
+    if (c_.azimuth_pairs > 0) {
+      azimuth_.Add(lower, upper_seen);
+      turned = vision::AlignedToLower(upper_seen, azimuth_.difference());
+    }
+    const vision::VStereoDetections& upper = turned ? *turned : upper_seen;
     const core::Pose2 odom = odometry_.At(stamp);
     if (last_pair_odom_) filter_.Predict(core::Between(*last_pair_odom_, odom));
     last_pair_odom_ = odom;
@@ -602,6 +645,7 @@ class VStereoEstimator : public runner::Estimator {
   localization::VerticalRig rig_;
   localization::CoaxialStereoOptions stereo_;
   localization::BearingPoseFilter filter_;
+  vision::RelativeAzimuthCalibration azimuth_;
   std::optional<core::Pose2> last_pair_odom_;
   std::optional<std::pair<core::Pose2, core::Pose2>> fused_at_;  // (world_T_robot, odom_T_robot)
   std::array<std::optional<std::pair<double, vision::VStereoDetections>>, 2> pending_;
@@ -641,6 +685,7 @@ Maker<runner::Estimator> LocalizationFactory(config::MapReader& p, const StageSe
   }
   c.bearing_sigma_floor = InRange(p, "bearing_sigma_floor", c.bearing_sigma_floor, 1e-5, 0.1);
   c.max_ball_size_mismatch = InRange(p, "max_ball_size_mismatch", c.max_ball_size_mismatch, 0.01, 10.0);
+  c.azimuth_pairs = internal::IntInRange(p, "azimuth_pairs", c.azimuth_pairs, 0, 1000);
   c.filter.bearing_sigma = InRange(p, "filter_bearing_sigma", c.filter.bearing_sigma, 1e-5, 0.5);
   if (const auto error = c.field.Validate()) {
     throw OptionsError(p, *error, {{"half_length", "half_length"}, {"half_width", "half_width"}}, "post rectangle");
@@ -751,7 +796,10 @@ const std::vector<std::string>& VStereoPerceptionMetrics() {
   static const std::vector<std::string> names = {
       "vstereo.vision.frames.lower",      "vstereo.vision.frames.upper",      "vstereo.vision.balls_seen.lower",
       "vstereo.vision.balls_seen.upper",  "vstereo.vision.posts_seen.lower",  "vstereo.vision.posts_seen.upper",
-      "vstereo.vision.time_ms.mean"};
+      "vstereo.vision.time_ms.mean",
+      "vstereo.calibration.centre_frames.lower", "vstereo.calibration.centre_frames.upper",
+      "vstereo.calibration.centre_shift_px.lower.x", "vstereo.calibration.centre_shift_px.lower.y",
+      "vstereo.calibration.centre_shift_px.upper.x", "vstereo.calibration.centre_shift_px.upper.y"};
   return names;
 }
 
@@ -762,7 +810,10 @@ const std::vector<std::string>& VStereoLocalizationMetrics() {
                                   "vstereo.other_obstacles",
                                   "vstereo.paper.four_posts",  "vstereo.paper.singular_share",
                                   "vstereo.lsq.prior_share",   "vstereo.fused.bearings_rejected",
-                                  "vstereo.nan_count",         "vstereo.time_ms.mean"};
+                                  "vstereo.nan_count",         "vstereo.time_ms.mean",
+                                  "vstereo.calibration.azimuth_pairs", "vstereo.calibration.relative_azimuth_deg",
+                                  "vstereo.calibration.relative_azimuth_cos_deg",
+                                  "vstereo.calibration.relative_azimuth_sin_deg"};
     for (const auto& r : kRefusals) n.push_back(std::string("vstereo.refused.") + r.second);
     for (const char* pose : {"vstereo.paper", "vstereo.lsq", "vstereo.fused", "vstereo.odometry", "vstereo.lsq.on_circle",
                              "vstereo.lsq.near_circle", "vstereo.lsq.off_circle"}) {

@@ -4,6 +4,7 @@
 // vstereo_singular; the full runs are in docs/results/vstereo.md).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -225,6 +226,82 @@ TEST(VStereoRendered, TableOneItsLastColumnIsWithinHalfThePapers) {
     ASSERT_EQ(m.count(cell + ".horizontal_error_mm"), 1u) << cell;
     EXPECT_LT(m.at(cell + ".horizontal_error_mm"), 0.5 * paper_h[k]) << cell;
   }
+}
+
+// A decalibrated rig (fixed errors: each camera's centre moved and its mount turned about the
+// common axis; mirrors aligned) looking at the ball held at L = 1.0 and 1.8 m, Z = 0 and 0.3 m,
+// three azimuths; `calibration` adds the stages' keys of the calibration in the loop.
+std::string DecalibratedRig(bool calibration) {
+  return std::string(R"(
+world: vertical_stereo_field
+duration: 4.8
+seed: 5
+robots:
+  - name: stereo_robot
+    team: cyan
+    start: {position: [0.0, 0.0], yaw_deg: 0}
+    cameras:
+      - {name: lower, file: cameras/vertical_stereo_lower.yaml, pose: {position: [0, 0, 0.40]}, rate_hz: 10,
+         sensor: {noise_sigma: 2.5, blur_sigma: 0.5}, truth: {centre_px: [1.2, -0.7], mount: {rotate_deg: [0, 0, -0.3]}}}
+      - {name: upper, file: cameras/vertical_stereo_upper.yaml, pose: {position: [0, 0, 0.70]}, rate_hz: 10,
+         sensor: {noise_sigma: 2.5, blur_sigma: 0.5}, truth: {centre_px: [-0.8, 0.9], mount: {rotate_deg: [0, 0, 0.5]}}}
+    perception: {type: vstereo, colours: colours/vstereo.yaml)") +
+         (calibration ? ", centre_frames: 10" : "") + R"(}
+    localization: {type: vstereo, obstacle_pose: odometry)" +
+         (calibration ? ", azimuth_pairs: 10" : "") + R"(}
+    controller: {type: scripted, commands: [{t: 0}]}
+ball:
+  radius: 0.075
+  placements:
+    every_s: 0.4
+    settle_s: 0.15
+    hold: true
+    grid: {L: [1.0, 1.8, 0.8], Z: [0.0, 0.3, 0.3], azimuths_deg: [0, 90, -90], robot: stereo_robot, camera: lower}
+grid_metrics:
+  - {name: vstereo.grid, estimate: vstereo.obstacle, robot: stereo_robot, camera: lower, L: [1.0, 1.8, 0.8], Z: [0.0, 0.3, 0.3]}
+)";
+}
+
+TEST(VStereoRendered, TheCalibrationInTheLoopMatchesWhatTheDecalibratedRigDoesNot) {
+  const auto run = [](bool calibration) {
+    return runner::RunScenario(runner::LoadScenarioFile(
+                                   omnisim::testing::WriteTempFile("vstereo_decalibrated.yaml", DecalibratedRig(calibration)),
+                                   FullRegistry()))
+        .metrics;
+  };
+  const auto without = run(false), with = run(true);
+  for (const auto* m : {&without, &with}) {
+    std::printf("%s: cells %.0f, matches %.0f, mean horizontal error %.1f mm\n", m == &with ? "with" : "without",
+                m->at("vstereo.grid.cells_seen"), m->at("vstereo.matches"),
+                m->count("vstereo.grid.mean_horizontal_error_mm") ? m->at("vstereo.grid.mean_horizontal_error_mm") : -1.0);
+  }
+  for (const char* k : {"vstereo.calibration.centre_shift_px.lower.x", "vstereo.calibration.centre_shift_px.lower.y",
+                        "vstereo.calibration.centre_shift_px.upper.x", "vstereo.calibration.centre_shift_px.upper.y",
+                        "vstereo.calibration.relative_azimuth_deg", "vstereo.calibration.relative_azimuth_cos_deg",
+                        "vstereo.calibration.relative_azimuth_sin_deg"}) {
+    std::printf("  %s = %.4f\n", k, with.at(k));
+  }
+  EXPECT_EQ(without.count("vstereo.calibration.centre_frames.lower"), 0u);
+  EXPECT_EQ(with.at("vstereo.calibration.centre_frames.lower"), 10.0);
+  EXPECT_EQ(with.at("vstereo.calibration.centre_frames.upper"), 10.0);
+  EXPECT_EQ(with.at("vstereo.calibration.azimuth_pairs"), 10.0);
+  // The centres: the truth's shifts (aligned mirrors: the disc's centre is the principal point).
+  EXPECT_NEAR(with.at("vstereo.calibration.centre_shift_px.lower.x"), 1.2, 0.1);
+  EXPECT_NEAR(with.at("vstereo.calibration.centre_shift_px.lower.y"), -0.7, 0.1);
+  EXPECT_NEAR(with.at("vstereo.calibration.centre_shift_px.upper.x"), -0.8, 0.1);
+  EXPECT_NEAR(with.at("vstereo.calibration.centre_shift_px.upper.y"), 0.9, 0.1);
+  // The upper camera turned 0.8 degrees further than the lower: its azimuths 0.8 degrees less.
+  EXPECT_NEAR(with.at("vstereo.calibration.relative_azimuth_deg"), -0.8, 0.1);
+  EXPECT_NEAR(with.at("vstereo.calibration.relative_azimuth_cos_deg"), 0.0, 0.15);
+  EXPECT_NEAR(with.at("vstereo.calibration.relative_azimuth_sin_deg"), 0.0, 0.15);
+  // Without it the radial match pairs a third of the frame pairs' balls, wrongly placed
+  // (measured: 16 matches, 258 mm); with it every pair's ball, to 23 mm (48 matches).
+  EXPECT_EQ(with.at("vstereo.grid.cells_seen"), 4.0);
+  EXPECT_EQ(with.at("vstereo.matches"), with.at("vstereo.frame_pairs"));
+  EXPECT_LT(without.at("vstereo.matches"), 0.5 * with.at("vstereo.matches"));
+  EXPECT_GT(without.at("vstereo.grid.mean_horizontal_error_mm"), 100.0);
+  EXPECT_LT(with.at("vstereo.grid.mean_horizontal_error_mm"), 40.0);
+  EXPECT_EQ(with.at("vstereo.nan_count"), 0.0);
 }
 
 TEST(VStereoRendered, TheObstaclesWholeRun) {
