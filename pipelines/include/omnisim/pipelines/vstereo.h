@@ -17,10 +17,14 @@
 //   ball_moments (true: vision::BallMomentOptions, the outline re-measured by colour share),
 //   ball_model (true: vision::BallModelOptions, the small ball's cone fitted by the camera model
 //   to its pixels' colour share, and far balls seeded below the class's saturation),
-//   ball_model_blur_px (0.5, [0, 10]: the cameras' sensor blur sigma the model assumes).
+//   ball_model_blur_px (0.5, [0, 10]: the cameras' sensor blur sigma the model assumes),
+//   centre_frames (0, [0, 1000]: the calibration in the loop, each camera's principal point the
+//   median of its first N frames' mirror centres, vision::MirrorCentreCalibration).
 //   Metrics: vstereo.vision.frames.{lower,upper}, vstereo.vision.balls_seen.{lower,upper}
 //   (seen balls per frame, mean), vstereo.vision.posts_seen.{lower,upper} (mean),
-//   vstereo.vision.time_ms.mean (detection per frame, wall clock).
+//   vstereo.vision.time_ms.mean (detection per frame, wall clock); with centre_frames,
+//   vstereo.calibration.centre_frames.{lower,upper} (frames whose centre was found) and
+//   vstereo.calibration.centre_shift_px.{lower,upper}.{x,y} (the centre used minus the file's).
 //
 // localization "vstereo": pairs the lower and the upper frame of one stamp (both cameras at the
 // same rate and phase; frames whose stamps differ by more than `pair_tolerance` are not
@@ -53,7 +57,10 @@
 //   0.1), on_band (m, 0.1), near_band (m, 0.45), bearing_sigma_floor (rad, 0.002: the bearings'
 //   sigma is the detector's, at least this), max_conditioning (m/rad, 20: eq. (2)'s singular
 //   threshold, localization::PaperEq2Options), filter_bearing_sigma (rad, 0.005: the filter's
-//   bearing sigma).
+//   bearing sigma), azimuth_pairs (0, [0, 1000]: the calibration in the loop, the upper
+//   camera's azimuths put onto the lower's by the posts both see in the first N pairs,
+//   vision::RelativeAzimuthCalibration; metrics vstereo.calibration.azimuth_pairs and
+//   vstereo.calibration.relative_azimuth_deg, _cos_deg, _sin_deg).
 //   Metrics: vstereo.frame_pairs, vstereo.unpaired_frames, vstereo.matches,
 //   vstereo.obstacles (accepted triangulations), vstereo.refused.<reason> (eq. (1)'s refusals,
 //   localization::StereoRefusal), vstereo.paper.four_posts (pairs with all four posts),
