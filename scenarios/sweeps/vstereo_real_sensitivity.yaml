@@ -1,6 +1,7 @@
 # The sensitivity of the vertical stereo's Table 1 under the paper's conditions (issue 14):
-# vstereo_grid_real as it is (cell 0: its render and its calibration in the loop included), then with each of its errors switched off alone (a drawn
-# error by {sigma: 0}, which keeps the other errors' draws as they were), per camera
+# vstereo_grid_real as it is (cell 0: its render and its calibration in the loop included),
+# then with each of its errors switched off alone (a drawn error by {sigma: 0}, which keeps the
+# other errors' draws as they were), per camera
 # (one_at_a_time), 2 seeds a cell (each seed draws its own errors). docs/results/vstereo.md
 # ("Under the paper's conditions") has the table.
 #   omnisim sweep scenarios/sweeps/vstereo_real_sensitivity.yaml --out out/sweeps/vstereo_real_sensitivity
