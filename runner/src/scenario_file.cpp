@@ -1341,7 +1341,8 @@ void CheckDefences(MapReader& root, const Scenario& s) {
   }
 }
 
-Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registry& registry) {
+Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registry& registry,
+              WorldCache* worlds = nullptr) {
   Scenario s;
   s.file = root.file();
   const fs::path folder = fs::path(s.file).parent_path();
@@ -1355,7 +1356,13 @@ Scenario Load(MapReader& root, const ScenarioOverrides& overrides, const Registr
                                   Join(scene::WorldNames()) + ") nor an existing world file");
   }
   s.world_file = *world_file;
-  s.world = scene::LoadWorldFile(*world_file);
+  if (worlds == nullptr) {
+    s.world = scene::LoadWorldFile(*world_file);
+  } else {
+    auto cached = worlds->find(*world_file);
+    if (cached == worlds->end()) cached = worlds->emplace(*world_file, scene::LoadWorldFile(*world_file)).first;
+    s.world = cached->second;
+  }
   scene::ReadProps(root, "props", &s.world);
 
   s.duration = Required(root, "duration", 0.0, kMaxDuration, true);
@@ -1583,6 +1590,13 @@ Scenario LoadScenarioString(const std::string& text, const std::string& file,
                             const ScenarioOverrides& overrides, const Registry& registry) {
   MapReader root = MapReader::FromString(text, file);
   return Load(root, overrides, registry);
+}
+
+Scenario LoadScenarioString(const std::string& text, const std::string& file,
+                            const ScenarioOverrides& overrides, WorldCache* worlds,
+                            const Registry& registry) {
+  MapReader root = MapReader::FromString(text, file);
+  return Load(root, overrides, registry, worlds);
 }
 
 void SetDuration(Scenario* scenario, double duration, const std::string& what) {

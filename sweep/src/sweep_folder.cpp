@@ -164,6 +164,7 @@ SweepFolder PrepareSweepFolder(const SweepFile& sweep, const std::string& out, c
   const fs::path staging = dir / (".jobs.tmp-" + std::to_string(::getpid()));
   fs::remove_all(staging, ec);
   RemoveUnlessKept remove_staging(staging);
+  runner::WorldCache worlds;  // the jobs share their world file: read once
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     const fs::path job = staging / JobName(j);
     fs::create_directories(job, ec);
@@ -171,7 +172,8 @@ SweepFolder PrepareSweepFolder(const SweepFile& sweep, const std::string& out, c
     for (const auto& [name, text] : files[j].cameras) WritePlain(job / name, text);
     WritePlain(job / "scenario.yaml", files[j].scenario);
     try {
-      runner::LoadScenarioFile((job / "scenario.yaml").string());
+      runner::LoadScenarioString(files[j].scenario, (job / "scenario.yaml").string(), runner::ScenarioOverrides{},
+                                 &worlds);
     } catch (const InputError& e) {
       // A key an axis added that the scenario has no place for: the axis names no key.
       for (const Axis& axis : sweep.axes) {

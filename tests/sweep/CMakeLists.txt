@@ -9,3 +9,6 @@ set_tests_properties(SweepSlurm.TwentyJobsThroughSbatchMatchTheLocalEngine PROPE
 add_test(NAME SweepParallel.OverSshToThisMachineMatchesTheLocalEngine
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel_ssh_test.sh $<TARGET_FILE:omnisim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(SweepParallel.OverSshToThisMachineMatchesTheLocalEngine PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# The plan's bytes against those the plan wrote before it loaded a sweep's world once.
+add_test(NAME SweepPlan.TheJobsFilesAreTheSameBytesAsBeforeTheWorldCache
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plan_bytes_test.sh $<TARGET_FILE:omnisim> ${PROJECT_SOURCE_DIR})

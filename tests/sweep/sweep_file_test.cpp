@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <string>
 
@@ -280,6 +281,31 @@ TEST(SweepFile, FilesRelativeToTheScenariosFolderStayTheSameFiles) {
   EXPECT_NE(files.scenario.find("file: " + (dir / "my_camera.yaml").string()), std::string::npos) << files.scenario;
   EXPECT_NE(files.scenario.find("world: robocup_msl_2004"), std::string::npos);
   EXPECT_NE(files.scenario.find("vx: \"0\""), std::string::npos) << "a quoted string stays quoted";
+}
+
+}  // namespace
+}  // namespace omnisim::sweep
+
+namespace omnisim::sweep {
+namespace {
+
+// The plan loads every job's scenario with one runner::WorldCache (sweep_folder.cpp): each job
+// gets the world as its file has it, its own `props:` added to its own copy.
+TEST(SweepPlan, AWorldLoadedOnceGivesEveryJobTheFilesWorldAndOnlyItsOwnProps) {
+  const std::string file = std::string(OMNISIM_SOURCE_DIR) + "/tests/sweep/data/plan/base.yaml";
+  const runner::Scenario alone = runner::LoadScenarioFile(file);
+  std::ifstream in(file);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  runner::WorldCache worlds;
+  for (int job = 0; job < 3; ++job) {
+    const runner::Scenario s = runner::LoadScenarioString(text, file, runner::ScenarioOverrides{}, &worlds);
+    EXPECT_EQ(s.world.primitives.size(), alone.world.primitives.size()) << "job " << job;
+    EXPECT_EQ(s.world.primitives.back().name, "stand");
+    EXPECT_EQ(s.world.landmarks.goals.size(), alone.world.landmarks.goals.size());
+  }
+  ASSERT_EQ(worlds.size(), 1u);
+  EXPECT_EQ(worlds.begin()->first, alone.world_file);
+  EXPECT_EQ(worlds.begin()->second.primitives.size() + 1, alone.world.primitives.size()) << "the cache holds the file's world, without the props";
 }
 
 }  // namespace

@@ -382,6 +382,14 @@ Scenario LoadScenarioString(const std::string& text, const std::string& file,
 Scenario LoadScenarioString(const std::string& text, const std::string& file,
                             const ScenarioOverrides& overrides,
                             const Registry& registry = Registry::Default());
+// Worlds loaded already, by world file (scene::FindWorldFile's result). A load given one takes
+// its world from it (a copy: `props:` are added to the copy), or reads the file and adds it: a
+// sweep's plan, which loads every job's scenario, reads their world file once. The cache is not
+// checked against the file: it is for one pass over files that do not change meanwhile.
+using WorldCache = std::map<std::string, scene::World>;
+Scenario LoadScenarioString(const std::string& text, const std::string& file,
+                            const ScenarioOverrides& overrides, WorldCache* worlds,
+                            const Registry& registry = Registry::Default());
 
 // Sets the duration (and checks every kick still lies inside it), e.g. for --duration.
 // Throws config::InputError naming `what` when out of range.
