@@ -184,6 +184,17 @@ struct GamalloConfig {
   bool use_mcl = false;
 };
 
+// A pose estimate more than this from the truth is a failure (docs/results/gamallo.md: the
+// failed searches are metres off, the found ones centimetres): NAME.failure_rate, the share of
+// the scored images whose position error exceeds it.
+constexpr double kFailureOverM = 1.0;  // m
+
+runner::ScoredEstimate Scored(const char* name, double stamp, const loc::Pose2& world_T_robot) {
+  runner::ScoredEstimate s{name, stamp, world_T_robot, std::nullopt};
+  s.failure_over_m = kFailureOverM;
+  return s;
+}
+
 class GamalloEstimator : public runner::Estimator {
  public:
   GamalloEstimator(const GamalloConfig& c, const RobotContext& robot)
@@ -208,7 +219,7 @@ class GamalloEstimator : public runner::Estimator {
       evaluations_ += result.evaluations;
       if (result.symmetric) ++symmetric_;
       if (result.found()) {
-        e.scored.push_back({"gamallo.global", p.stamp, result.best.world_T_robot, std::nullopt});
+        e.scored.push_back(Scored("gamallo.global", p.stamp, result.best.world_T_robot));
         if (!use_mcl_) Fix(result.best.world_T_robot, odom_at_frame);
       }
       if (paper_) {
@@ -217,7 +228,7 @@ class GamalloEstimator : public runner::Estimator {
         paper_ms_ += Ms(Clock::now() - t2);
         if (paper.symmetric) ++paper_symmetric_;
         if (paper.found()) {
-          e.scored.push_back({"gamallo.paper", p.stamp, paper.best.world_T_robot, std::nullopt});
+          e.scored.push_back(Scored("gamallo.paper", p.stamp, paper.best.world_T_robot));
         }
       }
       if (mcl_) {
@@ -228,7 +239,7 @@ class GamalloEstimator : public runner::Estimator {
         if (estimate.initialised) {
           // The filter's mode, polished on this image like the search's best (refine).
           const loc::Pose2 pose = search_->Polish(estimate.world_T_robot).world_T_robot;
-          e.scored.push_back({"gamallo.mcl", p.stamp, pose, std::nullopt});
+          e.scored.push_back(Scored("gamallo.mcl", p.stamp, pose));
           Fix(pose, odom_at_frame);
         }
         mcl_ms_ += Ms(Clock::now() - t1);
@@ -358,6 +369,7 @@ Maker<runner::Estimator> GamalloFactory(config::MapReader& p, const StageSetup& 
 
 void AddScored(std::vector<std::string>* names, const std::string& prefix) {
   names->push_back(prefix + ".count");
+  names->push_back(prefix + ".failure_rate");
   for (const char* q : {"position_error_m", "heading_error_deg"}) {
     for (const char* stat : {"mean", "p95", "max"}) names->push_back(prefix + "." + q + "." + stat);
   }

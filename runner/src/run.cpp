@@ -411,6 +411,8 @@ struct ScoredStats {
   ScoredKind kind = ScoredKind::kPose;
   int entries = 0, detections = 0;  // objects entries: how many, and the objects they reported
   metrics::Stats position_error, heading_error_deg;
+  std::optional<double> failure_over_m;  // the entries' ScoredEstimate::failure_over_m
+  int failures = 0;                      // entries whose position error exceeds it
   // 3D ball entries: the 3D error and, per robot-frame quantity (kRobotFrameQuantities), the
   // absolute errors and the relative ones of the samples whose truth is large enough.
   metrics::Stats position_error_3d;
@@ -956,6 +958,10 @@ class ScenarioRun {
     if (st.kind != kind) {
       throw std::logic_error("scored estimate '" + e.name + "' mixes poses, ball positions, 3D ball positions and objects");
     }
+    if (added) st.failure_over_m = e.failure_over_m;
+    if (st.failure_over_m != e.failure_over_m) {
+      throw std::logic_error("scored estimate '" + e.name + "' mixes failure thresholds (failure_over_m)");
+    }
     if (e.world_objects) {
       ++st.entries;
       st.detections += static_cast<int>(e.world_objects->size());
@@ -1004,6 +1010,7 @@ class ScenarioRun {
       return;
     }
     st.position_error.Add(row.position_error);
+    if (st.failure_over_m && row.position_error > *st.failure_over_m) ++st.failures;
     result_.scored.push_back(std::move(row));
   }
 
@@ -1285,6 +1292,9 @@ class ScenarioRun {
       m[name + ".position_error_m.mean"] = st.position_error.Mean();
       m[name + ".position_error_m.p95"] = st.position_error.P95();
       m[name + ".position_error_m.max"] = st.position_error.Max();
+      if (st.failure_over_m) {
+        m[name + ".failure_rate"] = st.failures / static_cast<double>(st.position_error.values.size());
+      }
       if (st.kind == ScoredKind::kPose) {
         m[name + ".heading_error_deg.mean"] = st.heading_error_deg.Mean();
         m[name + ".heading_error_deg.p95"] = st.heading_error_deg.P95();

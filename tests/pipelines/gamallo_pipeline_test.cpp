@@ -166,6 +166,7 @@ TEST(GamalloEstimator, ScoresEachImageAtItsStampAndCarriesTheFixByOdometry) {
     for (const runner::ScoredEstimate& s : e.scored) {
       EXPECT_TRUE(s.name == "gamallo.global" || s.name == "gamallo.mcl") << s.name;
       EXPECT_DOUBLE_EQ(s.stamp, frame.stamp);
+      EXPECT_EQ(s.failure_over_m, 1.0) << "NAME.failure_rate: the share of images over 1 m off";
       ASSERT_TRUE(s.world_T_robot.has_value());
       EXPECT_NEAR(s.world_T_robot->x, truth.x, 0.02);
       EXPECT_NEAR(s.world_T_robot->y, truth.y, 0.02);
@@ -223,6 +224,18 @@ TEST(GamalloRendered, TheShippedPathShortened) {
   EXPECT_LT(m.at("gamallo.mcl.position_error_m.max"), 0.3);
   // The paper's search as published is coarser.
   EXPECT_GT(m.at("gamallo.paper.position_error_m.mean"), m.at("gamallo.global.position_error_m.mean"));
+  // NAME.failure_rate: the share of NAME's scored.csv rows over 1 m off.
+  for (const char* name : {"gamallo.global", "gamallo.paper", "gamallo.mcl"}) {
+    double rows = 0.0, over = 0.0;
+    for (const runner::ScoredRow& row : r.scored) {
+      if (row.name != name) continue;
+      rows += 1.0;
+      over += row.position_error > 1.0 ? 1.0 : 0.0;
+    }
+    EXPECT_EQ(rows, m.at(std::string(name) + ".count")) << name;
+    EXPECT_EQ(m.at(std::string(name) + ".failure_rate"), over / rows) << name;
+  }
+  EXPECT_EQ(m.at("gamallo.global.failure_rate"), 0.0);
 }
 
 TEST(GamalloRendered, TheShippedSweepsFirstPoses) {

@@ -132,7 +132,8 @@ robots:
 
 // Test-only estimator: on every perception output, the true pose at the output's stamp (from
 // the TruthLog) as "probe.exact", the same moved by (0.3, 0.4) m and turned by 2 degrees as
-// "probe.offset", and a ball 0.5 m from the true ball as "probe.ball".
+// "probe.offset", a ball 0.5 m from the true ball as "probe.ball", and the truth moved 0.5 m on
+// every other frame as "probe.half" with a failure line of 0.25 m.
 class ProbeEstimator : public Estimator {
  public:
   ProbeEstimator(std::shared_ptr<testing::TruthLog> log, const RobotContext& robot)
@@ -149,6 +150,12 @@ class ProbeEstimator : public Estimator {
                           sim::Pose2{truth.x + 0.3, truth.y + 0.4, truth.yaw + 2.0 * core::kPi / 180.0},
                           std::nullopt});
       e.scored.push_back({"probe.ball", p.stamp, std::nullopt, Eigen::Vector2d(0.5, 1.0)});
+      // Every other frame 0.5 m off, with a failure line of 0.25 m: NAME.failure_rate 0.5.
+      ScoredEstimate half{"probe.half", p.stamp, sim::Pose2{truth.x + 0.5 * (frames_ % 2), truth.y, truth.yaw},
+                          std::nullopt};
+      half.failure_over_m = 0.25;
+      e.scored.push_back(half);
+      ++frames_;
     }
     return e;
   }
@@ -156,6 +163,7 @@ class ProbeEstimator : public Estimator {
  private:
   std::shared_ptr<testing::TruthLog> log_;
   std::string robot_;
+  int frames_ = 0;
 };
 
 TEST(ScoredEstimates, AreScoredAgainstTheTruthAtTheirStamp) {
@@ -199,6 +207,11 @@ ball: {position: [0, 0.5]}
   // The ball lies still at (0, 0.5): 0.5 m from the reported (0.5, 1.0)... along a diagonal.
   EXPECT_NEAR(r.metrics.at("probe.ball.position_error_m.mean"), std::hypot(0.5, 0.5), 1e-6);
   EXPECT_EQ(r.metrics.count("probe.ball.heading_error_deg.mean"), 0u);
+  // A failure line (ScoredEstimate::failure_over_m) adds NAME.failure_rate; none, no rate.
+  EXPECT_EQ(r.metrics.at("probe.half.count"), 28.0);
+  EXPECT_EQ(r.metrics.at("probe.half.failure_rate"), 0.5);
+  EXPECT_NEAR(r.metrics.at("probe.half.position_error_m.mean"), 0.25, 1e-9);
+  EXPECT_EQ(r.metrics.count("probe.exact.failure_rate"), 0u);
 }
 
 std::string MuseumWithLightsOff(const std::string& lights_off, int seed = 1) {

@@ -119,6 +119,9 @@ struct EstimatorInput {
 //                          truth only where a scenario's `object_metrics:` names the estimate
 //                          (scenario.h: ObjectMetric, docs/scenarios.md): per object detected,
 //                          missed, hidden, false detections and the matched ones' errors.
+//   failure_over_m (pose, ball and 3D ball entries; every entry of a name the same value, else
+//                          std::logic_error): also NAME.failure_rate, the share of the entries
+//                          whose position error (as NAME.position_error_m) exceeds it.
 // Metrics without samples are not written (never NaN). Emit each entry on one tick only (the
 // tick its frame's result arrives). Declare the names in the registry entry: ScoredMetricNames
 // (registry.h) lists them per kind.
@@ -135,6 +138,7 @@ struct ScoredEstimate {
   std::optional<Eigen::Vector2d> world_p_ball;  // m, ground position (x, y)
   std::optional<Eigen::Vector3d> world_p_ball_3d = std::nullopt;  // m, the ball's centre, world
   std::optional<std::vector<ObjectEstimate>> world_objects = std::nullopt;  // a frame's obstacles
+  std::optional<double> failure_over_m = std::nullopt;  // m: NAME.failure_rate's line (above)
 };
 
 struct Estimate {
