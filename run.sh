@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds omnisim and runs the main job: the default closed-loop
 # scenario (scenarios/default.yaml) with every camera frame rendered. Its outputs go to
-# out/default/ (truth.csv, estimates.csv, metrics.json, world.json, trajectory.png); the metrics are printed,
+# out/default/ (truth.csv, estimates.csv, metrics.json, world.json); the metrics are printed,
 # then its report (out/default.html, docs/reports.md) is written and its path printed.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -12,7 +12,7 @@ build/omnisim run default --out out/default || code=$?
 if ((code > 1)); then exit "$code"; fi
 build/omnisim report out/default --out out/default.html
 echo
-echo "Outputs in out/default/ (trajectory.png: a quick look; the report draws the run over the field map)."
+echo "Outputs in out/default/ (the report draws the run over the field map)."
 echo "Report: $(pwd)/out/default.html"
 echo "Other scenarios: build/omnisim list. Camera models: build/omnisim camera CAMERA.yaml --out grid.png"
 exit "$code"

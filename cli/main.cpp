@@ -102,7 +102,7 @@ const std::map<std::string, Command>& Commands() {
         "Runs a scenario (docs/scenarios.md): a file, or NAME for scenarios/NAME.yaml under the\n"
         "data root ($OMNISIM_DATA_DIR, else the source tree; `omnisim list` names them). Writes\n"
         "DIR (default out/NAME) whole or not at all: truth.csv, estimates.csv, scored.csv,\n"
-        "metrics.json, world.json (the map omnisim report draws), trajectory.png and, when the\n"
+        "metrics.json, world.json (the map omnisim report draws the paths over) and, when the\n"
         "scenario asks, frames/. DIR must be absent,\n"
         "empty or a previous run's output. --seed and --duration override the scenario's.\n"
         "Prints a summary table; shows a progress bar on stderr when it is a terminal and the\n"

@@ -115,7 +115,7 @@ void PrintSummary(const runner::Scenario& scenario, const runner::RunResult& res
       std::printf("  %-44s %14.6g  %s\n", rule.c_str(), t.value, t.passed ? "ok" : "MISSED");
     }
   }
-  std::printf("\nwrote %s: truth.csv, estimates.csv, scored.csv, metrics.json, world.json, trajectory.png", out.c_str());
+  std::printf("\nwrote %s: truth.csv, estimates.csv, scored.csv, metrics.json, world.json", out.c_str());
   if (result.frames_written > 0) std::printf(", frames/ (%d images)", result.frames_written);
   std::printf("\n");
 }

@@ -1113,6 +1113,116 @@ def gamallo_sweep_figure(csv_path, title, plt):
     return png_bytes(fig, plt)
 
 
+def gamallo_path_figure(csv_path, map_path, title, plt):
+    """Gamallo et al.'s Fig. 10(a): the hall's free space and obstacles (grown by the robot's
+    clearance), the ceiling lights, the true path and each image's estimates, axes in metres at
+    equal scale (omnisim-gamallo-figures' images CSV and map JSON)."""
+    from matplotlib.patches import Circle, Polygon, Rectangle
+    world = read_json(map_path)
+    try:
+        lo, hi = world["free_space"]["min"], world["free_space"]["max"]
+        discs = [(d["centre"], float(d["radius"])) for d in world["discs"]]
+        boxes = [(b["centre"], b["half_size"], float(b["yaw"])) for b in world["boxes"]]
+        beacons = [(str(b["name"]), float(b["x"]), float(b["y"])) for b in world["beacons"]]
+    except (KeyError, TypeError, ValueError) as e:
+        raise BadInput(map_path, "not a map of omnisim-gamallo-figures (%s)" % e)
+    _, rows = read_csv(csv_path, ["stamp", "truth_x", "truth_y"] +
+                       ["%s_%s" % (k, q) for k in ("paper", "global", "mcl") for q in ("x", "y", "yaw")])
+    fig, ax = plt.subplots(figsize=(11, 11 * (hi[1] - lo[1] + 1) / (hi[0] - lo[0] + 1) + 1.2))
+    ax.add_patch(Rectangle(lo, hi[0] - lo[0], hi[1] - lo[1], facecolor="#ececec", edgecolor="0.6", lw=1,
+                           label="free space (0.35 m from walls and obstacles)", zorder=0))
+    for k, (c, r) in enumerate(discs):
+        ax.add_patch(Circle(c, r, facecolor="#aaaaaa", edgecolor="none", zorder=1,
+                            label="obstacles, grown by the clearance" if k == 0 else None))
+    for k, (c, h, yaw) in enumerate(boxes):
+        cs, sn = math.cos(yaw), math.sin(yaw)
+        corners = [(c[0] + cs * dx - sn * dy, c[1] + sn * dx + cs * dy)
+                   for dx, dy in ((-h[0], -h[1]), (h[0], -h[1]), (h[0], h[1]), (-h[0], h[1]))]
+        ax.add_patch(Polygon(corners, closed=True, facecolor="#aaaaaa", edgecolor="none", zorder=1,
+                             label="obstacles, grown by the clearance" if k == 0 and not discs else None))
+    for group, colour, label in (("B", "#b43ca0", "ceiling lights, type B"),
+                                 (None, "#c86e00", "ceiling lights, types E and A")):
+        sel = [b for b in beacons if (b[0].startswith("B") if group else not b[0].startswith("B"))]
+        ax.plot([b[1] for b in sel], [b[2] for b in sel], "o", mfc="none", mec=colour, mew=1.5, ms=8,
+                label=label, zorder=3)
+        for name, x, y in sel:
+            ax.annotate(name, (x, y), xytext=(5, 4), textcoords="offset points", fontsize=7, color=colour)
+    truth = [(number(r["truth_x"], csv_path, n, "truth_x"), number(r["truth_y"], csv_path, n, "truth_y"))
+             for n, r in enumerate(rows, start=2) if r["truth_x"] != ""]
+    ax.plot([p[0] for p in truth], [p[1] for p in truth], "-", color="0.15", lw=2, label="truth", zorder=4)
+    for key, label, style in (("paper", "gamallo.paper: the paper's search as published", dict(ls="none", marker="o", ms=5)),
+                              ("mcl", "gamallo.mcl", dict(ls="-", lw=1.2, marker=".", ms=4)),
+                              ("global", "gamallo.global", dict(ls="none", marker="o", ms=4))):
+        xs = optional_numbers(rows, key + "_x", csv_path)
+        ys = optional_numbers(rows, key + "_y", csv_path)
+        yaws = optional_numbers(rows, key + "_yaw", csv_path)
+        pts = [(x, y, a) for x, y, a in zip(xs, ys, yaws) if x is not None and y is not None and a is not None]
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], color=PAPER_COLOURS[key], label=label, zorder=5, **style)
+        if key != "mcl":  # the heading, a 0.35 m tick
+            for x, y, a in pts:
+                ax.plot([x, x + 0.35 * math.cos(a)], [y, y + 0.35 * math.sin(a)], "-", color=PAPER_COLOURS[key],
+                        lw=1, zorder=5)
+    ax.set_xlim(lo[0] - 0.5, hi[0] + 0.5)
+    ax.set_ylim(lo[1] - 0.5, hi[1] + 0.5)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title)
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=3)
+    return png_bytes(fig, plt)
+
+
+def gamallo_frame_figure(json_path, plt):
+    """Gamallo et al.'s Fig. 7, 8: one IR image as rendered, its detected lights, Map(P) at the
+    search's estimate with the lights' names, and the horizon rule's region (beyond 70 degrees
+    from the zenith) shaded; axes in pixels (omnisim-gamallo-figures' frame JSON and PNG)."""
+    import matplotlib.image as mpimg
+    from matplotlib.patches import Circle, PathPatch
+    from matplotlib.path import Path
+    frame = read_json(json_path)
+    try:
+        image_path = os.path.join(os.path.dirname(json_path), str(frame["image"]))
+        (cu, cv), radius = frame["horizon"]["centre"], float(frame["horizon"]["radius"])
+        detected = [(float(u), float(v)) for u, v in frame["detected"]]
+        predicted = [(str(p["name"]), float(p["u"]), float(p["v"])) for p in frame["map_at_estimate"]]
+        index, stamp = int(frame["index"]), float(frame["stamp"])
+    except (KeyError, TypeError, ValueError) as e:
+        raise BadInput(json_path, "not a frame of omnisim-gamallo-figures (%s)" % e)
+    try:
+        pixels = mpimg.imread(image_path)
+    except (OSError, ValueError) as e:
+        raise BadInput(image_path, "cannot read the frame: %s" % e)
+    h, w = pixels.shape[0], pixels.shape[1]
+    fig, ax = plt.subplots(figsize=(8.5, 8.5 * h / w + 1.4))
+    ax.imshow(pixels, cmap="gray" if pixels.ndim == 2 else None, origin="upper", extent=(-0.5, w - 0.5, h - 0.5, -0.5))
+    ring = Circle((cu, cv), radius, facecolor="none", edgecolor="#a07878", lw=1.2,
+                  label="70 degrees from the zenith: beyond it the horizon rule drops a light")
+    ax.add_patch(ring)
+    # The shade: the image's rectangle with the ring's disc cut out (a path with a hole).
+    corners = [(-0.5, -0.5), (w - 0.5, -0.5), (w - 0.5, h - 0.5), (-0.5, h - 0.5), (-0.5, -0.5)]
+    hole = [(cu + radius * math.cos(-2 * math.pi * k / 360), cv + radius * math.sin(-2 * math.pi * k / 360))
+            for k in range(361)]
+    verts = corners + hole
+    codes = [Path.MOVETO] + [Path.LINETO] * 3 + [Path.CLOSEPOLY]
+    codes += [Path.MOVETO] + [Path.LINETO] * (len(hole) - 2) + [Path.CLOSEPOLY]
+    ax.add_patch(PathPatch(Path(verts, codes), facecolor="#503c3c", alpha=0.4, edgecolor="none"))
+    ax.plot([p[1] for p in predicted], [p[2] for p in predicted], "o", mfc="none", mec="#ff3c3c", mew=1.2, ms=12,
+            label="Map(P): the lights where the search's estimate puts them")
+    for name, u, v in predicted:
+        ax.annotate(name, (u, v), xytext=(7, -11), textcoords="offset points", fontsize=7, color="#ff5050")
+    ax.plot([d[0] for d in detected], [d[1] for d in detected], "+", color="#50ff50", mew=1.2, ms=10,
+            label="lights detected (%d)" % len(detected))
+    ax.set_xlim(-0.5, w - 0.5)
+    ax.set_ylim(h - 0.5, -0.5)
+    ax.set_aspect("equal")
+    ax.grid(False)
+    ax.set_xlabel("u (px)")
+    ax.set_ylabel("v (px)")
+    ax.set_title("image %d, t = %.1f s" % (index, stamp))
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=1)
+    return png_bytes(fig, plt)
+
+
 def sun2004_k_figure(csv_path, plt):
     """Sun et al.'s K = blob area / bounding box per frame, in the panorama (lines) and in the
     original image (dots), for the two goals and the ball (omnisim sun2004-view's k.csv)."""
@@ -1159,12 +1269,22 @@ def main(argv):
         p.add_argument("csv")
         p.add_argument("--out", required=True)
         p.add_argument("--title", default="")
+    p = sub.add_parser("gamallo-path")
+    p.add_argument("csv")
+    p.add_argument("--map", required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--title", default="")
+    p = sub.add_parser("gamallo-frame")
+    p.add_argument("json")
+    p.add_argument("--out", required=True)
     args = parser.parse_args(argv)
     plt = load_matplotlib()
     try:
         figures = {"sun2004-k": lambda: sun2004_k_figure(args.csv, plt),
                    "gamallo-errors": lambda: gamallo_errors_figure(args.csv, args.title, plt),
-                   "gamallo-sweep": lambda: gamallo_sweep_figure(args.csv, args.title, plt)}
+                   "gamallo-sweep": lambda: gamallo_sweep_figure(args.csv, args.title, plt),
+                   "gamallo-path": lambda: gamallo_path_figure(args.csv, args.map, args.title, plt),
+                   "gamallo-frame": lambda: gamallo_frame_figure(args.json, plt)}
         if args.command == "trajectory":
             check_run_dir(args.dir)
             png = trajectory_figure(args.dir, plt)

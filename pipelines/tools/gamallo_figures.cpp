@@ -1,20 +1,21 @@
-// build/omnisim-gamallo-figures: runs a Gamallo et al. scenario like `omnisim run` and draws
-// what docs/results/gamallo.md shows (docs/images/gamallo_*.png):
+// build/omnisim-gamallo-figures: runs a Gamallo et al. scenario like `omnisim run` and writes
+// the data of what docs/results/gamallo.md shows; report/omnisim_report.py draws the figures
+// (docs/images/gamallo_*.png) with matplotlib, by the commands this tool prints:
 //
 //   omnisim-gamallo-figures SCENARIO.yaml --out DIR [--csv DIR2] [--frame K] [--duration S]
 //
-//   DIR/gamallo_NAME_path.png     the hall's map (free space, obstacles, beacons) with the true
-//                                 path and, per image, the paper's search as published
-//                                 (gamallo.paper), the extended search (gamallo.global) and the
-//                                 MCL (gamallo.mcl), as in Fig. 10(a)
-//   (DIR/gamallo_NAME_errors.png, the error per image (Fig. 10(b), (c)) or for a sweep the
-//   cumulative distribution of the position error, is drawn with matplotlib from the images
-//   CSV: report/omnisim_report.py gamallo-errors|gamallo-sweep, the command it prints)
-//   DIR/gamallo_NAME_frame.png    image K (default 8) with the detected lights (green crosses)
-//                                 and Map(P) at the search's estimate (red circles, named), the
-//                                 horizon rule's region shaded (Fig. 7, 8)
 //   DIR2/gamallo_NAME_images.csv  per image: truth, the three estimates and their errors
 //   DIR2/gamallo_NAME_detections.csv  per image: the detected lights' pixels (DIR2: DIR)
+//   DIR2/gamallo_NAME_map.json    (not for a sweep of placements) the hall's free space, its
+//                                 obstacles and the beacons: with the images CSV, `gamallo-path`
+//                                 draws the map with the true path and, per image, the paper's
+//                                 search as published (gamallo.paper), the extended search
+//                                 (gamallo.global) and the MCL (gamallo.mcl), as in Fig. 10(a)
+//   DIR/gamallo_NAME_frameK.png, .json  image K (default 8) as rendered, and the detected lights,
+//                                 Map(P) at the search's estimate and the horizon rule's circle:
+//                                 `gamallo-frame` draws them (Fig. 7, 8)
+//   (`gamallo-errors` and `gamallo-sweep` draw the error per image (Fig. 10(b), (c)) or a
+//   sweep's cumulative error from the images CSV.)
 // and prints a summary of the errors. The stages are the registry's gamallo_lights,
 // gamallo_global and gamallo_mcl, wrapped to record what they hand the runner: the scored
 // estimates and each image's detections. The truth comes from the run's own state at each
@@ -154,133 +155,82 @@ double HeadingErrorDeg(const sim::Pose2& a, const sim::Pose2& b) {
   return std::abs(std::remainder(a.yaw - b.yaw, 2.0 * core::kPi)) / core::kDegToRad;
 }
 
-// A world-to-picture mapping for the hall map.
-struct MapView {
-  Eigen::Vector2d min, max;
-  double scale = 30.0;  // px per metre
-  int margin = 40;
-  cv::Point operator()(double x, double y) const {
-    return {margin + static_cast<int>(std::lround((x - min.x()) * scale)),
-            margin + static_cast<int>(std::lround((max.y() - y) * scale))};
-  }
-  cv::Size size() const {
-    return {2 * margin + static_cast<int>((max.x() - min.x()) * scale),
-            2 * margin + static_cast<int>((max.y() - min.y()) * scale)};
-  }
-};
-
-void Text(cv::Mat* img, const std::string& s, cv::Point at, double size, cv::Scalar colour, int thick = 1) {
-  cv::putText(*img, s, at, cv::FONT_HERSHEY_SIMPLEX, size, colour, thick, cv::LINE_AA);
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
 }
 
-const cv::Scalar kTruth(40, 40, 40), kPaper(40, 140, 240), kGlobal(60, 160, 40), kMcl(200, 90, 20),
-    kBeaconE(0, 110, 200), kBeaconB(180, 60, 160);
-
-void DrawPath(const std::vector<ImageRecord>& images, const loc::BeaconMap& beacons,
-              const loc::FreeSpace& area, const std::string& title, const std::string& path) {
-  MapView view;
-  view.min = area.min - Eigen::Vector2d(0.5, 0.5);
-  view.max = area.max + Eigen::Vector2d(0.5, 0.5);
-  cv::Mat img(view.size(), CV_8UC3, cv::Scalar(255, 255, 255));
-  cv::rectangle(img, view(area.min.x(), area.max.y()), view(area.max.x(), area.min.y()), cv::Scalar(235, 235, 235), -1);
-  for (const auto& d : area.discs) {
-    cv::circle(img, view(d.centre.x(), d.centre.y()), static_cast<int>(d.radius * view.scale), cv::Scalar(170, 170, 170), -1);
-  }
-  for (const auto& b : area.boxes) {
-    cv::RotatedRect r(cv::Point2f(view(b.centre.x(), b.centre.y())),
-                      cv::Size2f(static_cast<float>(2 * b.half_size.x() * view.scale),
-                                 static_cast<float>(2 * b.half_size.y() * view.scale)),
-                      static_cast<float>(-b.yaw / core::kDegToRad));
-    cv::Point2f corners[4];
-    r.points(corners);
-    std::vector<cv::Point> poly(corners, corners + 4);
-    cv::fillConvexPoly(img, poly, cv::Scalar(170, 170, 170));
-  }
-  // A metre grid.
-  for (double x = std::ceil(view.min.x()); x <= view.max.x(); x += 1.0) {
-    cv::line(img, view(x, view.min.y()), view(x, view.max.y()), cv::Scalar(225, 225, 225), 1);
-    if (std::fmod(x, 5.0) == 0.0) Text(&img, std::to_string(static_cast<int>(x)), view(x, view.min.y()) + cv::Point(-8, 18), 0.45, kTruth);
-  }
-  for (double y = std::ceil(view.min.y()); y <= view.max.y(); y += 1.0) {
-    cv::line(img, view(view.min.x(), y), view(view.max.x(), y), cv::Scalar(225, 225, 225), 1);
-    if (std::fmod(y, 5.0) == 0.0) Text(&img, std::to_string(static_cast<int>(y)), view(view.min.x(), y) + cv::Point(-36, 5), 0.45, kTruth);
-  }
-  for (const loc::Beacon& b : beacons.beacons) {
-    const cv::Scalar colour = b.name[0] == 'B' ? kBeaconB : kBeaconE;
-    cv::circle(img, view(b.world_p.x(), b.world_p.y()), 6, colour, 2, cv::LINE_AA);
-    Text(&img, b.name, view(b.world_p.x(), b.world_p.y()) + cv::Point(7, -6), 0.38, colour);
-  }
-  auto polyline = [&](auto get, cv::Scalar colour, bool dots) {
-    std::optional<cv::Point> last;
-    for (const ImageRecord& r : images) {
-      const std::optional<sim::Pose2> p = get(r);
-      if (!p) continue;
-      const cv::Point q = view(p->x, p->y);
-      if (last && !dots) cv::line(img, *last, q, colour, 2, cv::LINE_AA);
-      cv::circle(img, q, dots ? 3 : 2, colour, -1, cv::LINE_AA);
-      if (dots) {
-        const cv::Point h = view(p->x + 0.35 * std::cos(p->yaw), p->y + 0.35 * std::sin(p->yaw));
-        cv::line(img, q, h, colour, 1, cv::LINE_AA);
-      }
-      last = q;
-    }
-  };
-  polyline([](const ImageRecord& r) { return r.truth; }, kTruth, false);
-  polyline([](const ImageRecord& r) { return r.paper; }, kPaper, true);
-  polyline([](const ImageRecord& r) { return r.mcl; }, kMcl, false);
-  polyline([](const ImageRecord& r) { return r.global; }, kGlobal, true);
-  Text(&img, title, cv::Point(view.margin, 26), 0.55, kTruth, 1);
-  const cv::Point legend(img.cols - 560, 26);
-  Text(&img, "truth", legend, 0.55, kTruth, 2);
-  Text(&img, "paper", legend + cv::Point(65, 0), 0.55, kPaper, 2);
-  Text(&img, "global", legend + cv::Point(135, 0), 0.55, kGlobal, 2);
-  Text(&img, "MCL", legend + cv::Point(215, 0), 0.55, kMcl, 2);
-  Text(&img, "beacons E/A", legend + cv::Point(275, 0), 0.55, kBeaconE, 1);
-  Text(&img, "B", legend + cv::Point(400, 0), 0.55, kBeaconB, 1);
-  cv::imwrite(path, img);
+std::string JsonString(const std::string& s) {
+  std::string q = "\"";
+  for (char c : s) q += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+  return q + "\"";
 }
 
-// One panel of value per image, two series.
-void DrawFrame(const Recorder& rec, const ImageRecord& image, const loc::BeaconMap& beacons,
-               const runner::Scenario& scenario, const std::string& path) {
+// The hall's map as the figure script draws it (report/omnisim_report.py gamallo-path): the free
+// space's bounds, its obstacles (discs and boxes, grown by the clearance) and the beacons.
+void WriteMapJson(const loc::BeaconMap& beacons, const loc::FreeSpace& area, const std::string& path) {
+  std::ofstream out(path);
+  out << "{\n  \"free_space\": {\"min\": [" << Num(area.min.x()) << ", " << Num(area.min.y()) << "], \"max\": ["
+      << Num(area.max.x()) << ", " << Num(area.max.y()) << "]},\n  \"discs\": [";
+  for (std::size_t i = 0; i < area.discs.size(); ++i) {
+    const auto& d = area.discs[i];
+    out << (i ? ",\n    " : "\n    ") << "{\"centre\": [" << Num(d.centre.x()) << ", " << Num(d.centre.y())
+        << "], \"radius\": " << Num(d.radius) << "}";
+  }
+  out << "],\n  \"boxes\": [";
+  for (std::size_t i = 0; i < area.boxes.size(); ++i) {
+    const auto& b = area.boxes[i];
+    out << (i ? ",\n    " : "\n    ") << "{\"centre\": [" << Num(b.centre.x()) << ", " << Num(b.centre.y())
+        << "], \"half_size\": [" << Num(b.half_size.x()) << ", " << Num(b.half_size.y()) << "], \"yaw\": " << Num(b.yaw)
+        << "}";
+  }
+  out << "],\n  \"beacons\": [";
+  for (std::size_t i = 0; i < beacons.beacons.size(); ++i) {
+    const loc::Beacon& b = beacons.beacons[i];
+    out << (i ? ",\n    " : "\n    ") << "{\"name\": " << JsonString(b.name) << ", \"x\": " << Num(b.world_p.x())
+        << ", \"y\": " << Num(b.world_p.y()) << "}";
+  }
+  out << "]\n}\n";
+}
+
+// Image K as the camera gave it (FRAME.png, the pixels the stages saw) and what the figure
+// script draws on it (report/omnisim_report.py gamallo-frame): the detected lights, Map(P) at the
+// search's estimate with the beacons' names, the horizon rule's circle (70 degrees, Fig. 7, 8).
+void WriteFrameData(const Recorder& rec, const ImageRecord& image, const loc::BeaconMap& beacons,
+                    const runner::Scenario& scenario, const std::string& stem) {
   if (rec.frame.empty()) return;
-  cv::Mat img = rec.frame.clone();
+  cv::imwrite(stem + ".png", rec.frame);
   const runner::ScenarioRobot& robot = scenario.robots.front();
   const auto& mount = robot.cameras.front();
   loc::CeilingCameraSetup setup;
   setup.camera = std::make_shared<const optics::Camera>(mount.camera->camera);
   setup.robot_T_sensor = mount.robot_T_sensor;
   setup.max_zenith = 72.0 * core::kDegToRad;
-  // Fig. 7's shaded region: beyond the detector's 70 degrees.
   const Eigen::Vector2d centre = *setup.camera->Project(Eigen::Vector3d::UnitZ());
   const double z70 = 70.0 * core::kDegToRad;
   const double radius = (*setup.camera->Project(Eigen::Vector3d(std::sin(z70), 0, std::cos(z70))) - centre).norm();
-  cv::Mat shade = img.clone();
-  cv::Mat mask(img.size(), CV_8UC1, cv::Scalar(255));
-  cv::circle(mask, cv::Point(static_cast<int>(centre.x()), static_cast<int>(centre.y())), static_cast<int>(radius), cv::Scalar(0), -1);
-  shade.setTo(cv::Scalar(90, 60, 60), mask);
-  cv::addWeighted(img, 0.6, shade, 0.4, 0.0, img);
-  cv::circle(img, cv::Point(static_cast<int>(centre.x()), static_cast<int>(centre.y())), static_cast<int>(radius), cv::Scalar(160, 120, 120), 1, cv::LINE_AA);
+  std::ofstream out(stem + ".json");
+  out << "{\n  \"image\": " << JsonString(fs::path(stem + ".png").filename().string()) << ",\n  \"index\": "
+      << rec.frame_index << ",\n  \"stamp\": " << Num(image.stamp) << ",\n  \"horizon\": {\"centre\": ["
+      << Num(centre.x()) << ", " << Num(centre.y()) << "], \"radius\": " << Num(radius)
+      << ", \"zenith_deg\": 70},\n  \"detected\": [";
+  for (std::size_t i = 0; i < image.detected.size(); ++i) {
+    out << (i ? ", " : "") << "[" << Num(image.detected[i].x()) << ", " << Num(image.detected[i].y()) << "]";
+  }
+  out << "],\n  \"map_at_estimate\": [";
   if (image.global) {
     const loc::Pose2 pose{image.global->x, image.global->y, image.global->yaw};
     const auto pixels = loc::MapThroughModel(beacons, setup, pose);
+    bool first = true;
     for (std::size_t i = 0; i < pixels.size(); ++i) {
       if (!pixels[i]) continue;
-      const cv::Point p(static_cast<int>(std::lround(pixels[i]->x())), static_cast<int>(std::lround(pixels[i]->y())));
-      cv::circle(img, p, 9, cv::Scalar(60, 60, 255), 1, cv::LINE_AA);
-      Text(&img, beacons.beacons[i].name, p + cv::Point(10, 14), 0.4, cv::Scalar(60, 60, 255));
+      out << (first ? "\n    " : ",\n    ") << "{\"name\": " << JsonString(beacons.beacons[i].name) << ", \"u\": "
+          << Num(pixels[i]->x()) << ", \"v\": " << Num(pixels[i]->y()) << "}";
+      first = false;
     }
   }
-  for (const Eigen::Vector2d& d : image.detected) {
-    const cv::Point p(static_cast<int>(std::lround(d.x())), static_cast<int>(std::lround(d.y())));
-    cv::line(img, p + cv::Point(-6, 0), p + cv::Point(6, 0), cv::Scalar(80, 255, 80), 1, cv::LINE_AA);
-    cv::line(img, p + cv::Point(0, -6), p + cv::Point(0, 6), cv::Scalar(80, 255, 80), 1, cv::LINE_AA);
-  }
-  char s[160];
-  std::snprintf(s, sizeof s, "image %d, t = %.1f s: %zu lights detected (green), Map(P) at the search's pose (red)",
-                rec.frame_index, image.stamp, image.detected.size());
-  Text(&img, s, cv::Point(8, 16), 0.4, cv::Scalar(255, 255, 255));
-  cv::imwrite(path, img);
+  out << "]\n}\n";
 }
 
 struct Summary {
@@ -379,9 +329,10 @@ int Main(int argc, char** argv) {
   const loc::FreeSpace area = pipelines::GamalloFreeSpace(scenario.world, 0.35);
   const std::string stem = (fs::path(out) / ("gamallo_" + scenario.name.substr(scenario.name.find('_') + 1))).string();
   const bool sweep = !scenario.robots.front().placements.empty();
-  if (!sweep) DrawPath(images, beacons, area, scenario.name + ": the estimates of each image", stem + "_path.png");
-  if (!rec->frame.empty()) DrawFrame(*rec, rec->At(rec->frame_stamp), beacons, scenario, stem + "_frame.png");
   const std::string data = (fs::path(csv_out) / fs::path(stem).filename()).string();
+  if (!sweep) WriteMapJson(beacons, area, data + "_map.json");
+  const std::string frame_stem = stem + "_frame" + std::to_string(frame);
+  if (!rec->frame.empty()) WriteFrameData(*rec, rec->At(rec->frame_stamp), beacons, scenario, frame_stem);
   std::ofstream csv(data + "_images.csv");
   csv << "stamp,detections,truth_x,truth_y,truth_yaw,paper_x,paper_y,paper_yaw,paper_error_m,paper_error_deg,"
          "global_x,global_y,global_yaw,global_error_m,global_error_deg,mcl_x,mcl_y,mcl_yaw,mcl_error_m,mcl_error_deg\n";
@@ -418,8 +369,19 @@ int Main(int argc, char** argv) {
       std::printf("%s %.6g\n", name.c_str(), value);
     }
   }
-  std::printf("wrote %s_*.png, %s_images.csv and %s_detections.csv\n", stem.c_str(), data.c_str(), data.c_str());
-  // The errors figure is drawn with matplotlib from the images CSV (docs/reports.md).
+  std::printf("wrote %s_images.csv, %s_detections.csv%s%s\n", data.c_str(), data.c_str(),
+              sweep ? "" : (", " + data + "_map.json").c_str(),
+              rec->frame.empty() ? "" : (", " + frame_stem + ".png and " + frame_stem + ".json").c_str());
+  // The figures are drawn with matplotlib from these files (docs/reports.md).
+  if (!sweep) {
+    std::printf("draw %s_path.png with: python3 report/omnisim_report.py gamallo-path %s_images.csv --map %s_map.json "
+                "--out %s_path.png --title '%s: the estimates of each image'\n",
+                stem.c_str(), data.c_str(), data.c_str(), stem.c_str(), scenario.name.c_str());
+  }
+  if (!rec->frame.empty()) {
+    std::printf("draw %s_frame.png with: python3 report/omnisim_report.py gamallo-frame %s.json --out %s_frame.png\n",
+                stem.c_str(), frame_stem.c_str(), stem.c_str());
+  }
   const std::string title = sweep ? scenario.name + ": " + std::to_string(images.size()) + " random poses"
                                   : scenario.name + ": error per image (cf. the paper's Fig. 10(b), (c))";
   std::printf("draw %s_errors.png with: python3 report/omnisim_report.py %s %s_images.csv --out %s_errors.png "

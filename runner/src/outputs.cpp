@@ -60,7 +60,8 @@ void WriteFile(const fs::path& path, const std::string& text) {
   if (!out) ThrowOutputWriteError(path.string());
 }
 
-// The files a run writes; a folder holding only these is a previous run's output.
+// The files a run writes; a folder holding only these is a previous run's output (trajectory.png:
+// an older omnisim's, which drew one).
 const std::set<std::string>& RunFileNames() {
   static const std::set<std::string> names = {"truth.csv", "estimates.csv", "scored.csv", "metrics.json",
                                               "trajectory.png", "shots.csv", "grid.csv", "frames",
@@ -419,7 +420,6 @@ void WriteRunFiles(const Scenario& scenario, const RunResult& result, const std:
   if (any_truth) WriteFile(dir / "camera_truth.yaml", CameraTruthYaml(scenario));
   if (scenario.survey) WriteFile(dir / "survey.csv", SurveyCsv(scenario));
   WriteFile(dir / "world.json", WorldJson(scenario, result));
-  WriteTrajectoryPng(scenario, result, (dir / "trajectory.png").string());
 }
 
 RunResult RunToFolder(const Scenario& scenario, const std::string& out, RunOptions options) {

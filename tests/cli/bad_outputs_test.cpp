@@ -128,13 +128,14 @@ TEST(BadOutputs, Sun2004ViewWritesNothingWhenAFrameIsBad) {
 }
 
 // A disk that fills up during a run (issue 19's row): a small tmpfs mounted by the test, as
-// root. Too small for the run's frames (the run fails while it renders) and for its files
-// after the run (trajectory.png): exit 5, the message names --out and the OS's reason, and
+// root. Too small for the run's frames (64k: the run fails while it renders) and for its files
+// after the run (620k: the two frames, 596 kB in 4 kB pages, fit; truth.csv, world.json and the
+// rest, 52 kB more, do not): exit 5, the message names --out and the OS's reason, and
 // nothing is left on the file system, no folder that looks like a run's. Skipped where the
 // test cannot mount (not root, no tmpfs in a container).
 TEST(BadOutputs, AFullDiskGivesExit5AndLeavesNothing) {
   if (::geteuid() != 0) GTEST_SKIP() << "needs root to mount a tmpfs";
-  for (const char* size : {"64k", "300k"}) {
+  for (const char* size : {"64k", "620k"}) {
     const fs::path disk = Fresh(std::string("full_disk_") + size);
     const std::string options = std::string("size=") + size;
     if (::mount("tmpfs", disk.c_str(), "tmpfs", 0, options.c_str()) != 0) {

@@ -62,16 +62,17 @@ RunPage)
   [[ $(grep -o 'src="data:image/png;base64,' report.html | wc -l) == 3 ]] || fail "not 3 inline images"
   ! grep -q 'src="[^d]' report.html || fail "an image not inline"
   [[ $(ls -A | grep -c -v -e '^run$' -e '^out.txt$' -e '^report.html$') == 0 ]] || { ls -A; fail "files left beside the report"; }
-  # The trajectory is drawn from world.json over the map (matplotlib), not the run's own
-  # trajectory.png; without world.json (a run of an older omnisim) the page shows that PNG.
+  # The trajectory is drawn from world.json over the map (matplotlib); a run writes no
+  # trajectory.png. A run of an older omnisim has one and no world.json: the page shows that PNG.
   contains report.html 'alt="trajectory over the map"'
-  traj=$(base64 -w0 run/trajectory.png)
-  ! grep -qF "$traj" report.html || fail "the page shows the run's trajectory.png, not the map from world.json"
+  [[ ! -e run/trajectory.png ]] || fail "the run wrote a trajectory.png (docs/scenarios.md: it draws none)"
   "$python" "$source_dir/report/omnisim_report.py" trajectory run --out traj.png > /dev/null
   "$python" -c "import base64, sys; sys.exit(base64.b64encode(open('traj.png', 'rb').read()).decode() not in open('report.html').read())" ||
     fail "omnisim_report.py trajectory draws another figure than the page's"
   rm traj.png
   cp -r run old_run && rm old_run/world.json
+  cp "$source_dir/docs/images/default_trajectory.png" old_run/trajectory.png  # any PNG stands for the old sketch
+  traj=$(base64 -w0 old_run/trajectory.png)
   "$omnisim" report old_run --out old.html > /dev/null
   grep -qF "$traj" old.html || fail "without world.json the page lacks the run's trajectory.png"
   contains old.html "the run has no world.json to draw the map from"
@@ -224,6 +225,26 @@ PaperFigures)
   cmp path1.png path2.png
   "$python" "$script" gamallo-sweep "$data/gamallo_domus_sweep_images.csv" --out sweep.png --title sweep > /dev/null
   [[ -s sweep.png ]] || fail "no sweep.png"
+  # Fig. 10(a), the hall's map with the path, from the images CSV and the map JSON: twice the
+  # same bytes; a map that is not one refused naming the file.
+  for i in 1 2; do
+    "$python" "$script" gamallo-path "$data/gamallo_domus_path_images.csv" --map "$data/gamallo_domus_path_map.json" \
+      --out map$i.png --title map > /dev/null
+  done
+  cmp map1.png map2.png
+  printf '{"free_space": {"min": [0, 0]}}\n' > badmap.json
+  expect_exit 2 "badmap.json: not a map of omnisim-gamallo-figures" \
+    "$python" "$script" gamallo-path "$data/gamallo_domus_path_images.csv" --map badmap.json --out bad.png
+  [[ ! -e bad.png ]] || fail "bad.png was written"
+  # Fig. 7, 8: a frame (a 64 x 48 grey image), a detected light and Map(P), at the image's size.
+  "$python" -c "import numpy, matplotlib.image as i; i.imsave('f.png', numpy.full((48, 64), 0.2), cmap='gray')"
+  printf '{"image": "f.png", "index": 3, "stamp": 3.5, "horizon": {"centre": [32, 24], "radius": 20, "zenith_deg": 70},\n' > f.json
+  printf ' "detected": [[30, 20]], "map_at_estimate": [{"name": "E1", "u": 31, "v": 21}]}\n' >> f.json
+  "$python" "$script" gamallo-frame f.json --out frame.png > /dev/null
+  "$python" -c "import sys, matplotlib.image as i; a = i.imread(sys.argv[1]); assert a.shape[1] == 850, a.shape" frame.png
+  sed -i 's/"f.png"/"missing.png"/' f.json
+  expect_exit 2 "missing.png: cannot read the frame" "$python" "$script" gamallo-frame f.json --out bad.png
+  [[ ! -e bad.png ]] || fail "bad.png was written"
   printf 'frame,goal_yellow_panorama,goal_yellow_original,goal_blue_panorama,goal_blue_original,ball_panorama,ball_original\n' > k.csv
   printf 'a.png,0.97,0.6,0.96,0.62,0.77,0.6\nb.png,0.96,0.7,,,0.78,0.55\n' >> k.csv
   "$python" "$script" sun2004-k k.csv --out k.png > /dev/null

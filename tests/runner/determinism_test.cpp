@@ -108,7 +108,7 @@ TEST(Determinism, SeedOptionReproducesTheFileWithThatSeed) {
   ASSERT_EQ(rb.exit_code, 0) << rb.err;
   ASSERT_EQ(rc.exit_code, 0) << rc.err;
   const std::map<std::string, std::string> fa = FilesUnder(a), fb = FilesUnder(b), fc = FilesUnder(c);
-  for (const char* f : {"truth.csv", "estimates.csv", "scored.csv", "metrics.json", "trajectory.png", "world.json",
+  for (const char* f : {"truth.csv", "estimates.csv", "scored.csv", "metrics.json", "world.json",
                         "frames/guide.ceiling_000000.png", "frames/guide.ceiling_000001.png"}) {
     EXPECT_TRUE(fa.count(f)) << f;
   }

@@ -39,9 +39,10 @@ TEST(Outputs, FilesHaveTheDocumentedColumnsAndRows) {
   const std::string file = testing::ShippedWithoutExpect("waypoint_odometry");
   const CliResult r = RunOmnisim("run '" + file + "' --duration 2 --out '" + out + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"truth.csv", "estimates.csv", "metrics.json", "trajectory.png", "world.json"}) {
+  for (const char* f : {"truth.csv", "estimates.csv", "metrics.json", "world.json"}) {
     EXPECT_TRUE(fs::is_regular_file(out + "/" + f)) << f;
   }
+  EXPECT_FALSE(fs::exists(out + "/trajectory.png")) << "drawn by omnisim report from world.json (docs/reports.md)";
   EXPECT_FALSE(fs::exists(out + "/frames")) << "waypoint_odometry has no camera";
 
   const std::vector<std::string> truth = Lines(testing::ReadFile(out + "/truth.csv"));
@@ -107,10 +108,6 @@ TEST(Outputs, FilesHaveTheDocumentedColumnsAndRows) {
             std::string::npos);
   EXPECT_NE(world.find("{\"name\": \"ball\", \"kind\": \"ball\"}"), std::string::npos);
   EXPECT_EQ(world.substr(world.size() - 26), "\"ball_radius_m\": 0.1100\n}\n");
-
-  const cv::Mat map = cv::imread(out + "/trajectory.png");
-  EXPECT_GT(map.cols, 400);
-  EXPECT_GT(map.rows, 300);
 }
 
 // A number is never cut (issue 19's row: a %.6f of 1e62 was cut at a 64-byte buffer).

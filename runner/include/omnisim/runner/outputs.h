@@ -1,5 +1,5 @@
 // The files of a run (docs/scenarios.md): truth.csv, estimates.csv, metrics.json,
-// scored.csv, trajectory.png, shots.csv for a scenario with shots, grid.csv for one with grid
+// scored.csv, world.json, shots.csv for a scenario with shots, grid.csv for one with grid
 // metrics and optionally frames/, written atomically.
 #pragma once
 
@@ -50,9 +50,8 @@ std::string SurveyCsv(const Scenario& scenario);
 // with their kind and each robot's course. Coordinates in m to 0.1 mm: the same bytes for the
 // same scenario.
 std::string WorldJson(const Scenario& scenario, const RunResult& result);
-// The field map from the world (top-down), with each robot's course, true and estimated
-// trajectory, the occluders' and the ball's paths. Throws std::runtime_error if it cannot write.
-void WriteTrajectoryPng(const Scenario& scenario, const RunResult& result, const std::string& path);
+// (No trajectory.png: `omnisim report` draws the map and the paths from world.json and the CSVs
+// with matplotlib; docs/reports.md.)
 
 // An output folder that appears whole or not at all. The constructor checks `dir`: it must be
 // absent, an empty folder, or a previous run's output (only the files above, as plain files,
@@ -80,7 +79,7 @@ class OutputFolder {
   bool committed_ = false;
 };
 
-// Writes truth.csv, estimates.csv, scored.csv, metrics.json, trajectory.png, (when the
+// Writes truth.csv, estimates.csv, scored.csv, metrics.json, world.json, (when the
 // scenario has shots) shots.csv and (when it has grid metrics) grid.csv into `folder`.
 void WriteRunFiles(const Scenario& scenario, const RunResult& result, const std::string& folder);
 
