@@ -158,8 +158,9 @@ const std::map<std::string, Command>& Commands() {
         "image size; its mirror --height above the floor, default 0.60 m; the ball's radius,\n"
         "default 0.11 m) and writes into DIR: NAME_omni.png, the frame with the detected goals,\n"
         "corner-post bands, ball and robots outlined, NAME_panorama.png, the cylindrical\n"
-        "panorama with the blobs boxed (those mended across the seam marked), both scaled by S\n"
-        "(default 3); k.csv, the area ratio K of the goals and the ball per frame in the\n"
+        "panorama with the blobs boxed (those mended across the seam marked), both drawn by\n"
+        "matplotlib at S px a pixel (default 3) from NAME_frame.png, NAME_panorama_raw.png and\n"
+        "NAME_detections.json, written beside them; k.csv, the area ratio K of the goals and the ball per frame in the\n"
         "panorama and in the original image, and with several frames k_plot.png (matplotlib,\n"
         "docs/reports.md). Prints K's mean and spread. Exit 2 for a bad file or argument, 4\n"
         "without Python and matplotlib.\n"}},

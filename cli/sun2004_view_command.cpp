@@ -71,44 +71,38 @@ ViewArgs ParseViewArgs(const Args& args) {
   return r;
 }
 
-cv::Scalar ClassColour(vision::ColourClass c) {
+const char* ClassName(vision::ColourClass c) {
   switch (c) {
-    case vision::ColourClass::kGoalBlue: return {255, 120, 0};
-    case vision::ColourClass::kGoalYellow: return {0, 230, 255};
-    case vision::ColourClass::kBall: return {0, 100, 255};
-    case vision::ColourClass::kRobot: return {255, 0, 255};
-    default: return {255, 255, 255};
+    case vision::ColourClass::kGoalBlue: return "goal_blue";
+    case vision::ColourClass::kGoalYellow: return "goal_yellow";
+    case vision::ColourClass::kBall: return "ball";
+    case vision::ColourClass::kRobot: return "robot";
+    default: return "other";
   }
 }
 
-// The outline of a panorama blob's box in the omni image: an annular sector.
-void DrawSector(cv::Mat* image, const vision::CylindricalProjection& p, const vision::Blob& b,
-                const cv::Scalar& colour, int scale) {
-  std::vector<cv::Point> outline;
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// A panorama blob's box as the figure script draws it (report/omnisim_report.py sun2004-frame):
+// its outline in the omni image, an annular sector through the projection (source pixels, the
+// pixel centre at +0.5), and its box in the panorama (a seam-merged blob runs past the right
+// edge: the script draws both halves).
+std::string BlobJson(const vision::CylindricalProjection& p, const vision::Blob& b, const std::string& label) {
+  std::string outline;
   auto add = [&](double column, double row) {
     const cv::Point2d s = p.SourcePixel(std::fmod(column, p.size().width), row);
-    outline.emplace_back(static_cast<int>(std::lround((s.x + 0.5) * scale)),
-                         static_cast<int>(std::lround((s.y + 0.5) * scale)));
+    outline += std::string(outline.empty() ? "" : ", ") + "[" + Num(s.x + 0.5) + ", " + Num(s.y + 0.5) + "]";
   };
   const int steps = std::max(2, static_cast<int>(b.width()));
   for (int k = 0; k <= steps; ++k) add(b.left + b.width() * k / steps, b.top);
   for (int k = steps; k >= 0; --k) add(b.left + b.width() * k / steps, std::min(b.bottom, p.size().height - 0.01));
-  cv::polylines(*image, outline, true, colour, 2, cv::LINE_AA);
-}
-
-void DrawBox(cv::Mat* image, const vision::Blob& b, int width, const cv::Scalar& colour, int scale,
-             const std::string& label) {
-  // A seam-merged blob runs past the right edge: draw both halves.
-  for (double shift : {0.0, -static_cast<double>(width)}) {
-    const double left = b.left + shift, right = b.right + shift;
-    if (right <= 0.0 || left >= width) continue;
-    cv::rectangle(*image, cv::Point(static_cast<int>(left * scale), static_cast<int>(b.top * scale)),
-                  cv::Point(static_cast<int>(right * scale) - 1, static_cast<int>(b.bottom * scale) - 1),
-                  colour, 2);
-    cv::putText(*image, label, cv::Point(static_cast<int>(std::max(0.0, left) * scale) + 2,
-                                         static_cast<int>(b.top * scale) - 4),
-                cv::FONT_HERSHEY_SIMPLEX, 0.4, colour, 1, cv::LINE_AA);
-  }
+  return "{\"class\": \"" + std::string(ClassName(b.colour)) + "\", \"label\": \"" + label +
+         (b.split_at_seam ? " (seam)" : "") + "\", \"box\": [" + Num(b.left) + ", " + Num(b.top) + ", " +
+         Num(b.right) + ", " + Num(b.bottom) + "], \"omni_outline\": [" + outline + "]}";
 }
 
 using KRow = vision::KComparison;  // goal_yellow, goal_blue, ball
@@ -201,29 +195,36 @@ int RunSun2004View(const Args& args) {
       }
     }
 
-    // The omni image with the blobs' sectors and the ring.
-    cv::Mat omni;
-    cv::resize(image, omni, cv::Size(), a.scale, a.scale, cv::INTER_NEAREST);
+    // The frame and its panorama as they are, and what the perception found in them; the
+    // script draws the two figures from these (NAME_omni.png, NAME_panorama.png).
     const vision::ImageCircle& c = p.circle();
-    const cv::Point centre(static_cast<int>((c.cx + 0.5) * a.scale), static_cast<int>((c.cy + 0.5) * a.scale));
-    cv::circle(omni, centre, static_cast<int>(c.outer_radius * a.scale), cv::Scalar(200, 200, 200), 1, cv::LINE_AA);
-    cv::circle(omni, centre, static_cast<int>(c.inner_radius * a.scale), cv::Scalar(200, 200, 200), 1, cv::LINE_AA);
-    cv::Mat pano;
-    cv::resize(debug.panorama, pano, cv::Size(), a.scale, a.scale, cv::INTER_NEAREST);
-    auto both = [&](const vision::Blob& b, const std::string& label) {
-      DrawSector(&omni, p, b, ClassColour(b.colour), a.scale);
-      DrawBox(&pano, b, p.size().width, ClassColour(b.colour), a.scale,
-              label + (b.split_at_seam ? " (seam)" : ""));
-    };
-    for (const vision::Blob& b : debug.goal_blobs) both(b, b.colour == vision::ColourClass::kGoalBlue ? "blue goal" : "yellow goal");
-    for (const vision::Blob& b : debug.post_bands) both(b, "");
-    if (obs.ball && !debug.ball_blobs.empty()) both(debug.ball_blobs.front(), "ball");
-    for (const vision::Blob& b : debug.robot_blobs) both(b, "robot");
-    const std::string omni_path = written.Add(stem + "_omni.png");
-    const std::string pano_path = written.Add(stem + "_panorama.png");
-    if (!cv::imwrite(omni_path, omni) || !cv::imwrite(pano_path, pano)) {
+    std::vector<std::string> blobs;
+    for (const vision::Blob& b : debug.goal_blobs) {
+      blobs.push_back(BlobJson(p, b, b.colour == vision::ColourClass::kGoalBlue ? "blue goal" : "yellow goal"));
+    }
+    for (const vision::Blob& b : debug.post_bands) blobs.push_back(BlobJson(p, b, ""));
+    if (obs.ball && !debug.ball_blobs.empty()) blobs.push_back(BlobJson(p, debug.ball_blobs.front(), "ball"));
+    for (const vision::Blob& b : debug.robot_blobs) blobs.push_back(BlobJson(p, b, "robot"));
+    const std::string frame_path = written.Add(stem + "_frame.png");
+    const std::string pano_raw_path = written.Add(stem + "_panorama_raw.png");
+    if (!cv::imwrite(frame_path, image) || !cv::imwrite(pano_raw_path, debug.panorama)) {
       throw std::runtime_error("cannot write into " + a.out);
     }
+    const std::string json_path = written.Add(stem + "_detections.json");
+    {
+      std::ofstream json(json_path);
+      json << "{\n  \"frame\": \"" << stem << "_frame.png\",\n  \"panorama\": \"" << stem
+           << "_panorama_raw.png\",\n  \"ring\": {\"centre\": [" << Num(c.cx + 0.5) << ", " << Num(c.cy + 0.5)
+           << "], \"inner_px\": " << Num(c.inner_radius) << ", \"outer_px\": " << Num(c.outer_radius)
+           << "},\n  \"blobs\": [";
+      for (std::size_t i = 0; i < blobs.size(); ++i) json << (i ? ",\n    " : "\n    ") << blobs[i];
+      json << "]\n}\n";
+      if (!json) throw std::runtime_error("cannot write " + json_path);
+    }
+    const int drawn = RunReportScript({"sun2004-frame", json_path, "--omni-out", written.Add(stem + "_omni.png"),
+                                       "--panorama-out", written.Add(stem + "_panorama.png"), "--scale",
+                                       std::to_string(a.scale)});
+    if (drawn != kOk) return drawn;  // the script said why; nothing is kept
 
     rows.push_back(vision::CompareK(perception, image, obs, debug));
   }
@@ -265,7 +266,8 @@ int RunSun2004View(const Args& args) {
     if (code != kOk) return code;  // the script said why; nothing is kept
   }
   written.Keep();
-  std::printf("wrote %s: per frame NAME_omni.png, NAME_panorama.png; k.csv%s\n", a.out.c_str(),
+  std::printf("wrote %s: per frame NAME_omni.png, NAME_panorama.png (matplotlib, from NAME_frame.png, "
+              "NAME_panorama_raw.png and NAME_detections.json); k.csv%s\n", a.out.c_str(),
               rows.size() > 1 ? ", k_plot.png" : "");
   return kOk;
 }

@@ -1223,6 +1223,91 @@ def gamallo_frame_figure(json_path, plt):
     return png_bytes(fig, plt)
 
 
+SUN_CLASS_COLOURS = {"goal_yellow": "#e6b400", "goal_blue": "#1464ff", "ball": "#ff6400", "robot": "#e600e6",
+                     "other": "#ffffff"}
+
+
+def sun2004_frame_figures(json_path, scale, plt):
+    """Sun et al.'s perception on one frame (omnisim sun2004-view's NAME_detections.json): the
+    omni image with each blob's outline (its panorama box as an annular sector) and the ring the
+    panorama samples, and the panorama with the boxes; axes in pixels, a legend of the classes."""
+    import matplotlib.image as mpimg
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Circle, Polygon, Rectangle
+    d = read_json(json_path)
+    folder = os.path.dirname(json_path)
+    try:
+        frame_path, pano_path = os.path.join(folder, str(d["frame"])), os.path.join(folder, str(d["panorama"]))
+        (cu, cv), inner, outer = d["ring"]["centre"], float(d["ring"]["inner_px"]), float(d["ring"]["outer_px"])
+        blobs = [(str(b["class"]), str(b["label"]), [float(x) for x in b["box"]],
+                  [(float(u), float(v)) for u, v in b["omni_outline"]]) for b in d["blobs"]]
+    except (KeyError, TypeError, ValueError) as e:
+        raise BadInput(json_path, "not the detections of omnisim sun2004-view (%s)" % e)
+    images = []
+    for path in (frame_path, pano_path):
+        try:
+            images.append(mpimg.imread(path))
+        except (OSError, ValueError) as e:
+            raise BadInput(path, "cannot read the image: %s" % e)
+    names = {"goal_yellow": "yellow (goal, post bands)", "goal_blue": "blue (goal, post bands)", "ball": "ball",
+             "robot": "robots", "other": "other"}
+
+    def legend(ax, classes, extra, below):
+        handles = [Line2D([], [], color=SUN_CLASS_COLOURS[c], lw=2, label=names[c]) for c in classes] + extra
+        if not classes:
+            handles.insert(0, Line2D([], [], color="none", label="no blob found"))
+        ax.legend(handles=handles, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -below), ncol=len(handles))
+
+    out = []
+    # The omni image.
+    img = images[0]
+    h, w = img.shape[0], img.shape[1]
+    fig, ax = plt.subplots(figsize=(w * scale / 100.0 + 1.2, h * scale / 100.0 + 2.0))
+    ax.imshow(img, origin="upper", extent=(0, w, h, 0), interpolation="nearest")
+    for r in (inner, outer):
+        ax.add_patch(Circle((cu, cv), r, facecolor="none", edgecolor="0.8", lw=1))
+    for cls, label, _, outline in blobs:
+        ax.add_patch(Polygon(outline, closed=True, facecolor="none", edgecolor=SUN_CLASS_COLOURS[cls],
+                             lw=1.5 if label else 1.0))
+    ring = Line2D([], [], color="0.8", lw=1, label="the ring the panorama samples")
+    present = []
+    for cls, _, _, _ in blobs:
+        if cls not in present:
+            present.append(cls)
+    legend(ax, present, [ring], 0.09)
+    ax.set_xlim(0, w)
+    ax.set_ylim(h, 0)
+    ax.grid(False)
+    ax.set_xlabel("u (px)")
+    ax.set_ylabel("v (px)")
+    ax.set_title("omni image: what the perception found (outlines of the panorama's boxes)")
+    out.append(png_bytes(fig, plt))
+    # The panorama.
+    img = images[1]
+    h, w = img.shape[0], img.shape[1]
+    fig, ax = plt.subplots(figsize=(w * scale / 100.0 + 1.2, h * scale / 100.0 + 2.2))
+    ax.imshow(img, origin="upper", extent=(0, w, h, 0), interpolation="nearest")
+    for cls, label, (left, top, right, bottom), _ in blobs:
+        for shift in (0.0, -float(w)):  # a blob joined across the seam runs past the right edge
+            l, r = left + shift, right + shift
+            if r <= 0.0 or l >= w:
+                continue
+            ax.add_patch(Rectangle((l, top), r - l, bottom - top, facecolor="none",
+                                   edgecolor=SUN_CLASS_COLOURS[cls], lw=1.5))
+            if label:
+                ax.annotate(label, (max(0.0, l), top), xytext=(2, 3), textcoords="offset points", fontsize=7,
+                            color=SUN_CLASS_COLOURS[cls], va="bottom")
+    legend(ax, present, [], 0.22)
+    ax.set_xlim(0, w)
+    ax.set_ylim(h, 0)
+    ax.grid(False)
+    ax.set_xlabel("panorama column (px; the seam at both edges)")
+    ax.set_ylabel("row (px)")
+    ax.set_title("panorama: the blobs' boxes (a seam-joined blob drawn in both halves)")
+    out.append(png_bytes(fig, plt))
+    return out
+
+
 def sun2004_k_figure(csv_path, plt):
     """Sun et al.'s K = blob area / bounding box per frame, in the panorama (lines) and in the
     original image (dots), for the two goals and the ball (omnisim sun2004-view's k.csv)."""
@@ -1277,6 +1362,11 @@ def main(argv):
     p = sub.add_parser("gamallo-frame")
     p.add_argument("json")
     p.add_argument("--out", required=True)
+    p = sub.add_parser("sun2004-frame")
+    p.add_argument("json")
+    p.add_argument("--omni-out", required=True)
+    p.add_argument("--panorama-out", required=True)
+    p.add_argument("--scale", type=int, default=3)
     args = parser.parse_args(argv)
     plt = load_matplotlib()
     try:
@@ -1292,6 +1382,12 @@ def main(argv):
                 raise BadInput(os.path.join(args.dir, "world.json"), "missing: run it with an omnisim that writes it")
             write_bytes_atomically(args.out, png)
             print("wrote %s" % args.out)
+            return 0
+        if args.command == "sun2004-frame":
+            omni, pano = sun2004_frame_figures(args.json, args.scale, plt)
+            write_bytes_atomically(args.omni_out, omni)
+            write_bytes_atomically(args.panorama_out, pano)
+            print("wrote %s and %s" % (args.omni_out, args.panorama_out))
             return 0
         if args.command in figures:
             write_bytes_atomically(args.out, figures[args.command]())
