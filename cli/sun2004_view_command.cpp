@@ -177,6 +177,7 @@ int RunSun2004View(const Args& args) {
   }
   WrittenFiles written(a.out);
   std::vector<KRow> rows;
+  std::vector<std::string> drawings = {"sun2004-frame", "--scale", std::to_string(a.scale)};
   for (const std::string& frame : a.frames) {
     const cv::Mat image = ReadFrame(frame, p.source_size());
     vision::PerceptionDebug debug;
@@ -221,13 +222,14 @@ int RunSun2004View(const Args& args) {
       json << "]\n}\n";
       if (!json) throw std::runtime_error("cannot write " + json_path);
     }
-    const int drawn = RunReportScript({"sun2004-frame", json_path, "--omni-out", written.Add(stem + "_omni.png"),
-                                       "--panorama-out", written.Add(stem + "_panorama.png"), "--scale",
-                                       std::to_string(a.scale)});
-    if (drawn != kOk) return drawn;  // the script said why; nothing is kept
+    written.Add(stem + "_omni.png");  // drawn below, with every frame's, by one run of the script
+    written.Add(stem + "_panorama.png");
+    drawings.push_back(json_path);
 
     rows.push_back(vision::CompareK(perception, image, obs, debug));
   }
+  const int drawn = RunReportScript(drawings);  // NAME_omni.png, NAME_panorama.png beside each JSON
+  if (drawn != kOk) return drawn;                // the script said why; nothing is kept
   const std::string k_csv = written.Add("k.csv");
   std::ofstream csv(k_csv);
   csv << "frame,goal_yellow_panorama,goal_yellow_original,goal_blue_panorama,goal_blue_original,"

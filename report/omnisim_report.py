@@ -1363,9 +1363,7 @@ def main(argv):
     p.add_argument("json")
     p.add_argument("--out", required=True)
     p = sub.add_parser("sun2004-frame")
-    p.add_argument("json")
-    p.add_argument("--omni-out", required=True)
-    p.add_argument("--panorama-out", required=True)
+    p.add_argument("json", nargs="+")
     p.add_argument("--scale", type=int, default=3)
     args = parser.parse_args(argv)
     plt = load_matplotlib()
@@ -1384,10 +1382,17 @@ def main(argv):
             print("wrote %s" % args.out)
             return 0
         if args.command == "sun2004-frame":
-            omni, pano = sun2004_frame_figures(args.json, args.scale, plt)
-            write_bytes_atomically(args.omni_out, omni)
-            write_bytes_atomically(args.panorama_out, pano)
-            print("wrote %s and %s" % (args.omni_out, args.panorama_out))
+            # NAME_detections.json -> NAME_omni.png, NAME_panorama.png beside it; every JSON is
+            # read and drawn before the first figure is written.
+            figures = []
+            for path in args.json:
+                if not path.endswith("_detections.json"):
+                    raise BadInput(path, "must be a NAME_detections.json of omnisim sun2004-view")
+                figures.append((path[:-len("_detections.json")], sun2004_frame_figures(path, args.scale, plt)))
+            for stem, (omni, pano) in figures:
+                write_bytes_atomically(stem + "_omni.png", omni)
+                write_bytes_atomically(stem + "_panorama.png", pano)
+                print("wrote %s_omni.png and %s_panorama.png" % (stem, stem))
             return 0
         if args.command in figures:
             write_bytes_atomically(args.out, figures[args.command]())

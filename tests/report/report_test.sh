@@ -244,15 +244,16 @@ PaperFigures)
   "$python" -c "import sys, matplotlib.image as i; a = i.imread(sys.argv[1]); assert a.shape[1] == 850, a.shape" frame.png
   # Sun's frame and panorama (omnisim sun2004-view draws them so; Sun2004Cli.* runs it): two
   # figures at the scale asked for, and detections that are not refused naming the file.
-  printf '{"frame": "f.png", "panorama": "f.png", "ring": {"centre": [32, 24], "inner_px": 4, "outer_px": 20},\n' > s.json
-  printf ' "blobs": [{"class": "ball", "label": "ball", "box": [60, 10, 70, 20], "omni_outline": [[30, 20], [34, 20], [34, 24]]}]}\n' >> s.json
-  "$python" "$script" sun2004-frame s.json --omni-out so.png --panorama-out sp.png --scale 2 > /dev/null
-  "$python" -c "import sys, matplotlib.image as i; [sys.exit(1) for f in sys.argv[1:] if i.imread(f).shape[1] != 248]" so.png sp.png ||
+  printf '{"frame": "f.png", "panorama": "f.png", "ring": {"centre": [32, 24], "inner_px": 4, "outer_px": 20},\n' > s_detections.json
+  printf ' "blobs": [{"class": "ball", "label": "ball", "box": [60, 10, 70, 20], "omni_outline": [[30, 20], [34, 20], [34, 24]]}]}\n' >> s_detections.json
+  "$python" "$script" sun2004-frame s_detections.json --scale 2 > /dev/null
+  "$python" -c "import sys, matplotlib.image as i; [sys.exit(1) for f in sys.argv[1:] if i.imread(f).shape[1] != 248]" s_omni.png s_panorama.png ||
     fail "sun2004-frame: not 64 x 2 + 120 px wide"
-  printf '{"frame": "f.png", "blobs": []}\n' > s.json
-  expect_exit 2 "s.json: not the detections of omnisim sun2004-view" \
-    "$python" "$script" sun2004-frame s.json --omni-out bad.png --panorama-out bad2.png
-  [[ ! -e bad.png && ! -e bad2.png ]] || fail "bad.png was written"
+  rm s_omni.png s_panorama.png
+  printf '{"frame": "f.png", "blobs": []}\n' > t_detections.json
+  expect_exit 2 "t_detections.json: not the detections of omnisim sun2004-view" \
+    "$python" "$script" sun2004-frame s_detections.json t_detections.json
+  [[ ! -e s_omni.png && ! -e t_omni.png ]] || fail "a figure was written though one JSON is bad"
   sed -i 's/"f.png"/"missing.png"/' f.json
   expect_exit 2 "missing.png: cannot read the frame" "$python" "$script" gamallo-frame f.json --out bad.png
   [[ ! -e bad.png ]] || fail "bad.png was written"
