@@ -1252,13 +1252,26 @@ def sun2004_frame_figures(json_path, scale, plt):
     names = {"goal_yellow": "yellow (goal, post bands)", "goal_blue": "blue (goal, post bands)", "ball": "ball",
              "robot": "robots", "other": "other"}
 
-    def legend(ax, classes, extra, below):
-        handles = [Line2D([], [], color=SUN_CLASS_COLOURS[c], lw=2, label=names[c]) for c in classes] + extra
-        if not classes:
+    present = []  # the colour classes found, in the order found
+    for cls, _, _, _ in blobs:
+        if cls not in present:
+            present.append(cls)
+    out = []
+
+    def finish(fig, ax, w, h, extra, below, xlabel, ylabel, title):
+        """The legend of the classes (and `extra`) `below` the axes, pixel axes, the figure's PNG."""
+        handles = [Line2D([], [], color=SUN_CLASS_COLOURS[c], lw=2, label=names[c]) for c in present] + extra
+        if not present:
             handles.insert(0, Line2D([], [], color="none", label="no blob found"))
         ax.legend(handles=handles, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -below), ncol=len(handles))
+        ax.set_xlim(0, w)
+        ax.set_ylim(h, 0)
+        ax.grid(False)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.set_title(title)
+        out.append(png_bytes(fig, plt))
 
-    out = []
     # The omni image.
     img = images[0]
     h, w = img.shape[0], img.shape[1]
@@ -1270,18 +1283,8 @@ def sun2004_frame_figures(json_path, scale, plt):
         ax.add_patch(Polygon(outline, closed=True, facecolor="none", edgecolor=SUN_CLASS_COLOURS[cls],
                              lw=1.5 if label else 1.0))
     ring = Line2D([], [], color="0.8", lw=1, label="the ring the panorama samples")
-    present = []
-    for cls, _, _, _ in blobs:
-        if cls not in present:
-            present.append(cls)
-    legend(ax, present, [ring], 0.09)
-    ax.set_xlim(0, w)
-    ax.set_ylim(h, 0)
-    ax.grid(False)
-    ax.set_xlabel("u (px)")
-    ax.set_ylabel("v (px)")
-    ax.set_title("omni image: what the perception found (outlines of the panorama's boxes)")
-    out.append(png_bytes(fig, plt))
+    finish(fig, ax, w, h, [ring], 0.09, "u (px)", "v (px)",
+           "omni image: what the perception found (outlines of the panorama's boxes)")
     # The panorama.
     img = images[1]
     h, w = img.shape[0], img.shape[1]
@@ -1297,14 +1300,8 @@ def sun2004_frame_figures(json_path, scale, plt):
             if label:
                 ax.annotate(label, (max(0.0, l), top), xytext=(2, 3), textcoords="offset points", fontsize=7,
                             color=SUN_CLASS_COLOURS[cls], va="bottom")
-    legend(ax, present, [], 0.22)
-    ax.set_xlim(0, w)
-    ax.set_ylim(h, 0)
-    ax.grid(False)
-    ax.set_xlabel("panorama column (px; the seam at both edges)")
-    ax.set_ylabel("row (px)")
-    ax.set_title("panorama: the blobs' boxes (a seam-joined blob drawn in both halves)")
-    out.append(png_bytes(fig, plt))
+    finish(fig, ax, w, h, [], 0.22, "panorama column (px; the seam at both edges)", "row (px)",
+           "panorama: the blobs' boxes (a seam-joined blob drawn in both halves)")
     return out
 
 
