@@ -1113,6 +1113,198 @@ def gamallo_sweep_figure(csv_path, title, plt):
     return png_bytes(fig, plt)
 
 
+def gamallo_path_figure(csv_path, map_path, title, plt):
+    """Gamallo et al.'s Fig. 10(a): the hall's free space and obstacles (grown by the robot's
+    clearance), the ceiling lights, the true path and each image's estimates, axes in metres at
+    equal scale (omnisim-gamallo-figures' images CSV and map JSON)."""
+    from matplotlib.patches import Circle, Polygon, Rectangle
+    world = read_json(map_path)
+    try:
+        lo, hi = world["free_space"]["min"], world["free_space"]["max"]
+        discs = [(d["centre"], float(d["radius"])) for d in world["discs"]]
+        boxes = [(b["centre"], b["half_size"], float(b["yaw"])) for b in world["boxes"]]
+        beacons = [(str(b["name"]), float(b["x"]), float(b["y"])) for b in world["beacons"]]
+    except (KeyError, TypeError, ValueError) as e:
+        raise BadInput(map_path, "not a map of omnisim-gamallo-figures (%s)" % e)
+    _, rows = read_csv(csv_path, ["stamp", "truth_x", "truth_y"] +
+                       ["%s_%s" % (k, q) for k in ("paper", "global", "mcl") for q in ("x", "y", "yaw")])
+    fig, ax = plt.subplots(figsize=(11, 11 * (hi[1] - lo[1] + 1) / (hi[0] - lo[0] + 1) + 1.2))
+    ax.add_patch(Rectangle(lo, hi[0] - lo[0], hi[1] - lo[1], facecolor="#ececec", edgecolor="0.6", lw=1,
+                           label="free space (0.35 m from walls and obstacles)", zorder=0))
+    for k, (c, r) in enumerate(discs):
+        ax.add_patch(Circle(c, r, facecolor="#aaaaaa", edgecolor="none", zorder=1,
+                            label="obstacles, grown by the clearance" if k == 0 else None))
+    for k, (c, h, yaw) in enumerate(boxes):
+        cs, sn = math.cos(yaw), math.sin(yaw)
+        corners = [(c[0] + cs * dx - sn * dy, c[1] + sn * dx + cs * dy)
+                   for dx, dy in ((-h[0], -h[1]), (h[0], -h[1]), (h[0], h[1]), (-h[0], h[1]))]
+        ax.add_patch(Polygon(corners, closed=True, facecolor="#aaaaaa", edgecolor="none", zorder=1,
+                             label="obstacles, grown by the clearance" if k == 0 and not discs else None))
+    for group, colour, label in (("B", "#b43ca0", "ceiling lights, type B"),
+                                 (None, "#c86e00", "ceiling lights, types E and A")):
+        sel = [b for b in beacons if (b[0].startswith("B") if group else not b[0].startswith("B"))]
+        ax.plot([b[1] for b in sel], [b[2] for b in sel], "o", mfc="none", mec=colour, mew=1.5, ms=8,
+                label=label, zorder=3)
+        for name, x, y in sel:
+            ax.annotate(name, (x, y), xytext=(5, 4), textcoords="offset points", fontsize=7, color=colour)
+    truth = [(number(r["truth_x"], csv_path, n, "truth_x"), number(r["truth_y"], csv_path, n, "truth_y"))
+             for n, r in enumerate(rows, start=2) if r["truth_x"] != ""]
+    ax.plot([p[0] for p in truth], [p[1] for p in truth], "-", color="0.15", lw=2, label="truth", zorder=4)
+    for key, label, style in (("paper", "gamallo.paper: the paper's search as published", dict(ls="none", marker="o", ms=5)),
+                              ("mcl", "gamallo.mcl", dict(ls="-", lw=1.2, marker=".", ms=4)),
+                              ("global", "gamallo.global", dict(ls="none", marker="o", ms=4))):
+        xs = optional_numbers(rows, key + "_x", csv_path)
+        ys = optional_numbers(rows, key + "_y", csv_path)
+        yaws = optional_numbers(rows, key + "_yaw", csv_path)
+        pts = [(x, y, a) for x, y, a in zip(xs, ys, yaws) if x is not None and y is not None and a is not None]
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], color=PAPER_COLOURS[key], label=label, zorder=5, **style)
+        if key != "mcl":  # the heading, a 0.35 m tick
+            for x, y, a in pts:
+                ax.plot([x, x + 0.35 * math.cos(a)], [y, y + 0.35 * math.sin(a)], "-", color=PAPER_COLOURS[key],
+                        lw=1, zorder=5)
+    ax.set_xlim(lo[0] - 0.5, hi[0] + 0.5)
+    ax.set_ylim(lo[1] - 0.5, hi[1] + 0.5)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title)
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=3)
+    return png_bytes(fig, plt)
+
+
+def gamallo_frame_figure(json_path, plt):
+    """Gamallo et al.'s Fig. 7, 8: one IR image as rendered, its detected lights, Map(P) at the
+    search's estimate with the lights' names, and the horizon rule's region (beyond 70 degrees
+    from the zenith) shaded; axes in pixels (omnisim-gamallo-figures' frame JSON and PNG)."""
+    import matplotlib.image as mpimg
+    from matplotlib.patches import Circle, PathPatch
+    from matplotlib.path import Path
+    frame = read_json(json_path)
+    try:
+        image_path = os.path.join(os.path.dirname(json_path), str(frame["image"]))
+        (cu, cv), radius = frame["horizon"]["centre"], float(frame["horizon"]["radius"])
+        detected = [(float(u), float(v)) for u, v in frame["detected"]]
+        predicted = [(str(p["name"]), float(p["u"]), float(p["v"])) for p in frame["map_at_estimate"]]
+        index, stamp = int(frame["index"]), float(frame["stamp"])
+    except (KeyError, TypeError, ValueError) as e:
+        raise BadInput(json_path, "not a frame of omnisim-gamallo-figures (%s)" % e)
+    try:
+        pixels = mpimg.imread(image_path)
+    except (OSError, ValueError) as e:
+        raise BadInput(image_path, "cannot read the frame: %s" % e)
+    h, w = pixels.shape[0], pixels.shape[1]
+    fig, ax = plt.subplots(figsize=(8.5, 8.5 * h / w + 1.4))
+    ax.imshow(pixels, cmap="gray" if pixels.ndim == 2 else None, origin="upper", extent=(-0.5, w - 0.5, h - 0.5, -0.5))
+    ring = Circle((cu, cv), radius, facecolor="none", edgecolor="#a07878", lw=1.2,
+                  label="70 degrees from the zenith: beyond it the horizon rule drops a light")
+    ax.add_patch(ring)
+    # The shade: the image's rectangle with the ring's disc cut out (a path with a hole).
+    corners = [(-0.5, -0.5), (w - 0.5, -0.5), (w - 0.5, h - 0.5), (-0.5, h - 0.5), (-0.5, -0.5)]
+    hole = [(cu + radius * math.cos(-2 * math.pi * k / 360), cv + radius * math.sin(-2 * math.pi * k / 360))
+            for k in range(361)]
+    verts = corners + hole
+    codes = [Path.MOVETO] + [Path.LINETO] * 3 + [Path.CLOSEPOLY]
+    codes += [Path.MOVETO] + [Path.LINETO] * (len(hole) - 2) + [Path.CLOSEPOLY]
+    ax.add_patch(PathPatch(Path(verts, codes), facecolor="#503c3c", alpha=0.4, edgecolor="none"))
+    ax.plot([p[1] for p in predicted], [p[2] for p in predicted], "o", mfc="none", mec="#ff3c3c", mew=1.2, ms=12,
+            label="Map(P): the lights where the search's estimate puts them")
+    for name, u, v in predicted:
+        ax.annotate(name, (u, v), xytext=(7, -11), textcoords="offset points", fontsize=7, color="#ff5050")
+    ax.plot([d[0] for d in detected], [d[1] for d in detected], "+", color="#50ff50", mew=1.2, ms=10,
+            label="lights detected (%d)" % len(detected))
+    ax.set_xlim(-0.5, w - 0.5)
+    ax.set_ylim(h - 0.5, -0.5)
+    ax.set_aspect("equal")
+    ax.grid(False)
+    ax.set_xlabel("u (px)")
+    ax.set_ylabel("v (px)")
+    ax.set_title("image %d, t = %.1f s" % (index, stamp))
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=1)
+    return png_bytes(fig, plt)
+
+
+SUN_CLASS_COLOURS = {"goal_yellow": "#e6b400", "goal_blue": "#1464ff", "ball": "#ff6400", "robot": "#e600e6",
+                     "other": "#ffffff"}
+
+
+def sun2004_frame_figures(json_path, scale, plt):
+    """Sun et al.'s perception on one frame (omnisim sun2004-view's NAME_detections.json): the
+    omni image with each blob's outline (its panorama box as an annular sector) and the ring the
+    panorama samples, and the panorama with the boxes; axes in pixels, a legend of the classes."""
+    import matplotlib.image as mpimg
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Circle, Polygon, Rectangle
+    d = read_json(json_path)
+    folder = os.path.dirname(json_path)
+    try:
+        frame_path, pano_path = os.path.join(folder, str(d["frame"])), os.path.join(folder, str(d["panorama"]))
+        (cu, cv), inner, outer = d["ring"]["centre"], float(d["ring"]["inner_px"]), float(d["ring"]["outer_px"])
+        blobs = [(str(b["class"]), str(b["label"]), [float(x) for x in b["box"]],
+                  [(float(u), float(v)) for u, v in b["omni_outline"]]) for b in d["blobs"]]
+    except (KeyError, TypeError, ValueError) as e:
+        raise BadInput(json_path, "not the detections of omnisim sun2004-view (%s)" % e)
+    images = []
+    for path in (frame_path, pano_path):
+        try:
+            images.append(mpimg.imread(path))
+        except (OSError, ValueError) as e:
+            raise BadInput(path, "cannot read the image: %s" % e)
+    names = {"goal_yellow": "yellow (goal, post bands)", "goal_blue": "blue (goal, post bands)", "ball": "ball",
+             "robot": "robots", "other": "other"}
+
+    present = []  # the colour classes found, in the order found
+    for cls, _, _, _ in blobs:
+        if cls not in present:
+            present.append(cls)
+    out = []
+
+    def finish(fig, ax, w, h, extra, below, xlabel, ylabel, title):
+        """The legend of the classes (and `extra`) `below` the axes, pixel axes, the figure's PNG."""
+        handles = [Line2D([], [], color=SUN_CLASS_COLOURS[c], lw=2, label=names[c]) for c in present] + extra
+        if not present:
+            handles.insert(0, Line2D([], [], color="none", label="no blob found"))
+        ax.legend(handles=handles, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -below), ncol=len(handles))
+        ax.set_xlim(0, w)
+        ax.set_ylim(h, 0)
+        ax.grid(False)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.set_title(title)
+        out.append(png_bytes(fig, plt))
+
+    # The omni image.
+    img = images[0]
+    h, w = img.shape[0], img.shape[1]
+    fig, ax = plt.subplots(figsize=(w * scale / 100.0 + 1.2, h * scale / 100.0 + 2.0))
+    ax.imshow(img, origin="upper", extent=(0, w, h, 0), interpolation="nearest")
+    for r in (inner, outer):
+        ax.add_patch(Circle((cu, cv), r, facecolor="none", edgecolor="0.8", lw=1))
+    for cls, label, _, outline in blobs:
+        ax.add_patch(Polygon(outline, closed=True, facecolor="none", edgecolor=SUN_CLASS_COLOURS[cls],
+                             lw=1.5 if label else 1.0))
+    ring = Line2D([], [], color="0.8", lw=1, label="the ring the panorama samples")
+    finish(fig, ax, w, h, [ring], 0.09, "u (px)", "v (px)",
+           "omni image: what the perception found (outlines of the panorama's boxes)")
+    # The panorama.
+    img = images[1]
+    h, w = img.shape[0], img.shape[1]
+    fig, ax = plt.subplots(figsize=(w * scale / 100.0 + 1.2, h * scale / 100.0 + 2.2))
+    ax.imshow(img, origin="upper", extent=(0, w, h, 0), interpolation="nearest")
+    for cls, label, (left, top, right, bottom), _ in blobs:
+        for shift in (0.0, -float(w)):  # a blob joined across the seam runs past the right edge
+            l, r = left + shift, right + shift
+            if r <= 0.0 or l >= w:
+                continue
+            ax.add_patch(Rectangle((l, top), r - l, bottom - top, facecolor="none",
+                                   edgecolor=SUN_CLASS_COLOURS[cls], lw=1.5))
+            if label:
+                ax.annotate(label, (max(0.0, l), top), xytext=(2, 3), textcoords="offset points", fontsize=7,
+                            color=SUN_CLASS_COLOURS[cls], va="bottom")
+    finish(fig, ax, w, h, [], 0.22, "panorama column (px; the seam at both edges)", "row (px)",
+           "panorama: the blobs' boxes (a seam-joined blob drawn in both halves)")
+    return out
+
+
 def sun2004_k_figure(csv_path, plt):
     """Sun et al.'s K = blob area / bounding box per frame, in the panorama (lines) and in the
     original image (dots), for the two goals and the ball (omnisim sun2004-view's k.csv)."""
@@ -1159,12 +1351,25 @@ def main(argv):
         p.add_argument("csv")
         p.add_argument("--out", required=True)
         p.add_argument("--title", default="")
+    p = sub.add_parser("gamallo-path")
+    p.add_argument("csv")
+    p.add_argument("--map", required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--title", default="")
+    p = sub.add_parser("gamallo-frame")
+    p.add_argument("json")
+    p.add_argument("--out", required=True)
+    p = sub.add_parser("sun2004-frame")
+    p.add_argument("json", nargs="+")
+    p.add_argument("--scale", type=int, default=3)
     args = parser.parse_args(argv)
     plt = load_matplotlib()
     try:
         figures = {"sun2004-k": lambda: sun2004_k_figure(args.csv, plt),
                    "gamallo-errors": lambda: gamallo_errors_figure(args.csv, args.title, plt),
-                   "gamallo-sweep": lambda: gamallo_sweep_figure(args.csv, args.title, plt)}
+                   "gamallo-sweep": lambda: gamallo_sweep_figure(args.csv, args.title, plt),
+                   "gamallo-path": lambda: gamallo_path_figure(args.csv, args.map, args.title, plt),
+                   "gamallo-frame": lambda: gamallo_frame_figure(args.json, plt)}
         if args.command == "trajectory":
             check_run_dir(args.dir)
             png = trajectory_figure(args.dir, plt)
@@ -1172,6 +1377,19 @@ def main(argv):
                 raise BadInput(os.path.join(args.dir, "world.json"), "missing: run it with an omnisim that writes it")
             write_bytes_atomically(args.out, png)
             print("wrote %s" % args.out)
+            return 0
+        if args.command == "sun2004-frame":
+            # NAME_detections.json -> NAME_omni.png, NAME_panorama.png beside it; every JSON is
+            # read and drawn before the first figure is written.
+            figures = []
+            for path in args.json:
+                if not path.endswith("_detections.json"):
+                    raise BadInput(path, "must be a NAME_detections.json of omnisim sun2004-view")
+                figures.append((path[:-len("_detections.json")], sun2004_frame_figures(path, args.scale, plt)))
+            for stem, (omni, pano) in figures:
+                write_bytes_atomically(stem + "_omni.png", omni)
+                write_bytes_atomically(stem + "_panorama.png", pano)
+                print("wrote %s_omni.png and %s_panorama.png" % (stem, stem))
             return 0
         if args.command in figures:
             write_bytes_atomically(args.out, figures[args.command]())

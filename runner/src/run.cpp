@@ -445,6 +445,8 @@ struct ScoredStats {
   ScoredKind kind = ScoredKind::kPose;
   int entries = 0, detections = 0;  // objects entries: how many, and the objects they reported
   metrics::Stats position_error, heading_error_deg;
+  std::optional<double> failure_over_m;  // the entries' ScoredEstimate::failure_over_m
+  int failures = 0;                      // entries whose position error exceeds it
   // 3D ball entries: the 3D error and, per robot-frame quantity (kRobotFrameQuantities), the
   // absolute errors and the relative ones of the samples whose truth is large enough.
   metrics::Stats position_error_3d;
@@ -987,16 +989,23 @@ class ScenarioRun {
     }
   }
 
-  // The statistics of scored estimate `name` in `stats`, created with `kind`; one name never
-  // mixes kinds.
-  static ScoredStats& ScoredStatsFor(std::map<std::string, ScoredStats>* stats, const std::string& name,
+  // The statistics of scored estimate `e`'s name in `stats`, created with `kind` and its
+  // failure threshold; one name never mixes kinds or thresholds.
+  static ScoredStats& ScoredStatsFor(std::map<std::string, ScoredStats>* stats, const ScoredEstimate& e,
                                      ScoredKind kind) {
-    auto [it, added] = stats->try_emplace(name);
-    if (added) it->second.kind = kind;
-    if (it->second.kind != kind) {
-      throw std::logic_error("scored estimate '" + name + "' mixes poses, ball positions, 3D ball positions and objects");
+    auto [it, added] = stats->try_emplace(e.name);
+    ScoredStats& st = it->second;
+    if (added) {
+      st.kind = kind;
+      st.failure_over_m = e.failure_over_m;
     }
-    return it->second;
+    if (st.kind != kind) {
+      throw std::logic_error("scored estimate '" + e.name + "' mixes poses, ball positions, 3D ball positions and objects");
+    }
+    if (st.failure_over_m != e.failure_over_m) {
+      throw std::logic_error("scored estimate '" + e.name + "' mixes failure thresholds (failure_over_m)");
+    }
+    return st;
   }
 
   // A scored estimate (interfaces.h) against the truth at its stamp: scored.csv and NAME.*.
@@ -1019,8 +1028,8 @@ class ScenarioRun {
     const int robot_index = static_cast<int>(&rt - robots_.data());
     // The pooled statistics (NAME.*, every robot's samples) and, in a run with several robots,
     // this robot's own (robot.R.NAME.*).
-    std::vector<ScoredStats*> targets = {&ScoredStatsFor(&scored_, e.name, kind)};
-    if (robots_.size() > 1) targets.push_back(&ScoredStatsFor(&robot_scored_[robot_index], e.name, kind));
+    std::vector<ScoredStats*> targets = {&ScoredStatsFor(&scored_, e, kind)};
+    if (robots_.size() > 1) targets.push_back(&ScoredStatsFor(&robot_scored_[robot_index], e, kind));
     if (e.world_objects) {
       for (ScoredStats* st : targets) {
         ++st->entries;
@@ -1069,7 +1078,10 @@ class ScenarioRun {
     } else {
       return;
     }
-    for (ScoredStats* st : targets) st->position_error.Add(row.position_error);
+    for (ScoredStats* st : targets) {
+      st->position_error.Add(row.position_error);
+      if (st->failure_over_m && row.position_error > *st->failure_over_m) ++st->failures;
+    }
     result_.scored.push_back(std::move(row));
   }
 
@@ -1409,6 +1421,9 @@ class ScenarioRun {
     m[name + ".position_error_m.mean"] = st.position_error.Mean();
     m[name + ".position_error_m.p95"] = st.position_error.P95();
     m[name + ".position_error_m.max"] = st.position_error.Max();
+    if (st.failure_over_m) {
+      m[name + ".failure_rate"] = st.failures / static_cast<double>(st.position_error.values.size());
+    }
     if (st.kind == ScoredKind::kPose) {
       m[name + ".heading_error_deg.mean"] = st.heading_error_deg.Mean();
       m[name + ".heading_error_deg.p95"] = st.heading_error_deg.P95();
