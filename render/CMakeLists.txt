@@ -6,6 +6,7 @@ omnisim_library(render
     src/camera_rays.cpp
     src/environment.cpp
     src/gl_context.cpp
+    src/glare.cpp
     src/id_legend.cpp
     src/meshes.cpp
     src/pieces.cpp

@@ -46,6 +46,8 @@ void ReadSensorKeys(MapReader& s, optics::SensorModel* sensor) {
   sensor->readout_s = s.OptionalNumber("readout_s").value_or(sensor->readout_s);
   sensor->bloom = s.OptionalNumber("bloom").value_or(sensor->bloom);
   sensor->bloom_sigma_px = s.OptionalNumber("bloom_sigma_px").value_or(sensor->bloom_sigma_px);
+  sensor->glare = s.OptionalNumber("glare").value_or(sensor->glare);
+  sensor->glare_sigma_px = s.OptionalNumber("glare_sigma_px").value_or(sensor->glare_sigma_px);
   sensor->auto_exposure = s.OptionalBool("auto_exposure").value_or(sensor->auto_exposure);
   sensor->ae_target_level = s.OptionalNumber("ae_target_level").value_or(sensor->ae_target_level);
   sensor->ae_speed = s.OptionalNumber("ae_speed").value_or(sensor->ae_speed);

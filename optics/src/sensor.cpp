@@ -32,6 +32,12 @@ std::optional<ParamError> SensorModel::Validate(const SensorModel& s) {
   if (!std::isfinite(s.bloom_sigma_px) || s.bloom_sigma_px <= 0.0 || s.bloom_sigma_px > 10.0) {
     return ParamError{"sensor.bloom_sigma_px", "must lie in (0, 10] pixels"};
   }
+  if (!std::isfinite(s.glare) || s.glare < 0.0 || s.glare > 0.2) {
+    return ParamError{"sensor.glare", "must lie in [0, 0.2] (the share of the light above saturation scattered as veiling glare)"};
+  }
+  if (!std::isfinite(s.glare_sigma_px) || s.glare_sigma_px < 20.0 || s.glare_sigma_px > 1000.0) {
+    return ParamError{"sensor.glare_sigma_px", "must lie in [20, 1000] pixels (a wide halo; narrow ones are the bloom)"};
+  }
   if (!std::isfinite(s.ae_target_level) || s.ae_target_level < 1.0 || s.ae_target_level > 254.0) {
     return ParamError{"sensor.ae_target_level", "must lie in [1, 254] (an 8-bit level)"};
   }

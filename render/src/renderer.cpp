@@ -14,6 +14,7 @@
 
 #include "camera_rays.h"
 #include "gl_context.h"
+#include "glare.h"
 #include "meshes.h"
 #include "omnisim/core/math.h"
 #include "omnisim/core/random.h"
@@ -274,7 +275,9 @@ int SurfaceUnder(const std::vector<scene::Primitive>& primitives, const Eigen::V
 }
 
 // Whether the map pass writes a linear image that more passes finish (the blur, the bloom).
-bool LinearImage(const optics::SensorModel& sensor) { return sensor.blur_sigma > 0.0 || sensor.bloom > 0.0; }
+bool LinearImage(const optics::SensorModel& sensor) {
+  return sensor.blur_sigma > 0.0 || sensor.bloom > 0.0 || sensor.glare > 0.0;
+}
 
 // The rows a map pass draws, and from where: all of them from the atlas (the default), or one
 // shutter row group's from its time slices.
@@ -1033,6 +1036,7 @@ void Renderer::Impl::BlurPass(const optics::SensorModel& sensor, const ImageTarg
 
 void Renderer::Impl::FinishLinear(const optics::SensorModel& sensor, const ImageTargets& image,
                                   std::uint64_t frame_seed) {
+  if (sensor.glare > 0.0) detail::AddVeilingGlare(sensor, image.linear.get(), image.map[0][1].get());  // glare.cpp
   if (sensor.bloom > 0.0) {
     // The light above saturation, blurred horizontally, then vertically and added to the image.
     int radius = 0;

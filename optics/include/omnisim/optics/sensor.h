@@ -65,6 +65,12 @@ struct SensorModel {
   // bloom_sigma_px ((0, 10] px) and added, so lamps saturate and glow beyond their outline.
   double bloom = 0.0;
   double bloom_sigma_px = 4.0;
+  // Veiling glare: the lens's stray light. `glare` of the light above saturation ([0, 0.2];
+  // 0: none) is scattered by the lens's surfaces and barrel into a wide, low halo, a normalised
+  // Gaussian of glare_sigma_px ([20, 1000] px) across the image, that lifts the dark pixels
+  // around and between bright sources in proportion to their light above saturation.
+  double glare = 0.0;
+  double glare_sigma_px = 120.0;
 
   bool auto_exposure = false;
   double ae_target_level = 118.0;
