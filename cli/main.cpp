@@ -81,7 +81,7 @@ const std::map<std::string, Command>& Commands() {
         "usage: omnisim render SCENE.yaml --camera NAME --out IMAGE.png [--time T]\n"
         "                      [--ids IDS.png] [--legend IDS.json] [--depth DEPTH.exr|.tiff]\n"
         "                      [--supersampling S] [--seed N] [--no-paint-filter] [--shadows]\n"
-        "                      [--verbose]\n"
+        "                      [--daylight] [--reflections] [--verbose]\n"
         "\n"
         "Renders one frame of the scene (docs/scenes.md) through the camera NAME and writes the\n"
         "8-bit colour image. --ids writes a 16-bit PNG of object ids (0 = nothing), --legend\n"
@@ -91,7 +91,9 @@ const std::map<std::string, Command>& Commands() {
         "the time still varies the sensor noise), --supersampling the rays per pixel and axis\n"
         "(default 2), --seed the noise seed (default 1), --no-paint-filter rasterises the floor's\n"
         "paint unfiltered (thin far lines break into dashes; for comparisons), --shadows draws the\n"
-        "moving bodies' shadows on the floor. --verbose prints the OpenGL renderer\n"
+        "moving bodies' shadows on the floor, --daylight the daylight through the world's windows\n"
+        "(its illumination.daylight), --reflections its lamps mirrored in its glass (its\n"
+        "reflections:). --verbose prints the OpenGL renderer\n"
         "(llvmpipe on a CPU) and the quality settings. docs/rendering.md has the details.\n"
         "Exit 2 for a bad scene, camera file or argument; outputs are written whole or not.\n"}},
       {"run",

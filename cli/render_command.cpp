@@ -13,6 +13,7 @@
 #include "omnisim/config/input_error.h"
 #include "omnisim/render/renderer.h"
 #include "omnisim/scene/scene_file.h"
+#include "omnisim/scene/world_effects.h"
 
 namespace omnisim::cli {
 namespace {
@@ -23,6 +24,7 @@ struct RenderArgs {
   std::string scene, camera, out, ids, legend, depth;
   double time = 0.0;
   bool verbose = false;
+  scene::WorldEffects effects;  // --daylight, --reflections
   render::RenderOptions options;
 };
 
@@ -62,6 +64,10 @@ RenderArgs ParseRenderArgs(const Args& args) {
       r.options.paint_filter = false;
     } else if (a == "--shadows") {
       r.options.shadows = true;
+    } else if (a == "--daylight") {
+      r.effects.daylight = true;
+    } else if (a == "--reflections") {
+      r.effects.reflections = true;
     } else if (!a.empty() && a[0] == '-') {
       throw UsageError{"unknown option '" + a + "'"};
     } else if (r.scene.empty()) {
@@ -144,7 +150,14 @@ int RunRender(const Args& args) {
                 "the depth image must be a .exr or .tiff file (32-bit float, metres)");
   }
 
-  const scene::Scene scene = scene::LoadSceneFile(r.scene);
+  scene::Scene scene = scene::LoadSceneFile(r.scene);
+  if (r.effects.daylight && scene.world.illumination.daylight_windows.empty()) {
+    throw config::InputError(r.scene, 0, "--daylight", "the world '" + scene.world.name + "' has no illumination.daylight");
+  }
+  if (r.effects.reflections && scene.world.reflections.empty()) {
+    throw config::InputError(r.scene, 0, "--reflections", "the world '" + scene.world.name + "' has no reflections:");
+  }
+  scene.world = scene::ApplyWorldEffects(scene.world, r.effects);
   std::size_t camera = scene.cameras.size();
   std::string names;
   for (std::size_t i = 0; i < scene.cameras.size(); ++i) {

@@ -7,6 +7,7 @@ omnisim_library(scene
     src/pillar.cpp
     src/checkerboard.cpp
     src/world_file.cpp
+    src/world_effects.cpp
     src/scene_file.cpp
   DEPS optics Eigen3::Eigen
   PRIVATE_DEPS config)

@@ -28,6 +28,13 @@ cameras:
     mounted_on: guide
     pose: {position: [0, 0, 1.80], rpy_deg: [0, 0, 0]}
     sensor: {ir_filter: true}
+  # The same with the lamps' bloom and the lens's veiling glare of gamallo_domus_path_real
+  # (docs/rendering.md, "bloom" and "glare").
+  - name: ceiling_ir_glare
+    file: cameras/gamallo_fisheye.yaml
+    mounted_on: guide
+    pose: {position: [0, 0, 1.80], rpy_deg: [0, 0, 0]}
+    sensor: {ir_filter: true, bloom: 0.3, bloom_sigma_px: 6, glare: 0.02, glare_sigma_px: 120}
   # A static camera under the low ceiling (world_T_sensor).
   - name: static_b
     file: cameras/gamallo_fisheye.yaml

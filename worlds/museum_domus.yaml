@@ -28,6 +28,28 @@ illumination:
   ambient: 0.30
   directional:
     - {direction: [0.2, 0.6, -0.7], intensity: 0.35}
+  # Daylight through the south window band (drawn only when a run asks: render: {daylight:
+  # true}, omnisim render --daylight; docs/scenes.md, "Daylight and reflections"). The emission
+  # is the daylight's near-IR radiance relative to the lamps' (emission 8), all chosen, none
+  # measured in the Domus:
+  #   sky seen through the window: 2700 cd/m2, the CIE standard overcast sky (Moon and Spencer's
+  #     gradation, L = Lz (1 + 2 sin h) / 3, Lz = 9 Eh / (7 pi)) under Eh = 10 klx of horizontal
+  #     daylight, at the band's elevation from the floor (h = 30 deg);
+  #   a lamp's glare face: 12 600 cd/m2, a 300 W tungsten-halogen lamp (about 5000 lm, 17 lm/W)
+  #     spread evenly over the 0.2 m disc (L = flux / (pi area));
+  #   near-IR per unit luminance, silicon behind an IR-pass filter (720 to 1100 nm): a 3000 K
+  #     lamp gives 4.27 times what 6500 K daylight gives (Planck's law against the CIE V curve);
+  #   clear float glass passes 0.8 of the near IR (Rubin 1985, Solar Energy Materials 12).
+  # 8 x (2700 x 0.8 / 12 600) / 4.27 = 0.32 of a lamp's white, 0.36 of the window's paler
+  # colour (luminance 0.95 against 0.84): under an overcast sky the window is a grey band in the
+  # IR image (a quarter of saturation), not a saturated one; a sunlit facade or a clear sky
+  # near the sun would be about ten times brighter.
+  daylight: {windows: [window], emission: 0.36}
+# The window's glass mirrors the lamps (render: {reflections: true}): clear float glass, n =
+# 1.52 (Rubin 1985), two faces: 4.3 % a face at normal incidence, 8.2 % the pane (the Fresnel
+# reflectance at normal incidence; more at grazing, not modelled).
+reflections:
+  - {object: window, refractive_index: 1.52, faces: 2}
 
 objects:
   # --- Floor, walls, ceilings --------------------------------------------------------------

@@ -30,6 +30,7 @@
 #include "omnisim/scene/pose.h"
 #include "omnisim/scene/robot.h"
 #include "omnisim/scene/scene.h"
+#include "omnisim/scene/world_effects.h"
 #include "omnisim/sim/random.h"
 
 namespace omnisim::runner {
@@ -321,7 +322,7 @@ bool HasCalibrationFrames(const Scenario& s) {
 // occluder's body, the ball, and every mounted camera (robot by robot, in mount order).
 scene::Scene RenderScene(const Scenario& s) {
   scene::Scene scene;
-  scene.world = s.world;
+  scene.world = scene::ApplyWorldEffects(s.world, {s.render.daylight, s.render.reflections});
   scene.world.bodies.clear();
   for (const ScenarioRobot& r : s.robots) scene.bodies.push_back(RobotBodyOf(r.name, r.body));
   for (const Occluder& o : s.occluders) scene.bodies.push_back(RobotBodyOf(o.name, o.body));

@@ -927,6 +927,14 @@ void ReadRender(MapReader& root, Scenario* s) {
     s->render.rolling_bands = b;
   }
   s->render.shadows = r.OptionalBool("shadows").value_or(s->render.shadows);
+  s->render.daylight = r.OptionalBool("daylight").value_or(s->render.daylight);
+  if (s->render.daylight && s->world.illumination.daylight_windows.empty()) {
+    throw r.Error("daylight", "the world '" + s->world.name + "' has no illumination.daylight (its windows and the daylight's emission)");
+  }
+  s->render.reflections = r.OptionalBool("reflections").value_or(s->render.reflections);
+  if (s->render.reflections && s->world.reflections.empty()) {
+    throw r.Error("reflections", "the world '" + s->world.name + "' has no reflections: (the glass that mirrors its lamps)");
+  }
   r.Finish();
 }
 

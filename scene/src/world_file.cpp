@@ -29,8 +29,63 @@ bool IsFile(const fs::path& p) {
   return fs::is_regular_file(p, ec);
 }
 
-Illumination ReadIllumination(MapReader& section) {
+// A glazing object named under `key` of `reader`: a box of the world whose rotation is the
+// identity and which is thin (at most 0.1 m) along one world axis; the error names the key.
+void CheckGlazing(const std::vector<Primitive>& primitives, const std::string& name, const MapReader& reader,
+                  const std::string& key) {
+  bool found = false;
+  for (const Primitive& p : primitives) {
+    if (p.name != name) continue;
+    found = true;
+    const bool upright = p.shape == Shape::kBox && (p.world_T_body.linear() - Eigen::Matrix3d::Identity()).norm() < 1e-9;
+    if (!upright || p.size.minCoeff() > 0.1) {
+      throw reader.Error(key, "'" + name + "' must be glazing: boxes without rpy_deg, each at most 0.1 m thick along one world axis");
+    }
+  }
+  if (!found) throw reader.Error(key, "names '" + name + "', which is no object of this world");
+}
+
+// `daylight: {windows: [NAME, ...], emission: E}` of `illumination:`, checked against the
+// world's objects (read after them).
+void ReadDaylight(MapReader& d, const std::vector<Primitive>& primitives, Illumination* light) {
+  light->daylight_windows = d.StringList("windows");
+  if (light->daylight_windows.empty()) throw d.Error("windows", "must name at least one glazing object");
+  for (const std::string& name : light->daylight_windows) CheckGlazing(primitives, name, d, "windows");
+  const double emission = d.Number("emission");
+  if (!(emission > 0.0 && emission <= 1000.0)) {
+    throw d.Error("emission", "must lie in (0, 1000] (the daylight's radiance relative to a white lit surface)");
+  }
+  light->daylight_emission = static_cast<float>(emission);
+  d.Finish();
+}
+
+// `reflections: [{object: NAME, refractive_index: N, faces: F}, ...]`: the reflectance at normal
+// incidence of a pane of F faces (1 or 2): r = ((N - 1) / (N + 1))^2 per face, and for two
+// faces with the light bouncing between them (incoherently) 2 r / (1 + r).
+std::vector<GlassReflection> ReadReflections(MapReader& root, const std::vector<Primitive>& primitives) {
+  std::vector<GlassReflection> out;
+  for (MapReader& r : root.MapList("reflections")) {
+    GlassReflection g;
+    g.object = r.String("object");
+    CheckGlazing(primitives, g.object, r, "object");
+    const double n = r.Number("refractive_index");
+    if (!(n > 1.0 && n <= 3.0)) throw r.Error("refractive_index", "must lie in (1, 3] (glass: about 1.52)");
+    const int faces = r.Has("faces") ? r.Integer("faces") : 2;
+    if (faces != 1 && faces != 2) throw r.Error("faces", "must be 1 or 2 (a pane has two)");
+    const double face = ((n - 1.0) / (n + 1.0)) * ((n - 1.0) / (n + 1.0));
+    g.reflectance = faces == 1 ? face : 2.0 * face / (1.0 + face);
+    for (const GlassReflection& other : out) {
+      if (other.object == g.object) throw r.Error("object", "'" + g.object + "' is listed twice");
+    }
+    out.push_back(g);
+    r.Finish();
+  }
+  return out;
+}
+
+Illumination ReadIllumination(MapReader& section, std::optional<MapReader>* daylight) {
   Illumination light;
+  *daylight = section.OptionalMap("daylight");
   if (std::optional<double> ambient = section.OptionalNumber("ambient")) {
     if (*ambient < 0.0) throw section.Error("ambient", "must be >= 0");
     light.ambient = static_cast<float>(*ambient);
@@ -90,10 +145,13 @@ World ReadWorld(MapReader& root) {
   root.OptionalString("description");
   Palette palette = BuiltinPalette();
   if (std::optional<MapReader> section = root.OptionalMap("palette")) ReadPalette(*section, &palette);
+  std::optional<MapReader> daylight;
   if (std::optional<MapReader> section = root.OptionalMap("illumination")) {
-    world.illumination = ReadIllumination(*section);
+    world.illumination = ReadIllumination(*section, &daylight);
   }
   ReadElements(root, "objects", palette, &world.primitives, &world.landmarks);
+  if (daylight) ReadDaylight(*daylight, world.primitives, &world.illumination);
+  if (root.Has("reflections")) world.reflections = ReadReflections(root, world.primitives);
   if (std::optional<MapReader> ball = root.OptionalMap("ball")) {
     world.bodies.push_back(ReadBall(*ball, palette, nullptr));
   }

@@ -7,4 +7,5 @@ omnisim_test(scene_test
     robot_test.cpp
     goal_geometry_test.cpp
     pillar_test.cpp
+    world_effects_test.cpp
   DEPS scene config test_support)

@@ -227,6 +227,35 @@ std::vector<BadFile> BadFiles() {
       {"IlluminationLightWiderThan45Degrees", Kind::kWorld,
        "name: w\nillumination:\n  directional:\n    - {direction: [0, 0, -1], intensity: 1, angular_radius_deg: 60}\n", 4,
        "illumination.directional[0].angular_radius_deg", "must lie in [0, 45] degrees"},
+      // Daylight and reflections (docs/scenes.md, "Daylight and reflections").
+      {"DaylightThroughAnUnknownWindow", Kind::kWorld,
+       "name: w\nillumination:\n  daylight: {windows: [glass], emission: 1}\n"
+       "objects:\n  - box: {name: pane, position: [0, 0, 1], size: [2, 0.02, 1], colour: white}\n", 3,
+       "illumination.daylight.windows", "names 'glass', which is no object of this world"},
+      {"DaylightThroughASphere", Kind::kWorld,
+       "name: w\nillumination:\n  daylight: {windows: [pane], emission: 1}\n"
+       "objects:\n  - sphere: {name: pane, position: [0, 0, 1], radius: 0.5, colour: white}\n", 3,
+       "illumination.daylight.windows", "must be glazing"},
+      {"DaylightWithoutEmission", Kind::kWorld,
+       "name: w\nillumination:\n  daylight: {windows: [pane], emission: 0}\n"
+       "objects:\n  - box: {name: pane, position: [0, 0, 1], size: [2, 0.02, 1], colour: white}\n", 3,
+       "illumination.daylight.emission", "must lie in (0, 1000]"},
+      {"DaylightWithAnUnknownKey", Kind::kWorld,
+       "name: w\nillumination:\n  daylight: {windows: [pane], emission: 1, sun: 3}\n"
+       "objects:\n  - box: {name: pane, position: [0, 0, 1], size: [2, 0.02, 1], colour: white}\n", 3,
+       "illumination.daylight.sun", "unknown key"},
+      {"ReflectionsInAThickBox", Kind::kWorld,
+       "name: w\nobjects:\n  - box: {name: pane, position: [0, 0, 1], size: [2, 0.5, 1], colour: white}\n"
+       "reflections:\n  - {object: pane, refractive_index: 1.52}\n", 5,
+       "reflections[0].object", "must be glazing"},
+      {"ReflectionsWithoutRefraction", Kind::kWorld,
+       "name: w\nobjects:\n  - box: {name: pane, position: [0, 0, 1], size: [2, 0.02, 1], colour: white}\n"
+       "reflections:\n  - {object: pane, refractive_index: 1.0}\n", 5,
+       "reflections[0].refractive_index", "must lie in (1, 3]"},
+      {"ReflectionsOfThreeFaces", Kind::kWorld,
+       "name: w\nobjects:\n  - box: {name: pane, position: [0, 0, 1], size: [2, 0.02, 1], colour: white}\n"
+       "reflections:\n  - {object: pane, refractive_index: 1.5, faces: 3}\n", 5,
+       "reflections[0].faces", "must be 1 or 2"},
       {"GoalWithNegativeDepth", Kind::kWorld,
        "name: w\nobjects:\n  - goal:\n      name: g\n      position: [6, 0]\n      width: 2\n      height: 1\n"
        "      depth: -0.5\n      colour: yellow\n",

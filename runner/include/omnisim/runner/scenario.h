@@ -304,6 +304,10 @@ struct RenderSettings {
   int motion_samples = 4;  // the shutter's time slices per exposure (render/shutter.h)
   int rolling_bands = 8;
   bool shadows = false;  // the moving bodies' shadows on the floor
+  // The world's daylight through its windows and the reflections of its emitters in their glass
+  // (scene/world_effects.h; the world must have illumination.daylight / reflections).
+  bool daylight = false;
+  bool reflections = false;
 };
 
 // `lights_off:` lights of the world (its emitting primitives) switched off for the whole run:

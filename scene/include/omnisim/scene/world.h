@@ -60,6 +60,20 @@ struct Illumination {
     float angular_radius_deg = 0.27f;
   };
   std::vector<Directional> directional{Directional{}};
+  // `daylight:` the sky seen through the windows (docs/scenes.md, "Daylight and reflections"):
+  // the glazing objects (axis-aligned boxes) and the radiance of the daylight through them,
+  // relative to a white lit surface as a lamp's emission is. Drawn only when a run asks for it
+  // (WorldEffects::daylight, world_effects.h); empty: the world has no daylight.
+  std::vector<std::string> daylight_windows;
+  float daylight_emission = 0.0f;
+};
+
+// `reflections:` glazing whose glass mirrors the world's emitters (docs/scenes.md): per object,
+// its reflectance at normal incidence (Fresnel, from the glass's refractive index and the number
+// of its faces). Drawn only when a run asks for it (WorldEffects::reflections).
+struct GlassReflection {
+  std::string object;     // a box of the world, thin along one world axis
+  double reflectance = 0.0;
 };
 
 // A rigid group of primitives that moves (a robot, the ball, a walking person): its parts are
@@ -118,6 +132,7 @@ struct World {
   // The goals, corner posts and lights among the primitives, as their elements give them.
   Landmarks landmarks;
   Illumination illumination;
+  std::vector<GlassReflection> reflections;
   // Movable bodies the world brings, at their rest pose (the MSL ball on the centre spot).
   // LoadSceneFile moves them into Scene::bodies, so a loaded scene's world has none.
   std::vector<Body> bodies;
