@@ -14,11 +14,18 @@
 #   the camera of the time     a long exposure while the robot drives, lamps that saturate
 #                              and bloom in the IR-pass image (sensor:)
 #   the floor                  the support's swing on the irregular floor, as in the ideal run
+#   daylight and glass        the paper names neither windows nor a time of day; it ran among
+#                              visitors ("a crowded environment", Sec. VI), so in opening hours,
+#                              by day. The window band is our world's (docs/scenes.md): daylight
+#                              through it (render.daylight, its value and source in
+#                              worlds/museum_domus.yaml: an overcast sky), the lamps mirrored in
+#                              its glass (render.reflections: Fresnel, float glass), and the
+#                              lens's veiling glare (sensor.glare)
 # What it does not have (docs/results/gamallo.md says what each would add): the paper's truth
-# is a laser's pose, itself a few centimetres off; reflections of the lamps on the floor and
-# glass, and sunlight through windows; a lens that is not central.
+# is a laser's pose, itself a few centimetres off; reflections of the lamps on the floor (the
+# upward fisheye sees the floor only at its rim); sun patches; a lens that is not central.
 name: gamallo_domus_path_real
-description: Gamallo et al.'s experiment under the paper's conditions (surveyed map, calibration and mount errors, exposure, bloom)
+description: Gamallo et al.'s experiment under the paper's conditions (surveyed map, calibration and mount errors, exposure, bloom, daylight, reflections, glare)
 world: museum_domus
 duration: 60
 seed: 1
@@ -51,8 +58,12 @@ robots:
         # bloom 0.3, bloom_sigma_px 6: the lamps saturate in the paper's Fig. 2(b) and 9(a, b)
         #   (white discs with a halo); the strength and size are chosen from those figures'
         #   look, not from a measurement.
+        # glare 0.02, glare_sigma_px 120: veiling glare of a few per cent of the light (ISO
+        #   9358's veiling glare index of photographic lenses; Talvala et al., SIGGRAPH 2007),
+        #   the low end for a fisheye of many elements; the width chosen, a quarter of the
+        #   image circle; not measured on the paper's lens.
         sensor: {ir_filter: true, noise_sigma: 2.0, blur_sigma: 0.7, vignetting: 0.15,
-                 exposure_s: 0.04, bloom: 0.3, bloom_sigma_px: 6}
+                 exposure_s: 0.04, bloom: 0.3, bloom_sigma_px: 6, glare: 0.02, glare_sigma_px: 120}
         truth:
           # The lens's calibration (the paper gives the model, eq. (1), but no procedure and no
           # coefficients): the image centre 1 px off per axis and the focal length 0.5 %:
@@ -81,6 +92,10 @@ robots:
         - {position: [13.0, -3.2]}
         - {position: [17.0, -3.2]}
         - {position: [17.0, 0.5]}
+
+# The world's daylight through its window band and the lamps' reflections in its glass
+# (docs/scenes.md, "Daylight and reflections"; values and sources in worlds/museum_domus.yaml).
+render: {daylight: true, reflections: true}
 
 frames: {every: 10}
 # The issue's target for our method under the paper's profile: at least a 3x margin over the

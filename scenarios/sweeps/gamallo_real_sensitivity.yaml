@@ -16,4 +16,7 @@ axes:
   robots.guide.cameras.ceiling.sensor.exposure_s: [0]
   robots.guide.cameras.ceiling.sensor.bloom: [0]
   robots.guide.mount_swing: [{roll_deg: 0, pitch_deg: 0}]
+  render.daylight: [false]
+  render.reflections: [false]
+  robots.guide.cameras.ceiling.sensor.glare: [0]
 sampling: one_at_a_time
