@@ -41,27 +41,25 @@ std::vector<float> VeilingGlare(const std::vector<float>& rgba, int w, int h, do
   // Block-centre to block-centre: rows, then columns (separable).
   int radius = 0;
   const std::vector<double> g = BlockKernel(glare_sigma_px, &radius);
-  std::vector<double> rows(source.size(), 0.0), blocks(source.size(), 0.0);
-  for (int j = 0; j < ch; ++j) {
-    for (int i = 0; i < cw; ++i) {
-      for (int k = std::max(0, i - radius); k <= std::min(cw - 1, i + radius); ++k) {
-        const double wk = g[static_cast<std::size_t>(std::abs(k - i))];
-        for (int c = 0; c < 3; ++c) {
-          rows[(static_cast<std::size_t>(j) * cw + i) * 3 + c] += wk * source[(static_cast<std::size_t>(j) * cw + k) * 3 + c];
+  // One pass along an axis of `count` blocks; `at(j, i)` is the index of block i of line j.
+  auto pass = [&](const std::vector<double>& in, int lines, int count, auto at) {
+    std::vector<double> result(in.size(), 0.0);
+    for (int j = 0; j < lines; ++j) {
+      for (int i = 0; i < count; ++i) {
+        for (int k = std::max(0, i - radius); k <= std::min(count - 1, i + radius); ++k) {
+          const double wk = g[static_cast<std::size_t>(std::abs(k - i))];
+          for (int c = 0; c < 3; ++c) result[at(j, i) * 3 + c] += wk * in[at(j, k) * 3 + c];
         }
       }
     }
-  }
-  for (int j = 0; j < ch; ++j) {
-    for (int i = 0; i < cw; ++i) {
-      for (int k = std::max(0, j - radius); k <= std::min(ch - 1, j + radius); ++k) {
-        const double wk = g[static_cast<std::size_t>(std::abs(k - j))];
-        for (int c = 0; c < 3; ++c) {
-          blocks[(static_cast<std::size_t>(j) * cw + i) * 3 + c] += wk * rows[(static_cast<std::size_t>(k) * cw + i) * 3 + c];
-        }
-      }
-    }
-  }
+    return result;
+  };
+  const std::vector<double> rows = pass(source, ch, cw, [cw](int j, int i) {
+    return static_cast<std::size_t>(j) * cw + i;
+  });
+  const std::vector<double> blocks = pass(rows, cw, ch, [cw](int i, int j) {
+    return static_cast<std::size_t>(j) * cw + i;
+  });
   // Bilinear between block centres ((i + 0.5) kBlock - 0.5 in pixels), clamped at the edges.
   std::vector<float> out(static_cast<std::size_t>(w) * h * 3);
   auto at = [&](int i, int j, int c) {

@@ -22,7 +22,6 @@ constexpr double kEmission = 10.0;
 // A perspective camera 2 m above a grey floor in a dim hall (ambient 0.02, no directional light),
 // looking down at one white lamp of emission 10: its radiance is 10.02, its light above
 // saturation 9.02; the floor's is 0.5 x 0.02 = 0.01.
-
 scene::Scene GlareScene(const optics::SensorModel& sensor, double emission = kEmission) {
   scene::Scene s;
   s.world.illumination.ambient = static_cast<float>(kAmbient);
@@ -36,13 +35,7 @@ scene::Scene GlareScene(const optics::SensorModel& sensor, double emission = kEm
   lamp.material.colour = {1.0f, 1.0f, 1.0f};
   lamp.material.emission = static_cast<float>(emission);
   s.world.primitives.push_back(lamp);
-  optics::PerspectiveCamera::Params p;
-  p.image = {320, 240};
-  p.pinhole = {250.0, 250.0, 159.5, 119.5};
-  Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();
-  world_T_sensor.translation() = Vec3(0, 0, 2.0);
-  world_T_sensor.linear() = Eigen::AngleAxisd(core::kPi, Vec3::UnitX()).toRotationMatrix();
-  scene::SceneCamera camera = StaticCamera(optics::Camera(optics::PerspectiveCamera(p)), world_T_sensor);
+  scene::SceneCamera camera = DownwardCamera(320, 240, 250.0, 2.0);
   camera.sensor = sensor;
   s.cameras.push_back(camera);
   return s;

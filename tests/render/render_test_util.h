@@ -75,6 +75,18 @@ inline scene::SceneCamera StaticCamera(const optics::Camera& camera,
   return scene::SceneCamera{name, "", camera, {}, "", world_T_sensor};
 }
 
+// A perspective camera of width x height pixels, focal length f px, `above` metres over the
+// world origin looking straight down.
+inline scene::SceneCamera DownwardCamera(int width, int height, double f, double above) {
+  optics::PerspectiveCamera::Params p;
+  p.image = {width, height};
+  p.pinhole = {f, f, 0.5 * (width - 1), 0.5 * (height - 1)};
+  Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();
+  world_T_sensor.translation() = Vec3(0, 0, above);
+  world_T_sensor.linear() = Eigen::AngleAxisd(core::kPi, Vec3::UnitX()).toRotationMatrix();
+  return StaticCamera(optics::Camera(optics::PerspectiveCamera(p)), world_T_sensor);
+}
+
 // An 8-bit sRGB level as linear radiance in [0, 1] (the renderer's output encoding).
 inline double SrgbToLinear(double level) {
   const double c = level / 255.0;

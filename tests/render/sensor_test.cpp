@@ -14,18 +14,6 @@ namespace {
 
 using namespace testing;
 
-// A perspective camera of width x height pixels, focal length f px, `above` metres over the
-// world origin looking straight down.
-scene::SceneCamera DownwardCamera(int width, int height, double f, double above) {
-  optics::PerspectiveCamera::Params p;
-  p.image = {width, height};
-  p.pinhole = {f, f, 0.5 * (width - 1), 0.5 * (height - 1)};
-  Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();
-  world_T_sensor.translation() = Vec3(0, 0, above);
-  world_T_sensor.linear() = Eigen::AngleAxisd(core::kPi, Vec3::UnitX()).toRotationMatrix();
-  return StaticCamera(optics::Camera(optics::PerspectiveCamera(p)), world_T_sensor);
-}
-
 // A perspective camera 2 m above a grey floor, looking down, with a lit box, an orange ball
 // and an emissive disc (a lamp) in view.
 scene::Scene TestScene(const optics::SensorModel& sensor) {
