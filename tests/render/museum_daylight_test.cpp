@@ -3,6 +3,7 @@
 // lamps' mirror images in its glass where a plane mirror puts them (Camera::Project of each
 // lamp reflected in the glass's inner face, computed here).
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -84,6 +85,8 @@ TEST(MuseumDaylight, TheWindowShinesInTheIrImageAtItsEmission) {
   ASSERT_EQ(n_day, n_night);
   EXPECT_NEAR(measured_night, night, 0.003);
   EXPECT_NEAR(measured_day, day, 0.01);
+  std::printf("window in IR: %.4f (predicted %.4f) without daylight, %.4f (%.4f) with it\n", measured_night, night,
+              measured_day, day);
   EXPECT_GT(measured_day, 20.0 * measured_night);
 }
 
@@ -127,6 +130,7 @@ TEST(MuseumDaylight, TheLampsReflectionsInTheGlassAppearWhereAPlaneMirrorPutsThe
     }
     ASSERT_GE(best, 1);
     EXPECT_LT(best_d, 1.0) << "predicted at " << px.transpose();
+    std::printf("reflection predicted at (%.2f, %.2f): blob centroid %.3f px away\n", px.x(), px.y(), best_d);
     double peak = 0.0;
     for (int v = 0; v < labels.rows; ++v) {
       for (int u = 0; u < labels.cols; ++u) {

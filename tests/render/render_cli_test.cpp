@@ -2,6 +2,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -92,6 +95,20 @@ TEST(RenderCli, SameArgumentsGiveTheSameBytes) {
   EXPECT_EQ(ReadText(dir / "a.png"), ReadText(dir / "b.png"));
 }
 
+// --daylight and --reflections change the museum's IR image (the window band lights up; the
+// lamps' images appear in its glass); without them it is the same bytes as before.
+TEST(RenderCli, DaylightAndReflectionsSwitchTheMuseumsWindowEffects) {
+  const fs::path dir = FreshDir("daylight");
+  const std::string base = "render " + Scene("museum_domus.yaml") + " --camera ceiling_ir --out ";
+  for (const auto& [name, flags] : std::vector<std::pair<std::string, std::string>>{
+           {"off.png", ""}, {"day.png", " --daylight"}, {"both.png", " --daylight --reflections"}}) {
+    const auto r = RunOmnisim(base + (dir / name).string() + flags);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  EXPECT_NE(ReadText(dir / "off.png"), ReadText(dir / "day.png"));
+  EXPECT_NE(ReadText(dir / "day.png"), ReadText(dir / "both.png"));
+}
+
 TEST(RenderCli, BadInputExitsTwoAndWritesNothing) {
   const fs::path dir = FreshDir("bad");
   const std::string out = " --out " + (dir / "x.png").string();
@@ -113,6 +130,9 @@ TEST(RenderCli, BadInputExitsTwoAndWritesNothing) {
       {"render /no/such/scene.yaml --camera omni" + out, "scene.yaml"},
       {"render " + Scene("msl_sun2004.yaml") + " --camera omni --supersampling 9" + out,
        "--supersampling"},
+      // The MSL hall has no windows.
+      {"render " + Scene("msl_sun2004.yaml") + " --camera omni --daylight" + out, "--daylight"},
+      {"render " + Scene("msl_sun2004.yaml") + " --camera omni --reflections" + out, "--reflections"},
   };
   for (const Case& c : cases) {
     const auto r = RunOmnisim(c.args);

@@ -72,6 +72,11 @@ std::vector<BadCase> Cases() {
        "must be in [2, 64]"},
       {"shadows_not_a_bool", Replace("seed: 3", "seed: 3\nrender: {shadows: 3}"), "render.shadows",
        "must be true or false"},
+      // The MSL world has no windows: asking for their daylight or reflections is an error.
+      {"daylight_without_windows", Replace("seed: 3", "seed: 3\nrender: {daylight: true}"), "render.daylight",
+       "has no illumination.daylight"},
+      {"reflections_without_glass", Replace("seed: 3", "seed: 3\nrender: {reflections: true}"), "render.reflections",
+       "has no reflections:"},
       {"unknown_world", Replace("world: robocup_msl_2004", "world: moon_base"), "world", "unknown world"},
       {"time_step_too_large", Replace("time_step: 0.001", "time_step: 0.05"), "physics.time_step",
        "must lie in [1e-05, 0.01]"},
