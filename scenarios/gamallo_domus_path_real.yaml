@@ -21,9 +21,17 @@
 #                              worlds/museum_domus.yaml: an overcast sky), the lamps mirrored in
 #                              its glass (render.reflections: Fresnel, float glass), and the
 #                              lens's veiling glare (sensor.glare)
-# What it does not have (docs/results/gamallo.md says what each would add): the paper's truth
-# is a laser's pose, itself a few centimetres off; reflections of the lamps on the floor (the
-# upward fisheye sees the floor only at its rim); sun patches; a lens that is not central.
+#   the ground truth           "All images were labeled with the corresponding laser position"
+#                              (Sec. V), a laser localizer on the grid map of Fig. 10(a):
+#                              reference: 5 cm in x and y and 1 degree in heading a reading
+#                              (chosen: the paper gives no figure for its laser's error; a few
+#                              centimetres and about a degree is what a laser localizer on its
+#                              own map gives, and the label is the scan nearest the image in
+#                              time). Added 2026-12-24 (fourth session), chosen before any run
+#                              that had it
+# What it does not have (docs/results/gamallo.md says what each would add): reflections of the
+# lamps on the floor (the upward fisheye sees the floor only at its rim); sun patches; a lens
+# that is not central.
 name: gamallo_domus_path_real
 description: Gamallo et al.'s experiment under the paper's conditions (surveyed map, calibration and mount errors, exposure, bloom, daylight, reflections, glare)
 world: museum_domus
@@ -40,6 +48,9 @@ seed: 1
 # (11.24 to 11.60 m), while five of its six type A lamps share one height, 10.50 m, a nominal
 # value: the heights the software believes are as far off as the measured ones vary.
 survey: {sigma_m: 0.05, height_sigma_m: 0.13}
+
+# The laser's pose each image was labelled with (above): the scored errors are against it.
+reference: {position_sigma_m: 0.05, heading_sigma_deg: 1.0}
 
 robots:
   - name: guide
