@@ -104,32 +104,13 @@ class RendererFrameSource : public FrameSource {
     }
     return outputs_.colour.clone();
   }
-  // The frames without ground truth as one render::Renderer::RenderBatch (the scene's poses and
-  // casters once, both cores busy); those with it (frames written with ids) one by one.
-  void RenderTick(std::vector<FrameRequest>* requests, const render::Renderer::BodyPosesAt& poses_at) override {
-    std::vector<render::BatchItem> items;
-    batch_outputs_.resize(std::max(batch_outputs_.size(), requests->size()));
-    for (std::size_t i = 0; i < requests->size(); ++i) {
-      FrameRequest& r = (*requests)[i];
-      if (r.truth) {
-        r.image = Render(r.camera, poses_at, r.frame, r.truth);
-      } else {
-        items.push_back({r.camera, r.frame, &batch_outputs_[i]});
-      }
-    }
-    if (items.empty()) return;
-    render::OutputSelection colour_only;
-    colour_only.ids = colour_only.distance = false;
-    renderer_.RenderBatch(items, poses_at, colour_only);
-    for (std::size_t i = 0; i < requests->size(); ++i) {
-      if (!(*requests)[i].truth) (*requests)[i].image = batch_outputs_[i].colour.clone();
-    }
-  }
+  // The frames of a tick are rendered one by one (FrameSource::RenderTick), not as one
+  // render::Renderer::RenderBatch: measured in msl_match on the idle machine, the batch was 17 %
+  // slower a frame, and its second lane 7 % slower again (docs/benchmarks.md, "The match").
 
  private:
   render::Renderer renderer_;
   render::RenderOutputs outputs_;
-  std::vector<render::RenderOutputs> batch_outputs_;
 };
 
 class BlankFrameSource : public FrameSource {
