@@ -69,6 +69,23 @@ inline Registry ProbeRegistry(std::shared_ptr<const BallLog> log, const Eigen::V
   return registry;
 }
 
+// A robot at (1, 1) facing +y with the Stuttgart front camera at 10 Hz (frames at 0.05, 0.15,
+// ... s) and the ball probe as its localization, for 1 s: a scenario's head, to which a test
+// adds its `ball:` (and whatever else it needs).
+inline const char* kProbeRobot = R"(
+world: robocup_msl_2004
+duration: 1.0
+seed: 1
+robots:
+  - name: r1
+    team: cyan
+    start: {position: [1, 1], yaw_deg: 90}
+    cameras:
+      - {name: front, file: cameras/stuttgart_front.yaml, pose: {position: [0, 0, 0.5]}, rate_hz: 10, phase_s: 0.05}
+    localization: {type: ball_probe}
+    controller: {type: scripted, commands: [{t: 0}]}
+)";
+
 inline RunOptions Blank() {
   RunOptions options;
   options.frame_mode = FrameMode::kBlank;

@@ -26,19 +26,7 @@ using testing::RecordingBall;
 
 // A robot at (1, 1) facing +y and the ball placed at (1, 3) (2 m straight ahead), then at
 // (0, 3) (2 m ahead, 1 m to the robot's left); frames at 0.05, 0.15, ... s.
-const char* kBallSweep = R"(
-world: robocup_msl_2004
-duration: 1.0
-seed: 1
-robots:
-  - name: r1
-    team: cyan
-    start: {position: [1, 1], yaw_deg: 90}
-    cameras:
-      - {name: front, file: cameras/stuttgart_front.yaml, pose: {position: [0, 0, 0.5]}, rate_hz: 10, phase_s: 0.05}
-    localization: {type: ball_probe}
-    controller: {type: scripted, commands: [{t: 0}]}
-ball:
+const std::string kBallSweep = std::string(testing::kProbeRobot) + R"(ball:
   placements: {every_s: 0.5, positions: [[1, 3], [0, 3]]}
 expect:
   probe.shifted.rel_error_pct.avg: {max: 100}

@@ -60,26 +60,13 @@ TEST(Reference, APoseReadingHasTheStatedSpread) {
 
 // The ball put down twice (ball_scenario_test's sweep): each placement is measured once, so the
 // exact estimate's error is one value per placement; without placements, one per step.
-const char* kTwoPlacements = R"(
-world: robocup_msl_2004
-duration: 1.0
-seed: 1
-robots:
-  - name: r1
-    team: cyan
-    start: {position: [1, 1], yaw_deg: 90}
-    cameras:
-      - {name: front, file: cameras/stuttgart_front.yaml, pose: {position: [0, 0, 0.5]}, rate_hz: 10, phase_s: 0.05}
-    localization: {type: ball_probe}
-    controller: {type: scripted, commands: [{t: 0}]}
-reference: {ball_sigma_m: 0.02}
-)";
+const std::string kTwoPlacements = std::string(testing::kProbeRobot) + "reference: {ball_sigma_m: 0.02}\n";
 
 TEST(Reference, ABallPlacementIsMeasuredOnce) {
   auto log = std::make_shared<testing::BallLog>();
   const Registry registry = testing::ProbeRegistry(log, Eigen::Vector3d::Zero());
   const Scenario placed = testing::LoadText(
-      std::string(kTwoPlacements) + "ball:\n  placements: {every_s: 0.5, positions: [[1, 3], [0, 3]]}\n", "reference_placed",
+      kTwoPlacements + "ball:\n  placements: {every_s: 0.5, positions: [[1, 3], [0, 3]]}\n", "reference_placed",
       registry);
   const RunResult r = RunScenario(placed, testing::RecordingBall(placed, log));
   std::map<int, std::set<double>> errors;  // placement -> the exact estimate's 3D errors
@@ -95,7 +82,7 @@ TEST(Reference, ABallPlacementIsMeasuredOnce) {
 
   auto log2 = std::make_shared<testing::BallLog>();
   const Registry registry2 = testing::ProbeRegistry(log2, Eigen::Vector3d::Zero());
-  const Scenario still = testing::LoadText(std::string(kTwoPlacements) + "ball: {position: [1, 3]}\n", "reference_still",
+  const Scenario still = testing::LoadText(kTwoPlacements + "ball: {position: [1, 3]}\n", "reference_still",
                                            registry2);
   const RunResult s = RunScenario(still, testing::RecordingBall(still, log2));
   std::set<double> per_step;
