@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
 """The papers' published errors against omnisim's predictions under their profiles (issue 14).
 
-    /usr/bin/python3 scripts/realism_figure.py out/sweeps docs/images/realism_ratios.png
+    /usr/bin/python3 scripts/realism_figure.py out/sweeps docs/images/realism_ratios.png \
+        [GAMALLO_SWEEP STUTTGART_SWEEP]
 
-Reads the profile cell (cell 0) of out/sweeps/gamallo_real_sensitivity/summary.csv and
-out/sweeps/stuttgart_real_sensitivity/summary.csv (omnisim merge) and draws, for every published
+Reads the profile cell (cell 0) of out/sweeps/GAMALLO_SWEEP/summary.csv and
+out/sweeps/STUTTGART_SWEEP/summary.csv (omnisim merge; by default gamallo_real_sensitivity and
+stuttgart_real_sensitivity; docs/results/realism.md uses gamallo_real_reference and
+stuttgart_real_reference, whose cell 0 is the profile as it now stands) and draws, for every published
 mean the issue names (Gamallo's means and maxima, Stuttgart's combination and omni rows), the
 ratio of the prediction to the published value on a log axis, with the factor-1.5 band.
 """
@@ -50,11 +53,13 @@ def profile_means(path):
 
 
 def main():
-    if len(sys.argv) != 3:
-        sys.exit("usage: realism_figure.py SWEEPS_DIR OUT.png")
+    if len(sys.argv) not in (3, 5):
+        sys.exit("usage: realism_figure.py SWEEPS_DIR OUT.png [GAMALLO_SWEEP STUTTGART_SWEEP]")
     sweeps, out = sys.argv[1], sys.argv[2]
-    groups = [("Gamallo et al. (8 seeds)", "gamallo_real_sensitivity", GAMALLO),
-              ("RFC Stuttgart (2 seeds)", "stuttgart_real_sensitivity", STUTTGART)]
+    gamallo, stuttgart = sys.argv[3:5] if len(sys.argv) == 5 else ("gamallo_real_sensitivity",
+                                                                    "stuttgart_real_sensitivity")
+    groups = [("Gamallo et al. (8 seeds)", gamallo, GAMALLO),
+              ("RFC Stuttgart (2 seeds)", stuttgart, STUTTGART)]
     labels, ratios, lows, highs, colours = [], [], [], [], []
     for name, folder, items in groups:
         path = os.path.join(sweeps, folder, "summary.csv")
