@@ -58,14 +58,6 @@ struct GroundTruthImages {
   cv::Mat distance;  // CV_32FC1
 };
 
-// One camera frame of a tick (FrameSource::RenderTick).
-struct FrameRequest {
-  std::size_t camera = 0;
-  std::uint64_t frame = 0;
-  GroundTruthImages* truth = nullptr;  // filled when not null
-  cv::Mat image;                       // the rendered frame
-};
-
 class FrameSource {
  public:
   virtual ~FrameSource() = default;
@@ -73,10 +65,6 @@ class FrameSource {
   // shutter); fills `truth` when not null.
   virtual cv::Mat Render(std::size_t camera, const render::Renderer::BodyPosesAt& poses_at,
                          std::uint64_t frame, GroundTruthImages* truth) = 0;
-  // Renders the frames due at one instant, each exactly as Render would (the same bytes).
-  virtual void RenderTick(std::vector<FrameRequest>* requests, const render::Renderer::BodyPosesAt& poses_at) {
-    for (FrameRequest& r : *requests) r.image = Render(r.camera, poses_at, r.frame, r.truth);
-  }
   // The id legend of the id images (render::IdLegend::ToJson); "" without a renderer.
   virtual std::string LegendJson() const { return ""; }
   // Renders scene camera `camera` at body_T_sensor from now on (a knocked mount).
@@ -104,9 +92,9 @@ class RendererFrameSource : public FrameSource {
     }
     return outputs_.colour.clone();
   }
-  // The frames of a tick are rendered one by one (FrameSource::RenderTick), not as one
-  // render::Renderer::RenderBatch: measured in msl_match on the idle machine, the batch was 17 %
-  // slower a frame, and its second lane 7 % slower again (docs/benchmarks.md, "The match").
+  // Each frame is rendered on its own, not a tick's frames as one render::Renderer::RenderBatch:
+  // measured in msl_match on the quiet machine, the batch was 17 % slower a frame, its second
+  // lane 7 % of that (docs/benchmarks.md, "The match").
 
  private:
   render::Renderer renderer_;
@@ -805,63 +793,43 @@ class ScenarioRun {
   // 2. The camera frames due now: rendered, perceived, queued for their processing time.
   void Cameras(std::int64_t n, double t) {
     const Scenario& s = s_;
+    bool poses_ready = false;
     const render::Renderer::BodyPosesAt poses_at = [this](double age_s, std::vector<Eigen::Isometry3d>* p) {
       PosesAt(age_s, p);
     };
-    // The frames due now, rendered together (FrameSource::RenderTick), then each perceived in
-    // the robots' order: the same images and results as rendering and perceiving one by one
-    // (the renderer sees only the poses, which are fixed for the tick). Each frame's render_ms
-    // is its share of the tick's rendering.
-    struct Due {
-      RobotRuntime* rt;
-      CameraRuntime* cam;
-      bool write;
-      GroundTruthImages truth;
-    };
-    std::vector<Due> due;
     for (RobotRuntime& rt : robots_) {
       for (CameraRuntime& cam : rt.cameras) {
         if (cam.next_step > n) continue;
+        if (!poses_ready) {
+          CurrentPoses(&poses_);
+          poses_ready = true;
+        }
         const bool write = d_.write_frames && cam.next_index % static_cast<std::uint64_t>(s.frames.every) == 0;
-        due.push_back(Due{&rt, &cam, write, {}});
+        GroundTruthImages truth;
+        const auto r0 = Clock::now();
+        CameraFrame frame;
+        frame.image = frames_->Render(cam.scene_index, poses_at,
+                                      (static_cast<std::uint64_t>(cam.scene_index) << 32) + cam.next_index,
+                                      write && s.frames.ids ? &truth : nullptr);
+        const auto r1 = Clock::now();
+        frame.stamp = t;
+        frame.index = cam.next_index;
+        frame.camera = cam.mount->name;
+        frame.model = cam.model;
+        frame.robot_T_sensor = cam.mount->robot_T_sensor;
+        PerceptionOutput out = rt.perception->Process(frame);
+        const auto r2 = Clock::now();
+        if (d_.options->on_frame) d_.options->on_frame(static_cast<std::size_t>(&rt - robots_.data()), frame, out);
+        totals_.render_ms.Add(Ms(r1 - r0));
+        totals_.perception_ms.Add(Ms(r2 - r1));
+        ++result_.frames_rendered;
+        rt.pending.push_back(Pending{n + rt.latency_steps, std::move(out)});
+        if (write && !frame.image.empty()) WriteFrame(rt, cam, frame.image, truth);
+        ++cam.next_index;
+        cam.next_step = StepOf(cam.mount->phase_s + static_cast<double>(cam.next_index) /
+                                                        cam.mount->rate_hz,
+                               d_.dt);
       }
-    }
-    if (due.empty()) return;
-    CurrentPoses(&poses_);
-    std::vector<FrameRequest> requests;
-    for (Due& d : due) {
-      FrameRequest r;
-      r.camera = d.cam->scene_index;
-      r.frame = (static_cast<std::uint64_t>(d.cam->scene_index) << 32) + d.cam->next_index;
-      r.truth = d.write && s.frames.ids ? &d.truth : nullptr;
-      requests.push_back(std::move(r));
-    }
-    const auto r0 = Clock::now();
-    frames_->RenderTick(&requests, poses_at);
-    const double render_share_ms = Ms(Clock::now() - r0) / static_cast<double>(due.size());
-    for (std::size_t i = 0; i < due.size(); ++i) {
-      RobotRuntime& rt = *due[i].rt;
-      CameraRuntime& cam = *due[i].cam;
-      CameraFrame frame;
-      frame.image = std::move(requests[i].image);
-      const auto r1 = Clock::now();
-      frame.stamp = t;
-      frame.index = cam.next_index;
-      frame.camera = cam.mount->name;
-      frame.model = cam.model;
-      frame.robot_T_sensor = cam.mount->robot_T_sensor;
-      PerceptionOutput out = rt.perception->Process(frame);
-      const auto r2 = Clock::now();
-      if (d_.options->on_frame) d_.options->on_frame(static_cast<std::size_t>(&rt - robots_.data()), frame, out);
-      totals_.render_ms.Add(render_share_ms);
-      totals_.perception_ms.Add(Ms(r2 - r1));
-      ++result_.frames_rendered;
-      rt.pending.push_back(Pending{n + rt.latency_steps, std::move(out)});
-      if (due[i].write && !frame.image.empty()) WriteFrame(rt, cam, frame.image, due[i].truth);
-      ++cam.next_index;
-      cam.next_step = StepOf(cam.mount->phase_s + static_cast<double>(cam.next_index) /
-                                                      cam.mount->rate_hz,
-                             d_.dt);
     }
   }
 
