@@ -30,6 +30,9 @@ constexpr int kKindRobot = 2;
 // A contact closer than this counts as touching (m); Bullet keeps speculative points a few
 // millimetres apart.
 constexpr double kTouchDistance = 0.002;
+// Contact manifolds and collision algorithms Bullet keeps in its pools before it goes to the
+// heap (Impl::Impl).
+constexpr int kContactPoolSize = 128;
 
 btVector3 ToBt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 Vec3 FromBt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
@@ -208,7 +211,16 @@ struct Simulation::Impl {
 };
 
 Simulation::Impl::Impl(SimModel m, std::uint64_t s) : model(std::move(m)), seed(s) {
-  collision_configuration = std::make_unique<btDefaultCollisionConfiguration>();
+  // Bullet's default pools hold 4096 contact manifolds and 4096 collision algorithms, which
+  // its constructor writes through (about 7 MB in this float64 build): page faults and a memset
+  // that were 40 % of a short sweep job's CPU time (docs/benchmarks.md, "Sweeps"). A world here
+  // has a few dozen bodies; past the pools Bullet allocates from the heap (the dispatcher's
+  // default), so a bigger scene costs speed, never a contact, and the simulated bytes do not
+  // depend on where a manifold lives (test RobotCollision.MorePairsThanBulletsPoolsAllStall).
+  btDefaultCollisionConstructionInfo pools;
+  pools.m_defaultMaxPersistentManifoldPoolSize = kContactPoolSize;
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = kContactPoolSize;
+  collision_configuration = std::make_unique<btDefaultCollisionConfiguration>(pools);
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_configuration.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
   solver = std::make_unique<IsotropicRollingSolver>();

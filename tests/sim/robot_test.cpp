@@ -1,6 +1,8 @@
 // Robots: command limits, frames, and collisions with walls, goal posts, each other and the ball.
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -207,6 +209,43 @@ TEST(RobotCollision, RobotDrivingIntoTheBallKnocksItAway) {
   std::printf("robot hit ball at %.3f m/s; ball max %.3f m/s\n", robot_v_at_hit, max_ball_v);
   EXPECT_GT(max_ball_v, (1.0 + e) * robot_v_at_hit * 0.9);
   EXPECT_LT(max_ball_v, (1.0 + e) * robot_v_at_hit * 1.02);
+}
+
+// More touching pairs than Bullet's contact pools hold (sim/src/simulation.cpp keeps 128
+// manifolds and 128 collision algorithms; past them Bullet allocates from the heap): 136 pairs
+// of robots pushing head-on, as EqualRobotsPushingHeadOnStall's one pair, side by side. Every
+// pair touches and stalls where the single pair does.
+TEST(RobotCollision, MorePairsThanBulletsPoolsAllStall) {
+  SimModel model = RobotModel(FloorOnly());
+  model.ball_initial_position = Vec3(-30.0, -30.0, model.ball.radius);
+  const double radius = 0.26;
+  std::vector<Vec3> centres;  // each pair's midpoint
+  for (int column = 0; column < 17; ++column) {
+    for (int row = 0; row < 8; ++row) {
+      const double x = 1.5 * column, y = 0.8 * row;
+      const std::string k = std::to_string(centres.size());
+      centres.emplace_back(x, y, 0.0);
+      model.robots.push_back(MslRobotSpec("a" + k, Pose2{x - 0.3, y, 0.0}));
+      model.robots.push_back(MslRobotSpec("b" + k, Pose2{x + 0.3, y, core::kPi}));
+    }
+  }
+  Simulation sim(model, 1);
+  for (std::size_t i = 0; i < model.robots.size(); ++i) sim.SetCommand(i, Twist2{1.0, 0.0, 0.0});
+  sim.Advance(0.5);
+  int touching = 0;
+  double worst = 0.0;  // the largest distance of a robot from where the single pair stalls
+  for (std::size_t k = 0; k < centres.size(); ++k) {
+    const Pose2& a = sim.state().robots[2 * k].world_T_robot;
+    const Pose2& b = sim.state().robots[2 * k + 1].world_T_robot;
+    touching += static_cast<int>(sim.state().robots[2 * k].in_contact &&
+                                 sim.state().robots[2 * k + 1].in_contact);
+    worst = std::max({worst, std::hypot(a.x - (centres[k].x() - radius), a.y - centres[k].y()),
+                      std::hypot(b.x - (centres[k].x() + radius), b.y - centres[k].y())});
+  }
+  std::printf("%zu pairs: %d touching, worst %.4f m from the stall\n", centres.size(), touching,
+              worst);
+  EXPECT_EQ(touching, 136);  // more touching pairs than the pools hold manifolds
+  EXPECT_LT(worst, 0.02);    // EqualRobotsPushingHeadOnStall's tolerance
 }
 
 }  // namespace
