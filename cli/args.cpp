@@ -10,7 +10,8 @@
 
 namespace omnisim::cli {
 
-int RunWithExitCodes(const std::string& command, int (*run)(const Args&), const Args& args, const char* usage) {
+int RunWithExitCodes(const std::string& command, const std::function<int(const Args&)>& run, const Args& args,
+                     const char* usage) {
   const char* name = command.c_str();
   try {
     return run(args);

@@ -1,8 +1,11 @@
 // The omnisim command line: one function per subcommand, each returning the process exit code.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
+
+#include "omnisim/runner/scenario.h"
 
 namespace omnisim::cli {
 
@@ -24,6 +27,9 @@ int RunCamera(const Args& args);
 int RunCalibrateCheck(const Args& args);  // camera_commands.cpp
 int RunRender(const Args& args);
 int RunRun(const Args& args);   // run_command.cpp
+// The same, with the scenario's world taken from `worlds` when it holds its world file (a
+// sweep's forked jobs: the plan read it already); nullptr reads the file.
+int RunRun(const Args& args, runner::WorldCache* worlds);
 int RunList(const Args& args);
 int RunLearnColours(const Args& args);  // learn_command.cpp
 int RunSun2004View(const Args& args);   // sun2004_view_command.cpp
@@ -31,6 +37,7 @@ int RunSun2004Calibrate(const Args& args);  // sun2004_view_command.cpp
 int RunStuttgartCalibrate(const Args& args);  // stuttgart_command.cpp
 int RunSweep(const Args& args);     // sweep_command.cpp
 int RunSweepJob(const Args& args);  // sweep_command.cpp
+int RunSweepJob(const Args& args, runner::WorldCache* worlds);  // as RunRun's `worlds`
 int RunMerge(const Args& args);     // merge_command.cpp
 int RunReport(const Args& args);    // report_command.cpp
 // Runs report/omnisim_report.py (under the data root) with `args` in the Python omnisim was
@@ -57,7 +64,8 @@ void CheckOutputFile(const std::string& path, const std::string& option);
 // Runs the subcommand `command` (`run` with `args`), turning what it throws into the message and
 // exit code every subcommand uses (a UsageError with `usage`: 2; an InputError: 2; an
 // OutputWriteError: 5; any other exception: 4).
-int RunWithExitCodes(const std::string& command, int (*run)(const Args&), const Args& args, const char* usage);
+int RunWithExitCodes(const std::string& command, const std::function<int(const Args&)>& run, const Args& args,
+                     const char* usage);
 // True when the arguments ask for help (-h or --help anywhere).
 bool WantsHelp(const Args& args);
 

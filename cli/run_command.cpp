@@ -122,12 +122,14 @@ void PrintSummary(const runner::Scenario& scenario, const runner::RunResult& res
 
 }  // namespace
 
-int RunRun(const Args& args) {
+int RunRun(const Args& args) { return RunRun(args, nullptr); }
+
+int RunRun(const Args& args, runner::WorldCache* worlds) {
   const RunArgs a = ParseRunArgs(args);
   const std::string file = runner::RequireScenarioFile(a.scenario);
   runner::ScenarioOverrides overrides;
   overrides.seed = a.seed;
-  runner::Scenario scenario = runner::LoadScenarioFile(file, overrides);
+  runner::Scenario scenario = runner::LoadScenarioFile(file, overrides, worlds);
   if (a.duration) runner::SetDuration(&scenario, *a.duration, "--duration");
   const std::string out = a.out.empty() ? (fs::path("out") / scenario.name).string() : a.out;
 

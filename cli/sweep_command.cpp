@@ -102,8 +102,11 @@ int RunSweep(const Args& args) {
   options.sshloginfile = a.sshloginfile;
   options.progress = a.progress;
   options.max_array_size = a.max_array_size;
-  options.run_job_in_fork = [](const std::string& job_dir) {
-    return RunWithExitCodes("sweep-job", RunSweepJob, {job_dir}, "");
+  // A forked job takes its world from the plan's reading of the world file (the same bytes as
+  // its own reading: the parallel and Slurm engines' jobs read it themselves).
+  options.run_job_in_fork = [worlds = folder.worlds](const std::string& job_dir) {
+    return RunWithExitCodes(
+        "sweep-job", [&](const Args& job_args) { return RunSweepJob(job_args, worlds.get()); }, {job_dir}, "");
   };
   if (a.engine == "slurm" && !a.submit) {
     const std::vector<sweep::SlurmPart> parts = sweep::WriteSlurmScripts(folder, options);
@@ -139,7 +142,9 @@ int RunSweep(const Args& args) {
   return kOk;
 }
 
-int RunSweepJob(const Args& args) {
+int RunSweepJob(const Args& args) { return RunSweepJob(args, nullptr); }
+
+int RunSweepJob(const Args& args, runner::WorldCache* worlds) {
   if (args.size() != 1) throw UsageError{"expected one job folder"};
   const fs::path job(args[0]);
   const fs::path scenario = job / "scenario.yaml";
@@ -166,7 +171,7 @@ int RunSweepJob(const Args& args) {
   }
   // The run's own code (2 bad input, 4 internal, 5 output) is the job's; an `expect:` threshold
   // missed is a result like any other.
-  const int code = RunRun({scenario.string(), "--out", (job / "out").string(), "--no-progress"});
+  const int code = RunRun({scenario.string(), "--out", (job / "out").string(), "--no-progress"}, worlds);
   return code == kExpectMissed ? kOk : code;
 }
 

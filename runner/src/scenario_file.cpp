@@ -1605,6 +1605,12 @@ Scenario LoadScenarioFile(const std::string& path, const ScenarioOverrides& over
   return Load(root, overrides, registry);
 }
 
+Scenario LoadScenarioFile(const std::string& path, const ScenarioOverrides& overrides,
+                          WorldCache* worlds, const Registry& registry) {
+  MapReader root = MapReader::FromFile(path);
+  return Load(root, overrides, registry, worlds);
+}
+
 Scenario LoadScenarioString(const std::string& text, const std::string& file,
                             const Registry& registry) {
   return LoadScenarioString(text, file, ScenarioOverrides{}, registry);

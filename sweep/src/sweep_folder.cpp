@@ -164,7 +164,7 @@ SweepFolder PrepareSweepFolder(const SweepFile& sweep, const std::string& out, c
   const fs::path staging = dir / (".jobs.tmp-" + std::to_string(::getpid()));
   fs::remove_all(staging, ec);
   RemoveUnlessKept remove_staging(staging);
-  runner::WorldCache worlds;  // the jobs share their world file: read once
+  auto worlds = std::make_shared<runner::WorldCache>();  // the jobs share their world file: read once
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     const fs::path job = staging / JobName(j);
     fs::create_directories(job, ec);
@@ -173,7 +173,7 @@ SweepFolder PrepareSweepFolder(const SweepFile& sweep, const std::string& out, c
     WritePlain(job / "scenario.yaml", files[j].scenario);
     try {
       runner::LoadScenarioString(files[j].scenario, (job / "scenario.yaml").string(), runner::ScenarioOverrides{},
-                                 &worlds);
+                                 worlds.get());
     } catch (const InputError& e) {
       // A key an axis added that the scenario has no place for: the axis names no key.
       for (const Axis& axis : sweep.axes) {
@@ -196,6 +196,7 @@ SweepFolder PrepareSweepFolder(const SweepFile& sweep, const std::string& out, c
   WriteFileAtomically((dir / "jobs.csv").string(), jobs_csv);
   WriteFileAtomically((dir / "jobs.txt").string(), jobs_txt);  // last: the plan is complete
   remove_made.Keep();
+  folder.worlds = std::move(worlds);
   return folder;
 }
 

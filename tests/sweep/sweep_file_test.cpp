@@ -1,6 +1,7 @@
 // Sweep files: strict reading (FILE:LINE: KEY: RULE), the jobs a sampling plans, and each job's
 // resolved scenario (docs/sweeps.md).
 #include "omnisim/sweep/sweep_file.h"
+#include "omnisim/sweep/sweep_folder.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -13,6 +14,7 @@
 
 #include "omnisim/config/input_error.h"
 #include "omnisim/runner/scenario.h"
+#include "omnisim/scene/world_file.h"
 
 namespace omnisim::sweep {
 namespace {
@@ -306,6 +308,24 @@ TEST(SweepPlan, AWorldLoadedOnceGivesEveryJobTheFilesWorldAndOnlyItsOwnProps) {
   ASSERT_EQ(worlds.size(), 1u);
   EXPECT_EQ(worlds.begin()->first, alone.world_file);
   EXPECT_EQ(worlds.begin()->second.primitives.size() + 1, alone.world.primitives.size()) << "the cache holds the file's world, without the props";
+}
+
+// The plan hands the worlds it read to the local engine's forked jobs (SweepFolder::worlds,
+// cli/sweep_command.cpp): each world file once, as LoadScenarioFile reads it; a resumed folder,
+// whose plan loads nothing, hands none (its jobs read their files).
+TEST(SweepPlan, ThePlanHandsItsWorldsToTheJobsOnceEachAndNoneWhenResumed) {
+  const SweepFile sweep = LoadSweepFile(Source("tests/sweep/data/plan/sweep.yaml"));
+  const fs::path out = Folder() / "worlds_handed";
+  fs::remove_all(out);
+  const SweepFolder fresh = PrepareSweepFolder(sweep, out.string(), "omnisim");
+  ASSERT_EQ(fresh.job_dirs.size(), 16u);
+  ASSERT_EQ(fresh.worlds->size(), 2u);  // the axis's two worlds
+  for (const auto& [file, world] : *fresh.worlds) {
+    EXPECT_EQ(world.primitives.size(), scene::LoadWorldFile(file).primitives.size()) << file;
+  }
+  const SweepFolder resumed = PrepareSweepFolder(sweep, out.string(), "omnisim");
+  EXPECT_EQ(resumed.job_dirs, fresh.job_dirs);
+  EXPECT_TRUE(resumed.worlds->empty());
 }
 
 }  // namespace

@@ -409,6 +409,8 @@ using WorldCache = std::map<std::string, scene::World>;
 Scenario LoadScenarioString(const std::string& text, const std::string& file,
                             const ScenarioOverrides& overrides, WorldCache* worlds,
                             const Registry& registry = Registry::Default());
+Scenario LoadScenarioFile(const std::string& path, const ScenarioOverrides& overrides,
+                          WorldCache* worlds, const Registry& registry = Registry::Default());
 
 // Sets the duration (and checks every kick still lies inside it), e.g. for --duration.
 // Throws config::InputError naming `what` when out of range.

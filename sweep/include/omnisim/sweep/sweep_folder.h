@@ -9,10 +9,12 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "omnisim/runner/scenario.h"
 #include "omnisim/sweep/sweep_file.h"
 
 namespace omnisim::sweep {
@@ -21,6 +23,10 @@ struct SweepFolder {
   std::string dir;                    // absolute
   std::vector<std::string> job_dirs;  // absolute, in job order
   std::size_t resumed = 0;            // jobs whose output was already there
+  // The world files the plan read to check every job's scenario (none when it resumed a
+  // folder), as a job would read them now: the local engine's forked jobs take their world from
+  // here instead of parsing the file again (a third of a short job's time, docs/sweeps.md).
+  std::shared_ptr<runner::WorldCache> worlds = std::make_shared<runner::WorldCache>();
 };
 
 // "NNNNN": the job folder's name (5 digits, more when needed).
