@@ -26,3 +26,9 @@ omnisim_test(optics_opencv_test
     hyperbolic_omnidir_test.cpp
     toolbox_opencv_test.cpp
   DEPS optics opencv_core opencv_calib3d opencv_ccalib)
+
+# optics_viewpoint_test: the image error of a misaligned hyperbolic mirror's one-viewpoint
+# approximation, on the seed cameras as their files give them (config reads the files).
+omnisim_test(optics_viewpoint_test
+  SOURCES viewpoint_shift_test.cpp
+  DEPS optics config)
