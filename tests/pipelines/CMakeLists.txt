@@ -34,3 +34,9 @@ target_include_directories(vstereo_pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/p
 omnisim_test(sun2004_calibration_test
   SOURCES sun2004_calibration_test.cpp
   DEPS pipelines runner vision scene config test_support)
+
+# The museum's emitters mirrored in its floor against every Gamallo scenario's camera
+# (docs/scenes.md, "Daylight and reflections"): a geometric bound, nothing rendered.
+omnisim_test(floor_reflections_test
+  SOURCES floor_reflections_test.cpp
+  DEPS pipelines runner scene config)
