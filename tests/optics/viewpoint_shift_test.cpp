@@ -175,6 +175,24 @@ TEST(MisalignedHyperbolic, TheExactPixelsRayPassesThroughThePoint) {
     }
   }
   EXPECT_EQ(checked, 4 * 32);
+  // Over the whole image of each camera: how far the real rays pass from F1 (the viewpoint
+  // error in metres, whatever the distance of what is seen).
+  for (const Rig& rig : kRigs) {
+    double largest = 0.0;
+    for (const HyperbolicCamera& camera : Misaligned(FileParams(rig))) {
+      for (int v = 1; v < camera.image().height; v += 11) {
+        for (int u = 2; u < camera.image().width; u += 11) {
+          const auto m = camera.MirrorPoint(Vec2(u, v));
+          if (!m) continue;
+          const Vec3 r = camera.Unproject(Vec2(u, v))->direction;
+          largest = std::max(largest, (*m - m->dot(r) * r).norm());
+        }
+      }
+    }
+    std::printf("%-16s  the real rays pass at most %.2f mm from F1\n", rig.name, largest * 1e3);
+    EXPECT_GT(largest, kOffsetM);
+    EXPECT_LT(largest, 3.0 * kOffsetM);
+  }
   // With the mirror aligned every ray passes through F1: the exact pixel is Project's.
   const HyperbolicCamera aligned(base);
   const Vec3 p(1.0, 0.2, -0.8);
