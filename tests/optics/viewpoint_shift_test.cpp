@@ -315,6 +315,12 @@ TEST(MisalignedHyperbolic, TheScenariosBallsAreImagedWithinTheirMeasuredError) {
     worst_lower = std::max({worst_lower, row[0], row[1]});
     if (l >= 0.59) worst_beyond = std::max({worst_beyond, row[0], row[1]});
   }
+  // The nearest node that both cameras see (Table 1's L = 0.2 m cell, Z = 0).
+  const auto nearest_lower = WorstAround(FileParams(kRigs[1]), 0.2, 0.0);
+  const auto nearest_upper = WorstAround(FileParams(kRigs[2]), 0.2, -(kRigs[2].height_m - kRigs[1].height_m));
+  ASSERT_TRUE(nearest_lower && nearest_upper);
+  std::printf("vstereo grid  node (0.2, 0.0): lower %.3f px, upper %.3f px\n", *nearest_lower, *nearest_upper);
+  EXPECT_LT(std::max(*nearest_lower, *nearest_upper), 0.3);  // measured 0.231 (lower), margin 0.07
   // Above half a pixel at the grid's nearest rows (docs/cameras.md says so); measured 0.75 px
   // at (L, Z) = (0.2, 0.1) m, margin 0.1.
   EXPECT_GT(worst_lower, 0.5);
