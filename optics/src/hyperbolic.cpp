@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include "pixel_solve.h"
 #include "rim.h"
 
 namespace omnisim::optics {
@@ -172,23 +173,9 @@ std::optional<Vec2> HyperbolicCamera::MisalignedProject(const Vec3& d, double di
     if (!r || !(r->dot(d) > 0.0)) return std::nullopt;
     return Vec2(r->dot(e1), r->dot(e2));
   };
-  constexpr double kStep = 1e-4;  // pixels, central differences
-  for (int iteration = 0; iteration < 20; ++iteration) {
-    const auto f = residual(px);
-    if (!f) return std::nullopt;
-    Eigen::Matrix2d jacobian;
-    for (int axis = 0; axis < 2; ++axis) {
-      const Vec2 h = axis == 0 ? Vec2(kStep, 0.0) : Vec2(0.0, kStep);
-      const auto fp = residual(px + h), fm = residual(px - h);
-      if (!fp || !fm) return std::nullopt;
-      jacobian.col(axis) = (*fp - *fm) / (2.0 * kStep);
-    }
-    if (!(std::abs(jacobian.determinant()) > 0.0)) return std::nullopt;
-    const Vec2 step = jacobian.partialPivLu().solve(*f);
-    if (!step.allFinite()) return std::nullopt;
-    px -= step;
-    if (step.norm() < 1e-10) break;
-  }
+  const auto solved = internal::SolvePixel(residual, px, 20, 1e-10);
+  if (!solved) return std::nullopt;
+  px = *solved;
   const auto f = residual(px);
   if (!f || f->norm() > 1e-11) return std::nullopt;  // not converged: not imaged
   if (!MisalignedDirection(px, true)) return std::nullopt;  // beyond the rim or the image

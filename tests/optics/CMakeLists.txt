@@ -32,3 +32,5 @@ omnisim_test(optics_opencv_test
 omnisim_test(optics_viewpoint_test
   SOURCES viewpoint_shift_test.cpp
   DEPS optics config)
+# It solves the exact pixel with the Gauss-Newton that Project uses, internal to optics/src.
+target_include_directories(optics_viewpoint_test PRIVATE ${PROJECT_SOURCE_DIR}/optics/src)

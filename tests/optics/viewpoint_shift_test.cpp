@@ -24,6 +24,7 @@
 #include "omnisim/config/camera_file.h"
 #include "omnisim/optics/camera.h"
 #include "omnisim/optics/hyperbolic.h"
+#include "pixel_solve.h"
 
 namespace omnisim::optics {
 namespace {
@@ -65,8 +66,8 @@ std::vector<HyperbolicCamera> Misaligned(const HyperbolicCamera::Params& base) {
 
 // The pixel whose real ray (from its mirror point along its reflected direction) passes through
 // p, by Gauss-Newton from `start`: the residual is the reflected direction minus the direction
-// from the mirror point to p, across p's direction from F1. nullopt when it leaves the mirror or
-// does not converge to 1e-12 rad.
+// from the mirror point to p, across p's direction from F1 (internal::SolvePixel, as Project
+// does). nullopt when it leaves the mirror or does not converge to 1e-12 rad.
 std::optional<Vec2> ExactPixel(const HyperbolicCamera& camera, const Vec3& p, const Vec2& start) {
   const Vec3 d = p.normalized();
   const Vec3 e1 = (std::abs(d.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(d).normalized();
@@ -78,24 +79,9 @@ std::optional<Vec2> ExactPixel(const HyperbolicCamera& camera, const Vec3& p, co
     const Vec3 diff = ray->direction - (p - *m).normalized();
     return Vec2(diff.dot(e1), diff.dot(e2));
   };
-  constexpr double kStep = 1e-4;  // pixels, central differences
-  Vec2 px = start;
-  for (int iteration = 0; iteration < 30; ++iteration) {
-    const auto f = residual(px);
-    if (!f) return std::nullopt;
-    if (f->norm() < 1e-12) return px;
-    Eigen::Matrix2d jacobian;
-    for (int axis = 0; axis < 2; ++axis) {
-      const Vec2 h = axis == 0 ? Vec2(kStep, 0.0) : Vec2(0.0, kStep);
-      const auto fp = residual(px + h), fm = residual(px - h);
-      if (!fp || !fm) return std::nullopt;
-      jacobian.col(axis) = (*fp - *fm) / (2.0 * kStep);
-    }
-    const Vec2 step = jacobian.partialPivLu().solve(*f);
-    if (!step.allFinite()) return std::nullopt;
-    px -= step;
-  }
-  const auto f = residual(px);
+  const auto px = internal::SolvePixel(residual, start, 30, 1e-10);
+  if (!px) return std::nullopt;
+  const auto f = residual(*px);
   if (!f || f->norm() > 1e-12) return std::nullopt;
   return px;
 }
