@@ -102,22 +102,19 @@ std::vector<Eigen::Vector3d> SurfacePoints(const scene::Primitive& p) {
 }
 
 // How far below its horizon (degrees, from the sensor's xy plane) the camera images anything:
-// the largest depression at which Project images some azimuth, in steps of 0.01 degrees.
+// the largest depression at which Project images some azimuth, from 30 degrees down in steps of
+// 0.01 (a camera that sees 30 degrees below its horizon fails the test at 30).
 double FieldBelowHorizonDeg(const optics::Camera& camera) {
-  double deepest = -90.0;
-  for (int i = -9000; i <= 9000; ++i) {
+  for (int i = 3000; i >= -9000; --i) {
     const double depression = i * 0.01 * kDeg;
     for (int k = 0; k < 72; ++k) {
       const double a = k * 5.0 * kDeg;
       const Eigen::Vector3d d(std::cos(depression) * std::cos(a), std::cos(depression) * std::sin(a),
                               -std::sin(depression));
-      if (camera.Project(d * 10.0)) {
-        deepest = std::max(deepest, i * 0.01);
-        break;
-      }
+      if (camera.Project(d * 10.0)) return i * 0.01;
     }
   }
-  return deepest;
+  return -90.0;
 }
 
 struct Emitter {
