@@ -134,6 +134,8 @@ TEST(FloorReflections, NoEmittersMirrorImageInTheMuseumFloorIsImagedByAGamalloCa
   for (const std::string& file : files) {
     SCOPED_TRACE(file);
     const runner::Scenario s = runner::LoadScenarioFile(file, FullRegistry());
+    // A knocked mount (`events:`) would tilt the camera beyond the allowance: none has one.
+    EXPECT_TRUE(s.events.empty()) << "a mount event: add its rotation to kTiltAllowanceDeg";
     // The window emits with daylight on (what gamallo_domus_path_real draws); its glass's
     // mirror images are left out (a second reflection, at most 8 % of a lamp).
     const scene::World world = scene::ApplyWorldEffects(s.world, {true, false});
