@@ -26,3 +26,11 @@ omnisim_test(optics_opencv_test
     hyperbolic_omnidir_test.cpp
     toolbox_opencv_test.cpp
   DEPS optics opencv_core opencv_calib3d opencv_ccalib)
+
+# optics_viewpoint_test: the image error of a misaligned hyperbolic mirror's one-viewpoint
+# approximation, on the seed cameras as their files give them (config reads the files).
+omnisim_test(optics_viewpoint_test
+  SOURCES viewpoint_shift_test.cpp
+  DEPS optics config)
+# It solves the exact pixel with the Gauss-Newton that Project uses, internal to optics/src.
+target_include_directories(optics_viewpoint_test PRIVATE ${PROJECT_SOURCE_DIR}/optics/src)
