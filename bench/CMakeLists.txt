@@ -17,6 +17,13 @@ target_link_libraries(omnisim-render-frames PRIVATE bench_scene render opencv_im
 set_target_properties(omnisim-render-frames PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 omnisim_warnings(omnisim-render-frames)
 
+# build/omnisim-render-compare: one rendered image against another, the level differences
+# (docs/benchmarks.md, a change to the renderer measured).
+add_executable(omnisim-render-compare render_compare.cpp)
+target_link_libraries(omnisim-render-compare PRIVATE opencv_core opencv_imgcodecs)
+set_target_properties(omnisim-render-compare PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+omnisim_warnings(omnisim-render-compare)
+
 # build/omnisim-render-fillrate: llvmpipe's fill rate at a frame's sizes against the renderer
 # (docs/benchmarks.md, "The fill rate"); it uses render/'s GL helpers (gl_context.h) directly.
 add_executable(omnisim-render-fillrate render_fillrate.cpp)
