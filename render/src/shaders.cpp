@@ -183,39 +183,62 @@ float Visibility(vec3 p, vec3 l, float spread) {
 }
 #endif
 
-// The radiance of a surface of `colour` (rgb, emission) and `material` (variation, specular)
-// at `world` with `normal`.
-vec3 Radiance(vec3 world, vec3 normal, vec4 colour, vec4 material) {
+// The light that reaches a surface at `world` with `normal`, whatever its colour: the diffuse
+// sum (ambient included), the specular highlight and the shade noise in [-1, 1]. A paint
+// texel's three surfaces (the stripe and the substrates either side) share it: one lighting
+// evaluation (the lights, the shadows' search, the noise lookup) instead of three.
+struct Lighting {
+  float diffuse;
+  float highlight;
+  float noise;
+};
+
+Lighting LightAt(vec3 world, vec3 normal) {
   vec3 n = normalize(normal);
   vec3 view = normalize(u_eye_world - world);
   if (dot(n, view) < 0.0) n = -n;  // flat shapes are lit on the side seen
-  float diffuse = u_ambient;
-  float highlight = 0.0;
+  Lighting light;
+  light.diffuse = u_ambient;
+  light.highlight = 0.0;
   for (int i = 0; i < LIGHTS; ++i) {
     vec3 l = u_lights[i].xyz;
     float ndl = max(dot(n, l), 0.0);
 #ifdef SHADOWS
     if (ndl > 0.0 && n.z > 0.9 && world.z < SHADOW_RECEIVER_Z) ndl *= Visibility(world, l, u_light_spread[i]);
 #endif
-    diffuse += u_lights[i].w * ndl;
+    light.diffuse += u_lights[i].w * ndl;
 #ifdef SPECULAR
-    if (ndl > 0.0) highlight += u_lights[i].w * pow(max(dot(n, normalize(l + view)), 0.0), 24.0);
+    if (ndl > 0.0) light.highlight += u_lights[i].w * pow(max(dot(n, normalize(l + view)), 0.0), 24.0);
 #endif
   }
-  float shade = 1.0;
+  light.noise = 0.0;
 #ifdef VARIATION
   // The noise varies over the surface: in the world plane most nearly parallel to it (xy for
   // the floor, yz or xz for walls), not in world xy alone, which is constant up a wall.
   vec3 axis = abs(normal);
   vec2 st = axis.z >= max(axis.x, axis.y) ? world.xy : (axis.x >= axis.y ? world.yz : world.xz);
-  shade += material.x * (2.0 * texture(u_shade_noise, st * NOISE_SCALE).r - 1.0);
+  light.noise = 2.0 * texture(u_shade_noise, st * NOISE_SCALE).r - 1.0;
 #endif
-  vec3 radiance = colour.rgb * (shade * diffuse + colour.a) + vec3(material.y * highlight);
+  return light;
+}
+
+// The radiance of a surface of `colour` (rgb, emission) and `material` (variation, specular)
+// under `light`.
+vec3 Radiance(Lighting light, vec4 colour, vec4 material) {
+  float shade = 1.0;
+#ifdef VARIATION
+  shade += material.x * light.noise;
+#endif
+  vec3 radiance = colour.rgb * (shade * light.diffuse + colour.a) + vec3(material.y * light.highlight);
 #ifdef IR_FILTER
   const vec3 luma = vec3(0.2126, 0.7152, 0.0722);
   radiance = vec3(colour.a * max(dot(colour.rgb, luma), 0.25) + 0.03 * dot(radiance, luma));
 #endif
   return radiance;
+}
+
+vec3 Radiance(vec3 world, vec3 normal, vec4 colour, vec4 material) {
+  return Radiance(LightAt(world, normal), colour, material);
 }
 
 void Emit(vec3 radiance) {
@@ -365,12 +388,13 @@ void main() {
   if (on <= 0.0) discard;  // the surface below shows
   float above = 1.0 - below - on;
   int a = int(v_paint_shape.z), b = int(v_paint_shape.w);
-  vec3 radiance = on * Radiance(v_world, v_normal, v_colour, v_material);
+  Lighting light = LightAt(v_world, v_normal);
+  vec3 radiance = on * Radiance(light, v_colour, v_material);
   if (below > 0.0) {
-    radiance += below * Radiance(v_world, v_normal, vec4(u_substrate[a].rgb, 0.0), vec4(u_substrate[a].a, 0.0, 0.0, 0.0));
+    radiance += below * Radiance(light, vec4(u_substrate[a].rgb, 0.0), vec4(u_substrate[a].a, 0.0, 0.0, 0.0));
   }
   if (above > 0.0) {
-    radiance += above * Radiance(v_world, v_normal, vec4(u_substrate[b].rgb, 0.0), vec4(u_substrate[b].a, 0.0, 0.0, 0.0));
+    radiance += above * Radiance(light, vec4(u_substrate[b].rgb, 0.0), vec4(u_substrate[b].a, 0.0, 0.0, 0.0));
   }
   Emit(radiance);
   // Where two stripes cross, the one that covers the texel more is in front.
