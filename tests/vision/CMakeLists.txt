@@ -30,8 +30,8 @@ target_include_directories(vstereo_detector_test PRIVATE ${PROJECT_SOURCE_DIR}/t
 
 # The vertical stereo's calibration in the loop (vision/vstereo_calibration.h) on rendered frames
 # of decalibrated physical cameras: the mirror centre from its dark disc, the relative azimuth
-# from the posts.
+# from the posts, the elevations from the posts' tops (the rig's pose from their bearings).
 omnisim_test(vstereo_calibration_test
   SOURCES vstereo_calibration_test.cpp
-  DEPS vision render scene config)
+  DEPS vision localization render scene config)
 target_include_directories(vstereo_calibration_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # vstereo_rig.h

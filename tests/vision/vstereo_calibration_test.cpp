@@ -11,8 +11,10 @@
 #include <gtest/gtest.h>
 
 #include "omnisim/core/math.h"
+#include "omnisim/localization/vstereo_pose.h"
 #include "omnisim/optics/hyperbolic.h"
 #include "omnisim/render/renderer.h"
+#include "omnisim/scene/pose.h"
 #include "omnisim/vision/vstereo_calibration.h"
 #include "omnisim/vision/vstereo_detector.h"
 #include "vstereo_rig.h"
@@ -200,6 +202,220 @@ TEST(VStereoCalibration, ThePostsPutTheUpperCamerasAzimuthsOnTheLowerOnes) {
     EXPECT_LT(std::abs(core::WrapAngle(u->azimuth_rad - p.azimuth_rad)), 0.1 * kDeg) << ColourClassName(p.colour);
     EXPECT_NEAR(std::atan2(u->ray.y(), u->ray.x()), u->azimuth_rad, 1e-9);
   }
+}
+
+// One camera as the profile drew it (out/vstereo_grid_real/camera_truth.yaml): the lens and
+// mirror, and the mount's rotation (roll, pitch, yaw) and shift against its nominal place.
+struct DrawnCamera {
+  Decalibration optics;
+  Eigen::Vector3d rotate_deg;
+  Eigen::Vector3d position_m;
+};
+
+// The elevation (rad) at which `model` sees, through the pixel where the physical camera images
+// it, the robot-frame point `p`; the physical camera's mount is `robot_T_sensor`.
+std::optional<std::pair<double, double>> SeenAzimuthElevation(const optics::Camera& model,
+                                                                const optics::Camera& truth,
+                                                                const Eigen::Isometry3d& robot_T_sensor,
+                                                                const Eigen::Vector3d& p) {
+  const auto px = truth.Project(robot_T_sensor.inverse() * p);
+  if (!px) return std::nullopt;
+  const auto ray = model.Unproject(*px);
+  if (!ray) return std::nullopt;
+  const Eigen::Vector3d& d = ray->direction;
+  return std::make_pair(std::atan2(d.y(), d.x()), std::atan2(d.z(), std::hypot(d.x(), d.y())));
+}
+
+TEST(VStereoCalibration, ThePostsTopsBringBothCamerasElevationsBack) {
+  // Seeds 1 and 2 of the profile (camera_truth.yaml of vstereo_grid_real), everything drawn:
+  // centres, focal lengths, mirrors, mounts.
+  const DrawnCamera seeds[2][2] = {
+      {{{{-1.024, -0.995}, 0.97759, {-0.415, -0.297}, {0.0000047, 0.000234, -0.000745}},
+        {0.437, 0.579, 0.016}, {0.00149, 0.00081, -0.00218}},
+       {{{0.840, 0.705}, 1.00348, {0.800, -0.224}, {-0.000178, 0.000776, 0.0000304}},
+        {-0.319, -0.326, 0.140}, {-0.00024, 0.00389, 0.00051}}},
+      {{{{-1.909, -0.389}, 0.98293, {0.112, 0.161}, {0.000574, 0.000614, -0.000538}},
+        {0.150, 0.084, -0.226}, {-0.00005, -0.00066, -0.00342}},
+       {{{0.455, -0.027}, 1.00354, {0.859, 0.211}, {-0.000951, -0.00124, 0.000765}},
+        {-0.154, 0.132, 0.635}, {0.00241, 0.00116, 0.00238}}}};
+  const localization::PostRectangle field{2.010, 1.000};
+  const double post_height = 1.0, post_radius = 0.05;  // worlds/vertical_stereo_field.yaml's posts
+  for (int seed = 0; seed < 2; ++seed) {
+    Rig rig;
+    const optics::Camera believed[2] = {rig.scene.cameras[0].camera, rig.scene.cameras[1].camera};
+    const Eigen::Isometry3d nominal[2] = {rig.scene.cameras[0].parent_T_sensor, rig.scene.cameras[1].parent_T_sensor};
+    optics::Camera truth[2] = {believed[0], believed[1]};
+    Eigen::Isometry3d mount[2] = {nominal[0], nominal[1]};
+    for (std::size_t k = 0; k < 2; ++k) {
+      const DrawnCamera& d = seeds[seed][k];
+      truth[k] = Decalibrated(believed[k], d.optics.centre_px, d.optics.focal_scale, d.optics.tilt_deg,
+                              d.optics.offset_m);
+      mount[k].linear() = scene::PoseFromRpyDeg(Eigen::Vector3d::Zero(), d.rotate_deg).linear() * nominal[k].linear();
+      mount[k].translation() += d.position_m;
+      rig.scene.cameras[k].camera = truth[k];
+      rig.scene.cameras[k].parent_T_sensor = mount[k];
+    }
+    render::Renderer renderer(rig.scene);
+    const core::Pose2 pose{0.0, 0.0, 0.0};  // vstereo_grid_real's robot
+    const auto poses = rig.Poses(pose, Eigen::Vector3d(0, 0, -10));
+    // What the software does: each camera's centre from its disc (frame 1), then three frames'
+    // posts; the pose from the lower camera's bearings; the tops' errors fitted per frame, the
+    // median over the three.
+    optics::Camera calibrated[2] = {believed[0], believed[1]};
+    for (std::size_t k = 0; k < 2; ++k) {
+      const auto centre = MeasureMirrorCentre(RenderFrame(renderer, k, poses, 1), believed[k]);
+      ASSERT_TRUE(centre.has_value());
+      calibrated[k] = WithPrincipalPoint(believed[k], *centre);
+    }
+    const double heights[2] = {nominal[0].translation().z(), nominal[1].translation().z()};
+    ElevationCalibration calibration[2] = {ElevationCalibration(3), ElevationCalibration(3)};
+    for (std::uint64_t frame = 2; frame <= 4; ++frame) {
+      VStereoDetections seen[2];
+      cv::Mat image[2];
+      for (std::size_t k = 0; k < 2; ++k) {
+        image[k] = RenderFrame(renderer, k, poses, frame);
+        seen[k] = VStereoDetector(calibrated[k], rig.colours).Detect(image[k]);
+      }
+      std::vector<localization::PostBearing> bearings;
+      const auto classes = VStereoDetectorOptions::FieldPostClasses();
+      for (std::size_t i = 0; i < 4; ++i) {
+        const VStereoPost* p = seen[0].Post(classes[i]);
+        if (p && p->seen()) bearings.push_back({field.Posts()[i], p->azimuth_rad});
+      }
+      ASSERT_EQ(bearings.size(), 4u);
+      const auto fix = localization::SolveBearingPose(bearings);
+      ASSERT_TRUE(fix && fix->converged);
+      for (std::size_t k = 0; k < 2; ++k) {
+        std::vector<PostTopElevation> tops;
+        for (std::size_t i = 0; i < 4; ++i) {
+          const VStereoPost* p = seen[k].Post(classes[i]);
+          if (!p || !p->seen()) continue;
+          const auto top = MeasurePostTop(image[k], calibrated[k], *p);
+          if (!top) continue;
+          const Eigen::Vector2d q = fix->world_T_robot.Inverse() * field.Posts()[i];
+          tops.push_back({p->azimuth_rad, *top, ExpectedPostTop(q.norm(), post_height, post_radius, heights[k])});
+        }
+        EXPECT_GE(tops.size(), 3u) << "camera " << k << ", frame " << frame;
+        calibration[k].Add(tops);
+      }
+    }
+    for (std::size_t k = 0; k < 2; ++k) {
+      const ElevationError& e = calibration[k].error();
+      std::printf("seed %d, %s camera: measured - expected elevation %.3f + %.3f cos + %.3f sin deg (%d frames)\n",
+                  seed + 1, rig.scene.cameras[k].name.c_str(), e.offset_rad / kDeg, e.cos_rad / kDeg,
+                  e.sin_rad / kDeg, calibration[k].found());
+      EXPECT_EQ(calibration[k].found(), 3);
+    }
+    // Judged against the truth over Table 1's points (every 10 degrees of azimuth, L 0.4 to 1.8
+    // m, Z 0 to 0.7 m above the lower focus): each camera's elevation error, and the horizontal
+    // distance of eq. (1), L = B / (tan el_1 - tan el_2) with the believed baseline, without and
+    // with the correction.
+    const double baseline = heights[1] - heights[0];
+    double el_before[2] = {0, 0}, el_after[2] = {0, 0};
+    double dl_before = 0, dl_after = 0, far_before = 0, far_after = 0;
+    int n = 0, n_far = 0;
+    for (int a = -180; a < 180; a += 10) {
+      for (int li = 2; li <= 9; ++li) {
+        const double l = 0.2 * li;
+        for (int zi = 0; zi <= 7; ++zi) {
+          const double z = heights[0] + 0.1 * zi;
+          const Eigen::Vector3d p(l * std::cos(a * kDeg), l * std::sin(a * kDeg), z);
+          double tan_before[2], tan_after[2];
+          bool ok = true;
+          for (std::size_t k = 0; k < 2 && ok; ++k) {
+            const auto seen = SeenAzimuthElevation(calibrated[k], truth[k], mount[k], p);
+            if (!seen) {
+              ok = false;
+              break;
+            }
+            const double true_el = std::atan2(z - heights[k], l);
+            const double corrected = seen->second - calibration[k].error().At(seen->first);
+            el_before[k] = std::max(el_before[k], std::abs(seen->second - true_el));
+            el_after[k] = std::max(el_after[k], std::abs(corrected - true_el));
+            tan_before[k] = std::tan(seen->second);
+            tan_after[k] = std::tan(corrected);
+          }
+          if (!ok) continue;
+          const double before = std::abs(baseline / (tan_before[0] - tan_before[1]) - l);
+          const double after = std::abs(baseline / (tan_after[0] - tan_after[1]) - l);
+          dl_before += before;
+          dl_after += after;
+          ++n;
+          if (li >= 7) {
+            far_before += before;
+            far_after += after;
+            ++n_far;
+          }
+        }
+      }
+    }
+    ASSERT_GT(n, 1900);
+    dl_before /= n;
+    dl_after /= n;
+    far_before /= n_far;
+    far_after /= n_far;
+    std::printf("seed %d: worst elevation error lower %.3f -> %.3f deg, upper %.3f -> %.3f deg; eq. (1)'s mean |L| "
+                "error %.1f -> %.1f mm (L >= 1.4 m: %.1f -> %.1f mm) over %d points\n",
+                seed + 1, el_before[0] / kDeg, el_after[0] / kDeg, el_before[1] / kDeg, el_after[1] / kDeg,
+                1e3 * dl_before, 1e3 * dl_after, 1e3 * far_before, 1e3 * far_after, n);
+    // Measured: 164.9 -> 14.6 mm (seed 1) and 153.9 -> 18.5 mm (seed 2), 274 -> 22 and 250 -> 24
+    // mm at L >= 1.4 m; worst elevation error 0.82 -> 0.49 and 2.21 -> 0.48 degrees (seed 1),
+    // 1.72 -> 0.95 and 2.17 -> 0.55 (seed 2; the worst far from the posts' elevations).
+    EXPECT_GT(dl_before, 0.1);
+    EXPECT_LT(dl_after, 0.03);
+    EXPECT_LT(dl_after, 0.2 * dl_before);
+    EXPECT_LT(far_after, 0.035);
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_LT(el_after[k], 1.1 * kDeg) << k;
+      EXPECT_LT(el_after[k], 0.7 * el_before[k]) << k;  // 0.60 for seed 1's lower camera
+    }
+  }
+}
+
+TEST(VStereoCalibration, TheElevationErrorIsFittedAndTakenOffTheBlobs) {
+  // Four posts at the field's azimuths from the centre, an error 0.5 + 0.8 cos - 0.3 sin degrees.
+  const ElevationError truth{0.5 * kDeg, 0.8 * kDeg, -0.3 * kDeg};
+  std::vector<PostTopElevation> tops;
+  for (double az : {26.45, 153.55, -153.55, -26.45}) {
+    const double expected = ExpectedPostTop(2.245, 1.0, 0.05, 0.4);
+    tops.push_back({az * kDeg, expected + truth.At(az * kDeg), expected});
+  }
+  EXPECT_NEAR(ExpectedPostTop(2.245, 1.0, 0.05, 0.4), std::atan2(0.6, 2.195), 1e-12);
+  EXPECT_NEAR(ExpectedPostTop(2.245, 1.0, 0.05, 1.2), std::atan2(-0.2, 2.295), 1e-12);
+  const std::optional<ElevationError> fit = FitElevationError(tops);
+  ASSERT_TRUE(fit.has_value());
+  EXPECT_NEAR(fit->offset_rad, truth.offset_rad, 1e-9);
+  EXPECT_NEAR(fit->cos_rad, truth.cos_rad, 1e-9);
+  EXPECT_NEAR(fit->sin_rad, truth.sin_rad, 1e-9);
+  // Two posts: the offset alone, their mean.
+  tops.resize(2);
+  const std::optional<ElevationError> two = FitElevationError(tops);
+  ASSERT_TRUE(two.has_value());
+  EXPECT_NEAR(two->offset_rad, 0.5 * (truth.At(26.45 * kDeg) + truth.At(153.55 * kDeg)), 1e-12);
+  EXPECT_EQ(two->cos_rad, 0.0);
+  EXPECT_FALSE(FitElevationError({}).has_value());
+  // The median over the pairs; a pair without posts does not count.
+  ElevationCalibration calibration(2);
+  calibration.Add({});
+  EXPECT_EQ(calibration.found(), 0);
+  calibration.Add({{0.0, 0.010, 0.0}});
+  calibration.Add({{0.0, 0.020, 0.0}});
+  calibration.Add({{0.0, 0.900, 0.0}});  // past the pairs: not measured
+  EXPECT_EQ(calibration.found(), 2);
+  EXPECT_NEAR(calibration.error().offset_rad, 0.015, 1e-12);
+  // A blob's ray moved down by the error at its azimuth, its azimuth kept.
+  VStereoDetections seen;
+  VStereoBlob b;
+  b.azimuth_rad = 0.7;
+  b.elevation_rad = -0.2;
+  b.ray = Eigen::Vector3d(std::cos(-0.2) * std::cos(0.7), std::cos(-0.2) * std::sin(0.7), std::sin(-0.2));
+  seen.blobs.push_back(b);
+  const VStereoDetections corrected = ElevationCorrected(seen, truth);
+  const Eigen::Vector3d& r = corrected.blobs[0].ray;
+  EXPECT_NEAR(r.norm(), 1.0, 1e-12);
+  EXPECT_NEAR(std::atan2(r.y(), r.x()), 0.7, 1e-12);
+  EXPECT_NEAR(std::atan2(r.z(), std::hypot(r.x(), r.y())), -0.2 - truth.At(0.7), 1e-12);
+  EXPECT_NEAR(corrected.blobs[0].elevation_rad, -0.2 - truth.At(0.7), 1e-12);
 }
 
 }  // namespace

@@ -20,6 +20,34 @@ const optics::HyperbolicCamera& Hyperbolic(const optics::Camera& camera) {
   return *h;
 }
 
+// sRGB to linear light, per channel (the renderer mixes a pixel's rays in linear light).
+double LinearOf(double v) {
+  const double c = v / 255.0;
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+// The image at the sub-pixel position (pixel centres at integers), bilinear, in linear light;
+// nullopt outside the image's centres.
+std::optional<Eigen::Vector3d> SampleLinear(const cv::Mat& bgr, const Eigen::Vector2d& px) {
+  const double fu = std::floor(px.x()), fv = std::floor(px.y());
+  const int u = static_cast<int>(fu), v = static_cast<int>(fv);
+  if (!(u >= 0 && v >= 0 && u + 1 < bgr.cols && v + 1 < bgr.rows)) return std::nullopt;
+  const double a = px.x() - fu, b = px.y() - fv;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  const double w[2][2] = {{(1 - a) * (1 - b), a * (1 - b)}, {(1 - a) * b, a * b}};
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      const cv::Vec3b& c = bgr.at<cv::Vec3b>(v + i, u + j);
+      sum += w[i][j] * Eigen::Vector3d(LinearOf(c[0]), LinearOf(c[1]), LinearOf(c[2]));
+    }
+  }
+  return sum;
+}
+
+Eigen::Vector3d Direction(double azimuth, double elevation) {
+  return {std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation)};
+}
+
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -151,6 +179,105 @@ VStereoDetections AlignedToLower(VStereoDetections upper, const AzimuthDifferenc
   }
   for (VStereoBlob& b : upper.blobs) turn(b.ray, b.azimuth_rad);
   return upper;
+}
+
+std::optional<double> MeasurePostTop(const cv::Mat& bgr, const optics::Camera& camera, const VStereoPost& post,
+                                     double min_contrast) {
+  if (!post.seen() || bgr.type() != CV_8UC3) return std::nullopt;
+  const double az = post.azimuth_rad, top = post.elevation_max_rad;
+  // The elevation pitch there: a small step in elevation over the pixels it moves.
+  const auto p0 = camera.Project(Direction(az, top)), p1 = camera.Project(Direction(az, top + 1e-3));
+  if (!p0 || !p1 || !((*p1 - *p0).norm() > 0.0)) return std::nullopt;
+  const double pitch = 1e-3 / (*p1 - *p0).norm();
+  constexpr int kSteps = 30;  // each side of the highest pixel, 0.1 pitch apart
+  const int n = 2 * kSteps + 1;
+  std::vector<double> share(static_cast<std::size_t>(n), 0.0);
+  const double lines[3] = {-0.4, 0.0, 0.4};
+  for (double t : lines) {
+    const double a = az + t * post.azimuth_half_width_rad;
+    std::vector<Eigen::Vector3d> colour(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      const auto px = camera.Project(Direction(a, top + (k - kSteps) * 0.1 * pitch));
+      if (!px) return std::nullopt;
+      const auto c = SampleLinear(bgr, *px);
+      if (!c) return std::nullopt;
+      colour[static_cast<std::size_t>(k)] = *c;
+    }
+    // Inside: 3 to 2 pitches below the highest pixel; outside: 2 to 3 above.
+    Eigen::Vector3d inside = Eigen::Vector3d::Zero(), outside = Eigen::Vector3d::Zero();
+    for (int k = 0; k <= 10; ++k) {
+      inside += colour[static_cast<std::size_t>(k)] / 11.0;
+      outside += colour[static_cast<std::size_t>(n - 1 - k)] / 11.0;
+    }
+    const Eigen::Vector3d contrast = inside - outside;
+    if (!(contrast.norm() >= min_contrast)) return std::nullopt;
+    for (int k = 0; k < n; ++k) {
+      share[static_cast<std::size_t>(k)] +=
+          (colour[static_cast<std::size_t>(k)] - outside).dot(contrast) / contrast.squaredNorm() / 3.0;
+    }
+  }
+  for (int k = 0; k + 1 < n; ++k) {
+    const double s0 = share[static_cast<std::size_t>(k)], s1 = share[static_cast<std::size_t>(k + 1)];
+    if (s0 >= 0.5 && s1 < 0.5) {
+      const double f = (s0 - 0.5) / (s0 - s1);
+      return top + (k + f - kSteps) * 0.1 * pitch;
+    }
+  }
+  return std::nullopt;
+}
+
+double ExpectedPostTop(double horizontal_distance, double height, double radius, double camera_height) {
+  const double rise = height - camera_height;
+  return std::atan2(rise, rise >= 0.0 ? horizontal_distance - radius : horizontal_distance + radius);
+}
+
+std::optional<ElevationError> FitElevationError(const std::vector<PostTopElevation>& tops) {
+  std::vector<double> az, diff;
+  for (const PostTopElevation& t : tops) {
+    if (!std::isfinite(t.azimuth_rad) || !std::isfinite(t.measured_rad) || !std::isfinite(t.expected_rad)) continue;
+    az.push_back(t.azimuth_rad);
+    diff.push_back(t.measured_rad - t.expected_rad);
+  }
+  if (az.empty()) return std::nullopt;
+  ElevationError e;
+  if (az.size() < 3) {
+    for (double d : diff) e.offset_rad += d / static_cast<double>(diff.size());
+    return e;
+  }
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(az.size()), 3);
+  Eigen::VectorXd b(static_cast<Eigen::Index>(az.size()));
+  for (std::size_t i = 0; i < az.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    a(r, 0) = 1.0;
+    a(r, 1) = std::cos(az[i]);
+    a(r, 2) = std::sin(az[i]);
+    b(r) = diff[i];
+  }
+  const Eigen::Vector3d x = a.colPivHouseholderQr().solve(b);
+  if (!x.allFinite()) return std::nullopt;
+  e.offset_rad = x(0);
+  e.cos_rad = x(1);
+  e.sin_rad = x(2);
+  return e;
+}
+
+void ElevationCalibration::Add(const std::vector<PostTopElevation>& tops) {
+  if (found() >= pairs_) return;
+  const std::optional<ElevationError> e = FitElevationError(tops);
+  if (!e) return;
+  offsets_.push_back(e->offset_rad);
+  cos_.push_back(e->cos_rad);
+  sin_.push_back(e->sin_rad);
+  error_ = {Median(offsets_), Median(cos_), Median(sin_)};
+}
+
+VStereoDetections ElevationCorrected(VStereoDetections seen, const ElevationError& error) {
+  for (VStereoBlob& b : seen.blobs) {
+    const double elevation = std::atan2(b.ray.z(), std::hypot(b.ray.x(), b.ray.y())) - error.At(b.azimuth_rad);
+    b.ray = Direction(b.azimuth_rad, elevation);
+    b.elevation_rad = elevation;
+  }
+  return seen;
 }
 
 }  // namespace omnisim::vision

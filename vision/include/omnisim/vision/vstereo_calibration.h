@@ -18,7 +18,17 @@
 //   In each of the first `azimuth_pairs` frame pairs; the median of each term over them turns
 //   the upper camera's detections onto the lower camera's azimuths before the match.
 //
-// Both are deterministic (a fixed RANSAC seed, medians of what was seen in order).
+// - Each camera's elevations, from the posts' tops (issue 14, `elevation_pairs`): what the two
+//   above leave goes straight into eq. (1) (dL = L^2 / B del: a degree at L = 1.8 m is 190 mm).
+//   Once the rig's pose is known from the posts' bearings, each post's top (known height, known
+//   place in the survey) has an expected elevation in each camera; its measured one is the
+//   sub-pixel half-level crossing of the post's colour against the wall behind it along its
+//   radial line (MeasurePostTop). Measured minus expected over the posts is fitted per camera
+//   as e0 + c cos(az) + s sin(az) (a tilted mirror or mount, a vertical shift of the mirror: the
+//   same form as the azimuths'), each term the median over the first `elevation_pairs` frame
+//   pairs, and every ball's and obstacle's ray is moved down by it before eq. (1).
+//
+// All are deterministic (a fixed RANSAC seed, medians of what was seen in order).
 #pragma once
 
 #include <cmath>
@@ -111,5 +121,59 @@ class RelativeAzimuthCalibration {
 // the common axis (sensor z) by -difference.At(its azimuth), its azimuth with it; the pixels
 // stay where they were seen.
 VStereoDetections AlignedToLower(VStereoDetections upper, const AzimuthDifference& difference);
+
+// A camera's elevation error, measured minus true, as a function of the azimuth, rad.
+struct ElevationError {
+  double offset_rad = 0.0, cos_rad = 0.0, sin_rad = 0.0;
+  double At(double azimuth) const { return offset_rad + cos_rad * std::cos(azimuth) + sin_rad * std::sin(azimuth); }
+};
+
+// The elevation (sensor frame, rad) of the top edge of `post` as `camera` images it: along three
+// radial lines through the post's centre line (its azimuth and +-0.4 of its half-width), from 3
+// elevation pitches below the blob's highest pixel to 3 above, the image sampled bilinearly in
+// linear light every 0.1 pitch and each sample split between the post's colour (the mean 2 to 3
+// pitches inside) and the background's (2 to 3 pitches outside); the edge is where the lines'
+// mean share first falls through one half. nullopt when the post is not seen, a line leaves
+// the image, the two colours differ by less than `min_contrast` (linear, Euclidean) or no
+// crossing is found.
+std::optional<double> MeasurePostTop(const cv::Mat& bgr, const optics::Camera& camera, const VStereoPost& post,
+                                     double min_contrast = 0.05);
+
+// One post's top as one camera measured it and as the rig's pose predicts it.
+struct PostTopElevation {
+  double azimuth_rad = 0.0;   // the post's azimuth in that camera's sensor frame
+  double measured_rad = 0.0;  // MeasurePostTop
+  double expected_rad = 0.0;  // atan2(height - camera height, horizontal distance - post radius)
+};
+
+// The elevation of a vertical cylinder's top edge as seen from a viewpoint at `camera_height`
+// whose axis is `horizontal_distance` from the cylinder's: the near point of its rim,
+// atan2(height - camera_height, distance - radius) (the highest of the rim's points when the
+// viewpoint is below the top; the far point, distance + radius, when above it).
+double ExpectedPostTop(double horizontal_distance, double height, double radius, double camera_height);
+
+// measured - expected over the posts fitted as e0 + c cos(az) + s sin(az): the three terms by
+// least squares with 3 or more posts, the offset alone (the mean) with 1 or 2; nullopt with none.
+std::optional<ElevationError> FitElevationError(const std::vector<PostTopElevation>& tops);
+
+// One camera's elevation error: each term the median over the first `pairs` frame pairs that gave one.
+class ElevationCalibration {
+ public:
+  explicit ElevationCalibration(int pairs) : pairs_(pairs) {}
+  // Fits the pair's tops while fewer than `pairs` pairs gave an error.
+  void Add(const std::vector<PostTopElevation>& tops);
+  const ElevationError& error() const { return error_; }  // zero until a pair gave one
+  int found() const { return static_cast<int>(offsets_.size()); }
+
+ private:
+  int pairs_;
+  std::vector<double> offsets_, cos_, sin_;
+  ElevationError error_;
+};
+
+// The detections' blobs (balls and obstacles) with their elevation corrected: each ray turned
+// about the horizontal axis across its azimuth by -error.At(its azimuth), azimuth kept; the
+// posts and the pixels stay as they were seen.
+VStereoDetections ElevationCorrected(VStereoDetections seen, const ElevationError& error);
 
 }  // namespace omnisim::vision
