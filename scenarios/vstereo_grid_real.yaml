@@ -65,8 +65,15 @@ robots:
     # (`centre_frames`), and the upper camera's azimuths against the lower's from the four posts
     # in the first 10 frame pairs (`azimuth_pairs`); 10 of each: 1 s at 10 Hz, the medians of
     # frames that differ only by the sensor noise and the ball's first two places.
+    # And each camera's elevations (issue 14; added after the runs above, which missed the
+    # paper by 2.1x with an error growing as L^2, an elevation bias in eq. (1)): the four posts'
+    # tops (the field's survey: 1.0 m high, 0.05 m radius) against where the pose from their
+    # bearings puts them, measured minus expected fitted per camera as e0 + c cos(az) + s sin(az)
+    # (a tilted mirror or mount) in the first 10 frame pairs (`elevation_pairs`): 10 for the
+    # same reason as the two above, the robot standing still while they are measured.
     perception: {type: vstereo, colours: colours/vstereo.yaml, pillar_sectors: [[168.4, -168.4]], centre_frames: 10}
-    localization: {type: vstereo, obstacle_pose: odometry, azimuth_pairs: 10}
+    localization: {type: vstereo, obstacle_pose: odometry, azimuth_pairs: 10, elevation_pairs: 10,
+                   post_height: 1.0, post_radius: 0.05}
     controller: {type: scripted, commands: [{t: 0}]}
 
 ball:

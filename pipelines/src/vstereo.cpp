@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -49,6 +50,9 @@ using runner::StageSetup;
 struct VStereoSeen {
   bool lower = true;  // the lower camera's frame (else the upper one's)
   vision::VStereoDetections detections;
+  // Each post's top edge as this camera images it (vision::MeasurePostTop; NaN where not
+  // measured), one per detections.posts, for the elevations' calibration in the loop.
+  std::vector<double> post_tops_rad;
 };
 
 // The two cameras' names, `lower` and `upper` keys of either stage.
@@ -126,6 +130,10 @@ class VStereoPerceptionStage : public runner::Perception {
     VStereoSeen seen;
     seen.lower = which == 0;
     seen.detections = detectors_[which]->Detect(frame.image);
+    for (const vision::VStereoPost& post : seen.detections.posts) {
+      const std::optional<double> top = vision::MeasurePostTop(frame.image, detectors_[which]->camera(), post);
+      seen.post_tops_rad.push_back(top.value_or(std::numeric_limits<double>::quiet_NaN()));
+    }
     total_ms_ += Ms(Clock::now() - t0);
     ++frames_[which];
     for (const vision::VStereoBlob& b : seen.detections.blobs) {
@@ -310,6 +318,12 @@ struct LocalizationConfig {
   // The upper camera's azimuth against the lower's from the posts both see, in the first
   // `azimuth_pairs` frame pairs (vision::RelativeAzimuthCalibration); 0: none.
   int azimuth_pairs = 0;
+  // Each camera's elevation error from the posts' tops in the first `elevation_pairs` frame
+  // pairs whose least-squares pose converged (vision::ElevationCalibration); 0: none. The
+  // posts' surveyed height and radius (`post_height`, `post_radius`: the field's posts).
+  int elevation_pairs = 0;
+  double post_height = 1.0;   // m
+  double post_radius = 0.05;  // m
 };
 
 // One camera's mount, as the rig sees it: the height of its focus, the xy of its axis, its yaw.
@@ -337,7 +351,11 @@ RigMount MountOf(const std::string& file, const std::string& key, const RobotCon
 class VStereoEstimator : public runner::Estimator {
  public:
   VStereoEstimator(const LocalizationConfig& c, const RobotContext& robot)
-      : c_(c), start_(robot.known_world_T_robot_start), filter_(c.filter), azimuth_(c.azimuth_pairs) {
+      : c_(c),
+        start_(robot.known_world_T_robot_start),
+        filter_(c.filter),
+        azimuth_(c.azimuth_pairs),
+        elevation_{vision::ElevationCalibration(c.elevation_pairs), vision::ElevationCalibration(c.elevation_pairs)} {
     const runner::CameraInfo lower = HyperbolicCamera(c.file, "localization", "lower", c.names.lower, robot);
     const runner::CameraInfo upper = HyperbolicCamera(c.file, "localization", "upper", c.names.upper, robot);
     mounts_[0] = MountOf(c.file, "lower", robot, lower);
@@ -408,6 +426,17 @@ class VStereoEstimator : public runner::Estimator {
       (*m)["vstereo.calibration.relative_azimuth_cos_deg"] = azimuth_.difference().cos_rad * core::kRadToDeg;
       (*m)["vstereo.calibration.relative_azimuth_sin_deg"] = azimuth_.difference().sin_rad * core::kRadToDeg;
     }
+    if (c_.elevation_pairs > 0) {
+      const char* const which[2] = {"lower", "upper"};
+      for (int k = 0; k < 2; ++k) {
+        const vision::ElevationError& error = elevation_[k].error();
+        const std::string prefix = "vstereo.calibration.elevation";
+        (*m)[prefix + "_pairs." + which[k]] = elevation_[k].found();
+        (*m)[prefix + "_deg." + which[k]] = error.offset_rad * core::kRadToDeg;
+        (*m)[prefix + "_cos_deg." + which[k]] = error.cos_rad * core::kRadToDeg;
+        (*m)[prefix + "_sin_deg." + which[k]] = error.sin_rad * core::kRadToDeg;
+      }
+    }
   }
 
  private:
@@ -421,8 +450,8 @@ class VStereoEstimator : public runner::Estimator {
     auto& other = pending_[1 - k];
     if (other && std::abs(other->first - stamp) <= c_.pair_tolerance) {
       const auto t0 = Clock::now();
-      const vision::VStereoDetections& lower = seen.lower ? seen.detections : other->second;
-      const vision::VStereoDetections& upper = seen.lower ? other->second : seen.detections;
+      const VStereoSeen& lower = seen.lower ? seen : other->second;
+      const VStereoSeen& upper = seen.lower ? other->second : seen;
       Pair(lower, upper, stamp, e);
       total_ms_ += Ms(Clock::now() - t0);
       other.reset();
@@ -433,7 +462,7 @@ class VStereoEstimator : public runner::Estimator {
       other.reset();
     }
     if (pending_[k]) ++unpaired_;
-    pending_[k] = std::make_pair(stamp, seen.detections);
+    pending_[k] = std::make_pair(stamp, seen);
   }
 
   void Score(const std::string& name, double stamp, const core::Pose2& pose, Estimate* e) {
@@ -448,23 +477,58 @@ class VStereoEstimator : public runner::Estimator {
     e->scored.push_back(s);
   }
 
-  void Pair(const vision::VStereoDetections& lower, const vision::VStereoDetections& upper_seen, double stamp,
-            Estimate* e) {
+  // The calibration in the loop of the elevations: each camera's posts' tops against where the
+  // pose puts them (their horizontal distance from the rig's axis, the surveyed height and
+  // radius, the camera's believed height).
+  void CalibrateElevations(const VStereoSeen& lower, const VStereoSeen& upper, const core::Pose2& world_T_robot) {
+    const std::vector<vision::ColourClass> classes = vision::VStereoDetectorOptions::FieldPostClasses();
+    const std::array<localization::Vec2, 4> posts = c_.field.Posts();
+    const core::Pose2 robot_T_world = world_T_robot.Inverse();
+    for (int k = 0; k < 2; ++k) {
+      const VStereoSeen& seen = k == 0 ? lower : upper;
+      std::vector<vision::PostTopElevation> tops;
+      for (std::size_t j = 0; j < seen.detections.posts.size() && j < seen.post_tops_rad.size(); ++j) {
+        const vision::VStereoPost& post = seen.detections.posts[j];
+        const auto i = static_cast<std::size_t>(std::find(classes.begin(), classes.end(), post.colour) - classes.begin());
+        if (!post.seen() || i >= posts.size() || !std::isfinite(seen.post_tops_rad[j])) continue;
+        const double distance = (robot_T_world * posts[i] - mounts_[k].axis_xy).norm();
+        tops.push_back({post.azimuth_rad, seen.post_tops_rad[j],
+                        vision::ExpectedPostTop(distance, c_.post_height, c_.post_radius, mounts_[k].height)});
+      }
+      elevation_[k].Add(tops);
+    }
+  }
+
+  void Pair(const VStereoSeen& lower_frame, const VStereoSeen& upper_frame, double stamp, Estimate* e) {
+    const vision::VStereoDetections& lower_seen = lower_frame.detections;
+    const vision::VStereoDetections& upper_seen = upper_frame.detections;
     ++pairs_;
     // The calibration in the loop: the upper camera put onto the lower camera's azimuths by the
     // posts both see (this pair's included while it is measured).
     std::optional<vision::VStereoDetections> turned;
     if (c_.azimuth_pairs > 0) {
-      azimuth_.Add(lower, upper_seen);
+      azimuth_.Add(lower_seen, upper_seen);
       turned = vision::AlignedToLower(upper_seen, azimuth_.difference());
     }
-    const vision::VStereoDetections& upper = turned ? *turned : upper_seen;
+    const vision::VStereoDetections& upper_posts = turned ? *turned : upper_seen;
     const core::Pose2 odom = odometry_.At(stamp);
     if (last_pair_odom_) filter_.Predict(core::Between(*last_pair_odom_, odom));
     last_pair_odom_ = odom;
     const core::Pose2 predicted = filter_.world_T_robot();
     const localization::Mat3 predicted_cov = filter_.covariance();
-    Localize(lower, upper, stamp, predicted, predicted_cov, e);
+    const std::optional<core::Pose2> pose = Localize(lower_seen, upper_posts, stamp, predicted, predicted_cov, e);
+    // The elevations' calibration in the loop, on this pair's pose from the posts' bearings, and
+    // each camera's balls and obstacles corrected by it (the upper camera's before it is turned
+    // onto the lower's azimuths, at the azimuths it was fitted at).
+    std::optional<vision::VStereoDetections> lowered[2];
+    if (c_.elevation_pairs > 0) {
+      if (pose) CalibrateElevations(lower_frame, upper_frame, *pose);
+      lowered[0] = vision::ElevationCorrected(lower_seen, elevation_[0].error());
+      lowered[1] = vision::ElevationCorrected(upper_seen, elevation_[1].error());
+      if (c_.azimuth_pairs > 0) lowered[1] = vision::AlignedToLower(*lowered[1], azimuth_.difference());
+    }
+    const vision::VStereoDetections& lower = lowered[0] ? *lowered[0] : lower_seen;
+    const vision::VStereoDetections& upper = lowered[1] ? *lowered[1] : upper_posts;
     const core::Pose2 fused = filter_.world_T_robot();
     if (Finite(fused)) {
       fused_at_ = std::make_pair(fused, odom);
@@ -501,8 +565,11 @@ class VStereoEstimator : public runner::Estimator {
     return out;
   }
 
-  void Localize(const vision::VStereoDetections& lower, const vision::VStereoDetections& upper, double stamp,
-                const core::Pose2& predicted, const localization::Mat3& predicted_cov, Estimate* e) {
+  // The pair's pose fixes; returns the least-squares pose from the bearings alone, where it
+  // converged, is observable and within lsq_max_sigma (not the one with the prediction's prior).
+  std::optional<core::Pose2> Localize(const vision::VStereoDetections& lower, const vision::VStereoDetections& upper,
+                                      double stamp, const core::Pose2& predicted,
+                                      const localization::Mat3& predicted_cov, Estimate* e) {
     const auto bearings = Bearings(lower, upper);
     const std::array<localization::Vec2, 4> posts = c_.field.Posts();
     std::vector<localization::PostBearing> seen;
@@ -512,7 +579,7 @@ class VStereoEstimator : public runner::Estimator {
       seen.push_back({posts[i], bearings[i]->first});
       sigma_sum += bearings[i]->second;
     }
-    if (seen.empty()) return;
+    if (seen.empty()) return std::nullopt;
     const double sigma = sigma_sum / static_cast<double>(seen.size());
     // Eq. (2), with all four.
     if (seen.size() == 4) {
@@ -534,6 +601,8 @@ class VStereoEstimator : public runner::Estimator {
     std::optional<localization::BearingPoseFix> lsq;
     if (seen.size() >= 3) lsq = localization::SolveBearingPose(seen, options);
     const bool weak = !lsq || !lsq->converged || !lsq->observable || lsq->position_sigma_max > c_.lsq_max_sigma;
+    const std::optional<core::Pose2> from_bearings =
+        weak || !Finite(lsq->world_T_robot) ? std::nullopt : std::optional<core::Pose2>(lsq->world_T_robot);
     if (weak && Finite(predicted) && predicted_cov.allFinite()) {
       const std::optional<localization::BearingPoseFix> with_prior =
           localization::SolveBearingPose(seen, options, localization::PosePrior{predicted, predicted_cov});
@@ -554,6 +623,7 @@ class VStereoEstimator : public runner::Estimator {
     // The filter takes the bearings themselves (their sigma is the detector's).
     const localization::FilterUpdateCount count = filter_.UpdateBearings(seen);
     bearings_rejected_ += count.rejected;
+    return from_bearings;
   }
 
   // Both cameras see one sphere: at the triangulated point (robot frame, on the lower camera's
@@ -646,9 +716,10 @@ class VStereoEstimator : public runner::Estimator {
   localization::CoaxialStereoOptions stereo_;
   localization::BearingPoseFilter filter_;
   vision::RelativeAzimuthCalibration azimuth_;
+  std::array<vision::ElevationCalibration, 2> elevation_;  // lower, upper
   std::optional<core::Pose2> last_pair_odom_;
   std::optional<std::pair<core::Pose2, core::Pose2>> fused_at_;  // (world_T_robot, odom_T_robot)
-  std::array<std::optional<std::pair<double, vision::VStereoDetections>>, 2> pending_;
+  std::array<std::optional<std::pair<double, VStereoSeen>>, 2> pending_;
   std::optional<Eigen::Vector3d> obstacle_;
   int pairs_ = 0, unpaired_ = 0, matches_ = 0, obstacles_ = 0, other_obstacles_ = 0;
   std::array<int, kRefusals.size()> refused_{};
@@ -686,6 +757,9 @@ Maker<runner::Estimator> LocalizationFactory(config::MapReader& p, const StageSe
   c.bearing_sigma_floor = InRange(p, "bearing_sigma_floor", c.bearing_sigma_floor, 1e-5, 0.1);
   c.max_ball_size_mismatch = InRange(p, "max_ball_size_mismatch", c.max_ball_size_mismatch, 0.01, 10.0);
   c.azimuth_pairs = internal::IntInRange(p, "azimuth_pairs", c.azimuth_pairs, 0, 1000);
+  c.elevation_pairs = internal::IntInRange(p, "elevation_pairs", c.elevation_pairs, 0, 1000);
+  c.post_height = InRange(p, "post_height", c.post_height, 0.01, 50.0);
+  c.post_radius = InRange(p, "post_radius", c.post_radius, 0.0, 1.0);
   c.filter.bearing_sigma = InRange(p, "filter_bearing_sigma", c.filter.bearing_sigma, 1e-5, 0.5);
   if (const auto error = c.field.Validate()) {
     throw OptionsError(p, *error, {{"half_length", "half_length"}, {"half_width", "half_width"}}, "post rectangle");
@@ -814,6 +888,11 @@ const std::vector<std::string>& VStereoLocalizationMetrics() {
                                   "vstereo.calibration.azimuth_pairs", "vstereo.calibration.relative_azimuth_deg",
                                   "vstereo.calibration.relative_azimuth_cos_deg",
                                   "vstereo.calibration.relative_azimuth_sin_deg"};
+    for (const char* k : {"lower", "upper"}) {
+      for (const char* term : {"_pairs.", "_deg.", "_cos_deg.", "_sin_deg."}) {
+        n.push_back(std::string("vstereo.calibration.elevation") + term + k);
+      }
+    }
     for (const auto& r : kRefusals) n.push_back(std::string("vstereo.refused.") + r.second);
     for (const char* pose : {"vstereo.paper", "vstereo.lsq", "vstereo.fused", "vstereo.odometry", "vstereo.lsq.on_circle",
                              "vstereo.lsq.near_circle", "vstereo.lsq.off_circle"}) {

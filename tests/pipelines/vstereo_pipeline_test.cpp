@@ -80,6 +80,10 @@ TEST(VStereoStages, BadParametersNameTheKeyAndTheRule) {
       {"{type: vstereo, colours: colours/vstereo.yaml, centre_frames: 2.5}", l, c, "centre_frames",
        "must be a whole number"},
       {p, "{type: vstereo, azimuth_pairs: 1001}", c, "azimuth_pairs", "must lie in [0, 1000]"},
+      {p, "{type: vstereo, elevation_pairs: -1}", c, "elevation_pairs", "must lie in [0, 1000]"},
+      {p, "{type: vstereo, elevation_pairs: 1.5}", c, "elevation_pairs", "must be a whole number"},
+      {p, "{type: vstereo, post_height: 0}", c, "post_height", "must lie in [0.01, 50]"},
+      {p, "{type: vstereo, post_radius: -0.1}", c, "post_radius", "must lie in [0, 1]"},
       {p, "{type: vstereo, obstacle_pose: truth}", c, "obstacle_pose", "must be fused or odometry"},
       {p, "{type: vstereo, sign_rule: guess}", c, "sign_rule", "must be paper or predicted"},
       {p, "{type: vstereo, half_width: 0}", c, "half_width", "must lie in [0.1, 50]"},
@@ -236,8 +240,10 @@ TEST(VStereoRendered, TableOneItsLastColumnIsWithinHalfThePapers) {
 // A decalibrated rig (fixed errors: each camera's centre moved and its mount turned about the
 // common axis; mirrors aligned) looking at the ball held at L = 1.0 and 1.8 m, Z = 0 and 0.3 m,
 // three azimuths; `calibration` adds the stages' keys of the calibration in the loop.
-std::string DecalibratedRig(bool calibration) {
-  return std::string(R"(
+// `tilted`: the mounts also rolled and pitched and the mirrors tilted (elevation errors), and
+// `elevations` the localization's elevation_pairs (with the other calibration).
+std::string DecalibratedRig(bool calibration, bool tilted = false, bool elevations = false) {
+  return std::string() + R"(
 world: vertical_stereo_field
 duration: 4.8
 seed: 5
@@ -247,13 +253,17 @@ robots:
     start: {position: [0.0, 0.0], yaw_deg: 0}
     cameras:
       - {name: lower, file: cameras/vertical_stereo_lower.yaml, pose: {position: [0, 0, 0.40]}, rate_hz: 10,
-         sensor: {noise_sigma: 2.5, blur_sigma: 0.5}, truth: {centre_px: [1.2, -0.7], mount: {rotate_deg: [0, 0, -0.3]}}}
+         sensor: {noise_sigma: 2.5, blur_sigma: 0.5}, truth: {centre_px: [1.2, -0.7], )" +
+         (tilted ? "mirror_tilt_deg: [0.4, 0.2], mount: {rotate_deg: [0.4, -0.3, -0.3]}" : "mount: {rotate_deg: [0, 0, -0.3]}") +
+         R"(}}
       - {name: upper, file: cameras/vertical_stereo_upper.yaml, pose: {position: [0, 0, 0.70]}, rate_hz: 10,
-         sensor: {noise_sigma: 2.5, blur_sigma: 0.5}, truth: {centre_px: [-0.8, 0.9], mount: {rotate_deg: [0, 0, 0.5]}}}
-    perception: {type: vstereo, colours: colours/vstereo.yaml)") +
+         sensor: {noise_sigma: 2.5, blur_sigma: 0.5}, truth: {centre_px: [-0.8, 0.9], )" +
+         (tilted ? "mirror_tilt_deg: [-0.3, 0.5], mount: {rotate_deg: [-0.3, 0.4, 0.5]}" : "mount: {rotate_deg: [0, 0, 0.5]}") +
+         R"(}}
+    perception: {type: vstereo, colours: colours/vstereo.yaml)" +
          (calibration ? ", centre_frames: 10" : "") + R"(}
     localization: {type: vstereo, obstacle_pose: odometry)" +
-         (calibration ? ", azimuth_pairs: 10" : "") + R"(}
+         (calibration ? ", azimuth_pairs: 10" : "") + (elevations ? ", elevation_pairs: 10" : "") + R"(}
     controller: {type: scripted, commands: [{t: 0}]}
 ball:
   radius: 0.075
@@ -306,6 +316,35 @@ TEST(VStereoRendered, TheCalibrationInTheLoopMatchesWhatTheDecalibratedRigDoesNo
   EXPECT_LT(without.at("vstereo.matches"), 0.5 * with.at("vstereo.matches"));
   EXPECT_GT(without.at("vstereo.grid.mean_horizontal_error_mm"), 100.0);
   EXPECT_LT(with.at("vstereo.grid.mean_horizontal_error_mm"), 40.0);
+  EXPECT_EQ(with.at("vstereo.nan_count"), 0.0);
+}
+
+TEST(VStereoRendered, TheElevationsFromThePostsTopsTakeTheTiltsOutOfEquationOne) {
+  const auto run = [](bool elevations) {
+    return runner::RunScenario(runner::LoadScenarioFile(omnisim::testing::WriteTempFile(
+                                                            "vstereo_tilted.yaml", DecalibratedRig(true, true, elevations)),
+                                                        FullRegistry()))
+        .metrics;
+  };
+  const auto without = run(false), with = run(true);
+  for (const auto* m : {&without, &with}) {
+    std::printf("%s elevation_pairs: cells %.0f, matches %.0f, mean horizontal error %.1f mm\n",
+                m == &with ? "with" : "without", m->at("vstereo.grid.cells_seen"), m->at("vstereo.matches"),
+                m->count("vstereo.grid.mean_horizontal_error_mm") ? m->at("vstereo.grid.mean_horizontal_error_mm") : -1.0);
+  }
+  for (const char* k : {"lower", "upper"}) {
+    for (const char* term : {"_deg.", "_cos_deg.", "_sin_deg."}) {
+      const std::string name = std::string("vstereo.calibration.elevation") + term + k;
+      std::printf("  %s = %.4f\n", name.c_str(), with.at(name));
+    }
+    EXPECT_EQ(with.at(std::string("vstereo.calibration.elevation_pairs.") + k), 10.0) << k;
+  }
+  EXPECT_EQ(without.count("vstereo.calibration.elevation_pairs.lower"), 0u);
+  // The tilts (0.5 degrees of mount, 0.45 to 0.6 of mirror per camera) put the ball several
+  // degrees of parallax off at 1.8 m; the posts' tops take them out (measured in the report).
+  EXPECT_EQ(with.at("vstereo.grid.cells_seen"), 4.0);
+  EXPECT_GT(without.at("vstereo.grid.mean_horizontal_error_mm"), 60.0);
+  EXPECT_LT(with.at("vstereo.grid.mean_horizontal_error_mm"), 0.5 * without.at("vstereo.grid.mean_horizontal_error_mm"));
   EXPECT_EQ(with.at("vstereo.nan_count"), 0.0);
 }
 
