@@ -60,7 +60,12 @@
 //   bearing sigma), azimuth_pairs (0, [0, 1000]: the calibration in the loop, the upper
 //   camera's azimuths put onto the lower's by the posts both see in the first N pairs,
 //   vision::RelativeAzimuthCalibration; metrics vstereo.calibration.azimuth_pairs and
-//   vstereo.calibration.relative_azimuth_deg, _cos_deg, _sin_deg).
+//   vstereo.calibration.relative_azimuth_deg, _cos_deg, _sin_deg), elevation_pairs (0,
+//   [0, 1000]: each camera's elevation error from the posts' tops, surveyed post_height (m, 1.0)
+//   and post_radius (m, 0.05), on the first N pairs' least-squares pose, taken off the balls'
+//   and obstacles' rays, vision::ElevationCalibration; metrics
+//   vstereo.calibration.elevation_pairs.{lower,upper}, elevation_deg, elevation_cos_deg,
+//   elevation_sin_deg of each).
 //   Metrics: vstereo.frame_pairs, vstereo.unpaired_frames, vstereo.matches,
 //   vstereo.obstacles (accepted triangulations), vstereo.refused.<reason> (eq. (1)'s refusals,
 //   localization::StereoRefusal), vstereo.paper.four_posts (pairs with all four posts),
