@@ -1,7 +1,7 @@
 // The vertical stereo rig's calibration in the loop, from the frames the software gets
 // (issue 14: the software has only the camera files, its belief; the physical cameras differ).
-// Two things the radial epipolar match (MatchRadial) cannot tolerate are measured, and nothing
-// else (docs/vstereo_method.md, "Calibration in the loop"):
+// Two things the radial epipolar match (MatchRadial) cannot tolerate are measured, and a third
+// that eq. (1) cannot (docs/vstereo_method.md, "Calibration in the loop"):
 //
 // - Each camera's image centre, the principal point: from the dark disc at the mirror's middle
 //   (the lens's own reflection and the blind centre, EstimateCentreDisc), in each of a camera's
