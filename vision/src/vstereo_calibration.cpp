@@ -54,6 +54,22 @@ double Median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// values ~ x0 + x1 cos(az) + x2 sin(az) by least squares (3 or more values); nullopt when not finite.
+std::optional<Eigen::Vector3d> FitOffsetCosSin(const std::vector<double>& az, const std::vector<double>& values) {
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(az.size()), 3);
+  Eigen::VectorXd b(static_cast<Eigen::Index>(az.size()));
+  for (std::size_t i = 0; i < az.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    a(r, 0) = 1.0;
+    a(r, 1) = std::cos(az[i]);
+    a(r, 2) = std::sin(az[i]);
+    b(r) = values[i];
+  }
+  const Eigen::Vector3d x = a.colPivHouseholderQr().solve(b);
+  if (!x.allFinite()) return std::nullopt;
+  return x;
+}
+
 }  // namespace
 
 std::optional<core::ParamError> VStereoCalibrationOptions::Validate() const {
@@ -140,32 +156,26 @@ std::optional<AzimuthDifference> PostAzimuthDifference(const VStereoDetections& 
     d.offset_rad = std::atan2(std::sin(diff[0]) + std::sin(diff[1]), std::cos(diff[0]) + std::cos(diff[1]));
     return d;
   }
-  Eigen::MatrixXd a(static_cast<Eigen::Index>(az.size()), 3);
-  Eigen::VectorXd b(static_cast<Eigen::Index>(az.size()));
-  for (std::size_t i = 0; i < az.size(); ++i) {
-    const auto r = static_cast<Eigen::Index>(i);
-    a(r, 0) = 1.0;
-    a(r, 1) = std::cos(az[i]);
-    a(r, 2) = std::sin(az[i]);
-    b(r) = diff[i];
-  }
-  const Eigen::Vector3d x = a.colPivHouseholderQr().solve(b);
-  if (!x.allFinite()) return std::nullopt;
-  d.offset_rad = x(0);
-  d.cos_rad = x(1);
-  d.sin_rad = x(2);
+  const std::optional<Eigen::Vector3d> x = FitOffsetCosSin(az, diff);
+  if (!x) return std::nullopt;
+  d.offset_rad = (*x)(0);
+  d.cos_rad = (*x)(1);
+  d.sin_rad = (*x)(2);
   return d;
+}
+
+Eigen::Vector3d TermMedians::Add(const Eigen::Vector3d& terms) {
+  for (int k = 0; k < 3; ++k) seen_[static_cast<std::size_t>(k)].push_back(terms(k));
+  return {Median(seen_[0]), Median(seen_[1]), Median(seen_[2])};
 }
 
 void RelativeAzimuthCalibration::Add(const VStereoDetections& lower, const VStereoDetections& upper) {
   if (found() >= pairs_) return;
   const std::optional<AzimuthDifference> d = PostAzimuthDifference(lower, upper);
   if (!d) return;
-  offsets_.push_back(d->offset_rad);
-  cos_.push_back(d->cos_rad);
-  sin_.push_back(d->sin_rad);
   // The terms are small (degrees): no wrap between them.
-  difference_ = {Median(offsets_), Median(cos_), Median(sin_)};
+  const Eigen::Vector3d m = terms_.Add({d->offset_rad, d->cos_rad, d->sin_rad});
+  difference_ = {m(0), m(1), m(2)};
 }
 
 VStereoDetections AlignedToLower(VStereoDetections upper, const AzimuthDifference& difference) {
@@ -244,20 +254,11 @@ std::optional<ElevationError> FitElevationError(const std::vector<PostTopElevati
     for (double d : diff) e.offset_rad += d / static_cast<double>(diff.size());
     return e;
   }
-  Eigen::MatrixXd a(static_cast<Eigen::Index>(az.size()), 3);
-  Eigen::VectorXd b(static_cast<Eigen::Index>(az.size()));
-  for (std::size_t i = 0; i < az.size(); ++i) {
-    const auto r = static_cast<Eigen::Index>(i);
-    a(r, 0) = 1.0;
-    a(r, 1) = std::cos(az[i]);
-    a(r, 2) = std::sin(az[i]);
-    b(r) = diff[i];
-  }
-  const Eigen::Vector3d x = a.colPivHouseholderQr().solve(b);
-  if (!x.allFinite()) return std::nullopt;
-  e.offset_rad = x(0);
-  e.cos_rad = x(1);
-  e.sin_rad = x(2);
+  const std::optional<Eigen::Vector3d> x = FitOffsetCosSin(az, diff);
+  if (!x) return std::nullopt;
+  e.offset_rad = (*x)(0);
+  e.cos_rad = (*x)(1);
+  e.sin_rad = (*x)(2);
   return e;
 }
 
@@ -265,10 +266,8 @@ void ElevationCalibration::Add(const std::vector<PostTopElevation>& tops) {
   if (found() >= pairs_) return;
   const std::optional<ElevationError> e = FitElevationError(tops);
   if (!e) return;
-  offsets_.push_back(e->offset_rad);
-  cos_.push_back(e->cos_rad);
-  sin_.push_back(e->sin_rad);
-  error_ = {Median(offsets_), Median(cos_), Median(sin_)};
+  const Eigen::Vector3d m = terms_.Add({e->offset_rad, e->cos_rad, e->sin_rad});
+  error_ = {m(0), m(1), m(2)};
 }
 
 VStereoDetections ElevationCorrected(VStereoDetections seen, const ElevationError& error) {

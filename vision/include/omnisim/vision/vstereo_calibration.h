@@ -31,6 +31,7 @@
 // All are deterministic (a fixed RANSAC seed, medians of what was seen in order).
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <optional>
 #include <vector>
@@ -90,6 +91,16 @@ class MirrorCentreCalibration {
   int tried_ = 0;
 };
 
+// The medians of three terms over the values added so far (the calibrations below).
+class TermMedians {
+ public:
+  Eigen::Vector3d Add(const Eigen::Vector3d& terms);  // the medians with these included
+  int count() const { return static_cast<int>(seen_[0].size()); }
+
+ private:
+  std::array<std::vector<double>, 3> seen_;
+};
+
 // The upper camera's azimuth minus the lower's, as a function of the (lower) azimuth, rad.
 struct AzimuthDifference {
   double offset_rad = 0.0, cos_rad = 0.0, sin_rad = 0.0;
@@ -109,11 +120,11 @@ class RelativeAzimuthCalibration {
   // Measures the pair while fewer than `pairs` pairs gave a difference.
   void Add(const VStereoDetections& lower, const VStereoDetections& upper);
   const AzimuthDifference& difference() const { return difference_; }  // zero until a pair gave one
-  int found() const { return static_cast<int>(offsets_.size()); }
+  int found() const { return terms_.count(); }
 
  private:
   int pairs_;
-  std::vector<double> offsets_, cos_, sin_;
+  TermMedians terms_;
   AzimuthDifference difference_;
 };
 
@@ -163,11 +174,11 @@ class ElevationCalibration {
   // Fits the pair's tops while fewer than `pairs` pairs gave an error.
   void Add(const std::vector<PostTopElevation>& tops);
   const ElevationError& error() const { return error_; }  // zero until a pair gave one
-  int found() const { return static_cast<int>(offsets_.size()); }
+  int found() const { return terms_.count(); }
 
  private:
   int pairs_;
-  std::vector<double> offsets_, cos_, sin_;
+  TermMedians terms_;
   ElevationError error_;
 };
 
