@@ -20,7 +20,8 @@
 #                         the misaligned mirror of 2026-12-24, before the first run that had it)
 # Not modelled (docs/results/vstereo.md says what each would add): the refraction of the
 # acrylic cylinder's wall, the viewpoint's shift by a misaligned mirror (millimetres: the
-# renderer keeps one viewpoint), and the paper's own measurement of where the ball stood.
+# renderer keeps one viewpoint; docs/cameras.md measures it, 0.75 px at this grid's nearest
+# row), and the paper's own measurement of where the ball stood.
 #
 #   omnisim run vstereo_grid_real --out out/vstereo_grid_real
 #   /usr/bin/python3 scripts/vstereo_figures.py grid out/vstereo_grid_real
@@ -65,15 +66,12 @@ robots:
     # (`centre_frames`), and the upper camera's azimuths against the lower's from the four posts
     # in the first 10 frame pairs (`azimuth_pairs`); 10 of each: 1 s at 10 Hz, the medians of
     # frames that differ only by the sensor noise and the ball's first two places.
-    # And each camera's elevations (issue 14; added after the runs above, which missed the
-    # paper by 2.1x with an error growing as L^2, an elevation bias in eq. (1)): the four posts'
-    # tops (the field's survey: 1.0 m high, 0.05 m radius) against where the pose from their
-    # bearings puts them, measured minus expected fitted per camera as e0 + c cos(az) + s sin(az)
-    # (a tilted mirror or mount) in the first 10 frame pairs (`elevation_pairs`): 10 for the
-    # same reason as the two above, the robot standing still while they are measured.
+    # Not the elevations (`elevation_pairs`, the posts' tops: docs/vstereo_method.md): the
+    # paper describes no calibration, and a rig matches along radial lines without it, so the
+    # paper's conditions leave it out. scenarios/sweeps/vstereo_real_elevations.yaml runs this
+    # profile with and without it (docs/results/realism.md).
     perception: {type: vstereo, colours: colours/vstereo.yaml, pillar_sectors: [[168.4, -168.4]], centre_frames: 10}
-    localization: {type: vstereo, obstacle_pose: odometry, azimuth_pairs: 10, elevation_pairs: 10,
-                   post_height: 1.0, post_radius: 0.05}
+    localization: {type: vstereo, obstacle_pose: odometry, azimuth_pairs: 10}
     controller: {type: scripted, commands: [{t: 0}]}
 
 ball:
