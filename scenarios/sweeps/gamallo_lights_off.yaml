@@ -1,7 +1,7 @@
 # Gamallo et al.'s global localization over gamallo_domus_sweep's 500 poses against the share of
 # the Domus hall's 30 ceiling lights switched off (`lights_off: {share: S}`, drawn per seed; the
 # base scenario has every light on, so the key is added). 10 seeds a cell: 5,000 poses per share
-# (docs/sweeps.md). Run at reduced size (2 seeds): docs/results/sweeps.md.
+# (docs/sweeps.md). Run at full size: docs/results/sweeps.md.
 #   omnisim sweep scenarios/sweeps/gamallo_lights_off.yaml --out out/sweeps/gamallo_lights_off
 #   omnisim merge out/sweeps/gamallo_lights_off       # plots/: the errors below against the share
 #   omnisim report out/sweeps/gamallo_lights_off --out gamallo_lights_off.html

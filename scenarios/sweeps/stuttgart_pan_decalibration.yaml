@@ -4,8 +4,8 @@
 # [roll, pitch, yaw], added to the camera, whose nominal pose the software keeps), no
 # recalibration. The combination takes the bearing from the omni camera and the distance from
 # the front camera's ball size; the perspective method's bearing takes the pan (plotted beside
-# it). 5 pan angles x 5 seeds (the seed draws the sensor noise): 25 jobs. Run at reduced size
-# (2 seeds): docs/results/sweeps.md.
+# it). 5 pan angles x 5 seeds (the seed draws the sensor noise): 25 jobs. Run at full size:
+# docs/results/sweeps.md.
 #   omnisim sweep scenarios/sweeps/stuttgart_pan_decalibration.yaml --out out/sweeps/stuttgart_pan
 #   omnisim merge out/sweeps/stuttgart_pan      # plots/: the errors below against the pan
 #   omnisim report out/sweeps/stuttgart_pan --out stuttgart_pan.html
