@@ -2,8 +2,8 @@
 # scenario's metrics) over the 1380 poses of sun2004_grid, against the omni camera's height above
 # the floor (the mirror's: the conical camera's sensor frame; its nominal 0.60 m, which the
 # software is told too) and the image noise (noise_sigma, grey levels; 2.5 in sun2004_grid).
-# 3 x 3 cells of 3 seeds: 27 jobs of a few minutes each (docs/sweeps.md). Run at reduced size
-# (2 seeds): docs/results/sweeps.md.
+# 3 x 3 cells of 3 seeds: 27 jobs of 10 to 20 s each (docs/sweeps.md). Run at full size:
+# docs/results/sweeps.md.
 #   omnisim sweep scenarios/sweeps/sun2004_case1_height_noise.yaml --out out/sweeps/sun2004_case1
 #   omnisim merge out/sweeps/sun2004_case1
 scenario: sun2004_grid
