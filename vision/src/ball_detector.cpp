@@ -15,6 +15,7 @@
 
 #include "ball_share.h"
 #include "camera_util.h"
+#include "srgb.h"
 #include "omnisim/core/math.h"
 #include "omnisim/vision/blobs.h"
 
@@ -66,8 +67,7 @@ ToLinear MakeToLinear(bool srgb) {
   ToLinear t{};
   for (int v = 0; v < 256; ++v) {
     const double c = v / 255.0;
-    t[static_cast<std::size_t>(v)] =
-        srgb ? 255.0 * (c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4)) : static_cast<double>(v);
+    t[static_cast<std::size_t>(v)] = srgb ? 255.0 * internal::SrgbToLinearValue(c) : static_cast<double>(v);
   }
   return t;
 }

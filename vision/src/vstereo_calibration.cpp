@@ -1,6 +1,8 @@
 #include "omnisim/vision/vstereo_calibration.h"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <cmath>
 #include <stdexcept>
 #include <variant>
@@ -9,6 +11,7 @@
 
 #include "omnisim/core/pose2.h"
 #include "omnisim/optics/hyperbolic.h"
+#include "srgb.h"
 
 namespace omnisim::vision {
 
@@ -20,10 +23,15 @@ const optics::HyperbolicCamera& Hyperbolic(const optics::Camera& camera) {
   return *h;
 }
 
-// sRGB to linear light, per channel (the renderer mixes a pixel's rays in linear light).
-double LinearOf(double v) {
-  const double c = v / 255.0;
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+// An 8-bit sRGB value -> linear light, per channel (the renderer mixes a pixel's rays in linear
+// light): a table of internal::SrgbToLinearValue, looked up for every sample of the posts' tops.
+double LinearOf(std::uint8_t v) {
+  static const std::array<double, 256> table = [] {
+    std::array<double, 256> t{};
+    for (int i = 0; i < 256; ++i) t[static_cast<std::size_t>(i)] = internal::SrgbToLinearValue(i / 255.0);
+    return t;
+  }();
+  return table[v];
 }
 
 // The image at the sub-pixel position (pixel centres at integers), bilinear, in linear light;

@@ -12,6 +12,7 @@
 
 #include "ball_share.h"
 #include "camera_util.h"
+#include "srgb.h"
 #include "omnisim/core/math.h"
 #include "omnisim/core/pose2.h"
 
@@ -30,8 +31,7 @@ const std::array<float, 256>& SrgbToLinear() {
     std::array<float, 256> t{};
     for (int v = 0; v < 256; ++v) {
       const double c = v / 255.0;
-      t[static_cast<std::size_t>(v)] =
-          static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+      t[static_cast<std::size_t>(v)] = static_cast<float>(internal::SrgbToLinearValue(c));
     }
     return t;
   }();
